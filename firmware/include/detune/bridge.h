@@ -1,0 +1,176 @@
+/* Detune firmware — the composed bridge cycle.
+ *
+ * `dtn_bridge_step()` is the only entry point the outside world (the LCM
+ * adapter in sil/, a unit test, `detune replay`) calls. It takes the latest
+ * sensor samples, one struct per ship sensor, and returns the actuator command
+ * and a status record. Inside it runs, in this order:
+ *   validate -> observe (roll amplitude, encounter frequency) -> supervise
+ *   (MONITOR -> ACTIVE) -> detune (desired encounter frequency -> u_d, psi_d)
+ *   -> speed and heading control -> shaft-speed and rudder set-points.
+ * All angles in rad, speeds in m/s, shaft speed in rev/s, times in s (the
+ * samples carry their own utime in microseconds).
+ */
+#ifndef DETUNE_BRIDGE_H
+#define DETUNE_BRIDGE_H
+
+#include "detune/types.h"
+#include "detune/amplitude_detector.h"
+#include "detune/ramp_detuning.h"
+#include "detune/speed_controller.h"
+#include "detune/heading_controller.h"
+#include "detune/supervisor.h"
+
+#ifdef __cplusplus
+extern "C" {
+#endif
+
+/* ---- sensor samples (what the ship's instruments report) ---------------- */
+
+/* Every sample says when it was taken and whether a new one arrived since the
+ * previous bridge cycle. `valid` is false until the first sample arrives. */
+typedef struct {
+    int64_t utime_us;
+    bool valid;
+    bool fresh;
+} dtn_sample_header_t;
+
+typedef struct { /* motion reference unit */
+    dtn_sample_header_t h;
+    dtn_real_t roll, pitch, heave;              /* rad, rad, m (down positive) */
+    dtn_real_t roll_rate, pitch_rate, yaw_rate; /* rad/s (body p, q, r) */
+} dtn_mru_sample_t;
+
+typedef struct { /* gyrocompass */
+    dtn_sample_header_t h;
+    dtn_real_t heading; /* rad, (-pi, pi] */
+} dtn_gyro_sample_t;
+
+typedef struct { /* speed log, speed through water */
+    dtn_sample_header_t h;
+    dtn_real_t speed; /* m/s */
+} dtn_speedlog_sample_t;
+
+typedef struct { /* satellite position, local north/east */
+    dtn_sample_header_t h;
+    dtn_real_t north, east; /* m */
+    dtn_real_t sog, cog;    /* m/s, rad */
+} dtn_gnss_sample_t;
+
+typedef struct { /* shaft tachometer */
+    dtn_sample_header_t h;
+    dtn_real_t shaft_speed; /* rev/s */
+} dtn_shaft_sample_t;
+
+typedef struct { /* rudder angle indicator */
+    dtn_sample_header_t h;
+    dtn_real_t angle; /* rad */
+} dtn_rudder_sample_t;
+
+typedef struct {
+    int64_t utime_us; /* time of this bridge cycle (simulation time in SIL) */
+    dtn_mru_sample_t mru;
+    dtn_gyro_sample_t gyro;
+    dtn_speedlog_sample_t speedlog;
+    dtn_gnss_sample_t gnss;
+    dtn_shaft_sample_t shaft;
+    dtn_rudder_sample_t rudder;
+} dtn_bridge_inputs_t;
+
+/* ---- outputs ------------------------------------------------------------- */
+
+typedef enum {
+    DTN_MODE_MONITOR = 0, /* nominal speed and heading, watching the roll */
+    DTN_MODE_ACTIVE = 1   /* a detuning law drives u_d / psi_d */
+} dtn_mode_t;
+
+/* Alarm bits in dtn_bridge_status_t.alarms. */
+enum {
+    DTN_ALARM_PARAMETRIC_ROLL = 1u << 0, /* roll amplitude above the activation level */
+    DTN_ALARM_NO_MRU = 1u << 1,          /* no valid roll measurement yet / rejected */
+    DTN_ALARM_NO_SPEED = 1u << 2,        /* no valid speed-log sample yet / rejected */
+    DTN_ALARM_NO_HEADING = 1u << 3,      /* no valid gyro sample yet / rejected */
+    DTN_ALARM_INPUT_REJECTED = 1u << 4,  /* a sample this cycle was not finite and was ignored */
+    DTN_ALARM_SETPOINT_LIMIT = 1u << 5,  /* a set-point is held at its limit */
+    DTN_ALARM_NO_DETUNING_AUTHORITY = 1u << 6 /* heading makes speed ineffective on omega_e */
+};
+
+typedef struct {
+    dtn_real_t shaft_speed_setpoint;  /* rev/s */
+    dtn_real_t rudder_angle_setpoint; /* rad */
+    dtn_mode_t mode;
+} dtn_bridge_command_t;
+
+typedef struct {
+    dtn_mode_t mode;
+    uint32_t alarms;
+    dtn_real_t roll_amplitude;      /* rad, from the limit-cycle amplitude detector */
+    dtn_real_t omega_e_estimate;    /* rad/s, encounter frequency the bridge believes */
+    dtn_real_t omega_e_desired;     /* rad/s, what the detuning law asks for */
+    dtn_real_t omega_0;             /* rad/s, modal wave frequency used */
+    dtn_real_t freq_ratio_estimate; /* omega_e_estimate / omega_phi */
+    dtn_real_t speed_setpoint;      /* u_d, m/s */
+    dtn_real_t heading_setpoint;    /* psi_d, rad (reference-model output) */
+    dtn_real_t thrust_demand;       /* N, effective thrust the speed controller asks for */
+    dtn_real_t activation_time;     /* s since the bridge started; negative if not active */
+} dtn_bridge_status_t;
+
+/* ---- params and state ---------------------------------------------------- */
+
+typedef enum {
+    DTN_DETUNING_NONE = 0, /* monitor only: never change speed or heading */
+    DTN_DETUNING_RAMP = 1  /* Chapter 6 ramp (6.10)-(6.12) */
+} dtn_detuning_kind_t;
+
+typedef struct {
+    dtn_real_t dt;                 /* bridge cycle period, s (fixed) */
+    dtn_detuning_kind_t detuning;
+    /* Nominal mission. */
+    dtn_real_t nominal_speed;      /* u_0, m/s */
+    dtn_real_t nominal_heading;    /* psi_0, rad */
+    /* Known sea state (Chapter 6: omega_0, k_w and the wave direction known). */
+    dtn_real_t omega_0;            /* modal wave frequency, rad/s */
+    dtn_real_t wave_direction;     /* beta_w: direction the waves travel towards, rad (NED) */
+    dtn_real_t gravity;            /* m/s^2, for k_w = omega_0^2 / g (7.13) */
+    dtn_real_t omega_phi;          /* natural roll frequency the bridge assumes, rad/s */
+    /* Building blocks. */
+    dtn_amplitude_detector_params_t amplitude;
+    dtn_supervisor_params_t supervisor;
+    dtn_ramp_params_t ramp;
+    dtn_speed_controller_params_t speed;
+    dtn_heading_controller_params_t heading;
+} dtn_bridge_params_t;
+
+typedef struct {
+    int64_t cycles;
+    int64_t start_utime_us;
+    bool started;
+    dtn_real_t speed;    /* last accepted speed-log value, m/s */
+    dtn_real_t heading;  /* last accepted heading, rad */
+    dtn_real_t yaw_rate; /* last accepted yaw rate, rad/s */
+    dtn_real_t roll;     /* last accepted roll, rad */
+    dtn_amplitude_detector_state_t amplitude;
+    dtn_supervisor_state_t supervisor;
+    dtn_ramp_state_t ramp;
+    dtn_speed_controller_state_t speed_ctl;
+    dtn_heading_controller_state_t heading_ctl;
+    dtn_bridge_command_t last_command;
+} dtn_bridge_state_t;
+
+/* Defaults: the Table 7.1 ship, head seas, Chapter 6 ramp, 10 Hz. */
+void dtn_bridge_default_params(dtn_bridge_params_t *params);
+
+/* Checks every sub-module's params (all share params->dt) and resets state. */
+dtn_status_t dtn_bridge_init(dtn_bridge_state_t *state, const dtn_bridge_params_t *params);
+
+/* One bridge cycle. Always fills `command` and `status` with finite values;
+ * returns DTN_ERR_INPUT when a sample was rejected this cycle (the command is
+ * still valid: rejected samples are ignored and the last accepted value held). */
+dtn_status_t dtn_bridge_step(dtn_bridge_state_t *state, const dtn_bridge_params_t *params,
+                             const dtn_bridge_inputs_t *inputs, dtn_bridge_command_t *command,
+                             dtn_bridge_status_t *status);
+
+#ifdef __cplusplus
+}
+#endif
+
+#endif

@@ -1,0 +1,22 @@
+find_package(Catch2 2 REQUIRED)
+include(Catch)
+
+add_library(detune_test_main STATIC main.cpp)
+target_link_libraries(detune_test_main PUBLIC Catch2::Catch2)
+
+# One test executable per role; every TEST_CASE becomes a ctest test.
+file(GLOB DETUNE_FIRMWARE_TESTS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/firmware/*.cpp)
+add_executable(test_firmware ${DETUNE_FIRMWARE_TESTS})
+target_link_libraries(test_firmware PRIVATE detune_test_main detune_firmware)
+target_compile_options(test_firmware PRIVATE ${DETUNE_CXX_WARNINGS})
+catch_discover_tests(test_firmware TEST_PREFIX "firmware: ")
+
+file(GLOB DETUNE_PLANT_TESTS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/plant/*.cpp)
+add_executable(test_plant ${DETUNE_PLANT_TESTS})
+target_link_libraries(test_plant PRIVATE detune_test_main detune_plant)
+target_compile_options(test_plant PRIVATE ${DETUNE_CXX_WARNINGS})
+catch_discover_tests(test_plant TEST_PREFIX "plant: ")
+
+if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/sil/CMakeLists.txt)
+  add_subdirectory(sil)
+endif()

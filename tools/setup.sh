@@ -1,0 +1,31 @@
+#!/usr/bin/env bash
+# Idempotent set-up on a fresh Debian machine (run as root): system packages
+# and the project venv. Every make target that builds calls this first.
+set -euo pipefail
+top="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
+cd "$top"
+
+debian_packages=(build-essential cmake ninja-build pkg-config libeigen3-dev catch2
+  libtomlplusplus-dev libcli11-dev libglib2.0-dev python3-venv)
+missing=()
+for p in "${debian_packages[@]}"; do
+  dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")
+done
+if [ ${#missing[@]} -gt 0 ]; then
+  echo "setup: installing Debian packages: ${missing[*]}"
+  export DEBIAN_FRONTEND=noninteractive
+  apt-get update -qq
+  apt-get install -y -qq --no-install-recommends "${missing[@]}"
+fi
+
+# The venv uses Debian's python3 so that python3-venv is what creates it.
+py=/usr/bin/python3
+[ -x "$py" ] || py="$(command -v python3)"
+stamp=.venv/.detune-requirements
+if [ ! -f "$stamp" ] || ! cmp -s tools/requirements.txt "$stamp"; then
+  echo "setup: creating/updating .venv from tools/requirements.txt"
+  [ -x .venv/bin/python ] || "$py" -m venv .venv
+  .venv/bin/python -m pip install -q --upgrade pip
+  .venv/bin/python -m pip install -q -r tools/requirements.txt
+  cp tools/requirements.txt "$stamp"
+fi
