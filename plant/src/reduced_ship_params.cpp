@@ -1,0 +1,82 @@
+#include "detune/plant/reduced_ship_params.hpp"
+
+#include "require.hpp"
+
+namespace detune::plant {
+
+using detail::require;
+using detail::require_finite;
+using detail::require_nonnegative;
+using detail::require_nonpositive;
+using detail::require_positive;
+
+void ReducedShipParams::validate() const {
+  require_positive("ReducedShipParams.gravity", gravity);
+  require_positive("ReducedShipParams.water_density", water_density);
+
+  require_positive("ReducedShipParams.mass", mass);
+  require_finite("ReducedShipParams.added_mass_surge", added_mass_surge);
+  require(mass - added_mass_surge > 0.0, "ReducedShipParams.added_mass_surge",
+          "total surge mass m - a11 must be > 0", added_mass_surge);
+  require_nonpositive("ReducedShipParams.x_u", x_u);
+  require_nonnegative("ReducedShipParams.wetted_surface", wetted_surface);
+  require(std::isfinite(form_factor) && form_factor > -1.0, "ReducedShipParams.form_factor",
+          "must be finite and > -1 (1 + k_f > 0)", form_factor);
+  require_positive("ReducedShipParams.length_pp", length_pp);
+  require_positive("ReducedShipParams.kinematic_viscosity", kinematic_viscosity);
+  // The ITTC line 0.075/(log10 Rn - 2)^2 is singular at Rn = 100.
+  require(std::isfinite(min_reynolds_number) && min_reynolds_number > 1000.0,
+          "ReducedShipParams.min_reynolds_number", "must be finite and > 1000",
+          min_reynolds_number);
+
+  require(std::isfinite(thrust_deduction) && thrust_deduction >= 0.0 && thrust_deduction < 1.0,
+          "ReducedShipParams.thrust_deduction", "must be in [0, 1)", thrust_deduction);
+  require(std::isfinite(wake_fraction) && wake_fraction >= 0.0 && wake_fraction < 1.0,
+          "ReducedShipParams.wake_fraction", "must be in [0, 1)", wake_fraction);
+  require_positive("ReducedShipParams.propeller_diameter", propeller_diameter);
+  require_positive("ReducedShipParams.alpha1", alpha1);  // (7.52): T_|n|n > 0
+  require_nonpositive("ReducedShipParams.alpha2", alpha2);  // (7.52): T_|n|va < 0
+  require_positive("ReducedShipParams.shaft_time_constant", shaft_time_constant);
+  require_finite("ReducedShipParams.shaft_speed_min", shaft_speed_min);
+  require(std::isfinite(shaft_speed_max) && shaft_speed_max >= shaft_speed_min,
+          "ReducedShipParams.shaft_speed_max", "must be finite and >= shaft_speed_min",
+          shaft_speed_max);
+
+  require_positive("ReducedShipParams.rudder_time_constant", rudder_time_constant);
+  require_positive("ReducedShipParams.rudder_angle_max", rudder_angle_max);
+  require_positive("ReducedShipParams.rudder_rate_max", rudder_rate_max);
+
+  require(std::isfinite(nomoto_time_constant) && nomoto_time_constant != 0.0,
+          "ReducedShipParams.nomoto_time_constant", "must be finite and nonzero",
+          nomoto_time_constant);
+  require_finite("ReducedShipParams.nomoto_gain", nomoto_gain);
+
+  require(roll_law == RollLaw::gm || roll_law == RollLaw::timevarying ||
+              roll_law == RollLaw::mathieu,
+          "ReducedShipParams.roll_law", "unknown roll law", static_cast<double>(roll_law));
+  require_positive("ReducedShipParams.reference_wave_amplitude", reference_wave_amplitude);
+
+  require_positive("ReducedShipParams.roll_inertia", roll_inertia);
+  require_finite("ReducedShipParams.added_inertia_roll", added_inertia_roll);
+  require(roll_inertia - added_inertia_roll > 0.0, "ReducedShipParams.added_inertia_roll",
+          "total roll inertia Ix - a44 must be > 0", added_inertia_roll);
+  require_nonpositive("ReducedShipParams.roll_damping_linear", roll_damping_linear);
+  require_nonpositive("ReducedShipParams.roll_damping_quadratic", roll_damping_quadratic);
+  require_positive("ReducedShipParams.displacement", displacement);
+  require_positive("ReducedShipParams.gm_mean", gm_mean);
+  require_nonnegative("ReducedShipParams.gm_amplitude", gm_amplitude);
+  require_nonnegative("ReducedShipParams.gm_cubic", gm_cubic);
+
+  require_positive("ReducedShipParams.m44", m44);
+  require_nonnegative("ReducedShipParams.d44", d44);
+  require_positive("ReducedShipParams.k44", k44);
+  require_nonnegative("ReducedShipParams.k_phi_t", k_phi_t);
+  require_finite("ReducedShipParams.alpha_phi", alpha_phi);
+  require_nonnegative("ReducedShipParams.k_phi3", k_phi3);
+  require_nonnegative("ReducedShipParams.k_wphi", k_wphi);
+  require_finite("ReducedShipParams.alpha_wphi", alpha_wphi);
+  require_positive("ReducedShipParams.omega_e_filter_time_constant",
+                   omega_e_filter_time_constant);
+}
+
+}  // namespace detune::plant
