@@ -154,17 +154,57 @@ typedef struct {
     dtn_speed_controller_state_t speed_ctl;
     dtn_heading_controller_state_t heading_ctl;
     dtn_bridge_command_t last_command;
+    /* Added after the first version of this header (fields above unchanged). */
+    dtn_real_t time_s;              /* bridge clock, s since the first cycle (never decreases) */
+    bool have_roll;                 /* a finite roll has been accepted */
+    bool have_yaw_rate;             /* a finite yaw rate has been accepted */
+    bool have_heading;              /* a finite heading has been accepted */
+    bool have_speed;                /* a finite speed has been accepted */
+    dtn_real_t nominal_shaft_speed; /* steady-state n at the nominal speed, rev/s */
+    dtn_real_t nominal_thrust;      /* the effective thrust that holds the nominal speed, N */
 } dtn_bridge_state_t;
 
-/* Defaults: the Table 7.1 ship, head seas, Chapter 6 ramp, 10 Hz. */
+/* Defaults: the Table 7.1 ship, head seas, Chapter 6 ramp, 10 Hz.
+ *   dt = 0.1 s; detuning RAMP; u_0 = 7.44 m/s, psi_0 = 0 (north);
+ *   omega_0 = 0.4684 rad/s (Table 6.1); beta_w = pi (waves travel south:
+ *   head seas at psi_0 = 0); g = 9.81 m/s^2;
+ *   omega_phi = sqrt(k44 / m44) with the Table 6.1 ship: k44 = 1.7533e9,
+ *   m44 = J11 + MA44 = 1.41e10 + 2.20e9 = 1.63e10 -> 0.328 rad/s;
+ *   sub-modules: their dtn_xxx_default_params (see each header). */
 void dtn_bridge_default_params(dtn_bridge_params_t *params);
 
-/* Checks every sub-module's params (all share params->dt) and resets state. */
+/* Sets dt in the bridge params and in every sub-module's params. */
+void dtn_bridge_set_dt(dtn_bridge_params_t *params, dtn_real_t dt);
+
+/* Checks every sub-module's params (all share params->dt: a different
+ * sub-module dt gives DTN_ERR_DT) and resets state. Also rejects
+ *   DTN_ERR_RANGE       a bad detuning kind; omega_0, g or omega_phi <= 0;
+ *                       nominal speed outside the speed controller's limits;
+ *   DTN_ERR_TIME_SCALE  amplitude-detector corners not below omega_phi, or a
+ *                       ramp that needs more than the speed set-point rate limit;
+ *   DTN_ERR_GEOMETRY    ramp detuning at a nominal heading where speed has no
+ *                       authority on omega_e (near beam seas). */
 dtn_status_t dtn_bridge_init(dtn_bridge_state_t *state, const dtn_bridge_params_t *params);
 
 /* One bridge cycle. Always fills `command` and `status` with finite values;
  * returns DTN_ERR_INPUT when a sample was rejected this cycle (the command is
- * still valid: rejected samples are ignored and the last accepted value held). */
+ * still valid: rejected samples are ignored and the last accepted value held).
+ *
+ * Inputs used: mru.roll, mru.yaw_rate, gyro.heading, speedlog.speed, each
+ * whenever its sample is `valid` (the adapter passes the latest sample).
+ * A non-finite value is ignored: the last accepted value is held and
+ * DTN_ALARM_INPUT_REJECTED plus the sensor's NO_* alarm are raised for the
+ * cycle. Finite values are made safe: heading wrapped to (-pi, pi], speed,
+ * yaw rate and roll clipped to the controllers' +-u_abs_max, +-yaw_rate_max
+ * and the detector's +-input_max.
+ * Until a value has been accepted the sensor's NO_* alarm stays on and:
+ *   no speed   -> shaft set-point = nominal_shaft_speed (the steady state of
+ *                 the nominal speed, the speed controller's inversion with u' = 0);
+ *   no heading or yaw rate -> rudder set-point 0;
+ *   no roll    -> amplitude 0 (no roll activation; time activation still runs);
+ * and omega_e_estimate uses the nominal speed/heading in place of the missing one.
+ * The bridge clock is utime_us minus the utime_us of the first cycle; a
+ * cycle whose time goes backwards keeps the previous time. */
 dtn_status_t dtn_bridge_step(dtn_bridge_state_t *state, const dtn_bridge_params_t *params,
                              const dtn_bridge_inputs_t *inputs, dtn_bridge_command_t *command,
                              dtn_bridge_status_t *status);

@@ -1,0 +1,337 @@
+/* Detune firmware — the composed bridge cycle:
+ * validate -> observe -> supervise -> detune -> speed/heading control. */
+#include "detune/bridge.h"
+
+#include <stddef.h>
+#include <string.h>
+
+#include "../math/param_check.h"
+#include "detune/angle.h"
+#include "detune/encounter.h"
+#include "detune/rate_limiter.h"
+
+void dtn_bridge_default_params(dtn_bridge_params_t *p)
+{
+    if (p == NULL) {
+        return;
+    }
+    memset(p, 0, sizeof *p);
+    p->detuning = DTN_DETUNING_RAMP;
+    p->nominal_speed = DTN_R(7.44);   /* Table 6.2 */
+    p->nominal_heading = DTN_R(0.0);
+    p->omega_0 = DTN_R(0.4684);       /* Table 6.1 */
+    p->wave_direction = DTN_PI;       /* towards south: head seas at psi = 0 */
+    p->gravity = DTN_R(9.81);
+    /* sqrt(k44 / (J11 + MA44)) = sqrt(1.7533e9 / 1.63e10), Table 6.1 ship. */
+    p->omega_phi = DTN_SQRT(DTN_R(1.7533e9) / DTN_R(1.63e10));
+    dtn_amplitude_detector_default_params(&p->amplitude);
+    dtn_supervisor_default_params(&p->supervisor);
+    dtn_ramp_default_params(&p->ramp);
+    dtn_speed_controller_default_params(&p->speed);
+    dtn_heading_controller_default_params(&p->heading);
+    dtn_bridge_set_dt(p, DTN_R(0.1));
+}
+
+void dtn_bridge_set_dt(dtn_bridge_params_t *p, dtn_real_t dt)
+{
+    if (p == NULL) {
+        return;
+    }
+    p->dt = dt;
+    p->amplitude.dt = dt;
+    p->ramp.dt = dt;
+    p->speed.dt = dt;
+    p->heading.dt = dt;
+}
+
+static dtn_sea_t sea_of(const dtn_bridge_params_t *p)
+{
+    const dtn_sea_t sea = {p->omega_0, p->gravity, p->wave_direction};
+    return sea;
+}
+
+static dtn_status_t check_params(const dtn_bridge_params_t *p)
+{
+    dtn_status_t st = dtn_check_dt(p->dt);
+    if (st != DTN_OK) {
+        return st;
+    }
+    if (p->amplitude.dt != p->dt || p->ramp.dt != p->dt || p->speed.dt != p->dt ||
+        p->heading.dt != p->dt) {
+        return DTN_ERR_DT;
+    }
+    const dtn_real_t v[] = {p->nominal_speed, p->nominal_heading, p->omega_0,
+                            p->wave_direction, p->gravity, p->omega_phi};
+    st = dtn_check_finite(v, (int)(sizeof v / sizeof v[0]));
+    if (st != DTN_OK) {
+        return st;
+    }
+    if ((p->detuning != DTN_DETUNING_NONE && p->detuning != DTN_DETUNING_RAMP) ||
+        !(p->omega_0 > DTN_R(0.0)) || !(p->gravity > DTN_R(0.0)) ||
+        !(p->omega_phi > DTN_R(0.0))) {
+        return DTN_ERR_RANGE;
+    }
+    return DTN_OK;
+}
+
+/* Cross-module checks, after each module has accepted its own params. */
+static dtn_status_t check_composition(const dtn_bridge_params_t *p)
+{
+    if (p->nominal_speed < p->speed.u_d_min || p->nominal_speed > p->speed.u_d_max) {
+        return DTN_ERR_RANGE;
+    }
+    /* Why: parametric roll is at omega_phi; the detector's filters must sit
+     * below the roll frequency to pass the roll and smooth its square. */
+    if (!(p->amplitude.omega_h < p->omega_phi) || !(p->amplitude.omega_l < p->omega_phi)) {
+        return DTN_ERR_TIME_SCALE;
+    }
+    if (p->detuning == DTN_DETUNING_RAMP) {
+        const dtn_sea_t sea = sea_of(p);
+        const dtn_real_t c = DTN_FABS(DTN_COS(p->wave_direction - p->nominal_heading));
+        if (c < p->ramp.min_abs_cos) {
+            return DTN_ERR_GEOMETRY;
+        }
+        /* The ramp asks for |du_d/dt| = |eps| / (k_w |cos|) (from (7.16));
+         * above the set-point rate limit the ship could not follow it. */
+        if (DTN_FABS(p->ramp.eps) > p->speed.u_dot_max * dtn_wave_number(&sea) * c) {
+            return DTN_ERR_TIME_SCALE;
+        }
+    }
+    return DTN_OK;
+}
+
+dtn_status_t dtn_bridge_init(dtn_bridge_state_t *state, const dtn_bridge_params_t *params)
+{
+    if (state == NULL || params == NULL) {
+        return DTN_ERR_NULL;
+    }
+    dtn_status_t st = check_params(params);
+    if (st != DTN_OK) {
+        return st;
+    }
+    memset(state, 0, sizeof *state);
+    st = dtn_amplitude_detector_init(&state->amplitude, &params->amplitude);
+    if (st == DTN_OK) {
+        st = dtn_supervisor_init(&state->supervisor, &params->supervisor);
+    }
+    if (st == DTN_OK) {
+        st = dtn_ramp_init(&state->ramp, &params->ramp);
+    }
+    if (st == DTN_OK) {
+        st = dtn_speed_controller_init(&state->speed_ctl, &params->speed);
+    }
+    if (st == DTN_OK) {
+        st = dtn_heading_controller_init(&state->heading_ctl, &params->heading);
+    }
+    if (st == DTN_OK) {
+        st = check_composition(params);
+    }
+    if (st != DTN_OK) {
+        return st;
+    }
+    const dtn_real_t u0 = params->nominal_speed;
+    state->nominal_shaft_speed =
+        dtn_speed_controller_steady_shaft_speed(&state->speed_ctl, &params->speed, u0);
+    state->nominal_thrust =
+        -(params->speed.x_u + dtn_surge_quadratic_damping(&params->speed, u0) * DTN_FABS(u0)) * u0;
+    dtn_speed_controller_reset(&state->speed_ctl, u0, state->nominal_shaft_speed);
+    state->speed = u0;
+    state->heading = dtn_wrap_pi(params->nominal_heading);
+    state->last_command.shaft_speed_setpoint = state->nominal_shaft_speed;
+    state->last_command.rudder_angle_setpoint = DTN_R(0.0);
+    state->last_command.mode = DTN_MODE_MONITOR;
+    return DTN_OK;
+}
+
+/* Bridge time from the cycle's utime. Unsigned arithmetic: the difference of
+ * two int64 values always fits in uint64 when utime >= start, so no overflow. */
+static dtn_real_t bridge_time(dtn_bridge_state_t *s, int64_t utime_us)
+{
+    if (!s->started) {
+        s->started = true;
+        s->start_utime_us = utime_us;
+        s->time_s = DTN_R(0.0);
+        return s->time_s;
+    }
+    if (utime_us >= s->start_utime_us) {
+        const uint64_t d = (uint64_t)utime_us - (uint64_t)s->start_utime_us;
+        const dtn_real_t t = (dtn_real_t)d * DTN_R(1.0e-6);
+        if (t > s->time_s) {
+            s->time_s = t;
+        }
+    }
+    return s->time_s;
+}
+
+/* Accept a value if finite; returns false (and leaves *held) if it is not. */
+static bool accept(dtn_real_t value, dtn_real_t *held, bool *have)
+{
+    if (!DTN_ISFINITE(value)) {
+        return false;
+    }
+    *held = value;
+    *have = true;
+    return true;
+}
+
+dtn_status_t dtn_bridge_step(dtn_bridge_state_t *state, const dtn_bridge_params_t *params,
+                             const dtn_bridge_inputs_t *inputs, dtn_bridge_command_t *command,
+                             dtn_bridge_status_t *status)
+{
+    if (state == NULL || params == NULL || inputs == NULL || command == NULL || status == NULL) {
+        return DTN_ERR_NULL;
+    }
+    uint32_t alarms = 0u;
+    bool rejected = false;
+
+    /* ---- validate ------------------------------------------------------ */
+    const dtn_real_t t = bridge_time(state, inputs->utime_us);
+    bool mru_bad = false;
+    bool gyro_bad = false;
+    bool speed_bad = false;
+    if (inputs->mru.h.valid) {
+        dtn_real_t roll = state->roll;
+        if (accept(inputs->mru.roll, &roll, &state->have_roll)) {
+            state->roll = dtn_saturate(roll, -params->amplitude.input_max, params->amplitude.input_max);
+        } else {
+            mru_bad = true;
+        }
+        dtn_real_t r = state->yaw_rate;
+        if (accept(inputs->mru.yaw_rate, &r, &state->have_yaw_rate)) {
+            state->yaw_rate =
+                dtn_saturate(r, -params->heading.yaw_rate_max, params->heading.yaw_rate_max);
+        } else {
+            mru_bad = true;
+        }
+    }
+    if (inputs->gyro.h.valid) {
+        dtn_real_t psi = state->heading;
+        if (accept(inputs->gyro.heading, &psi, &state->have_heading)) {
+            state->heading = dtn_wrap_pi(psi);
+        } else {
+            gyro_bad = true;
+        }
+    }
+    if (inputs->speedlog.h.valid) {
+        dtn_real_t u = state->speed;
+        if (accept(inputs->speedlog.speed, &u, &state->have_speed)) {
+            state->speed = dtn_saturate(u, -params->speed.u_abs_max, params->speed.u_abs_max);
+        } else {
+            speed_bad = true;
+        }
+    }
+    rejected = mru_bad || gyro_bad || speed_bad;
+    if (rejected) {
+        alarms |= DTN_ALARM_INPUT_REJECTED;
+    }
+    if (mru_bad || !state->have_roll || !state->have_yaw_rate) {
+        alarms |= DTN_ALARM_NO_MRU;
+    }
+    if (gyro_bad || !state->have_heading) {
+        alarms |= DTN_ALARM_NO_HEADING;
+    }
+    if (speed_bad || !state->have_speed) {
+        alarms |= DTN_ALARM_NO_SPEED;
+    }
+
+    /* ---- observe ------------------------------------------------------- */
+    dtn_real_t amplitude = state->amplitude.amplitude;
+    if (state->have_roll) {
+        amplitude = dtn_amplitude_detector_step(&state->amplitude, &params->amplitude, state->roll, NULL);
+    }
+    const dtn_sea_t sea = sea_of(params);
+    /* (7.16) with the measured speed and heading (nominal ones until measured). */
+    const dtn_real_t u_meas = state->have_speed ? state->speed : params->nominal_speed;
+    const dtn_real_t psi_meas = state->have_heading ? state->heading : params->nominal_heading;
+    const dtn_real_t omega_e = dtn_encounter_frequency(&sea, u_meas, psi_meas);
+
+    /* ---- supervise ----------------------------------------------------- */
+    dtn_supervisor_output_t sup;
+    (void)dtn_supervisor_step(&state->supervisor, &params->supervisor,
+                              params->detuning != DTN_DETUNING_NONE, t, amplitude, &sup);
+    if (sup.parametric_roll_alarm) {
+        alarms |= DTN_ALARM_PARAMETRIC_ROLL;
+    }
+    const dtn_mode_t mode = sup.active ? DTN_MODE_ACTIVE : DTN_MODE_MONITOR;
+
+    /* ---- detune -------------------------------------------------------- */
+    const dtn_real_t psi_d = params->nominal_heading; /* the ramp does not turn */
+    dtn_real_t u_d = params->nominal_speed;
+    dtn_real_t omega_e_d = dtn_encounter_frequency(&sea, u_d, psi_d);
+    if (params->detuning == DTN_DETUNING_RAMP) {
+        /* omega_e,0 is taken from the current (rate-limited) speed set-point. */
+        const dtn_real_t u_ref = sup.active ? state->speed_ctl.u_d_limiter.y : params->nominal_speed;
+        dtn_ramp_output_t ramp;
+        const dtn_status_t rst =
+            dtn_ramp_step(&state->ramp, &params->ramp, &sea, sup.active, u_ref, psi_d, &ramp);
+        if (rst == DTN_ERR_GEOMETRY) {
+            alarms |= DTN_ALARM_NO_DETUNING_AUTHORITY;
+        }
+        if (ramp.limited) {
+            alarms |= DTN_ALARM_SETPOINT_LIMIT;
+        }
+        if (DTN_ISFINITE(ramp.speed_setpoint) && DTN_ISFINITE(ramp.omega_e_desired)) {
+            u_d = ramp.speed_setpoint;
+            omega_e_d = ramp.omega_e_desired;
+        }
+    }
+
+    /* ---- speed control ------------------------------------------------- */
+    dtn_real_t shaft = state->nominal_shaft_speed;
+    dtn_real_t thrust = state->nominal_thrust;
+    dtn_real_t speed_sp = params->nominal_speed;
+    if (state->have_speed) {
+        dtn_speed_controller_output_t so;
+        if (dtn_speed_controller_step(&state->speed_ctl, &params->speed, u_d, state->speed, &so) ==
+            DTN_OK) {
+            shaft = so.shaft_speed_setpoint;
+            thrust = so.thrust_demand;
+            speed_sp = so.speed_setpoint;
+            if (so.shaft_limited) {
+                alarms |= DTN_ALARM_SETPOINT_LIMIT;
+            }
+        }
+    }
+
+    /* ---- heading control ----------------------------------------------- */
+    dtn_real_t rudder = DTN_R(0.0);
+    dtn_real_t psi_sp = dtn_wrap_pi(psi_d);
+    if (state->have_heading && state->have_yaw_rate) {
+        dtn_heading_controller_output_t ho;
+        if (dtn_heading_controller_step(&state->heading_ctl, &params->heading, psi_d, state->heading,
+                                        state->yaw_rate, &ho) == DTN_OK) {
+            rudder = ho.rudder_setpoint;
+            psi_sp = ho.psi_r;
+            if (ho.saturated) {
+                alarms |= DTN_ALARM_SETPOINT_LIMIT;
+            }
+        }
+    }
+
+    /* Last line of defence: a command is never non-finite. */
+    if (!DTN_ISFINITE(shaft)) {
+        shaft = state->last_command.shaft_speed_setpoint;
+    }
+    if (!DTN_ISFINITE(rudder)) {
+        rudder = state->last_command.rudder_angle_setpoint;
+    }
+
+    command->shaft_speed_setpoint = shaft;
+    command->rudder_angle_setpoint = rudder;
+    command->mode = mode;
+    state->last_command = *command;
+    state->cycles++;
+
+    status->mode = mode;
+    status->alarms = alarms;
+    status->roll_amplitude = amplitude;
+    status->omega_e_estimate = omega_e;
+    status->omega_e_desired = omega_e_d;
+    status->omega_0 = params->omega_0;
+    status->freq_ratio_estimate = omega_e / params->omega_phi;
+    status->speed_setpoint = speed_sp;
+    status->heading_setpoint = psi_sp;
+    status->thrust_demand = thrust;
+    status->activation_time = sup.activation_time;
+    return rejected ? DTN_ERR_INPUT : DTN_OK;
+}
