@@ -1,1 +1,29 @@
+# The software-in-the-loop layer: the only code that touches LCM.
+find_package(lcm 1.5 CONFIG REQUIRED)
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(GLIB2 REQUIRED IMPORTED_TARGET glib-2.0)
+if(NOT TARGET GLib2::glib)
+  add_library(GLib2::glib ALIAS PkgConfig::GLIB2)
+endif()
+find_package(tomlplusplus 3 REQUIRED)
+find_package(CLI11 2 CONFIG REQUIRED)
+
 add_subdirectory(lcmtypes)
+
+add_library(detune_sil STATIC
+  scenario/schema.cpp
+  scenario/scenario.cpp
+  log/event_log.cpp
+  nodes/transport.cpp
+  nodes/run_summary.cpp
+  nodes/plant_simulation.cpp
+  nodes/plant_node.cpp
+  nodes/bridge_params.cpp
+  nodes/bridge_node.cpp)
+target_include_directories(detune_sil PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(detune_sil PUBLIC detune_lcmtypes detune_plant detune_firmware tomlplusplus::tomlplusplus lcm)
+target_compile_options(detune_sil PRIVATE ${DETUNE_CXX_WARNINGS})
+
+add_executable(detune cli/main.cpp)
+target_link_libraries(detune PRIVATE detune_sil CLI11::CLI11)
+target_compile_options(detune PRIVATE ${DETUNE_CXX_WARNINGS})

@@ -1,0 +1,30 @@
+# Two commands do everything on a fresh Debian machine (as root):
+#   make demo   set up, build, run the default scenario into out/demo/ (log, summary, figures)
+#   make test   set up, build, run the whole test suite through ctest
+BUILD ?= build
+JOBS ?= $(shell nproc)
+VENV := .venv
+LCM_DIR = $(shell $(VENV)/bin/python -c 'import lcm, os; print(os.path.join(os.path.dirname(os.path.dirname(lcm.__file__)), "lib", "lcm", "cmake"))')
+
+.PHONY: all setup build test demo clean
+
+all: build
+
+setup:
+	@bash tools/setup.sh
+
+$(BUILD)/build.ninja: CMakeLists.txt | setup
+	cmake -S . -B $(BUILD) -G Ninja -Dlcm_DIR=$(LCM_DIR)
+
+build: setup $(BUILD)/build.ninja
+	cmake --build $(BUILD) -j $(JOBS)
+
+test: build
+	cd $(BUILD) && ctest --output-on-failure -j $(JOBS)
+
+demo: build
+	$(BUILD)/bin/detune sim sil/scenarios/default.toml --out out/demo
+	$(VENV)/bin/python tools/plot_run.py out/demo/run.lcmlog --out out/demo
+
+clean:
+	rm -rf $(BUILD) out

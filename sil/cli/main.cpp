@@ -1,0 +1,206 @@
+// detune — the command line: run the SIL (plant + bridge), either node alone,
+// and inspect scenarios.
+#include "log/event_log.hpp"
+#include "nodes/bridge_node.hpp"
+#include "nodes/bus.hpp"
+#include "nodes/plant_node.hpp"
+#include "nodes/transport.hpp"
+#include "scenario/scenario.hpp"
+
+#include <CLI/CLI.hpp>
+
+#include <spawn.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <chrono>
+#include <csignal>
+#include <filesystem>
+#include <fstream>
+#include <iostream>
+#include <thread>
+
+extern char** environ;
+
+namespace {
+
+using detune::sil::Scenario;
+
+struct RunOptions {
+    std::string scenario_path;
+    std::vector<std::string> overrides;
+    std::string log_path, summary_path, out_dir;
+};
+
+void add_scenario_options(CLI::App* cmd, RunOptions& o) {
+    cmd->add_option("SCENARIO", o.scenario_path, "scenario file (TOML)")->required();
+    cmd->add_option("--set", o.overrides, "override a scenario key: section.key=value (repeatable)");
+}
+
+void add_output_options(CLI::App* cmd, RunOptions& o) {
+    cmd->add_option("--log", o.log_path, "LCM event log to write (default OUT/run.lcmlog)");
+    cmd->add_option("--summary", o.summary_path, "summary JSON to write (default OUT/summary.json)");
+    cmd->add_option("--out", o.out_dir, "output folder (default out/<scenario name>)");
+}
+
+void resolve_outputs(RunOptions& o, const Scenario& s) {
+    if (o.out_dir.empty()) o.out_dir = "out/" + s.name();
+    if (o.log_path.empty()) o.log_path = o.out_dir + "/run.lcmlog";
+    if (o.summary_path.empty()) o.summary_path = o.out_dir + "/summary.json";
+}
+
+void write_summary(const detune::sil::RunSummary& summary, const std::string& path) {
+    const auto parent = std::filesystem::path(path).parent_path();
+    if (!parent.empty()) std::filesystem::create_directories(parent);
+    std::ofstream out(path);
+    out << summary.to_json();
+    if (!out) throw std::runtime_error(path + ": cannot write the summary");
+}
+
+void print_summary(const detune::sil::RunSummary& s, const std::string& summary_path) {
+    std::cout << "detune: " << s.scenario << " (" << s.plant_model << "/" << s.roll_law << ", detuning " << s.detuning
+              << "): " << s.steps << " steps in " << s.wall_time_s << " s wall\n"
+              << "  max |roll| " << s.max_abs_roll_deg << " deg, final amplitude " << s.final_roll_amplitude_deg
+              << " deg, activation "
+              << (s.activation_time_s ? std::to_string(*s.activation_time_s) + " s" : std::string("never"))
+              << ", freq ratio " << s.initial_freq_ratio << " -> " << s.final_freq_ratio << "\n"
+              << "  missed commands " << s.missed_commands << ", rejected messages " << s.rejected_messages << ", "
+              << s.messages_logged << " messages in " << s.log_file << ", summary " << summary_path << "\n";
+}
+
+// Run the plant node to completion on `lcm`, logging to the options' paths.
+detune::sil::RunSummary run_plant(const Scenario& scenario, lcm::LCM& lcm, const RunOptions& o) {
+    detune::sil::EventLog log(o.log_path);
+    detune::sil::Bus bus(lcm, &log);
+    detune::sil::PlantNode plant(scenario, bus);
+    plant.run();
+    log.flush();
+    return plant.summary();
+}
+
+std::vector<std::string> bridge_arguments(const RunOptions& o) {
+    std::vector<std::string> args{"detune", "bridge", o.scenario_path};
+    for (const auto& s : o.overrides) {
+        args.push_back("--set");
+        args.push_back(s);
+    }
+    return args;
+}
+
+pid_t spawn_bridge(const RunOptions& o) {
+    const std::string self = std::filesystem::read_symlink("/proc/self/exe").string();
+    auto args = bridge_arguments(o);
+    std::vector<char*> argv;
+    for (auto& a : args) argv.push_back(a.data());
+    argv.push_back(nullptr);
+    pid_t pid = 0;
+    if (posix_spawn(&pid, self.c_str(), nullptr, nullptr, argv.data(), environ) != 0)
+        throw std::runtime_error("cannot start the bridge process " + self);
+    return pid;
+}
+
+// Wait for the child; kill it if it does not end within `timeout` seconds.
+int reap(pid_t pid, double timeout) {
+    const auto deadline = std::chrono::steady_clock::now() + std::chrono::duration<double>(timeout);
+    int status = 0;
+    while (waitpid(pid, &status, WNOHANG) == 0) {
+        if (std::chrono::steady_clock::now() > deadline) {
+            kill(pid, SIGTERM);
+            waitpid(pid, &status, 0);
+            return -1;
+        }
+        std::this_thread::sleep_for(std::chrono::milliseconds(10));
+    }
+    return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+}
+
+int cmd_sim(RunOptions o) {
+    const Scenario scenario = Scenario::load(o.scenario_path, o.overrides);
+    resolve_outputs(o, scenario);
+    detune::sil::RunSummary summary;
+    if (scenario.string("run.transport") == "memq") {
+        if (scenario.string("run.mode") == "realtime")
+            throw detune::sil::ScenarioError(o.scenario_path +
+                                             ": run.mode = \"realtime\" needs run.transport = \"udpm\" (two processes)");
+        // One process: both nodes on one in-memory LCM, each with its own Bus (only the plant logs).
+        auto lcm = detune::sil::open_lcm("memq://");
+        detune::sil::Bus bridge_bus(*lcm, nullptr);
+        detune::sil::BridgeNode bridge(scenario, bridge_bus);
+        summary = run_plant(scenario, *lcm, o);
+    } else {
+        auto lcm = detune::sil::open_lcm(scenario.string("run.lcm_url"));
+        const pid_t child = spawn_bridge(o);
+        try {
+            summary = run_plant(scenario, *lcm, o);
+        } catch (...) {
+            kill(child, SIGTERM);
+            waitpid(child, nullptr, 0);
+            throw;
+        }
+        const int rc = reap(child, 10.0);
+        if (rc != 0) throw std::runtime_error("the bridge process ended with status " + std::to_string(rc));
+    }
+    write_summary(summary, o.summary_path);
+    print_summary(summary, o.summary_path);
+    return 0;
+}
+
+int cmd_plant(RunOptions o) {
+    const Scenario scenario = Scenario::load(o.scenario_path, o.overrides);
+    resolve_outputs(o, scenario);
+    auto lcm = detune::sil::open_lcm(scenario.string("run.lcm_url"));
+    const auto summary = run_plant(scenario, *lcm, o);
+    write_summary(summary, o.summary_path);
+    print_summary(summary, o.summary_path);
+    return 0;
+}
+
+int cmd_bridge(const RunOptions& o) {
+    const Scenario scenario = Scenario::load(o.scenario_path, o.overrides);
+    auto lcm = detune::sil::open_lcm(scenario.string("run.lcm_url"));
+    detune::sil::Bus bus(*lcm, nullptr);
+    detune::sil::BridgeNode bridge(scenario, bus);
+    return scenario.string("run.mode") == "realtime" ? bridge.run_realtime() : bridge.run_lockstep();
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+    CLI::App app{"detune: frequency detuning of parametric roll — software in the loop"};
+    app.require_subcommand(1);
+    RunOptions sim, plant, bridge, show;
+
+    auto* sim_cmd = app.add_subcommand("sim", "run plant and bridge (two processes, or one with run.transport=memq)");
+    add_scenario_options(sim_cmd, sim);
+    add_output_options(sim_cmd, sim);
+    auto* plant_cmd = app.add_subcommand("plant", "run the plant node alone (waits for a bridge on LCM)");
+    add_scenario_options(plant_cmd, plant);
+    add_output_options(plant_cmd, plant);
+    auto* bridge_cmd = app.add_subcommand("bridge", "run the bridge node alone (answers a plant on LCM)");
+    add_scenario_options(bridge_cmd, bridge);
+    auto* scenario_cmd = app.add_subcommand("scenario", "print the effective scenario (defaults and overrides applied)");
+    add_scenario_options(scenario_cmd, show);
+    app.add_subcommand("keys", "print every scenario key as a Markdown table");
+
+    CLI11_PARSE(app, argc, argv);
+    try {
+        if (*sim_cmd) return cmd_sim(sim);
+        if (*plant_cmd) return cmd_plant(plant);
+        if (*bridge_cmd) return cmd_bridge(bridge);
+        if (*scenario_cmd) {
+            std::cout << Scenario::load(show.scenario_path, show.overrides).effective_toml();
+            return 0;
+        }
+        if (app.got_subcommand("keys")) {
+            std::cout << detune::sil::schema_markdown();
+            return 0;
+        }
+    } catch (const detune::sil::ScenarioError& e) {
+        std::cerr << "detune: " << e.what() << "\n";
+        return 2;
+    } catch (const std::exception& e) {
+        std::cerr << "detune: error: " << e.what() << "\n";
+        return 1;
+    }
+    return 0;
+}

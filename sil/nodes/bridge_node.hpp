@@ -1,0 +1,68 @@
+// The bridge node: the LCM adapter around the firmware. It turns sensor
+// messages into firmware samples, runs dtn_bridge_step() on each bridge-cycle
+// tick (lockstep) or on its own timer (real time), and publishes
+// BRIDGE_STATUS then BRIDGE_CMD. It never subscribes to PLANT_TRUTH.
+#pragma once
+
+#include "detune/bridge.h"
+#include "nodes/bus.hpp"
+#include "scenario/scenario.hpp"
+
+#include <detune/gnss_t.hpp>
+#include <detune/gyro_t.hpp>
+#include <detune/mru_t.hpp>
+#include <detune/rudder_t.hpp>
+#include <detune/shaft_t.hpp>
+#include <detune/speedlog_t.hpp>
+#include <detune/tick_t.hpp>
+
+#include <cstdint>
+#include <vector>
+
+namespace detune::sil {
+
+// The firmware parameters a scenario implies (shared by the node and replay).
+dtn_bridge_params_t bridge_params_from(const Scenario& scenario);
+
+class BridgeNode {
+public:
+    // Throws ScenarioError if the firmware rejects the parameters (names the reason).
+    BridgeNode(const Scenario& scenario, Bus& bus);
+    ~BridgeNode();
+    BridgeNode(const BridgeNode&) = delete;
+    BridgeNode& operator=(const BridgeNode&) = delete;
+
+    // Standalone loops (own process). Return the process exit code.
+    int run_lockstep();
+    int run_realtime();
+
+    bool finished() const { return finished_; }
+    int64_t cycles() const { return cycles_; }
+    int64_t rejected_messages() const { return rejected_; }
+
+private:
+    void cycle(int64_t utime, int64_t step);
+    void on_sensor(const lcm::ReceiveBuffer* rbuf, const std::string& channel);
+    void on_tick(const lcm::ReceiveBuffer* rbuf, const std::string& channel);
+    void on_run_config(const lcm::ReceiveBuffer* rbuf, const std::string& channel);
+    void announce();
+
+    const Scenario& scenario_;
+    Bus& bus_;
+    dtn_bridge_params_t params_{};
+    dtn_bridge_state_t state_{};
+    dtn_bridge_inputs_t inputs_{};
+    std::vector<lcm::Subscription*> subscriptions_;
+    int32_t source_id_;
+    bool realtime_;
+    int64_t seq_command_ = 0, seq_status_ = 0;
+    int64_t last_seq_[6] = {-1, -1, -1, -1, -1, -1};
+    int64_t latest_utime_ = 0;
+    int64_t cycles_ = 0;
+    int64_t rejected_ = 0;
+    bool finished_ = false;
+    bool plant_seen_ = false;
+    double last_activity_ = 0.0;  // wall clock of the last tick, s
+};
+
+}  // namespace detune::sil

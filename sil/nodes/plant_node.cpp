@@ -1,0 +1,282 @@
+#include "plant_node.hpp"
+
+#include "nodes/channels.hpp"
+
+#include <detune/gnss_t.hpp>
+#include <detune/gyro_t.hpp>
+#include <detune/mru_t.hpp>
+#include <detune/rudder_t.hpp>
+#include <detune/shaft_t.hpp>
+#include <detune/speedlog_t.hpp>
+#include <detune/tick_t.hpp>
+#include <detune/truth_t.hpp>
+
+#include <chrono>
+#include <cmath>
+#include <cstring>
+#include <iostream>
+#include <stdexcept>
+#include <thread>
+
+namespace detune::sil {
+namespace {
+
+using Clock = std::chrono::steady_clock;
+
+plant::SensorSuiteConfig sensor_config(const Scenario& s) {
+    constexpr double deg = M_PI / 180.0;
+    plant::SensorSuiteConfig c;
+    c.mru.rate_hz = s.real("sensors.mru.rate_hz");
+    c.mru.angle_noise = s.real("sensors.mru.angle_noise_deg") * deg;
+    c.mru.rate_noise = s.real("sensors.mru.rate_noise_deg_s") * deg;
+    c.mru.heave_noise = s.real("sensors.mru.heave_noise");
+    c.gyro.rate_hz = s.real("sensors.gyro.rate_hz");
+    c.gyro.heading_noise = s.real("sensors.gyro.noise_deg") * deg;
+    c.speed_log.rate_hz = s.real("sensors.speedlog.rate_hz");
+    c.speed_log.speed_noise = s.real("sensors.speedlog.noise");
+    c.speed_log.speed_quantum = s.real("sensors.speedlog.quantum");
+    c.gnss.rate_hz = s.real("sensors.gnss.rate_hz");
+    c.gnss.position_noise = s.real("sensors.gnss.position_noise");
+    c.gnss.sog_noise = s.real("sensors.gnss.sog_noise");
+    c.gnss.cog_noise = s.real("sensors.gnss.cog_noise_deg") * deg;
+    c.shaft.rate_hz = s.real("sensors.shaft.rate_hz");
+    c.shaft.speed_noise = s.real("sensors.shaft.noise");
+    c.rudder.rate_hz = s.real("sensors.rudder.rate_hz");
+    c.rudder.angle_quantum = s.real("sensors.rudder.quantum_deg") * deg;
+    return c;
+}
+
+int64_t bridge_decimation(const Scenario& s) {
+    return std::llround(1.0 / (s.real("bridge.rate_hz") * s.real("plant.dt")));
+}
+
+}  // namespace
+
+detune::run_config_t make_run_config(const Scenario& scenario, int32_t source_id, int64_t utime, int64_t seq) {
+    detune::run_config_t m{};
+    m.utime = utime;
+    m.seq = seq;
+    m.source_id = source_id;
+    const std::string text = scenario.effective_toml();
+    if (text.size() > sizeof(m.text))
+        throw std::runtime_error("effective scenario is " + std::to_string(text.size()) + " bytes, RUN_CONFIG holds " +
+                                 std::to_string(sizeof(m.text)));
+    m.scenario_hash = static_cast<int64_t>(scenario.hash());
+    m.text_length = static_cast<int32_t>(text.size());
+    std::memcpy(m.text, text.data(), text.size());
+    return m;
+}
+
+PlantNode::PlantNode(const Scenario& scenario, Bus& bus)
+    : scenario_(scenario),
+      bus_(bus),
+      sim_(make_plant_simulation(scenario)),
+      dt_(scenario.real("plant.dt")),
+      steps_(std::llround(scenario.real("run.duration") / scenario.real("plant.dt"))),
+      decimation_(bridge_decimation(scenario)),
+      bridge_source_id_(static_cast<int32_t>(scenario.integer("bridge.source_id"))),
+      realtime_(scenario.string("run.mode") == "realtime"),
+      command_timeout_(scenario.real("run.command_timeout")),
+      accumulator_(scenario.real("run.duration")) {
+    try {
+        sensors_ = std::make_unique<plant::SensorSuite>(sensor_config(scenario), dt_,
+                                                        static_cast<uint64_t>(scenario.integer("run.seed")));
+    } catch (const std::invalid_argument& e) {
+        throw ScenarioError(scenario.source() + ": sensors: " + e.what());
+    }
+    applied_ = sim_->holding_command();
+    auto& lcm = bus_.lcm();
+    subscriptions_.push_back(lcm.subscribe(channel::kCommand, &PlantNode::on_command, this));
+    subscriptions_.push_back(lcm.subscribe(channel::kStatus, &PlantNode::on_status, this));
+    subscriptions_.push_back(lcm.subscribe(channel::kRunConfig, &PlantNode::on_run_config, this));
+    summary_.scenario = scenario.name();
+    summary_.plant_model = scenario.string("plant.model");
+    summary_.roll_law = scenario.string("plant.roll_law");
+    summary_.detuning = scenario.string("bridge.detuning");
+    summary_.duration_s = scenario.real("run.duration");
+}
+
+PlantNode::~PlantNode() {
+    for (auto* s : subscriptions_) bus_.lcm().unsubscribe(s);
+}
+
+int64_t PlantNode::utime_of(int64_t step) const { return std::llround(static_cast<double>(step) * dt_ * 1e6); }
+
+void PlantNode::on_run_config(const lcm::ReceiveBuffer* rbuf, const std::string& channel) {
+    detune::run_config_t m{};
+    if (!decode_exact(rbuf, m)) {
+        ++summary_.rejected_messages;
+        return;
+    }
+    if (m.source_id == kPlantSourceId) return;  // our own, looped back
+    if (bridge_config_seen_) return;            // handshake repeats are not logged (they are timing-dependent)
+    bridge_config_seen_ = true;
+    bridge_hash_ = static_cast<uint64_t>(m.scenario_hash);
+    bus_.record(channel, utime_of(0), rbuf);
+}
+
+void PlantNode::on_status(const lcm::ReceiveBuffer* rbuf, const std::string& channel) {
+    detune::status_t m{};
+    if (!decode_exact(rbuf, m) || m.source_id != bridge_source_id_) {
+        ++summary_.rejected_messages;
+        bus_.record(channel, utime_of(std::max<int64_t>(current_step_, 0)), rbuf);
+        return;
+    }
+    bus_.record(channel, m.utime, rbuf);
+    if (m.mode == 1) accumulator_.on_activation(static_cast<double>(m.utime) * 1e-6);
+}
+
+void PlantNode::on_command(const lcm::ReceiveBuffer* rbuf, const std::string& channel) {
+    detune::command_t m{};
+    const bool decoded = decode_exact(rbuf, m);
+    bus_.record(channel, decoded ? m.utime : utime_of(std::max<int64_t>(current_step_, 0)), rbuf);
+    // Only a well-formed command from our bridge, newer than the last one, for this step
+    // (lockstep) and with finite set-points is applied.
+    const bool ok = decoded && m.source_id == bridge_source_id_ && m.seq > last_command_seq_ &&
+                    std::isfinite(m.shaft_speed_setpoint) && std::isfinite(m.rudder_angle_setpoint) &&
+                    (realtime_ || m.step == current_step_);
+    if (!ok) {
+        ++summary_.rejected_messages;
+        return;
+    }
+    last_command_seq_ = m.seq;
+    applied_.shaft_speed_setpoint = m.shaft_speed_setpoint;
+    applied_.rudder_angle_setpoint = m.rudder_angle_setpoint;
+    command_for_step_ = true;
+}
+
+void PlantNode::handshake() {
+    const auto config = make_run_config(scenario_, kPlantSourceId, 0, 0);
+    bus_.publish(channel::kRunConfig, config);  // logged once
+    const auto deadline = Clock::now() + std::chrono::duration<double>(command_timeout_);
+    auto next_hello = Clock::now() + std::chrono::milliseconds(500);
+    while (!bridge_config_seen_) {
+        if (Clock::now() > deadline)
+            throw std::runtime_error("no bridge answered on RUN_CONFIG within run.command_timeout = " +
+                                     std::to_string(command_timeout_) + " s (is `detune bridge` running on the same LCM URL?)");
+        bus_.lcm().handleTimeout(50);
+        if (!bridge_config_seen_ && Clock::now() > next_hello) {
+            // Repeat the hello for a bridge that subscribed late, without logging the repeat.
+            Bus quiet(bus_.lcm(), nullptr);
+            quiet.publish(channel::kRunConfig, config);
+            next_hello = Clock::now() + std::chrono::milliseconds(500);
+        }
+    }
+    if (bridge_hash_ != scenario_.hash())
+        throw std::runtime_error("the bridge runs a different scenario (RUN_CONFIG hash " + std::to_string(bridge_hash_) +
+                                 ", plant " + std::to_string(scenario_.hash()) +
+                                 "): start both nodes with the same file and --set overrides");
+}
+
+void PlantNode::publish_step(int64_t step, bool bridge_cycle, bool last) {
+    const int64_t utime = utime_of(step);
+    const auto k = sim_->kinematics();
+    sensors_->sample_due(step, k, [&](const auto& reading) {
+        using R = std::decay_t<decltype(reading)>;
+        if constexpr (std::is_same_v<R, plant::MruReading>) {
+            detune::mru_t m{utime, seq_sensor_[0]++, reading.roll, reading.pitch, reading.heave,
+                            reading.roll_rate, reading.pitch_rate, reading.yaw_rate};
+            bus_.publish(channel::kMru, m);
+        } else if constexpr (std::is_same_v<R, plant::GyroReading>) {
+            detune::gyro_t m{utime, seq_sensor_[1]++, reading.heading};
+            bus_.publish(channel::kGyro, m);
+        } else if constexpr (std::is_same_v<R, plant::SpeedLogReading>) {
+            detune::speedlog_t m{utime, seq_sensor_[2]++, reading.speed};
+            bus_.publish(channel::kSpeedLog, m);
+        } else if constexpr (std::is_same_v<R, plant::GnssReading>) {
+            detune::gnss_t m{utime, seq_sensor_[3]++, reading.north, reading.east, reading.sog, reading.cog};
+            bus_.publish(channel::kGnss, m);
+        } else if constexpr (std::is_same_v<R, plant::ShaftReading>) {
+            detune::shaft_t m{utime, seq_sensor_[4]++, reading.shaft_speed};
+            bus_.publish(channel::kShaft, m);
+        } else if constexpr (std::is_same_v<R, plant::RudderReading>) {
+            detune::rudder_t m{utime, seq_sensor_[5]++, reading.angle};
+            bus_.publish(channel::kRudder, m);
+        }
+    });
+    const PlantTruth t = sim_->truth();
+    detune::truth_t truth{};
+    truth.utime = utime;
+    truth.seq = seq_truth_++;
+    truth.step = step;
+    for (int i = 0; i < 6; ++i) {
+        truth.eta[i] = t.eta[i];
+        truth.nu[i] = t.nu[i];
+    }
+    truth.shaft_speed = t.shaft_speed;
+    truth.rudder_angle = t.rudder_angle;
+    truth.omega_e = t.omega_e;
+    truth.omega_0 = t.omega_0;
+    truth.omega_phi = t.omega_phi;
+    truth.wave_phase = t.wave_phase;
+    truth.wave_elevation = t.wave_elevation;
+    truth.roll_moment = t.roll_moment;
+    truth.shaft_setpoint = applied_.shaft_speed_setpoint;
+    truth.rudder_setpoint = applied_.rudder_angle_setpoint;
+    bus_.publish(channel::kTruth, truth);
+    accumulator_.on_truth(static_cast<double>(step) * dt_, t.eta[3], t.omega_e / t.omega_phi, t.nu[0]);
+
+    detune::tick_t tick{utime, seq_tick_++, step, bridge_cycle, last};
+    bus_.publish(channel::kTick, tick);
+}
+
+bool PlantNode::wait_for_command(int64_t step) {
+    current_step_ = step;
+    command_for_step_ = false;
+    const auto deadline = Clock::now() + std::chrono::duration<double>(command_timeout_);
+    while (!command_for_step_) {
+        const auto left = std::chrono::duration_cast<std::chrono::milliseconds>(deadline - Clock::now()).count();
+        if (left <= 0) return false;
+        bus_.lcm().handleTimeout(static_cast<int>(std::min<int64_t>(left, 100)));
+    }
+    return true;
+}
+
+void PlantNode::run() {
+    const auto wall_start = Clock::now();
+    handshake();
+    for (int64_t step = 0; step <= steps_; ++step) {
+        const bool last = step == steps_;
+        const bool cycle = step % decimation_ == 0 || last;
+        if (realtime_) {
+            const double speed = scenario_.real("run.speed_factor");
+            const auto due = wall_start + std::chrono::duration<double>(static_cast<double>(step) * dt_ / speed);
+            current_step_ = step;
+            while (Clock::now() < due) {
+                const auto left = std::chrono::duration_cast<std::chrono::milliseconds>(due - Clock::now()).count();
+                bus_.lcm().handleTimeout(static_cast<int>(std::max<int64_t>(1, std::min<int64_t>(left, 20))));
+            }
+            publish_step(step, false, last);
+        } else {
+            publish_step(step, cycle, last);
+            if (cycle && !wait_for_command(step)) {
+                ++summary_.missed_commands;
+                ++consecutive_missed_;
+                std::cerr << "detune plant: step " << step << " (t = " << static_cast<double>(step) * dt_
+                          << " s): no BRIDGE_CMD within " << command_timeout_ << " s; holding the last command ("
+                          << summary_.missed_commands << " missed)\n";
+                if (consecutive_missed_ >= 3)
+                    throw std::runtime_error("the bridge stopped answering (3 consecutive missed commands)");
+            } else if (cycle) {
+                consecutive_missed_ = 0;
+            }
+        }
+        if (!last) sim_->step(applied_, dt_);
+        summary_.steps = step;
+    }
+    if (realtime_) bus_.lcm().handleTimeout(200);  // let the last status/command in
+    wall_time_ = std::chrono::duration<double>(Clock::now() - wall_start).count();
+}
+
+RunSummary PlantNode::summary() const {
+    RunSummary s = summary_;
+    accumulator_.finish(s);
+    s.wall_time_s = wall_time_;
+    if (bus_.log()) {
+        s.messages_logged = bus_.log()->events();
+        s.log_file = bus_.log()->path();
+    }
+    return s;
+}
+
+}  // namespace detune::sil

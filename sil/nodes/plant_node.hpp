@@ -1,0 +1,75 @@
+// The plant node: the simulated ship, its sensors and actuators on LCM.
+// Lockstep: per step k it publishes the sensors due at t_k, PLANT_TRUTH and
+// SIM_TICK{k}; on bridge cycles it waits for BRIDGE_CMD{k} (bounded by
+// run.command_timeout, a miss is counted and reported) and applies the command
+// over [t_k, t_k+1). Real time: the same sequence paced to the wall clock, the
+// latest command applied. It logs everything it publishes and receives.
+#pragma once
+
+#include "detune/plant/sensors.hpp"
+#include "nodes/bus.hpp"
+#include "nodes/plant_simulation.hpp"
+#include "nodes/run_summary.hpp"
+#include "scenario/scenario.hpp"
+
+#include <detune/command_t.hpp>
+#include <detune/run_config_t.hpp>
+#include <detune/status_t.hpp>
+
+#include <memory>
+#include <optional>
+
+namespace detune::sil {
+
+class PlantNode {
+public:
+    PlantNode(const Scenario& scenario, Bus& bus);
+    ~PlantNode();
+    PlantNode(const PlantNode&) = delete;
+    PlantNode& operator=(const PlantNode&) = delete;
+
+    // Runs to run.duration; throws std::runtime_error if the bridge never
+    // answers the start-up handshake or stops answering.
+    void run();
+    RunSummary summary() const;
+
+private:
+    void handshake();
+    void publish_step(int64_t step, bool bridge_cycle, bool last);
+    bool wait_for_command(int64_t step);
+    void on_command(const lcm::ReceiveBuffer* rbuf, const std::string& channel);
+    void on_status(const lcm::ReceiveBuffer* rbuf, const std::string& channel);
+    void on_run_config(const lcm::ReceiveBuffer* rbuf, const std::string& channel);
+    int64_t utime_of(int64_t step) const;
+
+    const Scenario& scenario_;
+    Bus& bus_;
+    std::unique_ptr<PlantSimulation> sim_;
+    std::unique_ptr<plant::SensorSuite> sensors_;
+    std::vector<lcm::Subscription*> subscriptions_;
+
+    double dt_;
+    int64_t steps_, decimation_;
+    int32_t bridge_source_id_;
+    bool realtime_;
+    double command_timeout_;
+
+    plant::ActuatorInput applied_{};
+    int64_t current_step_ = -1;
+    bool command_for_step_ = false;
+    int64_t last_command_seq_ = -1;
+    bool bridge_config_seen_ = false;
+    uint64_t bridge_hash_ = 0;
+    int64_t seq_truth_ = 0, seq_tick_ = 0;
+    int64_t seq_sensor_[6] = {0, 0, 0, 0, 0, 0};
+
+    RunSummary summary_;
+    RunSummaryAccumulator accumulator_;
+    double wall_time_ = 0;
+    int64_t consecutive_missed_ = 0;
+};
+
+// Build the RUN_CONFIG message of a scenario (shared by both nodes).
+detune::run_config_t make_run_config(const Scenario& scenario, int32_t source_id, int64_t utime, int64_t seq);
+
+}  // namespace detune::sil

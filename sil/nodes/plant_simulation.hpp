@@ -1,0 +1,40 @@
+// What the plant node needs of a ship model: step it under an actuator
+// command, read its kinematics for the sensors and its truth for the log.
+// The reduced model implements it now; the 6-DOF panel model will too.
+#pragma once
+
+#include "detune/plant/reduced_ship.hpp"
+#include "detune/plant/rk4.hpp"
+#include "detune/plant/ship_kinematics.hpp"
+
+#include <memory>
+
+namespace detune::sil {
+
+class Scenario;
+
+struct PlantTruth {
+    double eta[6];  // north, east, down, roll, pitch, yaw
+    double nu[6];   // u, v, w, p, q, r
+    double shaft_speed, rudder_angle;
+    double omega_e, omega_0, omega_phi;
+    double wave_phase, wave_elevation, roll_moment;
+};
+
+class PlantSimulation {
+public:
+    virtual ~PlantSimulation() = default;
+    // Advance from time() to time() + dt under `command` held constant.
+    virtual void step(const plant::ActuatorInput& command, double dt) = 0;
+    virtual double time() const = 0;
+    virtual plant::ShipKinematics kinematics() const = 0;
+    virtual PlantTruth truth() const = 0;
+    virtual double natural_roll_frequency() const = 0;
+    // The set-points that hold the initial state (what the plant applies before the first command).
+    virtual plant::ActuatorInput holding_command() const = 0;
+};
+
+// Builds the model the scenario names (plant.model); throws ScenarioError on bad values.
+std::unique_ptr<PlantSimulation> make_plant_simulation(const Scenario& scenario);
+
+}  // namespace detune::sil

@@ -1,0 +1,84 @@
+#include "run_summary.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <iomanip>
+#include <sstream>
+
+namespace detune::sil {
+namespace {
+constexpr double kRadToDeg = 180.0 / M_PI;
+
+std::string quoted(const std::string& s) {
+    std::ostringstream o;
+    o << '"';
+    for (char c : s) {
+        if (c == '"' || c == '\\') o << '\\' << c;
+        else if (static_cast<unsigned char>(c) < 0x20) o << "\\u" << std::hex << std::setw(4) << std::setfill('0') << int(c);
+        else o << c;
+    }
+    o << '"';
+    return o.str();
+}
+std::string number(double v) {
+    if (!std::isfinite(v)) return "null";
+    std::ostringstream o;
+    o << std::setprecision(10) << v;
+    return o.str();
+}
+std::string optional_number(const std::optional<double>& v) { return v ? number(*v) : "null"; }
+}  // namespace
+
+void RunSummaryAccumulator::on_truth(double t, double roll, double freq_ratio, double speed) {
+    const double a = std::fabs(roll) * kRadToDeg;
+    if (!have_first_) {
+        initial_ratio_ = freq_ratio;
+        have_first_ = true;
+    }
+    last_ratio_ = freq_ratio;
+    last_speed_ = speed;
+    max_roll_ = std::max(max_roll_, a);
+    if (activation_ && t >= *activation_) max_after_ = std::max(max_after_, a);
+    if (t >= duration_ - final_window_ - 1e-9) max_final_ = std::max(max_final_, a);
+}
+
+void RunSummaryAccumulator::on_activation(double t) {
+    if (!activation_) activation_ = t;
+}
+
+void RunSummaryAccumulator::finish(RunSummary& out) const {
+    out.max_abs_roll_deg = max_roll_;
+    out.activation_time_s = activation_;
+    out.max_abs_roll_deg_after_activation = activation_ ? std::optional<double>(max_after_) : std::nullopt;
+    out.final_roll_amplitude_deg = max_final_;
+    out.initial_freq_ratio = initial_ratio_;
+    out.final_freq_ratio = last_ratio_;
+    out.final_speed_mps = last_speed_;
+}
+
+std::string RunSummary::to_json() const {
+    std::ostringstream o;
+    o << "{\n"
+      << "  \"scenario\": " << quoted(scenario) << ",\n"
+      << "  \"plant_model\": " << quoted(plant_model) << ",\n"
+      << "  \"roll_law\": " << quoted(roll_law) << ",\n"
+      << "  \"detuning\": " << quoted(detuning) << ",\n"
+      << "  \"duration_s\": " << number(duration_s) << ",\n"
+      << "  \"max_abs_roll_deg\": " << number(max_abs_roll_deg) << ",\n"
+      << "  \"activation_time_s\": " << optional_number(activation_time_s) << ",\n"
+      << "  \"max_abs_roll_deg_after_activation\": " << optional_number(max_abs_roll_deg_after_activation) << ",\n"
+      << "  \"final_roll_amplitude_deg\": " << number(final_roll_amplitude_deg) << ",\n"
+      << "  \"initial_freq_ratio\": " << number(initial_freq_ratio) << ",\n"
+      << "  \"final_freq_ratio\": " << number(final_freq_ratio) << ",\n"
+      << "  \"final_speed_mps\": " << number(final_speed_mps) << ",\n"
+      << "  \"steps\": " << steps << ",\n"
+      << "  \"missed_commands\": " << missed_commands << ",\n"
+      << "  \"rejected_messages\": " << rejected_messages << ",\n"
+      << "  \"messages_logged\": " << messages_logged << ",\n"
+      << "  \"wall_time_s\": " << number(wall_time_s) << ",\n"
+      << "  \"log_file\": " << quoted(log_file) << "\n"
+      << "}\n";
+    return o.str();
+}
+
+}  // namespace detune::sil

@@ -1,0 +1,47 @@
+// What a run reports in summary.json, accumulated from the plant's truth and
+// the bridge's status as the plant node sees them.
+#pragma once
+
+#include <cstdint>
+#include <optional>
+#include <string>
+
+namespace detune::sil {
+
+struct RunSummary {
+    std::string scenario, plant_model, roll_law, detuning;
+    double duration_s = 0;
+    double max_abs_roll_deg = 0;
+    std::optional<double> activation_time_s;
+    std::optional<double> max_abs_roll_deg_after_activation;
+    double final_roll_amplitude_deg = 0;  // max |roll| over the last 100 s
+    double initial_freq_ratio = 0, final_freq_ratio = 0;  // true omega_e / omega_phi
+    double final_speed_mps = 0;
+    int64_t steps = 0;
+    int64_t missed_commands = 0;
+    int64_t rejected_messages = 0;
+    int64_t messages_logged = 0;
+    double wall_time_s = 0;
+    std::string log_file;
+
+    std::string to_json() const;
+};
+
+// Feeds the summary one plant step at a time.
+class RunSummaryAccumulator {
+public:
+    RunSummaryAccumulator(double duration, double final_window = 100.0)
+        : duration_(duration), final_window_(final_window) {}
+    void on_truth(double t, double roll, double freq_ratio, double speed);
+    void on_activation(double t);  // first ACTIVE status
+    void finish(RunSummary& out) const;
+
+private:
+    double duration_, final_window_;
+    bool have_first_ = false;
+    double initial_ratio_ = 0, last_ratio_ = 0, last_speed_ = 0;
+    double max_roll_ = 0, max_after_ = 0, max_final_ = 0;
+    std::optional<double> activation_;
+};
+
+}  // namespace detune::sil

@@ -1,0 +1,264 @@
+#include "scenario.hpp"
+
+#include <toml++/toml.h>
+
+#include <algorithm>
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <iomanip>
+#include <sstream>
+
+namespace detune::sil {
+namespace {
+
+const KeySpec* find_spec(const std::string& key) {
+    for (const auto& spec : scenario_schema())
+        if (spec.key == key) return &spec;
+    return nullptr;
+}
+
+std::string where_of(const std::string& source, const toml::source_region& region) {
+    std::ostringstream s;
+    s << source;
+    if (region.begin.line > 0) s << ":" << region.begin.line << ":" << region.begin.column;
+    return s.str();
+}
+
+std::string type_name(KeyType t) {
+    switch (t) {
+        case KeyType::Real: return "a number";
+        case KeyType::Integer: return "an integer";
+        case KeyType::Boolean: return "true or false";
+        case KeyType::String: return "a string";
+    }
+    return "?";
+}
+
+std::string known_keys_near(const std::string& key) {
+    const auto dot = key.rfind('.');
+    const std::string section = dot == std::string::npos ? "" : key.substr(0, dot + 1);
+    std::string list;
+    for (const auto& spec : scenario_schema())
+        if (!section.empty() && spec.key.rfind(section, 0) == 0) list += (list.empty() ? "" : ", ") + spec.key;
+    if (list.empty()) {
+        std::string sections;
+        for (const auto& spec : scenario_schema()) {
+            std::string s = spec.key.substr(0, spec.key.find('.'));
+            if (sections.find("[" + s + "]") == std::string::npos) sections += (sections.empty() ? "" : " ") + ("[" + s + "]");
+        }
+        return "known sections: " + sections;
+    }
+    return "known keys there: " + list;
+}
+
+// Convert a TOML value to the schema type, or explain why not.
+Value convert(const KeySpec& spec, const toml::node& node, const std::string& where) {
+    auto fail = [&](const std::string& got) {
+        return ScenarioError(where + ": '" + spec.key + "' must be " + type_name(spec.type) + ", got " + got);
+    };
+    const std::string got = node.is_string() ? "a string" : node.is_integer() ? "an integer"
+                            : node.is_floating_point() ? "a number" : node.is_boolean() ? "a boolean"
+                            : node.is_table() ? "a table" : node.is_array() ? "an array" : "another type";
+    switch (spec.type) {
+        case KeyType::Real:
+            if (node.is_floating_point()) return node.as_floating_point()->get();
+            if (node.is_integer()) return static_cast<double>(node.as_integer()->get());
+            throw fail(got);
+        case KeyType::Integer:
+            if (node.is_integer()) return static_cast<int64_t>(node.as_integer()->get());
+            throw fail(got);
+        case KeyType::Boolean:
+            if (node.is_boolean()) return node.as_boolean()->get();
+            throw fail(got);
+        case KeyType::String:
+            if (node.is_string()) return node.as_string()->get();
+            throw fail(got);
+    }
+    throw fail(got);
+}
+
+void flatten(const toml::table& table, const std::string& prefix, const std::string& source,
+             std::vector<std::pair<std::string, const toml::node*>>& out) {
+    for (const auto& [k, node] : table) {
+        const std::string key = prefix.empty() ? std::string(k.str()) : prefix + "." + std::string(k.str());
+        if (node.is_table()) {
+            flatten(*node.as_table(), key, source, out);
+        } else {
+            out.emplace_back(key, &node);
+        }
+    }
+}
+
+std::string format_real(double v) {
+    std::ostringstream s;
+    s << std::setprecision(17) << v;
+    std::string t = s.str();
+    if (t.find_first_of(".eEn") == std::string::npos) t += ".0";
+    return t;
+}
+
+std::string toml_literal(const Value& v) {
+    if (std::holds_alternative<double>(v)) return format_real(std::get<double>(v));
+    if (std::holds_alternative<int64_t>(v)) return std::to_string(std::get<int64_t>(v));
+    if (std::holds_alternative<bool>(v)) return std::get<bool>(v) ? "true" : "false";
+    std::ostringstream s;
+    s << toml::value<std::string>(std::get<std::string>(v));
+    return s.str();
+}
+
+}  // namespace
+
+uint64_t fnv1a64(const std::string& bytes) {
+    uint64_t h = 1469598103934665603ull;
+    for (unsigned char c : bytes) {
+        h ^= c;
+        h *= 1099511628211ull;
+    }
+    return h;
+}
+
+void Scenario::set_checked(const KeySpec& spec, const Value& v, const std::string& where) {
+    if (spec.type == KeyType::Real || spec.type == KeyType::Integer) {
+        const double x = std::holds_alternative<double>(v) ? std::get<double>(v)
+                                                            : static_cast<double>(std::get<int64_t>(v));
+        const bool below = spec.min_open ? !(x > spec.min) : !(x >= spec.min);
+        if (!std::isfinite(x) || below || !(x <= spec.max)) {
+            std::ostringstream s;
+            s << where << ": '" << spec.key << "' = " << toml_literal(v) << " is out of range "
+              << (spec.min_open ? "(" : "[") << spec.min << ", " << spec.max << "]"
+              << (spec.unit.empty() || spec.unit == "-" ? "" : " " + spec.unit);
+            throw ScenarioError(s.str());
+        }
+    }
+    if (!spec.choices.empty()) {
+        const auto& s = std::get<std::string>(v);
+        bool ok = false;
+        std::string list;
+        for (const auto& c : spec.choices) {
+            ok = ok || c == s;
+            list += (list.empty() ? "" : ", ") + c;
+        }
+        if (!ok) throw ScenarioError(where + ": '" + spec.key + "' = \"" + s + "\" is not one of: " + list);
+    }
+    values_[spec.key] = v;
+}
+
+Scenario Scenario::load(const std::string& path, const std::vector<std::string>& overrides) {
+    std::ifstream in(path, std::ios::binary);
+    if (!in) throw ScenarioError(path + ": cannot open scenario file");
+    std::stringstream buffer;
+    buffer << in.rdbuf();
+    Scenario s = parse(buffer.str(), path, overrides);
+    if (s.string("run.name").empty()) s.values_["run.name"] = std::filesystem::path(path).stem().string();
+    return s;
+}
+
+Scenario Scenario::parse(const std::string& text, const std::string& source_name,
+                         const std::vector<std::string>& overrides) {
+    Scenario s;
+    s.source_ = source_name;
+    for (const auto& spec : scenario_schema()) {
+        auto t = toml::parse("v = " + spec.default_toml, std::string_view("schema"));
+        s.values_[spec.key] = convert(spec, *t.get("v"), "schema default");
+    }
+    toml::table table;
+    try {
+        table = toml::parse(text, std::string_view(source_name));
+    } catch (const toml::parse_error& e) {
+        throw ScenarioError(where_of(source_name, e.source()) + ": TOML syntax error: " + std::string(e.description()));
+    }
+    std::vector<std::pair<std::string, const toml::node*>> leaves;
+    flatten(table, "", source_name, leaves);
+    for (const auto& [key, node] : leaves) {
+        const std::string where = where_of(source_name, node->source());
+        const KeySpec* spec = find_spec(key);
+        if (!spec) throw ScenarioError(where + ": unknown key '" + key + "' (" + known_keys_near(key) + ")");
+        s.set_checked(*spec, convert(*spec, *node, where), where);
+    }
+    for (const auto& o : overrides) {
+        const auto eq = o.find('=');
+        const std::string where = "--set " + o;
+        if (eq == std::string::npos || eq == 0) throw ScenarioError(where + ": expected section.key=value");
+        const std::string key = o.substr(0, eq), value = o.substr(eq + 1);
+        const KeySpec* spec = find_spec(key);
+        if (!spec) throw ScenarioError(where + ": unknown key '" + key + "' (" + known_keys_near(key) + ")");
+        Value v;
+        toml::table parsed;
+        bool is_toml = true;
+        try {
+            parsed = toml::parse("v = " + value, std::string_view("--set"));
+        } catch (const toml::parse_error&) {
+            is_toml = false;
+        }
+        if (spec->type == KeyType::String && (!is_toml || !parsed.get("v")->is_string())) {
+            v = value;  // accept both --set k=word and --set k="word"
+        } else {
+            if (!is_toml) throw ScenarioError(where + ": '" + value + "' is not a TOML value");
+            v = convert(*spec, *parsed.get("v"), where);
+        }
+        s.set_checked(*spec, v, where);
+    }
+    s.check_consistency();
+    return s;
+}
+
+void Scenario::check_consistency() const {
+    const double dt = real("plant.dt");
+    auto check_divides = [&](const std::string& rate_key) {
+        const double steps = 1.0 / (real(rate_key) * dt);
+        if (std::fabs(steps - std::round(steps)) > 1e-9 * steps || std::round(steps) < 1.0) {
+            std::ostringstream m;
+            m << source_ << ": '" << rate_key << "' = " << real(rate_key) << " Hz must divide the plant rate 1/plant.dt = "
+              << 1.0 / dt << " Hz (1/(rate*dt) = " << steps << " is not a whole number of plant steps)";
+            throw ScenarioError(m.str());
+        }
+    };
+    check_divides("bridge.rate_hz");
+    for (const auto& spec : scenario_schema())
+        if (spec.key.rfind("sensors.", 0) == 0 && spec.key.size() > 8 &&
+            spec.key.compare(spec.key.size() - 8, 8, ".rate_hz") == 0)
+            check_divides(spec.key);
+    const double steps = real("run.duration") / dt;
+    if (std::fabs(steps - std::round(steps)) > 1e-6 * steps) {
+        std::ostringstream m;
+        m << source_ << ": 'run.duration' = " << real("run.duration") << " s is not a whole number of plant.dt steps";
+        throw ScenarioError(m.str());
+    }
+}
+
+const Value& Scenario::get(const std::string& key, KeyType type) const {
+    const KeySpec* spec = find_spec(key);
+    if (!spec || spec->type != type) throw std::logic_error("scenario key '" + key + "' read with the wrong type");
+    return values_.at(key);
+}
+double Scenario::real(const std::string& key) const { return std::get<double>(get(key, KeyType::Real)); }
+int64_t Scenario::integer(const std::string& key) const { return std::get<int64_t>(get(key, KeyType::Integer)); }
+bool Scenario::boolean(const std::string& key) const { return std::get<bool>(get(key, KeyType::Boolean)); }
+const std::string& Scenario::string(const std::string& key) const {
+    return std::get<std::string>(get(key, KeyType::String));
+}
+double Scenario::radians(const std::string& key_deg) const { return real(key_deg) * M_PI / 180.0; }
+
+std::string Scenario::effective_toml() const {
+    // Group by table in order of first appearance: TOML forbids reopening a table.
+    std::vector<std::string> sections;
+    for (const auto& spec : scenario_schema()) {
+        const std::string sec = spec.key.substr(0, spec.key.rfind('.'));
+        if (std::find(sections.begin(), sections.end(), sec) == sections.end()) sections.push_back(sec);
+    }
+    std::ostringstream out;
+    for (size_t i = 0; i < sections.size(); ++i) {
+        out << (i ? "\n" : "") << "[" << sections[i] << "]\n";
+        for (const auto& spec : scenario_schema()) {
+            const auto dot = spec.key.rfind('.');
+            if (spec.key.substr(0, dot) == sections[i])
+                out << spec.key.substr(dot + 1) << " = " << toml_literal(values_.at(spec.key)) << "\n";
+        }
+    }
+    return out.str();
+}
+
+uint64_t Scenario::hash() const { return fnv1a64(effective_toml()); }
+
+}  // namespace detune::sil

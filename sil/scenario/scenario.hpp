@@ -1,0 +1,74 @@
+// Scenario files: a schema of known keys, validation with messages that name
+// the file, the key and the allowed range, command-line overrides, and the
+// effective scenario as canonical TOML (logged on RUN_CONFIG, hashed).
+#pragma once
+
+#include <cstdint>
+#include <map>
+#include <stdexcept>
+#include <string>
+#include <variant>
+#include <vector>
+
+namespace detune::sil {
+
+// A scenario error: bad file, unknown key, wrong type or out-of-range value.
+class ScenarioError : public std::runtime_error {
+public:
+    using std::runtime_error::runtime_error;
+};
+
+enum class KeyType { Real, Integer, Boolean, String };
+
+// One entry of the schema. Real keys accept TOML integers too.
+struct KeySpec {
+    std::string key;              // "section.name" or "section.sub.name"
+    KeyType type;
+    std::string default_toml;     // default as a TOML literal
+    double min = 0.0, max = 0.0;  // inclusive bounds for Real/Integer
+    bool min_open = false;        // exclude min itself
+    std::vector<std::string> choices;  // allowed values of a String key
+    std::string unit;
+    std::string help;
+};
+
+// The schema: every key a scenario may hold, in the order they are printed.
+const std::vector<KeySpec>& scenario_schema();
+
+using Value = std::variant<double, int64_t, bool, std::string>;
+
+class Scenario {
+public:
+    // Parse a file (path is used in messages) and apply "key=value" overrides.
+    static Scenario load(const std::string& path, const std::vector<std::string>& overrides = {});
+    // Parse TOML text, e.g. the effective scenario recovered from a log.
+    static Scenario parse(const std::string& text, const std::string& source_name,
+                          const std::vector<std::string>& overrides = {});
+
+    double real(const std::string& key) const;
+    int64_t integer(const std::string& key) const;
+    bool boolean(const std::string& key) const;
+    const std::string& string(const std::string& key) const;
+    // Degrees at the user edge, radians inside.
+    double radians(const std::string& key_deg) const;
+
+    // Canonical TOML of every key (defaults included), stable for hashing.
+    std::string effective_toml() const;
+    uint64_t hash() const;  // FNV-1a 64 of effective_toml()
+    const std::string& source() const { return source_; }
+    const std::string& name() const { return string("run.name"); }
+
+private:
+    std::string source_;
+    std::map<std::string, Value> values_;
+    const Value& get(const std::string& key, KeyType type) const;
+    void set_checked(const KeySpec& spec, const Value& v, const std::string& where);
+    void check_consistency() const;
+};
+
+uint64_t fnv1a64(const std::string& bytes);
+
+// Markdown table of the schema, for the README and `detune keys`.
+std::string schema_markdown();
+
+}  // namespace detune::sil

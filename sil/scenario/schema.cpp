@@ -1,0 +1,120 @@
+// The scenario schema: the one list of keys that validation, defaults, the
+// effective (logged) scenario and the README table are all made from.
+#include "scenario.hpp"
+
+#include <sstream>
+
+namespace detune::sil {
+namespace {
+
+KeySpec real(std::string key, double def, double lo, double hi, std::string unit, std::string help,
+             bool lo_open = false) {
+    std::ostringstream s;
+    s.precision(17);
+    s << def;
+    std::string text = s.str();
+    if (text.find_first_of(".eEn") == std::string::npos) text += ".0";
+    return KeySpec{std::move(key), KeyType::Real, text, lo, hi, lo_open, {}, std::move(unit), std::move(help)};
+}
+KeySpec integer(std::string key, int64_t def, double lo, double hi, std::string help) {
+    return KeySpec{std::move(key), KeyType::Integer, std::to_string(def), lo, hi, false, {}, "", std::move(help)};
+}
+KeySpec choice(std::string key, std::string def, std::vector<std::string> choices, std::string help) {
+    return KeySpec{std::move(key), KeyType::String, "\"" + def + "\"", 0, 0, false, std::move(choices), "",
+                   std::move(help)};
+}
+KeySpec text(std::string key, std::string def, std::string help) {
+    return KeySpec{std::move(key), KeyType::String, "\"" + def + "\"", 0, 0, false, {}, "", std::move(help)};
+}
+
+std::vector<KeySpec> make_schema() {
+    return {
+        // run
+        text("run.name", "", "scenario name (default: the file name without .toml)"),
+        real("run.duration", 1000.0, 0.0, 1e6, "s", "simulated time", true),
+        choice("run.mode", "lockstep", {"lockstep", "realtime"},
+               "lockstep: plant waits for every bridge answer; realtime: plant paces to the wall clock"),
+        real("run.speed_factor", 1.0, 0.0, 1000.0, "-", "real time only: simulated seconds per wall second", true),
+        integer("run.seed", 1, 0, 9.0e15, "seed of every sensor-noise generator"),
+        real("run.command_timeout", 10.0, 0.0, 600.0, "s (wall)", "lockstep: how long the plant waits for BRIDGE_CMD", true),
+        choice("run.transport", "udpm", {"udpm", "memq"},
+               "udpm: plant and bridge are two processes; memq: one process (tests, no multicast route)"),
+        text("run.lcm_url", "udpm://239.255.76.67:7667?ttl=0", "LCM URL for udpm (ttl=0 keeps traffic on this host)"),
+        // plant
+        choice("plant.model", "reduced", {"reduced"}, "ship model (6dof comes later)"),
+        choice("plant.roll_law", "timevarying", {"gm", "timevarying", "mathieu"},
+               "roll equation: gm (7.4), timevarying (4.10)/(6.6), mathieu (4.11)"),
+        real("plant.dt", 0.05, 0.0, 1.0, "s", "fixed RK4 step of the plant", true),
+        real("plant.mathieu_filter_time", 50.0, 0.0, 1e4, "s", "mathieu law: time constant of the low-pass on omega_e", true),
+        real("plant.direct_roll_moment", 0.0, 0.0, 1e11, "N m", "k_wphi of the direct wave roll moment (9.27); 0 = off"),
+        real("plant.direct_roll_phase", 0.2741, -10.0, 10.0, "rad", "alpha_wphi of the direct wave roll moment (9.27)"),
+        // ship
+        real("ship.speed", 7.44, 0.0, 15.0, "m/s", "initial and nominal surge speed"),
+        real("ship.heading_deg", 0.0, -360.0, 360.0, "deg", "initial and nominal heading (NED, from north)"),
+        real("ship.initial_roll_deg", 0.5, -60.0, 60.0, "deg", "roll angle at t = 0"),
+        // waves
+        real("waves.amplitude", 2.5, 0.0, 20.0, "m", "regular-wave amplitude zeta_0"),
+        real("waves.length", 281.0, 10.0, 2000.0, "m", "wave length lambda (deep water: omega_0 = sqrt(2 pi g / lambda))"),
+        real("waves.direction_deg", 180.0, -360.0, 360.0, "deg",
+             "direction the waves travel towards, beta_w (180 with heading 0 = head seas)"),
+        real("waves.phase_deg", 0.0, -360.0, 360.0, "deg", "wave phase alpha_zeta at the origin"),
+        // bridge
+        real("bridge.rate_hz", 10.0, 0.0, 1000.0, "Hz", "bridge cycle rate; 1/(rate*plant.dt) must be an integer", true),
+        choice("bridge.detuning", "ramp", {"none", "ramp"}, "detuning law: none (monitor only), ramp (Chapter 6)"),
+        choice("bridge.activation", "roll", {"roll", "time"},
+               "when detuning starts: roll amplitude above activate_roll_deg, or at activate_time"),
+        real("bridge.activate_roll_deg", 3.0, 0.0, 45.0, "deg", "roll-amplitude activation level", true),
+        real("bridge.activate_time", 0.0, 0.0, 1e6, "s", "activation time for activation = \"time\" (t1 of (6.10))"),
+        real("bridge.ramp.rate", -1.7889e-4, -0.01, 0.01, "rad/s^2", "epsilon of (6.10): rate of change of omega_e"),
+        real("bridge.ramp.duration", 288.0, 0.0, 1e5, "s", "t2 - t1 of (6.10)"),
+        real("bridge.max_acceleration", 0.02, 0.0, 1.0, "m/s^2", "rate limit of the speed set-point", true),
+        integer("bridge.source_id", 7, 1, 2147483647, "source id carried by BRIDGE_CMD / BRIDGE_STATUS"),
+        // sensors
+        real("sensors.mru.rate_hz", 20.0, 0.0, 1000.0, "Hz", "MRU rate", true),
+        real("sensors.mru.angle_noise_deg", 0.02, 0.0, 10.0, "deg", "MRU roll/pitch noise (1 sigma)"),
+        real("sensors.mru.rate_noise_deg_s", 0.01, 0.0, 10.0, "deg/s", "MRU angular-rate noise (1 sigma)"),
+        real("sensors.mru.heave_noise", 0.05, 0.0, 10.0, "m", "MRU heave noise (1 sigma)"),
+        real("sensors.gyro.rate_hz", 10.0, 0.0, 1000.0, "Hz", "gyrocompass rate", true),
+        real("sensors.gyro.noise_deg", 0.1, 0.0, 10.0, "deg", "heading noise (1 sigma)"),
+        real("sensors.speedlog.rate_hz", 2.0, 0.0, 1000.0, "Hz", "speed-log rate", true),
+        real("sensors.speedlog.noise", 0.05, 0.0, 10.0, "m/s", "speed-log noise (1 sigma)"),
+        real("sensors.speedlog.quantum", 0.01, 0.0, 1.0, "m/s", "speed-log resolution (0 = none)"),
+        real("sensors.gnss.rate_hz", 1.0, 0.0, 1000.0, "Hz", "GNSS rate", true),
+        real("sensors.gnss.position_noise", 1.5, 0.0, 100.0, "m", "GNSS position noise (1 sigma)"),
+        real("sensors.gnss.sog_noise", 0.05, 0.0, 10.0, "m/s", "speed-over-ground noise (1 sigma)"),
+        real("sensors.gnss.cog_noise_deg", 0.3, 0.0, 30.0, "deg", "course-over-ground noise (1 sigma)"),
+        real("sensors.shaft.rate_hz", 10.0, 0.0, 1000.0, "Hz", "shaft tachometer rate", true),
+        real("sensors.shaft.noise", 0.005, 0.0, 1.0, "rev/s", "shaft-speed noise (1 sigma)"),
+        real("sensors.rudder.rate_hz", 10.0, 0.0, 1000.0, "Hz", "rudder indicator rate", true),
+        real("sensors.rudder.quantum_deg", 0.1, 0.0, 5.0, "deg", "rudder indicator resolution (0 = none)"),
+    };
+}
+
+}  // namespace
+
+const std::vector<KeySpec>& scenario_schema() {
+    static const std::vector<KeySpec> schema = make_schema();
+    return schema;
+}
+
+std::string schema_markdown() {
+    std::ostringstream out;
+    out << "| key | type | default | allowed | unit | meaning |\n|---|---|---|---|---|---|\n";
+    for (const auto& k : scenario_schema()) {
+        std::string type = k.type == KeyType::Real ? "real" : k.type == KeyType::Integer ? "integer"
+                           : k.type == KeyType::Boolean ? "bool" : "string";
+        std::string allowed;
+        if (!k.choices.empty()) {
+            for (size_t i = 0; i < k.choices.size(); ++i) allowed += (i ? " \\| " : "") + k.choices[i];
+        } else if (k.type == KeyType::Real || k.type == KeyType::Integer) {
+            std::ostringstream r;
+            r << (k.min_open ? "(" : "[") << k.min << ", " << k.max << "]";
+            allowed = r.str();
+        }
+        out << "| `" << k.key << "` | " << type << " | `" << k.default_toml << "` | " << allowed << " | " << k.unit
+            << " | " << k.help << " |\n";
+    }
+    return out.str();
+}
+
+}  // namespace detune::sil
