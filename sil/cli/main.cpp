@@ -4,6 +4,7 @@
 #include "nodes/bridge_node.hpp"
 #include "nodes/bus.hpp"
 #include "nodes/plant_node.hpp"
+#include "nodes/runner.hpp"
 #include "nodes/transport.hpp"
 #include "scenario/scenario.hpp"
 
@@ -68,16 +69,6 @@ void print_summary(const detune::sil::RunSummary& s, const std::string& summary_
               << s.messages_logged << " messages in " << s.log_file << ", summary " << summary_path << "\n";
 }
 
-// Run the plant node to completion on `lcm`, logging to the options' paths.
-detune::sil::RunSummary run_plant(const Scenario& scenario, lcm::LCM& lcm, const RunOptions& o) {
-    detune::sil::EventLog log(o.log_path);
-    detune::sil::Bus bus(lcm, &log);
-    detune::sil::PlantNode plant(scenario, bus);
-    plant.run();
-    log.flush();
-    return plant.summary();
-}
-
 std::vector<std::string> bridge_arguments(const RunOptions& o) {
     std::vector<std::string> args{"detune", "bridge", o.scenario_path};
     for (const auto& s : o.overrides) {
@@ -119,19 +110,12 @@ int cmd_sim(RunOptions o) {
     resolve_outputs(o, scenario);
     detune::sil::RunSummary summary;
     if (scenario.string("run.transport") == "memq") {
-        if (scenario.string("run.mode") == "realtime")
-            throw detune::sil::ScenarioError(o.scenario_path +
-                                             ": run.mode = \"realtime\" needs run.transport = \"udpm\" (two processes)");
-        // One process: both nodes on one in-memory LCM, each with its own Bus (only the plant logs).
-        auto lcm = detune::sil::open_lcm("memq://");
-        detune::sil::Bus bridge_bus(*lcm, nullptr);
-        detune::sil::BridgeNode bridge(scenario, bridge_bus);
-        summary = run_plant(scenario, *lcm, o);
+        summary = detune::sil::run_in_process(scenario, o.log_path);
     } else {
         auto lcm = detune::sil::open_lcm(scenario.string("run.lcm_url"));
         const pid_t child = spawn_bridge(o);
         try {
-            summary = run_plant(scenario, *lcm, o);
+            summary = detune::sil::run_plant_node(scenario, *lcm, o.log_path);
         } catch (...) {
             kill(child, SIGTERM);
             waitpid(child, nullptr, 0);
@@ -149,7 +133,7 @@ int cmd_plant(RunOptions o) {
     const Scenario scenario = Scenario::load(o.scenario_path, o.overrides);
     resolve_outputs(o, scenario);
     auto lcm = detune::sil::open_lcm(scenario.string("run.lcm_url"));
-    const auto summary = run_plant(scenario, *lcm, o);
+    const auto summary = detune::sil::run_plant_node(scenario, *lcm, o.log_path);
     write_summary(summary, o.summary_path);
     print_summary(summary, o.summary_path);
     return 0;

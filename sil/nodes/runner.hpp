@@ -1,0 +1,20 @@
+// Running the nodes: the plant to completion with its log, and the whole SIL
+// in one process over memq (tests, machines without a multicast route).
+#pragma once
+
+#include "nodes/run_summary.hpp"
+#include "scenario/scenario.hpp"
+
+#include <lcm/lcm-cpp.hpp>
+
+#include <string>
+
+namespace detune::sil {
+
+// The plant node on `lcm` (a bridge must answer on it), logging to log_path.
+RunSummary run_plant_node(const Scenario& scenario, lcm::LCM& lcm, const std::string& log_path);
+
+// Plant and bridge in this process on one memq:// LCM; lockstep only.
+RunSummary run_in_process(const Scenario& scenario, const std::string& log_path);
+
+}  // namespace detune::sil

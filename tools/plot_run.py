@@ -1,0 +1,134 @@
+#!/usr/bin/env python3
+"""Plot one Detune run from its LCM log, in the layout of Figures 6.4-6.6.
+
+    tools/plot_run.py LOG --out DIR [--build BUILD_DIR] [--compare OTHER_LOG]
+
+Writes DIR/run.png (roll, frequency ratio, speed, heading, rudder, shaft
+speed, bridge mode) and DIR/roll.png (roll alone, with --compare the second
+run, e.g. the uncontrolled one, beside it). Degrees at this edge only.
+"""
+from __future__ import annotations
+
+import argparse
+import os
+import sys
+
+import numpy as np
+
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+from detune_log import read_log  # noqa: E402
+
+import matplotlib  # noqa: E402
+
+matplotlib.use("Agg")
+import matplotlib.pyplot as plt  # noqa: E402
+
+MODES = {0: "MONITOR", 1: "ACTIVE"}
+
+
+def series(run):
+    truth, status, command = run.table("PLANT_TRUTH"), run.table("BRIDGE_STATUS"), run.table("BRIDGE_CMD")
+    if not truth:
+        raise SystemExit("the log has no PLANT_TRUTH messages: is it a Detune run log?")
+    omega_phi = truth["omega_phi"]
+    return {
+        "t": truth["utime"] * 1e-6,
+        "roll": np.degrees(truth["eta"][:, 3]),
+        "heading": np.degrees(truth["eta"][:, 5]),
+        "u": truth["nu"][:, 0],
+        "ratio": truth["omega_e"] / omega_phi,
+        "rudder": np.degrees(truth["rudder_angle"]),
+        "shaft": truth["shaft_speed"],
+        "ts": status.get("utime", np.zeros(0)) * 1e-6,
+        "ratio_desired": status.get("omega_e_desired", np.zeros(0)) / omega_phi[0],
+        "ratio_estimate": status.get("freq_ratio_estimate", np.zeros(0)),
+        "u_d": status.get("speed_setpoint", np.zeros(0)),
+        "psi_d": np.degrees(status.get("heading_setpoint", np.zeros(0))),
+        "mode": status.get("mode", np.zeros(0)),
+        "tc": command.get("utime", np.zeros(0)) * 1e-6,
+        "shaft_d": command.get("shaft_speed_setpoint", np.zeros(0)),
+        "rudder_d": np.degrees(command.get("rudder_angle_setpoint", np.zeros(0))),
+    }
+
+
+def plot_run(s, title, path):
+    fig, axes = plt.subplots(7, 1, figsize=(10, 15), sharex=True)
+    ax = axes[0]
+    ax.plot(s["t"], s["roll"], lw=0.8, label="roll $\\phi$")
+    ax.set_ylabel("roll (deg)")
+    ax = axes[1]
+    ax.plot(s["t"], s["ratio"], label="$\\omega_e/\\omega_\\phi$ (actual)")
+    ax.plot(s["ts"], s["ratio_desired"], "--", label="$\\omega_{e,d}/\\omega_\\phi$ (desired)")
+    ax.axhline(2.0, color="grey", lw=0.5)
+    ax.set_ylabel("frequency ratio (-)")
+    ax = axes[2]
+    ax.plot(s["t"], s["u"], label="$u$")
+    ax.plot(s["ts"], s["u_d"], "--", label="$u_d$")
+    ax.set_ylabel("speed (m/s)")
+    ax = axes[3]
+    ax.plot(s["t"], s["heading"], label="$\\psi$")
+    ax.plot(s["ts"], s["psi_d"], "--", label="$\\psi_d$")
+    ax.set_ylabel("heading (deg)")
+    ax = axes[4]
+    ax.plot(s["t"], s["rudder"], label="$\\delta_r$")
+    ax.plot(s["tc"], s["rudder_d"], "--", lw=0.8, label="$\\delta_{r,d}$")
+    ax.set_ylabel("rudder (deg)")
+    ax = axes[5]
+    ax.plot(s["t"], s["shaft"], label="$n_p$")
+    ax.plot(s["tc"], s["shaft_d"], "--", label="$n_{p,d}$")
+    ax.set_ylabel("shaft (rev/s)")
+    ax = axes[6]
+    ax.step(s["ts"], s["mode"], where="post")
+    ax.set_yticks(list(MODES), list(MODES.values()))
+    ax.set_ylabel("bridge mode")
+    ax.set_xlabel("time (s)")
+    for a in axes:
+        a.grid(True, lw=0.3)
+        if a.get_legend_handles_labels()[0]:
+            a.legend(loc="upper right", fontsize=8)
+    axes[0].set_title(title)
+    fig.tight_layout()
+    fig.savefig(path, dpi=110)
+    plt.close(fig)
+
+
+def plot_roll(s, title, path, other=None, other_label="uncontrolled"):
+    fig, axes = plt.subplots(2, 1, figsize=(10, 6), sharex=True)
+    axes[0].plot(s["t"], s["roll"], lw=0.8, label="controlled")
+    if other is not None:
+        axes[0].plot(other["t"], other["roll"], lw=0.8, alpha=0.7, label=other_label)
+    axes[0].set_ylabel("$\\phi$ (deg)")
+    axes[1].plot(s["t"], s["ratio"], label="controlled (actual)")
+    axes[1].plot(s["ts"], s["ratio_desired"], "--", label="controlled (desired)")
+    if other is not None:
+        axes[1].plot(other["t"], other["ratio"], label=other_label)
+    axes[1].set_ylabel("$\\omega_e/\\omega_\\phi$ (-)")
+    axes[1].set_xlabel("time (s)")
+    for a in axes:
+        a.grid(True, lw=0.3)
+        a.legend(loc="upper right", fontsize=8)
+    axes[0].set_title(title)
+    fig.tight_layout()
+    fig.savefig(path, dpi=110)
+    plt.close(fig)
+
+
+def main(argv=None):
+    p = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    p.add_argument("log")
+    p.add_argument("--out", required=True, help="output folder for the PNG files")
+    p.add_argument("--build", default=None, help="build folder holding generated/python (default ./build)")
+    p.add_argument("--compare", default=None, help="a second log (e.g. the uncontrolled run) for roll.png")
+    a = p.parse_args(argv)
+    os.makedirs(a.out, exist_ok=True)
+    run = read_log(a.log, a.build)
+    s = series(run)
+    name = os.path.basename(os.path.dirname(os.path.abspath(a.log)))
+    plot_run(s, f"Detune run {name}", os.path.join(a.out, "run.png"))
+    other = series(read_log(a.compare, a.build)) if a.compare else None
+    plot_roll(s, f"Roll and frequency ratio, {name}", os.path.join(a.out, "roll.png"), other)
+    print(f"plot_run: wrote {a.out}/run.png and {a.out}/roll.png")
+
+
+if __name__ == "__main__":
+    main()
