@@ -1,0 +1,14 @@
+file(GLOB DETUNE_SIL_TESTS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
+add_executable(test_sil ${DETUNE_SIL_TESTS})
+target_link_libraries(test_sil PRIVATE detune_test_main detune_sil)
+target_compile_options(test_sil PRIVATE ${DETUNE_CXX_WARNINGS})
+target_compile_definitions(test_sil PRIVATE
+  DETUNE_SCENARIO_DIR="${PROJECT_SOURCE_DIR}/sil/scenarios"
+  DETUNE_TEST_OUT="${CMAKE_BINARY_DIR}/test-out")
+catch_discover_tests(test_sil TEST_PREFIX "sil: ")
+
+# Two processes over UDP multicast, through the real command line.
+add_test(NAME "sil: two processes over udpm give byte-identical logs"
+  COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/two_process_determinism.sh $<TARGET_FILE:detune>
+          ${PROJECT_SOURCE_DIR}/sil/scenarios/ch6-s2.toml ${CMAKE_BINARY_DIR}/test-out/two-process)
+set_tests_properties("sil: two processes over udpm give byte-identical logs" PROPERTIES SKIP_RETURN_CODE 77)
