@@ -22,9 +22,12 @@ build: setup $(BUILD)/build.ninja
 test: build
 	cd $(BUILD) && ctest --output-on-failure -j $(JOBS)
 
+# The default scenario with the bridge's detuning, and once without it for comparison.
 demo: build
 	$(BUILD)/bin/detune sim sil/scenarios/default.toml --out out/demo
-	$(VENV)/bin/python tools/plot_run.py out/demo/run.lcmlog --out out/demo
+	$(BUILD)/bin/detune sim sil/scenarios/default.toml --set bridge.detuning=none --out out/demo/uncontrolled
+	$(VENV)/bin/python tools/plot_run.py out/demo/run.lcmlog --out out/demo --build $(BUILD) \
+	    --compare out/demo/uncontrolled/run.lcmlog
 
 clean:
 	rm -rf $(BUILD) out

@@ -6,7 +6,7 @@ top="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
 cd "$top"
 
 debian_packages=(build-essential cmake ninja-build pkg-config libeigen3-dev catch2
-  libtomlplusplus-dev libcli11-dev libglib2.0-dev python3-venv)
+  libtomlplusplus-dev libcli11-dev libglib2.0-dev python3-venv iproute2)
 missing=()
 for p in "${debian_packages[@]}"; do
   dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")
@@ -28,4 +28,15 @@ if [ ! -f "$stamp" ] || ! cmp -s tools/requirements.txt "$stamp"; then
   .venv/bin/python -m pip install -q --upgrade pip
   .venv/bin/python -m pip install -q -r tools/requirements.txt
   cp tools/requirements.txt "$stamp"
+fi
+
+# LCM's UDP multicast between the plant and bridge processes stays on this
+# host (ttl=0); give it a route on loopback if there is none (needs root).
+if ! ip route show 224.0.0.0/4 2>/dev/null | grep -q "dev lo"; then
+  if [ "$(id -u)" = 0 ] && command -v ip >/dev/null; then
+    if ip route add 224.0.0.0/4 dev lo; then echo "setup: added multicast route 224.0.0.0/4 dev lo";
+    else echo "setup: could not add the multicast route; use --set run.transport=memq"; fi
+  else
+    echo "setup: no multicast route on lo; two-process runs need: ip route add 224.0.0.0/4 dev lo (as root)"
+  fi
 fi
