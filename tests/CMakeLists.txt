@@ -10,6 +10,15 @@ add_executable(test_firmware ${DETUNE_FIRMWARE_TESTS})
 target_link_libraries(test_firmware PRIVATE detune_test_main detune_firmware)
 target_compile_options(test_firmware PRIVATE ${DETUNE_CXX_WARNINGS})
 catch_discover_tests(test_firmware TEST_PREFIX "firmware: ")
+# The single-precision build of the firmware is compiled with the tests so
+# that -DDTN_REAL_IS_FLOAT stays warning-free.
+add_dependencies(test_firmware detune_firmware_float)
+# No heap, no I/O, no mutable globals: checked on the symbol tables of both builds.
+foreach(lib detune_firmware detune_firmware_float)
+  add_test(NAME "firmware: symbols of ${lib}"
+           COMMAND ${CMAKE_COMMAND} -DNM=${CMAKE_NM} -DLIB=$<TARGET_FILE:${lib}>
+                   -P ${CMAKE_CURRENT_SOURCE_DIR}/firmware/check_symbols.cmake)
+endforeach()
 
 file(GLOB DETUNE_PLANT_TESTS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/plant/*.cpp)
 add_executable(test_plant ${DETUNE_PLANT_TESTS})

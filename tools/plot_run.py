@@ -26,6 +26,15 @@ import matplotlib.pyplot as plt  # noqa: E402
 MODES = {0: "MONITOR", 1: "ACTIVE"}
 
 
+def scenario_name(run):
+    """run.name of the effective scenario logged on RUN_CONFIG, or None."""
+    import tomllib
+
+    for text in run.configs.values():
+        return tomllib.loads(text).get("run", {}).get("name")
+    return None
+
+
 def series(run):
     truth, status, command = run.table("PLANT_TRUTH"), run.table("BRIDGE_STATUS"), run.table("BRIDGE_CMD")
     if not truth:
@@ -123,7 +132,7 @@ def main(argv=None):
     os.makedirs(a.out, exist_ok=True)
     run = read_log(a.log, a.build)
     s = series(run)
-    name = os.path.basename(os.path.dirname(os.path.abspath(a.log)))
+    name = scenario_name(run) or os.path.basename(os.path.dirname(os.path.abspath(a.log)))
     plot_run(s, f"Detune run {name}", os.path.join(a.out, "run.png"))
     other = series(read_log(a.compare, a.build)) if a.compare else None
     plot_roll(s, f"Roll and frequency ratio, {name}", os.path.join(a.out, "roll.png"), other)

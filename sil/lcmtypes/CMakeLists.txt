@@ -26,3 +26,29 @@ target_link_libraries(detune_lcmtypes INTERFACE lcm)
 # decoded values come out as 0 at -O2), so everything that decodes LCM
 # messages is compiled without it.
 target_compile_options(detune_lcmtypes INTERFACE -fno-strict-aliasing)
+
+# Java classes of the types, for watching a live run with lcm-spy (optional:
+# `cmake --build build --target lcm_spy_types`, needs a JDK).
+find_package(Java COMPONENTS Development QUIET)
+get_filename_component(lcm_prefix "${lcm_DIR}/../../.." ABSOLUTE)
+set(lcm_jar "${lcm_prefix}/share/java/lcm.jar")
+if(Java_JAVAC_EXECUTABLE AND EXISTS "${lcm_jar}")
+  set(gen_java ${CMAKE_BINARY_DIR}/generated/java)
+  set(spy_jar ${CMAKE_BINARY_DIR}/detune_lcmtypes.jar)
+  set(java_sources)
+  foreach(type_file ${DETUNE_LCM_TYPES})
+    get_filename_component(type_name ${type_file} NAME_WE)
+    list(APPEND java_sources ${gen_java}/detune/${type_name}.java)
+  endforeach()
+  add_custom_command(
+    OUTPUT ${spy_jar}
+    COMMAND ${CMAKE_COMMAND} -E rm -rf ${gen_java}
+    COMMAND ${CMAKE_COMMAND} -E make_directory ${gen_java}
+    COMMAND $<TARGET_FILE:lcm-gen> --java --jpath ${gen_java} ${DETUNE_LCM_TYPES}
+    COMMAND ${Java_JAVAC_EXECUTABLE} -nowarn -cp ${lcm_jar} -d ${gen_java} ${java_sources}
+    COMMAND ${Java_JAR_EXECUTABLE} cf ${spy_jar} -C ${gen_java} detune
+    DEPENDS ${DETUNE_LCM_TYPES}
+    COMMENT "lcm-gen --java + javac: ${spy_jar} for lcm-spy"
+    VERBATIM)
+  add_custom_target(lcm_spy_types DEPENDS ${spy_jar})
+endif()

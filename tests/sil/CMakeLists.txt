@@ -12,3 +12,8 @@ add_test(NAME "sil: two processes over udpm give byte-identical logs"
   COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/two_process_determinism.sh $<TARGET_FILE:detune>
           ${PROJECT_SOURCE_DIR}/sil/scenarios/ch6-s2.toml ${CMAKE_BINARY_DIR}/test-out/two-process)
 set_tests_properties("sil: two processes over udpm give byte-identical logs" PROPERTIES SKIP_RETURN_CODE 77)
+
+# The README's table of scenario keys is `detune keys` verbatim.
+add_test(NAME "docs: README scenario keys are the schema"
+  COMMAND bash -c "diff <(\"$<TARGET_FILE:detune>\" keys) <(sed -n '/scenario-keys:begin/,/scenario-keys:end/p' README.md | sed '1d;$d')"
+  WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
