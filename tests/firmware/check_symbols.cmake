@@ -6,6 +6,7 @@
 #   - no object defines data or bss (mutable globals or statics): nm types
 #     D/d, B/b, C, G/g, S/s. Read-only data (R/r, static const tables) is fine.
 # Usage: cmake -DNM=<nm> -DLIB=<library.a> -P check_symbols.cmake
+cmake_minimum_required(VERSION 3.22)
 if(NOT NM OR NOT LIB)
   message(FATAL_ERROR "usage: cmake -DNM=<nm> -DLIB=<lib.a> -P check_symbols.cmake")
 endif()

@@ -63,7 +63,7 @@ TEST_CASE("amplitude detector: 5 deg roll at 0.33 rad/s is read as 5 deg")
     CHECK(a_at_100 == Approx(a).epsilon(0.05));
 }
 
-TEST_CASE("amplitude detector: NaN held, huge inputs finite, never negative")
+TEST_CASE("amplitude detector: NaN held and huge inputs finite and never negative")
 {
     dtn_amplitude_detector_params_t p;
     dtn_amplitude_detector_state_t s;

@@ -156,7 +156,7 @@ TEST_CASE("bridge: at the nominal condition it commands the steady-state shaft s
     CHECK(b.st.activation_time < 0.0);
 }
 
-TEST_CASE("bridge: MONITOR -> ACTIVE at activate_time, then the ramp slows the ship")
+TEST_CASE("bridge: MONITOR -> ACTIVE at activate_time and then the ramp slows the ship")
 {
     Bridge b;
     b.p.supervisor.kind = DTN_ACTIVATION_TIME;
@@ -189,7 +189,7 @@ TEST_CASE("bridge: MONITOR -> ACTIVE at activate_time, then the ramp slows the s
     CHECK(b.cmd.shaft_speed_setpoint < b.s.nominal_shaft_speed - 0.1);
 }
 
-TEST_CASE("bridge: roll activation from the amplitude detector; NONE only alarms")
+TEST_CASE("bridge: roll activation from the amplitude detector and NONE only alarms")
 {
     for (auto kind : {DTN_DETUNING_RAMP, DTN_DETUNING_NONE}) {
         Bridge b;
@@ -199,7 +199,7 @@ TEST_CASE("bridge: roll activation from the amplitude detector; NONE only alarms
         bool alarm = false;
         for (int k = 0; k < 6000; ++k) {
             // 5 deg roll at 0.317 rad/s (half the encounter frequency); the
-            // detector reads 5 deg, above the 3 deg level, after ~30 s.
+            // detector passes the 3 deg level after ~15 s.
             const double t = k * 0.1;
             const auto in = make_inputs(k * 100000LL, 5.0 * kDeg * std::sin(0.317 * t), 0.0, 0.0, 7.44);
             REQUIRE(b.step(in) == DTN_OK);
@@ -223,7 +223,7 @@ TEST_CASE("bridge: roll activation from the amplitude detector; NONE only alarms
     }
 }
 
-TEST_CASE("bridge: non-finite samples are ignored and flagged, last value held")
+TEST_CASE("bridge: non-finite samples are ignored and flagged with the last value held")
 {
     Bridge b;
     REQUIRE(b.init() == DTN_OK);
@@ -254,7 +254,7 @@ TEST_CASE("bridge: non-finite samples are ignored and flagged, last value held")
     CHECK(b.s.time_s == t);
 }
 
-TEST_CASE("bridge: NaN, Inf and huge inputs never give a non-finite or out-of-limit command")
+TEST_CASE("bridge: NaN Inf and huge inputs never give a non-finite or out-of-limit command")
 {
     const double nasty[] = {NAN,
                             INFINITY,

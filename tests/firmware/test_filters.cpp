@@ -118,7 +118,7 @@ TEST_CASE("filters: first-order low-pass frequency response")
     }
 }
 
-TEST_CASE("filters: first-order high-pass corner, phase and zero DC gain")
+TEST_CASE("filters: first-order high-pass corner and phase and zero DC gain")
 {
     const double dt = 0.1, wc = 2.0 * kPi / (400 * dt);
     dtn_filter1_params_t p{dt, wc};
@@ -150,7 +150,7 @@ TEST_CASE("filters: first-order high-pass corner, phase and zero DC gain")
     CHECK(dtn_filter1_step(&s, 3.0) == Approx(0.0).margin(1e-15));
 }
 
-TEST_CASE("filters: second-order low-pass at its natural frequency, off it, and DC")
+TEST_CASE("filters: second-order low-pass at and off its natural frequency and at DC")
 {
     const double dt = 0.1, zeta = 0.5;
     const double wn = 2.0 * kPi / (300 * dt); // 0.209 rad/s, 300-sample period
@@ -192,7 +192,7 @@ TEST_CASE("filters: second-order low-pass at its natural frequency, off it, and 
     CHECK(dtn_lowpass2_step(&s, -2.0) == Approx(-2.0).margin(1e-12));
 }
 
-TEST_CASE("filters: non-finite input is ignored, huge input gives a finite output")
+TEST_CASE("filters: non-finite input is ignored and huge input gives a finite output")
 {
     dtn_filter1_params_t p{0.1, 0.5};
     dtn_filter1_state_t s;

@@ -69,7 +69,7 @@ TEST_CASE("heading controller: pole placement gains and the (7.44) stability che
     CHECK(dtn_heading_controller_init(&s, &q) == DTN_OK);
 }
 
-TEST_CASE("heading controller: reference model is the exact ZOH of w^3/((s+w)(s^2+2 zeta w s+w^2))")
+TEST_CASE("heading controller: reference model is the exact ZOH of the third-order model")
 {
     dtn_heading_controller_params_t p;
     dtn_heading_controller_default_params(&p);
@@ -143,17 +143,21 @@ TEST_CASE("heading controller: 10 deg step with Nomoto ship and 5 s rudder servo
     }
     const double overshoot = (max_psi - target) / target;
     const double overshoot_c = (max_psi_c - target) / target;
-    // What we expect: the critically damped reference model (omega_ref = 0.03)
-    // is slower than the zeta = 0.9, 0.04 rad/s loop, so the ship follows it
-    // with a small overshoot that the continuous analysis puts at overshoot_c
-    // (about 1.8 % of the step). The 0.1 s sampling (a 0.05 s delay against
-    // time constants of 5 s and more) changes it by well under 0.5 % of the step.
+    // What we expect: the reference model is critically damped (no overshoot
+    // of psi_r) and slower (0.03 rad/s) than the zeta = 0.9, 0.04 rad/s loop,
+    // so the ship follows psi_r with a small lag and only a trace of
+    // overshoot, which the rudder-servo lag the pole placement ignores
+    // produces: the continuous analysis gives 0.17 % of the step. The 0.1 s
+    // sampling (a 0.05 s delay against time constants of 5 s and more)
+    // changes that by far less than 0.1 % of the step.
     CHECK(overshoot_c > 0.0);
-    CHECK(overshoot_c < 0.03);
-    CHECK(overshoot == Approx(overshoot_c).margin(0.005));
+    CHECK(overshoot_c < 0.005);
+    CHECK(overshoot == Approx(overshoot_c).margin(0.001));
     CHECK(t90 == Approx(t90_c).margin(1.0)); // rise time within a second of the continuous one
     CHECK(x[0] == Approx(target).margin(1e-6)); // settled after 1200 s
-    CHECK(max_rudder < p.delta_max); // k_p 10 deg = 12.9 deg at most: no saturation
+    // The smooth reference keeps the rudder small (1.8 deg observed; k_p 10 deg
+    // = 12.9 deg would be the bound for a raw step): no saturation.
+    CHECK(max_rudder < 0.2 * p.delta_max);
 }
 
 TEST_CASE("heading controller: set-point across +-180 deg turns the short way")

@@ -32,7 +32,7 @@ TEST_CASE("ramp: init checks")
     CHECK(dtn_ramp_init(&s, &q) == DTN_ERR_ORDER);
 }
 
-TEST_CASE("ramp: scenario 1 of Table 6.2, 7.44 -> 5.14 m/s over 288 s")
+TEST_CASE("ramp: scenario 1 of Table 6.2 from 7.44 to 5.14 m/s over 288 s")
 {
     dtn_ramp_params_t p;
     dtn_ramp_state_t s;
@@ -73,7 +73,7 @@ TEST_CASE("ramp: scenario 1 of Table 6.2, 7.44 -> 5.14 m/s over 288 s")
     CHECK_FALSE(out.limited);
 }
 
-TEST_CASE("ramp: clamps to u_min, no authority in beam seas, disarms when inactive")
+TEST_CASE("ramp: clamps to u_min and has no authority in beam seas and disarms when inactive")
 {
     dtn_ramp_params_t p;
     dtn_ramp_state_t s;

@@ -49,7 +49,7 @@ TEST_CASE("rate limiter: moves by exactly rate_max dt per step and reports its r
     CHECK(std::isfinite(dtn_rate_limiter_step(&s, 1.7e308)));
 }
 
-TEST_CASE("saturation: exact clamp, NaN maps to the lower bound")
+TEST_CASE("saturation: exact clamp and NaN maps to the lower bound")
 {
     CHECK(dtn_saturate(0.3, -1.0, 1.0) == 0.3);
     CHECK(dtn_saturate(1.0, -1.0, 1.0) == 1.0);

@@ -147,11 +147,12 @@ TEST_CASE("speed controller: closed loop with the surge model and a 20 s shaft l
         CHECK(x[0] == Approx(5.14).margin(1e-4));
         CHECK(out.shaft_speed_setpoint ==
               Approx(dtn_speed_controller_steady_shaft_speed(&f.s, &f.p, 5.14)).margin(1e-4));
-        // Loop damping 0.79 (header): undershoot below 5.14 is small. The
-        // set-point ramps at 0.02 m/s^2; linear theory (see the ramp case below)
-        // lags by a T max(h) = 0.02 * 20 * 0.675 = 0.27 m/s at most during the
-        // ramp, and the overshoot after it is a fraction of that.
-        CHECK(u_min >= 5.14 - 0.1);
+        // The set-point falls at 0.02 m/s^2, more than the propeller can brake
+        // (the minimum thrust at n* plus the drag give ~0.017 m/s^2 at 7.44 m/s),
+        // so the demand is clipped for a while and the ship lags by up to
+        // ~0.6 m/s; with no integrator to wind up, the well-damped loop
+        // (zeta 0.79) then settles with an undershoot of a few mm (observed 6 mm).
+        CHECK(u_min >= 5.14 - 0.02);
     }
 
     SECTION("Chapter 6 ramp 0.008 m/s^2: lag matches the linear theory")
@@ -164,7 +165,7 @@ TEST_CASE("speed controller: closed loop with the surge model and a 20 s shaft l
         // max h = e^(-sigma t*) sin(w_d t*) / (T w_d) = 0.675 at t* = 34 s,
         // so the ship lags the set-point by up to a T 0.675 = 0.108 m/s.
         const double a = 0.008;
-        double max_lag = 0.0, ud = u0;
+        double max_lag = 0.0, min_lag = 0.0, ud = u0;
         for (int k = 0; k < 6000; ++k) {
             const double t = k * dt;
             ud = (t < 288.0) ? u0 - a * t : u0 - a * 288.0;
@@ -175,15 +176,19 @@ TEST_CASE("speed controller: closed loop with the surge model and a 20 s shaft l
                 });
             }
             max_lag = std::max(max_lag, x[0] - out.speed_setpoint);
+            min_lag = std::min(min_lag, x[0] - out.speed_setpoint);
         }
         // The linearisation of thrust in n and the drag change over the ramp
-        // (7.44 -> 5.14 m/s) are not in the theory: 25 % tolerance.
+        // (7.44 -> 5.14 m/s) are not in the theory: 25 % tolerance (observed +17 %).
         CHECK(max_lag == Approx(0.108).epsilon(0.25));
+        // When the ramp stops, a' is the opposite impulse: the ship undershoots
+        // the final speed by the same a T max(h) = 0.108 m/s.
+        CHECK(-min_lag == Approx(0.108).epsilon(0.25));
         CHECK(x[0] == Approx(u0 - a * 288.0).margin(1e-3));
     }
 }
 
-TEST_CASE("speed controller: non-finite inputs are rejected, huge ones give finite set-points")
+TEST_CASE("speed controller: non-finite inputs are rejected and huge ones give finite set-points")
 {
     Fixture f;
     dtn_speed_controller_reset(&f.s, 7.44, 2.0);

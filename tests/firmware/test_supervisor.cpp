@@ -59,7 +59,7 @@ TEST_CASE("supervisor: roll activation is latched and timed")
     CHECK(out.active);
 }
 
-TEST_CASE("supervisor: time activation, and detuning NONE never activates")
+TEST_CASE("supervisor: time activation and detuning NONE never activates")
 {
     dtn_supervisor_params_t p;
     dtn_supervisor_state_t s;

@@ -155,7 +155,8 @@ static dtn_real_t bridge_time(dtn_bridge_state_t *s, int64_t utime_us)
     }
     if (utime_us >= s->start_utime_us) {
         const uint64_t d = (uint64_t)utime_us - (uint64_t)s->start_utime_us;
-        const dtn_real_t t = (dtn_real_t)d * DTN_R(1.0e-6);
+        /* Divide (not multiply by 1e-6) so whole seconds come out exact. */
+        const dtn_real_t t = (dtn_real_t)d / DTN_R(1.0e6);
         if (t > s->time_s) {
             s->time_s = t;
         }
