@@ -8,7 +8,7 @@
 
 using fwtest::kPi;
 
-TEST_CASE("angle: wrap to (-pi pi] at the edges")
+TEST_CASE("angle: wrap to the half-open interval from -pi to pi at the edges")
 {
     // The interval is half-open: +pi stays +pi, -pi maps to +pi.
     CHECK(dtn_wrap_pi(kPi) == kPi);
