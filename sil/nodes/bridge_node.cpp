@@ -175,6 +175,7 @@ void BridgeNode::cycle(int64_t utime, int64_t step) {
     s.heading_setpoint = status.heading_setpoint;
     s.thrust_demand = status.thrust_demand;
     s.activation_time = status.activation_time;
+    s.rejected_messages = rejected_;
     bus_.publish(channel::kStatus, s);
 
     detune::command_t c{};

@@ -1,0 +1,79 @@
+// The bridge node's LCM adapter: it answers a bridge-cycle tick with status
+// then command echoing the step, and refuses (and counts) undecodable,
+// duplicate and reordered sensor messages instead of decoding garbage.
+#include "nodes/bridge_node.hpp"
+#include "nodes/channels.hpp"
+#include "nodes/transport.hpp"
+
+#include <detune/command_t.hpp>
+#include <detune/mru_t.hpp>
+#include <detune/status_t.hpp>
+#include <detune/tick_t.hpp>
+
+#include <catch2/catch.hpp>
+
+#include <vector>
+
+using namespace detune::sil;
+
+namespace {
+struct Listener {
+    std::vector<detune::status_t> status;
+    std::vector<detune::command_t> commands;
+    std::vector<std::string> order;
+    void on_status(const lcm::ReceiveBuffer*, const std::string& c, const detune::status_t* m) {
+        status.push_back(*m);
+        order.push_back(c);
+    }
+    void on_command(const lcm::ReceiveBuffer*, const std::string& c, const detune::command_t* m) {
+        commands.push_back(*m);
+        order.push_back(c);
+    }
+};
+void drain(lcm::LCM& lcm) {
+    while (lcm.handleTimeout(0) > 0) {
+    }
+}
+}  // namespace
+
+TEST_CASE("bridge node: answers the tick, refuses bad sensor messages") {
+    const Scenario scenario = Scenario::parse("[run]\ntransport = \"memq\"\n", "test.toml");
+    auto lcm = open_lcm("memq://");
+    Bus bus(*lcm, nullptr);
+    BridgeNode bridge(scenario, bus);
+    Listener listener;
+    lcm->subscribe(channel::kStatus, &Listener::on_status, &listener);
+    lcm->subscribe(channel::kCommand, &Listener::on_command, &listener);
+
+    detune::mru_t mru{0, 0, 0.01, 0.0, 0.0, 0.0, 0.0, 0.0};
+    lcm->publish(channel::kMru, &mru);
+    lcm->publish(channel::kMru, &mru);  // duplicate sequence number
+    mru.seq = 5;
+    lcm->publish(channel::kMru, &mru);
+    mru.seq = 3;
+    lcm->publish(channel::kMru, &mru);  // reordered (older than 5)
+    const uint8_t truncated[10] = {0};
+    lcm->publish(channel::kMru, truncated, sizeof truncated);  // not an mru_t
+    const detune::tick_t tick{0, 0, 0, true, false};
+    lcm->publish(channel::kTick, &tick);
+    drain(*lcm);
+
+    REQUIRE(listener.status.size() == 1);
+    REQUIRE(listener.commands.size() == 1);
+    CHECK(listener.order == std::vector<std::string>{channel::kStatus, channel::kCommand});  // status first
+    CHECK(listener.status[0].rejected_messages == 3);  // duplicate + reordered + truncated
+    CHECK(bridge.rejected_messages() == 3);
+    CHECK(listener.commands[0].step == 0);
+    CHECK(listener.commands[0].source_id == scenario.integer("bridge.source_id"));
+    CHECK(std::isfinite(listener.commands[0].shaft_speed_setpoint));
+
+    // A tick that is no bridge cycle is not answered; the next cycle is, with the next seq.
+    const detune::tick_t quiet{50000, 1, 1, false, false};
+    const detune::tick_t next{100000, 2, 2, true, false};
+    lcm->publish(channel::kTick, &quiet);
+    lcm->publish(channel::kTick, &next);
+    drain(*lcm);
+    REQUIRE(listener.commands.size() == 2);
+    CHECK(listener.commands[1].step == 2);
+    CHECK(listener.commands[1].seq == listener.commands[0].seq + 1);
+}
