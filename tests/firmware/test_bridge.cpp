@@ -96,6 +96,13 @@ TEST_CASE("bridge: init rejects bad params with the right code")
     CHECK(code([](auto &p) { p.speed.n_min = 3.0; }) == DTN_ERR_ORDER);
     CHECK(code([](auto &p) { p.supervisor.activate_roll = -1.0; }) == DTN_ERR_RANGE);
     CHECK(code([](auto &p) { p.ramp.eps = -1e-3; }) == DTN_ERR_TIME_SCALE); // needs 0.045 m/s^2
+    // Table 6.2 with omega_0 from lambda = 281 m: the ramp needs 0.0080004 m/s^2
+    // against a 0.008 limit, inside the 5 % slack: accepted.
+    CHECK(code([](auto &p) {
+              p.omega_0 = std::sqrt(9.81 * 2.0 * kPi / 281.0);
+              p.speed.u_dot_max = 0.008;
+          }) == DTN_OK);
+    CHECK(code([](auto &p) { p.speed.u_dot_max = 0.0075; }) == DTN_ERR_TIME_SCALE); // 0.008 > 1.05 * 0.0075
     CHECK(code([](auto &p) { p.wave_direction = kPi / 2.0; }) == DTN_ERR_GEOMETRY); // beam seas
     CHECK(code([](auto &p) {
               p.wave_direction = kPi / 2.0;

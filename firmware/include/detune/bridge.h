@@ -181,7 +181,8 @@ void dtn_bridge_set_dt(dtn_bridge_params_t *params, dtn_real_t dt);
  *   DTN_ERR_RANGE       a bad detuning kind; omega_0, g or omega_phi <= 0;
  *                       nominal speed outside the speed controller's limits;
  *   DTN_ERR_TIME_SCALE  amplitude-detector corners not below omega_phi, or a
- *                       ramp that needs more than the speed set-point rate limit;
+ *                       ramp that needs more than 1.05 x the speed set-point
+ *                       rate limit;
  *   DTN_ERR_GEOMETRY    ramp detuning at a nominal heading where speed has no
  *                       authority on omega_e (near beam seas). */
 dtn_status_t dtn_bridge_init(dtn_bridge_state_t *state, const dtn_bridge_params_t *params);

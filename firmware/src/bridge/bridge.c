@@ -92,8 +92,12 @@ static dtn_status_t check_composition(const dtn_bridge_params_t *p)
             return DTN_ERR_GEOMETRY;
         }
         /* The ramp asks for |du_d/dt| = |eps| / (k_w |cos|) (from (7.16));
-         * above the set-point rate limit the ship could not follow it. */
-        if (DTN_FABS(p->ramp.eps) > p->speed.u_dot_max * dtn_wave_number(&sea) * c) {
+         * above the set-point rate limit the ship could not follow it. 5 %
+         * slack: the thesis' tables pair eps and the deceleration limit to
+         * their printed digits (1.7889e-4 / k_w = 0.0080004 vs 0.008 m/s^2
+         * when omega_0 comes from lambda = 281 m), and a limiter that is a
+         * few per mille slow only delays the set-point a little. */
+        if (DTN_FABS(p->ramp.eps) > DTN_R(1.05) * p->speed.u_dot_max * dtn_wave_number(&sea) * c) {
             return DTN_ERR_TIME_SCALE;
         }
     }
