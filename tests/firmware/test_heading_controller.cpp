@@ -4,8 +4,10 @@
 
 #include <algorithm>
 #include <cmath>
+#include <random>
 
 #include "detune/angle.h"
+#include "detune/filters.h"
 #include "detune/heading_controller.h"
 #include "fw_test_util.hpp"
 
@@ -118,14 +120,15 @@ TEST_CASE("heading controller: 10 deg step with Nomoto ship and 5 s rudder servo
         }
     }
 
-    // The same loop in continuous time (reference model, PD and ship), RK4 at 0.01 s.
-    // z = [x_lp, psi_r, psi_r', psi, r, delta]
-    double z[6] = {0.0, 0.0, 0.0, 0.0, 0.0, 0.0};
+    // The same loop in continuous time (reference model, yaw-rate low-pass, PD and
+    // ship), RK4 at 0.01 s. z = [x_lp, psi_r, psi_r', psi, r, delta, r_filtered]
+    double z[7] = {0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0};
     const double w = p.omega_ref, zr = p.zeta_ref;
     double max_psi_c = 0.0, t90_c = -1.0;
     for (int k = 0; k < 120000; ++k) {
-        fwtest::rk4(z, 0.01, [&](const double (&q)[6], double (&dq)[6]) {
-            const double delta_d = -p.k_p * (q[3] - q[1]) - p.k_d * (q[4] - q[2]);
+        fwtest::rk4(z, 0.01, [&](const double (&q)[7], double (&dq)[7]) {
+            const double delta_d = -p.k_p * (q[3] - q[1]) - p.k_d * (q[6] - q[2]);
+            dq[6] = p.yaw_rate_cutoff * (q[4] - q[6]);
             dq[0] = w * (target - q[0]);
             dq[1] = q[2];
             dq[2] = w * w * (q[0] - q[1]) - 2.0 * zr * w * q[2];
@@ -211,4 +214,40 @@ TEST_CASE("heading controller: saturation and rejected inputs")
         CHECK(std::isfinite(out.psi_r_dot));
         CHECK(std::isfinite(out.psi_r_ddot));
     }
+}
+
+TEST_CASE("heading controller: the yaw-rate low-pass keeps MRU rate noise off the rudder")
+{
+    dtn_heading_controller_params_t p;
+    dtn_heading_controller_default_params(&p);
+    dtn_heading_controller_state_t s;
+    REQUIRE(dtn_heading_controller_init(&s, &p) == DTN_OK);
+    dtn_heading_controller_reset(&s, 0.0);
+    // On course (psi = psi_d = 0), only white yaw-rate noise of 0.01 deg/s (1 sigma).
+    const double sigma_r = 0.01 * kDeg;
+    std::mt19937_64 gen(7);
+    std::normal_distribution<double> noise(0.0, sigma_r);
+    const int n = 200000;
+    double sum2 = 0.0;
+    dtn_heading_controller_output_t out{};
+    for (int k = 0; k < n; ++k) {
+        REQUIRE(dtn_heading_controller_step(&s, &p, 0.0, 0.0, noise(gen), &out) == DTN_OK);
+        if (k >= 1000) sum2 += out.rudder_setpoint * out.rudder_setpoint;
+    }
+    const double measured = std::sqrt(sum2 / (n - 1000));
+    // Exact prediction: rudder = -k_d LP(r), and a white sequence through the
+    // filter has sigma_out^2 = sigma^2 sum h_k^2 over its impulse response.
+    dtn_filter1_state_t lp;
+    const dtn_filter1_params_t fp = {p.dt, p.yaw_rate_cutoff};
+    REQUIRE(dtn_lowpass1_init(&lp, &fp) == DTN_OK);
+    double h2 = 0.0;
+    for (int k = 0; k < 2000; ++k) {
+        const double h = dtn_filter1_step(&lp, k == 0 ? 1.0 : 0.0);
+        h2 += h * h;
+    }
+    const double predicted = p.k_d * sigma_r * std::sqrt(h2);
+    // ~2e5 samples with a correlation time of 1/omega_c = 2 s (20 samples):
+    // about 1e4 independent ones, sigma estimate within ~1 %; 5 % is 5 sigma.
+    CHECK(measured == Approx(predicted).epsilon(0.05));
+    CHECK(measured < 0.2 * kDeg);  // the header's 0.1 deg, against 0.63 deg unfiltered
 }

@@ -31,7 +31,7 @@ TEST_CASE("omega_e,f converges to the true omega_e with the filter time constant
   CHECK(we - x[S::OmegaEFiltered] == Approx(0.05 * std::exp(-5.0)).epsilon(1e-9));
 }
 
-TEST_CASE("omega_e,f lags a speed change; the wave phase follows the true omega_e",
+TEST_CASE("omega_e,f lags a speed change and the wave phase follows the true omega_e",
           "[encounter]") {
   const ReducedShip ship(mathieu_params(), head_seas());
   auto x = ship.initial_state(7.44, 0.0, 0.0);

@@ -53,7 +53,7 @@ TEST_CASE("kinematics: snapshot fields", "[kinematics]") {
   CHECK(ship.kinematics(x, 0.0).cog == Approx(0.2).margin(1e-12));
 }
 
-TEST_CASE("wrap_pi maps to (-pi, pi]", "[kinematics]") {
+TEST_CASE("wrap_pi maps to -pi < a <= pi", "[kinematics]") {
   CHECK(wrap_pi(kPi) == Approx(kPi).epsilon(1e-15));
   CHECK(wrap_pi(-kPi) == Approx(kPi).epsilon(1e-15));
   CHECK(wrap_pi(2.0 * kPi + 0.1) == Approx(0.1).epsilon(1e-12));

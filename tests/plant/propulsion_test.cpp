@@ -60,7 +60,7 @@ TEST_CASE("propulsion: steady shaft speed gives zero surge acceleration", "[surg
   CHECK_THROWS_WITH(ship.initial_state(15.0, 0.0, 0.0), Catch::Contains("speed"));
 }
 
-TEST_CASE("propulsion: shaft set-point clamped to [0, 2.5] rps, first-order lag (7.53)",
+TEST_CASE("propulsion: shaft set-point clamped to 0...2.5 rps, first-order lag (7.53)",
           "[surge]") {
   const ReducedShip ship(ReducedShipParams{}, head_seas());
   auto x = ship.initial_state(7.44, 0.0, 0.0);

@@ -161,7 +161,7 @@ TEST_CASE("sensors: quantisation is exact", "[sensors]") {
   CHECK(quantise(-0.126, 0.01) == Approx(-0.13).epsilon(1e-15));
 }
 
-TEST_CASE("sensors: headings and courses wrapped to (-pi, pi]", "[sensors]") {
+TEST_CASE("sensors: headings and courses wrapped to -pi < a <= pi", "[sensors]") {
   SensorSuite s(SensorSuiteConfig{}, 0.05, 11);
   ShipKinematics k = truth();
   k.heading = kPi - 1e-4;  // noise (0.1 deg = 1.7e-3 rad) pushes half the samples across

@@ -18,6 +18,7 @@
 #define DETUNE_HEADING_CONTROLLER_H
 
 #include "detune/types.h"
+#include "detune/filters.h"
 
 #ifdef __cplusplus
 extern "C" {
@@ -33,12 +34,15 @@ typedef struct {
     dtn_real_t nomoto_t;  /* t_n of (7.6), s, nonzero */
     dtn_real_t nomoto_k;  /* k_n of (7.6), 1/s, nonzero */
     dtn_real_t yaw_rate_max; /* measured yaw rate is clipped to +-yaw_rate_max, rad/s, > 0 */
+    dtn_real_t yaw_rate_cutoff; /* first-order low-pass on the measured yaw rate, rad/s,
+                                   (0, pi/dt); it keeps MRU rate noise (x k_d = 63 s) off the rudder */
 } dtn_heading_controller_params_t;
 
 typedef struct {
     dtn_real_t phi[3][3]; /* exact discretisation of the reference model */
     dtn_real_t gam[3];
     dtn_real_t x[3];      /* [low-pass state, psi_r, psi_r'] */
+    dtn_filter1_state_t yaw_rate_lp; /* low-pass of the measured yaw rate */
     dtn_real_t rudder;    /* last rudder set-point, rad */
     bool saturated;       /* last rudder set-point was at its limit */
     bool primed;          /* false until the first step (or a reset) */
@@ -68,7 +72,11 @@ dtn_status_t dtn_heading_controller_place_poles(dtn_heading_controller_params_t 
  * the design ignores lowers the damping a little;
  * reference model omega_ref = 0.03 rad/s < omega_n (the autopilot can follow
  * it), zeta_ref = 1 (no overshoot); delta_max = 35 deg = 0.6109 rad;
- * yaw_rate_max = 1 rad/s; dt = 0.1 s. */
+ * yaw_rate_max = 1 rad/s; yaw_rate_cutoff = 0.5 rad/s: white yaw-rate noise of
+ * 0.01 deg/s (1 sigma) times k_d = 63 s is 0.63 deg of rudder noise; the
+ * low-pass divides a white sequence's sigma by about sqrt(omega_c dt / 2) = 0.16
+ * (omega_c dt << 1), leaving 0.1 deg, while its lag at the 0.04 rad/s loop
+ * bandwidth is atan(0.04/0.5) = 4.6 deg; dt = 0.1 s. */
 void dtn_heading_controller_default_params(dtn_heading_controller_params_t *params);
 
 /* Rejects (DTN_ERR_RANGE) gains that make (7.44) unstable for the params'

@@ -37,6 +37,7 @@ void dtn_heading_controller_default_params(dtn_heading_controller_params_t *p)
     p->zeta_ref = DTN_R(1.0);
     p->delta_max = DTN_R(0.61086523819801535); /* 35 deg */
     p->yaw_rate_max = DTN_R(1.0);
+    p->yaw_rate_cutoff = DTN_R(0.5);
     p->k_p = DTN_R(0.0);
     p->k_d = DTN_R(0.0);
     (void)dtn_heading_controller_place_poles(p, DTN_R(0.04), DTN_R(0.9));
@@ -113,7 +114,7 @@ dtn_status_t dtn_heading_controller_init(dtn_heading_controller_state_t *state,
         return st;
     }
     const dtn_real_t v[] = {p->k_p, p->k_d, p->omega_ref, p->zeta_ref, p->delta_max,
-                            p->nomoto_t, p->nomoto_k, p->yaw_rate_max};
+                            p->nomoto_t, p->nomoto_k, p->yaw_rate_max, p->yaw_rate_cutoff};
     st = dtn_check_finite(v, (int)(sizeof v / sizeof v[0]));
     if (st != DTN_OK) {
         return st;
@@ -126,6 +127,11 @@ dtn_status_t dtn_heading_controller_init(dtn_heading_controller_state_t *state,
         p->delta_max > DTN_R(1.5707963267948966) || !(p->yaw_rate_max > DTN_R(0.0)) ||
         p->nomoto_t == DTN_R(0.0) || p->nomoto_k == DTN_R(0.0)) {
         return DTN_ERR_RANGE;
+    }
+    const dtn_filter1_params_t rate_filter = {p->dt, p->yaw_rate_cutoff};
+    st = dtn_lowpass1_init(&state->yaw_rate_lp, &rate_filter);
+    if (st != DTN_OK) {
+        return st;
     }
     /* Stability of (7.44): a second-order polynomial is Hurwitz iff its three
      * coefficients are nonzero with one sign; here the sign of t_n. */
@@ -209,7 +215,9 @@ dtn_status_t dtn_heading_controller_step(dtn_heading_controller_state_t *state,
     r = dtn_saturate(r, -p->yaw_rate_max, p->yaw_rate_max);
     if (!state->primed) {
         dtn_heading_controller_reset(state, psi);
+        dtn_filter1_reset(&state->yaw_rate_lp, r);
     }
+    r = dtn_filter1_step(&state->yaw_rate_lp, r);
 
     /* Control law (7.43) on the current reference (psi_r, psi_r'). */
     const dtn_real_t e = dtn_angle_diff(psi, state->x[1]);
