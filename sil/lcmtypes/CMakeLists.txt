@@ -2,10 +2,13 @@
 file(GLOB DETUNE_LCM_TYPES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.lcm)
 set(gen_cpp ${CMAKE_BINARY_DIR}/generated/cpp)
 set(gen_py ${CMAKE_BINARY_DIR}/generated/python)
+set(gen_java ${CMAKE_BINARY_DIR}/generated/java)
 set(cpp_headers)
+set(java_sources)
 foreach(type_file ${DETUNE_LCM_TYPES})
   get_filename_component(type_name ${type_file} NAME_WE)
   list(APPEND cpp_headers ${gen_cpp}/detune/${type_name}.hpp)
+  list(APPEND java_sources ${gen_java}/detune/${type_name}.java)
 endforeach()
 add_custom_command(
   OUTPUT ${cpp_headers} ${gen_py}/detune/__init__.py
@@ -33,13 +36,7 @@ find_package(Java COMPONENTS Development QUIET)
 get_filename_component(lcm_prefix "${lcm_DIR}/../../.." ABSOLUTE)
 set(lcm_jar "${lcm_prefix}/share/java/lcm.jar")
 if(Java_JAVAC_EXECUTABLE AND EXISTS "${lcm_jar}")
-  set(gen_java ${CMAKE_BINARY_DIR}/generated/java)
   set(spy_jar ${CMAKE_BINARY_DIR}/detune_lcmtypes.jar)
-  set(java_sources)
-  foreach(type_file ${DETUNE_LCM_TYPES})
-    get_filename_component(type_name ${type_file} NAME_WE)
-    list(APPEND java_sources ${gen_java}/detune/${type_name}.java)
-  endforeach()
   add_custom_command(
     OUTPUT ${spy_jar}
     COMMAND ${CMAKE_COMMAND} -E rm -rf ${gen_java}

@@ -72,67 +72,53 @@ void BridgeNode::on_run_config(const lcm::ReceiveBuffer* rbuf, const std::string
     announce();  // answer the plant's hello with the configuration we run
 }
 
+// Decode one sensor message; a sample whose sequence number does not increase
+// (duplicate or reordered) or that does not decode exactly is refused and counted.
+template <class Message, class Fill>
+void BridgeNode::take(const lcm::ReceiveBuffer* rbuf, int index, dtn_sample_header_t& header, Fill&& fill) {
+    Message m{};
+    if (!decode_exact(rbuf, m) || m.seq <= last_seq_[index] || m.utime < 0) {
+        ++rejected_;
+        return;
+    }
+    last_seq_[index] = m.seq;
+    latest_utime_ = std::max(latest_utime_, m.utime);
+    stamp(header, m.utime);
+    fill(m);
+}
+
 void BridgeNode::on_sensor(const lcm::ReceiveBuffer* rbuf, const std::string& channel) {
-    // Decode into the firmware's sample structs. Sequence numbers must increase;
-    // a duplicate or reordered sample is dropped and counted.
-    auto accept = [&](SensorIndex i, int64_t seq, int64_t utime) {
-        if (seq <= last_seq_[i] || utime < 0) {
-            ++rejected_;
-            return false;
-        }
-        last_seq_[i] = seq;
-        latest_utime_ = std::max(latest_utime_, utime);
-        return true;
-    };
-    bool ok = true;
     if (channel == channel::kMru) {
-        detune::mru_t m{};
-        if ((ok = decode_exact(rbuf, m)) && accept(kMruIdx, m.seq, m.utime)) {
+        take<detune::mru_t>(rbuf, kMruIdx, inputs_.mru.h, [&](const detune::mru_t& m) {
             auto& s = inputs_.mru;
-            stamp(s.h, m.utime);
             s.roll = m.roll;
             s.pitch = m.pitch;
             s.heave = m.heave;
             s.roll_rate = m.roll_rate;
             s.pitch_rate = m.pitch_rate;
             s.yaw_rate = m.yaw_rate;
-        }
+        });
     } else if (channel == channel::kGyro) {
-        detune::gyro_t m{};
-        if ((ok = decode_exact(rbuf, m)) && accept(kGyroIdx, m.seq, m.utime)) {
-            stamp(inputs_.gyro.h, m.utime);
-            inputs_.gyro.heading = m.heading;
-        }
+        take<detune::gyro_t>(rbuf, kGyroIdx, inputs_.gyro.h,
+                             [&](const detune::gyro_t& m) { inputs_.gyro.heading = m.heading; });
     } else if (channel == channel::kSpeedLog) {
-        detune::speedlog_t m{};
-        if ((ok = decode_exact(rbuf, m)) && accept(kSpeedIdx, m.seq, m.utime)) {
-            stamp(inputs_.speedlog.h, m.utime);
-            inputs_.speedlog.speed = m.speed;
-        }
+        take<detune::speedlog_t>(rbuf, kSpeedIdx, inputs_.speedlog.h,
+                                 [&](const detune::speedlog_t& m) { inputs_.speedlog.speed = m.speed; });
     } else if (channel == channel::kGnss) {
-        detune::gnss_t m{};
-        if ((ok = decode_exact(rbuf, m)) && accept(kGnssIdx, m.seq, m.utime)) {
+        take<detune::gnss_t>(rbuf, kGnssIdx, inputs_.gnss.h, [&](const detune::gnss_t& m) {
             auto& s = inputs_.gnss;
-            stamp(s.h, m.utime);
             s.north = m.north;
             s.east = m.east;
             s.sog = m.sog;
             s.cog = m.cog;
-        }
+        });
     } else if (channel == channel::kShaft) {
-        detune::shaft_t m{};
-        if ((ok = decode_exact(rbuf, m)) && accept(kShaftIdx, m.seq, m.utime)) {
-            stamp(inputs_.shaft.h, m.utime);
-            inputs_.shaft.shaft_speed = m.shaft_speed;
-        }
+        take<detune::shaft_t>(rbuf, kShaftIdx, inputs_.shaft.h,
+                              [&](const detune::shaft_t& m) { inputs_.shaft.shaft_speed = m.shaft_speed; });
     } else if (channel == channel::kRudder) {
-        detune::rudder_t m{};
-        if ((ok = decode_exact(rbuf, m)) && accept(kRudderIdx, m.seq, m.utime)) {
-            stamp(inputs_.rudder.h, m.utime);
-            inputs_.rudder.angle = m.angle;
-        }
+        take<detune::rudder_t>(rbuf, kRudderIdx, inputs_.rudder.h,
+                               [&](const detune::rudder_t& m) { inputs_.rudder.angle = m.angle; });
     }
-    if (!ok) ++rejected_;
 }
 
 void BridgeNode::on_tick(const lcm::ReceiveBuffer* rbuf, const std::string&) {

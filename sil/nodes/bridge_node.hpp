@@ -43,6 +43,8 @@ public:
 private:
     void cycle(int64_t utime, int64_t step);
     void on_sensor(const lcm::ReceiveBuffer* rbuf, const std::string& channel);
+    template <class Message, class Fill>
+    void take(const lcm::ReceiveBuffer* rbuf, int index, dtn_sample_header_t& header, Fill&& fill);
     void on_tick(const lcm::ReceiveBuffer* rbuf, const std::string& channel);
     void on_run_config(const lcm::ReceiveBuffer* rbuf, const std::string& channel);
     void announce();
