@@ -6,7 +6,7 @@ JOBS ?= $(shell nproc)
 VENV := .venv
 LCM_DIR = $(shell $(VENV)/bin/python -c 'import lcm, os; print(os.path.join(os.path.dirname(os.path.dirname(lcm.__file__)), "lib", "lcm", "cmake"))')
 
-.PHONY: all setup build test demo clean
+.PHONY: all setup build test demo golden clean
 
 all: build
 
@@ -28,6 +28,10 @@ demo: build
 	$(BUILD)/bin/detune sim sil/scenarios/default.toml --set bridge.detuning=none --out out/demo/uncontrolled
 	$(VENV)/bin/python tools/plot_run.py out/demo/run.lcmlog --out out/demo --build $(BUILD) \
 	    --compare out/demo/uncontrolled/run.lcmlog
+
+# Regenerate the golden log after a deliberate change of bridge behaviour (commit it with the change).
+golden: build
+	$(BUILD)/bin/detune sim tests/data/golden.toml --log tests/data/golden.lcmlog --summary $(BUILD)/golden-summary.json
 
 clean:
 	rm -rf $(BUILD) out

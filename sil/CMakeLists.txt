@@ -20,7 +20,8 @@ add_library(detune_sil STATIC
   nodes/plant_node.cpp
   nodes/bridge_params.cpp
   nodes/bridge_node.cpp
-  nodes/runner.cpp)
+  nodes/runner.cpp
+  nodes/replay.cpp)
 target_include_directories(detune_sil PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(detune_sil PUBLIC detune_lcmtypes detune_plant detune_firmware tomlplusplus::tomlplusplus lcm)
 target_compile_options(detune_sil PRIVATE ${DETUNE_CXX_WARNINGS})

@@ -4,6 +4,7 @@
 #include "nodes/bridge_node.hpp"
 #include "nodes/bus.hpp"
 #include "nodes/plant_node.hpp"
+#include "nodes/replay.hpp"
 #include "nodes/runner.hpp"
 #include "nodes/transport.hpp"
 #include "scenario/scenario.hpp"
@@ -147,6 +148,23 @@ int cmd_bridge(const RunOptions& o) {
     return scenario.string("run.mode") == "realtime" ? bridge.run_realtime() : bridge.run_lockstep();
 }
 
+int cmd_replay(const detune::sil::ReplayOptions& o) {
+    const auto r = detune::sil::replay(o);
+    std::cout << "detune replay: " << o.log_path << ": " << r.input_events << " bridge inputs, " << r.replayed_outputs
+              << " outputs replayed (" << r.recorded_outputs << " recorded)";
+    if (!o.out_path.empty()) std::cout << ", written to " << o.out_path;
+    std::cout << "\n";
+    if (!o.compare) return 0;
+    if (r.identical) {
+        std::cout << "  identical: " << r.compared << " BRIDGE_STATUS/BRIDGE_CMD messages equal bit for bit";
+        if (r.unmatched_replayed) std::cout << " (+" << r.unmatched_replayed << " replayed after the recording ended)";
+        std::cout << "\n";
+        return 0;
+    }
+    std::cout << "  DIVERGED: " << r.first_divergence << "\n";
+    return 4;
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -165,12 +183,25 @@ int main(int argc, char** argv) {
     auto* scenario_cmd = app.add_subcommand("scenario", "print the effective scenario (defaults and overrides applied)");
     add_scenario_options(scenario_cmd, show);
     app.add_subcommand("keys", "print every scenario key as a Markdown table");
+    detune::sil::ReplayOptions replay;
+    std::string replay_config;
+    auto* replay_cmd = app.add_subcommand(
+        "replay", "re-run the bridge on a recorded log; --compare checks every command and status bit for bit");
+    replay_cmd->add_option("LOG", replay.log_path, "recorded LCM event log")->required()->check(CLI::ExistingFile);
+    replay_cmd->add_option("--config", replay_config, "run this scenario instead of the recorded one (what-if)");
+    replay_cmd->add_option("--set", replay.overrides, "override a key of the recorded (or given) scenario");
+    replay_cmd->add_flag("--compare", replay.compare, "compare with the recorded outputs; exit 4 on any difference");
+    replay_cmd->add_option("--out", replay.out_path, "write the recorded inputs and the replayed outputs to this log");
 
     CLI11_PARSE(app, argc, argv);
     try {
         if (*sim_cmd) return cmd_sim(sim);
         if (*plant_cmd) return cmd_plant(plant);
         if (*bridge_cmd) return cmd_bridge(bridge);
+        if (*replay_cmd) {
+            if (!replay_config.empty()) replay.config_path = replay_config;
+            return cmd_replay(replay);
+        }
         if (*scenario_cmd) {
             std::cout << Scenario::load(show.scenario_path, show.overrides).effective_toml();
             return 0;

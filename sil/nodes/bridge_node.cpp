@@ -20,7 +20,7 @@ using Clock = std::chrono::steady_clock;
 
 double wall_seconds() { return std::chrono::duration<double>(Clock::now().time_since_epoch()).count(); }
 
-enum SensorIndex { kMruIdx, kGyroIdx, kSpeedIdx, kGnssIdx, kShaftIdx, kRudderIdx };
+enum InputIndex { kMruIdx, kGyroIdx, kSpeedIdx, kGnssIdx, kShaftIdx, kRudderIdx, kTickIdx };
 
 void stamp(dtn_sample_header_t& h, int64_t utime) {
     h.utime_us = utime;
@@ -130,6 +130,7 @@ void BridgeNode::on_tick(const lcm::ReceiveBuffer* rbuf, const std::string&) {
     plant_seen_ = true;
     last_activity_ = wall_seconds();
     latest_utime_ = std::max(latest_utime_, m.utime);
+    last_seq_[kTickIdx] = std::max(last_seq_[kTickIdx], m.seq);
     if (!realtime_ && (m.bridge_cycle || m.last)) cycle(m.utime, m.step);
     if (m.last) finished_ = true;
 }
@@ -161,6 +162,7 @@ void BridgeNode::cycle(int64_t utime, int64_t step) {
     s.heading_setpoint = status.heading_setpoint;
     s.thrust_demand = status.thrust_demand;
     s.activation_time = status.activation_time;
+    for (int i = 0; i < 7; ++i) s.consumed_seq[i] = last_seq_[i];
     s.rejected_messages = rejected_;
     bus_.publish(channel::kStatus, s);
 

@@ -36,6 +36,9 @@ public:
     int run_lockstep();
     int run_realtime();
 
+    // One bridge cycle now, stamped utime and answering `step` (replay of real-time logs).
+    void cycle_now(int64_t utime, int64_t step) { cycle(utime, step); }
+
     bool finished() const { return finished_; }
     int64_t cycles() const { return cycles_; }
     int64_t rejected_messages() const { return rejected_; }
@@ -58,7 +61,7 @@ private:
     int32_t source_id_;
     bool realtime_;
     int64_t seq_command_ = 0, seq_status_ = 0;
-    int64_t last_seq_[6] = {-1, -1, -1, -1, -1, -1};
+    int64_t last_seq_[7] = {-1, -1, -1, -1, -1, -1, -1};  // per input channel, see status_t.consumed_seq
     int64_t latest_utime_ = 0;
     int64_t cycles_ = 0;
     int64_t rejected_ = 0;

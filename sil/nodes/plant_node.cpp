@@ -123,6 +123,8 @@ void PlantNode::on_status(const lcm::ReceiveBuffer* rbuf, const std::string& cha
         return;
     }
     bus_.record(channel, m.utime, rbuf);
+    if (last_status_seq_ >= 0 && m.seq > last_status_seq_ + 1) summary_.lost_messages += m.seq - last_status_seq_ - 1;
+    last_status_seq_ = std::max(last_status_seq_, m.seq);
     if (m.mode == 1) accumulator_.on_activation(static_cast<double>(m.utime) * 1e-6);
 }
 
@@ -139,6 +141,7 @@ void PlantNode::on_command(const lcm::ReceiveBuffer* rbuf, const std::string& ch
         ++summary_.rejected_messages;
         return;
     }
+    if (last_command_seq_ >= 0 && m.seq > last_command_seq_ + 1) summary_.lost_messages += m.seq - last_command_seq_ - 1;
     last_command_seq_ = m.seq;
     applied_.shaft_speed_setpoint = m.shaft_speed_setpoint;
     applied_.rudder_angle_setpoint = m.rudder_angle_setpoint;
@@ -242,6 +245,10 @@ void PlantNode::run() {
             const double speed = scenario_.real("run.speed_factor");
             const auto due = wall_start + std::chrono::duration<double>(static_cast<double>(step) * dt_ / speed);
             current_step_ = step;
+            // Take everything waiting even when behind schedule: a socket left
+            // unread overflows and UDP drops what the log should have.
+            while (bus_.lcm().handleTimeout(0) > 0) {
+            }
             while (Clock::now() < due) {
                 const auto left = std::chrono::duration_cast<std::chrono::milliseconds>(due - Clock::now()).count();
                 bus_.lcm().handleTimeout(static_cast<int>(std::max<int64_t>(1, std::min<int64_t>(left, 20))));

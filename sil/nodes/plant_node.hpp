@@ -58,6 +58,7 @@ private:
     int64_t current_step_ = -1;
     bool command_for_step_ = false;
     int64_t last_command_seq_ = -1;
+    int64_t last_status_seq_ = -1;
     bool bridge_config_seen_ = false;
     uint64_t bridge_hash_ = 0;
     int64_t seq_truth_ = 0, seq_tick_ = 0;

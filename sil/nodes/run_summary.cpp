@@ -74,6 +74,7 @@ std::string RunSummary::to_json() const {
       << "  \"steps\": " << steps << ",\n"
       << "  \"missed_commands\": " << missed_commands << ",\n"
       << "  \"rejected_messages\": " << rejected_messages << ",\n"
+      << "  \"lost_messages\": " << lost_messages << ",\n"
       << "  \"messages_logged\": " << messages_logged << ",\n"
       << "  \"wall_time_s\": " << number(wall_time_s) << ",\n"
       << "  \"log_file\": " << quoted(log_file) << "\n"

@@ -20,6 +20,7 @@ struct RunSummary {
     int64_t steps = 0;
     int64_t missed_commands = 0;
     int64_t rejected_messages = 0;
+    int64_t lost_messages = 0;  // bridge status/commands never received (sequence gaps)
     int64_t messages_logged = 0;
     double wall_time_s = 0;
     std::string log_file;

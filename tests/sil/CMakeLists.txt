@@ -17,3 +17,8 @@ set_tests_properties("sil: two processes over udpm give byte-identical logs" PRO
 add_test(NAME "docs: README scenario keys are the schema"
   COMMAND bash -c "diff <(\"$<TARGET_FILE:detune>\" keys) <(sed -n '/scenario-keys:begin/,/scenario-keys:end/p' README.md | sed '1d;$d')"
   WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
+
+# The golden log replays bit for bit through today's bridge.
+add_test(NAME "sil: golden log replays bit for bit"
+  COMMAND bash -c "\"$<TARGET_FILE:detune>\" replay tests/data/golden.lcmlog --compare || { echo 'The bridge no longer reproduces tests/data/golden.lcmlog. If the change of behaviour is deliberate, regenerate it with `make golden` and commit it with the change.'; exit 1; }"
+  WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})

@@ -1,0 +1,249 @@
+#include "nodes/replay.hpp"
+
+#include "log/event_log.hpp"
+#include "nodes/bridge_node.hpp"
+#include "nodes/bus.hpp"
+#include "nodes/channels.hpp"
+#include "nodes/transport.hpp"
+#include "scenario/scenario.hpp"
+
+#include <detune/command_t.hpp>
+#include <detune/run_config_t.hpp>
+#include <detune/status_t.hpp>
+
+#include <cstring>
+#include <deque>
+#include <functional>
+#include <iomanip>
+#include <memory>
+#include <sstream>
+#include <stdexcept>
+
+namespace detune::sil {
+namespace {
+
+struct Message {
+    std::string channel;
+    int64_t utime = 0;
+    std::vector<uint8_t> bytes;
+};
+
+bool is_bridge_output(const std::string& c) { return c == channel::kStatus || c == channel::kCommand; }
+
+// Index of a bridge input channel in status_t.consumed_seq, or -1.
+int input_index(const std::string& c) {
+    static const char* const inputs[7] = {channel::kMru,   channel::kGyro,   channel::kSpeedLog, channel::kGnss,
+                                          channel::kShaft, channel::kRudder, channel::kTick};
+    for (int i = 0; i < 7; ++i)
+        if (c == inputs[i]) return i;
+    return -1;
+}
+
+// Every input type starts with int64 utime and int64 seq after the 8-byte fingerprint (big-endian).
+int64_t int64_at(const std::vector<uint8_t>& bytes, size_t offset) {
+    int64_t v = 0;
+    for (size_t i = 0; i < 8 && offset + i < bytes.size(); ++i) v = static_cast<int64_t>((static_cast<uint64_t>(v) << 8) | bytes[offset + i]);
+    return v;
+}
+
+// One printable field of a message, for the first-divergence report.
+template <class M>
+struct Field {
+    const char* name;
+    std::function<std::string(const M&)> get;
+};
+
+template <class T>
+std::string exact(T v) {
+    std::ostringstream s;
+    s << std::setprecision(17) << v;
+    return s.str();
+}
+
+#define DETUNE_FIELD(M, f) Field<M>{#f, [](const M& m) { return exact(m.f); }}
+
+const std::vector<Field<detune::status_t>>& status_fields() {
+    using S = detune::status_t;
+    static const std::vector<Field<S>> f{
+        DETUNE_FIELD(S, utime),           DETUNE_FIELD(S, seq),
+        DETUNE_FIELD(S, step),            DETUNE_FIELD(S, source_id),
+        Field<S>{"mode", [](const S& m) { return exact(int(m.mode)); }},
+        DETUNE_FIELD(S, alarms),          DETUNE_FIELD(S, firmware_status),
+        DETUNE_FIELD(S, roll_amplitude),  DETUNE_FIELD(S, omega_e_estimate),
+        DETUNE_FIELD(S, omega_e_desired), DETUNE_FIELD(S, omega_0),
+        DETUNE_FIELD(S, freq_ratio_estimate), DETUNE_FIELD(S, speed_setpoint),
+        DETUNE_FIELD(S, heading_setpoint), DETUNE_FIELD(S, thrust_demand),
+        DETUNE_FIELD(S, activation_time), DETUNE_FIELD(S, rejected_messages)};
+    return f;
+}
+
+const std::vector<Field<detune::command_t>>& command_fields() {
+    using C = detune::command_t;
+    static const std::vector<Field<C>> f{
+        DETUNE_FIELD(C, utime), DETUNE_FIELD(C, seq), DETUNE_FIELD(C, step), DETUNE_FIELD(C, source_id),
+        Field<C>{"mode", [](const C& m) { return exact(int(m.mode)); }},
+        DETUNE_FIELD(C, shaft_speed_setpoint), DETUNE_FIELD(C, rudder_angle_setpoint)};
+    return f;
+}
+
+#undef DETUNE_FIELD
+
+template <class M>
+std::string field_difference(const Message& recorded, const Message& replayed, const std::vector<Field<M>>& fields) {
+    M a{}, b{};
+    const int na = static_cast<int>(recorded.bytes.size()), nb = static_cast<int>(replayed.bytes.size());
+    if (a.decode(recorded.bytes.data(), 0, na) != na) return "the recorded message does not decode";
+    if (b.decode(replayed.bytes.data(), 0, nb) != nb) return "the replayed message does not decode";
+    for (const auto& f : fields) {
+        const std::string x = f.get(a), y = f.get(b);
+        if (x != y) return std::string("field ") + f.name + ": recorded " + x + ", replayed " + y;
+    }
+    return "same fields, different bytes";
+}
+
+std::string describe_divergence(const Message& recorded, const Message& replayed, int64_t index) {
+    std::ostringstream s;
+    s << "first divergence at t = " << std::fixed << std::setprecision(3) << recorded.utime * 1e-6 << " s, output #"
+      << index << " ";
+    if (recorded.channel != replayed.channel) {
+        s << "channel: recorded " << recorded.channel << ", replayed " << replayed.channel;
+    } else if (recorded.channel == channel::kStatus) {
+        s << recorded.channel << ": " << field_difference(recorded, replayed, status_fields());
+    } else {
+        s << recorded.channel << ": " << field_difference(recorded, replayed, command_fields());
+    }
+    return s.str();
+}
+
+// The text of the bridge's RUN_CONFIG in the log.
+std::string recorded_bridge_config(const std::string& path) {
+    lcm::LogFile log(path, "r");
+    if (!log.good()) throw std::runtime_error(path + ": cannot open the log");
+    while (const lcm::LogEvent* e = log.readNextEvent()) {
+        if (e->channel != channel::kRunConfig) continue;
+        detune::run_config_t m{};
+        if (m.decode(e->data, 0, e->datalen) != e->datalen) continue;
+        if (m.source_id != kPlantSourceId) return std::string(reinterpret_cast<const char*>(m.text), m.text_length);
+    }
+    throw std::runtime_error(path + ": the log has no RUN_CONFIG from a bridge (is it a Detune run log?)");
+}
+
+// Captures what the replayed bridge publishes.
+struct Capture {
+    std::deque<Message> outputs;
+    void on(const lcm::ReceiveBuffer* rbuf, const std::string& channel) {
+        Message m;
+        m.channel = channel;
+        const auto* p = static_cast<const uint8_t*>(rbuf->data);
+        m.bytes.assign(p, p + rbuf->data_size);
+        m.utime = int64_at(m.bytes, 8);
+        outputs.push_back(std::move(m));
+    }
+};
+
+}  // namespace
+
+ReplayResult replay(const ReplayOptions& o) {
+    const std::string recorded_text = recorded_bridge_config(o.log_path);
+    const bool what_if = o.config_path.has_value() || !o.overrides.empty();
+    const Scenario scenario = o.config_path ? Scenario::load(*o.config_path, o.overrides)
+                                            : Scenario::parse(recorded_text, o.log_path + " (RUN_CONFIG)", o.overrides);
+    if (!what_if && scenario.effective_toml() != recorded_text)
+        throw std::runtime_error(o.log_path +
+                                 ": the recorded configuration no longer parses to itself (the scenario schema has "
+                                 "changed since it was recorded); replay it with the Detune that recorded it");
+
+    auto lcm = open_lcm("memq://");
+    std::unique_ptr<EventLog> out;
+    if (!o.out_path.empty()) out = std::make_unique<EventLog>(o.out_path);
+    Bus bus(*lcm, nullptr);
+    Capture capture;
+    lcm->subscribe(channel::kStatus, &Capture::on, &capture);
+    lcm->subscribe(channel::kCommand, &Capture::on, &capture);
+    BridgeNode bridge(scenario, bus);
+    const bool realtime = scenario.string("run.mode") == "realtime";
+
+    ReplayResult result;
+    std::deque<Message> recorded;
+    auto drain = [&] {
+        while (lcm->handleTimeout(0) > 0) {
+        }
+    };
+    std::deque<Message> pending;  // replayed, waiting for their recorded counterpart
+    auto settle = [&] {
+        for (auto& mine : capture.outputs) {
+            if (out) out->write(mine.channel, mine.utime, mine.bytes.data(), static_cast<int32_t>(mine.bytes.size()));
+            ++result.replayed_outputs;
+            if (o.compare) pending.push_back(std::move(mine));
+        }
+        capture.outputs.clear();
+        // Pair recorded and replayed outputs in order.
+        while (!pending.empty() && !recorded.empty()) {
+            if (result.identical && recorded.front().bytes != pending.front().bytes) {
+                result.identical = false;
+                result.first_divergence = describe_divergence(recorded.front(), pending.front(), result.compared);
+            }
+            ++result.compared;
+            recorded.pop_front();
+            pending.pop_front();
+        }
+    };
+
+    auto feed = [&](const Message& m) {
+        lcm->publish(m.channel, m.bytes.data(), static_cast<unsigned>(m.bytes.size()));
+        ++result.input_events;
+        drain();
+    };
+    // Real time: inputs reach the bridge asynchronously, so the log order is not
+    // what a cycle saw; each recorded status says which inputs it had taken.
+    std::deque<Message> waiting;
+
+    lcm::LogFile log(o.log_path, "r");
+    if (!log.good()) throw std::runtime_error(o.log_path + ": cannot open the log");
+    while (const lcm::LogEvent* e = log.readNextEvent()) {
+        const auto* bytes = static_cast<const uint8_t*>(e->data);
+        Message m{e->channel, e->timestamp, {bytes, bytes + e->datalen}};
+        if (is_bridge_output(e->channel)) {
+            ++result.recorded_outputs;
+            detune::status_t s{};
+            if (realtime && e->channel == channel::kStatus && s.decode(e->data, 0, e->datalen) == e->datalen) {
+                for (auto it = waiting.begin(); it != waiting.end();) {
+                    const bool readable = it->bytes.size() >= 24;
+                    if (!readable || int64_at(it->bytes, 16) <= s.consumed_seq[input_index(it->channel)]) {
+                        feed(*it);
+                        it = waiting.erase(it);
+                    } else {
+                        ++it;
+                    }
+                }
+                bridge.cycle_now(s.utime, s.step);
+                drain();
+            }
+            if (o.compare) recorded.push_back(std::move(m));
+        } else {
+            if (out) out->write(e->channel, e->timestamp, e->data, e->datalen);
+            if (input_index(e->channel) >= 0) {
+                if (realtime) waiting.push_back(std::move(m));
+                else feed(m);
+            }
+        }
+        settle();
+    }
+    settle();
+    // Replayed outputs past the end of the recording (a real-time plant stops
+    // listening before the bridge's last answer) are reported, not a divergence;
+    // a recorded output the replay did not produce is one.
+    result.unmatched_replayed = static_cast<int64_t>(pending.size());
+    if (o.compare && result.identical && !recorded.empty()) {
+        result.identical = false;
+        std::ostringstream s;
+        s << "the replay produced " << result.replayed_outputs << " outputs, the recording has "
+          << result.recorded_outputs << ": " << recorded.size() << " recorded outputs from t = " << std::fixed
+          << std::setprecision(3) << recorded.front().utime * 1e-6 << " s on have no replayed counterpart";
+        result.first_divergence = s.str();
+    }
+    if (out) out->flush();
+    return result;
+}
+
+}  // namespace detune::sil

@@ -1,0 +1,37 @@
+// `detune replay`: re-run the bridge on a recorded log. The bridge node reads
+// nothing but LCM messages, and the plant logs every message the bridge reads
+// (its RUN_CONFIG included), so feeding the recorded inputs, in the recorded
+// order, to a fresh BridgeNode over an in-process memq LCM reproduces every
+// cycle. With --compare each replayed BRIDGE_STATUS and BRIDGE_CMD must equal
+// the recorded one byte for byte (ArduPilot's check_replay rule).
+#pragma once
+
+#include <cstdint>
+#include <optional>
+#include <string>
+#include <vector>
+
+namespace detune::sil {
+
+struct ReplayOptions {
+    std::string log_path;
+    std::optional<std::string> config_path;  // what-if: run this scenario instead of the recorded one
+    std::vector<std::string> overrides;      // --set on top of the recorded (or given) scenario
+    bool compare = false;
+    std::string out_path;  // write recorded inputs + replayed outputs here (empty: none)
+};
+
+struct ReplayResult {
+    int64_t input_events = 0;      // messages fed to the bridge
+    int64_t replayed_outputs = 0;  // BRIDGE_STATUS + BRIDGE_CMD produced
+    int64_t recorded_outputs = 0;
+    int64_t compared = 0;          // pairs compared
+    int64_t unmatched_replayed = 0; // replayed outputs after the recording ended
+    bool identical = true;
+    std::string first_divergence;  // empty if identical
+};
+
+// Throws std::runtime_error (unreadable log, no bridge RUN_CONFIG) or ScenarioError.
+ReplayResult replay(const ReplayOptions& options);
+
+}  // namespace detune::sil

@@ -1,0 +1,70 @@
+// `detune replay`: the bridge re-run from a log reproduces every recorded
+// status and command bit for bit; a what-if configuration is reported at its
+// first differing field.
+#include "nodes/replay.hpp"
+#include "nodes/runner.hpp"
+#include "scenario/scenario.hpp"
+
+#include <catch2/catch.hpp>
+
+#include <fstream>
+#include <iterator>
+#include <string>
+
+using namespace detune::sil;
+
+namespace {
+std::string scenario_path(const std::string& name) { return std::string(DETUNE_SCENARIO_DIR) + "/" + name + ".toml"; }
+std::string out_path(const std::string& name) { return std::string(DETUNE_TEST_OUT) + "/replay-" + name + ".lcmlog"; }
+std::string bytes_of(const std::string& path) {
+    std::ifstream in(path, std::ios::binary);
+    return std::string(std::istreambuf_iterator<char>(in), {});
+}
+}  // namespace
+
+TEST_CASE("replay of every shipped scenario's log reproduces it bit for bit") {
+    for (const char* name : {"default", "ch6-s1", "ch6-s2", "ch6-s3"}) {
+        for (const char* detuning : {"ramp", "none"}) {
+            INFO(name << " detuning " << detuning);
+            const std::string log = out_path(std::string(name) + "-" + detuning);
+            const auto summary = run_in_process(
+                Scenario::load(scenario_path(name), {"run.transport=memq", std::string("bridge.detuning=") + detuning}),
+                log);
+            ReplayOptions o;
+            o.log_path = log;
+            o.compare = true;
+            o.out_path = log + ".replayed";
+            const ReplayResult r = replay(o);
+            CHECK(r.identical);
+            CHECK(r.first_divergence.empty());
+            CHECK(r.recorded_outputs == 20002);  // 10001 cycles x (status + command)
+            CHECK(r.compared == r.recorded_outputs);
+            CHECK(r.unmatched_replayed == 0);
+            // The re-written log (recorded inputs + replayed outputs) is the original, byte for byte.
+            CHECK(bytes_of(o.out_path) == bytes_of(log));
+            CHECK(summary.messages_logged > 0);
+        }
+    }
+}
+
+TEST_CASE("a what-if configuration diverges and names the first differing field") {
+    const std::string log = out_path("whatif");
+    run_in_process(Scenario::load(scenario_path("ch6-s3"), {"run.transport=memq", "run.duration=100"}), log);
+    ReplayOptions o;
+    o.log_path = log;
+    o.compare = true;
+    o.overrides = {"bridge.ramp.rate=-2e-4"};
+    const ReplayResult r = replay(o);
+    CHECK_FALSE(r.identical);
+    // The first cycle after t1 = 55 s asks for a different omega_e: at 55.1 s (the ramp's first step).
+    CHECK(r.first_divergence.find("t = 55.100 s") != std::string::npos);
+    CHECK(r.first_divergence.find("field omega_e_desired") != std::string::npos);
+}
+
+TEST_CASE("replay refuses a log without a bridge configuration") {
+    const std::string path = out_path("not-a-run");
+    { std::ofstream(path) << "not an LCM log"; }
+    ReplayOptions o;
+    o.log_path = path;
+    CHECK_THROWS_WITH(replay(o), Catch::Contains("no RUN_CONFIG from a bridge"));
+}
