@@ -154,6 +154,7 @@ int cmd_replay(const detune::sil::ReplayOptions& o) {
               << " outputs replayed (" << r.recorded_outputs << " recorded)";
     if (!o.out_path.empty()) std::cout << ", written to " << o.out_path;
     std::cout << "\n";
+    if (!r.note.empty()) std::cout << "  note: " << r.note << "\n";
     if (!o.compare) return 0;
     if (r.identical) {
         std::cout << "  identical: " << r.compared << " BRIDGE_STATUS/BRIDGE_CMD messages equal bit for bit";

@@ -94,6 +94,8 @@ PlantNode::PlantNode(const Scenario& scenario, Bus& bus)
     summary_.roll_law = scenario.string("plant.roll_law");
     summary_.detuning = scenario.string("bridge.detuning");
     summary_.duration_s = scenario.real("run.duration");
+    accumulator_.set_estimator_window(scenario.real("report.mse_start"),
+                                      std::min(scenario.real("report.mse_end"), scenario.real("run.duration")));
 }
 
 PlantNode::~PlantNode() {
@@ -126,6 +128,8 @@ void PlantNode::on_status(const lcm::ReceiveBuffer* rbuf, const std::string& cha
     if (last_status_seq_ >= 0 && m.seq > last_status_seq_ + 1) summary_.lost_messages += m.seq - last_status_seq_ - 1;
     last_status_seq_ = std::max(last_status_seq_, m.seq);
     if (m.mode == 1) accumulator_.on_activation(static_cast<double>(m.utime) * 1e-6);
+    // The status answers the current step (lockstep), whose truth was just published.
+    accumulator_.on_estimate(static_cast<double>(m.utime) * 1e-6, m.omega_e_estimate, last_truth_omega_e_);
 }
 
 void PlantNode::on_command(const lcm::ReceiveBuffer* rbuf, const std::string& channel) {
@@ -198,6 +202,7 @@ void PlantNode::publish_step(int64_t step, bool bridge_cycle, bool last) {
         }
     });
     const PlantTruth t = sim_->truth();
+    last_truth_omega_e_ = t.omega_e;
     detune::truth_t truth{};
     truth.utime = utime;
     truth.seq = seq_truth_++;

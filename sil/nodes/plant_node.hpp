@@ -68,6 +68,7 @@ private:
     RunSummaryAccumulator accumulator_;
     double wall_time_ = 0;
     int64_t consecutive_missed_ = 0;
+    double last_truth_omega_e_ = 0.0;
 };
 
 // Build the RUN_CONFIG message of a scenario (shared by both nodes).

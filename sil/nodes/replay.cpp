@@ -148,10 +148,9 @@ ReplayResult replay(const ReplayOptions& o) {
     const bool what_if = o.config_path.has_value() || !o.overrides.empty();
     const Scenario scenario = o.config_path ? Scenario::load(*o.config_path, o.overrides)
                                             : Scenario::parse(recorded_text, o.log_path + " (RUN_CONFIG)", o.overrides);
+    ReplayResult result;
     if (!what_if && scenario.effective_toml() != recorded_text)
-        throw std::runtime_error(o.log_path +
-                                 ": the recorded configuration no longer parses to itself (the scenario schema has "
-                                 "changed since it was recorded); replay it with the Detune that recorded it");
+        result.note = "the scenario schema has keys the recording did not have; they take their defaults";
 
     auto lcm = open_lcm("memq://");
     std::unique_ptr<EventLog> out;
@@ -163,7 +162,6 @@ ReplayResult replay(const ReplayOptions& o) {
     BridgeNode bridge(scenario, bus);
     const bool realtime = scenario.string("run.mode") == "realtime";
 
-    ReplayResult result;
     std::deque<Message> recorded;
     auto drain = [&] {
         while (lcm->handleTimeout(0) > 0) {

@@ -29,6 +29,7 @@ struct ReplayResult {
     int64_t unmatched_replayed = 0; // replayed outputs after the recording ended
     bool identical = true;
     std::string first_divergence;  // empty if identical
+    std::string note;              // e.g. schema keys added since the recording
 };
 
 // Throws std::runtime_error (unreadable log, no bridge RUN_CONFIG) or ScenarioError.

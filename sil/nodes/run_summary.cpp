@@ -46,7 +46,16 @@ void RunSummaryAccumulator::on_activation(double t) {
     if (!activation_) activation_ = t;
 }
 
+void RunSummaryAccumulator::on_estimate(double t, double estimate, double truth) {
+    if (t < window_[0] - 1e-9 || t > window_[1] + 1e-9) return;
+    sq_error_sum_ += (estimate - truth) * (estimate - truth);
+    ++estimates_;
+}
+
 void RunSummaryAccumulator::finish(RunSummary& out) const {
+    out.estimator_mse = estimates_ ? std::optional<double>(sq_error_sum_ / static_cast<double>(estimates_)) : std::nullopt;
+    out.estimator_mse_window_s[0] = window_[0];
+    out.estimator_mse_window_s[1] = window_[1];
     out.max_abs_roll_deg = max_roll_;
     out.activation_time_s = activation_;
     out.max_abs_roll_deg_after_activation = activation_ ? std::optional<double>(max_after_) : std::nullopt;
@@ -71,6 +80,9 @@ std::string RunSummary::to_json() const {
       << "  \"initial_freq_ratio\": " << number(initial_freq_ratio) << ",\n"
       << "  \"final_freq_ratio\": " << number(final_freq_ratio) << ",\n"
       << "  \"final_speed_mps\": " << number(final_speed_mps) << ",\n"
+      << "  \"estimator_mse\": " << optional_number(estimator_mse) << ",\n"
+      << "  \"estimator_mse_window_s\": [" << number(estimator_mse_window_s[0]) << ", "
+      << number(estimator_mse_window_s[1]) << "],\n"
       << "  \"steps\": " << steps << ",\n"
       << "  \"missed_commands\": " << missed_commands << ",\n"
       << "  \"rejected_messages\": " << rejected_messages << ",\n"

@@ -17,6 +17,10 @@ struct RunSummary {
     double final_roll_amplitude_deg = 0;  // max |roll| over the last 100 s
     double initial_freq_ratio = 0, final_freq_ratio = 0;  // true omega_e / omega_phi
     double final_speed_mps = 0;
+    // Mean squared error of the bridge's omega_e estimate against the true omega_e
+    // over [window start, end] (rad^2/s^2); nullopt if no bridge cycle fell in it.
+    std::optional<double> estimator_mse;
+    double estimator_mse_window_s[2] = {0, 0};
     int64_t steps = 0;
     int64_t missed_commands = 0;
     int64_t rejected_messages = 0;
@@ -35,6 +39,8 @@ public:
         : duration_(duration), final_window_(final_window) {}
     void on_truth(double t, double roll, double freq_ratio, double speed);
     void on_activation(double t);  // first ACTIVE status
+    void set_estimator_window(double start, double end) { window_[0] = start; window_[1] = end; }
+    void on_estimate(double t, double estimate, double truth);
     void finish(RunSummary& out) const;
 
 private:
@@ -43,6 +49,9 @@ private:
     double initial_ratio_ = 0, last_ratio_ = 0, last_speed_ = 0;
     double max_roll_ = 0, max_after_ = 0, max_final_ = 0;
     std::optional<double> activation_;
+    double window_[2] = {0, 0};
+    double sq_error_sum_ = 0;
+    int64_t estimates_ = 0;
 };
 
 }  // namespace detune::sil

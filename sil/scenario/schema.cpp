@@ -40,6 +40,8 @@ std::vector<KeySpec> make_schema() {
         choice("run.transport", "udpm", {"udpm", "memq"},
                "udpm: plant and bridge are two processes; memq: one process (tests, no multicast route)"),
         text("run.lcm_url", "udpm://239.255.76.67:7667?ttl=0", "LCM URL for udpm (ttl=0 keeps traffic on this host)"),
+        real("report.mse_start", 0.0, 0.0, 1e6, "s", "start of the window of summary.json's estimator_mse"),
+        real("report.mse_end", 1e6, 0.0, 1e6, "s", "end of that window (clipped to run.duration)"),
         // plant
         choice("plant.model", "reduced", {"reduced"}, "ship model (6dof comes later)"),
         choice("plant.roll_law", "timevarying", {"gm", "timevarying", "mathieu"},
