@@ -9,13 +9,10 @@
 namespace detune::plant {
 
 ReducedShip::ReducedShip(const ReducedShipParams& params, const RegularWave& wave)
-    : p_(params), wave_(wave) {
+    : p_(params), wave_(wave), propulsion_(p_, p_.water_density) {
   p_.validate();
   wave_.validate();
   surge_mass_ = p_.mass - p_.added_mass_surge;
-  const double d = p_.propeller_diameter;
-  t_nn_ = p_.water_density * d * d * d * d * p_.alpha1;  // (7.52)
-  t_nva_ = p_.water_density * d * d * d * p_.alpha2;     // (7.52)
   roll_mass_gm_ = p_.roll_inertia - p_.added_inertia_roll;
   rho_g_nabla_ = p_.water_density * p_.gravity * p_.displacement;
   const double ratio = amplitude_ratio();
@@ -41,20 +38,13 @@ double ReducedShip::surge_damping_force(double u) const {
 }
 
 double ReducedShip::effective_thrust(double n, double u) const {
-  const double va = (1.0 - p_.wake_fraction) * u;  // advance speed
-  return (1.0 - p_.thrust_deduction) * (t_nn_ * std::abs(n) * n + t_nva_ * std::abs(n) * va);  // (7.51)
+  return propulsion_.effective_thrust(n, u);  // (7.51)
 }
 
 double ReducedShip::steady_shaft_speed(double speed) const {
   detail::require(std::isfinite(speed) && speed >= 0.0, "steady_shaft_speed.speed",
                   "must be finite and >= 0", speed);
-  // (1 - t_p)(T_nn n^2 + T_nva n va) = -damping, n >= 0: a n^2 + b n - c = 0.
-  const double a = t_nn_;
-  const double b = t_nva_ * (1.0 - p_.wake_fraction) * speed;
-  const double c = -surge_damping_force(speed) / (1.0 - p_.thrust_deduction);
-  const double s = std::sqrt(b * b + 4.0 * a * c);
-  // Pick the cancellation-free form of the positive root.
-  return b <= 0.0 ? (s - b) / (2.0 * a) : (2.0 * c) / (b + s);
+  return propulsion_.shaft_speed_for_thrust(-surge_damping_force(speed), speed);
 }
 
 double ReducedShip::encounter_frequency(const State& x) const {
@@ -123,15 +113,9 @@ ReducedShip::State ReducedShip::derivative(const State& x, const Input& in, doub
     dx[RollRate] = (wave_roll_moment(x, t) - p_.d44 * p - spring) / p_.m44;
   }
 
-  // Propeller shaft (7.53), set-point clamped to the shaft limits.
-  const double n_d = std::clamp(in.shaft_speed_setpoint, p_.shaft_speed_min, p_.shaft_speed_max);
-  dx[ShaftSpeed] = (n_d - x[ShaftSpeed]) / p_.shaft_time_constant;
-
-  // Rudder (7.54) with angle (set-point) and rate saturation of the steering gear.
-  const double d_d =
-      std::clamp(in.rudder_angle_setpoint, -p_.rudder_angle_max, p_.rudder_angle_max);
-  dx[Rudder] = std::clamp((d_d - x[Rudder]) / p_.rudder_time_constant, -p_.rudder_rate_max,
-                          p_.rudder_rate_max);
+  // Propeller shaft (7.53) and rudder (7.54) with angle and rate saturation.
+  dx[ShaftSpeed] = propulsion_.shaft_acceleration(x[ShaftSpeed], in.shaft_speed_setpoint);
+  dx[Rudder] = rudder_rate(p_, x[Rudder], in.rudder_angle_setpoint);
 
   // Wave phase seen by the ship: integral of the TRUE omega_e (7.16) (the argument of (4.10)).
   const double we = wave_.encounter_frequency(u, psi);

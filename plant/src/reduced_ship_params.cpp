@@ -29,22 +29,8 @@ void ReducedShipParams::validate() const {
           "ReducedShipParams.min_reynolds_number", "must be finite and > 1000",
           min_reynolds_number);
 
-  require(std::isfinite(thrust_deduction) && thrust_deduction >= 0.0 && thrust_deduction < 1.0,
-          "ReducedShipParams.thrust_deduction", "must be in [0, 1)", thrust_deduction);
-  require(std::isfinite(wake_fraction) && wake_fraction >= 0.0 && wake_fraction < 1.0,
-          "ReducedShipParams.wake_fraction", "must be in [0, 1)", wake_fraction);
-  require_positive("ReducedShipParams.propeller_diameter", propeller_diameter);
-  require_positive("ReducedShipParams.alpha1", alpha1);  // (7.52): T_|n|n > 0
-  require_nonpositive("ReducedShipParams.alpha2", alpha2);  // (7.52): T_|n|va < 0
-  require_positive("ReducedShipParams.shaft_time_constant", shaft_time_constant);
-  require_finite("ReducedShipParams.shaft_speed_min", shaft_speed_min);
-  require(std::isfinite(shaft_speed_max) && shaft_speed_max >= shaft_speed_min,
-          "ReducedShipParams.shaft_speed_max", "must be finite and >= shaft_speed_min",
-          shaft_speed_max);
-
-  require_positive("ReducedShipParams.rudder_time_constant", rudder_time_constant);
-  require_positive("ReducedShipParams.rudder_angle_max", rudder_angle_max);
-  require_positive("ReducedShipParams.rudder_rate_max", rudder_rate_max);
+  validate_propulsion("ReducedShipParams");
+  validate_steering("ReducedShipParams");
 
   require(std::isfinite(nomoto_time_constant) && nomoto_time_constant != 0.0,
           "ReducedShipParams.nomoto_time_constant", "must be finite and nonzero",

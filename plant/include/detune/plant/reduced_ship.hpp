@@ -4,6 +4,7 @@
 // (sway neglected, (7.14)), excited by one regular wave through the encounter frequency (7.16).
 #include <Eigen/Core>
 
+#include "detune/plant/actuators.hpp"
 #include "detune/plant/reduced_ship_params.hpp"
 #include "detune/plant/regular_wave.hpp"
 #include "detune/plant/ship_kinematics.hpp"
@@ -76,7 +77,7 @@ class ReducedShip {
   RegularWave wave_;
   // Derived constants, computed once.
   double surge_mass_;       // m - a11
-  double t_nn_, t_nva_;     // (7.52)
+  Propulsion propulsion_;   // (7.51)-(7.53)
   double roll_mass_gm_;     // Ix - a44
   double rho_g_nabla_;      // rho g nabla
   double k_phi_t_eff_, gm_a_eff_, k_wphi_eff_;  // scaled by zeta0 / reference amplitude

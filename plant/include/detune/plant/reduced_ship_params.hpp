@@ -1,6 +1,7 @@
 #pragma once
 // Parameters of the surge-roll-yaw ship of Section 7.1 with its actuators (7.51)-(7.54).
 // Defaults: the 281 m container ship of Breu (2013), Tables 6.1, 7.1, 9.1 and Section 3.2.1.
+#include "detune/plant/actuators.hpp"
 #include "detune/plant/angle.hpp"
 
 namespace detune::plant {
@@ -14,7 +15,7 @@ enum class RollLaw {
                 // low-pass-filtered omega_e, as the thesis simulates it (Section 4.1)
 };
 
-struct ReducedShipParams {
+struct ReducedShipParams : PropulsionParams, SteeringGearParams {
   // --- environment -------------------------------------------------------------------
   double gravity = 9.81;          // g [m/s^2] (Table 7.1)
   double water_density = 1025.0;  // rho [kg/m^3] (Table 7.1)
@@ -32,20 +33,8 @@ struct ReducedShipParams {
   // floored here. For this hull Rn = 1e6 is |u| = 5.4 mm/s; the force there is ~1e-2 N.
   double min_reynolds_number = 1.0e6;
 
-  // --- propeller (7.51)-(7.53) ------------------------------------------------------------
-  double thrust_deduction = 0.1;      // t_p [-]
-  double wake_fraction = 0.1;         // w_f [-]
-  double propeller_diameter = 8.0;    // D_p [m]
-  double alpha1 = 0.4243;             // T_|n|n = rho D^4 alpha1 (7.52)
-  double alpha2 = -0.9435;            // T_|n|va = rho D^3 alpha2 (7.52)
-  double shaft_time_constant = 20.0;  // T_p,n [s] (7.53)
-  double shaft_speed_min = 0.0;       // set-point clamp [rev/s]
-  double shaft_speed_max = 2.5;       // set-point clamp [rev/s]
-
-  // --- rudder (7.54) -----------------------------------------------------------------------
-  double rudder_time_constant = 5.0;             // t_delta [s]
-  double rudder_angle_max = 35.0 * kDegToRad;    // |delta| limit, set-point clamp [rad]
-  double rudder_rate_max = 2.3 * kDegToRad;      // |delta_dot| limit [rad/s]
+  // --- propeller (7.51)-(7.53) and rudder (7.54): the PropulsionParams and
+  // SteeringGearParams bases (actuators.hpp), shared with the 6-DOF panel ship.
 
   // --- yaw, first-order Nomoto (7.6): t_n r_dot + r = k_n delta --------------------------
   double nomoto_time_constant = -160.15;  // t_n [s] (Table 7.1): negative = course-unstable
