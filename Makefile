@@ -35,3 +35,8 @@ golden: build
 
 clean:
 	rm -rf $(BUILD) out
+
+# Cortex-M7 cross build of the firmware: size, link-map check, worst-case stack of dtn_bridge_step().
+.PHONY: firmware-arm
+firmware-arm: setup
+	bash firmware/arm/build.sh $(BUILD)/firmware-arm

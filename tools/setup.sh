@@ -7,6 +7,9 @@ cd "$top"
 
 debian_packages=(build-essential cmake ninja-build pkg-config libeigen3-dev catch2
   libtomlplusplus-dev libcli11-dev libglib2.0-dev python3-venv iproute2)
+# Embedded-grade checks (issue 7): Cortex-M7 cross build, MISRA C 2012 with
+# cppcheck's addon, libFuzzer targets (clang + its runtime).
+debian_packages+=(gcc-arm-none-eabi libnewlib-arm-none-eabi cppcheck clang libclang-rt-14-dev)
 missing=()
 for p in "${debian_packages[@]}"; do
   dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")

@@ -1,0 +1,79 @@
+# Cortex-M7 build of the bridge firmware: a standalone project, configured with
+# the toolchain file beside it (the host build never sees it):
+#   cmake -S firmware/arm -B build/firmware-arm -G Ninja --toolchain firmware/arm/cortex-m7.cmake
+#   cmake --build build/firmware-arm
+# `make firmware-arm` / tools/firmware_arm.sh do both. It compiles every
+# firmware/src/**/*.c (globbed: new modules are picked up), links a tiny image
+# (linker script stm32h7.ld, entry main.c) with a map, then after the link:
+#   - check_map.py fails if the map names any heap, printf or exception
+#     machinery, or if the image has initialised/zeroed data (there is no
+#     start-up code to set it up);
+#   - stack_report.py prints the worst-case stack of dtn_bridge_step() from
+#     the compiler's -fcallgraph-info=su graphs (.ci, which carry the
+#     -fstack-usage figures), with the library functions it reaches (libm,
+#     libgcc) measured from the linked image's disassembly, into
+#     stack_report.txt, and fails above the stack the linker script reserves.
+# build.sh prints arm-none-eabi-size and the stack report after the build.
+# Generated sources (e.g. a CasADi MPC solver written into the host build
+# tree) are not part of firmware/src and are not compiled here for now.
+cmake_minimum_required(VERSION 3.22)
+project(detune_firmware_arm LANGUAGES C)
+
+if(NOT CMAKE_C_COMPILER_ID STREQUAL "GNU" OR NOT CMAKE_C_COMPILER MATCHES "arm-none-eabi")
+  message(FATAL_ERROR "configure with --toolchain ${CMAKE_CURRENT_SOURCE_DIR}/cortex-m7.cmake")
+endif()
+set(CMAKE_C_STANDARD 11)
+set(CMAKE_C_STANDARD_REQUIRED ON)
+set(CMAKE_C_EXTENSIONS OFF)
+set(CMAKE_BUILD_TYPE MinSizeRel CACHE STRING "" FORCE)
+set(CMAKE_C_FLAGS_MINSIZEREL "-Os")
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+
+# The firmware tree to build (default: the one this directory is in).
+get_filename_component(fw_default ${CMAKE_CURRENT_SOURCE_DIR}/.. ABSOLUTE)
+set(DTN_FIRMWARE_DIR ${fw_default} CACHE PATH "firmware/ tree to compile")
+set(fw ${DTN_FIRMWARE_DIR})
+file(GLOB_RECURSE fw_sources CONFIGURE_DEPENDS ${fw}/src/*.c)
+list(SORT fw_sources)
+
+# Largest stack frame any single function may have; also makes a variable
+# (VLA/alloca) frame an error.
+set(DTN_ARM_MAX_FRAME 1024)
+# Must match __stack_size in stm32h7.ld.
+set(DTN_ARM_STACK_BYTES 16384)
+
+set(warnings
+  -Wall -Wextra -Werror -Wpedantic -Wshadow -Wconversion -Wdouble-promotion
+  -Wstrict-prototypes -Wmissing-prototypes -Wcast-qual -Wundef -Wvla -fno-common
+  -Wstack-usage=${DTN_ARM_MAX_FRAME})
+set(codegen
+  -ffreestanding -fno-exceptions -fno-unwind-tables -fno-asynchronous-unwind-tables
+  -ffunction-sections -fdata-sections -fstack-usage -fcallgraph-info=su)
+
+add_library(detune_firmware_arm STATIC ${fw_sources})
+target_include_directories(detune_firmware_arm PUBLIC ${fw}/include)
+target_compile_options(detune_firmware_arm PRIVATE ${warnings} ${codegen})
+
+set(image detune_firmware_arm.elf)
+set(map ${CMAKE_CURRENT_BINARY_DIR}/detune_firmware_arm.map)
+add_executable(detune_image main.c)
+set_target_properties(detune_image PROPERTIES OUTPUT_NAME ${image} SUFFIX "")
+# The entry holds all bridge memory in its own frame (no .data/.bss): its
+# frame limit is the reserved stack, not the per-function one.
+target_compile_options(detune_image PRIVATE ${warnings} ${codegen} -Wstack-usage=${DTN_ARM_STACK_BYTES})
+target_link_libraries(detune_image PRIVATE detune_firmware_arm m)
+target_link_options(detune_image PRIVATE
+  -nostartfiles -T ${CMAKE_CURRENT_SOURCE_DIR}/stm32h7.ld
+  -Wl,--gc-sections -Wl,-Map=${map} -Wl,--cref -Wl,--no-warn-rwx-segments)
+set_property(TARGET detune_image APPEND PROPERTY LINK_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/stm32h7.ld)
+
+find_package(Python3 COMPONENTS Interpreter REQUIRED)
+add_custom_command(TARGET detune_image POST_BUILD
+  COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/check_map.py
+          --map ${map} --elf $<TARGET_FILE:detune_image> --nm ${CMAKE_NM}
+  COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/stack_report.py
+          --objdump ${CMAKE_OBJDUMP} --elf $<TARGET_FILE:detune_image>
+          --ci-dir ${CMAKE_CURRENT_BINARY_DIR} --root dtn_bridge_step --root Reset_Handler
+          --limit ${DTN_ARM_STACK_BYTES} --quiet --out ${CMAKE_CURRENT_BINARY_DIR}/stack_report.txt
+  COMMENT "Cortex-M7 image: map check, stack report"
+  VERBATIM)
