@@ -17,3 +17,18 @@ target_link_libraries(test_zero_alloc PRIVATE detune_test_main detune_firmware d
 target_compile_options(test_zero_alloc PRIVATE ${DETUNE_CXX_WARNINGS} -fno-builtin)
 target_link_options(test_zero_alloc PRIVATE -Wl,--wrap=malloc,--wrap=calloc,--wrap=realloc,--wrap=free)
 catch_discover_tests(test_zero_alloc)
+
+# Float build drift: the same closed loop with the double and the float
+# firmware in two executables (the two builds share symbol names), compared.
+foreach(prec double float)
+  add_executable(drift_driver_${prec} drift_driver.cpp)
+  target_compile_options(drift_driver_${prec} PRIVATE ${DETUNE_CXX_WARNINGS})
+  target_link_libraries(drift_driver_${prec} PRIVATE detune_plant)
+endforeach()
+target_link_libraries(drift_driver_double PRIVATE detune_firmware)
+target_link_libraries(drift_driver_float PRIVATE detune_firmware_float)
+add_executable(float_drift_check float_drift_check.cpp)
+target_compile_options(float_drift_check PRIVATE ${DETUNE_CXX_WARNINGS})
+add_test(NAME "embedded: float firmware drift from double, Chapter 6 scenarios 1-3"
+         COMMAND float_drift_check $<TARGET_FILE:drift_driver_double> $<TARGET_FILE:drift_driver_float>
+                 ${CMAKE_CURRENT_BINARY_DIR})
