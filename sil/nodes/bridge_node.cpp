@@ -162,6 +162,10 @@ void BridgeNode::cycle(int64_t utime, int64_t step) {
     s.heading_setpoint = status.heading_setpoint;
     s.thrust_demand = status.thrust_demand;
     s.activation_time = status.activation_time;
+    for (int i = 0; i < 6; ++i) {
+        s.input_faults[i] = static_cast<int32_t>(status.input_faults[i]);
+        s.input_fault_count[i] = static_cast<int32_t>(status.input_fault_count[i]);
+    }
     for (int i = 0; i < 7; ++i) s.consumed_seq[i] = last_seq_[i];
     s.rejected_messages = rejected_;
     bus_.publish(channel::kStatus, s);

@@ -60,6 +60,13 @@ std::string exact(T v) {
     return s.str();
 }
 
+template <class T>
+std::string join(const T* v, int n) {
+    std::string s = "[";
+    for (int i = 0; i < n; ++i) s += (i ? ", " : "") + exact(v[i]);
+    return s + "]";
+}
+
 #define DETUNE_FIELD(M, f) Field<M>{#f, [](const M& m) { return exact(m.f); }}
 
 const std::vector<Field<detune::status_t>>& status_fields() {
@@ -73,7 +80,10 @@ const std::vector<Field<detune::status_t>>& status_fields() {
         DETUNE_FIELD(S, omega_e_desired), DETUNE_FIELD(S, omega_0),
         DETUNE_FIELD(S, freq_ratio_estimate), DETUNE_FIELD(S, speed_setpoint),
         DETUNE_FIELD(S, heading_setpoint), DETUNE_FIELD(S, thrust_demand),
-        DETUNE_FIELD(S, activation_time), DETUNE_FIELD(S, rejected_messages)};
+        DETUNE_FIELD(S, activation_time), DETUNE_FIELD(S, rejected_messages),
+        Field<S>{"input_faults", [](const S& m) { return join(m.input_faults, 6); }},
+        Field<S>{"input_fault_count", [](const S& m) { return join(m.input_fault_count, 6); }},
+        Field<S>{"consumed_seq", [](const S& m) { return join(m.consumed_seq, 7); }}};
     return f;
 }
 

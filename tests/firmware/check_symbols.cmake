@@ -14,7 +14,7 @@ endif()
 set(allowed
   sqrt exp sin cos tan atan2 fabs floor fmod log10 sincos
   sqrtf expf sinf cosf tanf atan2f fabsf floorf fmodf log10f sincosf
-  memset memcpy memmove)
+  memset memcpy memmove memcmp)
 
 execute_process(COMMAND ${NM} -P -A ${LIB} OUTPUT_VARIABLE out RESULT_VARIABLE rc
                 ERROR_VARIABLE err)

@@ -30,6 +30,8 @@ dtn_bridge_inputs_t make_inputs(int64_t utime_us, double roll, double yaw_rate, 
     in.mru.yaw_rate = yaw_rate;
     in.gyro.heading = heading;
     in.speedlog.speed = speed;
+    in.gnss.sog = speed; // a consistent GNSS, for the fallbacks
+    in.gnss.cog = heading;
     return in;
 }
 
@@ -38,7 +40,15 @@ struct Bridge {
     dtn_bridge_state_t s;
     dtn_bridge_command_t cmd{};
     dtn_bridge_status_t st{};
-    Bridge() { dtn_bridge_default_params(&p); }
+    Bridge()
+    {
+        dtn_bridge_default_params(&p);
+        // These tests feed noise-free, often constant signals, which a real
+        // sensor never gives: freeze detection is tested on its own below.
+        for (auto &c : p.inputs.channel) {
+            c.freeze_time = 0.0;
+        }
+    }
     dtn_status_t init() { return dtn_bridge_init(&s, &p); }
     dtn_status_t step(const dtn_bridge_inputs_t &in) { return dtn_bridge_step(&s, &p, &in, &cmd, &st); }
 };
@@ -237,17 +247,20 @@ TEST_CASE("bridge: non-finite samples are ignored and flagged with the last valu
     for (int k = 0; k < 10; ++k) {
         REQUIRE(b.step(make_inputs(k * 100000LL, 0.01, 0.001, 0.1, 7.0)) == DTN_OK);
     }
+    // A refused sample is flagged and counted; the channel keeps its last value
+    // until its timeout (speed log 3 s) says it is stale.
     auto in = make_inputs(10 * 100000LL, 0.01, 0.001, 0.1, NAN);
     CHECK(b.step(in) == DTN_ERR_INPUT);
     CHECK((b.st.alarms & DTN_ALARM_INPUT_REJECTED) != 0u);
-    CHECK((b.st.alarms & DTN_ALARM_NO_SPEED) != 0u);
-    CHECK((b.st.alarms & DTN_ALARM_NO_MRU) == 0u);
+    CHECK((b.st.input_faults[DTN_INPUT_SPEEDLOG] & (1u << DTN_FAULT_NOT_FINITE)) != 0u);
+    CHECK(b.st.input_fault_count[DTN_INPUT_SPEEDLOG] == 1u);
+    CHECK((b.st.alarms & (DTN_ALARM_NO_SPEED | DTN_ALARM_NO_MRU)) == 0u);
     CHECK(b.s.speed == 7.0); // held
     in = make_inputs(11 * 100000LL, INFINITY, 0.001, -INFINITY, 7.0);
     CHECK(b.step(in) == DTN_ERR_INPUT);
-    CHECK((b.st.alarms & DTN_ALARM_NO_MRU) != 0u);
-    CHECK((b.st.alarms & DTN_ALARM_NO_HEADING) != 0u);
-    CHECK((b.st.alarms & DTN_ALARM_NO_SPEED) == 0u);
+    CHECK((b.st.input_faults[DTN_INPUT_MRU] & (1u << DTN_FAULT_NOT_FINITE)) != 0u);
+    CHECK((b.st.input_faults[DTN_INPUT_GYRO] & (1u << DTN_FAULT_NOT_FINITE)) != 0u);
+    CHECK((b.st.alarms & (DTN_ALARM_NO_MRU | DTN_ALARM_NO_HEADING | DTN_ALARM_NO_SPEED)) == 0u);
     CHECK(b.s.roll == 0.01);
     CHECK(b.s.heading == 0.1);
     CHECK(all_finite(b.cmd, b.st));
@@ -255,10 +268,12 @@ TEST_CASE("bridge: non-finite samples are ignored and flagged with the last valu
     CHECK(b.step(make_inputs(12 * 100000LL, 0.01, 0.001, 0.1, 7.0)) == DTN_OK);
     CHECK((b.st.alarms & (DTN_ALARM_INPUT_REJECTED | DTN_ALARM_NO_MRU | DTN_ALARM_NO_HEADING |
                           DTN_ALARM_NO_SPEED)) == 0u);
-    // A clock going backwards keeps the previous time.
+    // A clock going backwards keeps the previous time, and samples stamped
+    // before the last accepted ones are refused as time going backwards.
     const double t = b.s.time_s;
-    CHECK(b.step(make_inputs(0, 0.01, 0.001, 0.1, 7.0)) == DTN_OK);
+    CHECK(b.step(make_inputs(0, 0.01, 0.001, 0.1, 7.0)) == DTN_ERR_INPUT);
     CHECK(b.s.time_s == t);
+    CHECK((b.st.input_faults[DTN_INPUT_MRU] & (1u << DTN_FAULT_TIME_BACKWARDS)) != 0u);
 }
 
 TEST_CASE("bridge: NaN Inf and huge inputs never give a non-finite or out-of-limit command")

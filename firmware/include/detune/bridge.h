@@ -14,6 +14,9 @@
 #define DETUNE_BRIDGE_H
 
 #include "detune/types.h"
+#include "detune/samples.h"
+#include "detune/input_monitor.h"
+#include "detune/rate_limiter.h"
 #include "detune/amplitude_detector.h"
 #include "detune/ramp_detuning.h"
 #include "detune/speed_controller.h"
@@ -23,58 +26,6 @@
 #ifdef __cplusplus
 extern "C" {
 #endif
-
-/* ---- sensor samples (what the ship's instruments report) ---------------- */
-
-/* Every sample says when it was taken and whether a new one arrived since the
- * previous bridge cycle. `valid` is false until the first sample arrives. */
-typedef struct {
-    int64_t utime_us;
-    bool valid;
-    bool fresh;
-} dtn_sample_header_t;
-
-typedef struct { /* motion reference unit */
-    dtn_sample_header_t h;
-    dtn_real_t roll, pitch, heave;              /* rad, rad, m (down positive) */
-    dtn_real_t roll_rate, pitch_rate, yaw_rate; /* rad/s (body p, q, r) */
-} dtn_mru_sample_t;
-
-typedef struct { /* gyrocompass */
-    dtn_sample_header_t h;
-    dtn_real_t heading; /* rad, (-pi, pi] */
-} dtn_gyro_sample_t;
-
-typedef struct { /* speed log, speed through water */
-    dtn_sample_header_t h;
-    dtn_real_t speed; /* m/s */
-} dtn_speedlog_sample_t;
-
-typedef struct { /* satellite position, local north/east */
-    dtn_sample_header_t h;
-    dtn_real_t north, east; /* m */
-    dtn_real_t sog, cog;    /* m/s, rad */
-} dtn_gnss_sample_t;
-
-typedef struct { /* shaft tachometer */
-    dtn_sample_header_t h;
-    dtn_real_t shaft_speed; /* rev/s */
-} dtn_shaft_sample_t;
-
-typedef struct { /* rudder angle indicator */
-    dtn_sample_header_t h;
-    dtn_real_t angle; /* rad */
-} dtn_rudder_sample_t;
-
-typedef struct {
-    int64_t utime_us; /* time of this bridge cycle (simulation time in SIL) */
-    dtn_mru_sample_t mru;
-    dtn_gyro_sample_t gyro;
-    dtn_speedlog_sample_t speedlog;
-    dtn_gnss_sample_t gnss;
-    dtn_shaft_sample_t shaft;
-    dtn_rudder_sample_t rudder;
-} dtn_bridge_inputs_t;
 
 /* ---- outputs ------------------------------------------------------------- */
 
@@ -91,7 +42,17 @@ enum {
     DTN_ALARM_NO_HEADING = 1u << 3,      /* no valid gyro sample yet / rejected */
     DTN_ALARM_INPUT_REJECTED = 1u << 4,  /* a sample this cycle was not finite and was ignored */
     DTN_ALARM_SETPOINT_LIMIT = 1u << 5,  /* a set-point is held at its limit */
-    DTN_ALARM_NO_DETUNING_AUTHORITY = 1u << 6 /* heading makes speed ineffective on omega_e */
+    DTN_ALARM_NO_DETUNING_AUTHORITY = 1u << 6, /* heading makes speed ineffective on omega_e */
+    /* Channel faults (stale, frozen, missing; see input_monitor.h). */
+    DTN_ALARM_MRU_FAULT = 1u << 7,      /* detuning held, yaw rate from the gyro */
+    DTN_ALARM_GYRO_FAULT = 1u << 8,     /* heading from GNSS COG if possible */
+    DTN_ALARM_SPEEDLOG_FAULT = 1u << 9, /* speed from GNSS SOG if possible */
+    DTN_ALARM_GNSS_FAULT = 1u << 10,
+    DTN_ALARM_SHAFT_FAULT = 1u << 11,
+    DTN_ALARM_RUDDER_FAULT = 1u << 12,
+    DTN_ALARM_SPEED_FROM_GNSS = 1u << 13,   /* speed controller runs on SOG */
+    DTN_ALARM_HEADING_FROM_GNSS = 1u << 14, /* heading controller runs on COG */
+    DTN_ALARM_DETUNING_HELD = 1u << 15      /* an active detuning law is paused (no roll measurement) */
 };
 
 typedef struct {
@@ -112,6 +73,8 @@ typedef struct {
     dtn_real_t heading_setpoint;    /* psi_d, rad (reference-model output) */
     dtn_real_t thrust_demand;       /* N, effective thrust the speed controller asks for */
     dtn_real_t activation_time;     /* s since the bridge started; negative if not active */
+    uint32_t input_faults[DTN_INPUT_COUNT]; /* current fault bits per channel (dtn_fault_kind_t) */
+    uint32_t input_fault_count[DTN_INPUT_COUNT]; /* fault onsets so far per channel */
 } dtn_bridge_status_t;
 
 /* ---- params and state ---------------------------------------------------- */
@@ -138,6 +101,9 @@ typedef struct {
     dtn_ramp_params_t ramp;
     dtn_speed_controller_params_t speed;
     dtn_heading_controller_params_t heading;
+    dtn_input_monitor_params_t inputs;
+    dtn_real_t rudder_rate_max;    /* rate limit of the rudder set-point, rad/s (no jumps) */
+    dtn_real_t gnss_heading_min_sog; /* COG replaces a lost heading only above this SOG, m/s */
 } dtn_bridge_params_t;
 
 typedef struct {
@@ -162,6 +128,12 @@ typedef struct {
     bool have_speed;                /* a finite speed has been accepted */
     dtn_real_t nominal_shaft_speed; /* steady-state n at the nominal speed, rev/s */
     dtn_real_t nominal_thrust;      /* the effective thrust that holds the nominal speed, N */
+    dtn_input_monitor_state_t monitor;
+    dtn_rate_limiter_state_t rudder_limiter;
+    int64_t last_heading_utime;     /* of the heading used for the gyro yaw-rate fallback */
+    dtn_real_t last_heading_sample; /* rad */
+    bool have_heading_sample;
+    dtn_real_t last_thrust;         /* thrust demand of the last cycle, N */
 } dtn_bridge_state_t;
 
 /* Defaults: the Table 7.1 ship, head seas, Chapter 6 ramp, 10 Hz.

@@ -29,6 +29,11 @@ void dtn_bridge_default_params(dtn_bridge_params_t *p)
     dtn_ramp_default_params(&p->ramp);
     dtn_speed_controller_default_params(&p->speed);
     dtn_heading_controller_default_params(&p->heading);
+    dtn_input_monitor_default_params(&p->inputs);
+    /* The steering gear's own limit (2.3 deg/s, Section 7.5.3's rudder): a
+     * set-point faster than the gear only stores a jump in it. */
+    p->rudder_rate_max = DTN_R(2.3) * DTN_R(0.017453292519943295);
+    p->gnss_heading_min_sog = DTN_R(1.0);
     dtn_bridge_set_dt(p, DTN_R(0.1));
 }
 
@@ -128,6 +133,18 @@ dtn_status_t dtn_bridge_init(dtn_bridge_state_t *state, const dtn_bridge_params_
         st = dtn_heading_controller_init(&state->heading_ctl, &params->heading);
     }
     if (st == DTN_OK) {
+        st = dtn_input_monitor_init(&state->monitor, &params->inputs);
+    }
+    if (st == DTN_OK) {
+        if (!DTN_ISFINITE(params->rudder_rate_max) || !(params->rudder_rate_max > DTN_R(0.0)) ||
+            !DTN_ISFINITE(params->gnss_heading_min_sog) || params->gnss_heading_min_sog < DTN_R(0.0)) {
+            st = DTN_ERR_RANGE;
+        } else {
+            const dtn_rate_limiter_params_t rl = {params->dt, params->rudder_rate_max};
+            st = dtn_rate_limiter_init(&state->rudder_limiter, &rl);
+        }
+    }
+    if (st == DTN_OK) {
         st = check_composition(params);
     }
     if (st != DTN_OK) {
@@ -144,6 +161,8 @@ dtn_status_t dtn_bridge_init(dtn_bridge_state_t *state, const dtn_bridge_params_
     state->last_command.shaft_speed_setpoint = state->nominal_shaft_speed;
     state->last_command.rudder_angle_setpoint = DTN_R(0.0);
     state->last_command.mode = DTN_MODE_MONITOR;
+    dtn_rate_limiter_reset(&state->rudder_limiter, DTN_R(0.0));
+    state->last_thrust = state->nominal_thrust;
     return DTN_OK;
 }
 
@@ -168,17 +187,6 @@ static dtn_real_t bridge_time(dtn_bridge_state_t *s, int64_t utime_us)
     return s->time_s;
 }
 
-/* Accept a value if finite; returns false (and leaves *held) if it is not. */
-static bool accept(dtn_real_t value, dtn_real_t *held, bool *have)
-{
-    if (!DTN_ISFINITE(value)) {
-        return false;
-    }
-    *held = value;
-    *have = true;
-    return true;
-}
-
 dtn_status_t dtn_bridge_step(dtn_bridge_state_t *state, const dtn_bridge_params_t *params,
                              const dtn_bridge_inputs_t *inputs, dtn_bridge_command_t *command,
                              dtn_bridge_status_t *status)
@@ -191,57 +199,87 @@ dtn_status_t dtn_bridge_step(dtn_bridge_state_t *state, const dtn_bridge_params_
 
     /* ---- validate ------------------------------------------------------ */
     const dtn_real_t t = bridge_time(state, inputs->utime_us);
-    bool mru_bad = false;
-    bool gyro_bad = false;
-    bool speed_bad = false;
-    if (inputs->mru.h.valid) {
-        dtn_real_t roll = state->roll;
-        if (accept(inputs->mru.roll, &roll, &state->have_roll)) {
-            state->roll = dtn_saturate(roll, -params->amplitude.input_max, params->amplitude.input_max);
-        } else {
-            mru_bad = true;
-        }
-        dtn_real_t r = state->yaw_rate;
-        if (accept(inputs->mru.yaw_rate, &r, &state->have_yaw_rate)) {
-            state->yaw_rate =
-                dtn_saturate(r, -params->heading.yaw_rate_max, params->heading.yaw_rate_max);
-        } else {
-            mru_bad = true;
-        }
-    }
-    if (inputs->gyro.h.valid) {
-        dtn_real_t psi = state->heading;
-        if (accept(inputs->gyro.heading, &psi, &state->have_heading)) {
-            state->heading = dtn_wrap_pi(psi);
-        } else {
-            gyro_bad = true;
-        }
-    }
-    if (inputs->speedlog.h.valid) {
-        dtn_real_t u = state->speed;
-        if (accept(inputs->speedlog.speed, &u, &state->have_speed)) {
-            state->speed = dtn_saturate(u, -params->speed.u_abs_max, params->speed.u_abs_max);
-        } else {
-            speed_bad = true;
-        }
-    }
-    rejected = mru_bad || gyro_bad || speed_bad;
+    dtn_input_monitor_output_t mon;
+    rejected = dtn_input_monitor_step(&state->monitor, &params->inputs, inputs->utime_us, inputs, &mon) ==
+               DTN_ERR_INPUT;
     if (rejected) {
         alarms |= DTN_ALARM_INPUT_REJECTED;
     }
-    if (mru_bad || !state->have_roll || !state->have_yaw_rate) {
+    static const uint32_t channel_alarm[DTN_INPUT_COUNT] = {
+        DTN_ALARM_MRU_FAULT,  DTN_ALARM_GYRO_FAULT,  DTN_ALARM_SPEEDLOG_FAULT,
+        DTN_ALARM_GNSS_FAULT, DTN_ALARM_SHAFT_FAULT, DTN_ALARM_RUDDER_FAULT};
+    for (int ch = 0; ch < DTN_INPUT_COUNT; ++ch) {
+        /* Missing before the channel's first timeout is start-up, not a fault. */
+        if (!mon.healthy[ch] && mon.faults[ch] != 0u) {
+            alarms |= channel_alarm[ch];
+        }
+    }
+    const bool mru_ok = mon.healthy[DTN_INPUT_MRU];
+    const bool gyro_ok = mon.healthy[DTN_INPUT_GYRO];
+    const bool speedlog_ok = mon.healthy[DTN_INPUT_SPEEDLOG];
+    const bool gnss_ok = mon.healthy[DTN_INPUT_GNSS];
+
+    if (mon.usable[DTN_INPUT_MRU]) {
+        state->roll = dtn_saturate(inputs->mru.roll, -params->amplitude.input_max, params->amplitude.input_max);
+        state->yaw_rate = dtn_saturate(inputs->mru.yaw_rate, -params->heading.yaw_rate_max,
+                                       params->heading.yaw_rate_max);
+        state->have_roll = true;
+        state->have_yaw_rate = true;
+    }
+    /* Heading: gyro, else GNSS course over ground when the ship makes way. */
+    bool heading_ok = gyro_ok;
+    if (mon.usable[DTN_INPUT_GYRO]) {
+        state->heading = dtn_wrap_pi(inputs->gyro.heading);
+        state->have_heading = true;
+    } else if (!gyro_ok && gnss_ok && inputs->gnss.sog > params->gnss_heading_min_sog) {
+        heading_ok = true;
+        alarms |= DTN_ALARM_HEADING_FROM_GNSS;
+        if (mon.usable[DTN_INPUT_GNSS]) {
+            state->heading = dtn_wrap_pi(inputs->gnss.cog);
+            state->have_heading = true;
+        }
+    }
+    /* Yaw rate without the MRU: differentiate the heading samples (the heading
+     * controller low-passes its yaw-rate input). */
+    const bool heading_sample = mon.usable[DTN_INPUT_GYRO] || (heading_ok && mon.usable[DTN_INPUT_GNSS]);
+    const int64_t heading_utime = mon.usable[DTN_INPUT_GYRO] ? inputs->gyro.h.utime_us : inputs->gnss.h.utime_us;
+    if (!mru_ok && heading_sample && state->have_heading_sample && heading_utime > state->last_heading_utime) {
+        const dtn_real_t dts = (dtn_real_t)(heading_utime - state->last_heading_utime) / DTN_R(1.0e6);
+        state->yaw_rate = dtn_saturate(dtn_angle_diff(state->heading, state->last_heading_sample) / dts,
+                                       -params->heading.yaw_rate_max, params->heading.yaw_rate_max);
+    }
+    if (heading_sample) {
+        state->last_heading_sample = state->heading;
+        state->last_heading_utime = heading_utime;
+        state->have_heading_sample = true;
+    }
+    const bool yaw_rate_ok = mru_ok || (heading_ok && state->have_heading_sample);
+    /* Speed: speed log, else GNSS speed over ground (no current assumed). */
+    bool speed_ok = speedlog_ok;
+    if (mon.usable[DTN_INPUT_SPEEDLOG]) {
+        state->speed = dtn_saturate(inputs->speedlog.speed, -params->speed.u_abs_max, params->speed.u_abs_max);
+        state->have_speed = true;
+    } else if (!speedlog_ok && gnss_ok) {
+        speed_ok = true;
+        alarms |= DTN_ALARM_SPEED_FROM_GNSS;
+        if (mon.usable[DTN_INPUT_GNSS]) {
+            state->speed = dtn_saturate(inputs->gnss.sog, -params->speed.u_abs_max, params->speed.u_abs_max);
+            state->have_speed = true;
+        }
+    }
+    if (!mru_ok || !state->have_roll) {
         alarms |= DTN_ALARM_NO_MRU;
     }
-    if (gyro_bad || !state->have_heading) {
+    if (!heading_ok || !state->have_heading) {
         alarms |= DTN_ALARM_NO_HEADING;
     }
-    if (speed_bad || !state->have_speed) {
+    if (!speed_ok || !state->have_speed) {
         alarms |= DTN_ALARM_NO_SPEED;
     }
 
     /* ---- observe ------------------------------------------------------- */
     dtn_real_t amplitude = state->amplitude.amplitude;
-    if (state->have_roll) {
+    if (mon.usable[DTN_INPUT_MRU]) { /* only fresh roll: a held value would fake a steady heel */
         amplitude = dtn_amplitude_detector_step(&state->amplitude, &params->amplitude, state->roll, NULL);
     }
     const dtn_sea_t sea = sea_of(params);
@@ -252,8 +290,9 @@ dtn_status_t dtn_bridge_step(dtn_bridge_state_t *state, const dtn_bridge_params_
 
     /* ---- supervise ----------------------------------------------------- */
     dtn_supervisor_output_t sup;
+    /* Without a healthy MRU the roll is unknown: no activation on it. */
     (void)dtn_supervisor_step(&state->supervisor, &params->supervisor,
-                              params->detuning != DTN_DETUNING_NONE, t, amplitude, &sup);
+                              params->detuning != DTN_DETUNING_NONE && mru_ok, t, amplitude, &sup);
     if (sup.parametric_roll_alarm) {
         alarms |= DTN_ALARM_PARAMETRIC_ROLL;
     }
@@ -263,7 +302,14 @@ dtn_status_t dtn_bridge_step(dtn_bridge_state_t *state, const dtn_bridge_params_
     const dtn_real_t psi_d = params->nominal_heading; /* the ramp does not turn */
     dtn_real_t u_d = params->nominal_speed;
     dtn_real_t omega_e_d = dtn_encounter_frequency(&sea, u_d, psi_d);
-    if (params->detuning == DTN_DETUNING_RAMP) {
+    if (sup.active && !mru_ok) {
+        /* Lost MRU: stop detuning where it is (speed and heading set-points held,
+         * the law paused) until the roll is measured again; then it resumes from
+         * the same point, so nothing jumps. */
+        alarms |= DTN_ALARM_DETUNING_HELD;
+        u_d = state->speed_ctl.u_d_limiter.y;
+        omega_e_d = state->ramp.omega_e_d;
+    } else if (params->detuning == DTN_DETUNING_RAMP) {
         /* omega_e,0 is taken from the current (rate-limited) speed set-point. */
         const dtn_real_t u_ref = sup.active ? state->speed_ctl.u_d_limiter.y : params->nominal_speed;
         dtn_ramp_output_t ramp;
@@ -282,10 +328,11 @@ dtn_status_t dtn_bridge_step(dtn_bridge_state_t *state, const dtn_bridge_params_
     }
 
     /* ---- speed control ------------------------------------------------- */
-    dtn_real_t shaft = state->nominal_shaft_speed;
-    dtn_real_t thrust = state->nominal_thrust;
-    dtn_real_t speed_sp = params->nominal_speed;
-    if (state->have_speed) {
+    /* Without any speed measurement the shaft set-point is held (open loop). */
+    dtn_real_t shaft = state->last_command.shaft_speed_setpoint;
+    dtn_real_t thrust = state->last_thrust;
+    dtn_real_t speed_sp = state->speed_ctl.u_d_limiter.primed ? state->speed_ctl.u_d_limiter.y : params->nominal_speed;
+    if (speed_ok && state->have_speed) {
         dtn_speed_controller_output_t so;
         if (dtn_speed_controller_step(&state->speed_ctl, &params->speed, u_d, state->speed, &so) ==
             DTN_OK) {
@@ -299,9 +346,10 @@ dtn_status_t dtn_bridge_step(dtn_bridge_state_t *state, const dtn_bridge_params_
     }
 
     /* ---- heading control ----------------------------------------------- */
+    /* Without heading or yaw rate: rudder to midships (through the rate limit). */
     dtn_real_t rudder = DTN_R(0.0);
     dtn_real_t psi_sp = dtn_wrap_pi(psi_d);
-    if (state->have_heading && state->have_yaw_rate) {
+    if (heading_ok && yaw_rate_ok && state->have_heading && state->have_yaw_rate) {
         dtn_heading_controller_output_t ho;
         if (dtn_heading_controller_step(&state->heading_ctl, &params->heading, psi_d, state->heading,
                                         state->yaw_rate, &ho) == DTN_OK) {
@@ -320,6 +368,9 @@ dtn_status_t dtn_bridge_step(dtn_bridge_state_t *state, const dtn_bridge_params_
     if (!DTN_ISFINITE(rudder)) {
         rudder = state->last_command.rudder_angle_setpoint;
     }
+    /* No rudder set-point jump, whatever the cause (an input returning, a fallback). */
+    rudder = dtn_rate_limiter_step(&state->rudder_limiter, rudder);
+    state->last_thrust = thrust;
 
     command->shaft_speed_setpoint = shaft;
     command->rudder_angle_setpoint = rudder;
@@ -338,5 +389,13 @@ dtn_status_t dtn_bridge_step(dtn_bridge_state_t *state, const dtn_bridge_params_
     status->heading_setpoint = psi_sp;
     status->thrust_demand = thrust;
     status->activation_time = sup.activation_time;
+    for (int ch = 0; ch < DTN_INPUT_COUNT; ++ch) {
+        status->input_faults[ch] = mon.faults[ch];
+        uint32_t n = 0u;
+        for (int k = 0; k < DTN_FAULT_KINDS; ++k) {
+            n += state->monitor.channel[ch].counts[k];
+        }
+        status->input_fault_count[ch] = n;
+    }
     return rejected ? DTN_ERR_INPUT : DTN_OK;
 }

@@ -1,0 +1,224 @@
+// Bridge reactions to faulty inputs (the firmware rows of the fault table in
+// docs/faults.md): detection by the input monitor, the degraded source used,
+// and no set-point jump when an input fails or returns.
+#include <catch2/catch.hpp>
+
+#include <cmath>
+#include <cstring>
+#include <random>
+
+#include "detune/bridge.h"
+#include "fw_test_util.hpp"
+
+using fwtest::kDeg;
+
+namespace {
+
+// A ship at 7.44 m/s, heading 0, rolling 4 deg at 0.317 rad/s; every sensor
+// with a little noise (as real ones have: the freeze check relies on it).
+struct Sea {
+    std::mt19937_64 gen{11};
+    std::normal_distribution<double> n{0.0, 1.0};
+    double roll_amplitude = 4.0 * kDeg;
+    dtn_bridge_inputs_t at(int64_t k)
+    {
+        const double t = 0.1 * static_cast<double>(k);
+        dtn_bridge_inputs_t in;
+        std::memset(&in, 0, sizeof in);
+        in.utime_us = k * 100000LL;
+        for (dtn_sample_header_t *h : {&in.mru.h, &in.gyro.h, &in.speedlog.h, &in.gnss.h, &in.shaft.h, &in.rudder.h}) {
+            h->utime_us = in.utime_us;
+            h->valid = true;
+            h->fresh = true;
+        }
+        in.mru.roll = roll_amplitude * std::sin(0.317 * t) + 0.02 * kDeg * n(gen);
+        in.mru.roll_rate = 0.01 * kDeg * n(gen);
+        in.mru.yaw_rate = 0.01 * kDeg * n(gen);
+        in.gyro.heading = 0.1 * kDeg * n(gen);
+        in.speedlog.speed = 7.44 + 0.05 * n(gen);
+        in.gnss.north = 7.44 * t + 1.5 * n(gen);
+        in.gnss.sog = 7.44 + 0.05 * n(gen);
+        in.gnss.cog = 0.3 * kDeg * n(gen);
+        in.shaft.shaft_speed = 2.03 + 0.005 * n(gen);
+        return in;
+    }
+};
+
+struct Bridge {
+    dtn_bridge_params_t p;
+    dtn_bridge_state_t s;
+    dtn_bridge_command_t cmd{}, prev{};
+    dtn_bridge_status_t st{};
+    double max_rudder_step = 0.0, max_shaft_step = 0.0;
+    Bridge() { dtn_bridge_default_params(&p); }
+    void step(const dtn_bridge_inputs_t &in)
+    {
+        prev = cmd;
+        (void)dtn_bridge_step(&s, &p, &in, &cmd, &st);
+        REQUIRE(std::isfinite(cmd.shaft_speed_setpoint));
+        REQUIRE(std::isfinite(cmd.rudder_angle_setpoint));
+        if (s.cycles > 1) {
+            max_rudder_step = std::max(max_rudder_step, std::fabs(cmd.rudder_angle_setpoint - prev.rudder_angle_setpoint));
+            max_shaft_step = std::max(max_shaft_step, std::fabs(cmd.shaft_speed_setpoint - prev.shaft_speed_setpoint));
+        }
+    }
+    bool alarm(uint32_t a) const { return (st.alarms & a) != 0u; }
+    bool fault(dtn_input_channel_t c, dtn_fault_kind_t k) const { return (st.input_faults[c] & (1u << k)) != 0u; }
+    // Never a jump: every set-point within its rate limit, fault or not.
+    void check_no_jumps() const
+    {
+        CHECK(max_rudder_step <= p.rudder_rate_max * p.dt * (1.0 + 1e-9));
+        CHECK(max_shaft_step <= p.speed.n_dot_max * p.dt * (1.0 + 1e-9));
+    }
+};
+
+} // namespace
+
+TEST_CASE("bridge faults: a clean noisy run raises no channel alarm")
+{
+    Bridge b;
+    Sea sea;
+    sea.roll_amplitude = 1.0 * kDeg; // below the 3 deg activation level
+    REQUIRE(dtn_bridge_init(&b.s, &b.p) == DTN_OK);
+    for (int64_t k = 0; k < 3000; ++k) {
+        b.step(sea.at(k));
+        REQUIRE((b.st.alarms & ~DTN_ALARM_SETPOINT_LIMIT) == 0u);
+    }
+    for (int c = 0; c < DTN_INPUT_COUNT; ++c) {
+        CHECK(b.st.input_fault_count[c] == 0u);
+    }
+}
+
+TEST_CASE("bridge faults: frozen MRU is detected after its freeze time and holds the detuning")
+{
+    Bridge b;
+    Sea sea;
+    b.p.supervisor.kind = DTN_ACTIVATION_TIME;
+    b.p.supervisor.activate_time = 10.0;
+    REQUIRE(dtn_bridge_init(&b.s, &b.p) == DTN_OK);
+    dtn_bridge_inputs_t frozen{};
+    double detected = -1.0, u_d_at_fault = 0.0;
+    for (int64_t k = 0; k < 1500; ++k) {
+        auto in = sea.at(k);
+        const double t = 0.1 * static_cast<double>(k);
+        if (k == 600) frozen = in;
+        if (t >= 60.0 && t < 90.0) in.mru = frozen.mru, in.mru.h = sea.at(k).mru.h; // same values, fresh stamps
+        b.step(in);
+        if (detected < 0.0 && b.alarm(DTN_ALARM_MRU_FAULT)) {
+            detected = t;
+            u_d_at_fault = b.st.speed_setpoint;
+        }
+        if (t > 63.0 && t < 90.0) {
+            REQUIRE(b.fault(DTN_INPUT_MRU, DTN_FAULT_FROZEN));
+            REQUIRE(b.alarm(DTN_ALARM_DETUNING_HELD));
+            REQUIRE(b.st.speed_setpoint == u_d_at_fault); // held, not ramped further
+        }
+    }
+    // Freeze time 2 s from the first repeated sample at 60 s; the check runs each 0.1 s cycle.
+    CHECK(detected == Approx(62.1).margin(0.1 + 1e-9));
+    CHECK(b.st.input_fault_count[DTN_INPUT_MRU] == 1u);
+    CHECK_FALSE(b.alarm(DTN_ALARM_MRU_FAULT)); // recovered
+    CHECK(b.st.speed_setpoint < u_d_at_fault);  // and the ramp went on
+    b.check_no_jumps();
+}
+
+TEST_CASE("bridge faults: stale MRU after 0.5 s; the yaw rate comes from the gyro")
+{
+    Bridge b;
+    Sea sea;
+    REQUIRE(dtn_bridge_init(&b.s, &b.p) == DTN_OK);
+    double detected = -1.0;
+    for (int64_t k = 0; k < 1200; ++k) {
+        auto in = sea.at(k);
+        const double t = 0.1 * static_cast<double>(k);
+        if (t >= 30.0 && t < 80.0) in.mru.h.fresh = false, in.mru.h.utime_us = 299 * 100000LL; // silent MRU
+        b.step(in);
+        if (detected < 0.0 && b.fault(DTN_INPUT_MRU, DTN_FAULT_STALE)) detected = t;
+        if (t > 31.0 && t < 80.0) {
+            REQUIRE(b.alarm(DTN_ALARM_MRU_FAULT));
+            REQUIRE_FALSE(b.alarm(DTN_ALARM_NO_HEADING)); // still steering on the gyro
+        }
+    }
+    // Last sample at 29.9 s: stale when more than 0.5 s old, i.e. at 30.5 s (+ one cycle).
+    CHECK(detected == Approx(30.5).margin(0.1 + 1e-9));
+    CHECK_FALSE(b.alarm(DTN_ALARM_MRU_FAULT));
+    b.check_no_jumps();
+}
+
+TEST_CASE("bridge faults: lost speed log -> GNSS speed; lost both -> shaft held")
+{
+    Bridge b;
+    Sea sea;
+    REQUIRE(dtn_bridge_init(&b.s, &b.p) == DTN_OK);
+    double detected = -1.0, shaft_held = 0.0;
+    for (int64_t k = 0; k < 2000; ++k) {
+        auto in = sea.at(k);
+        const double t = 0.1 * static_cast<double>(k);
+        if (t >= 20.0 && t < 150.0) in.speedlog.h.fresh = false, in.speedlog.h.utime_us = 199 * 100000LL;
+        if (t >= 60.0 && t < 100.0) in.gnss.h.fresh = false, in.gnss.h.utime_us = 599 * 100000LL;
+        b.step(in);
+        if (detected < 0.0 && b.alarm(DTN_ALARM_SPEEDLOG_FAULT)) detected = t;
+        if (t > 24.0 && t < 60.0) {
+            REQUIRE(b.alarm(DTN_ALARM_SPEED_FROM_GNSS));
+            REQUIRE_FALSE(b.alarm(DTN_ALARM_NO_SPEED));
+            REQUIRE(b.s.speed == in.gnss.sog);
+        }
+        if (t >= 63.2 && t < 100.0) { // GNSS stale too (3 s timeout): no speed at all
+            REQUIRE(b.alarm(DTN_ALARM_NO_SPEED));
+            if (shaft_held == 0.0) shaft_held = b.cmd.shaft_speed_setpoint;
+            REQUIRE(b.cmd.shaft_speed_setpoint == shaft_held);
+        }
+    }
+    CHECK(detected == Approx(22.9).margin(0.1 + 1e-9)); // last sample 19.9 s + 3 s timeout
+    CHECK_FALSE(b.alarm(DTN_ALARM_SPEEDLOG_FAULT | DTN_ALARM_NO_SPEED | DTN_ALARM_SPEED_FROM_GNSS));
+    b.check_no_jumps();
+}
+
+TEST_CASE("bridge faults: lost gyro -> GNSS course; lost both -> rudder to midships at its rate limit")
+{
+    Bridge b;
+    Sea sea;
+    REQUIRE(dtn_bridge_init(&b.s, &b.p) == DTN_OK);
+    for (int64_t k = 0; k < 2000; ++k) {
+        auto in = sea.at(k);
+        const double t = 0.1 * static_cast<double>(k);
+        in.gyro.heading += 5.0 * kDeg; // heading error: the autopilot puts on rudder
+        in.gnss.cog += 5.0 * kDeg;
+        if (t >= 20.0 && t < 150.0) in.gyro.h.fresh = false, in.gyro.h.utime_us = 199 * 100000LL;
+        if (t >= 60.0 && t < 150.0) in.gnss.h.fresh = false, in.gnss.h.utime_us = 599 * 100000LL;
+        b.step(in);
+        if (t > 21.1 && t < 60.0) {
+            REQUIRE(b.alarm(DTN_ALARM_GYRO_FAULT));
+            REQUIRE(b.alarm(DTN_ALARM_HEADING_FROM_GNSS));
+            REQUIRE_FALSE(b.alarm(DTN_ALARM_NO_HEADING));
+        }
+        if (t > 63.1 && t < 150.0) REQUIRE(b.alarm(DTN_ALARM_NO_HEADING));
+        if (t > 100.0 && t < 150.0) REQUIRE(b.cmd.rudder_angle_setpoint == 0.0); // at midships after <= 15 s
+    }
+    b.check_no_jumps();
+}
+
+TEST_CASE("bridge faults: out-of-range and non-finite samples are refused and counted")
+{
+    Bridge b;
+    Sea sea;
+    REQUIRE(dtn_bridge_init(&b.s, &b.p) == DTN_OK);
+    for (int64_t k = 0; k < 100; ++k) {
+        auto in = sea.at(k);
+        if (k == 50) in.mru.roll = 80.0 * kDeg; // beyond +-60 deg: a broken unit, not a ship
+        if (k == 60) in.speedlog.speed = NAN;
+        if (k == 70) in.gnss.sog = -1.0;
+        b.step(in);
+        if (k == 50) {
+            CHECK(b.fault(DTN_INPUT_MRU, DTN_FAULT_RANGE));
+            CHECK(b.alarm(DTN_ALARM_INPUT_REJECTED));
+            CHECK(b.s.roll != 80.0 * kDeg);
+        }
+        if (k == 60) CHECK(b.fault(DTN_INPUT_SPEEDLOG, DTN_FAULT_NOT_FINITE));
+        if (k == 70) CHECK(b.fault(DTN_INPUT_GNSS, DTN_FAULT_RANGE));
+    }
+    CHECK(b.st.input_fault_count[DTN_INPUT_MRU] == 1u);
+    CHECK(b.st.input_fault_count[DTN_INPUT_SPEEDLOG] == 1u);
+    CHECK(b.st.input_fault_count[DTN_INPUT_GNSS] == 1u);
+    CHECK(b.st.alarms == 0u); // one refused sample does not make a channel unhealthy
+}
