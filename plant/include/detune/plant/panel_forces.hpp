@@ -1,0 +1,88 @@
+#pragma once
+// The pressure-induced generalised force k_p (3.14)/(3.25) on a hull mesh in a wave field:
+// per-vertex pressure, waterline clipping of every panel against the instantaneous surface
+// (3.20)-(3.22), integration over the wetted polygons. Nothing is allocated in evaluate().
+//
+// Method (see docs/choices.md "Panel integration"):
+//  - quads are split into two triangles along the shorter diagonal at construction;
+//  - per vertex, once per evaluation: NED position, elevation zeta, immersion h = z + zeta
+//    (> 0 wet) and Psi / rho (3.18) generalised to every wave component (wave_field.hpp);
+//  - a triangle with all three corners wet is integrated with Psi interpolated linearly
+//    between its corners; the hydrostatic part rho g z is linear on a flat panel, so it is
+//    integrated exactly (force = centroid pressure x area, moment through the exact centre of
+//    pressure); the dynamic part converges as O(h^2) with the panel size h. The sums over
+//    fully wet triangles are precomputed per vertex, so the bulk of the hull costs one
+//    multiply-add per vertex and component of k_p;
+//  - a triangle with mixed corners is cut where the linear interpolant of h vanishes
+//    (optionally refined on the true surface), leaving a wet triangle or a wet quad (two
+//    triangles), integrated with the same rule;
+//  - PanelQuadrature::corner_points keeps the thesis' rule instead (corner values, Section
+//    3.2.2), whose moment is not exact for the hydrostatic part.
+#include <Eigen/Core>
+#include <Eigen/Geometry>
+#include <cstdint>
+#include <vector>
+
+#include "detune/plant/mesh.hpp"
+#include "detune/plant/wave_field.hpp"
+
+namespace detune::plant {
+
+using Vector6d = Eigen::Matrix<double, 6, 1>;
+
+enum class PanelQuadrature { linear, corner_points };
+
+struct PanelForceOptions {
+  PanelQuadrature quadrature = PanelQuadrature::linear;
+  // Secant (regula falsi) steps refining each waterline crossing on the true surface; the
+  // pressure at a refined crossing is then evaluated from the field. 0 = linear interpolation of
+  // the corner immersions, as (3.20)-(3.22).
+  int waterline_refinement = 0;
+  double water_density = 1025.0;  // rho [kg/m^3]
+  void validate() const;
+};
+
+class PanelForceModel {
+ public:
+  // Copies what it needs of the mesh and the wave field; sizes every work array.
+  PanelForceModel(const Mesh& mesh, const WaveField& waves, const PanelForceOptions& options = {});
+
+  // k_p = [integral Psi n dA; integral Psi r x n dA] over the wetted hull, n outward, body frame,
+  // moment about the body origin (3.25): the LHS term of (3.9), i.e. MINUS the pressure force.
+  // pn: NED position of the body origin; R: body-to-NED rotation. Not thread-safe (shared work
+  // arrays); the returned reference is valid until the next call.
+  const Vector6d& evaluate(const Eigen::Vector3d& pn, const Eigen::Matrix3d& R, double t) const;
+
+  // Statistics of the last evaluate(): panels (triangles) with a wetted part, of which cut.
+  int wetted_panels() const { return wetted_; }
+  int partial_panels() const { return partial_; }
+  int triangle_count() const { return static_cast<int>(tri_.size()); }
+  int vertex_count() const { return static_cast<int>(xb_.size()); }
+  const WaveField& waves() const { return waves_; }
+  const PanelForceOptions& options() const { return opt_; }
+
+ private:
+  void vertex_pass(const Eigen::Vector3d& pn, const Eigen::Matrix3d& R, double t) const;
+  void clip_partial(int tri, const Eigen::Vector3d& pn, const Eigen::Matrix3d& R, double t,
+                    Vector6d& acc) const;
+  // Crossing of edge (wet i, dry j): body point and Psi/rho there.
+  void crossing(int i, int j, const Eigen::Vector3d& pn, const Eigen::Matrix3d& R, double t,
+                Eigen::Vector3d& x, double& head) const;
+
+  WaveField waves_;
+  PanelForceOptions opt_;
+  double g_;
+  std::vector<std::array<int, 3>> tri_;
+  std::vector<Eigen::Vector3d> tri_area_;  // area vector of each triangle (body frame)
+  // Body-frame vertex coordinates and per-vertex weights of the fully-wet sums (structure of
+  // arrays for the vectorised vertex loop).
+  std::vector<double> xb_, yb_, zb_;
+  std::vector<double> gf_[3], gm_[3];
+  // Work arrays (sized at construction, reused by every evaluate()).
+  mutable std::vector<double> depth_, imm_, head_, pd_;  // NED z, immersion h, Psi/rho, dynamic sum
+  mutable std::vector<int> partial_list_;
+  mutable Vector6d k_ = Vector6d::Zero();
+  mutable int wetted_ = 0, partial_ = 0;
+};
+
+}  // namespace detune::plant

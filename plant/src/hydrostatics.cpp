@@ -1,0 +1,261 @@
+#include "detune/plant/hydrostatics.hpp"
+
+#include <Eigen/LU>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <stdexcept>
+
+#include "detune/plant/angle.hpp"
+#include "detune/plant/panel_forces.hpp"
+#include "require.hpp"
+
+namespace detune::plant {
+
+Eigen::Matrix3d Pose::rotation() const {
+  const double cf = std::cos(roll), sf = std::sin(roll), ct = std::cos(pitch), st = std::sin(pitch);
+  Eigen::Matrix3d R;
+  // (3.1) with psi = 0.
+  R << ct, sf * st, cf * st,
+       0.0, cf, -sf,
+       -st, sf * ct, cf * ct;
+  return R;
+}
+
+namespace {
+
+struct Sums {
+  double v = 0, sx = 0, sy = 0, sz = 0, a = 0, ax = 0, ay = 0, axx = 0, ayy = 0, wet = 0;
+};
+
+// Edge-midpoint rule (exact for quadratics) over the wet triangle p1 p2 p3 (NED, z down).
+void add_wet(const Eigen::Vector3d& p1, const Eigen::Vector3d& p2, const Eigen::Vector3d& p3,
+             Sums& s) {
+  const Eigen::Vector3d n = 0.5 * (p2 - p1).cross(p3 - p1);
+  const Eigen::Vector3d m[3] = {0.5 * (p1 + p2), 0.5 * (p2 + p3), 0.5 * (p3 + p1)};
+  double iz = 0, ixz = 0, iyz = 0, izz = 0, ix = 0, iy = 0, ixx = 0, iyy = 0;
+  for (const auto& q : m) {
+    iz += q.z();
+    ixz += q.x() * q.z();
+    iyz += q.y() * q.z();
+    izz += 0.5 * q.z() * q.z();
+    ix += q.x();
+    iy += q.y();
+    ixx += q.x() * q.x();
+    iyy += q.y() * q.y();
+  }
+  const double w = n.z() / 3.0;
+  s.v += w * iz;    // V = int z n_z dA (the cap at z = 0 adds nothing)
+  s.sx += w * ixz;  // int x dV
+  s.sy += w * iyz;
+  s.sz += w * izz;  // int z dV = int z^2/2 n_z dA
+  s.a += n.z();     // waterplane: int_cap f dA = int_wet f n_z dA for f independent of z
+  s.ax += w * ix;
+  s.ay += w * iy;
+  s.axx += w * ixx;
+  s.ayy += w * iyy;
+  s.wet += n.norm();
+}
+
+}  // namespace
+
+CalmWaterProperties calm_water(const Mesh& mesh, const Pose& pose) {
+  const Eigen::Matrix3d R = pose.rotation();
+  const Eigen::Vector3d pn(0.0, 0.0, pose.heave);
+  std::vector<Eigen::Vector3d> p(mesh.vertices.size());
+  for (std::size_t i = 0; i < p.size(); ++i) p[i] = R * mesh.vertices[i] + pn;
+  Sums s;
+  for (const auto& t : mesh.triangles()) {
+    int v[3] = {t[0], t[1], t[2]};
+    bool w[3] = {p[v[0]].z() > 0.0, p[v[1]].z() > 0.0, p[v[2]].z() > 0.0};
+    const int nw = w[0] + w[1] + w[2];
+    if (nw == 0) continue;
+    if (nw == 3) {
+      add_wet(p[v[0]], p[v[1]], p[v[2]], s);
+      continue;
+    }
+    for (int r = 0; r < 3; ++r) {
+      if (nw == 1 ? w[0] : (w[0] && w[1])) break;
+      std::rotate(v, v + 1, v + 3);
+      std::rotate(w, w + 1, w + 3);
+    }
+    auto cut = [&](int i, int j) {
+      const double s_ = p[i].z() / (p[i].z() - p[j].z());
+      Eigen::Vector3d x = p[i] + s_ * (p[j] - p[i]);
+      x.z() = 0.0;
+      return x;
+    };
+    if (nw == 1) {
+      add_wet(p[v[0]], cut(v[0], v[1]), cut(v[0], v[2]), s);
+    } else {
+      const Eigen::Vector3d a = cut(v[1], v[2]), b = cut(v[0], v[2]);
+      add_wet(p[v[0]], p[v[1]], a, s);
+      add_wet(p[v[0]], a, b, s);
+    }
+  }
+  CalmWaterProperties c;
+  c.volume = s.v;
+  c.wetted_area = s.wet;
+  c.waterplane_area = s.a;
+  if (s.v > 0.0) {
+    c.cob_ned = Eigen::Vector3d(s.sx, s.sy, s.sz) / s.v;
+    c.cob = R.transpose() * (c.cob_ned - pn);
+  }
+  if (s.a > 0.0) {
+    c.centre_of_flotation = Eigen::Vector2d(s.ax, s.ay) / s.a;
+    c.i_t = s.ayy - s.a * c.centre_of_flotation.y() * c.centre_of_flotation.y();
+    c.i_l = s.axx - s.a * c.centre_of_flotation.x() * c.centre_of_flotation.x();
+  }
+  if (s.v > 0.0) {
+    c.bm_t = c.i_t / s.v;
+    c.bm_l = c.i_l / s.v;
+  }
+  return c;
+}
+
+Pose pose_at_draught(const Mesh& mesh, double draught) {
+  detail::require(std::isfinite(draught) && draught >= 0.0, "draught", "must be finite and >= 0",
+                  draught);
+  Pose p;
+  p.heave = draught - mesh.max_corner().z();
+  return p;
+}
+
+namespace {
+
+// Upright, even-keel heave at which the displaced volume is `volume` (bisection: V(heave) is
+// monotone), 200 halvings at most.
+double upright_heave(const Mesh& mesh, double volume) {
+  const double zmin = mesh.min_corner().z(), zmax = mesh.max_corner().z();
+  double lo = -zmax, hi = -zmin;  // keel at the surface .. fully submerged
+  const double vmax = calm_water(mesh, Pose{hi, 0.0, 0.0}).volume;
+  detail::require(volume > 0.0 && volume < vmax, "mass",
+                  "the hull cannot float it (displaced volume must be in (0, closed volume))",
+                  volume);
+  for (int i = 0; i < 200 && hi - lo > 1e-12 * std::max(1.0, zmax - zmin); ++i) {
+    const double mid = 0.5 * (lo + hi);
+    (calm_water(mesh, Pose{mid, 0.0, 0.0}).volume < volume ? lo : hi) = mid;
+  }
+  return 0.5 * (lo + hi);
+}
+
+}  // namespace
+
+Equilibrium solve_equilibrium(const Mesh& mesh, const MassProperties& mp, double rho, double g,
+                              int max_iterations) {
+  detail::require_positive("mass", mp.mass);
+  detail::require(mp.cg.allFinite(), "cg", "must be finite", 0.0);
+  detail::require_positive("water_density", rho);
+  detail::require_positive("gravity", g);
+  PanelForceOptions opt;
+  opt.water_density = rho;
+  const PanelForceModel model(mesh, WaveField::calm(g), opt);
+  // k3, k4, k5 of k = k_p - k_g (3.9), (3.12) over rho g.
+  auto residual = [&](const Eigen::Vector3d& x) -> Eigen::Vector3d {
+    const Pose p{x[0], x[1], x[2]};
+    const Eigen::Matrix3d R = p.rotation();
+    const Vector6d& kp = model.evaluate(Eigen::Vector3d(0.0, 0.0, p.heave), R, 0.0);
+    const Eigen::Vector3d ez = R.transpose().col(2);  // R^T e_z
+    const Eigen::Vector3d f = kp.head<3>() - mp.mass * g * ez;
+    const Eigen::Vector3d m = kp.tail<3>() - mp.mass * g * mp.cg.cross(ez);
+    return Eigen::Vector3d(f.z(), m.x(), m.y()) / (rho * g);
+  };
+  Equilibrium e;
+  Eigen::Vector3d x(upright_heave(mesh, mp.mass / rho), 0.0, 0.0);
+  Eigen::Vector3d r = residual(x);
+  const Eigen::Vector3d h(1e-5, 1e-6, 1e-6);
+  for (int it = 0; it < max_iterations; ++it) {
+    Eigen::Matrix3d J;
+    for (int j = 0; j < 3; ++j) {
+      Eigen::Vector3d xp = x, xm = x;
+      xp[j] += h[j];
+      xm[j] -= h[j];
+      J.col(j) = (residual(xp) - residual(xm)) / (2.0 * h[j]);
+    }
+    Eigen::Vector3d dx = -J.fullPivLu().solve(r);
+    if (!dx.allFinite()) break;
+    dx[0] = std::clamp(dx[0], -1.0, 1.0);
+    dx[1] = std::clamp(dx[1], -0.05, 0.05);
+    dx[2] = std::clamp(dx[2], -0.05, 0.05);
+    x += dx;
+    r = residual(x);
+    e.iterations = it + 1;
+    if (std::abs(dx[0]) < 1e-10 && std::abs(dx[1]) < 1e-12 && std::abs(dx[2]) < 1e-12) {
+      e.converged = true;
+      break;
+    }
+  }
+  e.pose = Pose{x[0], x[1], x[2]};
+  e.residual = r.cwiseAbs().maxCoeff();
+  e.props = calm_water(mesh, e.pose);
+  const Eigen::Matrix3d R = e.pose.rotation();
+  const double zg = (R * mp.cg).z() + e.pose.heave;
+  e.gm_t = zg - e.props.cob_ned.z() + e.props.bm_t;
+  e.gm_l = zg - e.props.cob_ned.z() + e.props.bm_l;
+  return e;
+}
+
+Eigen::Vector3d place_cg(const Mesh& mesh, double mass, double gm_t, double rho) {
+  detail::require_positive("mass", mass);
+  detail::require_finite("gm_t", gm_t);
+  detail::require_positive("water_density", rho);
+  const double heave = upright_heave(mesh, mass / rho);
+  const CalmWaterProperties c = calm_water(mesh, Pose{heave, 0.0, 0.0});
+  const double zg_ned = gm_t + c.cob_ned.z() - c.bm_t;
+  return Eigen::Vector3d(c.cob.x(), c.cob.y(), zg_ned - heave);
+}
+
+HydrostaticReport hydrostatics(const Mesh& mesh, std::optional<double> draught,
+                               std::optional<MassProperties> mass, double rho, double g) {
+  if (!draught && !mass)
+    throw std::invalid_argument("hydrostatics: give a draught or a mass and CG");
+  HydrostaticReport r;
+  CalmWaterProperties c;
+  if (mass) {
+    if (draught) pose_at_draught(mesh, *draught);  // range check only
+    const MassProperties body{mass->mass, mesh.frame.to_body(mass->cg)};
+    const Equilibrium e = solve_equilibrium(mesh, body, rho, g);
+    c = e.props;
+    r.has_mass = true;
+    r.trim_deg = e.pose.pitch / kDegToRad;
+    r.heel_deg = e.pose.roll / kDegToRad;
+    r.gm_t_m = e.gm_t;
+    r.gm_l_m = e.gm_l;
+    r.iterations = e.iterations;
+    r.converged = e.converged;
+    const Eigen::Vector3d lo = mesh.min_corner(), hi = mesh.max_corner();
+    const Eigen::Vector3d keel_mid(0.5 * (lo.x() + hi.x()), 0.0, hi.z());
+    r.draught_m = (e.pose.rotation() * keel_mid).z() + e.pose.heave;
+  } else {
+    c = calm_water(mesh, pose_at_draught(mesh, *draught));
+  }
+  r.volume_m3 = c.volume;
+  r.cob_m = mesh.frame.to_file(c.cob);
+  r.waterplane_area_m2 = c.waterplane_area;
+  r.bm_t_m = c.bm_t;
+  r.bm_l_m = c.bm_l;
+  r.wetted_area_m2 = c.wetted_area;
+  return r;
+}
+
+std::string HydrostaticReport::to_json() const {
+  char b[1024];
+  int n = std::snprintf(b, sizeof b,
+                        "{\"volume_m3\": %.10g, \"cob_m\": [%.10g, %.10g, %.10g], "
+                        "\"waterplane_area_m2\": %.10g, \"bm_t_m\": %.10g, \"bm_l_m\": %.10g, "
+                        "\"wetted_area_m2\": %.10g",
+                        volume_m3, cob_m.x(), cob_m.y(), cob_m.z(), waterplane_area_m2, bm_t_m,
+                        bm_l_m, wetted_area_m2);
+  if (has_mass)
+    n += std::snprintf(b + n, sizeof b - n,
+                       ", \"draught_m\": %.10g, \"trim_deg\": %.10g, \"heel_deg\": %.10g, "
+                       "\"gm_t_m\": %.10g, \"gm_l_m\": %.10g, \"iterations\": %d, "
+                       "\"converged\": %s",
+                       draught_m, trim_deg, heel_deg, gm_t_m, gm_l_m, iterations,
+                       converged ? "true" : "false");
+  std::snprintf(b + n, sizeof b - n, "}");
+  return b;
+}
+
+}  // namespace detune::plant
