@@ -1,0 +1,227 @@
+// L1 adaptive speed (7.56)-(7.64) and heading (7.65)-(7.74) controllers
+// (firmware/src/control/l1_adaptive.c): tracking tests of Figures 7.13 and
+// 7.14 against the 3-DOF ship with actuator dynamics, unknown parameters
+// starting at zero.
+//
+// Frequencies: the thesis writes "0.02 s^-1" and "0.05 s^-1"; read as rad/s.
+// In Hz the 5 deg heading sinusoid at 0.314 rad/s would need a yaw
+// acceleration of 5 deg * 0.314^2 = 8.6e-3 rad/s^2, i.e. 7 rad of rudder for
+// k_n/t_n = 1.24e-3 1/s^2 (stops at 0.61 rad), and the 0.25 m/s speed
+// sinusoid at 0.126 rad/s a thrust swing of 2.6 MN through a 20 s shaft lag:
+// neither is trackable; at rad/s Figure 7.14's rudder (+-35 deg) and Figure
+// 7.13's thrust (0-3 MN) come out as printed.
+#include <catch2/catch.hpp>
+
+#include <algorithm>
+#include <cmath>
+
+#include "detune/l1_adaptive.h"
+#include "ship3dof.hpp"
+
+using ship3::kDeg;
+
+TEST_CASE("L1: projection operator and Lyapunov solution")
+{
+    // Inside the inner set Proj(th, y) = y; in the boundary layer the outward
+    // part is scaled by 1 - f; inward motion is never changed.
+    CHECK(dtn_l1_proj(0.0, 5.0, -1.0, 1.0, 0.1) == 5.0);
+    CHECK(dtn_l1_proj(0.9, 5.0, -1.0, 1.0, 0.1) == 5.0); // f = 0 at h_in = 0.9
+    // th = 0.95: f = (0.9025 - 0.81) / (1 - 0.81) = 0.48684
+    CHECK(dtn_l1_proj(0.95, 5.0, -1.0, 1.0, 0.1) == Approx(5.0 * (1.0 - 0.0925 / 0.19)).epsilon(1e-12));
+    CHECK(dtn_l1_proj(0.95, -5.0, -1.0, 1.0, 0.1) == -5.0);
+    CHECK(dtn_l1_proj(1.0, 5.0, -1.0, 1.0, 0.1) == 0.0); // f = 1 on the bound
+    CHECK(dtn_l1_proj(-1.0, -5.0, -1.0, 1.0, 0.1) == 0.0);
+    // A^T P + P A = -q I for the heading's A_m.
+    double P[2][2];
+    const double a1 = -0.01, a2 = -0.14, q = 1e-3;
+    dtn_l1_lyapunov2(a1, a2, q, P);
+    const double A[2][2] = {{0.0, 1.0}, {a1, a2}};
+    for (int i = 0; i < 2; ++i)
+        for (int j = 0; j < 2; ++j) {
+            double v = 0.0;
+            for (int k = 0; k < 2; ++k) v += A[k][i] * P[k][j] + P[i][k] * A[k][j];
+            CHECK(v == Approx(i == j ? -q : 0.0).margin(1e-15));
+        }
+    CHECK(P[0][0] > 0.0);
+    CHECK(P[0][0] * P[1][1] - P[0][1] * P[1][0] > 0.0); // positive definite
+}
+
+TEST_CASE("L1: init checks")
+{
+    dtn_l1_speed_params_t sp;
+    dtn_l1_speed_default_params(&sp);
+    dtn_l1_speed_state_t ss;
+    REQUIRE(dtn_l1_speed_init(&ss, &sp) == DTN_OK);
+    auto scode = [&](auto mutate) {
+        dtn_l1_speed_params_t q = sp;
+        mutate(q);
+        return dtn_l1_speed_init(&ss, &q);
+    };
+    CHECK(dtn_l1_speed_init(nullptr, &sp) == DTN_ERR_NULL);
+    CHECK(scode([](auto &q) { q.dt = 0.0; }) == DTN_ERR_DT);
+    CHECK(scode([](auto &q) { q.a_m = 0.05; }) == DTN_ERR_RANGE); // not Hurwitz
+    CHECK(scode([](auto &q) { q.gamma = NAN; }) == DTN_ERR_NOT_FINITE);
+    CHECK(scode([](auto &q) { q.theta0 = 1e6; }) == DTN_ERR_RANGE); // outside its bounds
+    CHECK(scode([](auto &q) { q.sigma_min = 1e7; }) == DTN_ERR_ORDER);
+    // k dt too large for the discrete filter loop (pole at -(k + omega_n)).
+    CHECK(scode([](auto &q) { q.k = 30.0; }) == DTN_ERR_TIME_SCALE);
+    // Gamma P so large that the 10 ms substeps cannot integrate the adaptation.
+    CHECK(scode([](auto &q) { q.q = 1e12; }) == DTN_ERR_TIME_SCALE);
+
+    dtn_l1_heading_params_t hp;
+    dtn_l1_heading_default_params(&hp);
+    dtn_l1_heading_state_t hs;
+    REQUIRE(dtn_l1_heading_init(&hs, &hp) == DTN_OK);
+    auto hcode = [&](auto mutate) {
+        dtn_l1_heading_params_t q = hp;
+        mutate(q);
+        return dtn_l1_heading_init(&hs, &q);
+    };
+    CHECK(hcode([](auto &q) { q.a_m2 = 0.1; }) == DTN_ERR_RANGE);
+    CHECK(hcode([](auto &q) { q.omega_min = 1.0; }) == DTN_ERR_ORDER);
+    CHECK(hcode([](auto &q) { q.omega0 = 1.0; }) == DTN_ERR_RANGE);
+    // omega_max k = 0.1 * 2500: the discrete loop at dt = 0.1 s is unstable.
+    CHECK(hcode([](auto &q) { q.omega_max = 0.1; }) == DTN_ERR_TIME_SCALE);
+    // q = 1 (the thesis' "arbitrary" Q = I): adaptation at ~190 rad/s, too fast for 10 ms.
+    CHECK(hcode([](auto &q) { q.q = 1.0; }) == DTN_ERR_TIME_SCALE);
+    CHECK(hcode([](auto &q) { q.q = 1.0; q.substeps = 1000; }) == DTN_OK); // 0.1 ms substeps
+}
+
+TEST_CASE("L1 speed: Figure 7.13 tracking with the surge model and the 20 s shaft lag")
+{
+    ship3::Ship sh;
+    sh.x[0] = 7.0;
+    sh.x[1] = sh.steady_shaft(7.0);
+    sh.x[2] = 0.0; // no roll: surge only
+    dtn_l1_speed_params_t p;
+    dtn_l1_speed_default_params(&p);
+    dtn_l1_speed_state_t s;
+    REQUIRE(dtn_l1_speed_init(&s, &p) == DTN_OK);
+    // No reset: the estimates and the filter start at zero, so the first
+    // demand is tau_m alone (-30 MN) and the ship first slows down, as in the
+    // thesis ("the initial speed decrease is due to the reference offset and
+    // the unknown parameters").
+    const double dt = p.dt;
+    double u_ref = 7.0; // the ideal closed loop (7.56) with theta, sigma cancelled: u' = a_m (u - u_d)
+    double e_ref = 0.0, e_track = 0.0, e_pred = 0.0, e_ref_free = 0.0, n_lo = 1e9, n_hi = -1e9;
+    double theta_err = 0.0;
+    for (int k = 0; k < 10000; ++k) {
+        const double t = k * dt;
+        const double u_d = 7.0 + 0.25 * std::sin(0.02 * t) + std::clamp((t - 472.0) * 0.01, 0.0, 2.0);
+        dtn_l1_speed_output_t o;
+        REQUIRE(dtn_l1_speed_step(&s, &p, u_d, sh.u(), sh.x[1], &o) == DTN_OK);
+        n_lo = std::min(n_lo, o.shaft_speed_setpoint);
+        n_hi = std::max(n_hi, o.shaft_speed_setpoint);
+        if (t > 100.0) {
+            e_track = std::max(e_track, std::fabs(sh.u() - u_d));
+            e_ref = std::max(e_ref, std::fabs(sh.u() - u_ref));
+            e_pred = std::max(e_pred, std::fabs(o.u_hat - sh.u()));
+            if (t < 560.0 || t > 800.0) e_ref_free = std::max(e_ref_free, std::fabs(sh.u() - u_ref));
+        }
+        if (t > 900.0) { // thetah estimates x_|u|u |u| once the shaft works off its stop
+            theta_err = std::max(theta_err, std::fabs(o.theta_hat / (sh.P.xuu(sh.u()) * sh.u()) - 1.0));
+        }
+        u_ref += dt * p.a_m * (u_ref - u_d);
+        for (int i = 0; i < 2; ++i) sh.step(0.5 * dt, o.shaft_speed_setpoint, 0.0);
+    }
+    // Bounds asserted (measured: 0.54, 0.33, 0.11, 0.0007 m/s; see below):
+    //   |u - u_d| <= 0.6 m/s after the first 100 s: the a_m = -0.05 1/s design
+    //     itself lags the 0.01 m/s^2 ramp by 0.01/0.05 = 0.2 m/s, and on the
+    //     ramp (560-800 s) the shaft is at its 2.5 rev/s stop;
+    //   |u - u_ref| <= 0.4 m/s against the ideal reference system, over the
+    //     whole run, and <= 0.15 m/s where the shaft is off its stop;
+    //   |uh - u| <= 0.01 m/s: the predictor error, the quantity L1 bounds by
+    //     O(1/sqrt(Gamma)).
+    CHECK(e_track <= 0.6);
+    CHECK(e_ref <= 0.4);
+    CHECK(e_ref_free <= 0.15);
+    CHECK(e_pred <= 0.01);
+    CHECK(theta_err <= 0.25); // thetah within 25 % of the true x_|u|u |u|
+    CHECK(n_lo >= p.n_min);
+    CHECK(n_hi <= p.n_max);
+}
+
+TEST_CASE("L1 heading: Figure 7.14 tracking with the Nomoto model, rudder servo and yaw disturbance")
+{
+    ship3::Ship sh;
+    sh.x[2] = 0.0;
+    sh.yaw_disturbance = [](double t) { return 0.0005 * std::sin(0.1 * t); }; // sigma(t), rad/s^2
+    dtn_l1_heading_params_t p;
+    dtn_l1_heading_default_params(&p);
+    dtn_l1_heading_state_t s;
+    REQUIRE(dtn_l1_heading_init(&s, &p) == DTN_OK);
+    const double dt = p.dt;
+    double xr[2] = {0.0, 0.0}; // ideal reference system x' = A_m x + B k_g psi_d
+    double e_ref = 0.0, e_track = 0.0, e_pred = 0.0, d_max = 0.0, w_err = 0.0;
+    for (int k = 0; k < 5000; ++k) {
+        const double t = k * dt;
+        const double psi_d = kDeg * (5.0 * std::sin(0.05 * t) + std::clamp((t - 200.0) * 0.1, 0.0, 10.0));
+        dtn_l1_heading_output_t o;
+        REQUIRE(dtn_l1_heading_step(&s, &p, psi_d, sh.psi(), sh.r(), sh.x[6], &o) == DTN_OK);
+        d_max = std::max(d_max, std::fabs(o.rudder_setpoint));
+        if (t > 100.0) {
+            e_track = std::max(e_track, std::fabs(sh.psi() - psi_d));
+            e_ref = std::max(e_ref, std::fabs(sh.psi() - xr[0]));
+            e_pred = std::max(e_pred, std::fabs(o.psi_hat - sh.psi()));
+        }
+        if (t > 400.0) w_err = std::max(w_err, std::fabs(o.omega_hat / (sh.P.kn / sh.P.tn) - 1.0));
+        for (int j = 0; j < 10; ++j) { // reference system, semi-implicit Euler at 10 ms
+            xr[1] += 0.01 * (p.a_m1 * xr[0] + p.a_m2 * xr[1] - p.a_m1 * psi_d);
+            xr[0] += 0.01 * xr[1];
+        }
+        for (int i = 0; i < 2; ++i) sh.step(0.5 * dt, sh.steady_shaft(7.5), o.rudder_setpoint);
+    }
+    // Bounds asserted (measured 4.8, 0.38, 0.02 deg):
+    //   |psi - psi_d| <= 5.5 deg: A_m (omega 0.1 rad/s, zeta 0.7) is the
+    //     desired closed loop and lags a 0.05 rad/s sinusoid by 43 deg
+    //     (|1 - 0.975 e^-43j| * 5 deg = 3.6 deg), plus the ramp's lag;
+    //   |psi - x_ref| <= 0.6 deg against that ideal reference system, with
+    //     the unknown gain, damping and the +-0.0005 rad/s^2 disturbance
+    //     (alone it would swing the open-loop heading by 0.0005/0.1^2 = 2.9 deg);
+    //   |psih - psi| <= 0.05 deg (predictor error).
+    CHECK(e_track <= 5.5 * kDeg);
+    CHECK(e_ref <= 0.6 * kDeg);
+    CHECK(e_pred <= 0.05 * kDeg);
+    CHECK(d_max <= p.delta_max);
+    // omegah near k_n / t_n = 1.24e-3 (measured within 39 %): L1 bounds the
+    // tracking, not the estimates; this only shows the sign and size are learnt.
+    CHECK(w_err <= 0.5);
+}
+
+TEST_CASE("L1: non-finite input rejected, finite input gives finite output")
+{
+    dtn_l1_speed_params_t sp;
+    dtn_l1_speed_default_params(&sp);
+    dtn_l1_speed_state_t ss;
+    REQUIRE(dtn_l1_speed_init(&ss, &sp) == DTN_OK);
+    dtn_l1_speed_output_t so{};
+    REQUIRE(dtn_l1_speed_step(&ss, &sp, 7.0, 7.0, 2.0, &so) == DTN_OK);
+    const double n_last = so.shaft_speed_setpoint;
+    CHECK(dtn_l1_speed_step(&ss, &sp, NAN, 7.0, 2.0, &so) == DTN_ERR_INPUT);
+    CHECK(dtn_l1_speed_step(&ss, &sp, 7.0, INFINITY, 2.0, &so) == DTN_ERR_INPUT);
+    CHECK(dtn_l1_speed_step(&ss, &sp, 7.0, 7.0, NAN, &so) == DTN_ERR_INPUT); // shaft feedback on
+    CHECK(so.shaft_speed_setpoint == n_last);
+    for (double v : {-1e300, 0.0, 1e300}) {
+        REQUIRE(dtn_l1_speed_step(&ss, &sp, v, -v, v, &so) == DTN_OK);
+        CHECK(std::isfinite(so.shaft_speed_setpoint));
+        CHECK(std::isfinite(so.thrust_demand));
+        CHECK(std::isfinite(so.u_hat));
+    }
+    dtn_l1_heading_params_t hp;
+    dtn_l1_heading_default_params(&hp);
+    dtn_l1_heading_state_t hs;
+    REQUIRE(dtn_l1_heading_init(&hs, &hp) == DTN_OK);
+    dtn_l1_heading_output_t ho{};
+    REQUIRE(dtn_l1_heading_step(&hs, &hp, 0.1, 0.0, 0.0, 0.0, &ho) == DTN_OK);
+    CHECK(dtn_l1_heading_step(&hs, &hp, NAN, 0.0, 0.0, 0.0, &ho) == DTN_ERR_INPUT);
+    CHECK(dtn_l1_heading_step(&hs, &hp, 0.0, 0.0, INFINITY, 0.0, &ho) == DTN_ERR_INPUT);
+    for (double v : {-1e300, 0.0, 1e300}) {
+        for (int k = 0; k < 100; ++k) {
+            REQUIRE(dtn_l1_heading_step(&hs, &hp, v, -v, v, v, &ho) == DTN_OK);
+        }
+        CHECK(std::isfinite(ho.rudder_setpoint));
+        CHECK(std::fabs(ho.rudder_setpoint) <= hp.delta_max);
+        CHECK(std::isfinite(ho.psi_hat));
+        CHECK(std::isfinite(ho.sigma_hat));
+    }
+}
