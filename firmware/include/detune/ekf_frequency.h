@@ -24,8 +24,9 @@
  *     theta_dot = omega_e (x5), phase = theta + alpha, wrapped to (-pi, pi]. This is the
  *     integral phase of (4.10)/(9.27), valid for time-varying omega_e, and it needs no
  *     knowledge of the wave phase at start (P0 of theta: a phase uniform on (-pi, pi]).
- *     Chapter 8 case: < 0.1 % omega_e error at 500 s for every one of 13 initial phase
- *     errors x 6 noise seeds; the thesis form fails (22 % off) for a 2 rad error.
+ *     Chapter 8 case (tests/observers/test_ch8_ekf.cpp): within 0.5 % at 500 s for
+ *     initial phase errors of -3 ... 3 rad (observed < 0.1 %), where the thesis form is
+ *     2.7-5 % off for |e| >= 2 rad.
  *
  * Encounter frequency: head seas (8.4), omega_e = |omega_0 + omega_0^2 u / g|, unless a
  * heading is given, then (7.16): omega_e = |omega_0 - (omega_0^2 / g) u cos(beta_w - psi)|.

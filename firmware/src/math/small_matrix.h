@@ -16,7 +16,7 @@
 extern "C" {
 #endif
 
-#define DTN_MAT_MAX 8
+#define DTN_MAT_MAX 6 /* the EKF with its phase state; keeps expm at 2.3 KiB of stack in double */
 
 /* The most squarings dtn_mat_expm does. 2^64 times the scaled norm bound 1/2 is
  * 9e18: a larger ||A||_1 is refused (no physical Jacobian x dt comes near). */
