@@ -18,6 +18,7 @@ add_library(detune_sil STATIC
   nodes/run_summary.cpp
   nodes/plant_simulation.cpp
   nodes/plant_node.cpp
+  nodes/fault_injector.cpp
   nodes/bridge_params.cpp
   nodes/bridge_node.cpp
   nodes/runner.cpp

@@ -29,6 +29,20 @@ public:
             throw std::runtime_error(std::string("LCM publish failed on ") + channel);
     }
 
+    // Publish (and log) bytes already encoded, e.g. a message held back by a fault.
+    void publish_raw(const std::string& channel, int64_t utime, const std::vector<uint8_t>& bytes) {
+        if (log_) log_->write(channel, utime, bytes.data(), static_cast<int32_t>(bytes.size()));
+        if (lcm_.publish(channel, bytes.data(), static_cast<unsigned>(bytes.size())) != 0)
+            throw std::runtime_error("LCM publish failed on " + channel);
+    }
+
+    template <class Message>
+    static std::vector<uint8_t> encode(const Message& message) {
+        std::vector<uint8_t> bytes(static_cast<size_t>(message.getEncodedSize()));
+        message.encode(bytes.data(), 0, static_cast<int>(bytes.size()));
+        return bytes;
+    }
+
     // Record a received message in the log (utime = the message's own utime).
     void record(const std::string& channel, int64_t utime, const lcm::ReceiveBuffer* rbuf) {
         if (log_) log_->write(channel, utime, rbuf->data, static_cast<int32_t>(rbuf->data_size));

@@ -11,6 +11,8 @@
 #include <detune/tick_t.hpp>
 #include <detune/truth_t.hpp>
 
+#include "detune/bridge.h"
+
 #include <chrono>
 #include <cmath>
 #include <cstring>
@@ -77,7 +79,8 @@ PlantNode::PlantNode(const Scenario& scenario, Bus& bus)
       bridge_source_id_(static_cast<int32_t>(scenario.integer("bridge.source_id"))),
       realtime_(scenario.string("run.mode") == "realtime"),
       command_timeout_(scenario.real("run.command_timeout")),
-      accumulator_(scenario.real("run.duration")) {
+      accumulator_(scenario.real("run.duration")),
+      faults_(scenario.faults(), static_cast<uint64_t>(scenario.integer("run.seed"))) {
     try {
         sensors_ = std::make_unique<plant::SensorSuite>(sensor_config(scenario), dt_,
                                                         static_cast<uint64_t>(scenario.integer("run.seed")));
@@ -85,6 +88,15 @@ PlantNode::PlantNode(const Scenario& scenario, Bus& bus)
         throw ScenarioError(scenario.source() + ": sensors: " + e.what());
     }
     applied_ = sim_->holding_command();
+    for (const auto& f : scenario.faults()) {
+        FaultWatch w;
+        w.report.channel = f.channel;
+        w.report.kind = f.kind;
+        w.report.start_s = f.start;
+        w.report.duration_s = f.duration;
+        w.report.magnitude = f.magnitude;
+        fault_watch_.push_back(w);
+    }
     auto& lcm = bus_.lcm();
     subscriptions_.push_back(lcm.subscribe(channel::kCommand, &PlantNode::on_command, this));
     subscriptions_.push_back(lcm.subscribe(channel::kStatus, &PlantNode::on_status, this));
@@ -128,6 +140,7 @@ void PlantNode::on_status(const lcm::ReceiveBuffer* rbuf, const std::string& cha
     if (last_status_seq_ >= 0 && m.seq > last_status_seq_ + 1) summary_.lost_messages += m.seq - last_status_seq_ - 1;
     last_status_seq_ = std::max(last_status_seq_, m.seq);
     if (m.mode == 1) accumulator_.on_activation(static_cast<double>(m.utime) * 1e-6);
+    watch_faults_status(static_cast<double>(m.utime) * 1e-6, m);
     // The status answers the current step (lockstep), whose truth was just published.
     accumulator_.on_estimate(static_cast<double>(m.utime) * 1e-6, m.omega_e_estimate, last_truth_omega_e_);
 }
@@ -178,29 +191,36 @@ void PlantNode::handshake() {
 void PlantNode::publish_step(int64_t step, bool bridge_cycle, bool last) {
     const int64_t utime = utime_of(step);
     const auto k = sim_->kinematics();
-    sensors_->sample_due(step, k, [&](const auto& reading) {
+    const double time = static_cast<double>(step) * dt_;
+    // Every sensor message passes the fault injector (a no-op without [[faults]]).
+    auto send = [&](SensorChannel c, const char* name, const auto& message) {
+        faults_.submit(c, time, FaultInjector::Outgoing{name, utime, Bus::encode(message)});
+    };
+    sensors_->sample_due(step, k, [&](auto reading) {
         using R = std::decay_t<decltype(reading)>;
+        if (!faults_.apply(time, reading)) return;  // dropout: the sensor says nothing
         if constexpr (std::is_same_v<R, plant::MruReading>) {
-            detune::mru_t m{utime, seq_sensor_[0]++, reading.roll, reading.pitch, reading.heave,
-                            reading.roll_rate, reading.pitch_rate, reading.yaw_rate};
-            bus_.publish(channel::kMru, m);
+            send(kMruChannel, channel::kMru,
+                 detune::mru_t{utime, seq_sensor_[0]++, reading.roll, reading.pitch, reading.heave, reading.roll_rate,
+                               reading.pitch_rate, reading.yaw_rate});
         } else if constexpr (std::is_same_v<R, plant::GyroReading>) {
-            detune::gyro_t m{utime, seq_sensor_[1]++, reading.heading};
-            bus_.publish(channel::kGyro, m);
+            send(kGyroChannel, channel::kGyro, detune::gyro_t{utime, seq_sensor_[1]++, reading.heading});
         } else if constexpr (std::is_same_v<R, plant::SpeedLogReading>) {
-            detune::speedlog_t m{utime, seq_sensor_[2]++, reading.speed};
-            bus_.publish(channel::kSpeedLog, m);
+            send(kSpeedLogChannel, channel::kSpeedLog, detune::speedlog_t{utime, seq_sensor_[2]++, reading.speed});
         } else if constexpr (std::is_same_v<R, plant::GnssReading>) {
-            detune::gnss_t m{utime, seq_sensor_[3]++, reading.north, reading.east, reading.sog, reading.cog};
-            bus_.publish(channel::kGnss, m);
+            send(kGnssChannel, channel::kGnss,
+                 detune::gnss_t{utime, seq_sensor_[3]++, reading.north, reading.east, reading.sog, reading.cog});
         } else if constexpr (std::is_same_v<R, plant::ShaftReading>) {
-            detune::shaft_t m{utime, seq_sensor_[4]++, reading.shaft_speed};
-            bus_.publish(channel::kShaft, m);
+            send(kShaftChannel, channel::kShaft, detune::shaft_t{utime, seq_sensor_[4]++, reading.shaft_speed});
         } else if constexpr (std::is_same_v<R, plant::RudderReading>) {
-            detune::rudder_t m{utime, seq_sensor_[5]++, reading.angle};
-            bus_.publish(channel::kRudder, m);
+            send(kRudderChannel, channel::kRudder, detune::rudder_t{utime, seq_sensor_[5]++, reading.angle});
         }
     });
+    for (const auto& m : faults_.due(time)) bus_.publish_raw(m.channel, m.utime, m.bytes);
+    // The command the actuators execute over the coming step (actuator faults applied).
+    effective_ = applied_;
+    faults_.apply(time, k, effective_);
+
     const PlantTruth t = sim_->truth();
     last_truth_omega_e_ = t.omega_e;
     detune::truth_t truth{};
@@ -219,10 +239,11 @@ void PlantNode::publish_step(int64_t step, bool bridge_cycle, bool last) {
     truth.wave_phase = t.wave_phase;
     truth.wave_elevation = t.wave_elevation;
     truth.roll_moment = t.roll_moment;
-    truth.shaft_setpoint = applied_.shaft_speed_setpoint;
-    truth.rudder_setpoint = applied_.rudder_angle_setpoint;
+    truth.shaft_setpoint = effective_.shaft_speed_setpoint;
+    truth.rudder_setpoint = effective_.rudder_angle_setpoint;
     bus_.publish(channel::kTruth, truth);
     accumulator_.on_truth(static_cast<double>(step) * dt_, t.eta[3], t.omega_e / t.omega_phi, t.nu[0]);
+    watch_faults_truth(time, t.eta[3]);
 
     detune::tick_t tick{utime, seq_tick_++, step, bridge_cycle, last};
     bus_.publish(channel::kTick, tick);
@@ -273,15 +294,56 @@ void PlantNode::run() {
                 consecutive_missed_ = 0;
             }
         }
-        if (!last) sim_->step(applied_, dt_);
+        if (!last) sim_->step(effective_, dt_);
         summary_.steps = step;
     }
     if (realtime_) bus_.lcm().handleTimeout(200);  // let the last status/command in
     wall_time_ = std::chrono::duration<double>(Clock::now() - wall_start).count();
 }
 
+void PlantNode::watch_faults_truth(double t, double roll) {
+    for (auto& w : fault_watch_) {
+        if (t < w.report.start_s) continue;
+        if (!w.started) {
+            w.started = true;
+            w.command_at_start = applied_;
+            w.rejected_at_start = last_bridge_rejected_;
+        }
+        auto& r = w.report;
+        r.max_abs_roll_deg_after = std::max(r.max_abs_roll_deg_after, std::fabs(roll) * 180.0 / M_PI);
+        r.max_shaft_excursion =
+            std::max(r.max_shaft_excursion, std::fabs(applied_.shaft_speed_setpoint - w.command_at_start.shaft_speed_setpoint));
+        r.max_rudder_excursion_deg =
+            std::max(r.max_rudder_excursion_deg,
+                     std::fabs(applied_.rudder_angle_setpoint - w.command_at_start.rudder_angle_setpoint) * 180.0 / M_PI);
+    }
+}
+
+void PlantNode::watch_faults_status(double t, const detune::status_t& m) {
+    last_bridge_rejected_ = m.rejected_messages;
+    for (auto& w : fault_watch_) {
+        auto& r = w.report;
+        if (!w.started || r.detected || t < r.start_s) continue;
+        const SensorChannel c = FaultInjector::channel_of(r.channel);
+        bool seen = false;
+        if (c != kSensorChannels) {
+            // A channel fault bit, or (reordered/duplicated messages) the adapter refusing some.
+            seen = m.input_faults[c] != 0 || m.rejected_messages > w.rejected_at_start;
+        } else if (r.channel == "rudder_gear") {
+            seen = (static_cast<uint32_t>(m.alarms) & DTN_ALARM_RUDDER_FAULT) != 0u;
+        } else if (r.channel == "propulsion") {
+            seen = (static_cast<uint32_t>(m.alarms) & DTN_ALARM_SHAFT_FAULT) != 0u;
+        }
+        if (seen) {
+            r.detected = true;
+            r.detection_delay_s = t - r.start_s;
+        }
+    }
+}
+
 RunSummary PlantNode::summary() const {
     RunSummary s = summary_;
+    for (const auto& w : fault_watch_) s.faults.push_back(w.report);
     accumulator_.finish(s);
     s.wall_time_s = wall_time_;
     if (bus_.log()) {

@@ -8,6 +8,7 @@
 
 #include "detune/plant/sensors.hpp"
 #include "nodes/bus.hpp"
+#include "nodes/fault_injector.hpp"
 #include "nodes/plant_simulation.hpp"
 #include "nodes/run_summary.hpp"
 #include "scenario/scenario.hpp"
@@ -54,7 +55,8 @@ private:
     bool realtime_;
     double command_timeout_;
 
-    plant::ActuatorInput applied_{};
+    plant::ActuatorInput applied_{};   // the bridge's last accepted command
+    plant::ActuatorInput effective_{}; // what the actuators execute (faults applied)
     int64_t current_step_ = -1;
     bool command_for_step_ = false;
     int64_t last_command_seq_ = -1;
@@ -69,6 +71,17 @@ private:
     double wall_time_ = 0;
     int64_t consecutive_missed_ = 0;
     double last_truth_omega_e_ = 0.0;
+    FaultInjector faults_;
+    struct FaultWatch {
+        FaultReport report;
+        bool started = false;
+        plant::ActuatorInput command_at_start{};
+        int64_t rejected_at_start = 0;
+    };
+    std::vector<FaultWatch> fault_watch_;
+    int64_t last_bridge_rejected_ = 0;
+    void watch_faults_truth(double t, double roll);
+    void watch_faults_status(double t, const detune::status_t& m);
 };
 
 // Build the RUN_CONFIG message of a scenario (shared by both nodes).

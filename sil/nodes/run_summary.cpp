@@ -89,7 +89,19 @@ std::string RunSummary::to_json() const {
       << "  \"lost_messages\": " << lost_messages << ",\n"
       << "  \"messages_logged\": " << messages_logged << ",\n"
       << "  \"wall_time_s\": " << number(wall_time_s) << ",\n"
-      << "  \"log_file\": " << quoted(log_file) << "\n"
+      << "  \"log_file\": " << quoted(log_file) << ",\n"
+      << "  \"faults\": [";
+    for (size_t i = 0; i < faults.size(); ++i) {
+        const auto& f = faults[i];
+        o << (i ? "," : "") << "\n    {\"channel\": " << quoted(f.channel) << ", \"kind\": " << quoted(f.kind)
+          << ", \"start_s\": " << number(f.start_s) << ", \"duration_s\": " << number(f.duration_s)
+          << ", \"magnitude\": " << number(f.magnitude) << ", \"detected\": " << (f.detected ? "true" : "false")
+          << ", \"detection_delay_s\": " << optional_number(f.detection_delay_s)
+          << ", \"max_abs_roll_deg_after\": " << number(f.max_abs_roll_deg_after)
+          << ", \"max_shaft_excursion\": " << number(f.max_shaft_excursion)
+          << ", \"max_rudder_excursion_deg\": " << number(f.max_rudder_excursion_deg) << "}";
+    }
+    o << (faults.empty() ? "" : "\n  ") << "]\n"
       << "}\n";
     return o.str();
 }

@@ -5,8 +5,20 @@
 #include <cstdint>
 #include <optional>
 #include <string>
+#include <vector>
 
 namespace detune::sil {
+
+// What became of one injected fault.
+struct FaultReport {
+    std::string channel, kind;
+    double start_s = 0, duration_s = 0, magnitude = 0;
+    bool detected = false;
+    std::optional<double> detection_delay_s;  // first bridge alarm on that channel after the start
+    double max_abs_roll_deg_after = 0;        // worst roll from the start to the end of the run
+    double max_shaft_excursion = 0;           // max |n_d - n_d(start)| afterwards, rev/s
+    double max_rudder_excursion_deg = 0;      // max |delta_d - delta_d(start)| afterwards, deg
+};
 
 struct RunSummary {
     std::string scenario, plant_model, roll_law, detuning;
@@ -28,6 +40,7 @@ struct RunSummary {
     int64_t messages_logged = 0;
     double wall_time_s = 0;
     std::string log_file;
+    std::vector<FaultReport> faults;
 
     std::string to_json() const;
 };

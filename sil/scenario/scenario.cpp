@@ -109,6 +109,73 @@ std::string toml_literal(const Value& v) {
 
 }  // namespace
 
+const std::vector<std::pair<std::string, std::vector<std::string>>>& fault_kinds() {
+    static const std::vector<std::string> sensor{"dropout", "freeze", "bias", "noise", "spike", "delay", "reorder"};
+    static const std::vector<std::pair<std::string, std::vector<std::string>>> kinds{
+        {"mru", sensor},    {"gyro", sensor},  {"speedlog", sensor},       {"gnss", sensor},
+        {"shaft", sensor},  {"rudder", sensor}, {"rudder_gear", {"stuck"}}, {"propulsion", {"limit"}}};
+    return kinds;
+}
+
+static std::vector<FaultSpec> parse_faults(const toml::node& node, const std::string& source_name) {
+    std::vector<FaultSpec> faults_;
+    const auto* array = node.as_array();
+    if (!array) throw ScenarioError(where_of(source_name, node.source()) + ": 'faults' must be an array of tables ([[faults]])");
+    for (const auto& item : *array) {
+        const std::string where = where_of(source_name, item.source());
+        const auto* table = item.as_table();
+        if (!table) throw ScenarioError(where + ": each [[faults]] entry must be a table");
+        FaultSpec f;
+        bool have_channel = false, have_kind = false, have_start = false;
+        for (const auto& [k, v] : *table) {
+            const std::string key(k.str());
+            const std::string at = where_of(source_name, v.source());
+            auto number = [&](double lo) {
+                const double x = v.is_floating_point() ? v.as_floating_point()->get()
+                                 : v.is_integer()      ? static_cast<double>(v.as_integer()->get())
+                                                       : throw ScenarioError(at + ": faults." + key + " must be a number");
+                if (!std::isfinite(x) || x < lo)
+                    throw ScenarioError(at + ": faults." + key + " = " + format_real(x) + " must be >= " + format_real(lo));
+                return x;
+            };
+            if (key == "channel" || key == "kind") {
+                if (!v.is_string()) throw ScenarioError(at + ": faults." + key + " must be a string");
+                (key == "channel" ? f.channel : f.kind) = v.as_string()->get();
+                (key == "channel" ? have_channel : have_kind) = true;
+            } else if (key == "start") {
+                f.start = number(0.0);
+                have_start = true;
+            } else if (key == "duration") {
+                f.duration = number(0.0);
+            } else if (key == "magnitude") {
+                f.magnitude = number(-1e12);
+            } else {
+                throw ScenarioError(at + ": unknown key 'faults." + key +
+                                    "' (known: channel, kind, start, duration, magnitude)");
+            }
+        }
+        if (!have_channel || !have_kind || !have_start)
+            throw ScenarioError(where + ": a [[faults]] entry needs channel, kind and start");
+        const auto& kinds = fault_kinds();
+        auto ch = std::find_if(kinds.begin(), kinds.end(), [&](const auto& c) { return c.first == f.channel; });
+        if (ch == kinds.end()) {
+            std::string list;
+            for (const auto& c : kinds) list += (list.empty() ? "" : ", ") + c.first;
+            throw ScenarioError(where + ": faults.channel = \"" + f.channel + "\" is not one of: " + list);
+        }
+        if (std::find(ch->second.begin(), ch->second.end(), f.kind) == ch->second.end()) {
+            std::string list;
+            for (const auto& k : ch->second) list += (list.empty() ? "" : ", ") + k;
+            throw ScenarioError(where + ": faults.kind = \"" + f.kind + "\" is not a fault of " + f.channel +
+                                " (allowed: " + list + ")");
+        }
+        if ((f.kind == "delay" || f.kind == "noise" || f.kind == "limit") && !(f.magnitude > 0.0))
+            throw ScenarioError(where + ": a " + f.kind + " fault needs magnitude > 0");
+        faults_.push_back(f);
+    }
+    return faults_;
+}
+
 uint64_t fnv1a64(const std::string& bytes) {
     uint64_t h = 1469598103934665603ull;
     for (unsigned char c : bytes) {
@@ -167,6 +234,10 @@ Scenario Scenario::parse(const std::string& text, const std::string& source_name
         table = toml::parse(text, std::string_view(source_name));
     } catch (const toml::parse_error& e) {
         throw ScenarioError(where_of(source_name, e.source()) + ": TOML syntax error: " + std::string(e.description()));
+    }
+    if (const toml::node* faults = table.get("faults")) {
+        s.faults_ = parse_faults(*faults, source_name);
+        table.erase("faults");
     }
     std::vector<std::pair<std::string, const toml::node*>> leaves;
     flatten(table, "", source_name, leaves);
@@ -256,6 +327,10 @@ std::string Scenario::effective_toml() const {
                 out << spec.key.substr(dot + 1) << " = " << toml_literal(values_.at(spec.key)) << "\n";
         }
     }
+    for (const auto& f : faults_)
+        out << "\n[[faults]]\nchannel = " << toml_literal(f.channel) << "\nkind = " << toml_literal(f.kind)
+            << "\nstart = " << format_real(f.start) << "\nduration = " << format_real(f.duration)
+            << "\nmagnitude = " << format_real(f.magnitude) << "\n";
     return out.str();
 }
 

@@ -37,6 +37,19 @@ const std::vector<KeySpec>& scenario_schema();
 
 using Value = std::variant<double, int64_t, bool, std::string>;
 
+// One injected fault, a `[[faults]]` table of the scenario: on `channel`, of
+// `kind`, from `start` for `duration` seconds (0 = to the end), of `magnitude`
+// (SI units, radians for angles; its meaning depends on the kind).
+struct FaultSpec {
+    std::string channel, kind;
+    double start = 0, duration = 0, magnitude = 0;
+    bool active(double t) const { return t >= start && (duration <= 0 || t < start + duration); }
+};
+
+// The channels and kinds a fault may name: sensors take dropout, freeze, bias,
+// noise, spike, delay, reorder; rudder_gear takes stuck; propulsion takes limit.
+const std::vector<std::pair<std::string, std::vector<std::string>>>& fault_kinds();
+
 class Scenario {
 public:
     // Parse a file (path is used in messages) and apply "key=value" overrides.
@@ -56,11 +69,13 @@ public:
     std::string effective_toml() const;
     uint64_t hash() const;  // FNV-1a 64 of effective_toml()
     const std::string& source() const { return source_; }
+    const std::vector<FaultSpec>& faults() const { return faults_; }
     const std::string& name() const { return string("run.name"); }
 
 private:
     std::string source_;
     std::map<std::string, Value> values_;
+    std::vector<FaultSpec> faults_;
     const Value& get(const std::string& key, KeyType type) const;
     void set_checked(const KeySpec& spec, const Value& v, const std::string& where);
     void check_consistency() const;

@@ -1,0 +1,112 @@
+// [[faults]] in a scenario: parsed and validated like every other key,
+// injected by the plant node, detected (or not) by the bridge, and reported in
+// the summary. A faulty run still repeats exactly and replays bit for bit.
+#include "nodes/replay.hpp"
+#include "nodes/runner.hpp"
+#include "scenario/scenario.hpp"
+
+#include <catch2/catch.hpp>
+
+#include <string>
+
+using namespace detune::sil;
+
+namespace {
+const char* kBase = R"(
+[run]
+duration = 300.0
+transport = "memq"
+[ship]
+speed = 7.44
+initial_roll_deg = 0.5
+[bridge]
+detuning = "ramp"
+activation = "roll"
+)";
+std::string error_of(const std::string& faults) {
+    try {
+        Scenario::parse(std::string(kBase) + faults, "f.toml");
+    } catch (const ScenarioError& e) {
+        return e.what();
+    }
+    return "";
+}
+const FaultReport& report(const RunSummary& s, const std::string& channel) {
+    for (const auto& f : s.faults)
+        if (f.channel == channel) return f;
+    FAIL("no report for " << channel);
+    return s.faults.front();
+}
+}  // namespace
+
+TEST_CASE("fault specs are validated with the file position") {
+    CHECK(error_of("[[faults]]\nchannel = \"mru\"\nkind = \"melt\"\nstart = 1\n").find("f.toml:11") != std::string::npos);
+    CHECK(error_of("[[faults]]\nchannel = \"mru\"\nkind = \"melt\"\nstart = 1\n").find("not a fault of mru") !=
+          std::string::npos);
+    CHECK(error_of("[[faults]]\nchannel = \"radar\"\nkind = \"dropout\"\nstart = 1\n").find("is not one of") !=
+          std::string::npos);
+    CHECK(error_of("[[faults]]\nchannel = \"mru\"\nkind = \"dropout\"\n").find("needs channel, kind and start") !=
+          std::string::npos);
+    CHECK(error_of("[[faults]]\nchannel = \"mru\"\nkind = \"dropout\"\nstart = -1\n").find("must be >= 0") !=
+          std::string::npos);
+    CHECK(error_of("[[faults]]\nchannel = \"gyro\"\nkind = \"delay\"\nstart = 1\n").find("needs magnitude > 0") !=
+          std::string::npos);
+    CHECK(error_of("[[faults]]\nchannel = \"mru\"\nkind = \"dropout\"\nstart = 1\nsize = 2\n")
+              .find("unknown key 'faults.size'") != std::string::npos);
+}
+
+TEST_CASE("injected faults are detected in the documented times and reported") {
+    const Scenario s = Scenario::parse(std::string(kBase) + R"(
+[[faults]]
+channel = "mru"
+kind = "dropout"
+start = 150.0
+duration = 30.0
+[[faults]]
+channel = "speedlog"
+kind = "freeze"
+start = 50.0
+duration = 60.0
+[[faults]]
+channel = "gyro"
+kind = "reorder"
+start = 220.0
+duration = 5.0
+[[faults]]
+channel = "gnss"
+kind = "delay"
+start = 240.0
+duration = 20.0
+magnitude = 5.0
+)",
+                                       "f.toml");
+    const std::string log = std::string(DETUNE_TEST_OUT) + "/faults.lcmlog";
+    const RunSummary r = run_in_process(s, log);
+    REQUIRE(r.faults.size() == 4);
+    CHECK(r.missed_commands == 0);
+    // docs/faults.md: MRU stale after 0.5 s (the last sample is at 149.95 s; the
+    // bridge checks every 0.1 s), speed log frozen after 20 s of identical values.
+    CHECK(report(r, "mru").detected);
+    CHECK(*report(r, "mru").detection_delay_s == Approx(0.5).margin(0.1 + 1e-9));
+    CHECK(report(r, "speedlog").detected);
+    CHECK(*report(r, "speedlog").detection_delay_s == Approx(20.0).margin(0.5 + 1e-9));
+    // Swapped gyro messages: the adapter refuses the older one of each pair.
+    CHECK(report(r, "gyro").detected);
+    CHECK(*report(r, "gyro").detection_delay_s < 0.3);
+    // GNSS messages 5 s late: nothing new for longer than the 3 s timeout, counted
+    // from the last sample before the fault (239 s at 1 Hz): stale at 242.1 s.
+    CHECK(report(r, "gnss").detected);
+    CHECK(*report(r, "gnss").detection_delay_s == Approx(2.1).margin(1e-6));
+    for (const auto& f : r.faults) {
+        CHECK(f.max_abs_roll_deg_after <= r.max_abs_roll_deg + 1e-9);
+        CHECK(f.max_shaft_excursion <= 2.5);             // never outside the shaft range
+        CHECK(f.max_rudder_excursion_deg <= 2.0 * 35.0);  // never outside +-35 deg
+    }
+    // The faulty run replays bit for bit: the faults are in the log, not in the bridge.
+    ReplayOptions o;
+    o.log_path = log;
+    o.compare = true;
+    const ReplayResult rr = replay(o);
+    CHECK(rr.identical);
+    CHECK(rr.compared == rr.recorded_outputs);
+}
