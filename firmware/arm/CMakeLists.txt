@@ -36,9 +36,11 @@ set(fw ${DTN_FIRMWARE_DIR})
 file(GLOB_RECURSE fw_sources CONFIGURE_DEPENDS ${fw}/src/*.c)
 list(SORT fw_sources)
 
-# Largest stack frame any single function may have; also makes a variable
-# (VLA/alloca) frame an error.
-set(DTN_ARM_MAX_FRAME 1024)
+# Largest stack frame any single function may have (-Wstack-usage, an error):
+# half the reserved stack, so that one function alone cannot eat it; it also
+# makes any variable-size (VLA/alloca) frame an error. The matrix exponential
+# of the EKF is the largest today (~4 KiB of local matrices).
+set(DTN_ARM_MAX_FRAME 8192)
 # Must match __stack_size in stm32h7.ld.
 set(DTN_ARM_STACK_BYTES 16384)
 
@@ -67,13 +69,39 @@ target_link_options(detune_image PRIVATE
   -Wl,--gc-sections -Wl,-Map=${map} -Wl,--cref -Wl,--no-warn-rwx-segments)
 set_property(TARGET detune_image APPEND PROPERTY LINK_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/stm32h7.ld)
 
+# The same entry linked with the whole firmware library kept (no
+# --gc-sections): every module is in it, also those not yet composed into
+# dtn_bridge_step, so the map check covers all firmware code and the stack
+# report can give every dtn_*_step.
+add_executable(detune_image_all main.c)
+set_target_properties(detune_image_all PROPERTIES OUTPUT_NAME detune_firmware_arm_all.elf SUFFIX "")
+target_compile_options(detune_image_all PRIVATE ${warnings} ${codegen} -Wstack-usage=${DTN_ARM_STACK_BYTES})
+target_link_libraries(detune_image_all PRIVATE
+  -Wl,--whole-archive detune_firmware_arm -Wl,--no-whole-archive m)
+target_link_options(detune_image_all PRIVATE
+  -nostartfiles -T ${CMAKE_CURRENT_SOURCE_DIR}/stm32h7.ld
+  -Wl,-Map=${CMAKE_CURRENT_BINARY_DIR}/detune_firmware_arm_all.map -Wl,--no-warn-rwx-segments)
+set_property(TARGET detune_image_all APPEND PROPERTY LINK_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/stm32h7.ld)
+add_dependencies(detune_image_all detune_image)
+
 find_package(Python3 COMPONENTS Interpreter REQUIRED)
 add_custom_command(TARGET detune_image POST_BUILD
   COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/check_map.py
           --map ${map} --elf $<TARGET_FILE:detune_image> --nm ${CMAKE_NM}
   COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/stack_report.py
           --objdump ${CMAKE_OBJDUMP} --elf $<TARGET_FILE:detune_image>
-          --ci-dir ${CMAKE_CURRENT_BINARY_DIR} --root dtn_bridge_step --root Reset_Handler
+          --ci-dir ${CMAKE_CURRENT_BINARY_DIR}/CMakeFiles/detune_firmware_arm.dir
+          --ci-dir ${CMAKE_CURRENT_BINARY_DIR}/CMakeFiles/detune_image.dir --root dtn_bridge_step --root Reset_Handler
           --limit ${DTN_ARM_STACK_BYTES} --quiet --out ${CMAKE_CURRENT_BINARY_DIR}/stack_report.txt
   COMMENT "Cortex-M7 image: map check, stack report"
+  VERBATIM)
+add_custom_command(TARGET detune_image_all POST_BUILD
+  COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/check_map.py
+          --map ${CMAKE_CURRENT_BINARY_DIR}/detune_firmware_arm_all.map
+          --elf $<TARGET_FILE:detune_image_all> --nm ${CMAKE_NM}
+  COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/stack_report.py
+          --objdump ${CMAKE_OBJDUMP} --elf $<TARGET_FILE:detune_image_all>
+          --ci-dir ${CMAKE_CURRENT_BINARY_DIR}/CMakeFiles/detune_firmware_arm.dir --all-steps
+          --limit ${DTN_ARM_STACK_BYTES} --quiet --out ${CMAKE_CURRENT_BINARY_DIR}/stack_report_all.txt
+  COMMENT "Cortex-M7 image with every module: map check, stack of every dtn_*_step"
   VERBATIM)

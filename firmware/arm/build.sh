@@ -19,8 +19,12 @@ cmake -S "$here" -B "$bdir" "${gen[@]}" --toolchain "$here/cortex-m7.cmake" "$@"
 cmake --build "$bdir"
 elf="$bdir/detune_firmware_arm.elf"
 echo "== arm-none-eabi-size (Berkeley; bss includes the 16 KiB reserved stack) =="
-arm-none-eabi-size -B -d "$elf"
+echo "   detune_firmware_arm.elf: the bridge cycle (--gc-sections); _all.elf: every module kept"
+arm-none-eabi-size -B -d "$elf" "$bdir/detune_firmware_arm_all.elf"
 echo "== sections =="
 arm-none-eabi-size -A -d "$elf" | grep -E '^(\.isr_vector|\.text|\.rodata|\.ARM\.exidx|\.data|\.bss|\.stack) '
 python3 "$here/check_map.py" --map "$bdir/detune_firmware_arm.map" --elf "$elf" --nm arm-none-eabi-nm
 cat "$bdir/stack_report.txt"
+python3 "$here/check_map.py" --map "$bdir/detune_firmware_arm_all.map" --elf "$bdir/detune_firmware_arm_all.elf" \
+  --nm arm-none-eabi-nm | sed 's/^check_map:/check_map (all modules):/'
+cat "$bdir/stack_report_all.txt"

@@ -22,8 +22,8 @@ Not included: exception entry (the core stacks 32 bytes, 104 with the FP
 context, per nested interrupt) -- an interrupt handler's budget is its own.
 
 Usage: stack_report.py --objdump arm-none-eabi-objdump --elf image.elf
-       --ci-dir build/firmware-arm --root dtn_bridge_step [--root ...]
-       --limit 16384 [--out report.txt]
+       --ci-dir build/firmware-arm --root dtn_bridge_step [--root ...] [--all-steps]
+       --limit 16384 [--out report.txt] [--quiet]
 """
 import argparse
 import os
@@ -46,12 +46,13 @@ class Fn:
         self.unbounded = []     # reasons
 
 
-def read_ci(ci_dir):
-    """Returns {key: Fn} for every function defined in a .ci file."""
+def read_ci(ci_dirs):
+    """Returns {key: Fn} for every function defined in a .ci file under ci_dirs."""
     fns = {}
     files = []
-    for d, _, names in os.walk(ci_dir):
-        files += [os.path.join(d, n) for n in names if n.endswith(".ci")]
+    for ci_dir in ci_dirs:
+        for d, _, names in os.walk(ci_dir):
+            files += [os.path.join(d, n) for n in names if n.endswith(".ci")]
     per_file = []
     for path in sorted(files):
         with open(path, encoding="utf-8", errors="replace") as f:
@@ -192,8 +193,10 @@ def main():
     ap = argparse.ArgumentParser()
     ap.add_argument("--objdump", required=True)
     ap.add_argument("--elf", required=True)
-    ap.add_argument("--ci-dir", required=True)
-    ap.add_argument("--root", action="append", required=True)
+    ap.add_argument("--ci-dir", action="append", required=True)
+    ap.add_argument("--root", action="append", default=[])
+    ap.add_argument("--all-steps", action="store_true",
+                    help="also every dtn_*_step defined in the .ci files, one line each")
     ap.add_argument("--limit", type=int, required=True)
     ap.add_argument("--out")
     ap.add_argument("--quiet", action="store_true", help="print only on failure")
@@ -231,6 +234,21 @@ def main():
         if depth > a.limit:
             failed = True
             lines.append(f"  OVER LIMIT: {depth} > {a.limit}")
+    if a.all_steps:
+        steps = sorted(k for k in ci if re.match(r"^dtn_\w+_step$", k))
+        lines.append(f"  every dtn_*_step of the firmware library (whole-archive image):")
+        for root in steps:
+            problems = []
+            depth, path = worst(root, ci, od, {}, [], problems)
+            own = sum(ci[k].frame for k in path if k in ci)
+            deepest = path[-1].split(":")[-1] if path else ""
+            lines.append(f"    {depth:6d} B  {root:40s} ({own} B firmware, {depth - own} B library; deepest: {deepest})")
+            if problems:
+                failed = True
+                lines += [f"      UNBOUNDED: {p}" for p in sorted(set(problems))]
+            if depth > a.limit:
+                failed = True
+                lines.append(f"      OVER LIMIT: {depth} > {a.limit}")
     lines.append(f"  cross-check: the disassembly walk gives the -fstack-usage frame for "
                  f"{len(both) - len(differ)} of {len(both)} functions of ours in the image"
                  + (f"; differs for {', '.join(differ)}" if differ else ""))

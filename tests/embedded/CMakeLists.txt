@@ -32,3 +32,10 @@ target_compile_options(float_drift_check PRIVATE ${DETUNE_CXX_WARNINGS})
 add_test(NAME "embedded: float firmware drift from double, Chapter 6 scenarios 1-3"
          COMMAND float_drift_check $<TARGET_FILE:drift_driver_double> $<TARGET_FILE:drift_driver_float>
                  ${CMAKE_CURRENT_BINARY_DIR})
+
+# MISRA C 2012 (cppcheck's addon) on firmware/: fails on any finding that is
+# not a deviation listed in firmware/misra-suppressions.txt and justified in
+# firmware/MISRA-deviations.md.
+add_test(NAME "embedded: MISRA C 2012 (cppcheck addon) on firmware/"
+         COMMAND bash ${detune_top}/tools/misra_check.sh ${CMAKE_BINARY_DIR}/misra)
+set_tests_properties("embedded: MISRA C 2012 (cppcheck addon) on firmware/" PROPERTIES TIMEOUT 300)
