@@ -302,3 +302,54 @@ TEST_CASE("ekf: constant, zero, huge, alternating and non-finite inputs give fin
     CHECK(dtn_ekf_step(&s, &p, &in, nullptr) == DTN_OK); // out may be NULL
     CHECK(s.out.time == Approx(0.1));
 }
+
+TEST_CASE("ekf: a covariance that lost definiteness is repaired and reported")
+{
+    dtn_ekf_params_t p;
+    dtn_ekf_state_t s;
+    dtn_ekf_default_params(&p);
+    REQUIRE(dtn_ekf_init(&s, &p) == DTN_OK);
+    dtn_ekf_output_t o;
+    for (int k = 0; k < 20; ++k) {
+        step(s, p, measure(0.0, 0.0, 5.0), o);
+    }
+    // Corrupt P (as a bit flip or a bug elsewhere could): a correlation of 10 between
+    // omega_0 and omega_e is impossible (|rho| <= 1), P is indefinite.
+    const int n = s.n;
+    const double c = 10.0 * std::sqrt(s.p[3 * n + 3] * s.p[4 * n + 4]);
+    s.p[3 * n + 4] = s.p[4 * n + 3] = c;
+    double l[DTN_EKF_NMAX * DTN_EKF_NMAX];
+    REQUIRE_FALSE(dtn_mat_cholesky(s.p, l, n));
+    // No fresh measurement: the time update keeps the indefiniteness to the guard.
+    dtn_ekf_input_t none = measure(0.0, 0.0, 5.0, false);
+    none.roll_fresh = none.roll_rate_fresh = false;
+    none.tau_surge = s.tau_prev;
+    p.dispersion_constraint = false;
+    REQUIRE(step(s, p, none, o) == DTN_OK);
+    CHECK((o.flags & DTN_EKF_COV_REPAIRED) != 0);
+    CHECK(s.repaired == 1u);
+    CHECK(covariance_ok(s));
+    CHECK(all_finite(o));
+}
+
+TEST_CASE("ekf: absurd model params are refused by expm, reported, output still finite")
+{
+    // gamma2 / m44 = 1e30 1/s^2: ||J dt||_1 = 1e29 needs 2^98 scaling, beyond the 64
+    // squarings: F = I for the step, DTN_EKF_EXPM_FAILED, and the clamps keep x finite.
+    dtn_ekf_params_t p;
+    dtn_ekf_state_t s;
+    dtn_ekf_default_params(&p);
+    p.m44 = 1.0;
+    p.gamma2 = 1e30;
+    REQUIRE(dtn_ekf_init(&s, &p) == DTN_OK);
+    dtn_ekf_output_t o;
+    REQUIRE(step(s, p, measure(0.1, 0.0, 5.0), o) == DTN_OK);
+    CHECK((o.flags & DTN_EKF_EXPM_FAILED) != 0);
+    CHECK(all_finite(o));
+    for (int k = 0; k < 100; ++k) {
+        step(s, p, measure(0.1 * std::sin(k), 0.0, 5.0), o);
+    }
+    CHECK(all_finite(o));
+    CHECK(covariance_ok(s));
+}
+

@@ -269,3 +269,38 @@ TEST_CASE("ch8: heading-aware form (7.16) with the heading measured")
     CHECK(with.max_rel(with.w0, kOmega0, 500.0, 800.0) < 0.005);
     CHECK(without.at(without.w0, 800.0) == Approx(0.4580).margin(2e-3));
 }
+
+TEST_CASE("ch8: without a surge-force model, tau_1c = d11 x (last speed-log reading) will do")
+{
+    // The bridge may not know tau_1c of (8.23). Feeding the steady-state force of the last
+    // measured speed makes the model's u_dot ~ 0 between speed-log readings; omega_e and
+    // omega_0 are as good as with the true force (observed 0.1 % / 0.1 %), also through
+    // the speed change at 600 s.
+    Ch8Case c(1, 5.66, 600.0, 3.5);
+    const dtn_ekf_params_t p = ch8_params(DTN_EKF_PHASE_STATE);
+    dtn_ekf_state_t s;
+    REQUIRE(dtn_ekf_init(&s, &p) == DTN_OK);
+    double last_speed = 5.0, worst_we = 0.0, worst_w0 = 0.0;
+    for (long k = 1; k <= 15000; ++k) {
+        const Ch8Sample m = c.next();
+        if (m.speed_fresh) {
+            last_speed = m.speed_meas;
+        }
+        dtn_ekf_input_t in{};
+        in.roll = m.roll_meas;
+        in.roll_rate = m.rate_meas;
+        in.speed = m.speed_meas;
+        in.roll_fresh = in.roll_rate_fresh = true;
+        in.speed_fresh = m.speed_fresh;
+        in.tau_surge = p.d11 * last_speed;
+        dtn_ekf_output_t o;
+        REQUIRE(dtn_ekf_step(&s, &p, &in, &o) == DTN_OK);
+        if ((m.t >= 500.0 && m.t <= 600.0) || m.t >= 800.0) {
+            worst_we = std::fmax(worst_we, std::fabs(o.x[DTN_EKF_OMEGA_E] - m.omega_e_true) / m.omega_e_true);
+            worst_w0 = std::fmax(worst_w0, std::fabs(o.x[DTN_EKF_OMEGA_0] - kOmega0) / kOmega0);
+        }
+    }
+    CHECK(worst_we < 0.01);
+    CHECK(worst_w0 < 0.005);
+}
+

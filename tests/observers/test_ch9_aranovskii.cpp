@@ -264,3 +264,40 @@ TEST_CASE("ch9: switching gain re-converges after the resonance dies, a fixed ga
     CHECK(b.max_abs_error(1900.0, 2000.0) > 0.3 * 0.5802);
     CHECK(mse_b > 1000.0 * mse_a);
 }
+
+TEST_CASE("ch9: in head seas (no direct roll) the AUTO estimator reads the free roll after the resonance")
+{
+    // A limitation of the signal-based estimator worth knowing at the bridge: with
+    // k_wphi = 0 there is no roll at omega_e once the resonance has died, only the free
+    // decay near the natural frequency sqrt(k44 / m44) = 0.353 rad/s (damped: 0.3525),
+    // and the "direct" reading sqrt|theta| reports that, not omega_e = 0.58. (Outside the
+    // tongue the Hill equation's response also carries omega_e - omega_phi = 0.23 rad/s;
+    // the mix reads 0.33 rad/s: within 10 % of omega_phi.)
+    dtn_aranovskii_params_t p;
+    dtn_aranovskii_default_params(&p);
+    dtn_aranovskii_state_t s;
+    REQUIRE(dtn_aranovskii_init(&s, &p) == DTN_OK);
+    Ch9Ship ship;
+    ship.k_wphi = 0.0;
+    ship.alpha_wphi = 0.0;
+    // Without the direct moment (9.30) would never roll: start at 1 deg instead.
+    double x[3] = {1.0 * kDeg, 0.0, 0.0};
+    const double h = 0.05;
+    dtn_aranovskii_output_t o{};
+    for (long i = 1; i <= 36000; ++i) { // 1800 s
+        const double t0 = static_cast<double>(i - 1) * h;
+        rk4(x, t0, h, [&](double t, const double *q, double *d) {
+            d[0] = q[1];
+            d[1] = ship.roll_acceleration(q[0], q[1], q[2]);
+            d[2] = ch9_omega_e(SpeedProfile::slow9to5, t);
+        });
+        if (i % 2 == 0) {
+            dtn_aranovskii_step(&s, &p, x[0], &o);
+        }
+    }
+    CHECK(o.assumed == DTN_ARANOVSKII_ASSUMED_DIRECT);
+    const double w_free = std::sqrt(ship.k44 / ship.m44 - std::pow(ship.d44 / (2.0 * ship.m44), 2));
+    CHECK(o.omega_e == Approx(w_free).epsilon(0.10));
+    CHECK(std::fabs(o.omega_e - 0.5802) > 0.2);
+}
+
