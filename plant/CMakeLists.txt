@@ -5,3 +5,6 @@ add_library(detune_plant STATIC ${DETUNE_PLANT_SOURCES})
 target_include_directories(detune_plant PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(detune_plant PUBLIC Eigen3::Eigen)
 target_compile_options(detune_plant PRIVATE ${DETUNE_CXX_WARNINGS})
+# The per-vertex pressure loops are written to be vectorised (SSE2, the x86-64 baseline: the
+# same instructions, hence the same results, on every machine); GCC does that at -O3.
+set_source_files_properties(${CMAKE_CURRENT_SOURCE_DIR}/src/panel_forces.cpp PROPERTIES COMPILE_OPTIONS "-O3")

@@ -6,6 +6,7 @@
 // kernels on [-pi/4, pi/4]); exp within 3e-16 relative for x in [-700, 0] (reduction by ln 2,
 // degree-12 Taylor polynomial on [-ln2/2, ln2/2]); checked against std:: in the tests.
 #include <cstdint>
+#include <algorithm>
 #include <cstring>
 
 namespace detune::plant::detail {
@@ -42,14 +43,22 @@ inline double fast_cos(double x) {
                     z * (-2.75573143513906633035e-07 +
                     z * (2.08757232129817482790e-09 + z * -1.13596475577881948265e-11)))));
   // cos(r + q pi/2): q = 0: cos r, 1: -sin r, 2: -cos r, 3: sin r.
-  const double v = (q & 1u) ? s : c;
+  // Integer blend and sign flip (no branch, so the calling loop vectorises).
+  const std::uint64_t odd = std::uint64_t{0} - (q & 1u);
+  const std::uint64_t v = (bits_of(s) & odd) | (bits_of(c) & ~odd);
   const std::uint64_t sign = ((q + 1u) & 2u) << 62;
-  return double_of(bits_of(v) ^ sign);
+  return double_of(v ^ sign);
 }
 
-// exp(x) for x <= 0 (clamped at -700, e^-700 = 1e-304).
+// max(d, 0) by clearing negative values with an integer mask (a ?: select or std::max in front of
+// fast_exp_nonpositive stops GCC from vectorising the loop); -0 and negatives give +0.
+inline double nonnegative_part(double d) {
+  const std::uint64_t b = bits_of(d);
+  return double_of(b & ((b >> 63) - 1u));
+}
+
+// exp(x) for -708 < x <= 0: no clamp (the caller guarantees the range, see PanelForceModel).
 inline double fast_exp_nonpositive(double x) {
-  x = x < -700.0 ? -700.0 : x;
   const double t = x * 1.44269504088896338700e+00 + kRoundMagic;  // x / ln2, rounded
   const double n = t - kRoundMagic;
   const double r = (x - n * 6.93147180369123816490e-01) - n * 1.90821492927058770002e-10;

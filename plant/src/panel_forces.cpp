@@ -57,10 +57,8 @@ PanelForceModel::PanelForceModel(const Mesh& mesh, const WaveField& waves,
     yb_[i] = mesh.vertices[i].y();
     zb_[i] = mesh.vertices[i].z();
   }
-  for (int k = 0; k < 3; ++k) {
-    gf_[k].assign(nv, 0.0);
-    gm_[k].assign(nv, 0.0);
-  }
+  weights_.assign(6 * nv, 0.0);
+  build_tree();
   const bool linear = opt_.quadrature == PanelQuadrature::linear;
   tri_area_.reserve(tri_.size());
   for (const auto& t : tri_) {
@@ -75,80 +73,117 @@ PanelForceModel::PanelForceModel(const Mesh& mesh, const WaveField& waves,
       const Eigen::Vector3d m = linear ? Eigen::Vector3d(((r + sum) / 12.0).cross(n))
                                        : Eigen::Vector3d((r / 3.0).cross(n));
       for (int d = 0; d < 3; ++d) {
-        gf_[d][t[k]] += n[d] / 3.0;
-        gm_[d][t[k]] += m[d];
+        weights_[6 * t[k] + d] += n[d] / 3.0;
+        weights_[6 * t[k] + 3 + d] += m[d];
       }
     }
   }
+  r_max_ = 0.0;
+  for (const auto& v : mesh.vertices) r_max_ = std::max(r_max_, v.norm());
+  k_max_ = 0.0;
+  amplitude_sum_ = 0.0;
+  for (const auto& c : waves_.components()) {
+    k_max_ = std::max(k_max_, c.k);
+    amplitude_sum_ += c.amplitude;
+  }
+  // The refined waterline can leave the linear band only by rounding: widen it a little.
+  amplitude_sum_ = amplitude_sum_ * (1.0 + 1e-9) + 1e-9;
   depth_.assign(nv, 0.0);
   imm_.assign(nv, 0.0);
   head_.assign(nv, 0.0);
   pd_.assign(nv, 0.0);
+  wet_.assign(nv, 0);
   partial_list_.assign(tri_.size(), 0);
 }
+
+namespace {
+
+// The vertex loops, as functions with restrict-qualified parameters so that GCC vectorises them
+// without run-time alias checks.
+struct Plane {
+  double r20, r21, r22, pz;  // NED depth = r2 . r + pz
+};
+struct Phase {
+  double c0, cx, cy, cz;  // theta = c0 + c . r (body coordinates)
+};
+
+void depth_only(int n, const double* __restrict x, const double* __restrict y,
+                const double* __restrict z, Plane p, double g, double* __restrict dep,
+                double* __restrict imm, double* __restrict head) {
+  for (int v = 0; v < n; ++v) {
+    const double d = p.r20 * x[v] + p.r21 * y[v] + p.r22 * z[v] + p.pz;
+    dep[v] = d;
+    imm[v] = d;
+    head[v] = g * d;
+  }
+}
+
+void one_component(int n, const double* __restrict x, const double* __restrict y,
+                   const double* __restrict z, Plane p, Phase f, double a, double mk, double g,
+                   double* __restrict dep, double* __restrict imm, double* __restrict head) {
+  for (int v = 0; v < n; ++v) {
+    const double d = p.r20 * x[v] + p.r21 * y[v] + p.r22 * z[v] + p.pz;
+    const double th = f.c0 + f.cx * x[v] + f.cy * y[v] + f.cz * z[v];
+    const double ac = a * detail::fast_cos(th);
+    const double e = detail::fast_exp_nonpositive(mk * detail::nonnegative_part(d));
+    dep[v] = d;
+    imm[v] = d + ac;             // depth below the instantaneous surface
+    head[v] = g * (d + e * ac);  // (3.18)
+  }
+}
+
+void add_component(int n, const double* __restrict x, const double* __restrict y,
+                   const double* __restrict z, Phase f, double a, double mk,
+                   const double* __restrict dep, double* __restrict imm, double* __restrict pd) {
+  for (int v = 0; v < n; ++v) {
+    const double ac = a * detail::fast_cos(f.c0 + f.cx * x[v] + f.cy * y[v] + f.cz * z[v]);
+    imm[v] += ac;
+    pd[v] += detail::fast_exp_nonpositive(mk * detail::nonnegative_part(dep[v])) * ac;
+  }
+}
+
+}  // namespace
 
 void PanelForceModel::vertex_pass(const Eigen::Vector3d& pn, const Eigen::Matrix3d& R,
                                   double t) const {
   const int n = static_cast<int>(xb_.size());
-  const double* __restrict x = xb_.data();
-  const double* __restrict y = yb_.data();
-  const double* __restrict z = zb_.data();
-  double* __restrict dep = depth_.data();
-  double* __restrict imm = imm_.data();
-  double* __restrict head = head_.data();
-  const double g = g_;
-  const double r20 = R(2, 0), r21 = R(2, 1), r22 = R(2, 2), pz = pn.z();
+  const Plane plane{R(2, 0), R(2, 1), R(2, 2), pn.z()};
   const auto& comps = waves_.components();
-  auto phase_coefficients = [&](const WaveComponent& c, double& c0, double& cx, double& cy,
-                                double& cz) {
+  auto phase = [&](const WaveComponent& c) {
     const double cb = std::cos(c.direction), sb = std::sin(c.direction);
-    // theta = w t + alpha - k (cos b N + sin b E), N/E = rows 0/1 of R r + pn.
-    cx = -c.k * (cb * R(0, 0) + sb * R(1, 0));
-    cy = -c.k * (cb * R(0, 1) + sb * R(1, 1));
-    cz = -c.k * (cb * R(0, 2) + sb * R(1, 2));
-    // Reduce the large, time-growing part exactly once; the per-vertex part stays small.
-    c0 = std::fmod(c.omega * t + c.phase - c.k * (cb * pn.x() + sb * pn.y()), 2.0 * kPi);
+    // theta = w t + alpha - k (cos b N + sin b E), N/E = rows 0/1 of R r + pn; the large,
+    // time-growing part is reduced exactly once, the per-vertex part stays small.
+    return Phase{std::fmod(c.omega * t + c.phase - c.k * (cb * pn.x() + sb * pn.y()), 2.0 * kPi),
+                 -c.k * (cb * R(0, 0) + sb * R(1, 0)), -c.k * (cb * R(0, 1) + sb * R(1, 1)),
+                 -c.k * (cb * R(0, 2) + sb * R(1, 2))};
   };
+  // fast_exp_nonpositive needs its argument above -708: -k max(z, 0) >= -k (|pz| + r_max).
+  const bool exp_in_range = k_max_ * (std::abs(pn.z()) + r_max_) < 700.0;
   if (comps.empty()) {
-    for (int v = 0; v < n; ++v) {
-      const double d = r20 * x[v] + r21 * y[v] + r22 * z[v] + pz;
-      dep[v] = d;
-      imm[v] = d;
-      head[v] = g * d;
-    }
-  } else if (comps.size() == 1) {
+    depth_only(n, xb_.data(), yb_.data(), zb_.data(), plane, g_, depth_.data(), imm_.data(),
+               head_.data());
+  } else if (comps.size() == 1 && exp_in_range) {
     const WaveComponent& c = comps[0];
-    double c0, cx, cy, cz;
-    phase_coefficients(c, c0, cx, cy, cz);
-    const double a = c.amplitude, mk = -c.k;
-    for (int v = 0; v < n; ++v) {
-      const double d = r20 * x[v] + r21 * y[v] + r22 * z[v] + pz;
-      const double th = c0 + cx * x[v] + cy * y[v] + cz * z[v];
-      const double ac = a * detail::fast_cos(th);
-      const double e = detail::fast_exp_nonpositive(mk * (d > 0.0 ? d : 0.0));
-      dep[v] = d;
-      imm[v] = d + ac;                // depth below the instantaneous surface
-      head[v] = g * (d + e * ac);     // (3.18)
-    }
+    one_component(n, xb_.data(), yb_.data(), zb_.data(), plane, phase(c), c.amplitude, -c.k, g_,
+                  depth_.data(), imm_.data(), head_.data());
   } else {
-    double* __restrict pd = pd_.data();
-    for (int v = 0; v < n; ++v) {
-      dep[v] = r20 * x[v] + r21 * y[v] + r22 * z[v] + pz;
-      imm[v] = dep[v];
-      pd[v] = 0.0;
-    }
+    depth_only(n, xb_.data(), yb_.data(), zb_.data(), plane, g_, depth_.data(), imm_.data(),
+               head_.data());
+    std::fill(pd_.begin(), pd_.end(), 0.0);
     for (const WaveComponent& c : comps) {
-      double c0, cx, cy, cz;
-      phase_coefficients(c, c0, cx, cy, cz);
-      const double a = c.amplitude, mk = -c.k;
-      for (int v = 0; v < n; ++v) {
-        const double d = dep[v];
-        const double ac = a * detail::fast_cos(c0 + cx * x[v] + cy * y[v] + cz * z[v]);
-        imm[v] += ac;
-        pd[v] += detail::fast_exp_nonpositive(mk * (d > 0.0 ? d : 0.0)) * ac;
+      if (exp_in_range) {
+        add_component(n, xb_.data(), yb_.data(), zb_.data(), phase(c), c.amplitude, -c.k,
+                      depth_.data(), imm_.data(), pd_.data());
+      } else {  // a hull hundreds of metres down (or very short waves): the libm path
+        const Phase f = phase(c);
+        for (int v = 0; v < n; ++v) {
+          const double ac = c.amplitude * std::cos(f.c0 + f.cx * xb_[v] + f.cy * yb_[v] + f.cz * zb_[v]);
+          imm_[v] += ac;
+          pd_[v] += std::exp(-c.k * std::max(depth_[v], 0.0)) * ac;
+        }
       }
     }
-    for (int v = 0; v < n; ++v) head[v] = g * (dep[v] + pd[v]);
+    for (int v = 0; v < n; ++v) head_[v] = g_ * (depth_[v] + pd_[v]);
   }
 }
 
@@ -222,45 +257,136 @@ void PanelForceModel::clip_partial(int k, const Eigen::Vector3d& pn, const Eigen
   }
 }
 
+namespace {
+
+// Sum over wet vertices (h > 0) of Psi/rho times the six per-vertex weights (interleaved), in a
+// fixed order; also writes the wet flags.
+void wet_sums(int n, const double* __restrict imm, const double* __restrict head,
+              const double* __restrict w, std::uint8_t* __restrict wet, double* __restrict out) {
+  double s0 = 0, s1 = 0, s2 = 0, s3 = 0, s4 = 0, s5 = 0;
+  for (int v = 0; v < n; ++v) {
+    const bool is_wet = imm[v] > 0.0;
+    wet[v] = is_wet;
+    const double q = is_wet ? head[v] : 0.0;
+    const double* g = w + 6 * v;
+    s0 += q * g[0];
+    s1 += q * g[1];
+    s2 += q * g[2];
+    s3 += q * g[3];
+    s4 += q * g[4];
+    s5 += q * g[5];
+  }
+  out[0] = s0;
+  out[1] = s1;
+  out[2] = s2;
+  out[3] = s3;
+  out[4] = s4;
+  out[5] = s5;
+}
+
+}  // namespace
+
+int PanelForceModel::find_partial(const Eigen::Vector3d& pn, const Eigen::Matrix3d& R,
+                                  int& full) const {
+  // Walk the sphere tree: a node whose spheres lies entirely deeper than the largest possible
+  // elevation is fully wet (its panels are in the per-vertex sums), one entirely above it is
+  // dry; only the nodes that straddle the band |NED depth| <= sum of amplitudes are opened.
+  const Eigen::Vector3d r2 = R.row(2).transpose();
+  const double band = amplitude_sum_, pz = pn.z();
+  const std::uint8_t* wet = wet_.data();
+  int np = 0, nf = 0, top = 0;
+  stack_[top++] = 0;
+  while (top > 0) {
+    const BvhNode& nd = bvh_[stack_[--top]];
+    const double s = r2.dot(nd.centre) + pz;
+    if (s - nd.radius > band) {
+      nf += nd.count;
+      continue;
+    }
+    if (s + nd.radius < -band) continue;
+    if (nd.left < 0) {
+      for (int k = nd.first; k < nd.first + nd.count; ++k) {
+        const auto& t = tri_[k];
+        const int m = wet[t[0]] | (wet[t[1]] << 1) | (wet[t[2]] << 2);
+        nf += m == 7;
+        partial_list_[np] = k;
+        np += (m != 0) & (m != 7);
+      }
+    } else {
+      stack_[top++] = nd.left;
+      stack_[top++] = nd.left + 1;
+    }
+  }
+  full = nf;
+  return np;
+}
+
+void PanelForceModel::build_tree() {
+  // Median split of the triangle centroids along the longest axis, leaves of <= 4 triangles;
+  // the triangles are reordered so that every node is a contiguous range; children adjacent.
+  const int nt = static_cast<int>(tri_.size());
+  std::vector<Eigen::Vector3d> cen(nt);
+  auto V = [&](int i) { return Eigen::Vector3d(xb_[i], yb_[i], zb_[i]); };
+  for (int k = 0; k < nt; ++k) cen[k] = (V(tri_[k][0]) + V(tri_[k][1]) + V(tri_[k][2])) / 3.0;
+  std::vector<int> order(nt);
+  for (int k = 0; k < nt; ++k) order[k] = k;
+  bvh_.clear();
+  bvh_.push_back(BvhNode{});
+  struct Job {
+    int node, first, count, depth;
+  };
+  std::vector<Job> jobs{{0, 0, nt, 1}};
+  int depth = 1;
+  while (!jobs.empty()) {
+    const Job j = jobs.back();
+    jobs.pop_back();
+    depth = std::max(depth, j.depth);
+    Eigen::Vector3d lo = Eigen::Vector3d::Constant(INFINITY), hi = -lo, c = Eigen::Vector3d::Zero();
+    for (int i = j.first; i < j.first + j.count; ++i) {
+      lo = lo.cwiseMin(cen[order[i]]);
+      hi = hi.cwiseMax(cen[order[i]]);
+      c += cen[order[i]];
+    }
+    c /= j.count;
+    double rad = 0.0;
+    for (int i = j.first; i < j.first + j.count; ++i)
+      for (int v : tri_[order[i]]) rad = std::max(rad, (V(v) - c).norm());
+    BvhNode& nd = bvh_[j.node];
+    nd.centre = c;
+    nd.radius = rad * (1.0 + 1e-12) + 1e-9;  // rounding margin
+    nd.first = j.first;
+    nd.count = j.count;
+    nd.left = -1;
+    if (j.count > 4) {
+      int axis = 0;
+      (hi - lo).maxCoeff(&axis);
+      const int mid = j.first + j.count / 2;
+      std::nth_element(order.begin() + j.first, order.begin() + mid,
+                       order.begin() + j.first + j.count,
+                       [&](int a, int b) { return cen[a][axis] < cen[b][axis]; });
+      const int left = static_cast<int>(bvh_.size());
+      bvh_[j.node].left = left;
+      bvh_.push_back(BvhNode{});
+      bvh_.push_back(BvhNode{});
+      jobs.push_back({left, j.first, mid - j.first, j.depth + 1});
+      jobs.push_back({left + 1, mid, j.first + j.count - mid, j.depth + 1});
+    }
+  }
+  std::vector<std::array<int, 3>> t(nt);
+  for (int k = 0; k < nt; ++k) t[k] = tri_[order[k]];
+  tri_.swap(t);
+  stack_.assign(2 * depth + 2, 0);
+}
+
 const Vector6d& PanelForceModel::evaluate(const Eigen::Vector3d& pn, const Eigen::Matrix3d& R,
                                           double t) const {
   vertex_pass(pn, R, t);
-  // Fully wet panels: sum over wet vertices of Psi/rho times the precomputed weights (two
-  // interleaved partial sums per component, in a fixed order).
-  const int nv = static_cast<int>(xb_.size());
-  const double* __restrict imm = imm_.data();
-  const double* __restrict head = head_.data();
-  double s[6][2] = {};
-  int v = 0;
-  for (; v + 1 < nv; v += 2) {
-    const double q0 = imm[v] > 0.0 ? head[v] : 0.0;
-    const double q1 = imm[v + 1] > 0.0 ? head[v + 1] : 0.0;
-    for (int d = 0; d < 3; ++d) {
-      s[d][0] += q0 * gf_[d][v];
-      s[d][1] += q1 * gf_[d][v + 1];
-      s[3 + d][0] += q0 * gm_[d][v];
-      s[3 + d][1] += q1 * gm_[d][v + 1];
-    }
-  }
-  if (v < nv) {
-    const double q0 = imm[v] > 0.0 ? head[v] : 0.0;
-    for (int d = 0; d < 3; ++d) {
-      s[d][0] += q0 * gf_[d][v];
-      s[3 + d][0] += q0 * gm_[d][v];
-    }
-  }
+  // Fully wet panels through the per-vertex sums; then the cut panels corrected one by one.
   Vector6d acc;
-  for (int d = 0; d < 6; ++d) acc[d] = s[d][0] + s[d][1];
-  // Classify the panels; cut the partially wet ones.
-  int full = 0, np = 0;
-  const int nt = static_cast<int>(tri_.size());
-  for (int k = 0; k < nt; ++k) {
-    const auto& tr = tri_[k];
-    const int m = (imm[tr[0]] > 0.0) | ((imm[tr[1]] > 0.0) << 1) | ((imm[tr[2]] > 0.0) << 2);
-    full += m == 7;
-    partial_list_[np] = k;
-    np += (m != 0) & (m != 7);
-  }
+  wet_sums(static_cast<int>(xb_.size()), imm_.data(), head_.data(), weights_.data(), wet_.data(),
+           acc.data());
+  int full = 0;
+  const int np = find_partial(pn, R, full);
   for (int i = 0; i < np; ++i) clip_partial(partial_list_[i], pn, R, t, acc);
   wetted_ = full + np;
   partial_ = np;

@@ -104,5 +104,7 @@ TEST_CASE("fast cos/exp of the vertex loop match std:: to 1e-15", "[froude_krylo
   }
   CHECK(ec < 1e-15);
   CHECK(ee < 1e-15);
-  CHECK(detail::fast_exp_nonpositive(-1e9) >= 0.0);
+  CHECK(detail::nonnegative_part(-3.0) == 0.0);
+  CHECK(detail::nonnegative_part(2.5) == 2.5);
+  CHECK(!std::signbit(detail::nonnegative_part(-0.0)));
 }

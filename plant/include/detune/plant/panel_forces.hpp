@@ -72,14 +72,28 @@ class PanelForceModel {
   WaveField waves_;
   PanelForceOptions opt_;
   double g_;
+  double r_max_ = 0.0, k_max_ = 0.0;  // largest |vertex| [m] and wave number [rad/m]
+  double amplitude_sum_ = 0.0;         // bound on |zeta| [m]
+  // Sphere tree over the triangles (reordered into its leaves) to find the cut panels without
+  // visiting the ones far from the surface.
+  struct BvhNode {
+    Eigen::Vector3d centre = Eigen::Vector3d::Zero();
+    double radius = 0.0;
+    int first = 0, count = 0, left = -1;  // left < 0: leaf; children at left, left + 1
+  };
+  std::vector<BvhNode> bvh_;
+  mutable std::vector<int> stack_;
+  void build_tree();
+  int find_partial(const Eigen::Vector3d& pn, const Eigen::Matrix3d& R, int& full) const;
   std::vector<std::array<int, 3>> tri_;
   std::vector<Eigen::Vector3d> tri_area_;  // area vector of each triangle (body frame)
   // Body-frame vertex coordinates and per-vertex weights of the fully-wet sums (structure of
   // arrays for the vectorised vertex loop).
   std::vector<double> xb_, yb_, zb_;
-  std::vector<double> gf_[3], gm_[3];
+  std::vector<double> weights_;  // 6 per vertex: force, moment weights of the fully wet sums
   // Work arrays (sized at construction, reused by every evaluate()).
   mutable std::vector<double> depth_, imm_, head_, pd_;  // NED z, immersion h, Psi/rho, dynamic sum
+  mutable std::vector<std::uint8_t> wet_;               // h > 0
   mutable std::vector<int> partial_list_;
   mutable Vector6d k_ = Vector6d::Zero();
   mutable int wetted_ = 0, partial_ = 0;
