@@ -39,3 +39,21 @@ add_test(NAME "embedded: float firmware drift from double, Chapter 6 scenarios 1
 add_test(NAME "embedded: MISRA C 2012 (cppcheck addon) on firmware/"
          COMMAND bash ${detune_top}/tools/misra_check.sh ${CMAKE_BINARY_DIR}/misra)
 set_tests_properties("embedded: MISRA C 2012 (cppcheck addon) on firmware/" PROPERTIES TIMEOUT 300)
+
+# libFuzzer targets (tests/fuzz/), in their own clang build under
+# <build>/fuzz (tools/fuzz.sh), each run from its committed seed corpus for a
+# bounded time: no crash, no sanitizer report, no violated property.
+set(fuzz_dir ${CMAKE_BINARY_DIR}/fuzz)
+set(DETUNE_FUZZ_SECONDS 40 CACHE STRING "seconds per fuzz target in ctest")
+add_test(NAME "embedded: fuzz targets build (clang, libFuzzer + ASan + UBSan)"
+         COMMAND ${CMAKE_COMMAND} -E env lcm_DIR=${lcm_DIR} bash ${detune_top}/tools/fuzz.sh build ${fuzz_dir})
+set_tests_properties("embedded: fuzz targets build (clang, libFuzzer + ASan + UBSan)"
+                     PROPERTIES FIXTURES_SETUP detune_fuzz_build TIMEOUT 600)
+foreach(target_and_name "fuzz_lcm_decode;every LCM decoder" "fuzz_bridge_inputs;bridge input path into dtn_bridge_step")
+  list(GET target_and_name 0 target)
+  list(GET target_and_name 1 what)
+  set(name "embedded: fuzz ${what} (${DETUNE_FUZZ_SECONDS} s)")
+  add_test(NAME "${name}"
+           COMMAND bash ${detune_top}/tools/fuzz.sh run ${target} ${DETUNE_FUZZ_SECONDS} ${fuzz_dir})
+  set_tests_properties("${name}" PROPERTIES FIXTURES_REQUIRED detune_fuzz_build TIMEOUT 300)
+endforeach()

@@ -1,0 +1,75 @@
+# libFuzzer targets (issue 7), a standalone project built with clang by
+# tools/fuzz.sh into its own build directory, so the main GCC build is
+# untouched:
+#   fuzz_lcm_decode      every LCM type of sil/lcmtypes: decode fails, or the
+#                        message re-encodes to exactly the bytes it came from;
+#   fuzz_bridge_inputs   bytes -> a sequence of dtn_bridge_inputs_t (any
+#                        double incl. NaN/Inf/huge, any timestamps and
+#                        valid/fresh flags) -> dtn_bridge_step: every command
+#                        finite and within the actuator limits.
+# Both with -fsanitize=fuzzer,address,undefined (UB is fatal).
+cmake_minimum_required(VERSION 3.22)
+project(detune_fuzz LANGUAGES C CXX)
+if(NOT CMAKE_CXX_COMPILER_ID MATCHES "Clang")
+  message(FATAL_ERROR "the fuzz targets need clang (libFuzzer): configure with CC=clang CXX=clang++")
+endif()
+set(CMAKE_C_STANDARD 11)
+set(CMAKE_C_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_STANDARD 17)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+if(NOT CMAKE_BUILD_TYPE)
+  set(CMAKE_BUILD_TYPE RelWithDebInfo)
+endif()
+
+get_filename_component(top ${CMAKE_CURRENT_SOURCE_DIR}/../.. ABSOLUTE)
+set(san -fsanitize=address,undefined -fno-sanitize-recover=all -fno-omit-frame-pointer)
+
+# The firmware, instrumented for coverage (fuzzer-no-link) and sanitizers.
+file(GLOB_RECURSE fw_sources CONFIGURE_DEPENDS ${top}/firmware/src/*.c)
+add_library(fw_fuzz STATIC ${fw_sources})
+target_include_directories(fw_fuzz PUBLIC ${top}/firmware/include)
+target_compile_options(fw_fuzz PRIVATE -fsanitize=fuzzer-no-link ${san})
+target_link_libraries(fw_fuzz PUBLIC m)
+
+# LCM C++ bindings generated here with the lcm-gen of the project's LCM
+# (header-only encode/decode: liblcm itself is not needed).
+find_package(lcm 1.5 CONFIG REQUIRED)
+file(GLOB lcm_types CONFIGURE_DEPENDS ${top}/sil/lcmtypes/*.lcm)
+list(SORT lcm_types)
+set(gen ${CMAKE_BINARY_DIR}/generated/cpp)
+set(headers)
+set(include_lines "")
+foreach(t ${lcm_types})
+  get_filename_component(n ${t} NAME_WE)
+  list(APPEND headers ${gen}/detune/${n}.hpp)
+  string(APPEND include_lines "#include \"detune/${n}.hpp\"\n")
+endforeach()
+add_custom_command(OUTPUT ${headers}
+  COMMAND ${CMAKE_COMMAND} -E make_directory ${gen}
+  COMMAND $<TARGET_FILE:lcm-gen> --cpp --cpp-hpath ${gen} ${lcm_types}
+  DEPENDS ${lcm_types} VERBATIM)
+add_custom_target(lcm_gen_fuzz DEPENDS ${headers})
+# One header that includes every type, and the list the fuzzer dispatches on:
+# a new .lcm file is fuzzed without touching the target.
+set(type_list "")
+foreach(t ${lcm_types})
+  get_filename_component(n ${t} NAME_WE)
+  string(APPEND type_list "X(${n})\n")
+endforeach()
+file(WRITE ${CMAKE_BINARY_DIR}/lcm_types_all.hpp.in "${include_lines}#define DTN_FUZZ_LCM_TYPES(X) \\\n")
+string(REPLACE "\n" " \\\n" type_list_macro "${type_list}")
+file(APPEND ${CMAKE_BINARY_DIR}/lcm_types_all.hpp.in "${type_list_macro}\n")
+configure_file(${CMAKE_BINARY_DIR}/lcm_types_all.hpp.in ${CMAKE_BINARY_DIR}/lcm_types_all.hpp COPYONLY)
+get_target_property(lcm_inc lcm INTERFACE_INCLUDE_DIRECTORIES)
+
+add_executable(fuzz_lcm_decode fuzz_lcm_decode.cpp)
+add_dependencies(fuzz_lcm_decode lcm_gen_fuzz)
+target_include_directories(fuzz_lcm_decode PRIVATE ${gen} ${CMAKE_BINARY_DIR} ${lcm_inc})
+# lcm_coretypes.h reads doubles through an int64_t pointer (see sil/lcmtypes).
+target_compile_options(fuzz_lcm_decode PRIVATE -fsanitize=fuzzer ${san} -fno-strict-aliasing -Wall -Wextra -Werror)
+target_link_options(fuzz_lcm_decode PRIVATE -fsanitize=fuzzer ${san})
+
+add_executable(fuzz_bridge_inputs fuzz_bridge_inputs.cpp)
+target_link_libraries(fuzz_bridge_inputs PRIVATE fw_fuzz)
+target_compile_options(fuzz_bridge_inputs PRIVATE -fsanitize=fuzzer ${san} -Wall -Wextra -Werror)
+target_link_options(fuzz_bridge_inputs PRIVATE -fsanitize=fuzzer ${san})
