@@ -4,6 +4,7 @@
 // damping of Section 3.2.1 and the CG placed for GM_T = 1.84 m (Table 3.1). See docs/hull.md.
 #include <string>
 
+
 #include "detune/plant/mesh.hpp"
 #include "detune/plant/panel_ship.hpp"
 
@@ -22,6 +23,10 @@ MeshFrame dtc281_frame();
 // (the draught follows from the mesh), CG placed by place_cg() for GM_T = 1.84 m upright at
 // even keel (LCG = LCB).
 PanelShipParams dtc281_params(const Mesh& hull);
+
+// The prepared hull: $DETUNE_HULL if set, else kDefaultHullPath in the working directory or the
+// nearest parent directory that has it (tests run in build/tests). Empty if none exists.
+std::string find_default_hull();
 
 // Loads `path` (default kDefaultHullPath relative to the working directory) with dtc281_frame().
 Mesh load_dtc281(const std::string& path = kDefaultHullPath);
