@@ -51,7 +51,10 @@ def fetch_source():
     debs = [f for f in os.listdir(cache) if f.startswith("openfoam-examples_") and f.endswith(".deb")]
     if not debs:
         print("prepare_hull: apt-get download openfoam-examples (36 MB) into", cache)
-        subprocess.run(["apt-get", "download", "openfoam-examples"], cwd=cache, check=True)
+        if subprocess.run(["apt-get", "download", "openfoam-examples"], cwd=cache).returncode != 0:
+            # A fresh machine may have no package lists yet.
+            subprocess.run(["apt-get", "update", "-qq"], check=True)
+            subprocess.run(["apt-get", "download", "openfoam-examples"], cwd=cache, check=True)
         debs = [f for f in os.listdir(cache) if f.startswith("openfoam-examples_") and f.endswith(".deb")]
     deb = os.path.join(cache, sorted(debs)[-1])
     tar = subprocess.Popen(["dpkg-deb", "--fsys-tarfile", deb], stdout=subprocess.PIPE)

@@ -6,7 +6,7 @@ top="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
 cd "$top"
 
 debian_packages=(build-essential cmake ninja-build pkg-config libeigen3-dev catch2
-  libtomlplusplus-dev libcli11-dev libglib2.0-dev python3-venv iproute2)
+  libtomlplusplus-dev libcli11-dev libglib2.0-dev python3-venv iproute2 libbenchmark-dev)
 # Embedded-grade checks (issue 7): Cortex-M7 cross build, MISRA C 2012 with
 # cppcheck's addon, libFuzzer targets (clang + its runtime).
 debian_packages+=(gcc-arm-none-eabi libnewlib-arm-none-eabi cppcheck clang libclang-rt-14-dev)
@@ -42,4 +42,12 @@ if ! ip route show 224.0.0.0/4 2>/dev/null | grep -q "dev lo"; then
   else
     echo "setup: no multicast route on lo; two-process runs need: ip route add 224.0.0.0/4 dev lo (as root)"
   fi
+fi
+
+# Default hull of the 6-DOF plant: data/hulls/dtc281.stl (git-ignored), the DTC container ship
+# from Debian's openfoam-examples scaled to the thesis ship by tools/prepare_hull.py; the
+# package is downloaded once into ~/.cache/detune. Skipped when the file exists.
+if [ ! -f data/hulls/dtc281.stl ]; then
+  echo "setup: preparing data/hulls/dtc281.stl (tools/prepare_hull.py)"
+  .venv/bin/python tools/prepare_hull.py --out data/hulls/dtc281.stl
 fi
