@@ -33,6 +33,10 @@ demo: build
 golden: build
 	$(BUILD)/bin/detune sim tests/data/golden.toml --log tests/data/golden.lcmlog --summary $(BUILD)/golden-summary.json
 
+# Plant benchmark (tests/bench): medians of 5 repetitions; figures in the README.
+bench: build
+	$(BUILD)/bin/bench_plant --benchmark_repetitions=5 --benchmark_report_aggregates_only=true
+
 clean:
 	rm -rf $(BUILD) out
 
