@@ -162,6 +162,13 @@ void BridgeNode::cycle(int64_t utime, int64_t step) {
     s.heading_setpoint = status.heading_setpoint;
     s.thrust_demand = status.thrust_demand;
     s.activation_time = status.activation_time;
+    s.estimate_source = static_cast<int8_t>(status.estimate_source);
+    s.omega_e_ekf = status.omega_e_ekf;
+    s.omega_e_ekf_bound = status.omega_e_ekf_bound;
+    s.omega_0_ekf = status.omega_0_ekf;
+    s.omega_0_ekf_bound = status.omega_0_ekf_bound;
+    s.omega_e_aranovskii = status.omega_e_aranovskii;
+    s.aranovskii_parametric = status.aranovskii_parametric;
     for (int i = 0; i < 6; ++i) {
         s.input_faults[i] = static_cast<int32_t>(status.input_faults[i]);
         s.input_fault_count[i] = static_cast<int32_t>(status.input_fault_count[i]);

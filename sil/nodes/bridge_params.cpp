@@ -10,11 +10,7 @@ dtn_bridge_params_t bridge_params_from(const Scenario& s) {
     dtn_bridge_params_t p;
     dtn_bridge_default_params(&p);
     const double dt = 1.0 / s.real("bridge.rate_hz");
-    p.dt = dt;
-    p.amplitude.dt = dt;
-    p.ramp.dt = dt;
-    p.speed.dt = dt;
-    p.heading.dt = dt;
+    dtn_bridge_set_dt(&p, dt);
 
     const std::string& detuning = s.string("bridge.detuning");
     p.detuning = detuning == "ramp" ? DTN_DETUNING_RAMP : DTN_DETUNING_NONE;
@@ -31,6 +27,30 @@ dtn_bridge_params_t bridge_params_from(const Scenario& s) {
     p.ramp.eps = s.real("bridge.ramp.rate");
     p.ramp.duration = s.real("bridge.ramp.duration");
     p.speed.u_dot_max = s.real("bridge.max_acceleration");
+
+    const std::string& source = s.string("bridge.estimate_source");
+    p.estimate_source = source == "ekf"          ? DTN_ESTIMATE_EKF
+                        : source == "aranovskii" ? DTN_ESTIMATE_ARANOVSKII
+                        : source == "fused"      ? DTN_ESTIMATE_FUSED
+                                                 : DTN_ESTIMATE_KNOWN;
+    // EKF: prior (8.26) for the frequencies, the scenario's own speed and sea direction.
+    p.ekf.wave_direction = p.wave_direction;
+    p.ekf.x0[DTN_EKF_SPEED] = s.real("ship.speed");
+    p.ekf.x0[DTN_EKF_OMEGA_0] = s.real("observer.ekf.omega_0_prior");
+    p.ekf.x0[DTN_EKF_OMEGA_E] = s.real("observer.ekf.omega_e_prior");
+    // Aranovskii: the switching gain (9.15), or one fixed gain.
+    auto& a = p.aranovskii;
+    const double ko = s.real("observer.aranovskii.ko");
+    a.ko1 = ko > 0 ? ko : s.real("observer.aranovskii.ko1");
+    a.ko2 = ko > 0 ? ko : s.real("observer.aranovskii.ko2");
+    a.ko3 = ko > 0 ? ko : s.real("observer.aranovskii.ko3");
+    a.t_init = s.real("observer.aranovskii.t_init");
+    a.sigma_r = s.radians("observer.aranovskii.sigma_r_deg");
+    a.t_lp = s.real("observer.aranovskii.t_lp");
+    const std::string& assume = s.string("observer.aranovskii.assume");
+    a.assume = assume == "parametric" ? DTN_ARANOVSKII_PARAMETRIC
+               : assume == "direct"   ? DTN_ARANOVSKII_DIRECT
+                                      : DTN_ARANOVSKII_AUTO;
     return p;
 }
 

@@ -81,6 +81,10 @@ const std::vector<Field<detune::status_t>>& status_fields() {
         DETUNE_FIELD(S, freq_ratio_estimate), DETUNE_FIELD(S, speed_setpoint),
         DETUNE_FIELD(S, heading_setpoint), DETUNE_FIELD(S, thrust_demand),
         DETUNE_FIELD(S, activation_time), DETUNE_FIELD(S, rejected_messages),
+        Field<S>{"estimate_source", [](const S& m) { return exact(int(m.estimate_source)); }},
+        DETUNE_FIELD(S, omega_e_ekf), DETUNE_FIELD(S, omega_e_ekf_bound), DETUNE_FIELD(S, omega_0_ekf),
+        DETUNE_FIELD(S, omega_0_ekf_bound), DETUNE_FIELD(S, omega_e_aranovskii),
+        Field<S>{"aranovskii_parametric", [](const S& m) { return exact(int(m.aranovskii_parametric)); }},
         Field<S>{"input_faults", [](const S& m) { return join(m.input_faults, 6); }},
         Field<S>{"input_fault_count", [](const S& m) { return join(m.input_fault_count, 6); }},
         Field<S>{"consumed_seq", [](const S& m) { return join(m.consumed_seq, 7); }}};

@@ -69,8 +69,23 @@ std::vector<KeySpec> make_schema() {
         real("bridge.activate_time", 0.0, 0.0, 1e6, "s", "activation time for activation = \"time\" (t1 of (6.10))"),
         real("bridge.ramp.rate", -1.7889e-4, -0.01, 0.01, "rad/s^2", "epsilon of (6.10): rate of change of omega_e"),
         real("bridge.ramp.duration", 288.0, 0.0, 1e5, "s", "t2 - t1 of (6.10)"),
+        choice("bridge.estimate_source", "known", {"known", "ekf", "aranovskii", "fused"},
+               "omega_e / omega_0 for the detuning law: known (omega_0 given, (7.16)), ekf (Chapter 8), "
+               "aranovskii (Chapter 9), fused (EKF once its omega_0 bound < 5 %, Aranovskii before)"),
         real("bridge.max_acceleration", 0.02, 0.0, 1.0, "m/s^2", "rate limit of the speed set-point", true),
         integer("bridge.source_id", 7, 1, 2147483647, "source id carried by BRIDGE_CMD / BRIDGE_STATUS"),
+        // observers
+        real("observer.aranovskii.ko", 0.0, 0.0, 1e4, "-", "fixed gain of (9.14) for the whole run; 0 = the switching gain (9.15)"),
+        real("observer.aranovskii.ko1", 10.0, 0.0, 1e4, "-", "(9.15) gain while t < t_init", true),
+        real("observer.aranovskii.ko2", 0.5, 0.0, 1e4, "-", "(9.15) gain while the roll amplitude > sigma_r", true),
+        real("observer.aranovskii.ko3", 100.0, 0.0, 1e4, "-", "(9.15) gain while the roll amplitude <= sigma_r", true),
+        real("observer.aranovskii.t_init", 100.0, 0.0, 1e5, "s", "(9.15) initial period with ko1"),
+        real("observer.aranovskii.sigma_r_deg", 8.0, 0.0, 45.0, "deg", "(9.15) amplitude threshold sigma_r", true),
+        real("observer.aranovskii.t_lp", 40.0, 0.0, 1e4, "s", "window of the amplitude estimator (9.1.2)", true),
+        choice("observer.aranovskii.assume", "auto", {"auto", "parametric", "direct"},
+               "roll at omega_e/2 (parametric), at omega_e (direct), or switched on the amplitude (auto)"),
+        real("observer.ekf.omega_0_prior", 0.5, 0.05, 3.0, "rad/s", "initial omega_0 of the EKF ((8.26): 0.5)"),
+        real("observer.ekf.omega_e_prior", 0.62, 0.05, 3.0, "rad/s", "initial omega_e of the EKF ((8.26): 0.62)"),
         // sensors
         real("sensors.mru.rate_hz", 20.0, 0.0, 1000.0, "Hz", "MRU rate", true),
         real("sensors.mru.angle_noise_deg", 0.02, 0.0, 10.0, "deg", "MRU roll/pitch noise (1 sigma)"),

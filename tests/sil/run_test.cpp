@@ -120,3 +120,19 @@ TEST_CASE("the log holds every message of the run and both nodes' configuration"
     CHECK(config_text[detune::sil::kPlantSourceId] == s.effective_toml());
     CHECK(config_text[static_cast<int32_t>(s.integer("bridge.source_id"))] == s.effective_toml());
 }
+
+TEST_CASE("Chapter 6 scenarios with the estimated frequencies (EKF, Aranovskii, fused) still end without roll") {
+    for (const char* source : {"ekf", "aranovskii", "fused"}) {
+        for (const char* name : {"ch6-s1", "ch6-s2", "ch6-s3"}) {
+            INFO(name << " with bridge.estimate_source = " << source);
+            const RunSummary on =
+                run(name, {std::string("bridge.estimate_source=") + source}, std::string(name) + "-" + source);
+            CHECK(on.missed_commands == 0);
+            CHECK(on.final_roll_amplitude_deg < 1.0);  // the criterion, as with known frequencies
+            // Out of the band on the safe side of Theorem 6.1: below the resonant region's
+            // lower boundary (6.14), ratio 1.775 for these coefficients (docs/choices.md),
+            // with the margin of the 1.778 the known-frequency ramp ends at.
+            CHECK(on.final_freq_ratio < 1.785);
+        }
+    }
+}

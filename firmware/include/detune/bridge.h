@@ -22,10 +22,20 @@
 #include "detune/speed_controller.h"
 #include "detune/heading_controller.h"
 #include "detune/supervisor.h"
+#include "detune/ekf_frequency.h"
+#include "detune/aranovskii.h"
 
 #ifdef __cplusplus
 extern "C" {
 #endif
+
+/* Where the bridge takes omega_e and omega_0 from (the detuning laws use it). */
+typedef enum {
+    DTN_ESTIMATE_KNOWN = 0,      /* omega_0 a parameter, omega_e from (7.16) with measured u, psi */
+    DTN_ESTIMATE_EKF = 1,        /* Chapter 8: omega_0 and omega_e from the EKF */
+    DTN_ESTIMATE_ARANOVSKII = 2, /* Chapter 9: omega_e from the roll signal, omega_0 from (7.16) inverted */
+    DTN_ESTIMATE_FUSED = 3       /* the EKF once its omega_0 bound is tight, the signal-based one before */
+} dtn_estimate_source_t;
 
 /* ---- outputs ------------------------------------------------------------- */
 
@@ -73,6 +83,11 @@ typedef struct {
     dtn_real_t heading_setpoint;    /* psi_d, rad (reference-model output) */
     dtn_real_t thrust_demand;       /* N, effective thrust the speed controller asks for */
     dtn_real_t activation_time;     /* s since the bridge started; negative if not active */
+    dtn_estimate_source_t estimate_source; /* the source used this cycle (FUSED resolved) */
+    dtn_real_t omega_e_ekf, omega_e_ekf_bound;   /* EKF estimate and its (8.25) half-width, rad/s */
+    dtn_real_t omega_0_ekf, omega_0_ekf_bound;
+    dtn_real_t omega_e_aranovskii;               /* signal-based estimate, rad/s */
+    bool aranovskii_parametric;                  /* it assumed roll at omega_e / 2 */
     uint32_t input_faults[DTN_INPUT_COUNT]; /* current fault bits per channel (dtn_fault_kind_t) */
     uint32_t input_fault_count[DTN_INPUT_COUNT]; /* fault onsets so far per channel */
 } dtn_bridge_status_t;
@@ -102,6 +117,12 @@ typedef struct {
     dtn_speed_controller_params_t speed;
     dtn_heading_controller_params_t heading;
     dtn_input_monitor_params_t inputs;
+    dtn_estimate_source_t estimate_source;
+    dtn_ekf_params_t ekf;
+    dtn_aranovskii_params_t aranovskii;
+    dtn_real_t fused_bound_ratio; /* FUSED uses the EKF once its omega_0 bound < this x omega_0 */
+    dtn_real_t aranovskii_min_amplitude; /* rad: below it the roll carries no frequency worth
+                                            trusting and omega_0 is held (see bridge.c) */
     dtn_real_t rudder_rate_max;    /* rate limit of the rudder set-point, rad/s (no jumps) */
     dtn_real_t gnss_heading_min_sog; /* COG replaces a lost heading only above this SOG, m/s */
 } dtn_bridge_params_t;
@@ -134,6 +155,9 @@ typedef struct {
     dtn_real_t last_heading_sample; /* rad */
     bool have_heading_sample;
     dtn_real_t last_thrust;         /* thrust demand of the last cycle, N */
+    dtn_ekf_state_t ekf;
+    dtn_aranovskii_state_t aranovskii;
+    dtn_real_t omega_0_used;        /* last usable omega_0 of the selected source, rad/s */
 } dtn_bridge_state_t;
 
 /* Defaults: the Table 7.1 ship, head seas, Chapter 6 ramp, 10 Hz.

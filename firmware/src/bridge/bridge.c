@@ -30,6 +30,13 @@ void dtn_bridge_default_params(dtn_bridge_params_t *p)
     dtn_speed_controller_default_params(&p->speed);
     dtn_heading_controller_default_params(&p->heading);
     dtn_input_monitor_default_params(&p->inputs);
+    p->estimate_source = DTN_ESTIMATE_KNOWN;
+    dtn_ekf_default_params(&p->ekf);
+    p->ekf.wave_direction = p->wave_direction;
+    dtn_aranovskii_default_params(&p->aranovskii);
+    /* 5 %: the omega_0 accuracy the Chapter 8 case asks of the EKF. */
+    p->fused_bound_ratio = DTN_R(0.05);
+    p->aranovskii_min_amplitude = DTN_R(1.0) * DTN_R(0.017453292519943295);
     /* The steering gear's own limit (2.3 deg/s, Section 7.5.3's rudder): a
      * set-point faster than the gear only stores a jump in it. */
     p->rudder_rate_max = DTN_R(2.3) * DTN_R(0.017453292519943295);
@@ -47,6 +54,8 @@ void dtn_bridge_set_dt(dtn_bridge_params_t *p, dtn_real_t dt)
     p->ramp.dt = dt;
     p->speed.dt = dt;
     p->heading.dt = dt;
+    p->ekf.dt = dt;
+    p->aranovskii.dt = dt;
 }
 
 static dtn_sea_t sea_of(const dtn_bridge_params_t *p)
@@ -62,7 +71,7 @@ static dtn_status_t check_params(const dtn_bridge_params_t *p)
         return st;
     }
     if (p->amplitude.dt != p->dt || p->ramp.dt != p->dt || p->speed.dt != p->dt ||
-        p->heading.dt != p->dt) {
+        p->heading.dt != p->dt || p->ekf.dt != p->dt || p->aranovskii.dt != p->dt) {
         return DTN_ERR_DT;
     }
     const dtn_real_t v[] = {p->nominal_speed, p->nominal_heading, p->omega_0,
@@ -70,6 +79,11 @@ static dtn_status_t check_params(const dtn_bridge_params_t *p)
     st = dtn_check_finite(v, (int)(sizeof v / sizeof v[0]));
     if (st != DTN_OK) {
         return st;
+    }
+    if ((unsigned)p->estimate_source > (unsigned)DTN_ESTIMATE_FUSED || !DTN_ISFINITE(p->fused_bound_ratio) ||
+        !(p->fused_bound_ratio > DTN_R(0.0)) || !DTN_ISFINITE(p->aranovskii_min_amplitude) ||
+        p->aranovskii_min_amplitude < DTN_R(0.0)) {
+        return DTN_ERR_RANGE;
     }
     if ((p->detuning != DTN_DETUNING_NONE && p->detuning != DTN_DETUNING_RAMP) ||
         !(p->omega_0 > DTN_R(0.0)) || !(p->gravity > DTN_R(0.0)) ||
@@ -136,6 +150,12 @@ dtn_status_t dtn_bridge_init(dtn_bridge_state_t *state, const dtn_bridge_params_
         st = dtn_input_monitor_init(&state->monitor, &params->inputs);
     }
     if (st == DTN_OK) {
+        st = dtn_ekf_init(&state->ekf, &params->ekf);
+    }
+    if (st == DTN_OK) {
+        st = dtn_aranovskii_init(&state->aranovskii, &params->aranovskii);
+    }
+    if (st == DTN_OK) {
         if (!DTN_ISFINITE(params->rudder_rate_max) || !(params->rudder_rate_max > DTN_R(0.0)) ||
             !DTN_ISFINITE(params->gnss_heading_min_sog) || params->gnss_heading_min_sog < DTN_R(0.0)) {
             st = DTN_ERR_RANGE;
@@ -163,6 +183,7 @@ dtn_status_t dtn_bridge_init(dtn_bridge_state_t *state, const dtn_bridge_params_
     state->last_command.mode = DTN_MODE_MONITOR;
     dtn_rate_limiter_reset(&state->rudder_limiter, DTN_R(0.0));
     state->last_thrust = state->nominal_thrust;
+    state->omega_0_used = params->omega_0;
     return DTN_OK;
 }
 
@@ -282,11 +303,62 @@ dtn_status_t dtn_bridge_step(dtn_bridge_state_t *state, const dtn_bridge_params_
     if (mon.usable[DTN_INPUT_MRU]) { /* only fresh roll: a held value would fake a steady heel */
         amplitude = dtn_amplitude_detector_step(&state->amplitude, &params->amplitude, state->roll, NULL);
     }
-    const dtn_sea_t sea = sea_of(params);
     /* (7.16) with the measured speed and heading (nominal ones until measured). */
     const dtn_real_t u_meas = state->have_speed ? state->speed : params->nominal_speed;
     const dtn_real_t psi_meas = state->have_heading ? state->heading : params->nominal_heading;
-    const dtn_real_t omega_e = dtn_encounter_frequency(&sea, u_meas, psi_meas);
+    const dtn_sea_t known_sea = sea_of(params);
+
+    /* Both observers run every cycle, whatever the source, so the status carries both. */
+    dtn_ekf_input_t ekf_in;
+    ekf_in.roll = inputs->mru.roll;
+    ekf_in.roll_rate = inputs->mru.roll_rate;
+    ekf_in.speed = state->speed;
+    ekf_in.heading = state->heading;
+    ekf_in.tau_surge = state->last_thrust;
+    ekf_in.roll_fresh = mon.usable[DTN_INPUT_MRU];
+    ekf_in.roll_rate_fresh = mon.usable[DTN_INPUT_MRU];
+    ekf_in.speed_fresh = speed_ok && state->have_speed &&
+                         (mon.usable[DTN_INPUT_SPEEDLOG] || mon.usable[DTN_INPUT_GNSS]);
+    ekf_in.heading_valid = heading_ok && state->have_heading;
+    dtn_ekf_output_t ekf_out;
+    (void)dtn_ekf_step(&state->ekf, &params->ekf, &ekf_in, &ekf_out);
+    dtn_aranovskii_output_t ara_out = state->aranovskii.out;
+    if (mon.usable[DTN_INPUT_MRU]) {
+        (void)dtn_aranovskii_step(&state->aranovskii, &params->aranovskii, state->roll, &ara_out);
+    }
+
+    /* The estimate the detuning law uses. */
+    dtn_estimate_source_t source = params->estimate_source;
+    if (source == DTN_ESTIMATE_FUSED) {
+        const dtn_real_t w0 = ekf_out.x[DTN_EKF_OMEGA_0];
+        source = (ekf_out.bound[DTN_EKF_OMEGA_0] < params->fused_bound_ratio * w0) ? DTN_ESTIMATE_EKF
+                                                                                    : DTN_ESTIMATE_ARANOVSKII;
+    }
+    dtn_real_t omega_e = dtn_encounter_frequency(&known_sea, u_meas, psi_meas);
+    if (source == DTN_ESTIMATE_EKF) {
+        omega_e = ekf_out.x[DTN_EKF_OMEGA_E];
+        state->omega_0_used = ekf_out.x[DTN_EKF_OMEGA_0];
+    } else if (source == DTN_ESTIMATE_ARANOVSKII) {
+        /* The roll carries omega_e only while it rolls: once detuning has damped it
+         * out the signal-based estimate follows the free roll instead. The sea does
+         * not change with the ship's speed, so omega_0 -- from the estimate by (7.16)
+         * inverted -- is updated while the amplitude is trustworthy and held after;
+         * omega_e then follows from the held omega_0 and the measured u, psi. */
+        const bool trusted = (ara_out.flags & DTN_ARANOVSKII_AMPLITUDE_VALID) != 0u &&
+                             ara_out.amplitude >= params->aranovskii_min_amplitude &&
+                             (dtn_real_t)state->aranovskii.k * params->dt >= params->aranovskii.t_init;
+        dtn_real_t w0 = state->omega_0_used;
+        if (trusted && dtn_wave_frequency_for_encounter(&known_sea, ara_out.omega_e, u_meas, psi_meas, &w0) == DTN_OK) {
+            state->omega_0_used = w0;
+        }
+        dtn_sea_t held = known_sea;
+        held.omega_0 = state->omega_0_used;
+        omega_e = dtn_encounter_frequency(&held, u_meas, psi_meas);
+    } else {
+        state->omega_0_used = params->omega_0;
+    }
+    dtn_sea_t sea = known_sea;
+    sea.omega_0 = state->omega_0_used;
 
     /* ---- supervise ----------------------------------------------------- */
     dtn_supervisor_output_t sup;
@@ -383,7 +455,14 @@ dtn_status_t dtn_bridge_step(dtn_bridge_state_t *state, const dtn_bridge_params_
     status->roll_amplitude = amplitude;
     status->omega_e_estimate = omega_e;
     status->omega_e_desired = omega_e_d;
-    status->omega_0 = params->omega_0;
+    status->omega_0 = sea.omega_0;
+    status->estimate_source = source;
+    status->omega_e_ekf = ekf_out.x[DTN_EKF_OMEGA_E];
+    status->omega_e_ekf_bound = ekf_out.bound[DTN_EKF_OMEGA_E];
+    status->omega_0_ekf = ekf_out.x[DTN_EKF_OMEGA_0];
+    status->omega_0_ekf_bound = ekf_out.bound[DTN_EKF_OMEGA_0];
+    status->omega_e_aranovskii = ara_out.omega_e;
+    status->aranovskii_parametric = ara_out.assumed == DTN_ARANOVSKII_ASSUMED_PARAMETRIC;
     status->freq_ratio_estimate = omega_e / params->omega_phi;
     status->speed_setpoint = speed_sp;
     status->heading_setpoint = psi_sp;

@@ -37,3 +37,27 @@ dtn_status_t dtn_speed_for_encounter_frequency(const dtn_sea_t *sea, dtn_real_t 
     *u = (sea->omega_0 - omega_e) / (dtn_wave_number(sea) * c);
     return DTN_OK;
 }
+
+dtn_status_t dtn_wave_frequency_for_encounter(const dtn_sea_t *sea, dtn_real_t omega_e,
+                                              dtn_real_t u, dtn_real_t psi, dtn_real_t *omega_0)
+{
+    if (sea == NULL || omega_0 == NULL) {
+        return DTN_ERR_NULL;
+    }
+    if (!DTN_ISFINITE(omega_e) || !DTN_ISFINITE(u) || !DTN_ISFINITE(psi) || !(sea->gravity > DTN_R(0.0))) {
+        return DTN_ERR_INPUT;
+    }
+    const dtn_real_t a = -u * DTN_COS(sea->wave_direction - psi) / sea->gravity;
+    const dtn_real_t disc = DTN_R(1.0) + DTN_R(4.0) * a * omega_e;
+    if (disc < DTN_R(0.0)) {
+        return DTN_ERR_GEOMETRY;
+    }
+    /* (-1 + sqrt(disc)) / (2a) = 2 omega_e / (1 + sqrt(disc)): the second form has no
+     * cancellation and no division by a when a -> 0. */
+    const dtn_real_t w = DTN_R(2.0) * omega_e / (DTN_R(1.0) + DTN_SQRT(disc));
+    if (!(w > DTN_R(0.0))) {
+        return DTN_ERR_GEOMETRY;
+    }
+    *omega_0 = w;
+    return DTN_OK;
+}
