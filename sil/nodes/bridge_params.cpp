@@ -16,6 +16,9 @@ dtn_bridge_params_t bridge_params_from(const Scenario& s) {
     p.detuning = detuning == "ramp" ? DTN_DETUNING_RAMP : DTN_DETUNING_NONE;
     p.nominal_speed = s.real("ship.speed");
     p.nominal_heading = s.radians("ship.heading_deg");
+    p.mission_speed_change = s.real("bridge.mission.speed_change");
+    p.mission_change_start = s.real("bridge.mission.change_start");
+    p.mission_change_duration = s.real("bridge.mission.change_duration");
 
     // Chapter 6: the sea state is known to the bridge. Deep water (7.13): omega_0 = sqrt(g 2 pi / lambda).
     p.omega_0 = std::sqrt(p.gravity * 2.0 * M_PI / s.real("waves.length"));

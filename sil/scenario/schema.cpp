@@ -72,6 +72,9 @@ std::vector<KeySpec> make_schema() {
         choice("bridge.estimate_source", "known", {"known", "ekf", "aranovskii", "fused"},
                "omega_e / omega_0 for the detuning law: known (omega_0 given, (7.16)), ekf (Chapter 8), "
                "aranovskii (Chapter 9), fused (EKF once its omega_0 bound < 5 %, Aranovskii before)"),
+        real("bridge.mission.speed_change", 0.0, -15.0, 15.0, "m/s", "planned change of the mission speed (0 = none)"),
+        real("bridge.mission.change_start", 0.0, 0.0, 1e6, "s", "when the planned speed change starts"),
+        real("bridge.mission.change_duration", 0.0, 0.0, 1e6, "s", "over how long it ramps (0 = a step)"),
         real("bridge.max_acceleration", 0.02, 0.0, 1.0, "m/s^2", "rate limit of the speed set-point", true),
         integer("bridge.source_id", 7, 1, 2147483647, "source id carried by BRIDGE_CMD / BRIDGE_STATUS"),
         // observers

@@ -105,6 +105,12 @@ typedef struct {
     /* Nominal mission. */
     dtn_real_t nominal_speed;      /* u_0, m/s */
     dtn_real_t nominal_heading;    /* psi_0, rad */
+    /* A planned change of the mission speed (Chapter 9's speed cases): from
+     * nominal_speed to nominal_speed + mission_speed_change, linearly over
+     * [mission_change_start, + mission_change_duration] (s of bridge time). */
+    dtn_real_t mission_speed_change;   /* m/s, 0 = none */
+    dtn_real_t mission_change_start;   /* s, >= 0 */
+    dtn_real_t mission_change_duration; /* s, >= 0 (0 = a step) */
     /* Known sea state (Chapter 6: omega_0, k_w and the wave direction known). */
     dtn_real_t omega_0;            /* modal wave frequency, rad/s */
     dtn_real_t wave_direction;     /* beta_w: direction the waves travel towards, rad (NED) */

@@ -58,6 +58,17 @@ void dtn_bridge_set_dt(dtn_bridge_params_t *p, dtn_real_t dt)
     p->aranovskii.dt = dt;
 }
 
+/* The mission speed at bridge time t (the nominal speed with its planned change). */
+static dtn_real_t mission_speed(const dtn_bridge_params_t *p, dtn_real_t t)
+{
+    dtn_real_t f = DTN_R(0.0);
+    if (t >= p->mission_change_start) {
+        f = p->mission_change_duration > DTN_R(0.0) ? (t - p->mission_change_start) / p->mission_change_duration
+                                                    : DTN_R(1.0);
+    }
+    return p->nominal_speed + p->mission_speed_change * dtn_saturate(f, DTN_R(0.0), DTN_R(1.0));
+}
+
 static dtn_sea_t sea_of(const dtn_bridge_params_t *p)
 {
     const dtn_sea_t sea = {p->omega_0, p->gravity, p->wave_direction};
@@ -73,6 +84,11 @@ static dtn_status_t check_params(const dtn_bridge_params_t *p)
     if (p->amplitude.dt != p->dt || p->ramp.dt != p->dt || p->speed.dt != p->dt ||
         p->heading.dt != p->dt || p->ekf.dt != p->dt || p->aranovskii.dt != p->dt) {
         return DTN_ERR_DT;
+    }
+    const dtn_real_t m[] = {p->mission_speed_change, p->mission_change_start, p->mission_change_duration};
+    if (dtn_check_finite(m, 3) != DTN_OK || p->mission_change_start < DTN_R(0.0) ||
+        p->mission_change_duration < DTN_R(0.0)) {
+        return DTN_ERR_RANGE;
     }
     const dtn_real_t v[] = {p->nominal_speed, p->nominal_heading, p->omega_0,
                             p->wave_direction, p->gravity, p->omega_phi};
@@ -96,7 +112,9 @@ static dtn_status_t check_params(const dtn_bridge_params_t *p)
 /* Cross-module checks, after each module has accepted its own params. */
 static dtn_status_t check_composition(const dtn_bridge_params_t *p)
 {
-    if (p->nominal_speed < p->speed.u_d_min || p->nominal_speed > p->speed.u_d_max) {
+    const dtn_real_t u_end = p->nominal_speed + p->mission_speed_change;
+    if (p->nominal_speed < p->speed.u_d_min || p->nominal_speed > p->speed.u_d_max ||
+        u_end < p->speed.u_d_min || u_end > p->speed.u_d_max) {
         return DTN_ERR_RANGE;
     }
     /* Why: parametric roll is at omega_phi; the detector's filters must sit
@@ -372,7 +390,8 @@ dtn_status_t dtn_bridge_step(dtn_bridge_state_t *state, const dtn_bridge_params_
 
     /* ---- detune -------------------------------------------------------- */
     const dtn_real_t psi_d = params->nominal_heading; /* the ramp does not turn */
-    dtn_real_t u_d = params->nominal_speed;
+    const dtn_real_t u_mission = mission_speed(params, t);
+    dtn_real_t u_d = u_mission;
     dtn_real_t omega_e_d = dtn_encounter_frequency(&sea, u_d, psi_d);
     if (sup.active && !mru_ok) {
         /* Lost MRU: stop detuning where it is (speed and heading set-points held,
@@ -383,7 +402,7 @@ dtn_status_t dtn_bridge_step(dtn_bridge_state_t *state, const dtn_bridge_params_
         omega_e_d = state->ramp.omega_e_d;
     } else if (params->detuning == DTN_DETUNING_RAMP) {
         /* omega_e,0 is taken from the current (rate-limited) speed set-point. */
-        const dtn_real_t u_ref = sup.active ? state->speed_ctl.u_d_limiter.y : params->nominal_speed;
+        const dtn_real_t u_ref = sup.active ? state->speed_ctl.u_d_limiter.y : u_mission;
         dtn_ramp_output_t ramp;
         const dtn_status_t rst =
             dtn_ramp_step(&state->ramp, &params->ramp, &sea, sup.active, u_ref, psi_d, &ramp);
