@@ -47,6 +47,14 @@
  * gain (Section 9.2: "at the moment the gains are switched the way omega_e is calculated
  * from theta switches as well"); the output says which it assumed.
  *
+ * At the bridge: the "parametric" reading needs the roll to be parametric, the "direct"
+ * one needs roll driven directly by the waves (k_wphi > 0, not head seas). In head seas,
+ * once the resonance has died, what remains is the free roll near omega_phi and the
+ * direct reading reports that (tests/observers/test_ch9_aranovskii.cpp). And sigma_r must
+ * lie below the roll amplitude at which detuning activates (bridge.activate_roll_deg,
+ * 3 deg by default): with the thesis' 8 deg a 3-8 deg parametric roll is read as direct,
+ * i.e. omega_e / 2.
+ *
  * Robustness: y is clipped to +-input_max, theta kept in [-omega_max^2, 0]; every state
  * is then bounded for any finite input. A non-finite y is rejected: state held, the last
  * output returned, DTN_ERR_INPUT.

@@ -53,8 +53,9 @@
  * roll rate (MRU) and speed (speed log), processed as sequential scalar updates (Rc is
  * diagonal, (8.12), so this equals the joint update), each in Joseph form (8.19); then the
  * dispersion pseudo-measurement. After the updates P is symmetrised and checked positive
- * definite by a Cholesky factorisation; if that fails P is replaced by its diagonal
- * (floored at p_floor) and the step reports DTN_EKF_COV_REPAIRED. Every diagonal entry is
+ * definite by a Cholesky factorisation; if that fails P is replaced by its diagonal (a
+ * variance that is not finite or not above p_floor by its P0 value) and the step reports
+ * DTN_EKF_COV_REPAIRED (the Joseph form alone kept P definite in every test). Every diagonal entry is
  * kept in [p_floor, p_cap_factor * max(p0_i, q_i)] (a congruence scaling, so P stays PSD).
  *
  * Confidence bounds (8.25): x_i +- 3 sqrt(P_ii) (the thesis' "99 %": 99.7 % for a Gaussian).

@@ -48,10 +48,10 @@ bool dtn_mat_cholesky(const dtn_real_t *a, dtn_real_t *l, int n);
  * scaled by 2^-s so that ||a 2^-s||_1 <= 1/2, where the relative truncation
  * error of [6/6] is below 2^(3-12) 6!^2 / (12! 13!) = 3.4e-16, and the result
  * is squared s times. *squarings (may be NULL) receives s.
- * DTN_ERR_INPUT if a has a non-finite entry, DTN_ERR_RANGE if n is outside
- * [1, DTN_MAT_MAX], if s would exceed
- * DTN_EXPM_MAX_SQUARINGS or the Pade denominator is singular; then out is the
- * identity (a defined, finite answer). */
+ * DTN_ERR_RANGE (out untouched) if n is outside [1, DTN_MAT_MAX]. DTN_ERR_INPUT if a
+ * has a non-finite entry, DTN_ERR_RANGE if s would exceed DTN_EXPM_MAX_SQUARINGS or
+ * the Pade denominator is singular: then out is the identity (a defined, finite
+ * answer). Stack: 8 + 2 scratch matrices of DTN_MAT_MAX^2 reals (2.9 KiB in double). */
 dtn_status_t dtn_mat_expm(const dtn_real_t *a, dtn_real_t *out, int n, int *squarings);
 
 #ifdef __cplusplus
