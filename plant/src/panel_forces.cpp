@@ -58,7 +58,7 @@ PanelForceModel::PanelForceModel(const Mesh& mesh, const WaveField& waves,
     zb_[i] = mesh.vertices[i].z();
   }
   weights_.assign(6 * nv, 0.0);
-  build_tree();
+  build_bounds();
   const bool linear = opt_.quadrature == PanelQuadrature::linear;
   tri_area_.reserve(tri_.size());
   for (const auto& t : tri_) {
@@ -99,7 +99,15 @@ PanelForceModel::PanelForceModel(const Mesh& mesh, const WaveField& waves,
 namespace {
 
 // The vertex loops, as functions with restrict-qualified parameters so that GCC vectorises them
-// without run-time alias checks.
+// without run-time alias checks. Each is compiled twice, for AVX2 and for the x86-64 baseline
+// (SSE2), and picked at load time: the same IEEE operations in the same order (no FMA: AVX2 does
+// not enable it, and ISO C++ mode does not contract), so both give bit-identical results and
+// runs stay reproducible across machines; AVX2 only makes the vectors twice as wide.
+#if defined(__x86_64__) && defined(__GNUC__) && !defined(__clang__)
+#define DETUNE_VERTEX_LOOP __attribute__((target_clones("avx2", "default")))
+#else
+#define DETUNE_VERTEX_LOOP
+#endif
 struct Plane {
   double r20, r21, r22, pz;  // NED depth = r2 . r + pz
 };
@@ -107,7 +115,7 @@ struct Phase {
   double c0, cx, cy, cz;  // theta = c0 + c . r (body coordinates)
 };
 
-void depth_only(int n, const double* __restrict x, const double* __restrict y,
+DETUNE_VERTEX_LOOP void depth_only(int n, const double* __restrict x, const double* __restrict y,
                 const double* __restrict z, Plane p, double g, double* __restrict dep,
                 double* __restrict imm, double* __restrict head) {
   for (int v = 0; v < n; ++v) {
@@ -118,7 +126,7 @@ void depth_only(int n, const double* __restrict x, const double* __restrict y,
   }
 }
 
-void one_component(int n, const double* __restrict x, const double* __restrict y,
+DETUNE_VERTEX_LOOP void one_component(int n, const double* __restrict x, const double* __restrict y,
                    const double* __restrict z, Plane p, Phase f, double a, double mk, double g,
                    double* __restrict dep, double* __restrict imm, double* __restrict head) {
   for (int v = 0; v < n; ++v) {
@@ -132,7 +140,7 @@ void one_component(int n, const double* __restrict x, const double* __restrict y
   }
 }
 
-void add_component(int n, const double* __restrict x, const double* __restrict y,
+DETUNE_VERTEX_LOOP void add_component(int n, const double* __restrict x, const double* __restrict y,
                    const double* __restrict z, Phase f, double a, double mk,
                    const double* __restrict dep, double* __restrict imm, double* __restrict pd) {
   for (int v = 0; v < n; ++v) {
@@ -261,7 +269,7 @@ namespace {
 
 // Sum over wet vertices (h > 0) of Psi/rho times the six per-vertex weights (interleaved), in a
 // fixed order; also writes the wet flags.
-void wet_sums(int n, const double* __restrict imm, const double* __restrict head,
+DETUNE_VERTEX_LOOP void wet_sums(int n, const double* __restrict imm, const double* __restrict head,
               const double* __restrict w, std::uint8_t* __restrict wet, double* __restrict out) {
   double s0 = 0, s1 = 0, s2 = 0, s3 = 0, s4 = 0, s5 = 0;
   for (int v = 0; v < n; ++v) {
@@ -286,96 +294,70 @@ void wet_sums(int n, const double* __restrict imm, const double* __restrict head
 
 }  // namespace
 
+namespace {
+
+// Per triangle: 2 = certainly wet (its bounding sphere lies deeper than the largest elevation),
+// 0 = certainly dry, 1 = near the surface (to be tested corner by corner).
+DETUNE_VERTEX_LOOP void band_codes(int nt, const double* __restrict cx, const double* __restrict cy,
+                                   const double* __restrict cz, const double* __restrict rad,
+                                   Plane p, double band, std::uint8_t* __restrict code) {
+  for (int k = 0; k < nt; ++k) {
+    const double s = p.r20 * cx[k] + p.r21 * cy[k] + p.r22 * cz[k] + p.pz;
+    code[k] = static_cast<std::uint8_t>((s - rad[k] > band) + (s + rad[k] >= -band));
+  }
+}
+
+}  // namespace
+
 int PanelForceModel::find_partial(const Eigen::Vector3d& pn, const Eigen::Matrix3d& R,
                                   int& full) const {
-  // Walk the sphere tree: a node whose spheres lies entirely deeper than the largest possible
-  // elevation is fully wet (its panels are in the per-vertex sums), one entirely above it is
-  // dry; only the nodes that straddle the band |NED depth| <= sum of amplitudes are opened.
-  const Eigen::Vector3d r2 = R.row(2).transpose();
-  const double band = amplitude_sum_, pz = pn.z();
+  const int nt = static_cast<int>(tri_.size());
+  band_codes(nt, tcx_.data(), tcy_.data(), tcz_.data(), trad_.data(),
+             Plane{R(2, 0), R(2, 1), R(2, 2), pn.z()}, amplitude_sum_, code_.data());
+  const std::uint8_t* code = code_.data();
+  int* cand = partial_list_.data();
+  int nc = 0, nf = 0;
+  for (int k = 0; k < nt; ++k) {
+    nf += code[k] == 2;
+    cand[nc] = k;
+    nc += code[k] == 1;
+  }
+  // The candidates, corner by corner (the list is rewritten in place: np <= i).
   const std::uint8_t* wet = wet_.data();
-  int np = 0, nf = 0, top = 0;
-  stack_[top++] = 0;
-  while (top > 0) {
-    const BvhNode& nd = bvh_[stack_[--top]];
-    const double s = r2.dot(nd.centre) + pz;
-    if (s - nd.radius > band) {
-      nf += nd.count;
-      continue;
-    }
-    if (s + nd.radius < -band) continue;
-    if (nd.left < 0) {
-      for (int k = nd.first; k < nd.first + nd.count; ++k) {
-        const auto& t = tri_[k];
-        const int m = wet[t[0]] | (wet[t[1]] << 1) | (wet[t[2]] << 2);
-        nf += m == 7;
-        partial_list_[np] = k;
-        np += (m != 0) & (m != 7);
-      }
-    } else {
-      stack_[top++] = nd.left;
-      stack_[top++] = nd.left + 1;
-    }
+  int np = 0;
+  for (int i = 0; i < nc; ++i) {
+    const int k = cand[i];
+    const auto& t = tri_[k];
+    const int m = wet[t[0]] | (wet[t[1]] << 1) | (wet[t[2]] << 2);
+    nf += m == 7;
+    cand[np] = k;
+    np += (m != 0) & (m != 7);
   }
   full = nf;
   return np;
 }
 
-void PanelForceModel::build_tree() {
-  // Median split of the triangle centroids along the longest axis, leaves of <= 4 triangles;
-  // the triangles are reordered so that every node is a contiguous range; children adjacent.
+void PanelForceModel::build_bounds() {
+  // Bounding sphere of each triangle: centroid and the largest corner distance (plus a rounding
+  // margin), so that |NED depth - depth of the centre| <= radius for any attitude.
   const int nt = static_cast<int>(tri_.size());
-  std::vector<Eigen::Vector3d> cen(nt);
-  auto V = [&](int i) { return Eigen::Vector3d(xb_[i], yb_[i], zb_[i]); };
-  for (int k = 0; k < nt; ++k) cen[k] = (V(tri_[k][0]) + V(tri_[k][1]) + V(tri_[k][2])) / 3.0;
-  std::vector<int> order(nt);
-  for (int k = 0; k < nt; ++k) order[k] = k;
-  bvh_.clear();
-  bvh_.push_back(BvhNode{});
-  struct Job {
-    int node, first, count, depth;
-  };
-  std::vector<Job> jobs{{0, 0, nt, 1}};
-  int depth = 1;
-  while (!jobs.empty()) {
-    const Job j = jobs.back();
-    jobs.pop_back();
-    depth = std::max(depth, j.depth);
-    Eigen::Vector3d lo = Eigen::Vector3d::Constant(INFINITY), hi = -lo, c = Eigen::Vector3d::Zero();
-    for (int i = j.first; i < j.first + j.count; ++i) {
-      lo = lo.cwiseMin(cen[order[i]]);
-      hi = hi.cwiseMax(cen[order[i]]);
-      c += cen[order[i]];
-    }
-    c /= j.count;
-    double rad = 0.0;
-    for (int i = j.first; i < j.first + j.count; ++i)
-      for (int v : tri_[order[i]]) rad = std::max(rad, (V(v) - c).norm());
-    BvhNode& nd = bvh_[j.node];
-    nd.centre = c;
-    nd.radius = rad * (1.0 + 1e-12) + 1e-9;  // rounding margin
-    nd.first = j.first;
-    nd.count = j.count;
-    nd.left = -1;
-    if (j.count > 4) {
-      int axis = 0;
-      (hi - lo).maxCoeff(&axis);
-      const int mid = j.first + j.count / 2;
-      std::nth_element(order.begin() + j.first, order.begin() + mid,
-                       order.begin() + j.first + j.count,
-                       [&](int a, int b) { return cen[a][axis] < cen[b][axis]; });
-      const int left = static_cast<int>(bvh_.size());
-      bvh_[j.node].left = left;
-      bvh_.push_back(BvhNode{});
-      bvh_.push_back(BvhNode{});
-      jobs.push_back({left, j.first, mid - j.first, j.depth + 1});
-      jobs.push_back({left + 1, mid, j.first + j.count - mid, j.depth + 1});
-    }
+  tcx_.resize(nt);
+  tcy_.resize(nt);
+  tcz_.resize(nt);
+  trad_.resize(nt);
+  code_.assign(nt, 0);
+  for (int k = 0; k < nt; ++k) {
+    Eigen::Vector3d v[3];
+    for (int i = 0; i < 3; ++i)
+      v[i] = Eigen::Vector3d(xb_[tri_[k][i]], yb_[tri_[k][i]], zb_[tri_[k][i]]);
+    const Eigen::Vector3d c = (v[0] + v[1] + v[2]) / 3.0;
+    double r = 0.0;
+    for (const auto& q : v) r = std::max(r, (q - c).norm());
+    tcx_[k] = c.x();
+    tcy_[k] = c.y();
+    tcz_[k] = c.z();
+    trad_[k] = r * (1.0 + 1e-12) + 1e-9;
   }
-  std::vector<std::array<int, 3>> t(nt);
-  for (int k = 0; k < nt; ++k) t[k] = tri_[order[k]];
-  tri_.swap(t);
-  stack_.assign(2 * depth + 2, 0);
 }
 
 const Vector6d& PanelForceModel::evaluate(const Eigen::Vector3d& pn, const Eigen::Matrix3d& R,

@@ -74,16 +74,11 @@ class PanelForceModel {
   double g_;
   double r_max_ = 0.0, k_max_ = 0.0;  // largest |vertex| [m] and wave number [rad/m]
   double amplitude_sum_ = 0.0;         // bound on |zeta| [m]
-  // Sphere tree over the triangles (reordered into its leaves) to find the cut panels without
-  // visiting the ones far from the surface.
-  struct BvhNode {
-    Eigen::Vector3d centre = Eigen::Vector3d::Zero();
-    double radius = 0.0;
-    int first = 0, count = 0, left = -1;  // left < 0: leaf; children at left, left + 1
-  };
-  std::vector<BvhNode> bvh_;
-  mutable std::vector<int> stack_;
-  void build_tree();
+  // Bounding sphere of each triangle (body frame), to find the panels near the surface without
+  // looking at the corners of the others.
+  std::vector<double> tcx_, tcy_, tcz_, trad_;
+  mutable std::vector<std::uint8_t> code_;
+  void build_bounds();
   int find_partial(const Eigen::Vector3d& pn, const Eigen::Matrix3d& R, int& full) const;
   std::vector<std::array<int, 3>> tri_;
   std::vector<Eigen::Vector3d> tri_area_;  // area vector of each triangle (body frame)
