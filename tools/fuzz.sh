@@ -30,7 +30,7 @@ build() {
     local ld
     ld="$(lcm_dir)"
     CC=clang CXX=clang++ cmake -S "$top/tests/fuzz" -B "$b" "${gen[@]}" -DCMAKE_BUILD_TYPE=RelWithDebInfo \
-      -Dlcm_DIR="$ld" >/dev/null
+      -Dlcm_DIR="$ld" -DDTN_GENERATED_MPC_DIR="$(dirname "$b")/generated/mpc" >/dev/null
   fi
   cmake --build "$b"
 }

@@ -11,13 +11,18 @@ work="${1:-$top/build/misra}"
 mkdir -p "$work"
 command -v cppcheck >/dev/null || { echo "misra: cppcheck missing: run tools/setup.sh" >&2; exit 1; }
 cd "$top"
+# Headers generated into the host build (the NMPC solver's dtn_mpc_dims.h)
+# are found there; findings inside generated files are not ours to judge.
+extra=()
+gen_mpc="$(dirname "$work")/generated/mpc"
+[ -d "$gen_mpc" ] && extra=(-I "$gen_mpc")
 : > "$work/findings.txt"
 for cfg in -UDTN_REAL_IS_FLOAT -DDTN_REAL_IS_FLOAT; do
   # Exit status ignored here: the filter decides. --error-exitcode is not
   # used because every MISRA finding is "style" and the filter owns them.
   cppcheck --quiet --std=c11 --language=c --platform=arm32-wchar_t4 \
     --addon=misra --enable=warning,portability,performance --inline-suppr \
-    "$cfg" -I firmware/include -I firmware/src \
+    "$cfg" -I firmware/include -I firmware/src "${extra[@]}" \
     --template='{file}:{line}:{column}:{severity}:{id}:{message}' \
     firmware/src 2>> "$work/findings.txt" || true
 done

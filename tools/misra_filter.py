@@ -74,6 +74,9 @@ def main():
         return lines[n - 1] if 0 < n <= len(lines) else ""
 
     unlisted = []
+    outside = sorted(k for k in findings if k[0] != "?" and not k[0].startswith("firmware/"))
+    for k in outside:
+        del findings[k]  # generated code (e.g. the NMPC solver's header in the build tree)
     for (rel, line, col, fid), msg in sorted(findings.items()):
         text = source_line(rel, line)
         for s in sups:
@@ -91,6 +94,8 @@ def main():
     for s in sups:
         what = s["glob"] + (f"  /{s['rx'].pattern}/" if s["rx"] else "")
         print(f"  {s['hits']:4d}  {s['id']:18s} {what}")
+    if outside:
+        print(f"  ({len(outside)} findings in files outside firmware/ -- generated code -- not judged)")
     stale = [s for s in sups if s["hits"] == 0]
     if stale:
         print("  note: deviations that match nothing now (could be removed): " +

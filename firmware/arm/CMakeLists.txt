@@ -14,8 +14,8 @@
 #     libgcc) measured from the linked image's disassembly, into
 #     stack_report.txt, and fails above the stack the linker script reserves.
 # build.sh prints arm-none-eabi-size and the stack report after the build.
-# Generated sources (e.g. a CasADi MPC solver written into the host build
-# tree) are not part of firmware/src and are not compiled here for now.
+# Generated sources (the CasADi NMPC solver written into the host build tree)
+# are compiled in when the host build has made them, else left out (below).
 cmake_minimum_required(VERSION 3.22)
 project(detune_firmware_arm LANGUAGES C)
 
@@ -35,6 +35,26 @@ set(DTN_FIRMWARE_DIR ${fw_default} CACHE PATH "firmware/ tree to compile")
 set(fw ${DTN_FIRMWARE_DIR})
 file(GLOB_RECURSE fw_sources CONFIGURE_DEPENDS ${fw}/src/*.c)
 list(SORT fw_sources)
+# Generated firmware sources (the CasADi NMPC solver that firmware/CMakeLists.txt
+# writes into the HOST build tree, <build>/generated/mpc): compiled in when
+# DTN_GENERATED_MPC_DIR points at them (build.sh passes the host build's), with
+# the CPU/code-generation flags but not our warning set (CasADi's code);
+# otherwise every firmware source that includes a generated dtn_mpc_ header is
+# left out of this build and named.
+set(DTN_GENERATED_MPC_DIR "" CACHE PATH "host build's generated/mpc directory (optional)")
+set(fw_generated "")
+if(DTN_GENERATED_MPC_DIR AND EXISTS "${DTN_GENERATED_MPC_DIR}/dtn_mpc_solver.c")
+  set(fw_generated "${DTN_GENERATED_MPC_DIR}/dtn_mpc_solver.c")
+  message(STATUS "firmware-arm: with the generated NMPC solver from ${DTN_GENERATED_MPC_DIR}")
+else()
+  foreach(src IN LISTS fw_sources)
+    file(STRINGS ${src} gen_includes REGEX "#include \"dtn_mpc_")
+    if(gen_includes)
+      list(REMOVE_ITEM fw_sources ${src})
+      message(STATUS "firmware-arm: left out ${src} (needs the generated NMPC solver, not built here)")
+    endif()
+  endforeach()
+endif()
 
 # Largest stack frame any single function may have (-Wstack-usage, an error):
 # half the reserved stack, so that one function alone cannot eat it; it also
@@ -52,9 +72,14 @@ set(codegen
   -ffreestanding -fno-exceptions -fno-unwind-tables -fno-asynchronous-unwind-tables
   -ffunction-sections -fdata-sections -fstack-usage -fcallgraph-info=su)
 
-add_library(detune_firmware_arm STATIC ${fw_sources})
+add_library(detune_firmware_arm STATIC ${fw_sources} ${fw_generated})
 target_include_directories(detune_firmware_arm PUBLIC ${fw}/include)
-target_compile_options(detune_firmware_arm PRIVATE ${warnings} ${codegen})
+target_compile_options(detune_firmware_arm PRIVATE ${codegen})
+set_property(SOURCE ${fw_sources} APPEND PROPERTY COMPILE_OPTIONS ${warnings})
+if(fw_generated)
+  target_include_directories(detune_firmware_arm PUBLIC ${DTN_GENERATED_MPC_DIR})
+  set_property(SOURCE ${fw_generated} APPEND PROPERTY COMPILE_OPTIONS -w)
+endif()
 
 set(image detune_firmware_arm.elf)
 set(map ${CMAKE_CURRENT_BINARY_DIR}/detune_firmware_arm.map)

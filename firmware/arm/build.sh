@@ -6,6 +6,8 @@
 # on an unbounded or too deep stack; then prints the image size and the
 # worst-case stack of dtn_bridge_step().
 # Usage: firmware/arm/build.sh [BUILD_DIR] [extra cmake -D options...]
+# The host build's generated NMPC solver (build/generated/mpc, if made) is
+# compiled in; without it the firmware sources that need it are left out.
 set -euo pipefail
 here="$(cd "$(dirname "${BASH_SOURCE[0]}")" && pwd)"
 top="$(cd "$here/../.." && pwd)"
@@ -15,7 +17,12 @@ command -v arm-none-eabi-gcc >/dev/null ||
   { echo "firmware-arm: arm-none-eabi-gcc missing: run tools/setup.sh (gcc-arm-none-eabi)" >&2; exit 1; }
 gen=()
 [ -f "$bdir/CMakeCache.txt" ] || { command -v ninja >/dev/null && gen=(-G Ninja); }
-cmake -S "$here" -B "$bdir" "${gen[@]}" --toolchain "$here/cortex-m7.cmake" "$@" >/dev/null
+host_build="$(dirname "$bdir")"
+mkdir -p "$bdir"
+cmake -S "$here" -B "$bdir" "${gen[@]}" --toolchain "$here/cortex-m7.cmake" \
+  -DDTN_GENERATED_MPC_DIR="$host_build/generated/mpc" "$@" > "$bdir/configure.log" 2>&1 ||
+  { cat "$bdir/configure.log"; exit 1; }
+grep "firmware-arm:" "$bdir/configure.log" || true
 cmake --build "$bdir"
 elf="$bdir/detune_firmware_arm.elf"
 echo "== arm-none-eabi-size (Berkeley; bss includes the 16 KiB reserved stack) =="

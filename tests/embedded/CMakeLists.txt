@@ -14,6 +14,7 @@ set_tests_properties("embedded: firmware-arm (Cortex-M7 build, link map, size, s
 add_library(detune_alloc_probe STATIC alloc_probe.c)
 add_executable(test_zero_alloc zero_alloc_test.cpp)
 target_link_libraries(test_zero_alloc PRIVATE detune_test_main detune_firmware detune_plant detune_alloc_probe)
+# -fno-builtin: the self-test's malloc/free pairs must stay calls (GCC may elide them).
 target_compile_options(test_zero_alloc PRIVATE ${DETUNE_CXX_WARNINGS} -fno-builtin)
 target_link_options(test_zero_alloc PRIVATE -Wl,--wrap=malloc,--wrap=calloc,--wrap=realloc,--wrap=free)
 catch_discover_tests(test_zero_alloc)

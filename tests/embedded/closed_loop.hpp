@@ -15,8 +15,10 @@
 
 #include <cmath>
 #include <cstdint>
+#include <initializer_list>
 #include <stdexcept>
 #include <string>
+#include <type_traits>
 
 #include "detune/bridge.h"
 #include "detune/plant/reduced_ship.hpp"

@@ -26,9 +26,29 @@ set(san -fsanitize=address,undefined -fno-sanitize-recover=all -fno-omit-frame-p
 
 # The firmware, instrumented for coverage (fuzzer-no-link) and sanitizers.
 file(GLOB_RECURSE fw_sources CONFIGURE_DEPENDS ${top}/firmware/src/*.c)
-add_library(fw_fuzz STATIC ${fw_sources})
+# The generated NMPC solver lives in the host build tree (<build>/generated/mpc):
+# compiled in when DTN_GENERATED_MPC_DIR has it (tools/fuzz.sh passes the host
+# build's), else the firmware sources that need it are left out.
+set(DTN_GENERATED_MPC_DIR "" CACHE PATH "host build's generated/mpc directory (optional)")
+set(fw_generated "")
+if(DTN_GENERATED_MPC_DIR AND EXISTS "${DTN_GENERATED_MPC_DIR}/dtn_mpc_solver.c")
+  set(fw_generated "${DTN_GENERATED_MPC_DIR}/dtn_mpc_solver.c")
+else()
+  foreach(src IN LISTS fw_sources)
+    file(STRINGS ${src} gen_includes REGEX "#include \"dtn_mpc_")
+    if(gen_includes)
+      list(REMOVE_ITEM fw_sources ${src})
+      message(STATUS "fuzz: left out ${src} (needs the generated NMPC solver)")
+    endif()
+  endforeach()
+endif()
+add_library(fw_fuzz STATIC ${fw_sources} ${fw_generated})
 target_include_directories(fw_fuzz PUBLIC ${top}/firmware/include)
 target_compile_options(fw_fuzz PRIVATE -fsanitize=fuzzer-no-link ${san})
+if(fw_generated)
+  target_include_directories(fw_fuzz PUBLIC ${DTN_GENERATED_MPC_DIR})
+  set_property(SOURCE ${fw_generated} APPEND PROPERTY COMPILE_OPTIONS -w)
+endif()
 target_link_libraries(fw_fuzz PUBLIC m)
 
 # LCM C++ bindings generated here with the lcm-gen of the project's LCM
