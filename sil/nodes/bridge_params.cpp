@@ -2,6 +2,8 @@
 // the firmware's documented defaults (dtn_*_default_params).
 #include "nodes/bridge_node.hpp"
 
+#include "detune/plant/reduced_ship_params.hpp"
+
 #include <cmath>
 
 namespace detune::sil {
@@ -39,6 +41,18 @@ dtn_bridge_params_t bridge_params_from(const Scenario& s) {
     // EKF: prior (8.26) for the frequencies, the scenario's own speed and sea direction.
     p.ekf.wave_direction = p.wave_direction;
     p.ekf.x0[DTN_EKF_SPEED] = s.real("ship.speed");
+    if (s.string("observer.ekf.roll_model") == "gm") {
+        // (7.4) with Table 7.1 (the vessel data the plant's gm law is built from): the
+        // metacentric form, linear damping only (the EKF's model is linear in phi_dot),
+        // GM_a cos(integral omega_e) without a phase (7.3).
+        const plant::ReducedShipParams ship;
+        p.ekf.m44 = ship.roll_inertia - ship.added_inertia_roll;
+        p.ekf.d44 = -ship.roll_damping_linear;
+        p.ekf.gamma2 = ship.water_density * ship.gravity * ship.displacement * ship.gm_mean;
+        p.ekf.gamma1 = ship.gm_amplitude / ship.gm_mean;
+        p.ekf.alpha = 0.0;
+        p.ekf.k3 = ship.gm_cubic;
+    }
     p.ekf.x0[DTN_EKF_OMEGA_0] = s.real("observer.ekf.omega_0_prior");
     p.ekf.x0[DTN_EKF_OMEGA_E] = s.real("observer.ekf.omega_e_prior");
     // Aranovskii: the switching gain (9.15), or one fixed gain.

@@ -80,7 +80,8 @@ PlantNode::PlantNode(const Scenario& scenario, Bus& bus)
       realtime_(scenario.string("run.mode") == "realtime"),
       command_timeout_(scenario.real("run.command_timeout")),
       accumulator_(scenario.real("run.duration")),
-      faults_(scenario.faults(), static_cast<uint64_t>(scenario.integer("run.seed"))) {
+      faults_(scenario.faults(), static_cast<uint64_t>(scenario.integer("run.seed"))),
+      mse_estimate_(scenario.string("report.mse_estimate")) {
     try {
         sensors_ = std::make_unique<plant::SensorSuite>(sensor_config(scenario), dt_,
                                                         static_cast<uint64_t>(scenario.integer("run.seed")));
@@ -142,7 +143,10 @@ void PlantNode::on_status(const lcm::ReceiveBuffer* rbuf, const std::string& cha
     if (m.mode == 1) accumulator_.on_activation(static_cast<double>(m.utime) * 1e-6);
     watch_faults_status(static_cast<double>(m.utime) * 1e-6, m);
     // The status answers the current step (lockstep), whose truth was just published.
-    accumulator_.on_estimate(static_cast<double>(m.utime) * 1e-6, m.omega_e_estimate, last_truth_omega_e_);
+    const double estimate = mse_estimate_ == "ekf"          ? m.omega_e_ekf
+                            : mse_estimate_ == "aranovskii" ? m.omega_e_aranovskii
+                                                            : m.omega_e_estimate;
+    accumulator_.on_estimate(static_cast<double>(m.utime) * 1e-6, estimate, last_truth_omega_e_);
 }
 
 void PlantNode::on_command(const lcm::ReceiveBuffer* rbuf, const std::string& channel) {

@@ -80,6 +80,7 @@ private:
     };
     std::vector<FaultWatch> fault_watch_;
     int64_t last_bridge_rejected_ = 0;
+    std::string mse_estimate_;  // report.mse_estimate
     void watch_faults_truth(double t, double roll);
     void watch_faults_status(double t, const detune::status_t& m);
 };

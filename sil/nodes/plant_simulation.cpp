@@ -74,6 +74,7 @@ std::unique_ptr<PlantSimulation> make_plant_simulation(const Scenario& s) {
     plant::ReducedShipParams params;
     params.roll_law = roll_law_of(s.string("plant.roll_law"));
     params.omega_e_filter_time_constant = s.real("plant.mathieu_filter_time");
+    params.m44 = s.real("plant.m44");
     params.k_wphi = s.real("plant.direct_roll_moment");
     params.alpha_wphi = s.real("plant.direct_roll_phase");
     try {

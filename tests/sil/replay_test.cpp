@@ -23,8 +23,11 @@ std::string bytes_of(const std::string& path) {
 }  // namespace
 
 TEST_CASE("replay of every shipped scenario's log reproduces it bit for bit") {
-    for (const char* name : {"default", "ch6-s1", "ch6-s2", "ch6-s3"}) {
+    for (const char* name : {"default", "ch6-s1", "ch6-s2", "ch6-s3", "ch8-ekf", "ch9-constant-speed",
+                             "ch9-speed-ramp", "ch9-switching"}) {
+        const bool chapter6 = std::string(name).rfind("ch9", 0) != 0 && std::string(name) != "ch8-ekf";
         for (const char* detuning : {"ramp", "none"}) {
+            if (!chapter6 && std::string(detuning) == "ramp") continue;  // observer cases run without detuning
             INFO(name << " detuning " << detuning);
             const std::string log = out_path(std::string(name) + "-" + detuning);
             const auto summary = run_in_process(
@@ -37,7 +40,9 @@ TEST_CASE("replay of every shipped scenario's log reproduces it bit for bit") {
             const ReplayResult r = replay(o);
             CHECK(r.identical);
             CHECK(r.first_divergence.empty());
-            CHECK(r.recorded_outputs == 20002);  // 10001 cycles x (status + command)
+            // One status and one command per 10 Hz bridge cycle, both ends included.
+            const int64_t cycles = std::llround(summary.duration_s * 10.0) + 1;
+            CHECK(r.recorded_outputs == 2 * cycles);
             CHECK(r.compared == r.recorded_outputs);
             CHECK(r.unmatched_replayed == 0);
             // The re-written log (recorded inputs + replayed outputs) is the original, byte for byte.

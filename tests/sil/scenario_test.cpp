@@ -99,4 +99,10 @@ TEST_CASE("every shipped scenario loads") {
         CHECK(s.real("run.duration") == 1000.0);
         CHECK(s.string("bridge.detuning") == "ramp");
     }
+    for (const char* name : {"ch8-ekf", "ch9-constant-speed", "ch9-speed-ramp", "ch9-switching"}) {
+        INFO(name);
+        const Scenario s = Scenario::load(std::string(DETUNE_SCENARIO_DIR) + "/" + name + ".toml");
+        CHECK(s.string("bridge.detuning") == "none");
+        CHECK(s.string("bridge.estimate_source") != "known");
+    }
 }
