@@ -14,7 +14,9 @@ endif()
 set(allowed
   sqrt exp sin cos tan atan2 fabs floor fmod log10 sincos
   sqrtf expf sinf cosf tanf atan2f fabsf floorf fmodf log10f sincosf
-  memset memcpy memmove memcmp)
+  memset memcpy memmove memcmp
+  # C99 libm fmax/fmin: used by the CasADi-generated NMPC solver (qrqp, sqpmethod)
+  fmax fmin fmaxf fminf)
 
 execute_process(COMMAND ${NM} -P -A ${LIB} OUTPUT_VARIABLE out RESULT_VARIABLE rc
                 ERROR_VARIABLE err)
