@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstring>
 #include <stdexcept>
 
 #include "detune/plant/angle.hpp"
@@ -314,13 +315,20 @@ int PanelForceModel::find_partial(const Eigen::Vector3d& pn, const Eigen::Matrix
   const int nt = static_cast<int>(tri_.size());
   band_codes(nt, tcx_.data(), tcy_.data(), tcz_.data(), trad_.data(),
              Plane{R(2, 0), R(2, 1), R(2, 2), pn.z()}, amplitude_sum_, code_.data());
+  // Codes are 0, 1 or 2: bit 1 = certainly wet, bit 0 = candidate; scan 8 at a time (code_ is
+  // padded to a multiple of 8 with zeros).
   const std::uint8_t* code = code_.data();
   int* cand = partial_list_.data();
   int nc = 0, nf = 0;
-  for (int k = 0; k < nt; ++k) {
-    nf += code[k] == 2;
-    cand[nc] = k;
-    nc += code[k] == 1;
+  for (int k = 0; k < nt; k += 8) {
+    std::uint64_t w;
+    std::memcpy(&w, code + k, 8);
+    nf += __builtin_popcountll(w & 0x0202020202020202ull);
+    std::uint64_t c = w & 0x0101010101010101ull;
+    while (c) {
+      cand[nc++] = k + (__builtin_ctzll(c) >> 3);
+      c &= c - 1;
+    }
   }
   // The candidates, corner by corner (the list is rewritten in place: np <= i).
   const std::uint8_t* wet = wet_.data();
@@ -345,7 +353,7 @@ void PanelForceModel::build_bounds() {
   tcy_.resize(nt);
   tcz_.resize(nt);
   trad_.resize(nt);
-  code_.assign(nt, 0);
+  code_.assign((nt + 7) / 8 * 8, 0);
   for (int k = 0; k < nt; ++k) {
     Eigen::Vector3d v[3];
     for (int i = 0; i < 3; ++i)

@@ -96,6 +96,15 @@ Args* args() {
   return a;
 }
 
+// The floor loop, compiled like the model's vertex loops (AVX2 clone where available).
+#if defined(__x86_64__) && defined(__GNUC__) && !defined(__clang__)
+__attribute__((target_clones("avx2", "default")))
+#endif
+void kernel_floor(int n, const double* __restrict th, const double* __restrict ex,
+                  double* __restrict out) {
+  for (int i = 0; i < n; ++i) out[i] = detail::fast_cos(th[i]) * detail::fast_exp_nonpositive(ex[i]);
+}
+
 template <bool kKernel>
 void Floor(benchmark::State& state) {
   Setup* s = setup();
@@ -105,9 +114,10 @@ void Floor(benchmark::State& state) {
   const double* __restrict ex = a->ex.data();
   double* __restrict out = a->out.data();
   for (auto _ : state) {
-    for (int i = 0; i < n; ++i)
-      out[i] = kKernel ? detail::fast_cos(th[i]) * detail::fast_exp_nonpositive(ex[i])
-                       : std::cos(th[i]) * std::exp(ex[i]);
+    if (kKernel)
+      kernel_floor(n, th, ex, out);
+    else
+      for (int i = 0; i < n; ++i) out[i] = std::cos(th[i]) * std::exp(ex[i]);
     benchmark::ClobberMemory();
   }
   const int wetted = s ? s->wetted : n;

@@ -3,7 +3,7 @@
 // per-vertex pressure, waterline clipping of every panel against the instantaneous surface
 // (3.20)-(3.22), integration over the wetted polygons. Nothing is allocated in evaluate().
 //
-// Method (see docs/choices.md "Panel integration"):
+// Method (see docs/hull.md, "Choices"):
 //  - quads are split into two triangles along the shorter diagonal at construction;
 //  - per vertex, once per evaluation: NED position, elevation zeta, immersion h = z + zeta
 //    (> 0 wet) and Psi / rho (3.18) generalised to every wave component (wave_field.hpp);
