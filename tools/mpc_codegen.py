@@ -29,6 +29,11 @@ Problem (single shooting):
 Decision vector: [v_0 .. v_{M-1}] (v_k = [tau_c, delta_c]); constraint vector
 [u_1 .. u_N, psi_1 .. psi_N, dv_0 .. dv_{M-1}].
 Discretisation: RK4 with `--rk4-steps` steps per sample Ts.
+Solver: sqpmethod with a generalised Gauss-Newton Hessian (hess_lag below),
+`--max-iter` SQP iterations per solve, qrqp with at most 12 active-set
+iterations per QP: that caps the worst solve at about 1.8 M instructions on
+x86-64 (tools/callgrind_bridge.sh); a QP that needs more is cut off and the
+firmware then rejects the solve (it keeps the previous plan).
 
 The generated sqpmethod keeps a small struct of work pointers in static
 arrays indexed by a memory id (CasADi's thread-safe checkout/release); it is
@@ -133,7 +138,7 @@ def build(N, M, Ts, rk4_steps, max_iter):
     opts = {
         "qpsol": "qrqp",
         "qpsol_options": {"print_iter": False, "print_header": False, "error_on_fail": False,
-                          "max_iter": 50},
+                          "max_iter": 12},
         "max_iter": max_iter,
         "max_iter_ls": 3,
         "print_header": False, "print_iteration": False, "print_status": False, "print_time": False,
