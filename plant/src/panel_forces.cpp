@@ -48,39 +48,59 @@ PanelForceModel::PanelForceModel(const Mesh& mesh, const WaveField& waves,
   opt_.validate();
   if (mesh.vertices.empty() || mesh.faces.empty())
     throw std::invalid_argument(mesh.source + ": PanelForceModel needs a non-empty mesh");
-  const std::size_t nv = mesh.vertices.size();
+  // Vertices renumbered side by side (port, starboard) and from the keel up, so that a chunk of 8
+  // consecutive vertices lies at about one height on one side: the vertex loop skips chunks that
+  // are certainly dry. Padded with copies of the last vertex (no panel, zero weights) to a
+  // multiple of 8.
+  nv_ = static_cast<int>(mesh.vertices.size());
+  std::vector<int> order(nv_);
+  for (int i = 0; i < nv_; ++i) order[i] = i;
+  std::stable_sort(order.begin(), order.end(), [&](int a, int b) {
+    const Eigen::Vector3d &p = mesh.vertices[a], &q = mesh.vertices[b];
+    if ((p.y() > 0.0) != (q.y() > 0.0)) return p.y() <= 0.0;
+    if (p.z() != q.z()) return p.z() > q.z();
+    return p.x() < q.x();
+  });
+  std::vector<int> rank(nv_);
+  for (int i = 0; i < nv_; ++i) rank[order[i]] = i;
+  std::vector<Eigen::Vector3d> verts(nv_);
+  for (int i = 0; i < nv_; ++i) verts[i] = mesh.vertices[order[i]];
   tri_ = mesh.triangles();
+  for (auto& t : tri_)
+    for (int& i : t) i = rank[i];
+  const std::size_t nv = static_cast<std::size_t>((nv_ + 7) / 8 * 8);
   xb_.resize(nv);
   yb_.resize(nv);
   zb_.resize(nv);
   for (std::size_t i = 0; i < nv; ++i) {
-    xb_[i] = mesh.vertices[i].x();
-    yb_[i] = mesh.vertices[i].y();
-    zb_[i] = mesh.vertices[i].z();
+    const Eigen::Vector3d& v = verts[std::min<std::size_t>(i, nv_ - 1)];
+    xb_[i] = v.x();
+    yb_[i] = v.y();
+    zb_[i] = v.z();
   }
-  weights_.assign(6 * nv, 0.0);
+  weights_.assign(8 * nv, 0.0);
   build_bounds();
   const bool linear = opt_.quadrature == PanelQuadrature::linear;
   tri_area_.reserve(tri_.size());
   for (const auto& t : tri_) {
-    const Eigen::Vector3d& a = mesh.vertices[t[0]];
-    const Eigen::Vector3d& b = mesh.vertices[t[1]];
-    const Eigen::Vector3d& c = mesh.vertices[t[2]];
+    const Eigen::Vector3d& a = verts[t[0]];
+    const Eigen::Vector3d& b = verts[t[1]];
+    const Eigen::Vector3d& c = verts[t[2]];
     const Eigen::Vector3d n = 0.5 * (b - a).cross(c - a);
     tri_area_.push_back(n);
     const Eigen::Vector3d sum = a + b + c;
     for (int k = 0; k < 3; ++k) {
-      const Eigen::Vector3d& r = mesh.vertices[t[k]];
+      const Eigen::Vector3d& r = verts[t[k]];
       const Eigen::Vector3d m = linear ? Eigen::Vector3d(((r + sum) / 12.0).cross(n))
                                        : Eigen::Vector3d((r / 3.0).cross(n));
       for (int d = 0; d < 3; ++d) {
-        weights_[6 * t[k] + d] += n[d] / 3.0;
-        weights_[6 * t[k] + 3 + d] += m[d];
+        weights_[8 * t[k] + d] += n[d] / 3.0;
+        weights_[8 * t[k] + 3 + d] += m[d];
       }
     }
   }
   r_max_ = 0.0;
-  for (const auto& v : mesh.vertices) r_max_ = std::max(r_max_, v.norm());
+  for (const auto& v : verts) r_max_ = std::max(r_max_, v.norm());
   k_max_ = 0.0;
   amplitude_sum_ = 0.0;
   for (const auto& c : waves_.components()) {
@@ -94,6 +114,7 @@ PanelForceModel::PanelForceModel(const Mesh& mesh, const WaveField& waves,
   head_.assign(nv, 0.0);
   pd_.assign(nv, 0.0);
   wet_.assign(nv, 0);
+  lazy_.assign(nv, 0);
   partial_list_.assign(tri_.size(), 0);
 }
 
@@ -112,9 +133,7 @@ namespace {
 struct Plane {
   double r20, r21, r22, pz;  // NED depth = r2 . r + pz
 };
-struct Phase {
-  double c0, cx, cy, cz;  // theta = c0 + c . r (body coordinates)
-};
+using Phase = detail::WavePhase;
 
 DETUNE_VERTEX_LOOP void depth_only(int n, const double* __restrict x, const double* __restrict y,
                 const double* __restrict z, Plane p, double g, double* __restrict dep,
@@ -128,16 +147,37 @@ DETUNE_VERTEX_LOOP void depth_only(int n, const double* __restrict x, const doub
 }
 
 DETUNE_VERTEX_LOOP void one_component(int n, const double* __restrict x, const double* __restrict y,
-                   const double* __restrict z, Plane p, Phase f, double a, double mk, double g,
-                   double* __restrict dep, double* __restrict imm, double* __restrict head) {
-  for (int v = 0; v < n; ++v) {
-    const double d = p.r20 * x[v] + p.r21 * y[v] + p.r22 * z[v] + p.pz;
-    const double th = f.c0 + f.cx * x[v] + f.cy * y[v] + f.cz * z[v];
-    const double ac = a * detail::fast_cos(th);
-    const double e = detail::fast_exp_nonpositive(mk * detail::nonnegative_part(d));
-    dep[v] = d;
-    imm[v] = d + ac;             // depth below the instantaneous surface
-    head[v] = g * (d + e * ac);  // (3.18)
+                                      const double* __restrict z, Plane p, Phase f, double a,
+                                      double mk, double g, double band, double* __restrict dep,
+                                      double* __restrict imm, double* __restrict head,
+                                      std::uint8_t* __restrict lazy) {
+  // n is a multiple of 8. A chunk of 8 vertices all deeper than -band (above the highest
+  // possible crest) is certainly dry: it gets only its depth and an immersion < 0, and is
+  // marked lazy; crossing() completes such a vertex if a cut panel needs it.
+  for (int c = 0; c < n; c += 8) {
+    double d[8];
+    for (int l = 0; l < 8; ++l) d[l] = p.r20 * x[c + l] + p.r21 * y[c + l] + p.r22 * z[c + l] + p.pz;
+    bool dry = true;
+    for (int l = 0; l < 8; ++l) dry &= d[l] < -band;
+    if (dry) {
+      for (int l = 0; l < 8; ++l) {
+        dep[c + l] = d[l];
+        imm[c + l] = d[l] + band;  // < 0
+        head[c + l] = 0.0;
+        lazy[c + l] = 1;
+      }
+      continue;
+    }
+    for (int l = 0; l < 8; ++l) {
+      const int v = c + l;
+      const double th = f.c0 + f.cx * x[v] + f.cy * y[v] + f.cz * z[v];
+      const double ac = a * detail::fast_cos(th);
+      const double e = detail::fast_exp_nonpositive(mk * detail::nonnegative_part(d[l]));
+      dep[v] = d[l];
+      imm[v] = d[l] + ac;             // depth below the instantaneous surface
+      head[v] = g * (d[l] + e * ac);  // (3.18)
+      lazy[v] = 0;
+    }
   }
 }
 
@@ -168,13 +208,17 @@ void PanelForceModel::vertex_pass(const Eigen::Vector3d& pn, const Eigen::Matrix
   };
   // fast_exp_nonpositive needs its argument above -708: -k max(z, 0) >= -k (|pz| + r_max).
   const bool exp_in_range = k_max_ * (std::abs(pn.z()) + r_max_) < 700.0;
+  lazy_active_ = false;
   if (comps.empty()) {
     depth_only(n, xb_.data(), yb_.data(), zb_.data(), plane, g_, depth_.data(), imm_.data(),
                head_.data());
   } else if (comps.size() == 1 && exp_in_range) {
     const WaveComponent& c = comps[0];
-    one_component(n, xb_.data(), yb_.data(), zb_.data(), plane, phase(c), c.amplitude, -c.k, g_,
-                  depth_.data(), imm_.data(), head_.data());
+    phase1_ = phase(c);
+    one_component(n, xb_.data(), yb_.data(), zb_.data(), plane, phase1_, c.amplitude, -c.k, g_,
+                  amplitude_sum_, depth_.data(), imm_.data(), head_.data(), lazy_.data());
+    lazy_active_ = true;
+    return;
   } else {
     depth_only(n, xb_.data(), yb_.data(), zb_.data(), plane, g_, depth_.data(), imm_.data(),
                head_.data());
@@ -198,6 +242,17 @@ void PanelForceModel::vertex_pass(const Eigen::Vector3d& pn, const Eigen::Matrix
 
 void PanelForceModel::crossing(int i, int j, const Eigen::Vector3d& pn, const Eigen::Matrix3d& R,
                                double t, Eigen::Vector3d& xout, double& hout) const {
+  if (lazy_active_ && lazy_[j]) {  // a certainly-dry vertex skipped by the vertex loop
+    const WaveComponent& c = waves_.components()[0];
+    const Phase& f = phase1_;
+    const double d = depth_[j];
+    const double th = f.c0 + f.cx * xb_[j] + f.cy * yb_[j] + f.cz * zb_[j];
+    const double ac = c.amplitude * detail::fast_cos(th);
+    const double e = detail::fast_exp_nonpositive(-c.k * detail::nonnegative_part(d));
+    imm_[j] = d + ac;
+    head_[j] = g_ * (d + e * ac);
+    lazy_[j] = 0;
+  }
   const Eigen::Vector3d ri(xb_[i], yb_[i], zb_[i]);
   const Eigen::Vector3d rj(xb_[j], yb_[j], zb_[j]);
   const double hi = imm_[i], hj = imm_[j];  // hi > 0 >= hj
@@ -231,38 +286,39 @@ void PanelForceModel::clip_partial(int k, const Eigen::Vector3d& pn, const Eigen
                                    double t, Vector6d& acc) const {
   const auto& tr = tri_[k];
   const bool linear = opt_.quadrature == PanelQuadrature::linear;
-  int v[3] = {tr[0], tr[1], tr[2]};
-  bool w[3] = {imm_[v[0]] > 0.0, imm_[v[1]] > 0.0, imm_[v[2]] > 0.0};
-  const int nwet = w[0] + w[1] + w[2];
-  // Rotate (keeping the orientation) so that v0 is wet and, for two wet corners, v1 is too.
-  for (int r = 0; r < 3; ++r) {
-    const bool ok = nwet == 1 ? w[0] : (w[0] && w[1]);
-    if (ok) break;
-    std::rotate(v, v + 1, v + 3);
-    std::rotate(w, w + 1, w + 3);
-  }
-  auto P = [&](int i) { return Eigen::Vector3d(xb_[i], yb_[i], zb_[i]); };
+  const int m = wet_[tr[0]] | (wet_[tr[1]] << 1) | (wet_[tr[2]] << 2);  // 1..6
+  // Rotation (keeping the orientation) that puts the single wet corner first, or the single
+  // dry corner last: m = 1, 3 -> 0; 2, 6 -> 1; 4, 5 -> 2.
+  static constexpr int kStart[8] = {0, 0, 1, 0, 2, 2, 1, 0};
+  const int r0 = kStart[m];
+  const int nwet = (m & 1) + ((m >> 1) & 1) + ((m >> 2) & 1);
+  const int v[3] = {tr[r0], tr[(r0 + 1) % 3], tr[(r0 + 2) % 3]};
+  const Eigen::Vector3d P[3] = {Eigen::Vector3d(xb_[v[0]], yb_[v[0]], zb_[v[0]]),
+                                Eigen::Vector3d(xb_[v[1]], yb_[v[1]], zb_[v[1]]),
+                                Eigen::Vector3d(xb_[v[2]], yb_[v[2]], zb_[v[2]])};
+  const double q[3] = {head_[v[0]], head_[v[1]], head_[v[2]]};
   // Remove what the per-vertex sums counted for the wet corners as if the panel were wet.
   const Eigen::Vector3d& n = tri_area_[k];
-  const Eigen::Vector3d sum = P(tr[0]) + P(tr[1]) + P(tr[2]);
-  for (int i = 0; i < nwet; ++i) {
-    const double q = head_[v[i]];
-    const Eigen::Vector3d r = P(v[i]);
-    acc.head<3>() -= (q / 3.0) * n;
-    acc.tail<3>() -= linear ? Eigen::Vector3d((q * (r + sum) / 12.0).cross(n))
-                            : Eigen::Vector3d((q * r / 3.0).cross(n));
+  const Eigen::Vector3d sum = P[0] + P[1] + P[2];
+  double qw = q[0];
+  Eigen::Vector3d mw = linear ? Eigen::Vector3d(q[0] * (P[0] + sum)) : Eigen::Vector3d(q[0] * P[0]);
+  if (nwet == 2) {
+    qw += q[1];
+    mw += linear ? Eigen::Vector3d(q[1] * (P[1] + sum)) : Eigen::Vector3d(q[1] * P[1]);
   }
+  acc.head<3>() -= (qw / 3.0) * n;
+  acc.tail<3>() -= (mw / (linear ? 12.0 : 3.0)).cross(n);
   Eigen::Vector3d xa, xb;
   double qa, qb;
   if (nwet == 1) {  // wet triangle v0, X01, X02
     crossing(v[0], v[1], pn, R, t, xa, qa);
     crossing(v[0], v[2], pn, R, t, xb, qb);
-    add_triangle(P(v[0]), xa, xb, head_[v[0]], qa, qb, linear, acc);
+    add_triangle(P[0], xa, xb, q[0], qa, qb, linear, acc);
   } else {  // wet quad v0, v1, X12, X02 -> two triangles
     crossing(v[1], v[2], pn, R, t, xa, qa);
     crossing(v[0], v[2], pn, R, t, xb, qb);
-    add_triangle(P(v[0]), P(v[1]), xa, head_[v[0]], head_[v[1]], qa, linear, acc);
-    add_triangle(P(v[0]), xa, xb, head_[v[0]], qa, qb, linear, acc);
+    add_triangle(P[0], P[1], xa, q[0], q[1], qa, linear, acc);
+    add_triangle(P[0], xa, xb, q[0], qa, qb, linear, acc);
   }
 }
 
@@ -271,26 +327,18 @@ namespace {
 // Sum over wet vertices (h > 0) of Psi/rho times the six per-vertex weights (interleaved), in a
 // fixed order; also writes the wet flags.
 DETUNE_VERTEX_LOOP void wet_sums(int n, const double* __restrict imm, const double* __restrict head,
-              const double* __restrict w, std::uint8_t* __restrict wet, double* __restrict out) {
-  double s0 = 0, s1 = 0, s2 = 0, s3 = 0, s4 = 0, s5 = 0;
+                                 const double* __restrict w, std::uint8_t* __restrict wet,
+                                 double* __restrict out) {
+  // Weights padded to 8 per vertex so that the 8 running sums fill whole vectors; each sum still
+  // adds its terms in vertex order.
+  double s[8] = {};
   for (int v = 0; v < n; ++v) {
     const bool is_wet = imm[v] > 0.0;
     wet[v] = is_wet;
     const double q = is_wet ? head[v] : 0.0;
-    const double* g = w + 6 * v;
-    s0 += q * g[0];
-    s1 += q * g[1];
-    s2 += q * g[2];
-    s3 += q * g[3];
-    s4 += q * g[4];
-    s5 += q * g[5];
+    for (int d = 0; d < 8; ++d) s[d] += q * w[8 * v + d];
   }
-  out[0] = s0;
-  out[1] = s1;
-  out[2] = s2;
-  out[3] = s3;
-  out[4] = s4;
-  out[5] = s5;
+  for (int d = 0; d < 6; ++d) out[d] = s[d];
 }
 
 }  // namespace
@@ -323,7 +371,9 @@ int PanelForceModel::find_partial(const Eigen::Vector3d& pn, const Eigen::Matrix
   for (int k = 0; k < nt; k += 8) {
     std::uint64_t w;
     std::memcpy(&w, code + k, 8);
-    nf += __builtin_popcountll(w & 0x0202020202020202ull);
+    // Number of bytes equal to 2: sum the bytes of (w >> 1) & 0x01.. with a multiply (no POPCNT
+    // on the x86-64 baseline).
+    nf += static_cast<int>((((w >> 1) & 0x0101010101010101ull) * 0x0101010101010101ull) >> 56);
     std::uint64_t c = w & 0x0101010101010101ull;
     while (c) {
       cand[nc++] = k + (__builtin_ctzll(c) >> 3);

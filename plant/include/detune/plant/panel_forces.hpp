@@ -30,6 +30,12 @@ namespace detune::plant {
 
 using Vector6d = Eigen::Matrix<double, 6, 1>;
 
+namespace detail {
+struct WavePhase {  // theta = c0 + c . r for body-frame r (private to PanelForceModel)
+  double c0, cx, cy, cz;
+};
+}  // namespace detail
+
 enum class PanelQuadrature { linear, corner_points };
 
 struct PanelForceOptions {
@@ -57,7 +63,7 @@ class PanelForceModel {
   int wetted_panels() const { return wetted_; }
   int partial_panels() const { return partial_; }
   int triangle_count() const { return static_cast<int>(tri_.size()); }
-  int vertex_count() const { return static_cast<int>(xb_.size()); }
+  int vertex_count() const { return nv_; }
   const WaveField& waves() const { return waves_; }
   const PanelForceOptions& options() const { return opt_; }
 
@@ -72,6 +78,7 @@ class PanelForceModel {
   WaveField waves_;
   PanelForceOptions opt_;
   double g_;
+  int nv_ = 0;  // vertices (the arrays are padded to a multiple of 8)
   double r_max_ = 0.0, k_max_ = 0.0;  // largest |vertex| [m] and wave number [rad/m]
   double amplitude_sum_ = 0.0;         // bound on |zeta| [m]
   // Bounding sphere of each triangle (body frame), to find the panels near the surface without
@@ -85,10 +92,13 @@ class PanelForceModel {
   // Body-frame vertex coordinates and per-vertex weights of the fully-wet sums (structure of
   // arrays for the vectorised vertex loop).
   std::vector<double> xb_, yb_, zb_;
-  std::vector<double> weights_;  // 6 per vertex: force, moment weights of the fully wet sums
+  std::vector<double> weights_;  // 8 per vertex: force, moment weights of the fully wet sums, 2 zeros
   // Work arrays (sized at construction, reused by every evaluate()).
   mutable std::vector<double> depth_, imm_, head_, pd_;  // NED z, immersion h, Psi/rho, dynamic sum
   mutable std::vector<std::uint8_t> wet_;               // h > 0
+  mutable std::vector<std::uint8_t> lazy_;              // skipped by the vertex loop (dry)
+  mutable bool lazy_active_ = false;
+  mutable detail::WavePhase phase1_{};  // phase coefficients of the single component, last evaluation
   mutable std::vector<int> partial_list_;
   mutable Vector6d k_ = Vector6d::Zero();
   mutable int wetted_ = 0, partial_ = 0;
