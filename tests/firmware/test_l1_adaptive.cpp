@@ -213,7 +213,9 @@ TEST_CASE("L1: non-finite input rejected, finite input gives finite output")
     REQUIRE(dtn_l1_heading_init(&hs, &hp) == DTN_OK);
     dtn_l1_heading_output_t ho{};
     REQUIRE(dtn_l1_heading_step(&hs, &hp, 0.1, 0.0, 0.0, 0.0, &ho) == DTN_OK);
+    const double d_last = ho.rudder_setpoint;
     CHECK(dtn_l1_heading_step(&hs, &hp, NAN, 0.0, 0.0, 0.0, &ho) == DTN_ERR_INPUT);
+    CHECK(ho.rudder_setpoint == d_last);
     CHECK(dtn_l1_heading_step(&hs, &hp, 0.0, 0.0, INFINITY, 0.0, &ho) == DTN_ERR_INPUT);
     for (double v : {-1e300, 0.0, 1e300}) {
         for (int k = 0; k < 100; ++k) {

@@ -103,6 +103,7 @@ typedef struct {
     dtn_l1_filter_t d;
     dtn_real_t u_hat, theta_hat, sigma_hat;
     dtn_real_t tau_a;         /* last applied adaptive thrust component, N */
+    dtn_real_t n_d;           /* last shaft-speed set-point, rev/s */
     bool primed;              /* predictor initialised at the first measurement */
 } dtn_l1_speed_state_t;
 
@@ -132,9 +133,10 @@ dtn_status_t dtn_l1_speed_init(dtn_l1_speed_state_t *state, const dtn_l1_speed_p
 void dtn_l1_speed_reset(dtn_l1_speed_state_t *state, const dtn_l1_speed_params_t *params,
                         dtn_real_t u, dtn_real_t thrust);
 
-/* One step with the desired speed u_d and the measured speed u (m/s).
- * Non-finite input: nothing changes, *out holds the last set-point,
- * DTN_ERR_INPUT. */
+/* One step with the desired speed u_d, the measured speed u (m/s) and the
+ * measured shaft speed n_meas (rev/s; used when use_shaft_feedback).
+ * Non-finite input: nothing changes, out->shaft_speed_setpoint repeats the
+ * last set-point (the other fields are left as they were), DTN_ERR_INPUT. */
 dtn_status_t dtn_l1_speed_step(dtn_l1_speed_state_t *state, const dtn_l1_speed_params_t *params,
                                dtn_real_t u_d, dtn_real_t u, dtn_real_t n_meas,
                                dtn_l1_speed_output_t *out);
@@ -201,9 +203,11 @@ dtn_status_t dtn_l1_heading_init(dtn_l1_heading_state_t *state, const dtn_l1_hea
 void dtn_l1_heading_reset(dtn_l1_heading_state_t *state, const dtn_l1_heading_params_t *params,
                           dtn_real_t psi_origin, dtn_real_t psi);
 
-/* One step with the desired heading psi_d, measured heading psi (rad) and
- * yaw rate r (rad/s). Without a reset the first step resets with the
- * origin at psi. Non-finite input: nothing changes, DTN_ERR_INPUT. */
+/* One step with the desired heading psi_d, measured heading psi (rad), yaw
+ * rate r (rad/s) and rudder angle delta_meas (rad; used when
+ * use_rudder_feedback). Without a reset the first step resets with the
+ * origin at psi. Non-finite input: nothing changes, out->rudder_setpoint
+ * repeats the last set-point, DTN_ERR_INPUT. */
 dtn_status_t dtn_l1_heading_step(dtn_l1_heading_state_t *state, const dtn_l1_heading_params_t *params,
                                  dtn_real_t psi_d, dtn_real_t psi, dtn_real_t r,
                                  dtn_real_t delta_meas, dtn_l1_heading_output_t *out);

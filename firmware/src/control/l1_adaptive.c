@@ -199,6 +199,7 @@ dtn_status_t dtn_l1_speed_init(dtn_l1_speed_state_t *s, const dtn_l1_speed_param
     s->theta_hat = p->theta0;
     s->sigma_hat = p->sigma0;
     s->tau_a = DTN_R(0.0);
+    s->n_d = p->n_min;
     s->primed = false;
     return DTN_OK;
 }
@@ -248,7 +249,8 @@ dtn_status_t dtn_l1_speed_step(dtn_l1_speed_state_t *s, const dtn_l1_speed_param
         return DTN_ERR_NULL;
     }
     if (!DTN_ISFINITE(u_d) || !DTN_ISFINITE(u) || (p->use_shaft_feedback && !DTN_ISFINITE(n_meas))) {
-        return DTN_ERR_INPUT; /* *out keeps the last set-point */
+        out->shaft_speed_setpoint = s->n_d;
+        return DTN_ERR_INPUT;
     }
     u = dtn_saturate(u, -p->u_abs_max, p->u_abs_max);
     u_d = dtn_saturate(u_d, -p->u_abs_max, p->u_abs_max);
@@ -265,6 +267,7 @@ dtn_status_t dtn_l1_speed_step(dtn_l1_speed_state_t *s, const dtn_l1_speed_param
     bool below = false;
     const dtn_real_t n_raw = shaft_for_thrust(s, p, demand, u, &below);
     const dtn_real_t n_d = dtn_saturate(n_raw, p->n_min, p->n_max);
+    s->n_d = n_d;
     const bool limited = below || (n_d != n_raw);
     const dtn_real_t applied = limited ? thrust_of(s, p, n_d, u) : demand;
     /* The thrust that enters eta and the predictor: the one the actuator is
@@ -454,6 +457,7 @@ dtn_status_t dtn_l1_heading_step(dtn_l1_heading_state_t *s, const dtn_l1_heading
     }
     if (!DTN_ISFINITE(psi_d) || !DTN_ISFINITE(psi) || !DTN_ISFINITE(r) ||
         (p->use_rudder_feedback && !DTN_ISFINITE(delta_meas))) {
+        out->rudder_setpoint = s->delta;
         return DTN_ERR_INPUT;
     }
     if (!s->primed) {

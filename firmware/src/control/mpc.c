@@ -150,7 +150,8 @@ void dtn_mpc_reset(dtn_mpc_state_t *s, const dtn_mpc_params_t *p, dtn_real_t psi
  * generated solver; used for the initial guess only). */
 static void model_step(const double *pp, const double *x, const double *v, double h, double *xn)
 {
-    double k[4][NX], t[NX];
+    double k[4][NX];
+    double t[NX];
     for (int st = 0; st < 4; ++st) {
         const double *xi = x;
         if (st > 0) {
@@ -284,7 +285,10 @@ dtn_status_t dtn_mpc_step(dtn_mpc_state_t *s, const dtn_mpc_params_t *p, const d
      * bounds are widened to include the measured state over the first
      * samples, so a ship that starts outside them (e.g. above u_max) still
      * gets a feasible problem. */
-    double lbx[NW], ubx[NW], lbg[NG], ubg[NG];
+    double lbx[NW];
+    double ubx[NW];
+    double lbg[NG];
+    double ubg[NG];
     for (int k = 0; k < MM; ++k) {
         lbx[NU * k] = (double)p->tau_min / MN;
         ubx[NU * k] = (double)p->tau_max / MN;
@@ -292,8 +296,10 @@ dtn_status_t dtn_mpc_step(dtn_mpc_state_t *s, const dtn_mpc_params_t *p, const d
         ubx[NU * k + 1] = (double)p->delta_max;
     }
     for (int k = 0; k < NN; ++k) {
-        const double relax = (k < 3) ? (double)(k + 1) : 0.0;
-        double lo = (double)p->u_min, hi = (double)p->u_max;
+        const int k1 = k + 1;
+        const double relax = (k < 3) ? (double)k1 : 0.0;
+        double lo = (double)p->u_min;
+        double hi = (double)p->u_max;
         lo = (x0[0] - 0.05 * relax < lo && relax > 0.0) ? x0[0] - 0.05 * relax : lo;
         hi = (x0[0] + 0.05 * relax > hi && relax > 0.0) ? x0[0] + 0.05 * relax : hi;
         lbg[k] = lo;
@@ -314,7 +320,9 @@ dtn_status_t dtn_mpc_step(dtn_mpc_state_t *s, const dtn_mpc_params_t *p, const d
 
     /* Initial guess: the accepted plan shifted by the samples since (the
      * multipliers with it), or the input in force held. */
-    double zg[NW], lxg[NW], lgg[NG];
+    double zg[NW];
+    double lxg[NW];
+    double lgg[NG];
     const int sh = s->have_plan ? s->plan_age + 1 : 0;
     for (int k = 0; k < MM; ++k) {
         const int src = (k + sh < MM) ? k + sh : MM - 1;
@@ -333,7 +341,17 @@ dtn_status_t dtn_mpc_step(dtn_mpc_state_t *s, const dtn_mpc_params_t *p, const d
         lgg[NN + k] = s->have_plan ? s->lam_g[NN + src] : 0.0;
     }
 
-    double zr[NW], fr = 0.0, gr[NG], lxr[NW], lgr[NG], lpr[DTN_MPC_NP];
+    double zr[NW];
+    double fr = 0.0;
+    double gr[NG];
+    double lxr[NW];
+    double lgr[NG];
+    double lpr[DTN_MPC_NP];
+    memset(zr, 0, sizeof zr);
+    memset(gr, 0, sizeof gr);
+    memset(lxr, 0, sizeof lxr);
+    memset(lgr, 0, sizeof lgr);
+    memset(lpr, 0, sizeof lpr);
     const double *arg[DTN_MPC_SZ_ARG];
     double *res[DTN_MPC_SZ_RES];
     memset(arg, 0, sizeof arg);
@@ -384,7 +402,8 @@ dtn_status_t dtn_mpc_step(dtn_mpc_state_t *s, const dtn_mpc_params_t *p, const d
         s->delta_cmd = dtn_saturate((dtn_real_t)s->z[NU * k + 1], -p->delta_max, p->delta_max);
         /* Predictions for the status: the plan's states by the same model,
          * from the measured state (moves from the one in use on). */
-        double xs[NX], xn[NX];
+        double xs[NX];
+        double xn[NX];
         memcpy(xs, x0, sizeof xs);
         for (int j = 0; j < NN; ++j) {
             const int kv = (k + j < MM) ? k + j : MM - 1;
