@@ -113,7 +113,9 @@ typedef struct {
 /* Defaults: Table 7.1 model, Section 7.5.2 shaft lag (T_p,n = 20 s), rudder
  * servo t_delta = 5 s; cost: dtn_detuning_cost_default_params (w1 = w2 = 1,
  * c1 = 1, c2 = 312.5 s^2, c3 = 46 s^2, omega_phi = 0.3012 rad/s), rho_tau =
- * 0.01 per MN^2, rho_delta = 0.1 per rad^2, rho_r = 100 per (rad/s)^2;
+ * 0.01 per MN^2, rho_delta = 0.1 per rad^2, rho_r = 3000 per (rad/s)^2 (a turn
+ * at 0.01 rad/s costs 0.3 per sample: without it successive real-time
+ * iterations hop between the two symmetric headings of head seas);
  * constraints u in [3, 12] m/s, |psi - psi_mission| <= 30 deg (Figure 7.4
  * turns to 30 deg), thrust in [-1.5, 3.0] MN (what the
  * propeller gives between 0 and 2.5 rev/s at cruise speed), |delta| <= 35 deg,
