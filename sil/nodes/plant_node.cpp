@@ -243,6 +243,7 @@ void PlantNode::publish_step(int64_t step, bool bridge_cycle, bool last) {
     truth.wave_phase = t.wave_phase;
     truth.wave_elevation = t.wave_elevation;
     truth.roll_moment = t.roll_moment;
+    for (int i = 0; i < 6; ++i) truth.k[i] = t.k[i];
     truth.shaft_setpoint = effective_.shaft_speed_setpoint;
     truth.rudder_setpoint = effective_.rudder_angle_setpoint;
     bus_.publish(channel::kTruth, truth);

@@ -2,6 +2,10 @@
 
 #include "scenario/scenario.hpp"
 
+#include "detune/plant/default_hull.hpp"
+#include "detune/plant/panel_ship.hpp"
+#include "detune/plant/wave_field.hpp"
+
 #include <cmath>
 #include <stdexcept>
 
@@ -57,6 +61,8 @@ public:
         out.wave_phase = x_[I::WavePhase];
         out.wave_elevation = ship_.wave().elevation(t_, k.north, k.east);
         out.roll_moment = ship_.restoring_moment(x_, t_);
+        for (double& k : out.k) k = 0.0;
+        out.k[3] = out.roll_moment;
         return out;
     }
 
@@ -67,6 +73,75 @@ private:
     plant::ActuatorInput holding_{}, last_command_{};
     double t_ = 0.0;
 };
+
+// The 6-DOF panel model (Chapter 3) on a hull mesh, stepped by the same RK4.
+class PanelShipSimulation final : public PlantSimulation {
+public:
+    PanelShipSimulation(plant::Mesh hull, const plant::PanelShipParams& params, const plant::WaveField& waves,
+                        double speed, double heading, double roll)
+        : hull_(std::move(hull)), ship_(hull_, params, waves), x_(ship_.initial_state(speed, heading, roll)) {
+        holding_.shaft_speed_setpoint = x_[plant::PanelShip::ShaftSpeed];
+        holding_.rudder_angle_setpoint = 0.0;
+    }
+    void step(const plant::ActuatorInput& command, double dt) override {
+        rk4_.step(ship_, x_, plant::PanelShipInput::actuators(command), t_, dt);
+        t_ += dt;
+    }
+    double time() const override { return t_; }
+    plant::ShipKinematics kinematics() const override { return ship_.kinematics(x_, t_); }
+    double natural_roll_frequency() const override { return ship_.natural_roll_frequency(); }
+    plant::ActuatorInput holding_command() const override { return holding_; }
+    PlantTruth truth() const override {
+        using I = plant::PanelShip;
+        const auto k = ship_.kinematics(x_, t_);
+        const Eigen::Vector3d e = ship_.euler(x_);
+        PlantTruth out{};
+        out.eta[0] = x_[I::North];
+        out.eta[1] = x_[I::East];
+        out.eta[2] = x_[I::Down];
+        out.eta[3] = e[0];
+        out.eta[4] = e[1];
+        out.eta[5] = ship_.continuous_heading(x_);
+        for (int i = 0; i < 6; ++i) out.nu[i] = x_[I::U + i];
+        out.shaft_speed = k.shaft_speed;
+        out.rudder_angle = k.rudder_angle;
+        out.omega_e = ship_.encounter_frequency(x_);
+        out.omega_0 = ship_.waves().is_calm() ? 0.0 : ship_.waves().dominant().omega;
+        out.omega_phi = ship_.natural_roll_frequency();
+        out.wave_phase = ship_.wave_phase(x_, t_);
+        out.wave_elevation = ship_.wave_elevation(x_, t_);
+        // k = k_p - k_g at the logged state itself (one more panel evaluation per step):
+        // the identification of Chapter 4 fits k4 against the logged roll.
+        const auto kk = ship_.restoring_force(x_, t_);
+        for (int i = 0; i < 6; ++i) out.k[i] = kk[i];
+        out.roll_moment = kk[3];
+        return out;
+    }
+
+private:
+    plant::Mesh hull_;
+    plant::PanelShip ship_;
+    plant::Rk4<plant::PanelShip> rk4_;
+    plant::PanelShip::State x_;
+    plant::ActuatorInput holding_{};
+    double t_ = 0.0;
+};
+
+plant::WaveField wave_field_of(const Scenario& s, const plant::RegularWave& regular) {
+    const std::string& kind = s.string("waves.kind");
+    if (kind == "regular") return s.real("waves.amplitude") > 0.0 ? plant::WaveField::regular(regular)
+                                                                   : plant::WaveField::calm();
+    plant::IrregularSeaParams p;
+    p.spectrum = kind == "ittc" ? plant::WaveSpectrum::ittc : plant::WaveSpectrum::jonswap;
+    p.significant_height = s.real("waves.hs");
+    p.peak_period = s.real("waves.tp");
+    p.gamma = s.real("waves.gamma");
+    p.direction = s.radians("waves.direction_deg");
+    p.spreading_exponent = s.real("waves.spreading");
+    p.components = static_cast<int>(s.integer("waves.components"));
+    p.seed = static_cast<uint64_t>(s.integer("run.seed"));
+    return plant::WaveField::irregular(p);
+}
 
 }  // namespace
 
@@ -80,10 +155,28 @@ std::unique_ptr<PlantSimulation> make_plant_simulation(const Scenario& s) {
     try {
         const auto wave = plant::RegularWave::make(s.real("waves.amplitude"), s.real("waves.length"),
                                                    s.radians("waves.direction_deg"), s.radians("waves.phase_deg"));
+        if (s.string("plant.model") == "6dof") {
+            std::string path = s.string("plant.hull");
+            if (path.empty()) path = plant::find_default_hull();
+            if (path.empty())
+                throw ScenarioError(s.source() + ": plant.model = \"6dof\" needs a hull: " + plant::kDefaultHullPath +
+                                    " was not found (make setup prepares it) and plant.hull is empty");
+            plant::Mesh hull = plant::load_dtc281(path);
+            const plant::PanelShipParams params = plant::dtc281_params(hull);
+            return std::make_unique<PanelShipSimulation>(std::move(hull), params, wave_field_of(s, wave),
+                                                         s.real("ship.speed"), s.radians("ship.heading_deg"),
+                                                         s.radians("ship.initial_roll_deg"));
+        }
+        if (s.string("waves.kind") != "regular")
+            throw ScenarioError(s.source() + ": waves.kind = \"" + s.string("waves.kind") +
+                                "\" needs plant.model = \"6dof\" (the reduced model has one regular wave)");
         return std::make_unique<ReducedShipSimulation>(params, wave, s.real("ship.speed"), s.radians("ship.heading_deg"),
                                                        s.radians("ship.initial_roll_deg"));
     } catch (const std::invalid_argument& e) {
         throw ScenarioError(s.source() + ": the plant rejects this scenario: " + e.what());
+    } catch (const std::runtime_error& e) {
+        if (dynamic_cast<const ScenarioError*>(&e)) throw;
+        throw ScenarioError(s.source() + ": plant: " + e.what());
     }
 }
 

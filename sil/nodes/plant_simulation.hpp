@@ -19,6 +19,7 @@ struct PlantTruth {
     double shaft_speed, rudder_angle;
     double omega_e, omega_0, omega_phi;
     double wave_phase, wave_elevation, roll_moment;
+    double k[6];  // restoring generalised force k = k_p - k_g, body frame (reduced model: k4 only)
 };
 
 class PlantSimulation {

@@ -136,7 +136,9 @@ static const dtn_sample_header_t *sample_of(const dtn_bridge_inputs_t *in, int c
     }
 }
 
-static dtn_real_t seconds(int64_t d_us) { return (dtn_real_t)d_us * DTN_R(1.0e-6); }
+/* b - a in seconds; converted first so that no int64 difference can overflow,
+ * whatever the timestamps (a fuzzed or corrupt utime may be anything). */
+static dtn_real_t seconds_between(int64_t a, int64_t b) { return ((dtn_real_t)b - (dtn_real_t)a) * DTN_R(1.0e-6); }
 
 /* Count a condition on its onset only; keep its bit while it lasts. */
 static void hold_condition(dtn_input_channel_state_t *s, dtn_fault_kind_t kind, bool on)
@@ -198,12 +200,12 @@ dtn_status_t dtn_input_monitor_step(dtn_input_monitor_state_t *state, const dtn_
             }
         }
         /* Conditions over time: judged against the cycle's clock. */
-        const dtn_real_t since_start = seconds(now - state->start_utime);
+        const dtn_real_t since_start = seconds_between(state->start_utime, now);
         hold_condition(s, DTN_FAULT_MISSING, !s->ever_usable && since_start > c->timeout);
-        hold_condition(s, DTN_FAULT_STALE, s->ever_usable && seconds(now - s->last_usable_utime) > c->timeout);
+        hold_condition(s, DTN_FAULT_STALE, s->ever_usable && seconds_between(s->last_usable_utime, now) > c->timeout);
         hold_condition(s, DTN_FAULT_FROZEN,
                        s->ever_usable && c->freeze_time > DTN_R(0.0) &&
-                           seconds(s->last_usable_utime - s->same_since_utime) > c->freeze_time);
+                           seconds_between(s->same_since_utime, s->last_usable_utime) > c->freeze_time);
         const uint32_t unhealthy = (1u << DTN_FAULT_STALE) | (1u << DTN_FAULT_FROZEN) | (1u << DTN_FAULT_MISSING);
         const bool frozen = (s->faults & (1u << DTN_FAULT_FROZEN)) != 0u;
         out->usable[ch] = usable && !frozen;
