@@ -79,6 +79,8 @@ PanelForceModel::PanelForceModel(const Mesh& mesh, const WaveField& waves,
     zb_[i] = v.z();
   }
   weights_.assign(8 * nv, 0.0);
+  r_max_ = 0.0;
+  for (const auto& v : verts) r_max_ = std::max(r_max_, v.norm());
   build_bounds();
   const bool linear = opt_.quadrature == PanelQuadrature::linear;
   tri_area_.reserve(tri_.size());
@@ -99,8 +101,6 @@ PanelForceModel::PanelForceModel(const Mesh& mesh, const WaveField& waves,
       }
     }
   }
-  r_max_ = 0.0;
-  for (const auto& v : verts) r_max_ = std::max(r_max_, v.norm());
   k_max_ = 0.0;
   amplitude_sum_ = 0.0;
   for (const auto& c : waves_.components()) {
@@ -347,11 +347,14 @@ namespace {
 
 // Per triangle: 2 = certainly wet (its bounding sphere lies deeper than the largest elevation),
 // 0 = certainly dry, 1 = near the surface (to be tested corner by corner).
-DETUNE_VERTEX_LOOP void band_codes(int nt, const double* __restrict cx, const double* __restrict cy,
-                                   const double* __restrict cz, const double* __restrict rad,
-                                   Plane p, double band, std::uint8_t* __restrict code) {
+DETUNE_VERTEX_LOOP void band_codes(int nt, const float* __restrict cx, const float* __restrict cy,
+                                   const float* __restrict cz, const float* __restrict rad,
+                                   float r20, float r21, float r22, float pz, float band,
+                                   std::uint8_t* __restrict code) {
+  // Single precision (8 lanes with AVX2, half the memory): only the choice of candidates depends
+  // on it, and the radii carry a margin larger than the rounding of s (see build_bounds()).
   for (int k = 0; k < nt; ++k) {
-    const double s = p.r20 * cx[k] + p.r21 * cy[k] + p.r22 * cz[k] + p.pz;
+    const float s = r20 * cx[k] + r21 * cy[k] + r22 * cz[k] + pz;
     code[k] = static_cast<std::uint8_t>((s - rad[k] > band) + (s + rad[k] >= -band));
   }
 }
@@ -361,8 +364,9 @@ DETUNE_VERTEX_LOOP void band_codes(int nt, const double* __restrict cx, const do
 int PanelForceModel::find_partial(const Eigen::Vector3d& pn, const Eigen::Matrix3d& R,
                                   int& full) const {
   const int nt = static_cast<int>(tri_.size());
-  band_codes(nt, tcx_.data(), tcy_.data(), tcz_.data(), trad_.data(),
-             Plane{R(2, 0), R(2, 1), R(2, 2), pn.z()}, amplitude_sum_, code_.data());
+  band_codes(nt, tcx_.data(), tcy_.data(), tcz_.data(), trad_.data(), static_cast<float>(R(2, 0)),
+             static_cast<float>(R(2, 1)), static_cast<float>(R(2, 2)), static_cast<float>(pn.z()),
+             static_cast<float>(amplitude_sum_), code_.data());
   // Codes are 0, 1 or 2: bit 1 = certainly wet, bit 0 = candidate; scan 8 at a time (code_ is
   // padded to a multiple of 8 with zeros).
   const std::uint8_t* code = code_.data();
@@ -397,7 +401,7 @@ int PanelForceModel::find_partial(const Eigen::Vector3d& pn, const Eigen::Matrix
 
 void PanelForceModel::build_bounds() {
   // Bounding sphere of each triangle: centroid and the largest corner distance (plus a rounding
-  // margin), so that |NED depth - depth of the centre| <= radius for any attitude.
+  // margin), so that |NED depth - depth of the centre| <= radius for any attitude. Needs r_max_.
   const int nt = static_cast<int>(tri_.size());
   tcx_.resize(nt);
   tcy_.resize(nt);
@@ -411,10 +415,12 @@ void PanelForceModel::build_bounds() {
     const Eigen::Vector3d c = (v[0] + v[1] + v[2]) / 3.0;
     double r = 0.0;
     for (const auto& q : v) r = std::max(r, (q - c).norm());
-    tcx_[k] = c.x();
-    tcy_[k] = c.y();
-    tcz_[k] = c.z();
-    trad_[k] = r * (1.0 + 1e-12) + 1e-9;
+    tcx_[k] = static_cast<float>(c.x());
+    tcy_[k] = static_cast<float>(c.y());
+    tcz_[k] = static_cast<float>(c.z());
+    // The float test s = r2 . c + pz is off by at most ~4 ulp(|c| + |pz|) plus the rounding of c
+    // and r2: 1e-5 of the hull size covers it with a wide margin.
+    trad_[k] = static_cast<float>(r + 1e-5 * (r_max_ + 1.0) + 1e-3);
   }
 }
 

@@ -83,7 +83,7 @@ class PanelForceModel {
   double amplitude_sum_ = 0.0;         // bound on |zeta| [m]
   // Bounding sphere of each triangle (body frame), to find the panels near the surface without
   // looking at the corners of the others.
-  std::vector<double> tcx_, tcy_, tcz_, trad_;
+  std::vector<float> tcx_, tcy_, tcz_, trad_;
   mutable std::vector<std::uint8_t> code_;
   void build_bounds();
   int find_partial(const Eigen::Vector3d& pn, const Eigen::Matrix3d& R, int& full) const;
