@@ -22,26 +22,6 @@ void PanelForceOptions::validate() const {
   detail::require_positive("PanelForceOptions.water_density", water_density);
 }
 
-namespace {
-
-// Contribution of a wet triangle (P1, P2, P3) with Psi/rho values (q1, q2, q3) and outward
-// area vector n: force sum(q)/3 n; moment (1/12)(sum q_i P_i + sum(q) sum(P)) x n for the
-// linear interpolant (exact for linear Psi), (1/3) sum q_i P_i x n for the corner-point rule.
-inline void add_triangle(const Eigen::Vector3d& p1, const Eigen::Vector3d& p2,
-                         const Eigen::Vector3d& p3, double q1, double q2, double q3,
-                         bool linear, Vector6d& acc) {
-  const Eigen::Vector3d n = 0.5 * (p2 - p1).cross(p3 - p1);
-  const double qs = q1 + q2 + q3;
-  acc.head<3>() += (qs / 3.0) * n;
-  const Eigen::Vector3d qp = q1 * p1 + q2 * p2 + q3 * p3;
-  if (linear)
-    acc.tail<3>() += ((qp + qs * (p1 + p2 + p3)) / 12.0).cross(n);
-  else
-    acc.tail<3>() += (qp / 3.0).cross(n);
-}
-
-}  // namespace
-
 PanelForceModel::PanelForceModel(const Mesh& mesh, const WaveField& waves,
                                  const PanelForceOptions& options)
     : waves_(waves), opt_(options), g_(waves.gravity()) {
@@ -240,29 +220,31 @@ void PanelForceModel::vertex_pass(const Eigen::Vector3d& pn, const Eigen::Matrix
   }
 }
 
+void PanelForceModel::resolve_lazy(int j) const {
+  // A certainly-dry vertex skipped by the vertex loop: the same operations as one_component().
+  const WaveComponent& c = waves_.components()[0];
+  const Phase& f = phase1_;
+  const double d = depth_[j];
+  const double th = f.c0 + f.cx * xb_[j] + f.cy * yb_[j] + f.cz * zb_[j];
+  const double ac = c.amplitude * detail::fast_cos(th);
+  const double e = detail::fast_exp_nonpositive(-c.k * detail::nonnegative_part(d));
+  imm_[j] = d + ac;
+  head_[j] = g_ * (d + e * ac);
+  lazy_[j] = 0;
+}
+
 void PanelForceModel::crossing(int i, int j, const Eigen::Vector3d& pn, const Eigen::Matrix3d& R,
-                               double t, Eigen::Vector3d& xout, double& hout) const {
-  if (lazy_active_ && lazy_[j]) {  // a certainly-dry vertex skipped by the vertex loop
-    const WaveComponent& c = waves_.components()[0];
-    const Phase& f = phase1_;
-    const double d = depth_[j];
-    const double th = f.c0 + f.cx * xb_[j] + f.cy * yb_[j] + f.cz * zb_[j];
-    const double ac = c.amplitude * detail::fast_cos(th);
-    const double e = detail::fast_exp_nonpositive(-c.k * detail::nonnegative_part(d));
-    imm_[j] = d + ac;
-    head_[j] = g_ * (d + e * ac);
-    lazy_[j] = 0;
-  }
-  const Eigen::Vector3d ri(xb_[i], yb_[i], zb_[i]);
-  const Eigen::Vector3d rj(xb_[j], yb_[j], zb_[j]);
+                               double t, double& s_out, double& q_out) const {
   const double hi = imm_[i], hj = imm_[j];  // hi > 0 >= hj
   double s = hi / (hi - hj);
   if (opt_.waterline_refinement == 0) {
-    xout = ri + s * (rj - ri);
-    hout = head_[i] + s * (head_[j] - head_[i]);
+    s_out = s;
+    q_out = head_[i] + s * (head_[j] - head_[i]);
     return;
   }
   // Regula falsi on f(s) = NED depth + elevation along the edge, bracket [lo, hi].
+  const Eigen::Vector3d ri(xb_[i], yb_[i], zb_[i]);
+  const Eigen::Vector3d rj(xb_[j], yb_[j], zb_[j]);
   double s_lo = 0.0, f_lo = hi, s_hi = 1.0, f_hi = hj;
   for (int it = 0; it < opt_.waterline_refinement; ++it) {
     const Eigen::Vector3d pnx = R * (ri + s * (rj - ri)) + pn;
@@ -277,9 +259,9 @@ void PanelForceModel::crossing(int i, int j, const Eigen::Vector3d& pn, const Ei
     if (f_lo == f_hi) break;
     s = s_lo + (s_hi - s_lo) * f_lo / (f_lo - f_hi);
   }
-  xout = ri + s * (rj - ri);
-  const Eigen::Vector3d pnx = R * xout + pn;
-  hout = waves_.pressure_over_rho(t, pnx.x(), pnx.y(), pnx.z());
+  s_out = s;
+  const Eigen::Vector3d pnx = R * (ri + s * (rj - ri)) + pn;
+  q_out = waves_.pressure_over_rho(t, pnx.x(), pnx.y(), pnx.z());
 }
 
 void PanelForceModel::clip_partial(int k, const Eigen::Vector3d& pn, const Eigen::Matrix3d& R,
@@ -293,33 +275,46 @@ void PanelForceModel::clip_partial(int k, const Eigen::Vector3d& pn, const Eigen
   const int r0 = kStart[m];
   const int nwet = (m & 1) + ((m >> 1) & 1) + ((m >> 2) & 1);
   const int v[3] = {tr[r0], tr[(r0 + 1) % 3], tr[(r0 + 2) % 3]};
+  if (lazy_active_)
+    for (int i = nwet; i < 3; ++i)
+      if (lazy_[v[i]]) resolve_lazy(v[i]);
   const Eigen::Vector3d P[3] = {Eigen::Vector3d(xb_[v[0]], yb_[v[0]], zb_[v[0]]),
                                 Eigen::Vector3d(xb_[v[1]], yb_[v[1]], zb_[v[1]]),
                                 Eigen::Vector3d(xb_[v[2]], yb_[v[2]], zb_[v[2]])};
   const double q[3] = {head_[v[0]], head_[v[1]], head_[v[2]]};
+  const Eigen::Vector3d S = P[0] + P[1] + P[2];
+  // Every wet sub-triangle has its corners on the panel's edges, so its area vector is a
+  // multiple alpha of the panel's n: the force is F n and the moment Mv x n, accumulated here.
+  double F = 0.0;
+  Eigen::Vector3d Mv = Eigen::Vector3d::Zero();
+  auto wet_part = [&](const Eigen::Vector3d& p1, const Eigen::Vector3d& p2, const Eigen::Vector3d& p3,
+                      double q1, double q2, double q3, double alpha) {
+    const double qs = q1 + q2 + q3;
+    const Eigen::Vector3d qp = q1 * p1 + q2 * p2 + q3 * p3;
+    F += alpha * qs / 3.0;
+    Mv += linear ? Eigen::Vector3d(alpha * (qp + qs * (p1 + p2 + p3)) / 12.0)
+                 : Eigen::Vector3d(alpha * qp / 3.0);
+  };
   // Remove what the per-vertex sums counted for the wet corners as if the panel were wet.
+  for (int i = 0; i < nwet; ++i) {
+    F -= q[i] / 3.0;
+    Mv -= linear ? Eigen::Vector3d(q[i] * (P[i] + S) / 12.0) : Eigen::Vector3d(q[i] * P[i] / 3.0);
+  }
+  double sa, sb, qa, qb;
+  if (nwet == 1) {  // wet triangle v0, X01, X02: alpha = s01 s02
+    crossing(v[0], v[1], pn, R, t, sa, qa);
+    crossing(v[0], v[2], pn, R, t, sb, qb);
+    wet_part(P[0], P[0] + sa * (P[1] - P[0]), P[0] + sb * (P[2] - P[0]), q[0], qa, qb, sa * sb);
+  } else {  // wet quad v0, v1, X12, X02: alphas s12 and s02 (1 - s12)
+    crossing(v[1], v[2], pn, R, t, sa, qa);
+    crossing(v[0], v[2], pn, R, t, sb, qb);
+    const Eigen::Vector3d xa = P[1] + sa * (P[2] - P[1]);
+    wet_part(P[0], P[1], xa, q[0], q[1], qa, sa);
+    wet_part(P[0], xa, P[0] + sb * (P[2] - P[0]), q[0], qa, qb, sb * (1.0 - sa));
+  }
   const Eigen::Vector3d& n = tri_area_[k];
-  const Eigen::Vector3d sum = P[0] + P[1] + P[2];
-  double qw = q[0];
-  Eigen::Vector3d mw = linear ? Eigen::Vector3d(q[0] * (P[0] + sum)) : Eigen::Vector3d(q[0] * P[0]);
-  if (nwet == 2) {
-    qw += q[1];
-    mw += linear ? Eigen::Vector3d(q[1] * (P[1] + sum)) : Eigen::Vector3d(q[1] * P[1]);
-  }
-  acc.head<3>() -= (qw / 3.0) * n;
-  acc.tail<3>() -= (mw / (linear ? 12.0 : 3.0)).cross(n);
-  Eigen::Vector3d xa, xb;
-  double qa, qb;
-  if (nwet == 1) {  // wet triangle v0, X01, X02
-    crossing(v[0], v[1], pn, R, t, xa, qa);
-    crossing(v[0], v[2], pn, R, t, xb, qb);
-    add_triangle(P[0], xa, xb, q[0], qa, qb, linear, acc);
-  } else {  // wet quad v0, v1, X12, X02 -> two triangles
-    crossing(v[1], v[2], pn, R, t, xa, qa);
-    crossing(v[0], v[2], pn, R, t, xb, qb);
-    add_triangle(P[0], P[1], xa, q[0], q[1], qa, linear, acc);
-    add_triangle(P[0], xa, xb, q[0], qa, qb, linear, acc);
-  }
+  acc.head<3>() += F * n;
+  acc.tail<3>() += Mv.cross(n);
 }
 
 namespace {

@@ -71,9 +71,11 @@ class PanelForceModel {
   void vertex_pass(const Eigen::Vector3d& pn, const Eigen::Matrix3d& R, double t) const;
   void clip_partial(int tri, const Eigen::Vector3d& pn, const Eigen::Matrix3d& R, double t,
                     Vector6d& acc) const;
-  // Crossing of edge (wet i, dry j): body point and Psi/rho there.
+  // Crossing of edge (wet i, dry j): parameter s along it (point r_i + s (r_j - r_i)) and
+  // Psi/rho there.
   void crossing(int i, int j, const Eigen::Vector3d& pn, const Eigen::Matrix3d& R, double t,
-                Eigen::Vector3d& x, double& head) const;
+                double& s, double& head) const;
+  void resolve_lazy(int j) const;
 
   WaveField waves_;
   PanelForceOptions opt_;
