@@ -148,6 +148,19 @@ DETUNE_VERTEX_LOOP void one_component(int n, const double* __restrict x, const d
       }
       continue;
     }
+    bool above = true;  // all above the mean surface: the decay factor is exp(0) = 1
+    for (int l = 0; l < 8; ++l) above &= d[l] <= 0.0;
+    if (above) {
+      for (int l = 0; l < 8; ++l) {
+        const int v = c + l;
+        const double ac = a * detail::fast_cos(f.c0 + f.cx * x[v] + f.cy * y[v] + f.cz * z[v]);
+        dep[v] = d[l];
+        imm[v] = d[l] + ac;
+        head[v] = g * (d[l] + 1.0 * ac);  // exactly what the general branch computes
+        lazy[v] = 0;
+      }
+      continue;
+    }
     for (int l = 0; l < 8; ++l) {
       const int v = c + l;
       const double th = f.c0 + f.cx * x[v] + f.cy * y[v] + f.cz * z[v];
