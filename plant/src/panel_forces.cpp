@@ -337,16 +337,21 @@ namespace {
 DETUNE_VERTEX_LOOP void wet_sums(int n, const double* __restrict imm, const double* __restrict head,
                                  const double* __restrict w, std::uint8_t* __restrict wet,
                                  double* __restrict out) {
-  // Weights padded to 8 per vertex so that the 8 running sums fill whole vectors; each sum still
-  // adds its terms in vertex order.
-  double s[8] = {};
-  for (int v = 0; v < n; ++v) {
-    const bool is_wet = imm[v] > 0.0;
-    wet[v] = is_wet;
-    const double q = is_wet ? head[v] : 0.0;
-    for (int d = 0; d < 8; ++d) s[d] += q * w[8 * v + d];
+  // Weights padded to 8 per vertex so that the running sums fill whole vectors; two sets (even
+  // and odd vertices, n is even) halve the dependency chain; a fixed order, so deterministic.
+  // The wet mask is applied with an integer AND (no branch).
+  double se[8] = {}, so[8] = {};
+  for (int v = 0; v < n; v += 2) {
+    const std::uint64_t m0 = std::uint64_t{0} - static_cast<std::uint64_t>(imm[v] > 0.0);
+    const std::uint64_t m1 = std::uint64_t{0} - static_cast<std::uint64_t>(imm[v + 1] > 0.0);
+    wet[v] = static_cast<std::uint8_t>(m0 & 1u);
+    wet[v + 1] = static_cast<std::uint8_t>(m1 & 1u);
+    const double q0 = detail::double_of(detail::bits_of(head[v]) & m0);
+    const double q1 = detail::double_of(detail::bits_of(head[v + 1]) & m1);
+    for (int d = 0; d < 8; ++d) se[d] += q0 * w[8 * v + d];
+    for (int d = 0; d < 8; ++d) so[d] += q1 * w[8 * v + 8 + d];
   }
-  for (int d = 0; d < 6; ++d) out[d] = s[d];
+  for (int d = 0; d < 6; ++d) out[d] = se[d] + so[d];
 }
 
 }  // namespace
