@@ -2,7 +2,8 @@
 // calm-water equilibrium and GM_T as in docs/hull.md, free roll decay, calm-water stability,
 // parametric roll in head seas at u = 7.9 m/s and none at omega_e/omega_phi = 1.5.
 // Without the hull file these tests pass with a SKIP warning.
-// Long versions: build/bin/test_plant "[long]" (about a minute; not run by ctest).
+// The [long] cases (3600 s calm, 1500 s parametric roll: ~8 s of CPU) run in ctest as well;
+// alone: build/bin/test_plant "[long]".
 #include <catch2/catch.hpp>
 #include <cmath>
 #include <cstdio>
@@ -153,7 +154,7 @@ TEST_CASE("default hull: calm water, no commands, 600 s without drift", "[defaul
   calm_run(600.0);
 }
 
-TEST_CASE("default hull: calm water, no commands, 3600 s without drift", "[.][long]") {
+TEST_CASE("default hull: calm water, no commands, 3600 s without drift", "[default_hull][long]") {
   REQUIRE_HULL();
   calm_run(3600.0);
 }
@@ -170,7 +171,7 @@ TEST_CASE("default hull: parametric roll builds up in head seas at u = 7.9 m/s",
   CHECK(r.max_abs_roll < 45.0 * kDegToRad);
 }
 
-TEST_CASE("default hull: parametric roll reaches a steady 15-35 deg (1500 s)", "[.][long]") {
+TEST_CASE("default hull: parametric roll reaches a steady 15-35 deg (1500 s)", "[default_hull][long]") {
   REQUIRE_HULL();
   const PanelShip ship(*hull(), dtc281_params(*hull()), WaveField::regular(wave(kPi)));
   const RollRun r = run_held(ship, 7.9, 1500.0);
