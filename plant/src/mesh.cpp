@@ -343,7 +343,13 @@ Mesh load_obj(const std::string& path, const MeshFrame& frame) {
       std::vector<int> idx;
       std::string w;
       while (ls >> w) {
-        const int i = std::stoi(w.substr(0, w.find('/')));
+        int i = 0;
+        try {
+          i = std::stoi(w.substr(0, w.find('/')));
+        } catch (const std::exception&) {
+          throw std::runtime_error(path + ":" + std::to_string(lineno) + ": facet " +
+                                   std::to_string(facets.size()) + ": bad vertex index '" + w + "'");
+        }
         const int k = i < 0 ? static_cast<int>(verts.size()) + i : i - 1;
         if (k < 0 || k >= static_cast<int>(verts.size()))
           throw std::runtime_error(path + ":" + std::to_string(lineno) + ": facet " +

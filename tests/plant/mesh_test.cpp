@@ -91,5 +91,7 @@ TEST_CASE("mesh: a bad mesh is refused naming the file and the first offending f
   CHECK_THROWS_WITH(load_stl(tmp("badnormal.stl"), MeshFrame::body()),
                     Catch::Contains("badnormal.stl: facet 1: stored normal"));
   CHECK_THROWS_WITH(load_mesh(tmp("x.ply")), Catch::Contains("unknown mesh format"));
+  write(tmp("junk.obj"), "v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 x\n");
+  CHECK_THROWS_WITH(load_obj(tmp("junk.obj")), Catch::Contains("junk.obj:4: facet 0: bad vertex index 'x'"));
   CHECK_THROWS_WITH(load_stl(tmp("does-not-exist.stl")), Catch::Contains("cannot open"));
 }
