@@ -162,6 +162,7 @@ void BridgeNode::cycle(int64_t utime, int64_t step) {
     s.heading_setpoint = status.heading_setpoint;
     s.thrust_demand = status.thrust_demand;
     s.activation_time = status.activation_time;
+    s.detuning_cost = status.detuning_cost;
     s.estimate_source = static_cast<int8_t>(status.estimate_source);
     s.omega_e_ekf = status.omega_e_ekf;
     s.omega_e_ekf_bound = status.omega_e_ekf_bound;

@@ -81,6 +81,7 @@ const std::vector<Field<detune::status_t>>& status_fields() {
         DETUNE_FIELD(S, freq_ratio_estimate), DETUNE_FIELD(S, speed_setpoint),
         DETUNE_FIELD(S, heading_setpoint), DETUNE_FIELD(S, thrust_demand),
         DETUNE_FIELD(S, activation_time), DETUNE_FIELD(S, rejected_messages),
+        DETUNE_FIELD(S, detuning_cost),
         Field<S>{"estimate_source", [](const S& m) { return exact(int(m.estimate_source)); }},
         DETUNE_FIELD(S, omega_e_ekf), DETUNE_FIELD(S, omega_e_ekf_bound), DETUNE_FIELD(S, omega_0_ekf),
         DETUNE_FIELD(S, omega_0_ekf_bound), DETUNE_FIELD(S, omega_e_aranovskii),

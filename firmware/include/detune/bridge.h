@@ -24,6 +24,8 @@
 #include "detune/supervisor.h"
 #include "detune/ekf_frequency.h"
 #include "detune/aranovskii.h"
+#include "detune/extremum_seeking.h"
+#include "detune/control_allocation.h"
 
 #ifdef __cplusplus
 extern "C" {
@@ -83,6 +85,7 @@ typedef struct {
     dtn_real_t heading_setpoint;    /* psi_d, rad (reference-model output) */
     dtn_real_t thrust_demand;       /* N, effective thrust the speed controller asks for */
     dtn_real_t activation_time;     /* s since the bridge started; negative if not active */
+    dtn_real_t detuning_cost;       /* J of (7.29) at the estimated omega_e (ES), else 0 */
     dtn_estimate_source_t estimate_source; /* the source used this cycle (FUSED resolved) */
     dtn_real_t omega_e_ekf, omega_e_ekf_bound;   /* EKF estimate and its (8.25) half-width, rad/s */
     dtn_real_t omega_0_ekf, omega_0_ekf_bound;
@@ -96,7 +99,8 @@ typedef struct {
 
 typedef enum {
     DTN_DETUNING_NONE = 0, /* monitor only: never change speed or heading */
-    DTN_DETUNING_RAMP = 1  /* Chapter 6 ramp (6.10)-(6.12) */
+    DTN_DETUNING_RAMP = 1, /* Chapter 6 ramp (6.10)-(6.12) */
+    DTN_DETUNING_ES = 2    /* Section 7.4: extremum seeking on (7.29) + control allocation (7.39)-(7.40) */
 } dtn_detuning_kind_t;
 
 typedef struct {
@@ -127,6 +131,8 @@ typedef struct {
     dtn_ekf_params_t ekf;
     dtn_aranovskii_params_t aranovskii;
     dtn_real_t fused_bound_ratio; /* FUSED uses the EKF once its omega_0 bound < this x omega_0 */
+    dtn_es_params_t es;
+    dtn_allocation_params_t allocation;
     dtn_real_t aranovskii_min_amplitude; /* rad: below it the roll carries no frequency worth
                                             trusting and omega_0 is held (see bridge.c) */
     dtn_real_t rudder_rate_max;    /* rate limit of the rudder set-point, rad/s (no jumps) */
@@ -164,6 +170,9 @@ typedef struct {
     dtn_ekf_state_t ekf;
     dtn_aranovskii_state_t aranovskii;
     dtn_real_t omega_0_used;        /* last usable omega_0 of the selected source, rad/s */
+    dtn_es_state_t es;
+    dtn_allocation_state_t allocation;
+    dtn_real_t heading_setpoint;    /* psi_d in force (the allocation turns the ship), rad */
 } dtn_bridge_state_t;
 
 /* Defaults: the Table 7.1 ship, head seas, Chapter 6 ramp, 10 Hz.

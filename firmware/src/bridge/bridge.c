@@ -37,6 +37,8 @@ void dtn_bridge_default_params(dtn_bridge_params_t *p)
     /* 5 %: the omega_0 accuracy the Chapter 8 case asks of the EKF. */
     p->fused_bound_ratio = DTN_R(0.05);
     p->aranovskii_min_amplitude = DTN_R(1.0) * DTN_R(0.017453292519943295);
+    dtn_es_default_params(&p->es);
+    dtn_allocation_default_params(&p->allocation);
     /* The steering gear's own limit (2.3 deg/s, Section 7.5.3's rudder): a
      * set-point faster than the gear only stores a jump in it. */
     p->rudder_rate_max = DTN_R(2.3) * DTN_R(0.017453292519943295);
@@ -56,6 +58,8 @@ void dtn_bridge_set_dt(dtn_bridge_params_t *p, dtn_real_t dt)
     p->heading.dt = dt;
     p->ekf.dt = dt;
     p->aranovskii.dt = dt;
+    p->es.dt = dt;
+    p->allocation.dt = dt;
 }
 
 /* The mission speed at bridge time t (the nominal speed with its planned change). */
@@ -82,7 +86,8 @@ static dtn_status_t check_params(const dtn_bridge_params_t *p)
         return st;
     }
     if (p->amplitude.dt != p->dt || p->ramp.dt != p->dt || p->speed.dt != p->dt ||
-        p->heading.dt != p->dt || p->ekf.dt != p->dt || p->aranovskii.dt != p->dt) {
+        p->heading.dt != p->dt || p->ekf.dt != p->dt || p->aranovskii.dt != p->dt || p->es.dt != p->dt ||
+        p->allocation.dt != p->dt) {
         return DTN_ERR_DT;
     }
     const dtn_real_t m[] = {p->mission_speed_change, p->mission_change_start, p->mission_change_duration};
@@ -101,7 +106,7 @@ static dtn_status_t check_params(const dtn_bridge_params_t *p)
         p->aranovskii_min_amplitude < DTN_R(0.0)) {
         return DTN_ERR_RANGE;
     }
-    if ((p->detuning != DTN_DETUNING_NONE && p->detuning != DTN_DETUNING_RAMP) ||
+    if ((p->detuning != DTN_DETUNING_NONE && p->detuning != DTN_DETUNING_RAMP && p->detuning != DTN_DETUNING_ES) ||
         !(p->omega_0 > DTN_R(0.0)) || !(p->gravity > DTN_R(0.0)) ||
         !(p->omega_phi > DTN_R(0.0))) {
         return DTN_ERR_RANGE;
@@ -120,6 +125,12 @@ static dtn_status_t check_composition(const dtn_bridge_params_t *p)
     /* Why: parametric roll is at omega_phi; the detector's filters must sit
      * below the roll frequency to pass the roll and smooth its square. */
     if (!(p->amplitude.omega_h < p->omega_phi) || !(p->amplitude.omega_l < p->omega_phi)) {
+        return DTN_ERR_TIME_SCALE;
+    }
+    /* Why: the seeker treats the speed loop as static; it must be faster than
+     * the seeker's own bandwidth (speed loop with the shaft lag: sqrt(k_up / T_p,n)). */
+    if (p->detuning == DTN_DETUNING_ES &&
+        DTN_SQRT(p->speed.k_up / p->speed.shaft_time_constant) < p->es.inner_bandwidth * (DTN_R(1.0) - DTN_R(1e-9))) {
         return DTN_ERR_TIME_SCALE;
     }
     if (p->detuning == DTN_DETUNING_RAMP) {
@@ -173,6 +184,12 @@ dtn_status_t dtn_bridge_init(dtn_bridge_state_t *state, const dtn_bridge_params_
     if (st == DTN_OK) {
         st = dtn_aranovskii_init(&state->aranovskii, &params->aranovskii);
     }
+    if (st == DTN_OK && params->detuning == DTN_DETUNING_ES) {
+        st = dtn_es_init(&state->es, &params->es);
+        if (st == DTN_OK) {
+            st = dtn_allocation_init(&state->allocation, &params->allocation);
+        }
+    }
     if (st == DTN_OK) {
         if (!DTN_ISFINITE(params->rudder_rate_max) || !(params->rudder_rate_max > DTN_R(0.0)) ||
             !DTN_ISFINITE(params->gnss_heading_min_sog) || params->gnss_heading_min_sog < DTN_R(0.0)) {
@@ -202,6 +219,7 @@ dtn_status_t dtn_bridge_init(dtn_bridge_state_t *state, const dtn_bridge_params_
     dtn_rate_limiter_reset(&state->rudder_limiter, DTN_R(0.0));
     state->last_thrust = state->nominal_thrust;
     state->omega_0_used = params->omega_0;
+    state->heading_setpoint = dtn_wrap_pi(params->nominal_heading);
     return DTN_OK;
 }
 
@@ -389,7 +407,8 @@ dtn_status_t dtn_bridge_step(dtn_bridge_state_t *state, const dtn_bridge_params_
     const dtn_mode_t mode = sup.active ? DTN_MODE_ACTIVE : DTN_MODE_MONITOR;
 
     /* ---- detune -------------------------------------------------------- */
-    const dtn_real_t psi_d = params->nominal_heading; /* the ramp does not turn */
+    dtn_real_t psi_d = state->heading_setpoint; /* the ramp does not turn; the allocation does */
+    dtn_real_t cost = DTN_R(0.0);
     const dtn_real_t u_mission = mission_speed(params, t);
     dtn_real_t u_d = u_mission;
     dtn_real_t omega_e_d = dtn_encounter_frequency(&sea, u_d, psi_d);
@@ -400,6 +419,33 @@ dtn_status_t dtn_bridge_step(dtn_bridge_state_t *state, const dtn_bridge_params_
         alarms |= DTN_ALARM_DETUNING_HELD;
         u_d = state->speed_ctl.u_d_limiter.y;
         omega_e_d = state->ramp.omega_e_d;
+    } else if (params->detuning == DTN_DETUNING_ES && sup.active) {
+        /* Section 7.4: the seeker moves omega_e,d downhill on J (7.29), the
+         * allocation maps it to (u_d, psi_d) (7.39)-(7.40) around the measured
+         * (u, psi); the speed and heading controllers track them. */
+        if (sup.just_activated) {
+            dtn_es_reset(&state->es, &params->es, omega_e,
+                         dtn_encounter_frequency(&sea, params->nominal_speed, params->nominal_heading));
+            dtn_allocation_reset(&state->allocation, state->speed_ctl.u_d_limiter.y, state->heading_setpoint,
+                                 params->nominal_heading);
+        }
+        dtn_es_output_t es_out;
+        dtn_allocation_output_t alloc;
+        if (dtn_es_step(&state->es, &params->es, omega_e, &es_out) == DTN_OK &&
+            dtn_allocation_step(&state->allocation, &params->allocation, &sea, es_out.omega_e_desired, u_meas,
+                                psi_meas, &alloc) == DTN_OK) {
+            u_d = alloc.speed_setpoint;
+            psi_d = alloc.heading_setpoint;
+            omega_e_d = es_out.omega_e_desired;
+            cost = es_out.cost;
+            if (alloc.speed_limited || alloc.heading_limited || es_out.limited) {
+                alarms |= DTN_ALARM_SETPOINT_LIMIT;
+            }
+        } else {
+            u_d = state->speed_ctl.u_d_limiter.y;
+            omega_e_d = state->es.setpoint;
+        }
+        state->heading_setpoint = psi_d;
     } else if (params->detuning == DTN_DETUNING_RAMP) {
         /* omega_e,0 is taken from the current (rate-limited) speed set-point. */
         const dtn_real_t u_ref = sup.active ? state->speed_ctl.u_d_limiter.y : u_mission;
@@ -487,6 +533,7 @@ dtn_status_t dtn_bridge_step(dtn_bridge_state_t *state, const dtn_bridge_params_
     status->heading_setpoint = psi_sp;
     status->thrust_demand = thrust;
     status->activation_time = sup.activation_time;
+    status->detuning_cost = cost;
     for (int ch = 0; ch < DTN_INPUT_COUNT; ++ch) {
         status->input_faults[ch] = mon.faults[ch];
         uint32_t n = 0u;
