@@ -9,6 +9,9 @@
 #include "nodes/transport.hpp"
 #include "scenario/scenario.hpp"
 
+#include "detune/plant/hydrostatics.hpp"
+#include "detune/plant/mesh.hpp"
+
 #include <CLI/CLI.hpp>
 
 #include <spawn.h>
@@ -16,6 +19,8 @@
 #include <unistd.h>
 
 #include <chrono>
+#include <cstdio>
+#include <optional>
 #include <csignal>
 #include <filesystem>
 #include <fstream>
@@ -166,6 +171,32 @@ int cmd_replay(const detune::sil::ReplayOptions& o) {
     return 4;
 }
 
+struct HydrostaticsOptions {
+    std::string mesh;
+    std::optional<double> draught, mass;
+    std::string cg, convention = "z-up";
+};
+
+// The figures a naval architect checks first, as JSON. The mesh file is x forward,
+// z up with the keel at z = 0 (--convention body: already x forward, y starboard, z down).
+int cmd_hydrostatics(const HydrostaticsOptions& o) {
+    using detune::plant::MeshFrame;
+    const MeshFrame frame = o.convention == "body" ? MeshFrame::body() : MeshFrame::z_up();
+    const auto mesh = detune::plant::load_mesh(o.mesh, frame);
+    std::optional<detune::plant::MassProperties> mass;
+    if (o.mass.has_value() != !o.cg.empty())
+        throw std::invalid_argument("--mass and --cg go together (the CG as X,Y,Z in the mesh file's frame, m)");
+    if (o.mass) {
+        double c[3];
+        if (std::sscanf(o.cg.c_str(), "%lf,%lf,%lf", &c[0], &c[1], &c[2]) != 3)
+            throw std::invalid_argument("--cg '" + o.cg + "': expected X,Y,Z in metres");
+        mass = detune::plant::MassProperties{*o.mass, Eigen::Vector3d(c[0], c[1], c[2])};
+    }
+    if (!o.draught && !mass) throw std::invalid_argument("give --draught T, or --mass KG --cg X,Y,Z (or both)");
+    std::cout << detune::plant::hydrostatics(mesh, o.draught, mass).to_json() << "\n";
+    return 0;
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -194,11 +225,22 @@ int main(int argc, char** argv) {
     replay_cmd->add_flag("--compare", replay.compare, "compare with the recorded outputs; exit 4 on any difference");
     replay_cmd->add_option("--out", replay.out_path, "write the recorded inputs and the replayed outputs to this log");
 
+    HydrostaticsOptions hydro;
+    auto* hydro_cmd = app.add_subcommand("hydrostatics", "calm-water hydrostatics of a hull mesh (JSON)");
+    hydro_cmd->add_option("MESH", hydro.mesh, "hull mesh: STL (ASCII or binary) or Wavefront OBJ")
+        ->required()->check(CLI::ExistingFile);
+    hydro_cmd->add_option("--draught", hydro.draught, "draught above the mesh's lowest point, m");
+    hydro_cmd->add_option("--mass", hydro.mass, "displacement mass, kg (with --cg: static equilibrium and GM)");
+    hydro_cmd->add_option("--cg", hydro.cg, "centre of gravity X,Y,Z in the mesh file's frame, m");
+    hydro_cmd->add_option("--convention", hydro.convention, "mesh axes: z-up (x fwd, z up, keel at 0) or body")
+        ->check(CLI::IsMember({"z-up", "body"}));
+
     CLI11_PARSE(app, argc, argv);
     try {
         if (*sim_cmd) return cmd_sim(sim);
         if (*plant_cmd) return cmd_plant(plant);
         if (*bridge_cmd) return cmd_bridge(bridge);
+        if (*hydro_cmd) return cmd_hydrostatics(hydro);
         if (*replay_cmd) {
             if (!replay_config.empty()) replay.config_path = replay_config;
             return cmd_replay(replay);
