@@ -15,7 +15,10 @@ dtn_bridge_params_t bridge_params_from(const Scenario& s) {
     dtn_bridge_set_dt(&p, dt);
 
     const std::string& detuning = s.string("bridge.detuning");
-    p.detuning = detuning == "ramp" ? DTN_DETUNING_RAMP : detuning == "es" ? DTN_DETUNING_ES : DTN_DETUNING_NONE;
+    p.detuning = detuning == "ramp"     ? DTN_DETUNING_RAMP
+                 : detuning == "es"     ? DTN_DETUNING_ES
+                 : detuning == "es_lcm" ? DTN_DETUNING_ES_LCM
+                                        : DTN_DETUNING_NONE;
     p.omega_phi = s.real("bridge.omega_phi");
     p.nominal_speed = s.real("ship.speed");
     p.nominal_heading = s.radians("ship.heading_deg");
@@ -33,6 +36,15 @@ dtn_bridge_params_t bridge_params_from(const Scenario& s) {
     p.ramp.eps = s.real("bridge.ramp.rate");
     p.ramp.duration = s.real("bridge.ramp.duration");
     p.speed.u_dot_max = s.real("bridge.max_acceleration");
+    if (p.detuning == DTN_DETUNING_ES_LCM) {
+        p.allocation.psi_dev_max = s.radians("bridge.allocation.heading_band_deg");
+        const dtn_sea_t sea{p.omega_0, p.gravity, p.wave_direction};
+        double lo = 0, hi = 0;
+        if (dtn_allocation_reachable(&p.allocation, &sea, p.nominal_heading, &lo, &hi) == DTN_OK) {
+            p.lces.es.theta_min = lo;
+            p.lces.es.theta_max = hi;
+        }
+    }
     if (p.detuning == DTN_DETUNING_ES) {
         // The seeker needs the speed loop faster than its 0.05 rad/s inner bandwidth:
         // k_up = 0.05 gives sqrt(k_up / T_p,n) = 0.05 rad/s with damping 0.5 on the shaft lag.

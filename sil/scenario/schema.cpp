@@ -75,8 +75,9 @@ std::vector<KeySpec> make_schema() {
         integer("waves.components", 50, 1, 1000, "irregular: number of regular components"),
         // bridge
         real("bridge.rate_hz", 10.0, 0.0, 1000.0, "Hz", "bridge cycle rate; 1/(rate*plant.dt) must be an integer", true),
-        choice("bridge.detuning", "ramp", {"none", "ramp", "es"},
-               "detuning law: none (monitor only), ramp (Chapter 6), es (Section 7.4 extremum seeking + allocation)"),
+        choice("bridge.detuning", "ramp", {"none", "ramp", "es", "es_lcm"},
+               "detuning law: none (monitor only), ramp (Chapter 6), es (Section 7.4 extremum seeking + allocation), "
+               "es_lcm (Section 7.5: limit-cycle ES + allocation + L1 adaptive speed/heading)"),
         real("bridge.omega_phi", 0.32797, 0.01, 3.0, "rad/s",
              "natural roll frequency the bridge assumes (Table 6.1 ship; Table 7.1: 0.3012)"),
         real("bridge.allocation.heading_band_deg", 25.0, 0.0, 90.0, "deg",

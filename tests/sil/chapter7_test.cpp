@@ -14,26 +14,34 @@
 
 using namespace detune::sil;
 
-TEST_CASE("ch7-es: extremum seeking with allocation removes the roll, heading within its band") {
-    auto run = [](const std::string& detuning) {
-        return run_in_process(Scenario::load(std::string(DETUNE_SCENARIO_DIR) + "/ch7-es.toml",
+namespace {
+// band_edge: the largest final frequency ratio accepted. ES minimises (7.29), whose minimum
+// is at 1.72, inside Region I (the band's lower edge is 1.785 for the linearised (7.4),
+// Floquet); the limit-cycle ES knows no band and stops where the roll amplitude stops
+// falling, i.e. at the edge itself, so for it the proof of leaving the band is the roll
+// dying out (below 0.05 deg from ~17 deg), and the ratio only has to be below the centre.
+void check_chapter7(const std::string& scenario, const std::string& law, double band_edge) {
+    INFO(scenario << " with bridge.detuning = " << law);
+    auto run = [&](const std::string& detuning) {
+        return run_in_process(Scenario::load(std::string(DETUNE_SCENARIO_DIR) + "/" + scenario + ".toml",
                                              {"run.transport=memq", "bridge.detuning=" + detuning}),
-                              std::string(DETUNE_TEST_OUT) + "/ch7-es-" + detuning + ".lcmlog");
+                              std::string(DETUNE_TEST_OUT) + "/" + scenario + "-" + detuning + ".lcmlog");
     };
     const RunSummary off = run("none");
-    const RunSummary on = run("es");
+    const RunSummary on = run(law);
     CHECK(off.max_abs_roll_deg > 15.0);  // the issue: uncontrolled beyond 15 deg
     REQUIRE(on.activation_time_s.has_value());
     // Activation at the first 3 deg of detected amplitude; < 2 deg left within 600 s of it:
     // the run ends at 1200 s and the final window is 1100-1200 s.
     CHECK(*on.activation_time_s < 500.0);
     CHECK(on.final_roll_amplitude_deg < 2.0);
-    // Out of the band on the low side: the cost (7.29)-(7.31) has its minimum at 1.72.
-    CHECK(on.final_freq_ratio < 1.785);
+    CHECK(on.final_freq_ratio < band_edge);
+    CHECK(on.final_roll_amplitude_deg < 0.05);
     CHECK(on.missed_commands == 0);
     // Heading never beyond the allocation's 25 deg band (+0.6 deg: the heading loop's
     // overshoot under the reference, measured in the L1/PD tracking tests); commands in limits.
-    lcm::LogFile log(std::string(DETUNE_TEST_OUT) + "/ch7-es-es.lcmlog", "r");
+    const std::string on_log = std::string(DETUNE_TEST_OUT) + "/" + scenario + "-" + law + ".lcmlog";
+    lcm::LogFile log(on_log, "r");
     double max_heading = 0, max_rudder = 0, min_shaft = 1e9, max_shaft = -1e9;
     while (const lcm::LogEvent* e = log.readNextEvent()) {
         if (e->channel == "PLANT_TRUTH") {
@@ -53,7 +61,16 @@ TEST_CASE("ch7-es: extremum seeking with allocation removes the roll, heading wi
     CHECK(min_shaft >= 0.0);
     CHECK(max_shaft <= 2.5);
     ReplayOptions o;
-    o.log_path = std::string(DETUNE_TEST_OUT) + "/ch7-es-es.lcmlog";
+    o.log_path = on_log;
     o.compare = true;
     CHECK(replay(o).identical);
+}
+}  // namespace
+
+TEST_CASE("ch7-es: extremum seeking with allocation removes the roll, heading within its band") {
+    check_chapter7("ch7-es", "es", 1.785);
+}
+
+TEST_CASE("ch7-es-lcm-l1: limit-cycle extremum seeking removes the roll without knowing the band") {
+    check_chapter7("ch7-es-lcm-l1", "es_lcm", 1.80);
 }

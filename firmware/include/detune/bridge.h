@@ -26,6 +26,8 @@
 #include "detune/aranovskii.h"
 #include "detune/extremum_seeking.h"
 #include "detune/control_allocation.h"
+#include "detune/limit_cycle_es.h"
+#include "detune/l1_adaptive.h"
 
 #ifdef __cplusplus
 extern "C" {
@@ -100,7 +102,8 @@ typedef struct {
 typedef enum {
     DTN_DETUNING_NONE = 0, /* monitor only: never change speed or heading */
     DTN_DETUNING_RAMP = 1, /* Chapter 6 ramp (6.10)-(6.12) */
-    DTN_DETUNING_ES = 2    /* Section 7.4: extremum seeking on (7.29) + control allocation (7.39)-(7.40) */
+    DTN_DETUNING_ES = 2,   /* Section 7.4: extremum seeking on (7.29) + control allocation (7.39)-(7.40) */
+    DTN_DETUNING_ES_LCM = 3 /* Section 7.5: limit-cycle ES (roll amplitude) + allocation + L1 speed/heading */
 } dtn_detuning_kind_t;
 
 typedef struct {
@@ -133,6 +136,12 @@ typedef struct {
     dtn_real_t fused_bound_ratio; /* FUSED uses the EKF once its omega_0 bound < this x omega_0 */
     dtn_es_params_t es;
     dtn_allocation_params_t allocation;
+    dtn_lces_params_t lces;
+    dtn_l1_speed_params_t l1_speed;
+    dtn_l1_heading_params_t l1_heading;
+    bool l1_heading_enabled; /* es_lcm: L1 heading loop (7.65)-(7.74); false = the PD (7.43). Off by
+                                default: in the SIL its adaptation, which does not know the bridge's
+                                rudder rate limit, turned the course-unstable ship in circles. */
     dtn_real_t aranovskii_min_amplitude; /* rad: below it the roll carries no frequency worth
                                             trusting and omega_0 is held (see bridge.c) */
     dtn_real_t rudder_rate_max;    /* rate limit of the rudder set-point, rad/s (no jumps) */
@@ -172,6 +181,9 @@ typedef struct {
     dtn_real_t omega_0_used;        /* last usable omega_0 of the selected source, rad/s */
     dtn_es_state_t es;
     dtn_allocation_state_t allocation;
+    dtn_lces_state_t lces;
+    dtn_l1_speed_state_t l1_speed;
+    dtn_l1_heading_state_t l1_heading;
     dtn_real_t heading_setpoint;    /* psi_d in force (the allocation turns the ship), rad */
 } dtn_bridge_state_t;
 

@@ -39,6 +39,9 @@ void dtn_bridge_default_params(dtn_bridge_params_t *p)
     p->aranovskii_min_amplitude = DTN_R(1.0) * DTN_R(0.017453292519943295);
     dtn_es_default_params(&p->es);
     dtn_allocation_default_params(&p->allocation);
+    dtn_lces_default_params(&p->lces);
+    dtn_l1_speed_default_params(&p->l1_speed);
+    dtn_l1_heading_default_params(&p->l1_heading);
     /* The steering gear's own limit (2.3 deg/s, Section 7.5.3's rudder): a
      * set-point faster than the gear only stores a jump in it. */
     p->rudder_rate_max = DTN_R(2.3) * DTN_R(0.017453292519943295);
@@ -60,6 +63,10 @@ void dtn_bridge_set_dt(dtn_bridge_params_t *p, dtn_real_t dt)
     p->aranovskii.dt = dt;
     p->es.dt = dt;
     p->allocation.dt = dt;
+    p->lces.detector.dt = dt;
+    p->lces.es.dt = dt;
+    p->l1_speed.dt = dt;
+    p->l1_heading.dt = dt;
 }
 
 /* The mission speed at bridge time t (the nominal speed with its planned change). */
@@ -106,7 +113,7 @@ static dtn_status_t check_params(const dtn_bridge_params_t *p)
         p->aranovskii_min_amplitude < DTN_R(0.0)) {
         return DTN_ERR_RANGE;
     }
-    if ((p->detuning != DTN_DETUNING_NONE && p->detuning != DTN_DETUNING_RAMP && p->detuning != DTN_DETUNING_ES) ||
+    if ((unsigned)p->detuning > (unsigned)DTN_DETUNING_ES_LCM ||
         !(p->omega_0 > DTN_R(0.0)) || !(p->gravity > DTN_R(0.0)) ||
         !(p->omega_phi > DTN_R(0.0))) {
         return DTN_ERR_RANGE;
@@ -186,8 +193,17 @@ dtn_status_t dtn_bridge_init(dtn_bridge_state_t *state, const dtn_bridge_params_
     }
     if (st == DTN_OK && params->detuning == DTN_DETUNING_ES) {
         st = dtn_es_init(&state->es, &params->es);
+    }
+    if (st == DTN_OK && (params->detuning == DTN_DETUNING_ES || params->detuning == DTN_DETUNING_ES_LCM)) {
+        st = dtn_allocation_init(&state->allocation, &params->allocation);
+    }
+    if (st == DTN_OK && params->detuning == DTN_DETUNING_ES_LCM) {
+        st = dtn_lces_init(&state->lces, &params->lces);
         if (st == DTN_OK) {
-            st = dtn_allocation_init(&state->allocation, &params->allocation);
+            st = dtn_l1_speed_init(&state->l1_speed, &params->l1_speed);
+        }
+        if (st == DTN_OK) {
+            st = dtn_l1_heading_init(&state->l1_heading, &params->l1_heading);
         }
     }
     if (st == DTN_OK) {
@@ -220,6 +236,12 @@ dtn_status_t dtn_bridge_init(dtn_bridge_state_t *state, const dtn_bridge_params_
     state->last_thrust = state->nominal_thrust;
     state->omega_0_used = params->omega_0;
     state->heading_setpoint = dtn_wrap_pi(params->nominal_heading);
+    if (params->detuning == DTN_DETUNING_ES_LCM) {
+        /* Bumpless start of the L1 loops at the nominal condition. */
+        dtn_l1_speed_reset(&state->l1_speed, &params->l1_speed, u0, state->nominal_thrust);
+        dtn_l1_heading_reset(&state->l1_heading, &params->l1_heading, state->heading_setpoint,
+                             state->heading_setpoint);
+    }
     return DTN_OK;
 }
 
@@ -419,6 +441,38 @@ dtn_status_t dtn_bridge_step(dtn_bridge_state_t *state, const dtn_bridge_params_
         alarms |= DTN_ALARM_DETUNING_HELD;
         u_d = state->speed_ctl.u_d_limiter.y;
         omega_e_d = state->ramp.omega_e_d;
+    } else if (params->detuning == DTN_DETUNING_ES_LCM) {
+        /* Section 7.5.4: the seeker minimises the detected roll amplitude itself,
+         * with no knowledge of the resonant band; the allocation maps omega_e,d to
+         * (u_d, psi_d), the L1 controllers track them. */
+        if (!sup.active) {
+            if (mon.usable[DTN_INPUT_MRU]) {
+                (void)dtn_lces_observe(&state->lces, &params->lces, state->roll, NULL);
+            }
+        } else {
+            if (sup.just_activated) {
+                dtn_lces_reset(&state->lces, &params->lces, omega_e);
+                dtn_allocation_reset(&state->allocation, state->speed_ctl.u_d_limiter.y, state->heading_setpoint,
+                                     params->nominal_heading);
+            }
+            dtn_lces_output_t lc;
+            dtn_allocation_output_t alloc;
+            if (mon.usable[DTN_INPUT_MRU] && dtn_lces_step(&state->lces, &params->lces, state->roll, &lc) == DTN_OK &&
+                dtn_allocation_step(&state->allocation, &params->allocation, &sea, lc.omega_e_desired, u_meas,
+                                    psi_meas, &alloc) == DTN_OK) {
+                u_d = alloc.speed_setpoint;
+                psi_d = alloc.heading_setpoint;
+                omega_e_d = lc.omega_e_desired;
+                cost = lc.amplitude;
+                if (alloc.speed_limited || alloc.heading_limited || lc.limited) {
+                    alarms |= DTN_ALARM_SETPOINT_LIMIT;
+                }
+            } else {
+                u_d = state->allocation.u_d;
+                omega_e_d = state->lces.es.setpoint;
+            }
+            state->heading_setpoint = psi_d;
+        }
     } else if (params->detuning == DTN_DETUNING_ES && sup.active) {
         /* Section 7.4: the seeker moves omega_e,d downhill on J (7.29), the
          * allocation maps it to (u_d, psi_d) (7.39)-(7.40) around the measured
@@ -469,7 +523,21 @@ dtn_status_t dtn_bridge_step(dtn_bridge_state_t *state, const dtn_bridge_params_
     dtn_real_t shaft = state->last_command.shaft_speed_setpoint;
     dtn_real_t thrust = state->last_thrust;
     dtn_real_t speed_sp = state->speed_ctl.u_d_limiter.primed ? state->speed_ctl.u_d_limiter.y : params->nominal_speed;
-    if (speed_ok && state->have_speed) {
+    const bool l1 = params->detuning == DTN_DETUNING_ES_LCM; /* Section 7.5: L1 adaptive inner loops */
+    const dtn_real_t n_meas = mon.usable[DTN_INPUT_SHAFT] ? inputs->shaft.shaft_speed : shaft;
+    const dtn_real_t delta_meas =
+        mon.usable[DTN_INPUT_RUDDER] ? inputs->rudder.angle : state->last_command.rudder_angle_setpoint;
+    if (l1 && speed_ok && state->have_speed) {
+        dtn_l1_speed_output_t lo;
+        if (dtn_l1_speed_step(&state->l1_speed, &params->l1_speed, u_d, state->speed, n_meas, &lo) == DTN_OK) {
+            shaft = lo.shaft_speed_setpoint;
+            thrust = lo.thrust_demand;
+            speed_sp = u_d;
+            if (lo.shaft_limited) {
+                alarms |= DTN_ALARM_SETPOINT_LIMIT;
+            }
+        }
+    } else if (speed_ok && state->have_speed) {
         dtn_speed_controller_output_t so;
         if (dtn_speed_controller_step(&state->speed_ctl, &params->speed, u_d, state->speed, &so) ==
             DTN_OK) {
@@ -486,7 +554,17 @@ dtn_status_t dtn_bridge_step(dtn_bridge_state_t *state, const dtn_bridge_params_
     /* Without heading or yaw rate: rudder to midships (through the rate limit). */
     dtn_real_t rudder = DTN_R(0.0);
     dtn_real_t psi_sp = dtn_wrap_pi(psi_d);
-    if (heading_ok && yaw_rate_ok && state->have_heading && state->have_yaw_rate) {
+    if (l1 && params->l1_heading_enabled && heading_ok && yaw_rate_ok && state->have_heading &&
+        state->have_yaw_rate) {
+        dtn_l1_heading_output_t ho;
+        if (dtn_l1_heading_step(&state->l1_heading, &params->l1_heading, psi_d, state->heading, state->yaw_rate,
+                                delta_meas, &ho) == DTN_OK) {
+            rudder = ho.rudder_setpoint;
+            if (ho.saturated) {
+                alarms |= DTN_ALARM_SETPOINT_LIMIT;
+            }
+        }
+    } else if (heading_ok && yaw_rate_ok && state->have_heading && state->have_yaw_rate) {
         dtn_heading_controller_output_t ho;
         if (dtn_heading_controller_step(&state->heading_ctl, &params->heading, psi_d, state->heading,
                                         state->yaw_rate, &ho) == DTN_OK) {
