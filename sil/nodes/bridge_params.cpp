@@ -36,27 +36,24 @@ dtn_bridge_params_t bridge_params_from(const Scenario& s) {
     p.ramp.eps = s.real("bridge.ramp.rate");
     p.ramp.duration = s.real("bridge.ramp.duration");
     p.speed.u_dot_max = s.real("bridge.max_acceleration");
-    if (p.detuning == DTN_DETUNING_ES_LCM) {
+    // Both seekers keep their estimate within the encounter frequencies the allocation can
+    // reach (its speed limits and heading band, with the prior sea state).
+    auto bound_by_allocation = [&](dtn_es_params_t& es) {
         p.allocation.psi_dev_max = s.radians("bridge.allocation.heading_band_deg");
         const dtn_sea_t sea{p.omega_0, p.gravity, p.wave_direction};
         double lo = 0, hi = 0;
         if (dtn_allocation_reachable(&p.allocation, &sea, p.nominal_heading, &lo, &hi) == DTN_OK) {
-            p.lces.es.theta_min = lo;
-            p.lces.es.theta_max = hi;
+            es.theta_min = lo;
+            es.theta_max = hi;
         }
-    }
+    };
+    if (p.detuning == DTN_DETUNING_ES_LCM) bound_by_allocation(p.lces.es);
     if (p.detuning == DTN_DETUNING_ES) {
         // The seeker needs the speed loop faster than its 0.05 rad/s inner bandwidth:
         // k_up = 0.05 gives sqrt(k_up / T_p,n) = 0.05 rad/s with damping 0.5 on the shaft lag.
         p.speed.k_up = 0.05;
-        p.allocation.psi_dev_max = s.radians("bridge.allocation.heading_band_deg");
         p.es.cost.omega_phi = p.omega_phi;
-        const dtn_sea_t sea{p.omega_0, p.gravity, p.wave_direction};
-        double lo = 0, hi = 0;
-        if (dtn_allocation_reachable(&p.allocation, &sea, p.nominal_heading, &lo, &hi) == DTN_OK) {
-            p.es.theta_min = lo;
-            p.es.theta_max = hi;
-        }
+        bound_by_allocation(p.es);
     }
 
     const std::string& source = s.string("bridge.estimate_source");
