@@ -186,6 +186,9 @@ void BridgeNode::cycle(int64_t utime, int64_t step) {
     c.mode = static_cast<int8_t>(command.mode);
     c.shaft_speed_setpoint = command.shaft_speed_setpoint;
     c.rudder_angle_setpoint = command.rudder_angle_setpoint;
+    c.command_mode = static_cast<int8_t>(command.command_mode);
+    c.surge_force = command.surge_force;
+    c.yaw_moment = command.yaw_moment;
     bus_.publish(channel::kCommand, c);
 }
 

@@ -20,6 +20,8 @@ dtn_bridge_params_t bridge_params_from(const Scenario& s) {
                  : detuning == "es_lcm" ? DTN_DETUNING_ES_LCM
                                         : DTN_DETUNING_NONE;
     p.omega_phi = s.real("bridge.omega_phi");
+    p.command_mode = s.string("bridge.command") == "generalised_force" ? DTN_COMMAND_GENERALISED_FORCE
+                                                                       : DTN_COMMAND_ACTUATORS;
     p.nominal_speed = s.real("ship.speed");
     p.nominal_heading = s.radians("ship.heading_deg");
     p.mission_speed_change = s.real("bridge.mission.speed_change");

@@ -157,6 +157,8 @@ void PlantNode::on_command(const lcm::ReceiveBuffer* rbuf, const std::string& ch
     // (lockstep) and with finite set-points is applied.
     const bool ok = decoded && m.source_id == bridge_source_id_ && m.seq > last_command_seq_ &&
                     std::isfinite(m.shaft_speed_setpoint) && std::isfinite(m.rudder_angle_setpoint) &&
+                    std::isfinite(m.surge_force) && std::isfinite(m.yaw_moment) &&
+                    (m.command_mode == 0 || (m.command_mode == 1 && sim_->supports_generalised_force())) &&
                     (realtime_ || m.step == current_step_);
     if (!ok) {
         ++summary_.rejected_messages;
@@ -166,6 +168,9 @@ void PlantNode::on_command(const lcm::ReceiveBuffer* rbuf, const std::string& ch
     last_command_seq_ = m.seq;
     applied_.shaft_speed_setpoint = m.shaft_speed_setpoint;
     applied_.rudder_angle_setpoint = m.rudder_angle_setpoint;
+    applied_forces_.generalised_force = m.command_mode == 1;
+    applied_forces_.surge_force = m.surge_force;
+    applied_forces_.yaw_moment = m.yaw_moment;
     command_for_step_ = true;
 }
 
@@ -299,7 +304,11 @@ void PlantNode::run() {
                 consecutive_missed_ = 0;
             }
         }
-        if (!last) sim_->step(effective_, dt_);
+        if (!last) {
+            PlantCommand c = applied_forces_;
+            c.actuators = effective_;
+            sim_->step(c, dt_);
+        }
         summary_.steps = step;
     }
     if (realtime_) bus_.lcm().handleTimeout(200);  // let the last status/command in

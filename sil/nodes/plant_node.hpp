@@ -56,6 +56,7 @@ private:
     double command_timeout_;
 
     plant::ActuatorInput applied_{};   // the bridge's last accepted command
+    PlantCommand applied_forces_{};    // its generalised-force part
     plant::ActuatorInput effective_{}; // what the actuators execute (faults applied)
     int64_t current_step_ = -1;
     bool command_for_step_ = false;

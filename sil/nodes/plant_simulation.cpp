@@ -27,11 +27,11 @@ public:
         holding_.rudder_angle_setpoint = 0.0;
     }
 
-    void step(const plant::ActuatorInput& command, double dt) override {
-        rk4_.step(ship_, x_, command, t_, dt);
+    void step(const PlantCommand& command, double dt) override {
+        rk4_.step(ship_, x_, command.actuators, t_, dt);
         t_ += dt;
-        last_command_ = command;
     }
+    bool supports_generalised_force() const override { return false; }
     double time() const override { return t_; }
     plant::ShipKinematics kinematics() const override { return ship_.kinematics(x_, t_); }
     double natural_roll_frequency() const override { return ship_.natural_roll_frequency(); }
@@ -70,7 +70,7 @@ private:
     plant::ReducedShip ship_;
     plant::Rk4<plant::ReducedShip> rk4_;
     plant::ReducedShip::State x_;
-    plant::ActuatorInput holding_{}, last_command_{};
+    plant::ActuatorInput holding_{};
     double t_ = 0.0;
 };
 
@@ -83,10 +83,14 @@ public:
         holding_.shaft_speed_setpoint = x_[plant::PanelShip::ShaftSpeed];
         holding_.rudder_angle_setpoint = 0.0;
     }
-    void step(const plant::ActuatorInput& command, double dt) override {
-        rk4_.step(ship_, x_, plant::PanelShipInput::actuators(command), t_, dt);
+    void step(const PlantCommand& command, double dt) override {
+        const auto input = command.generalised_force
+                               ? plant::PanelShipInput::generalised_force(command.surge_force, command.yaw_moment)
+                               : plant::PanelShipInput::actuators(command.actuators);
+        rk4_.step(ship_, x_, input, t_, dt);
         t_ += dt;
     }
+    bool supports_generalised_force() const override { return true; }
     double time() const override { return t_; }
     plant::ShipKinematics kinematics() const override { return ship_.kinematics(x_, t_); }
     double natural_roll_frequency() const override { return ship_.natural_roll_frequency(); }
@@ -167,6 +171,9 @@ std::unique_ptr<PlantSimulation> make_plant_simulation(const Scenario& s) {
                                                          s.real("ship.speed"), s.radians("ship.heading_deg"),
                                                          s.radians("ship.initial_roll_deg"));
         }
+        if (s.string("bridge.command") == "generalised_force")
+            throw ScenarioError(s.source() + ": bridge.command = \"generalised_force\" needs plant.model = \"6dof\" "
+                                "(the reduced model is driven by its propeller and rudder)");
         if (s.string("waves.kind") != "regular")
             throw ScenarioError(s.source() + ": waves.kind = \"" + s.string("waves.kind") +
                                 "\" needs plant.model = \"6dof\" (the reduced model has one regular wave)");

@@ -22,11 +22,20 @@ struct PlantTruth {
     double k[6];  // restoring generalised force k = k_p - k_g, body frame (reduced model: k4 only)
 };
 
+// What the plant executes over a step: actuator set-points, or (generalised-force
+// mode, (3.15)) a surge force and a yaw moment.
+struct PlantCommand {
+    plant::ActuatorInput actuators{};
+    bool generalised_force = false;
+    double surge_force = 0.0, yaw_moment = 0.0;
+};
+
 class PlantSimulation {
 public:
     virtual ~PlantSimulation() = default;
     // Advance from time() to time() + dt under `command` held constant.
-    virtual void step(const plant::ActuatorInput& command, double dt) = 0;
+    virtual void step(const PlantCommand& command, double dt) = 0;
+    virtual bool supports_generalised_force() const = 0;
     virtual double time() const = 0;
     virtual plant::ShipKinematics kinematics() const = 0;
     virtual PlantTruth truth() const = 0;

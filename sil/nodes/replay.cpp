@@ -97,7 +97,9 @@ const std::vector<Field<detune::command_t>>& command_fields() {
     static const std::vector<Field<C>> f{
         DETUNE_FIELD(C, utime), DETUNE_FIELD(C, seq), DETUNE_FIELD(C, step), DETUNE_FIELD(C, source_id),
         Field<C>{"mode", [](const C& m) { return exact(int(m.mode)); }},
-        DETUNE_FIELD(C, shaft_speed_setpoint), DETUNE_FIELD(C, rudder_angle_setpoint)};
+        DETUNE_FIELD(C, shaft_speed_setpoint), DETUNE_FIELD(C, rudder_angle_setpoint),
+        Field<C>{"command_mode", [](const C& m) { return exact(int(m.command_mode)); }},
+        DETUNE_FIELD(C, surge_force), DETUNE_FIELD(C, yaw_moment)};
     return f;
 }
 

@@ -94,6 +94,8 @@ std::vector<KeySpec> make_schema() {
         real("bridge.mission.speed_change", 0.0, -15.0, 15.0, "m/s", "planned change of the mission speed (0 = none)"),
         real("bridge.mission.change_start", 0.0, 0.0, 1e6, "s", "when the planned speed change starts"),
         real("bridge.mission.change_duration", 0.0, 0.0, 1e6, "s", "over how long it ramps (0 = a step)"),
+        choice("bridge.command", "actuators", {"actuators", "generalised_force"},
+               "what BRIDGE_CMD asks: shaft/rudder set-points, or surge force and yaw moment by (3.15) (6dof only)"),
         real("bridge.max_acceleration", 0.02, 0.0, 1.0, "m/s^2", "rate limit of the speed set-point", true),
         integer("bridge.source_id", 7, 1, 2147483647, "source id carried by BRIDGE_CMD / BRIDGE_STATUS"),
         // observers

@@ -48,3 +48,26 @@ TEST_CASE("6dof plant: a Chapter 6 run over LCM, k in the truth, replayed bit fo
     o.compare = true;
     CHECK(replay(o).identical);
 }
+
+TEST_CASE("6dof plant: the generalised-force command (3.15) holds Table 4.1's speed in parametric roll") {
+    if (detune::plant::find_default_hull().empty()) {
+        WARN("data/hulls/dtc281.stl missing (tools/setup.sh prepares it): 6-DOF SIL test not run");
+        return;
+    }
+    const Scenario s = Scenario::load(std::string(DETUNE_SCENARIO_DIR) + "/ch4-constant-speed.toml",
+                                      {"run.transport=memq", "run.duration=600"});
+    REQUIRE(s.string("bridge.command") == "generalised_force");
+    const RunSummary r = run_in_process(s, std::string(DETUNE_TEST_OUT) + "/ch4-gf.lcmlog");
+    CHECK(r.missed_commands == 0);
+    // (3.15)'s integral holds the mean speed; the waves make the speed oscillate about it
+    // (+-0.1 m/s here), so the speed at the end is within 0.15 m/s of 7.90.
+    CHECK(r.final_speed_mps == Approx(7.90).margin(0.15));
+    // The issue: parametric roll builds up to a steady amplitude between 15 and 35 deg.
+    CHECK(r.final_roll_amplitude_deg > 15.0);
+    CHECK(r.final_roll_amplitude_deg < 35.0);
+    // The reduced plant refuses the mode (it is driven by propeller and rudder only).
+    CHECK_THROWS_WITH(run_in_process(Scenario::load(std::string(DETUNE_SCENARIO_DIR) + "/ch6-s1.toml",
+                                                    {"run.transport=memq", "bridge.command=generalised_force"}),
+                                     std::string(DETUNE_TEST_OUT) + "/gf-reduced.lcmlog"),
+                      Catch::Contains("needs plant.model = \"6dof\""));
+}

@@ -28,6 +28,7 @@
 #include "detune/control_allocation.h"
 #include "detune/limit_cycle_es.h"
 #include "detune/l1_adaptive.h"
+#include "detune/generalised_force.h"
 
 #ifdef __cplusplus
 extern "C" {
@@ -69,10 +70,20 @@ enum {
     DTN_ALARM_DETUNING_HELD = 1u << 15      /* an active detuning law is paused (no roll measurement) */
 };
 
+/* What the command asks of the ship: actuator set-points, or (Section 3.2.1,
+ * (3.15)) a surge force and a yaw moment directly. */
+typedef enum {
+    DTN_COMMAND_ACTUATORS = 0,
+    DTN_COMMAND_GENERALISED_FORCE = 1
+} dtn_command_mode_t;
+
 typedef struct {
     dtn_real_t shaft_speed_setpoint;  /* rev/s */
     dtn_real_t rudder_angle_setpoint; /* rad */
     dtn_mode_t mode;
+    dtn_command_mode_t command_mode;
+    dtn_real_t surge_force;           /* N (generalised-force mode), else 0 */
+    dtn_real_t yaw_moment;            /* N m (generalised-force mode), else 0 */
 } dtn_bridge_command_t;
 
 typedef struct {
@@ -130,6 +141,8 @@ typedef struct {
     dtn_speed_controller_params_t speed;
     dtn_heading_controller_params_t heading;
     dtn_input_monitor_params_t inputs;
+    dtn_command_mode_t command_mode;
+    dtn_generalised_force_params_t generalised_force;
     dtn_estimate_source_t estimate_source;
     dtn_ekf_params_t ekf;
     dtn_aranovskii_params_t aranovskii;
@@ -182,6 +195,7 @@ typedef struct {
     dtn_es_state_t es;
     dtn_allocation_state_t allocation;
     dtn_lces_state_t lces;
+    dtn_generalised_force_state_t generalised_force;
     dtn_l1_speed_state_t l1_speed;
     dtn_l1_heading_state_t l1_heading;
     dtn_real_t heading_setpoint;    /* psi_d in force (the allocation turns the ship), rad */

@@ -30,6 +30,8 @@ void dtn_bridge_default_params(dtn_bridge_params_t *p)
     dtn_speed_controller_default_params(&p->speed);
     dtn_heading_controller_default_params(&p->heading);
     dtn_input_monitor_default_params(&p->inputs);
+    p->command_mode = DTN_COMMAND_ACTUATORS;
+    dtn_generalised_force_default_params(&p->generalised_force);
     p->estimate_source = DTN_ESTIMATE_KNOWN;
     dtn_ekf_default_params(&p->ekf);
     p->ekf.wave_direction = p->wave_direction;
@@ -67,6 +69,7 @@ void dtn_bridge_set_dt(dtn_bridge_params_t *p, dtn_real_t dt)
     p->lces.es.dt = dt;
     p->l1_speed.dt = dt;
     p->l1_heading.dt = dt;
+    p->generalised_force.dt = dt;
 }
 
 /* The mission speed at bridge time t (the nominal speed with its planned change). */
@@ -94,7 +97,7 @@ static dtn_status_t check_params(const dtn_bridge_params_t *p)
     }
     if (p->amplitude.dt != p->dt || p->ramp.dt != p->dt || p->speed.dt != p->dt ||
         p->heading.dt != p->dt || p->ekf.dt != p->dt || p->aranovskii.dt != p->dt || p->es.dt != p->dt ||
-        p->allocation.dt != p->dt) {
+        p->allocation.dt != p->dt || p->generalised_force.dt != p->dt) {
         return DTN_ERR_DT;
     }
     const dtn_real_t m[] = {p->mission_speed_change, p->mission_change_start, p->mission_change_duration};
@@ -111,6 +114,9 @@ static dtn_status_t check_params(const dtn_bridge_params_t *p)
     if ((unsigned)p->estimate_source > (unsigned)DTN_ESTIMATE_FUSED || !DTN_ISFINITE(p->fused_bound_ratio) ||
         !(p->fused_bound_ratio > DTN_R(0.0)) || !DTN_ISFINITE(p->aranovskii_min_amplitude) ||
         p->aranovskii_min_amplitude < DTN_R(0.0)) {
+        return DTN_ERR_RANGE;
+    }
+    if ((unsigned)p->command_mode > (unsigned)DTN_COMMAND_GENERALISED_FORCE) {
         return DTN_ERR_RANGE;
     }
     if ((unsigned)p->detuning > (unsigned)DTN_DETUNING_ES_LCM ||
@@ -189,6 +195,9 @@ dtn_status_t dtn_bridge_init(dtn_bridge_state_t *state, const dtn_bridge_params_
         st = dtn_ekf_init(&state->ekf, &params->ekf);
     }
     if (st == DTN_OK) {
+        st = dtn_generalised_force_init(&state->generalised_force, &params->generalised_force);
+    }
+    if (st == DTN_OK) {
         st = dtn_aranovskii_init(&state->aranovskii, &params->aranovskii);
     }
     if (st == DTN_OK && params->detuning == DTN_DETUNING_ES) {
@@ -236,6 +245,8 @@ dtn_status_t dtn_bridge_init(dtn_bridge_state_t *state, const dtn_bridge_params_
     state->last_thrust = state->nominal_thrust;
     state->omega_0_used = params->omega_0;
     state->heading_setpoint = dtn_wrap_pi(params->nominal_heading);
+    dtn_generalised_force_preload(&state->generalised_force, &params->generalised_force, state->nominal_thrust);
+    state->last_command.command_mode = params->command_mode;
     if (params->detuning == DTN_DETUNING_ES_LCM) {
         /* Bumpless start of the L1 loops at the nominal condition. */
         dtn_l1_speed_reset(&state->l1_speed, &params->l1_speed, u0, state->nominal_thrust);
@@ -590,6 +601,19 @@ dtn_status_t dtn_bridge_step(dtn_bridge_state_t *state, const dtn_bridge_params_
     command->shaft_speed_setpoint = shaft;
     command->rudder_angle_setpoint = rudder;
     command->mode = mode;
+    command->command_mode = params->command_mode;
+    command->surge_force = DTN_R(0.0);
+    command->yaw_moment = DTN_R(0.0);
+    if (params->command_mode == DTN_COMMAND_GENERALISED_FORCE) {
+        /* (3.15) on the same set-points; without speed or heading the last forces are held. */
+        dtn_generalised_force_output_t gf = {state->last_command.surge_force, state->last_command.yaw_moment};
+        if (speed_ok && heading_ok && state->have_speed && state->have_heading && state->have_yaw_rate) {
+            (void)dtn_generalised_force_step(&state->generalised_force, &params->generalised_force, state->speed,
+                                             u_d, state->heading, psi_d, state->yaw_rate, DTN_R(0.0), &gf);
+        }
+        command->surge_force = gf.surge_force;
+        command->yaw_moment = gf.yaw_moment;
+    }
     state->last_command = *command;
     state->cycles++;
 
