@@ -4,8 +4,10 @@
     tools/plot_run.py LOG --out DIR [--build BUILD_DIR] [--compare OTHER_LOG]
 
 Writes DIR/run.png (roll, frequency ratio, speed, heading, rudder, shaft
-speed, bridge mode) and DIR/roll.png (roll alone, with --compare the second
-run, e.g. the uncontrolled one, beside it). Degrees at this edge only.
+speed, bridge mode), DIR/roll.png (roll alone, with --compare the second
+run, e.g. the uncontrolled one, beside it) and DIR/bridge.png (the omega_e
+estimates of both observers against the truth, the detuning cost, the thrust
+demand). Degrees at this edge only.
 """
 from __future__ import annotations
 
@@ -54,6 +56,13 @@ def series(run):
         "u_d": status.get("speed_setpoint", np.zeros(0)),
         "psi_d": np.degrees(status.get("heading_setpoint", np.zeros(0))),
         "mode": status.get("mode", np.zeros(0)),
+        "omega_e": truth["omega_e"],
+        "omega_e_used": status.get("omega_e_estimate", np.zeros(0)),
+        "omega_e_ekf": status.get("omega_e_ekf", np.zeros(0)),
+        "omega_e_ekf_bound": status.get("omega_e_ekf_bound", np.zeros(0)),
+        "omega_e_aranovskii": status.get("omega_e_aranovskii", np.zeros(0)),
+        "cost": status.get("detuning_cost", np.zeros(0)),
+        "thrust": status.get("thrust_demand", np.zeros(0)),
         "tc": command.get("utime", np.zeros(0)) * 1e-6,
         "shaft_d": command.get("shaft_speed_setpoint", np.zeros(0)),
         "rudder_d": np.degrees(command.get("rudder_angle_setpoint", np.zeros(0))),
@@ -101,6 +110,36 @@ def plot_run(s, title, path):
     plt.close(fig)
 
 
+def plot_bridge(s, title, path):
+    """What the bridge believed and asked for: omega_e estimates against the truth,
+    the detuning cost (7.29) (or the limit-cycle amplitude), the thrust demand."""
+    fig, axes = plt.subplots(3, 1, figsize=(10, 8), sharex=True)
+    ax = axes[0]
+    ax.plot(s["t"], s["omega_e"], "k", lw=1.0, label="$\\omega_e$ (true)")
+    if len(s["omega_e_ekf"]):
+        ax.plot(s["ts"], s["omega_e_ekf"], lw=0.8, label="EKF (Ch. 8)")
+        ax.fill_between(s["ts"], s["omega_e_ekf"] - s["omega_e_ekf_bound"],
+                        s["omega_e_ekf"] + s["omega_e_ekf_bound"], alpha=0.2, label="EKF 99 % bound (8.25)")
+        ax.plot(s["ts"], s["omega_e_aranovskii"], lw=0.8, label="signal-based (Ch. 9)")
+        ax.plot(s["ts"], s["omega_e_used"], "--", lw=0.8, label="used by the detuning law")
+    lo, hi = np.percentile(s["omega_e"], [0, 100])
+    ax.set_ylim(lo - 0.1, hi + 0.1)
+    ax.set_ylabel("$\\omega_e$ (rad/s)")
+    axes[1].plot(s["ts"], s["cost"])
+    axes[1].set_ylabel("cost J (7.29) / amplitude")
+    axes[2].plot(s["ts"], s["thrust"] * 1e-6)
+    axes[2].set_ylabel("thrust demand (MN)")
+    axes[2].set_xlabel("time (s)")
+    for a in axes:
+        a.grid(True, lw=0.3)
+        if a.get_legend_handles_labels()[0]:
+            a.legend(loc="upper right", fontsize=8)
+    axes[0].set_title(title)
+    fig.tight_layout()
+    fig.savefig(path, dpi=110)
+    plt.close(fig)
+
+
 def plot_roll(s, title, path, other=None, other_label="uncontrolled"):
     fig, axes = plt.subplots(2, 1, figsize=(10, 6), sharex=True)
     axes[0].plot(s["t"], s["roll"], lw=0.8, label="controlled")
@@ -134,9 +173,10 @@ def main(argv=None):
     s = series(run)
     name = scenario_name(run) or os.path.basename(os.path.dirname(os.path.abspath(a.log)))
     plot_run(s, f"Detune run {name}", os.path.join(a.out, "run.png"))
+    plot_bridge(s, f"Bridge estimates and demands, {name}", os.path.join(a.out, "bridge.png"))
     other = series(read_log(a.compare, a.build)) if a.compare else None
     plot_roll(s, f"Roll and frequency ratio, {name}", os.path.join(a.out, "roll.png"), other)
-    print(f"plot_run: wrote {a.out}/run.png and {a.out}/roll.png")
+    print(f"plot_run: wrote {a.out}/run.png, {a.out}/roll.png and {a.out}/bridge.png")
 
 
 if __name__ == "__main__":
