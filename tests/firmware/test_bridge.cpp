@@ -32,6 +32,9 @@ dtn_bridge_inputs_t make_inputs(int64_t utime_us, double roll, double yaw_rate, 
     in.speedlog.speed = speed;
     in.gnss.sog = speed; // a consistent GNSS, for the fallbacks
     in.gnss.cog = heading;
+    // The tachometer reads the steady shaft speed of 7.44 m/s (the actuator monitor
+    // compares it with the commands; only the nominal-condition test asserts no alarm).
+    in.shaft.shaft_speed = 2.0278885439;
     return in;
 }
 

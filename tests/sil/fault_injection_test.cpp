@@ -78,11 +78,17 @@ kind = "delay"
 start = 240.0
 duration = 20.0
 magnitude = 5.0
+[[faults]]
+channel = "propulsion"
+kind = "limit"
+start = 200.0
+duration = 100.0
+magnitude = 1.0
 )",
                                        "f.toml");
     const std::string log = std::string(DETUNE_TEST_OUT) + "/faults.lcmlog";
     const RunSummary r = run_in_process(s, log);
-    REQUIRE(r.faults.size() == 4);
+    REQUIRE(r.faults.size() == 5);
     CHECK(r.missed_commands == 0);
     // docs/faults.md: MRU stale after 0.5 s (the last sample is at 149.95 s; the
     // bridge checks every 0.1 s), speed log frozen after 20 s of identical values.
@@ -97,6 +103,12 @@ magnitude = 5.0
     // from the last sample before the fault (239 s at 1 Hz): stale at 242.1 s.
     CHECK(report(r, "gnss").detected);
     CHECK(*report(r, "gnss").detection_delay_s == Approx(2.1).margin(1e-6));
+    // Shaft limited to 1 rev/s against ~2 commanded: the real shaft falls as 1 + 1.03 e^(-t/20)
+    // while the bridge's model of (7.53) follows the command, so they part by 0.15 rev/s after
+    // -20 ln(1 - 0.15/1.03) = 3.2 s (later if the commanded speed moves), then 30 s of mismatch.
+    CHECK(report(r, "propulsion").detected);
+    CHECK(*report(r, "propulsion").detection_delay_s >= 33.0);
+    CHECK(*report(r, "propulsion").detection_delay_s <= 40.0);
     for (const auto& f : r.faults) {
         CHECK(f.max_abs_roll_deg_after <= r.max_abs_roll_deg + 1e-9);
         CHECK(f.max_shaft_excursion <= 2.5);             // never outside the shaft range

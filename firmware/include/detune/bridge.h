@@ -29,6 +29,7 @@
 #include "detune/limit_cycle_es.h"
 #include "detune/l1_adaptive.h"
 #include "detune/generalised_force.h"
+#include "detune/actuator_monitor.h"
 
 #ifdef __cplusplus
 extern "C" {
@@ -63,8 +64,8 @@ enum {
     DTN_ALARM_GYRO_FAULT = 1u << 8,     /* heading from GNSS COG if possible */
     DTN_ALARM_SPEEDLOG_FAULT = 1u << 9, /* speed from GNSS SOG if possible */
     DTN_ALARM_GNSS_FAULT = 1u << 10,
-    DTN_ALARM_SHAFT_FAULT = 1u << 11,
-    DTN_ALARM_RUDDER_FAULT = 1u << 12,
+    DTN_ALARM_SHAFT_FAULT = 1u << 11,   /* tachometer lost, or the shaft not following its command */
+    DTN_ALARM_RUDDER_FAULT = 1u << 12,  /* indicator lost, or the rudder not following its command */
     DTN_ALARM_SPEED_FROM_GNSS = 1u << 13,   /* speed controller runs on SOG */
     DTN_ALARM_HEADING_FROM_GNSS = 1u << 14, /* heading controller runs on COG */
     DTN_ALARM_DETUNING_HELD = 1u << 15      /* an active detuning law is paused (no roll measurement) */
@@ -143,6 +144,7 @@ typedef struct {
     dtn_input_monitor_params_t inputs;
     dtn_command_mode_t command_mode;
     dtn_generalised_force_params_t generalised_force;
+    dtn_actuator_monitor_params_t actuators;
     dtn_estimate_source_t estimate_source;
     dtn_ekf_params_t ekf;
     dtn_aranovskii_params_t aranovskii;
@@ -196,6 +198,7 @@ typedef struct {
     dtn_allocation_state_t allocation;
     dtn_lces_state_t lces;
     dtn_generalised_force_state_t generalised_force;
+    dtn_actuator_monitor_state_t actuators;
     dtn_l1_speed_state_t l1_speed;
     dtn_l1_heading_state_t l1_heading;
     dtn_real_t heading_setpoint;    /* psi_d in force (the allocation turns the ship), rad */

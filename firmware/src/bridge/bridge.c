@@ -32,6 +32,7 @@ void dtn_bridge_default_params(dtn_bridge_params_t *p)
     dtn_input_monitor_default_params(&p->inputs);
     p->command_mode = DTN_COMMAND_ACTUATORS;
     dtn_generalised_force_default_params(&p->generalised_force);
+    dtn_actuator_monitor_default_params(&p->actuators);
     p->estimate_source = DTN_ESTIMATE_KNOWN;
     dtn_ekf_default_params(&p->ekf);
     p->ekf.wave_direction = p->wave_direction;
@@ -70,6 +71,7 @@ void dtn_bridge_set_dt(dtn_bridge_params_t *p, dtn_real_t dt)
     p->l1_speed.dt = dt;
     p->l1_heading.dt = dt;
     p->generalised_force.dt = dt;
+    p->actuators.dt = dt;
 }
 
 /* The mission speed at bridge time t (the nominal speed with its planned change). */
@@ -97,7 +99,7 @@ static dtn_status_t check_params(const dtn_bridge_params_t *p)
     }
     if (p->amplitude.dt != p->dt || p->ramp.dt != p->dt || p->speed.dt != p->dt ||
         p->heading.dt != p->dt || p->ekf.dt != p->dt || p->aranovskii.dt != p->dt || p->es.dt != p->dt ||
-        p->allocation.dt != p->dt || p->generalised_force.dt != p->dt) {
+        p->allocation.dt != p->dt || p->generalised_force.dt != p->dt || p->actuators.dt != p->dt) {
         return DTN_ERR_DT;
     }
     const dtn_real_t m[] = {p->mission_speed_change, p->mission_change_start, p->mission_change_duration};
@@ -196,6 +198,9 @@ dtn_status_t dtn_bridge_init(dtn_bridge_state_t *state, const dtn_bridge_params_
     }
     if (st == DTN_OK) {
         st = dtn_generalised_force_init(&state->generalised_force, &params->generalised_force);
+    }
+    if (st == DTN_OK) {
+        st = dtn_actuator_monitor_init(&state->actuators, &params->actuators);
     }
     if (st == DTN_OK) {
         st = dtn_aranovskii_init(&state->aranovskii, &params->aranovskii);
@@ -302,6 +307,21 @@ dtn_status_t dtn_bridge_step(dtn_bridge_state_t *state, const dtn_bridge_params_
         /* Missing before the channel's first timeout is start-up, not a fault. */
         if (!mon.healthy[ch] && mon.faults[ch] != 0u) {
             alarms |= channel_alarm[ch];
+        }
+    }
+    /* Do the actuators do what the last command asked? (Only in actuator mode:
+     * in generalised-force mode the set-points are not what the ship executes.) */
+    if (params->command_mode == DTN_COMMAND_ACTUATORS && state->cycles > 0) {
+        (void)dtn_actuator_monitor_step(&state->actuators, &params->actuators,
+                                        state->last_command.rudder_angle_setpoint,
+                                        state->last_command.shaft_speed_setpoint, inputs->rudder.angle,
+                                        mon.usable[DTN_INPUT_RUDDER], inputs->shaft.shaft_speed,
+                                        mon.usable[DTN_INPUT_SHAFT]);
+        if (state->actuators.rudder_fault) {
+            alarms |= DTN_ALARM_RUDDER_FAULT;
+        }
+        if (state->actuators.shaft_fault) {
+            alarms |= DTN_ALARM_SHAFT_FAULT;
         }
     }
     const bool mru_ok = mon.healthy[DTN_INPUT_MRU];
