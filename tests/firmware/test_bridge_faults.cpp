@@ -222,3 +222,33 @@ TEST_CASE("bridge faults: out-of-range and non-finite samples are refused and co
     CHECK(b.st.input_fault_count[DTN_INPUT_GNSS] == 1u);
     CHECK(b.st.alarms == 0u); // one refused sample does not make a channel unhealthy
 }
+
+TEST_CASE("bridge faults: lost MRU holds every law's set-points where the law left them")
+{
+    // The held set-point is the law's own last one, not the speed controller's (which the
+    // L1 loops of es_lcm bypass): with es_lcm the speed set-point must not jump back to the
+    // nominal 7.44 m/s, i.e. into the resonance the law was leaving.
+    for (auto law : {DTN_DETUNING_RAMP, DTN_DETUNING_ES, DTN_DETUNING_ES_LCM}) {
+        INFO("law " << law);
+        Bridge b;
+        Sea sea;
+        b.p.detuning = law;
+        if (law == DTN_DETUNING_ES) b.p.speed.k_up = 0.05; // the seeker's time-scale check
+        REQUIRE(dtn_bridge_init(&b.s, &b.p) == DTN_OK);
+        double held = -1.0;
+        for (int64_t k = 0; k < 4000; ++k) {
+            auto in = sea.at(k);
+            const double t = 0.1 * static_cast<double>(k);
+            if (t >= 300.0 && t < 350.0) in.mru.h.fresh = false, in.mru.h.utime_us = 2999 * 100000LL;
+            b.step(in);
+            if (t >= 301.0 && t < 350.0) {
+                REQUIRE(b.alarm(DTN_ALARM_DETUNING_HELD));
+                if (held < 0.0) held = b.st.speed_setpoint;
+                REQUIRE(b.st.speed_setpoint == held);
+            }
+        }
+        CHECK(b.st.activation_time > 0.0);     // active before the outage (4 deg > 3 deg)
+        CHECK(std::fabs(held - 7.44) > 0.1);   // the law had moved the set-point, and that was held
+        b.check_no_jumps();
+    }
+}

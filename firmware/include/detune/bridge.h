@@ -187,6 +187,7 @@ typedef struct {
     dtn_real_t nominal_thrust;      /* the effective thrust that holds the nominal speed, N */
     dtn_input_monitor_state_t monitor;
     dtn_rate_limiter_state_t rudder_limiter;
+    dtn_rate_limiter_state_t shaft_limiter; /* speed.n_dot_max on the shaft set-point, whatever the law */
     int64_t last_heading_utime;     /* of the heading used for the gyro yaw-rate fallback */
     dtn_real_t last_heading_sample; /* rad */
     bool have_heading_sample;
@@ -202,6 +203,8 @@ typedef struct {
     dtn_l1_speed_state_t l1_speed;
     dtn_l1_heading_state_t l1_heading;
     dtn_real_t heading_setpoint;    /* psi_d in force (the allocation turns the ship), rad */
+    dtn_real_t law_speed_setpoint;  /* u_d the detuning stage last handed the speed loop, m/s */
+    dtn_real_t law_omega_e_desired; /* omega_e,d it last asked for, rad/s */
 } dtn_bridge_state_t;
 
 /* Defaults: the Table 7.1 ship, head seas, Chapter 6 ramp, 10 Hz.

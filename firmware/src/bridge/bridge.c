@@ -74,6 +74,25 @@ void dtn_bridge_set_dt(dtn_bridge_params_t *p, dtn_real_t dt)
     p->actuators.dt = dt;
 }
 
+/* Both seekers end in the allocation (7.39)-(7.40): omega_e,d -> (u_d, psi_d)
+ * around the measured (u, psi). Returns false (set-points untouched) if it
+ * refused its input. */
+static bool allocate(dtn_bridge_state_t *state, const dtn_bridge_params_t *params, const dtn_sea_t *sea,
+                     dtn_real_t omega_e_d, dtn_real_t u, dtn_real_t psi, bool seeker_limited, dtn_real_t *u_d,
+                     dtn_real_t *psi_d, uint32_t *alarms)
+{
+    dtn_allocation_output_t alloc;
+    if (dtn_allocation_step(&state->allocation, &params->allocation, sea, omega_e_d, u, psi, &alloc) != DTN_OK) {
+        return false;
+    }
+    *u_d = alloc.speed_setpoint;
+    *psi_d = alloc.heading_setpoint;
+    if (alloc.speed_limited || alloc.heading_limited || seeker_limited) {
+        *alarms |= DTN_ALARM_SETPOINT_LIMIT;
+    }
+    return true;
+}
+
 /* The mission speed at bridge time t (the nominal speed with its planned change). */
 static dtn_real_t mission_speed(const dtn_bridge_params_t *p, dtn_real_t t)
 {
@@ -227,6 +246,10 @@ dtn_status_t dtn_bridge_init(dtn_bridge_state_t *state, const dtn_bridge_params_
         } else {
             const dtn_rate_limiter_params_t rl = {params->dt, params->rudder_rate_max};
             st = dtn_rate_limiter_init(&state->rudder_limiter, &rl);
+            const dtn_rate_limiter_params_t sl = {params->dt, params->speed.n_dot_max};
+            if (st == DTN_OK) {
+                st = dtn_rate_limiter_init(&state->shaft_limiter, &sl);
+            }
         }
     }
     if (st == DTN_OK) {
@@ -236,6 +259,7 @@ dtn_status_t dtn_bridge_init(dtn_bridge_state_t *state, const dtn_bridge_params_
         return st;
     }
     const dtn_real_t u0 = params->nominal_speed;
+    const dtn_sea_t sea_at_init = sea_of(params);
     state->nominal_shaft_speed =
         dtn_speed_controller_steady_shaft_speed(&state->speed_ctl, &params->speed, u0);
     state->nominal_thrust =
@@ -247,9 +271,12 @@ dtn_status_t dtn_bridge_init(dtn_bridge_state_t *state, const dtn_bridge_params_
     state->last_command.rudder_angle_setpoint = DTN_R(0.0);
     state->last_command.mode = DTN_MODE_MONITOR;
     dtn_rate_limiter_reset(&state->rudder_limiter, DTN_R(0.0));
+    dtn_rate_limiter_reset(&state->shaft_limiter, state->nominal_shaft_speed);
     state->last_thrust = state->nominal_thrust;
     state->omega_0_used = params->omega_0;
     state->heading_setpoint = dtn_wrap_pi(params->nominal_heading);
+    state->law_speed_setpoint = u0;
+    state->law_omega_e_desired = dtn_encounter_frequency(&sea_at_init, u0, params->nominal_heading);
     dtn_generalised_force_preload(&state->generalised_force, &params->generalised_force, state->nominal_thrust);
     state->last_command.command_mode = params->command_mode;
     if (params->detuning == DTN_DETUNING_ES_LCM) {
@@ -468,67 +495,56 @@ dtn_status_t dtn_bridge_step(dtn_bridge_state_t *state, const dtn_bridge_params_
     if (sup.active && !mru_ok) {
         /* Lost MRU: stop detuning where it is (speed and heading set-points held,
          * the law paused) until the roll is measured again; then it resumes from
-         * the same point, so nothing jumps. */
+         * the same point, so nothing jumps. Whatever the law: the set-points are
+         * the ones the detuning stage last handed on. */
         alarms |= DTN_ALARM_DETUNING_HELD;
-        u_d = state->speed_ctl.u_d_limiter.y;
-        omega_e_d = state->ramp.omega_e_d;
-    } else if (params->detuning == DTN_DETUNING_ES_LCM) {
-        /* Section 7.5.4: the seeker minimises the detected roll amplitude itself,
-         * with no knowledge of the resonant band; the allocation maps omega_e,d to
-         * (u_d, psi_d), the L1 controllers track them. */
-        if (!sup.active) {
-            if (mon.usable[DTN_INPUT_MRU]) {
-                (void)dtn_lces_observe(&state->lces, &params->lces, state->roll, NULL);
-            }
-        } else {
-            if (sup.just_activated) {
-                dtn_lces_reset(&state->lces, &params->lces, omega_e);
-                dtn_allocation_reset(&state->allocation, state->speed_ctl.u_d_limiter.y, state->heading_setpoint,
-                                     params->nominal_heading);
-            }
-            dtn_lces_output_t lc;
-            dtn_allocation_output_t alloc;
-            if (mon.usable[DTN_INPUT_MRU] && dtn_lces_step(&state->lces, &params->lces, state->roll, &lc) == DTN_OK &&
-                dtn_allocation_step(&state->allocation, &params->allocation, &sea, lc.omega_e_desired, u_meas,
-                                    psi_meas, &alloc) == DTN_OK) {
-                u_d = alloc.speed_setpoint;
-                psi_d = alloc.heading_setpoint;
-                omega_e_d = lc.omega_e_desired;
-                cost = lc.amplitude;
-                if (alloc.speed_limited || alloc.heading_limited || lc.limited) {
-                    alarms |= DTN_ALARM_SETPOINT_LIMIT;
-                }
-            } else {
-                u_d = state->allocation.u_d;
-                omega_e_d = state->lces.es.setpoint;
-            }
-            state->heading_setpoint = psi_d;
+        u_d = state->law_speed_setpoint;
+        omega_e_d = state->law_omega_e_desired;
+    } else if (params->detuning == DTN_DETUNING_ES_LCM && !sup.active) {
+        if (mon.usable[DTN_INPUT_MRU]) { /* the detector runs before activation too */
+            (void)dtn_lces_observe(&state->lces, &params->lces, state->roll, NULL);
         }
-    } else if (params->detuning == DTN_DETUNING_ES && sup.active) {
-        /* Section 7.4: the seeker moves omega_e,d downhill on J (7.29), the
-         * allocation maps it to (u_d, psi_d) (7.39)-(7.40) around the measured
-         * (u, psi); the speed and heading controllers track them. */
+    } else if ((params->detuning == DTN_DETUNING_ES || params->detuning == DTN_DETUNING_ES_LCM) && sup.active) {
+        /* Section 7.4: the seeker moves omega_e,d downhill on J (7.29); Section
+         * 7.5.4: the limit-cycle seeker minimises the detected roll amplitude
+         * itself, with no knowledge of the resonant band. Either way the
+         * allocation maps omega_e,d to (u_d, psi_d). Without a new omega_e,d the
+         * set-points in force are held. */
+        u_d = state->law_speed_setpoint;
+        omega_e_d = state->law_omega_e_desired;
+        if (params->detuning == DTN_DETUNING_ES) {
+            if (sup.just_activated) {
+                dtn_es_reset(&state->es, &params->es, omega_e,
+                             dtn_encounter_frequency(&sea, params->nominal_speed, params->nominal_heading));
+            }
+        } else if (sup.just_activated) {
+            dtn_lces_reset(&state->lces, &params->lces, omega_e);
+        }
         if (sup.just_activated) {
-            dtn_es_reset(&state->es, &params->es, omega_e,
-                         dtn_encounter_frequency(&sea, params->nominal_speed, params->nominal_heading));
-            dtn_allocation_reset(&state->allocation, state->speed_ctl.u_d_limiter.y, state->heading_setpoint,
+            dtn_allocation_reset(&state->allocation, state->law_speed_setpoint, state->heading_setpoint,
                                  params->nominal_heading);
         }
         dtn_es_output_t es_out;
-        dtn_allocation_output_t alloc;
-        if (dtn_es_step(&state->es, &params->es, omega_e, &es_out) == DTN_OK &&
-            dtn_allocation_step(&state->allocation, &params->allocation, &sea, es_out.omega_e_desired, u_meas,
-                                psi_meas, &alloc) == DTN_OK) {
-            u_d = alloc.speed_setpoint;
-            psi_d = alloc.heading_setpoint;
-            omega_e_d = es_out.omega_e_desired;
-            cost = es_out.cost;
-            if (alloc.speed_limited || alloc.heading_limited || es_out.limited) {
-                alarms |= DTN_ALARM_SETPOINT_LIMIT;
+        dtn_lces_output_t lc;
+        bool seeker_ok = false, limited = false;
+        if (params->detuning == DTN_DETUNING_ES) {
+            seeker_ok = dtn_es_step(&state->es, &params->es, omega_e, &es_out) == DTN_OK;
+            if (seeker_ok) {
+                omega_e_d = es_out.omega_e_desired;
+                cost = es_out.cost;
+                limited = es_out.limited;
             }
         } else {
-            u_d = state->speed_ctl.u_d_limiter.y;
-            omega_e_d = state->es.setpoint;
+            seeker_ok = mon.usable[DTN_INPUT_MRU] &&
+                        dtn_lces_step(&state->lces, &params->lces, state->roll, &lc) == DTN_OK;
+            if (seeker_ok) {
+                omega_e_d = lc.omega_e_desired;
+                cost = lc.amplitude;
+                limited = lc.limited;
+            }
+        }
+        if (seeker_ok) {
+            (void)allocate(state, params, &sea, omega_e_d, u_meas, psi_meas, limited, &u_d, &psi_d, &alarms);
         }
         state->heading_setpoint = psi_d;
     } else if (params->detuning == DTN_DETUNING_RAMP) {
@@ -548,6 +564,9 @@ dtn_status_t dtn_bridge_step(dtn_bridge_state_t *state, const dtn_bridge_params_
             omega_e_d = ramp.omega_e_desired;
         }
     }
+
+    state->law_speed_setpoint = u_d;
+    state->law_omega_e_desired = omega_e_d;
 
     /* ---- speed control ------------------------------------------------- */
     /* Without any speed measurement the shaft set-point is held (open loop). */
@@ -614,8 +633,12 @@ dtn_status_t dtn_bridge_step(dtn_bridge_state_t *state, const dtn_bridge_params_
     if (!DTN_ISFINITE(rudder)) {
         rudder = state->last_command.rudder_angle_setpoint;
     }
-    /* No rudder set-point jump, whatever the cause (an input returning, a fallback). */
+    /* No set-point jump, whatever the cause (an input returning, a fallback, a law
+     * whose own controller has no rate limit, as the L1 speed loop). For the
+     * feedback-linearising speed controller, limited at the same rate inside, the
+     * shaft limiter changes nothing. */
     rudder = dtn_rate_limiter_step(&state->rudder_limiter, rudder);
+    shaft = dtn_rate_limiter_step(&state->shaft_limiter, shaft);
     state->last_thrust = thrust;
 
     command->shaft_speed_setpoint = shaft;
