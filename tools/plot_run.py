@@ -37,6 +37,18 @@ def scenario_name(run):
     return None
 
 
+def finish(fig, axes, title, path):
+    """Grid, legends where there are labels, title on top, write the PNG."""
+    for a in axes:
+        a.grid(True, lw=0.3)
+        if a.get_legend_handles_labels()[0]:
+            a.legend(loc="upper right", fontsize=8)
+    axes[0].set_title(title)
+    fig.tight_layout()
+    fig.savefig(path, dpi=110)
+    plt.close(fig)
+
+
 def series(run):
     truth, status, command = run.table("PLANT_TRUTH"), run.table("BRIDGE_STATUS"), run.table("BRIDGE_CMD")
     if not truth:
@@ -100,14 +112,7 @@ def plot_run(s, title, path):
     ax.set_yticks(list(MODES), list(MODES.values()))
     ax.set_ylabel("bridge mode")
     ax.set_xlabel("time (s)")
-    for a in axes:
-        a.grid(True, lw=0.3)
-        if a.get_legend_handles_labels()[0]:
-            a.legend(loc="upper right", fontsize=8)
-    axes[0].set_title(title)
-    fig.tight_layout()
-    fig.savefig(path, dpi=110)
-    plt.close(fig)
+    finish(fig, axes, title, path)
 
 
 def plot_bridge(s, title, path):
@@ -130,14 +135,7 @@ def plot_bridge(s, title, path):
     axes[2].plot(s["ts"], s["thrust"] * 1e-6)
     axes[2].set_ylabel("thrust demand (MN)")
     axes[2].set_xlabel("time (s)")
-    for a in axes:
-        a.grid(True, lw=0.3)
-        if a.get_legend_handles_labels()[0]:
-            a.legend(loc="upper right", fontsize=8)
-    axes[0].set_title(title)
-    fig.tight_layout()
-    fig.savefig(path, dpi=110)
-    plt.close(fig)
+    finish(fig, axes, title, path)
 
 
 def plot_roll(s, title, path, other=None, other_label="uncontrolled"):
@@ -152,13 +150,7 @@ def plot_roll(s, title, path, other=None, other_label="uncontrolled"):
         axes[1].plot(other["t"], other["ratio"], label=other_label)
     axes[1].set_ylabel("$\\omega_e/\\omega_\\phi$ (-)")
     axes[1].set_xlabel("time (s)")
-    for a in axes:
-        a.grid(True, lw=0.3)
-        a.legend(loc="upper right", fontsize=8)
-    axes[0].set_title(title)
-    fig.tight_layout()
-    fig.savefig(path, dpi=110)
-    plt.close(fig)
+    finish(fig, axes, title, path)
 
 
 def main(argv=None):
