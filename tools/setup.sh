@@ -10,6 +10,9 @@ debian_packages=(build-essential cmake ninja-build pkg-config libeigen3-dev catc
 # Embedded-grade checks (issue 7): Cortex-M7 cross build, MISRA C 2012 with
 # cppcheck's addon, libFuzzer targets (clang + its runtime).
 debian_packages+=(gcc-arm-none-eabi libnewlib-arm-none-eabi cppcheck clang libclang-rt-14-dev)
+# make bench (tools/bench.py): instruction counts of the bridge cycle, observers and NMPC
+# solve by valgrind --tool=callgrind (its headers give the driver its client requests).
+debian_packages+=(valgrind)
 missing=()
 for p in "${debian_packages[@]}"; do
   dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")
