@@ -19,6 +19,11 @@ ReducedShip::ReducedShip(const ReducedShipParams& params, const RegularWave& wav
   k_phi_t_eff_ = p_.k_phi_t * ratio;
   gm_a_eff_ = p_.gm_amplitude * ratio;
   k_wphi_eff_ = p_.k_wphi * ratio;
+  heading_ratio_ = wave_.amplitude / p_.heading.reference_wave_amplitude;
+}
+
+double ReducedShip::relative_heading(const State& x) const {
+  return wrap_pi(x[Heading] - wave_.direction - kPi);
 }
 
 double ReducedShip::amplitude_ratio() const {
@@ -53,6 +58,7 @@ double ReducedShip::encounter_frequency(const State& x) const {
 
 double ReducedShip::natural_roll_frequency() const {
   if (p_.roll_law == RollLaw::gm) return std::sqrt(rho_g_nabla_ * p_.gm_mean / roll_mass_gm_);
+  if (p_.roll_law == RollLaw::heading) return std::sqrt(p_.heading.kappa1 / p_.m44);  // (5.1)
   return std::sqrt(p_.k44 / p_.m44);  // (4.10)/(4.11)
 }
 
@@ -68,6 +74,12 @@ double ReducedShip::restoring_moment(const State& x, double t) const {
     case RollLaw::mathieu:  // (4.11), (4.13) with the filtered omega_e (Section 4.1)
       return (p_.k44 + k_phi_t_eff_ * std::cos(x[OmegaEFiltered] * t + p_.alpha_phi)) * phi +
              p_.k_phi3 * phi * phi * phi;
+    case RollLaw::heading: {  // (5.1) spring with (5.6), (5.7) at the clamped |psi|
+      const HeadingRollParams& h = p_.heading;
+      const double a = std::clamp(std::abs(relative_heading(x)), h.psi_min, h.psi_max);
+      return (h.kappa1 + heading_ratio_ * h.kappa2(a) * std::cos(x[WavePhase] + h.kappa3(a))) * phi +
+             h.kappa4 * phi * phi * phi;
+    }
   }
   return 0.0;  // unreachable: roll_law validated
 }
@@ -80,6 +92,15 @@ double ReducedShip::wave_roll_moment(const State& x, double t) const {
       return k_wphi_eff_ * std::sin(x[WavePhase] + p_.alpha_wphi);
     case RollLaw::mathieu:  // (9.29)
       return k_wphi_eff_ * std::sin(x[OmegaEFiltered] * t + p_.alpha_wphi);
+    case RollLaw::heading: {  // right-hand side of (5.1) with (5.8), (5.9)
+      // Identified on one side (waves from starboard, psi > 0); from port the mirrored ship
+      // feels the opposite moment. The parametric term is even in psi.
+      const HeadingRollParams& h = p_.heading;
+      const double psi = relative_heading(x);
+      const double a = std::clamp(std::abs(psi), h.psi_min, h.psi_max);
+      const double side = psi < 0.0 ? -1.0 : 1.0;
+      return side * heading_ratio_ * h.kappa5(a) * std::sin(x[WavePhase] + h.kappa6(a));
+    }
   }
   return 0.0;
 }
@@ -109,7 +130,7 @@ ReducedShip::State ReducedShip::derivative(const State& x, const Input& in, doub
     dx[RollRate] =
         (p_.roll_damping_linear * p + p_.roll_damping_quadratic * std::abs(p) * p - spring) /
         roll_mass_gm_;
-  } else {  // (4.10)/(4.11), (9.27)/(9.29)
+  } else {  // (4.10)/(4.11), (9.27)/(9.29), (5.1)
     dx[RollRate] = (wave_roll_moment(x, t) - p_.d44 * p - spring) / p_.m44;
   }
 

@@ -1,8 +1,36 @@
 #include "detune/plant/reduced_ship_params.hpp"
 
+#include <cmath>
+
 #include "require.hpp"
 
 namespace detune::plant {
+
+double SineSum::operator()(double psi) const {
+  double sum = 0.0;
+  for (int j = 0; j < terms; ++j) sum += a[j] * std::sin(b[j] * psi + c[j]);  // (5.6)-(5.9)
+  return sum;
+}
+
+SineSum SineSum::constant(double value) {
+  SineSum s;
+  s.terms = 1;
+  s.a[0] = value;
+  s.c[0] = 1.5707963267948966;  // value sin(0 psi + pi/2) = value
+  return s;
+}
+
+namespace {
+void validate_sine_sum(const char* field, const SineSum& s) {
+  using detail::require;
+  require(s.terms >= 0 && s.terms <= SineSum::kMaxTerms, field, "terms must be in [0, 3]",
+          static_cast<double>(s.terms));
+  for (int j = 0; j < s.terms; ++j) {
+    require(std::isfinite(s.a[j]) && std::isfinite(s.b[j]) && std::isfinite(s.c[j]), field,
+            "coefficients must be finite", s.a[j] + s.b[j] + s.c[j]);
+  }
+}
+}  // namespace
 
 using detail::require;
 using detail::require_finite;
@@ -38,7 +66,7 @@ void ReducedShipParams::validate() const {
   require_finite("ReducedShipParams.nomoto_gain", nomoto_gain);
 
   require(roll_law == RollLaw::gm || roll_law == RollLaw::timevarying ||
-              roll_law == RollLaw::mathieu,
+              roll_law == RollLaw::mathieu || roll_law == RollLaw::heading,
           "ReducedShipParams.roll_law", "unknown roll law", static_cast<double>(roll_law));
   require_positive("ReducedShipParams.reference_wave_amplitude", reference_wave_amplitude);
 
@@ -61,6 +89,19 @@ void ReducedShipParams::validate() const {
   require_nonnegative("ReducedShipParams.k_phi3", k_phi3);
   require_nonnegative("ReducedShipParams.k_wphi", k_wphi);
   require_finite("ReducedShipParams.alpha_wphi", alpha_wphi);
+  require_positive("ReducedShipParams.heading.kappa1", heading.kappa1);
+  require_finite("ReducedShipParams.heading.kappa4", heading.kappa4);
+  validate_sine_sum("ReducedShipParams.heading.kappa2", heading.kappa2);
+  validate_sine_sum("ReducedShipParams.heading.kappa3", heading.kappa3);
+  validate_sine_sum("ReducedShipParams.heading.kappa5", heading.kappa5);
+  validate_sine_sum("ReducedShipParams.heading.kappa6", heading.kappa6);
+  require_positive("ReducedShipParams.heading.reference_wave_amplitude",
+                   heading.reference_wave_amplitude);
+  require(std::isfinite(heading.psi_min) && heading.psi_min >= 0.0,
+          "ReducedShipParams.heading.psi_min", "must be finite and >= 0", heading.psi_min);
+  require(std::isfinite(heading.psi_max) && heading.psi_max >= heading.psi_min &&
+              heading.psi_max <= 3.141592653589793,
+          "ReducedShipParams.heading.psi_max", "must be in [psi_min, pi]", heading.psi_max);
   require_positive("ReducedShipParams.omega_e_filter_time_constant",
                    omega_e_filter_time_constant);
 }

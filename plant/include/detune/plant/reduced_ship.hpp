@@ -49,6 +49,7 @@ class ReducedShip {
   // True encounter frequency (7.16) from the state's u and psi [rad/s].
   double encounter_frequency(const State& x) const;
   // omega_phi of the active roll law [rad/s]: sqrt(rho g nabla GM_m / (Ix - a44)) for gm,
+  // sqrt(kappa1 / m44) for heading (5.1),
   // sqrt(k44 / m44) otherwise.
   double natural_roll_frequency() const;
   // Shaft speed [rev/s] giving zero surge acceleration at forward speed `speed` >= 0 (positive
@@ -59,6 +60,9 @@ class ReducedShip {
   double restoring_moment(const State& x, double t) const;
   // Direct wave roll moment k_wphi sin(. + alpha_wphi) of (9.27)/(9.29) [N m]; 0 for gm.
   double wave_roll_moment(const State& x, double t) const;
+  // Heading relative to the waves [rad], the psi of Chapter 5: 0 in head seas, +-pi/2 in beam
+  // seas, positive with the waves coming from starboard (wrap(psi - beta_w - pi)).
+  double relative_heading(const State& x) const;
   // Surge forces of (7.1) [N]: effective thrust (1 - t_p) T_p (7.51) and damping.
   double effective_thrust(double shaft_speed, double u) const;
   double surge_damping_force(double u) const;  // (x_u + x_|u|u |u|) u, <= 0 for u >= 0
@@ -81,6 +85,7 @@ class ReducedShip {
   double roll_mass_gm_;     // Ix - a44
   double rho_g_nabla_;      // rho g nabla
   double k_phi_t_eff_, gm_a_eff_, k_wphi_eff_;  // scaled by zeta0 / reference amplitude
+  double heading_ratio_;    // zeta0 / heading.reference_wave_amplitude (kappa2, kappa5)
 };
 
 }  // namespace detune::plant

@@ -13,6 +13,41 @@ enum class RollLaw {
                 // integral of the TRUE encounter frequency, valid for time-varying speed
   mathieu,      // (4.11) (+ (9.29)): spring term cos(omega_e,f t + alpha_phi) with a
                 // low-pass-filtered omega_e, as the thesis simulates it (Section 4.1)
+  heading,      // (5.1): timevarying spring and direct moment whose coefficients are
+                // functions (5.6)-(5.9) of the heading relative to the waves
+};
+
+// kappa(psi) = sum_j a_j sin(b_j psi + c_j), the form of (5.6)-(5.9); psi [rad].
+struct SineSum {
+  static constexpr int kMaxTerms = 3;  // (5.6) has three terms, (5.7)-(5.9) two
+  int terms = 0;
+  double a[kMaxTerms] = {0.0, 0.0, 0.0};
+  double b[kMaxTerms] = {0.0, 0.0, 0.0};
+  double c[kMaxTerms] = {0.0, 0.0, 0.0};
+  double operator()(double psi) const;
+  // A constant function (one term a sin(0 psi + pi/2)).
+  static SineSum constant(double value);
+};
+
+// Coefficients of the heading roll law (5.1):
+//   m44 phi'' + d44 phi' + [kappa1 + kappa2(psi) cos(theta + kappa3(psi))] phi + kappa4 phi^3
+//     = kappa5(psi) sin(theta + kappa6(psi)),   theta = integral of omega_e dt,
+// psi = the heading relative to the waves (0 head seas, pi/2 beam seas). m44, d44 are those of
+// the timevarying law. Defaults: the Table 6.1 constants and no direct moment, so the law is
+// the timevarying law (4.10) at every heading until identified functions are loaded
+// (tools/identify.py --kappa writes them; the scenario key plant.heading_file loads them).
+struct HeadingRollParams {
+  double kappa1 = 1.7533e9;                   // [N m/rad] hydrostatic (5.2)-(5.3)
+  double kappa4 = 2.2627e9;                   // [N m/rad^3] hydrostatic (5.2)-(5.3)
+  SineSum kappa2 = SineSum::constant(7.1373e8);  // [N m/rad] at reference_wave_amplitude (5.6)
+  SineSum kappa3 = SineSum::constant(0.2741);    // [rad] (5.7)
+  SineSum kappa5 = SineSum::constant(0.0);       // [N m] at reference_wave_amplitude (5.8)
+  SineSum kappa6 = SineSum::constant(0.0);       // [rad] (5.9)
+  // kappa2 and kappa5 scale with zeta0 / reference_wave_amplitude (as k_phi_t, k_wphi).
+  double reference_wave_amplitude = 2.5;      // [m]
+  // The functions are evaluated at |psi| clamped to the range they were fitted on.
+  double psi_min = 0.0;                       // [rad]
+  double psi_max = 1.5707963267948966;        // [rad] (0 ... 90 deg in Chapter 5)
 };
 
 struct ReducedShipParams : PropulsionParams, SteeringGearParams {
@@ -73,6 +108,9 @@ struct ReducedShipParams : PropulsionParams, SteeringGearParams {
   // Table 9.1 has k_wphi = 8.627e7 (at psi = 10 deg). Default off.
   double k_wphi = 0.0;          // [kg m^2/s^2] at reference_wave_amplitude
   double alpha_wphi = 0.2741;   // [rad] (Table 9.1)
+
+  // heading law (5.1)
+  HeadingRollParams heading;
 
   // mathieu law: omega_e,f_dot = (omega_e - omega_e,f) / T_f (first-order low-pass)
   double omega_e_filter_time_constant = 50.0;  // T_f [s]
