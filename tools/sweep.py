@@ -336,7 +336,7 @@ def run_sweep(base_scenario: str, grid, out_dir: str, *, sets: Mapping[str, obje
     for c in cells:
         key = cell_key(c)
         old = previous.get(key)
-        if old is not None and old.get("status") == "ok" and (not keep_logs or (old.get("log") and os.path.exists(old["log"]))):
+        if old is not None and old.get("status") == "ok":
             records[key] = {**old, "resumed": True}
         else:
             todo.append(c)

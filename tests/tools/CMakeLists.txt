@@ -1,0 +1,14 @@
+# Python tools (tools/*.py): stdlib unittest scripts run with the project venv's Python.
+# Every tests/tools/test_*.py is one ctest test; they get the detune binary, the build dir
+# (generated LCM Python types) and a scratch folder from the environment.
+file(GLOB DETUNE_TOOL_TESTS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/test_*.py)
+set(DETUNE_VENV_PYTHON ${PROJECT_SOURCE_DIR}/.venv/bin/python)
+foreach(script ${DETUNE_TOOL_TESTS})
+  get_filename_component(name ${script} NAME_WE)
+  add_test(NAME "tools: ${name}" COMMAND ${DETUNE_VENV_PYTHON} ${script} -v
+           WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
+  set_tests_properties("tools: ${name}" PROPERTIES
+    ENVIRONMENT "DETUNE_BIN=$<TARGET_FILE:detune>;DETUNE_BUILD=${CMAKE_BINARY_DIR};DETUNE_TEST_OUT=${CMAKE_BINARY_DIR}/test-out/tools/${name}"
+    SKIP_RETURN_CODE 77
+    TIMEOUT 300)
+endforeach()

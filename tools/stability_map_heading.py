@@ -1,0 +1,176 @@
+"""Figures 5.5-5.7: maximum steady roll over surge speed u x heading psi, 6-DOF vs 1-DOF (5.1).
+
+    tools/stability_map_heading.py [--speeds 0:8:3] [--headings 0:90:4] [--out out/maps/fig5.5]
+        [--base sil/scenarios/ch4-constant-speed.toml] [--duration 1000] [--jobs 2] [--scheduler tcp://H:P]
+
+psi is the heading relative to the waves (0 = head seas, 90 deg = beam seas; the base
+scenario's waves travel towards 180 deg, so ship.heading_deg = psi). Every cell (u, psi)
+runs the 6-DOF panel ship at constant speed and heading (the base scenario's (3.15)
+hold, `bridge.detuning = none`, Figure 5.5). Then Section 5.1, through tools/identify.py:
+kappa1, kappa4 from a calm-water free decay of the 6-DOF ship (5.2)-(5.3) (one extra run,
+20 deg initial roll), kappa2, kappa3, kappa5, kappa6 per cell (5.4)-(5.5) from its 6-DOF
+log, and the heading functions (5.6)-(5.9) fitted over the cells (needs >= 12 cells).
+The reduced plant then runs (5.1) at the same (u, psi)
+- with the cell's own coefficients (Figure 5.6): the timevarying law with plant.k44 =
+  kappa1, plant.k_phi_t = kappa2, plant.alpha_phi = kappa3, plant.k_phi3 = kappa4 and the
+  direct moment plant.direct_roll_moment = kappa5, plant.direct_roll_phase = kappa6 (the
+  same equation as (5.1) for psi >= 0);
+- with the fitted functions (Figure 5.7): `plant.roll_law = "heading"`,
+  `plant.heading_file` = OUT/heading_roll.toml (written by identify.heading_toml),
+  when this detune has that law.
+The 6-DOF ship of this project starts at most at ~8.4 m/s, so the default full grid is
+u = 0-8 m/s (the thesis' 0-10 m/s).
+
+Outputs (OUT/): map.csv (model, u, psi, omega_e, maximum steady roll, maximum roll,
+status, error, coefficients), map.json, kappa.json (identify's per-cell values and fitted
+functions), heading_roll.toml, fig5_5-5_7.png, sweeps/<model>/ (resumable).
+Maximum steady roll: tools/roll_map.py.
+"""
+from __future__ import annotations
+
+import argparse
+import math
+import os
+import sys
+import time
+
+HERE = os.path.dirname(os.path.abspath(__file__))
+sys.path.insert(0, HERE)
+import roll_map  # noqa: E402
+import roll_model  # noqa: E402
+
+DEFAULT_BASE = os.path.join(os.path.dirname(HERE), "sil", "scenarios", "ch4-constant-speed.toml")
+TITLES = {"6dof": "Figure 5.5: 6-DOF model", "percell": "Figure 5.6: 1-DOF model (5.1), per-cell κ",
+          "functions": "Figure 5.7: 1-DOF model (5.1), functions (5.6)–(5.9)"}
+DECAY_ROLL_DEG = 20.0  # initial roll of the calm-water decay: phi^3 must matter for kappa4
+
+
+def main(argv=None) -> int:
+    ap = argparse.ArgumentParser(description=__doc__.split("\n\n")[0],
+                                 formatter_class=argparse.RawDescriptionHelpFormatter, epilog=__doc__)
+    ap.add_argument("--base", default=DEFAULT_BASE, help="base scenario (default ch4-constant-speed.toml)")
+    ap.add_argument("--speeds", default="0:8:3", help="surge speeds A:B:N or list [m/s] (default coarse 0:8:3)")
+    ap.add_argument("--headings", default="0:90:4", help="headings psi A:B:N or list [deg] (default coarse 0:90:4)")
+    ap.add_argument("--ident-start", type=float, default=0.0, help="start of the (5.5) fit window [s]")
+    ap.add_argument("--keep-logs", action="store_true", help="keep the 6-DOF logs after the identification")
+    ap.add_argument("--out", default="out/maps/fig5.5", help="output folder")
+    roll_map.add_common_args(ap)
+    a = ap.parse_args(argv)
+    t_wall = time.monotonic()
+    import identify  # tools/identify.py (the identification helper's)
+
+    speeds, headings = roll_map.linspec(a.speeds), roll_map.linspec(a.headings)
+    os.makedirs(a.out, exist_ok=True)
+    try:
+        eff = roll_model.effective_scenario(a.detune, a.base)
+    except RuntimeError as e:
+        print(f"stability_map_heading: {e}", file=sys.stderr)
+        return 2
+    keys = roll_model.schema_keys(a.detune)
+    has_heading_law = "plant.heading_file" in keys
+    zeta0 = float(roll_model.get(eff, "waves.amplitude"))
+    reference = roll_model.TABLE_6_1["reference_wave_amplitude"]  # plant.k_phi_t, direct moment at 2.5 m
+    m44 = float(roll_model.get(eff, "plant.m44"))
+    d44 = float(roll_model.get(eff, "plant.d44", roll_model.TABLE_6_1["d44"]))
+    common = {"run.duration": a.duration, "bridge.detuning": "none"}
+    cells = [{"ship.speed": u, "ship.heading_deg": psi} for u in speeds for psi in headings]
+    timing = {}
+
+    t0 = time.monotonic()
+    opts = argparse.Namespace(**vars(a))
+    opts.keep_logs = True
+    rec6 = roll_map.run_model("6dof", a.base, cells, {**common, "plant.model": "6dof"}, a.out, opts)
+    decay = roll_map.run_model("decay", a.base, [{"waves.amplitude": 0.0, "ship.initial_roll_deg": DECAY_ROLL_DEG}],
+                               {"run.duration": min(a.duration, 400.0), "bridge.detuning": "none",
+                                "plant.model": "6dof"}, a.out, opts)[0]
+    timing["6dof_s"] = time.monotonic() - t0
+
+    records = {"6dof": rec6}
+    kappa, ident_error = None, None
+    t0 = time.monotonic()
+    logs = [r["log"] for r in rec6 if r["status"] == "ok" and r.get("log") and os.path.exists(r["log"])]
+    if decay["status"] != "ok":
+        ident_error = f"calm-water decay run failed: {decay.get('error')}"
+    else:
+        try:
+            kappa = identify.kappa_procedure(decay["log"], logs, t_start=a.ident_start, build_dir=a.build)
+        except Exception as e:  # reported; the 6-DOF map is still written
+            ident_error = f"identify.kappa_procedure: {type(e).__name__}: {e}"
+    timing["identification_s"] = time.monotonic() - t0
+    if kappa:
+        roll_map.write_json(os.path.join(a.out, "kappa.json"), kappa)
+        with open(os.path.join(a.out, "heading_roll.toml"), "w") as f:
+            f.write(identify.heading_toml(kappa, m44, d44))
+        by_log = {os.path.abspath(c["log"]): c for c in kappa["cells"]}
+        k1, k4 = kappa["hydrostatic"]["kappa1"], kappa["hydrostatic"]["kappa4"]
+        scale = reference / zeta0 if zeta0 > 0 else 0.0
+        pc_cells, pc_index, skipped = [], [], {}
+        for i, (c, r) in enumerate(zip(cells, rec6)):
+            kc = by_log.get(os.path.abspath(r["log"])) if r.get("log") else None
+            if kc is None:
+                skipped[i] = f"no 6-DOF identification for this cell ({r.get('error', 'run failed')})"
+                continue
+            pc_cells.append({**c, "plant.k44": k1, "plant.k_phi3": k4, "plant.k_phi_t": kc["kappa2"] * scale,
+                             "plant.alpha_phi": kc["kappa3"], "plant.direct_roll_moment": kc["kappa5"] * scale,
+                             "plant.direct_roll_phase": kc["kappa6"]})
+            pc_index.append(i)
+        t0 = time.monotonic()
+        red = {**common, "plant.model": "reduced", "bridge.command": "actuators"}
+        recs = roll_map.run_model("percell", a.base, pc_cells, {**red, "plant.roll_law": "timevarying"}, a.out, a)
+        by_i = dict(zip(pc_index, recs))
+        records["percell"] = [by_i.get(i) or {"status": "failed", "error": skipped[i], "params": {}}
+                              for i in range(len(cells))]
+        timing["percell_s"] = time.monotonic() - t0
+        if has_heading_law:
+            t0 = time.monotonic()
+            records["functions"] = roll_map.run_model(
+                "functions", a.base, cells, {**red, "plant.roll_law": "heading",
+                                             "plant.heading_file": os.path.abspath(os.path.join(a.out, "heading_roll.toml"))},
+                a.out, a)
+            timing["functions_s"] = time.monotonic() - t0
+        else:
+            print("stability_map_heading: this detune has no heading roll law (plant.heading_file): "
+                  "Figure 5.7 left out", file=sys.stderr)
+    if not a.keep_logs:
+        for r in rec6 + [decay]:
+            if r.get("log") and os.path.exists(r["log"]):
+                os.remove(r["log"])
+
+    rows = []
+    for m, recs in records.items():
+        for c, rec in zip(cells, recs):
+            steady, peak = roll_map.steady_roll(rec)
+            u, psi = c["ship.speed"], c["ship.heading_deg"]
+            row = {"model": m, "speed_mps": u, "heading_deg": psi, "omega_e": roll_model.encounter_frequency(eff, u, psi),
+                   "steady_roll_deg": steady, "max_roll_deg": peak, "status": rec["status"],
+                   "error": (rec.get("error") or "").splitlines()[-1] if rec["status"] != "ok" else ""}
+            for k in ("plant.k44", "plant.k_phi_t", "plant.alpha_phi", "plant.k_phi3", "plant.direct_roll_moment",
+                      "plant.direct_roll_phase"):
+                row[k] = (rec.get("params") or {}).get(k)
+            rows.append(row)
+    roll_map.write_rows(os.path.join(a.out, "map.csv"), rows)
+    panels = []
+    for m in records:
+        x, y, v = roll_map.grid_of([r for r in rows if r["model"] == m], "heading_deg", "speed_mps", "steady_roll_deg")
+        panels.append({"title": TITLES[m], "x": x, "y": y, "v": v})
+    roll_map.plot_maps(os.path.join(a.out, "fig5_5-5_7.png"), panels, "ψ (°)", "u (m/s)",
+                       f"Maximum steady roll angle (last 100 s of {a.duration:g} s), ζ0 = {zeta0:g} m, "
+                       f"λ = {roll_model.get(eff, 'waves.length'):g} m; ψ = 0 head seas, 90° beam seas")
+    timing["total_s"] = time.monotonic() - t_wall
+    roll_map.write_json(os.path.join(a.out, "map.json"), {
+        "figures": "Breu (2013) Figures 5.5-5.7", "base": os.path.abspath(a.base), "speeds_mps": speeds,
+        "headings_deg": headings, "zeta0_m": zeta0, "duration_s": a.duration, "identification_error": ident_error,
+        "definition": "maximum steady roll = max |roll| over the last 100 s of the run (summary final_roll_amplitude_deg)",
+        "wall_time": timing, "failed": sum(r["status"] != "ok" for r in rows),
+        "rows": [{k: roll_map.nan_to_none(v) for k, v in r.items()} for r in rows]})
+    failed = [r for r in rows if r["status"] != "ok"]
+    print(f"stability_map_heading: {len(rows) - len(failed)}/{len(rows)} runs ok in {timing['total_s']:.0f} s; {a.out}")
+    if ident_error:
+        print(f"stability_map_heading: no 1-DOF maps: {ident_error}", file=sys.stderr)
+    for r in failed:
+        print(f"  FAILED {r['model']} u={r['speed_mps']:g} psi={r['heading_deg']:g}: {r['error']}", file=sys.stderr)
+    return 1 if failed or ident_error else 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
