@@ -19,18 +19,33 @@ target_compile_options(test_zero_alloc PRIVATE ${DETUNE_CXX_WARNINGS} -fno-built
 target_link_options(test_zero_alloc PRIVATE -Wl,--wrap=malloc,--wrap=calloc,--wrap=realloc,--wrap=free)
 catch_discover_tests(test_zero_alloc)
 
-# Float build drift: the same closed loop with the double and the float
+# The closed loop of closed_loop.hpp (reduced ship + bridge, no LCM), for the
+# drift test and the bridge-cycle benchmark (tools/callgrind_driver.cpp). Its
+# scenario list includes the NMPC law once bridge.h declares it.
+set(detune_bridge_h ${detune_top}/firmware/include/detune/bridge.h)
+set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS ${detune_bridge_h})
+file(STRINGS ${detune_bridge_h} detune_mpc_law REGEX "DTN_DETUNING_MPC *=")
+add_library(detune_closed_loop INTERFACE)
+target_include_directories(detune_closed_loop INTERFACE ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(detune_closed_loop INTERFACE detune_plant)
+if(detune_mpc_law)
+  target_compile_definitions(detune_closed_loop INTERFACE DETUNE_HAVE_MPC_LAW)
+else()
+  message(STATUS "bridge.h has no DTN_DETUNING_MPC: the closed-loop tests and benchmarks leave the mpc law out")
+endif()
+
+# Float build drift: the same closed loops with the double and the float
 # firmware in two executables (the two builds share symbol names), compared.
 foreach(prec double float)
   add_executable(drift_driver_${prec} drift_driver.cpp)
   target_compile_options(drift_driver_${prec} PRIVATE ${DETUNE_CXX_WARNINGS})
-  target_link_libraries(drift_driver_${prec} PRIVATE detune_plant)
+  target_link_libraries(drift_driver_${prec} PRIVATE detune_closed_loop)
 endforeach()
 target_link_libraries(drift_driver_double PRIVATE detune_firmware)
 target_link_libraries(drift_driver_float PRIVATE detune_firmware_float)
 add_executable(float_drift_check float_drift_check.cpp)
 target_compile_options(float_drift_check PRIVATE ${DETUNE_CXX_WARNINGS})
-add_test(NAME "embedded: float firmware drift from double, Chapter 6 scenarios 1-3"
+add_test(NAME "embedded: float firmware drift from double, Chapter 6 and 7 scenarios"
          COMMAND float_drift_check $<TARGET_FILE:drift_driver_double> $<TARGET_FILE:drift_driver_float>
                  ${CMAKE_CURRENT_BINARY_DIR})
 

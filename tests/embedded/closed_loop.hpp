@@ -1,24 +1,29 @@
-// A closed loop without LCM, for the embedded-grade tests: the reduced ship
-// (plant::ReducedShip stepped by plant::Rk4) with its plant::SensorSuite,
-// and the bridge firmware (dtn_bridge_init / dtn_bridge_step), in the same
-// lockstep as the SIL (sil/nodes/plant_node.cpp, bridge_node.cpp):
+// A closed loop without LCM, for the embedded-grade tests and the bridge-cycle
+// benchmark: the reduced ship (plant::ReducedShip stepped by plant::Rk4) with
+// its plant::SensorSuite, and the bridge firmware (dtn_bridge_init /
+// dtn_bridge_step), in the same lockstep as the SIL
+// (sil/nodes/plant_node.cpp, bridge_node.cpp):
 //   per plant step k (t_k = k dt): the sensors due at k are sampled into the
 //   bridge inputs (valid, fresh, utime = t_k); on bridge cycles (every
 //   `decimation` steps, and the last step) dtn_bridge_step runs and its
 //   command is applied over [t_k, t_k+1); fresh flags are then cleared.
 // The scenario mapping mirrors sil/nodes/bridge_params.cpp and
-// plant_simulation.cpp for the keys the Chapter 6 scenarios set; every other
-// key keeps its default (the SensorSuiteConfig defaults equal the scenario
-// defaults). Compiled against whichever firmware build the executable links
-// (double, or float with DTN_REAL_IS_FLOAT): dtn_real_t follows it.
+// plant_simulation.cpp for the keys the Chapter 6 and 7 scenario files
+// (sil/scenarios/ch6-s*.toml, ch7-*.toml) set; every other key keeps its
+// default (the SensorSuiteConfig defaults equal the scenario defaults).
+// Compiled against whichever firmware build the executable links (double, or
+// float with DTN_REAL_IS_FLOAT): dtn_real_t follows it.
 #pragma once
 
 #include <cmath>
 #include <cstdint>
+#include <cstring>
 #include <initializer_list>
+#include <iterator>
 #include <stdexcept>
 #include <string>
 #include <type_traits>
+#include <vector>
 
 #include "detune/bridge.h"
 #include "detune/plant/reduced_ship.hpp"
@@ -27,27 +32,76 @@
 
 namespace detune::embedded_test {
 
-// What a Chapter 6 scenario file (sil/scenarios/ch6-s*.toml) sets.
-struct Ch6Scenario {
-    const char* name;
-    double speed;             // ship.speed, m/s (u_0)
-    double initial_roll_deg;  // ship.initial_roll_deg
-    double activate_time;     // bridge.activate_time, s (t1)
-    double ramp_rate;         // bridge.ramp.rate, rad/s^2 (epsilon)
-    double ramp_duration;     // bridge.ramp.duration, s (t2 - t1)
-    double max_acceleration;  // bridge.max_acceleration, m/s^2
-    double duration = 1000.0; // run.duration, s
-};
-
-// Tables 6.2-6.4, with the initial rolls the scenario files chose.
-inline const Ch6Scenario kCh6[3] = {
-    {"ch6-s1", 7.44, 0.5, 300.0, -1.7889e-4, 288.0, 0.02},
-    {"ch6-s2", 7.44, 0.86, 93.0, -1.7889e-4, 288.0, 0.02},
-    {"ch6-s3", 6.67, 0.83, 55.0, -3.5778e-4, 144.0, 0.03},
-};
-
 constexpr double kPi = 3.14159265358979323846;
 constexpr double kDeg = kPi / 180.0;
+
+// What a scenario file sets (the keys of sil/scenarios/ch6-s*.toml and ch7-*.toml).
+struct Scenario {
+    const char* name;
+    dtn_detuning_kind_t law;          // bridge.detuning
+    double speed;                     // ship.speed, m/s (u_0)
+    double initial_roll_deg;          // ship.initial_roll_deg
+    double wave_length;               // waves.length, m (amplitude 2.5 m, head seas: all of them)
+    plant::RollLaw roll_law;          // plant.roll_law
+    double omega_phi;                 // bridge.omega_phi, rad/s
+    bool activate_on_roll;            // bridge.activation = "roll" (else "time")
+    double activate_roll_deg;         // bridge.activate_roll_deg
+    double activate_time;             // bridge.activate_time, s (t1)
+    double ramp_rate;                 // bridge.ramp.rate, rad/s^2 (epsilon)
+    double ramp_duration;             // bridge.ramp.duration, s (t2 - t1)
+    double max_acceleration;          // bridge.max_acceleration, m/s^2
+    double duration;                  // run.duration, s
+};
+
+// Chapter 6 (Tables 6.1-6.4, with the initial rolls the scenario files chose): the ramp law,
+// activated at t1, on the time-varying roll law of Table 6.1 (lambda 281 m).
+inline Scenario ch6(const char* name, double speed, double roll_deg, double t1, double eps, double t21,
+                    double max_acc) {
+    return {name, DTN_DETUNING_RAMP, speed, roll_deg, 281.0, plant::RollLaw::timevarying, 0.32797, false, 3.0,
+            t1, eps, t21, max_acc, 1000.0};
+}
+inline const Scenario kCh6[3] = {
+    ch6("ch6-s1", 7.44, 0.5, 300.0, -1.7889e-4, 288.0, 0.02),
+    ch6("ch6-s2", 7.44, 0.86, 93.0, -1.7889e-4, 288.0, 0.02),
+    ch6("ch6-s3", 6.67, 0.83, 55.0, -3.5778e-4, 144.0, 0.03),
+};
+
+// Chapter 7 (sil/scenarios/ch7-es.toml, ch7-es-lcm-l1.toml): the Table 7.1 ship on the gm roll
+// law, lambda 325.3 m, omega_phi 0.3012 rad/s, the law switched on when the roll amplitude
+// first exceeds 3 deg, 1200 s.
+inline Scenario ch7(const char* name, dtn_detuning_kind_t law, double speed) {
+    return {name, law, speed, 0.5, 325.3, plant::RollLaw::gm, 0.3012, true, 3.0, 0.0, 0.0, 0.0, 0.02, 1200.0};
+}
+inline const Scenario kCh7[2] = {
+    ch7("ch7-es", DTN_DETUNING_ES, 7.5),
+    ch7("ch7-es-lcm", DTN_DETUNING_ES_LCM, 7.0),
+};
+
+// The laws by the names the scenario files use (bridge.detuning).
+inline const char* law_name(dtn_detuning_kind_t law) {
+    switch (law) {
+        case DTN_DETUNING_NONE: return "none";
+        case DTN_DETUNING_RAMP: return "ramp";
+        case DTN_DETUNING_ES: return "es";
+        case DTN_DETUNING_ES_LCM: return "es_lcm";
+#ifdef DETUNE_HAVE_MPC_LAW
+        case DTN_DETUNING_MPC: return "mpc";
+#endif
+        default: return "?";
+    }
+}
+
+// Every closed-loop scenario of the embedded tests: Chapter 6 (the ramp), then Chapter 7 (the
+// seekers, and the NMPC where the bridge has it: DETUNE_HAVE_MPC_LAW, set by
+// tests/embedded/CMakeLists.txt when bridge.h declares DTN_DETUNING_MPC).
+inline std::vector<Scenario> all_scenarios() {
+    std::vector<Scenario> v(std::begin(kCh6), std::end(kCh6));
+    v.insert(v.end(), std::begin(kCh7), std::end(kCh7));
+#ifdef DETUNE_HAVE_MPC_LAW
+    v.push_back(ch7("ch7-mpc", DTN_DETUNING_MPC, 7.5));
+#endif
+    return v;
+}
 
 // One bridge cycle as the test sees it.
 struct Cycle {
@@ -62,29 +116,52 @@ class ClosedLoop {
 public:
     static constexpr double kPlantDt = 0.05;  // plant.dt default
     static constexpr double kBridgeHz = 10.0; // bridge.rate_hz default
-    static constexpr double kWaveAmplitude = 2.5, kWaveLength = 281.0;  // Table 6.1
+    static constexpr double kWaveAmplitude = 2.5;                        // Tables 6.1, 7.1
     static constexpr double kWaveDirection = kPi;                        // head seas
+    static constexpr double kHeadingBandDeg = 25.0;                      // bridge.allocation.heading_band_deg
     static constexpr std::uint64_t kSeed = 1;                            // run.seed default
 
-    explicit ClosedLoop(const Ch6Scenario& sc)
+    // seed: of the sensor noise (run.seed); another seed is another noise realisation.
+    explicit ClosedLoop(const Scenario& sc, std::uint64_t seed = kSeed)
         : sc_(sc),
-          ship_(plant::ReducedShipParams{}, plant::RegularWave::make(kWaveAmplitude, kWaveLength, kWaveDirection)),
+          ship_(ship_params(sc), plant::RegularWave::make(kWaveAmplitude, sc.wave_length, kWaveDirection)),
           x_(ship_.initial_state(sc.speed, 0.0, sc.initial_roll_deg * kDeg)),
-          sensors_(plant::SensorSuiteConfig{}, kPlantDt, kSeed) {
+          sensors_(plant::SensorSuiteConfig{}, kPlantDt, seed) {
         applied_.shaft_speed_setpoint = x_[plant::ReducedShip::ShaftSpeed];
         applied_.rudder_angle_setpoint = 0.0;
+        // As sil/nodes/bridge_params.cpp maps the scenario.
         dtn_bridge_default_params(&params_);
         dtn_bridge_set_dt(&params_, static_cast<dtn_real_t>(1.0 / kBridgeHz));
-        params_.detuning = DTN_DETUNING_RAMP;
-        params_.nominal_speed = static_cast<dtn_real_t>(sc.speed);
-        params_.nominal_heading = static_cast<dtn_real_t>(0.0);
-        params_.omega_0 = static_cast<dtn_real_t>(std::sqrt(static_cast<double>(params_.gravity) * 2.0 * kPi / kWaveLength));
-        params_.wave_direction = static_cast<dtn_real_t>(kWaveDirection);
-        params_.supervisor.kind = DTN_ACTIVATION_TIME;
-        params_.supervisor.activate_time = static_cast<dtn_real_t>(sc.activate_time);
-        params_.ramp.eps = static_cast<dtn_real_t>(sc.ramp_rate);
-        params_.ramp.duration = static_cast<dtn_real_t>(sc.ramp_duration);
-        params_.speed.u_dot_max = static_cast<dtn_real_t>(sc.max_acceleration);
+        params_.detuning = sc.law;
+        params_.omega_phi = r(sc.omega_phi);
+        params_.nominal_speed = r(sc.speed);
+        params_.nominal_heading = r(0.0);
+        params_.omega_0 = r(std::sqrt(static_cast<double>(params_.gravity) * 2.0 * kPi / sc.wave_length));
+        params_.wave_direction = r(kWaveDirection);
+        params_.supervisor.kind = sc.activate_on_roll ? DTN_ACTIVATION_ROLL : DTN_ACTIVATION_TIME;
+        params_.supervisor.activate_roll = r(sc.activate_roll_deg * kDeg);
+        params_.supervisor.activate_time = r(sc.activate_time);
+        params_.ramp.eps = r(sc.ramp_rate);
+        params_.ramp.duration = r(sc.ramp_duration);
+        params_.speed.u_dot_max = r(sc.max_acceleration);
+        const auto bound_by_allocation = [&](dtn_es_params_t& es) {
+            params_.allocation.psi_dev_max = r(kHeadingBandDeg * kDeg);
+            const dtn_sea_t sea{params_.omega_0, params_.gravity, params_.wave_direction};
+            dtn_real_t lo = 0, hi = 0;
+            if (dtn_allocation_reachable(&params_.allocation, &sea, params_.nominal_heading, &lo, &hi) == DTN_OK) {
+                es.theta_min = lo;
+                es.theta_max = hi;
+            }
+        };
+        if (sc.law == DTN_DETUNING_ES_LCM) bound_by_allocation(params_.lces.es);
+        if (sc.law == DTN_DETUNING_ES) {
+            params_.speed.k_up = r(0.05);
+            params_.es.cost.omega_phi = params_.omega_phi;
+            bound_by_allocation(params_.es);
+        }
+#ifdef DETUNE_HAVE_MPC_LAW
+        if (sc.law == DTN_DETUNING_MPC) params_.mpc.cost.omega_phi = params_.omega_phi;
+#endif
         inputs_ = dtn_bridge_inputs_t{};
         const dtn_status_t st = dtn_bridge_init(&state_, &params_);
         if (st != DTN_OK)
@@ -174,7 +251,13 @@ private:
         });
     }
 
-    Ch6Scenario sc_;
+    static plant::ReducedShipParams ship_params(const Scenario& sc) {
+        plant::ReducedShipParams p;
+        p.roll_law = sc.roll_law;
+        return p;
+    }
+
+    Scenario sc_;
     plant::ReducedShip ship_;
     plant::Rk4<plant::ReducedShip> rk4_;
     plant::ReducedShip::State x_;
