@@ -44,3 +44,19 @@ clean:
 .PHONY: firmware-arm
 firmware-arm: setup
 	bash firmware/arm/build.sh $(BUILD)/firmware-arm
+
+# Full-resolution stability maps (Figures 4.2, 5.5-5.7) and Theorem 6.1 into out/maps/ (README:
+# "Sweeps and stability maps", with the run time). Re-running resumes: finished runs are kept.
+MAPS_OUT ?= out/maps
+MAPS_JOBS ?= 2
+.PHONY: maps
+maps: build
+	$(VENV)/bin/python tools/stability_map_amplitude.py --detune $(BUILD)/bin/detune --build $(BUILD) --jobs $(MAPS_JOBS) \
+	    --speeds 0.5:8:16 --amplitudes 0:6:13 --out $(MAPS_OUT)/fig4.2
+	$(VENV)/bin/python tools/stability_map_heading.py --detune $(BUILD)/bin/detune --build $(BUILD) --jobs $(MAPS_JOBS) \
+	    --speeds 0:8:9 --headings 0:90:10 --out $(MAPS_OUT)/fig5.5
+	$(VENV)/bin/python tools/stability_map_amplitude.py --detune $(BUILD)/bin/detune --jobs $(MAPS_JOBS) \
+	    --base sil/scenarios/ch6-s1.toml --models timevarying,mathieu --plant-coefficients \
+	    --speeds 0.5:9:18 --amplitudes 0:6:13 --out $(MAPS_OUT)/fig4.2-table6.1
+	$(VENV)/bin/python tools/mathieu_regions.py --detune $(BUILD)/bin/detune --jobs $(MAPS_JOBS) \
+	    --map $(MAPS_OUT)/fig4.2-table6.1/map.csv --out $(MAPS_OUT)/theorem61

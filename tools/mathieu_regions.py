@@ -27,7 +27,9 @@ For the reduced plant's 1-DOF model (4.10)/(6.6) with the scenario's coefficient
 4. writes theorem61.json (boundaries, parameters), theorem61_amplitude.csv (the
    (6.25) branches and the simulated steady amplitudes per ratio), regions_zeta0.csv
    (boundary curves over zeta0), and the figures theorem61_amplitude.png and, with
-   --map (the timevarying map CSV of tools/stability_map_amplitude.py), theorem61_map.png.
+   --map, theorem61_map.png: the boundary curves over zeta0 on the 1-DOF map of
+   tools/stability_map_amplitude.py (run it on the same scenario with
+   --plant-coefficients so that the map and the theorem share the coefficients).
 
 Steady amplitude of a run = max |phi| over its last 100 s (summary.json's
 final_roll_amplitude_deg), after run.duration (default here 1500 s) so that the
@@ -192,9 +194,12 @@ def plot_amplitude(path: str, p: dict, bounds, ratios_fine, branches, sim_rows):
 
 
 def read_map_csv(path: str):
-    """(ratios, zeta0s, max steady roll [deg] grid [zeta, ratio]) from a map CSV."""
+    """(ratios, zeta0s, max steady roll [deg] grid [zeta, ratio]) from a map CSV (the timevarying
+    rows of stability_map_amplitude.py's map.csv, run with the same coefficients as here)."""
     with open(path) as f:
         rows = list(csv.DictReader(f))
+    if rows and "model" in rows[0]:  # a stability_map_amplitude.py map.csv: its (4.10) panel
+        rows = [r for r in rows if r["model"] == "timevarying"]
     if not rows or "ratio" not in rows[0] or "zeta0_m" not in rows[0]:
         raise ValueError(f"{path}: expected a map CSV with columns ratio, zeta0_m, steady_roll_deg")
     rs = sorted({float(r["ratio"]) for r in rows})
@@ -241,7 +246,8 @@ def main(argv=None) -> int:
     ap.add_argument("--ratios", default="1.6:2.3:29", help="simulated omega_e/omega_phi A:B:N (default 1.6:2.3:29)")
     ap.add_argument("--amplitudes", default="0:6:25", help="zeta0 A:B:N for the boundary curves (default 0:6:25)")
     ap.add_argument("--duration", type=float, default=1500.0, help="run.duration of each simulation [s]")
-    ap.add_argument("--map", help="map CSV (ratio, zeta0_m, steady_roll_deg) to overlay the boundaries on")
+    ap.add_argument("--map", help="map.csv of tools/stability_map_amplitude.py run with the same scenario and "
+                                  "--plant-coefficients, to overlay the boundaries on its timevarying panel")
     ap.add_argument("--out", default="out/theorem61", help="output folder")
     ap.add_argument("--detune", default=roll_model.default_detune(), help="detune binary (default build/bin/detune)")
     ap.add_argument("--jobs", type=int, default=2)

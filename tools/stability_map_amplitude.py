@@ -78,9 +78,29 @@ def load_identified(path: str) -> dict:
     return {"timevarying": d["timevarying"], "mathieu": d["mathieu"], "zeta0": float(zeta), "path": os.path.abspath(path)}
 
 
-def identify_cells(records: list[dict], out_dir: str, build: str | None, keep_logs: bool, t_start: float) -> dict:
-    """Per-cell identification (Section 4.1.2) of the 6-DOF logs; cached in OUT/identified_cells.jsonl."""
+def _identify_one(log: str | None, t_start: float, build: str | None) -> dict:
+    """Section 4.1.2 fit of one cell's 6-DOF log (runs in a worker process)."""
     import identify  # tools/identify.py
+
+    entry = {}
+    if not log or not os.path.exists(log):
+        entry["error"] = f"the cell's 6-DOF log {log} is gone; re-run with --fresh to identify it"
+        return entry
+    try:
+        res = identify.identify(log, t_start=t_start, build_dir=build)
+        entry.update({m: {k: res[m][k] for k in COEFF_KEYS + ("residual_rel",)} for m in ("timevarying", "mathieu")})
+        entry["max_abs_roll_deg"] = res["run"]["max_abs_roll_deg"]
+        entry["mean_omega_e"] = res["run"]["mean_omega_e"]
+    except Exception as e:  # a cell whose fit fails is reported, the others go on
+        entry["error"] = f"identify: {type(e).__name__}: {e}"
+    return entry
+
+
+def identify_cells(records: list[dict], out_dir: str, build: str | None, keep_logs: bool, t_start: float,
+                   jobs: int = 2) -> dict:
+    """Per-cell identification (Section 4.1.2) of the 6-DOF logs on `jobs` processes; cached in
+    OUT/identified_cells.jsonl (a re-run does not fit a cell twice)."""
+    import concurrent.futures
 
     cache_path = os.path.join(out_dir, IDENT_CACHE)
     cache = {}
@@ -90,28 +110,20 @@ def identify_cells(records: list[dict], out_dir: str, build: str | None, keep_lo
                 if line.strip():
                     r = json.loads(line)
                     cache[r["key"]] = r
-    for n, rec in enumerate(records, 1):
-        if rec["status"] != "ok" or rec["key"] in cache:
-            continue
-        log = rec.get("log")
-        entry = {"key": rec["key"]}
-        if not log or not os.path.exists(log):
-            entry["error"] = f"the cell's 6-DOF log {log} is gone; re-run with --fresh to identify it"
-        else:
-            try:
-                res = identify.identify(log, t_start=t_start, build_dir=build)
-                entry.update({m: {k: res[m][k] for k in COEFF_KEYS + ("residual_rel",)} for m in ("timevarying", "mathieu")})
-                entry["max_abs_roll_deg"] = res["run"]["max_abs_roll_deg"]
-                entry["mean_omega_e"] = res["run"]["mean_omega_e"]
-            except Exception as e:  # a cell whose fit fails is reported, the others go on
-                entry["error"] = f"identify: {type(e).__name__}: {e}"
-        with open(cache_path, "a") as f:
-            f.write(json.dumps(entry) + "\n")
-        cache[rec["key"]] = entry
-        print(f"identify: {n}/{len(records)} {'FAILED ' + entry['error'] if 'error' in entry else 'ok'}",
-              file=sys.stderr)
-        if not keep_logs and log and os.path.exists(log):
-            os.remove(log)  # ~16 MB per 1000-s 6-DOF run
+    todo = [rec for rec in records if rec["status"] == "ok" and rec["key"] not in cache]
+    with concurrent.futures.ProcessPoolExecutor(max_workers=max(1, jobs)) as pool:
+        futures = {pool.submit(_identify_one, rec.get("log"), t_start, build): rec for rec in todo}
+        for n, fut in enumerate(concurrent.futures.as_completed(futures), 1):
+            rec = futures[fut]
+            entry = {"key": rec["key"], **fut.result()}
+            with open(cache_path, "a") as f:
+                f.write(json.dumps(entry) + "\n")
+            cache[rec["key"]] = entry
+            print(f"identify: {n}/{len(todo)} {'FAILED ' + entry['error'] if 'error' in entry else 'ok'}",
+                  file=sys.stderr)
+            log = rec.get("log")
+            if not keep_logs and log and os.path.exists(log):
+                os.remove(log)  # ~16 MB per 1000-s 6-DOF run
     return cache
 
 
@@ -174,7 +186,7 @@ def main(argv=None) -> int:
     ident = {}
     if mode == "per-cell" and reduced_models:
         t0 = time.monotonic()
-        ident = identify_cells(records["6dof"], a.out, a.build, a.keep_logs, a.ident_start)
+        ident = identify_cells(records["6dof"], a.out, a.build, a.keep_logs, a.ident_start, a.jobs)
         timing["identification_s"] = time.monotonic() - t0
 
     rows = []
