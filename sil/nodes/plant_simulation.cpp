@@ -6,7 +6,11 @@
 #include "detune/plant/panel_ship.hpp"
 #include "detune/plant/wave_field.hpp"
 
+#include <toml++/toml.h>
+
 #include <cmath>
+#include <filesystem>
+#include <sstream>
 #include <stdexcept>
 
 namespace detune::sil {
@@ -15,7 +19,75 @@ namespace {
 plant::RollLaw roll_law_of(const std::string& name) {
     if (name == "gm") return plant::RollLaw::gm;
     if (name == "mathieu") return plant::RollLaw::mathieu;
+    if (name == "heading") return plant::RollLaw::heading;
     return plant::RollLaw::timevarying;
+}
+
+// The (5.6)-(5.9) parameter file of tools/identify.py --kappa: a [heading_roll] table with
+// kappa1, kappa4 (numbers), kappa2, kappa3, kappa5, kappa6 ([a1, b1, c1, a2, ...] arrays of
+// a sin(b psi + c), psi in rad), reference_wave_amplitude, psi_min, psi_max.
+// A relative path is looked up from the working directory upwards (as the default hull is),
+// so "data/heading_roll/dtc281.toml" works from the repository and from a build folder in it.
+plant::HeadingRollParams load_heading_roll(const Scenario& s, const std::string& name) {
+    const std::string where = s.source() + ": plant.heading_file = \"" + name + "\"";
+    namespace fs = std::filesystem;
+    std::string path;
+    std::error_code ec;
+    if (fs::path(name).is_absolute()) {
+        if (fs::exists(name, ec)) path = name;
+    } else {
+        for (fs::path d = fs::current_path(ec); !ec && !d.empty(); d = d.parent_path()) {
+            if (fs::exists(d / name, ec)) {
+                path = (d / name).string();
+                break;
+            }
+            if (d == d.parent_path()) break;
+        }
+    }
+    if (path.empty()) throw ScenarioError(where + ": no such file (relative paths: the working directory or a parent)");
+    toml::table file;
+    try {
+        file = toml::parse_file(path);
+    } catch (const toml::parse_error& e) {
+        std::ostringstream m;
+        m << where << ": " << e.description() << " at line " << e.source().begin.line;
+        throw ScenarioError(m.str());
+    }
+    const toml::table* t = file["heading_roll"].as_table();
+    if (!t) throw ScenarioError(where + ": no [heading_roll] table");
+    auto number = [&](const char* key) {
+        const auto v = (*t)[key].value<double>();
+        if (!v) throw ScenarioError(where + ": [heading_roll] " + key + " is missing or not a number");
+        return *v;
+    };
+    auto sines = [&](const char* key) {
+        const toml::array* a = (*t)[key].as_array();
+        if (!a || a->size() % 3 != 0 || a->size() == 0 || a->size() > 3 * plant::SineSum::kMaxTerms)
+            throw ScenarioError(where + ": [heading_roll] " + key +
+                                " must be an array of 3, 6 or 9 numbers [a1, b1, c1, ...]");
+        plant::SineSum f;
+        f.terms = static_cast<int>(a->size() / 3);
+        for (int j = 0; j < f.terms; ++j) {
+            const auto aj = (*a)[3 * j].value<double>(), bj = (*a)[3 * j + 1].value<double>(),
+                       cj = (*a)[3 * j + 2].value<double>();
+            if (!aj || !bj || !cj) throw ScenarioError(where + ": [heading_roll] " + key + " holds a non-number");
+            f.a[j] = *aj;
+            f.b[j] = *bj;
+            f.c[j] = *cj;
+        }
+        return f;
+    };
+    plant::HeadingRollParams h;
+    h.kappa1 = number("kappa1");
+    h.kappa4 = number("kappa4");
+    h.kappa2 = sines("kappa2");
+    h.kappa3 = sines("kappa3");
+    h.kappa5 = sines("kappa5");
+    h.kappa6 = sines("kappa6");
+    h.reference_wave_amplitude = number("reference_wave_amplitude");
+    h.psi_min = number("psi_min");
+    h.psi_max = number("psi_max");
+    return h;
 }
 
 class ReducedShipSimulation final : public PlantSimulation {
@@ -78,8 +150,8 @@ private:
 class PanelShipSimulation final : public PlantSimulation {
 public:
     PanelShipSimulation(plant::Mesh hull, const plant::PanelShipParams& params, const plant::WaveField& waves,
-                        double speed, double heading, double roll)
-        : hull_(std::move(hull)), ship_(hull_, params, waves), x_(ship_.initial_state(speed, heading, roll)) {
+                        double speed, double heading, double roll, plant::CommandMode mode)
+        : hull_(std::move(hull)), ship_(hull_, params, waves), x_(ship_.initial_state(speed, heading, roll, mode)) {
         holding_.shaft_speed_setpoint = x_[plant::PanelShip::ShaftSpeed];
         holding_.rudder_angle_setpoint = 0.0;
     }
@@ -156,6 +228,12 @@ std::unique_ptr<PlantSimulation> make_plant_simulation(const Scenario& s) {
     params.m44 = s.real("plant.m44");
     params.k_wphi = s.real("plant.direct_roll_moment");
     params.alpha_wphi = s.real("plant.direct_roll_phase");
+    params.k44 = s.real("plant.k44");
+    params.k_phi_t = s.real("plant.k_phi_t");
+    params.alpha_phi = s.real("plant.alpha_phi");
+    params.k_phi3 = s.real("plant.k_phi3");
+    params.d44 = s.real("plant.d44");
+    if (!s.string("plant.heading_file").empty()) params.heading = load_heading_roll(s, s.string("plant.heading_file"));
     try {
         const auto wave = plant::RegularWave::make(s.real("waves.amplitude"), s.real("waves.length"),
                                                    s.radians("waves.direction_deg"), s.radians("waves.phase_deg"));
@@ -167,9 +245,13 @@ std::unique_ptr<PlantSimulation> make_plant_simulation(const Scenario& s) {
                                     " was not found (make setup prepares it) and plant.hull is empty");
             plant::Mesh hull = plant::load_dtc281(path);
             const plant::PanelShipParams params = plant::dtc281_params(hull);
+            // Held by surge force and yaw moment (3.15), the ship may start faster than its shaft
+            // could drive it (Chapter 5 runs to 10 m/s): initial_state then clamps the shaft.
+            const auto mode = s.string("bridge.command") == "generalised_force" ? plant::CommandMode::generalised_force
+                                                                                : plant::CommandMode::actuators;
             return std::make_unique<PanelShipSimulation>(std::move(hull), params, wave_field_of(s, wave),
                                                          s.real("ship.speed"), s.radians("ship.heading_deg"),
-                                                         s.radians("ship.initial_roll_deg"));
+                                                         s.radians("ship.initial_roll_deg"), mode);
         }
         if (s.string("bridge.command") == "generalised_force")
             throw ScenarioError(s.source() + ": bridge.command = \"generalised_force\" needs plant.model = \"6dof\" "
