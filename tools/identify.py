@@ -1,0 +1,584 @@
+#!/usr/bin/env python3
+"""Identify the 1-DOF roll models of Breu (2013) from a 6-DOF Detune run.
+
+    tools/identify.py LOG --out DIR [--t-start S] [--t-end S] [--filter-time S]
+    tools/identify.py --kappa --decay CALM_LOG --out DIR LOG_OR_DIR...
+
+Chapter 4 (default): fits s = [k44, k_phi_t, alpha_phi, k_phi3] of the spring
+torques (4.12) (time-varying model (4.10), phase = the true integral of omega_e)
+and (4.13) (Mathieu model (4.11), phase = omega_e,f t with omega_e,f the
+low-pass-filtered omega_e) to the 6-DOF pressure moment k4 by nonlinear least
+squares (4.14)/(4.15), and writes DIR/identified.json.
+
+Chapter 5 (--kappa): kappa1, kappa4 from a calm-water free-decay run
+(5.2)-(5.3); kappa2, kappa3, kappa5, kappa6 for every (u, psi) run of a sweep
+(5.4)-(5.5); then the heading functions (5.6)-(5.9), written to
+DIR/heading_roll.toml (loaded by the reduced plant, plant.roll_law =
+"heading", plant.heading_file) and DIR/kappa.json (per-run values, fits).
+
+Everything SI (rad, N m) inside; degrees only in --kappa's printed table.
+
+Choices where the thesis is ambiguous (docs/choices.md has the long form):
+- (4.12)-(4.15) write the 1-DOF model's own roll phi_c / phi_m inside k_phi,c /
+  k_phi,m. Fitted here is the equation error with the 6-DOF roll phi of the
+  log (k4 is a function of the 6-DOF state; the 1-DOF roll is not known before
+  s is), i.e. k4(t) ~ [k44 + k_phi_t cos(theta(t) + alpha_phi)] phi(t) + k_phi3 phi(t)^3.
+- Mathieu phase: omega_e,f(t) t, as (4.11) is written and as the reduced
+  plant's mathieu law integrates it, with omega_e,f the first-order low-pass
+  (time constant --filter-time, default the run's plant.mathieu_filter_time)
+  of the logged true omega_e, started at omega_e(0).
+- Confidence intervals: covariance s^2 (J^T J)^-1 of the least-squares
+  Jacobian J at the optimum, s^2 = SSR / (N - p), 95 % = +-1.96 sigma. The
+  residuals of a 20 Hz log are strongly correlated in time, so these intervals
+  are optimistic (they treat every sample as independent).
+
+API (importable, no side effects): `identify(log_path, ...) -> dict`,
+`fit_spring(...)`, `read_truth(...)`, `hydrostatic_kappa(...)`,
+`hydrodynamic_kappa(...)`, `fit_heading_function(...)`, `kappa_procedure(...)`.
+"""
+from __future__ import annotations
+
+import argparse
+import glob
+import json
+import math
+import os
+import sys
+import tomllib
+from dataclasses import dataclass
+
+import numpy as np
+
+HERE = os.path.dirname(os.path.abspath(__file__))
+
+Z95 = 1.959963984540054  # two-sided 95 % quantile of the normal distribution
+
+
+# --------------------------------------------------------------------------- log reading
+@dataclass
+class Truth:
+    """PLANT_TRUTH columns of one run plus its effective scenario (RUN_CONFIG)."""
+
+    t: np.ndarray          # [s]
+    phi: np.ndarray        # roll [rad]
+    p: np.ndarray          # roll rate [rad/s]
+    k4: np.ndarray         # restoring roll moment k4 of (3.9) [N m]
+    wave_phase: np.ndarray  # the plant's wave phase = integral of omega_e dt (+ wave phase at the origin) [rad]
+    omega_e: np.ndarray    # true encounter frequency [rad/s]
+    u: np.ndarray          # surge [m/s]
+    heading: np.ndarray    # psi [rad], continuous
+    omega_phi: float       # natural roll frequency the plant reports [rad/s]
+    config: dict           # effective scenario (parsed TOML), {} if the log has none
+
+    def cfg(self, key: str, default=None):
+        node = self.config
+        for part in key.split("."):
+            if not isinstance(node, dict) or part not in node:
+                return default
+            node = node[part]
+        return node
+
+
+def read_truth(log_path: str, build_dir: str | None = None) -> Truth:
+    """Decode only PLANT_TRUTH and RUN_CONFIG of a Detune log (faster than detune_log.read_log)."""
+    import lcm
+
+    if HERE not in sys.path:
+        sys.path.insert(0, HERE)
+    from detune_log import load_types
+
+    if not os.path.isfile(log_path):
+        raise FileNotFoundError(f"identify: log {log_path!r} does not exist")
+    types = load_types(build_dir)
+    cols = {k: [] for k in ("t", "phi", "p", "k4", "wave_phase", "omega_e", "u", "heading", "omega_phi")}
+    config_text = None
+    for event in lcm.EventLog(log_path, "r"):
+        if event.channel == "PLANT_TRUTH":
+            m = types.truth_t.decode(event.data)
+            cols["t"].append(m.utime * 1e-6)
+            cols["phi"].append(m.eta[3])
+            cols["p"].append(m.nu[3])
+            cols["k4"].append(m.k[3])
+            cols["wave_phase"].append(m.wave_phase)
+            cols["omega_e"].append(m.omega_e)
+            cols["u"].append(m.nu[0])
+            cols["heading"].append(m.eta[5])
+            cols["omega_phi"].append(m.omega_phi)
+        elif event.channel == "RUN_CONFIG" and config_text is None:
+            m = types.run_config_t.decode(event.data)
+            config_text = bytes((b & 0xFF) for b in m.text[: m.text_length]).decode()
+    if len(cols["t"]) < 10:
+        raise ValueError(f"identify: {log_path}: {len(cols['t'])} PLANT_TRUTH messages, need at least 10 "
+                         "(is it a Detune run log?)")
+    arrays = {k: np.asarray(v, dtype=float) for k, v in cols.items()}
+    config = tomllib.loads(config_text) if config_text else {}
+    return Truth(t=arrays["t"], phi=arrays["phi"], p=arrays["p"], k4=arrays["k4"],
+                 wave_phase=arrays["wave_phase"], omega_e=arrays["omega_e"], u=arrays["u"],
+                 heading=arrays["heading"], omega_phi=float(np.median(arrays["omega_phi"])), config=config)
+
+
+def lowpass(t: np.ndarray, x: np.ndarray, time_constant: float) -> np.ndarray:
+    """First-order low-pass y' = (x - y) / T, y(t0) = x(t0), exact for x held over each sample interval."""
+    if not time_constant > 0.0:
+        raise ValueError(f"identify: low-pass time constant must be > 0, got {time_constant}")
+    y = np.empty_like(x)
+    y[0] = x[0]
+    a = 1.0 - np.exp(-np.diff(t) / time_constant)
+    for i in range(1, len(x)):
+        y[i] = y[i - 1] + a[i - 1] * (x[i - 1] - y[i - 1])
+    return y
+
+
+def mathieu_phase(t: np.ndarray, omega_e: np.ndarray, filter_time: float) -> tuple[np.ndarray, np.ndarray]:
+    """Phase omega_e,f t of (4.11)/(4.13) and omega_e,f (low-pass of the true omega_e)."""
+    wf = lowpass(t, omega_e, filter_time)
+    return wf * t, wf
+
+
+# --------------------------------------------------------------------------- least squares
+def _lsq(residual, jac, x0, names, n, y_scale):
+    """scipy least_squares with the 95 % intervals from s^2 (J^T J)^-1 (J at the optimum)."""
+    from scipy.optimize import least_squares
+
+    sol = least_squares(residual, x0, jac=jac, method="lm", x_scale="jac", xtol=1e-14, ftol=1e-14, gtol=1e-14)
+    p = len(x0)
+    ssr = float(np.sum(sol.fun ** 2))
+    dof = max(n - p, 1)
+    s2 = ssr / dof
+    jtj = sol.jac.T @ sol.jac
+    try:
+        cov = s2 * np.linalg.inv(jtj)
+        sigma = np.sqrt(np.maximum(np.diag(cov), 0.0))
+    except np.linalg.LinAlgError:
+        cov = np.full((p, p), np.nan)
+        sigma = np.full(p, np.nan)
+    rms = math.sqrt(ssr / n)
+    out = {
+        "residual_rms": rms,                                  # sqrt(SSR / N), same unit as the data
+        "residual_rel": rms / y_scale if y_scale > 0 else float("nan"),  # / RMS of the data
+        "samples": int(n),
+        "nfev": int(sol.nfev),
+        "success": bool(sol.success),
+    }
+    for i, name in enumerate(names):
+        out[name] = float(sol.x[i])
+        out[name + "_ci95"] = [float(sol.x[i] - Z95 * sigma[i]), float(sol.x[i] + Z95 * sigma[i])]
+    return out, sol.x
+
+
+def _canonical_amplitude_phase(amp: float, phase: float) -> tuple[float, float]:
+    """a cos(x + b) with a >= 0 and b in (-pi, pi]."""
+    if amp < 0.0:
+        amp, phase = -amp, phase + math.pi
+    phase = math.atan2(math.sin(phase), math.cos(phase))
+    return amp, phase
+
+
+def fit_spring(phi: np.ndarray, k4: np.ndarray, theta: np.ndarray) -> dict:
+    """(4.14)/(4.15): s = [k44, k_phi_t, alpha_phi, k_phi3] minimising
+    sum |k4 - ([k44 + k_phi_t cos(theta + alpha_phi)] phi + k_phi3 phi^3)|^2.
+
+    theta is the phase of the model: the integral of omega_e (4.12) or omega_e,f t (4.13).
+    The start point is the exact minimiser of the same problem written linearly in
+    [k44, k_phi_t cos(alpha), -k_phi_t sin(alpha), k_phi3]; least_squares then refines it in
+    the thesis' parameters and gives the Jacobian for the intervals.
+    """
+    phi, k4, theta = (np.asarray(a, dtype=float) for a in (phi, k4, theta))
+    if not (len(phi) == len(k4) == len(theta)) or len(phi) < 8:
+        raise ValueError(f"fit_spring: need >= 8 equal-length samples, got {len(phi)}, {len(k4)}, {len(theta)}")
+    c, s = np.cos(theta), np.sin(theta)
+    basis = np.column_stack([phi, c * phi, -s * phi, phi ** 3])
+    lin, *_ = np.linalg.lstsq(basis, k4, rcond=None)
+    kt0, a0 = _canonical_amplitude_phase(math.hypot(lin[1], lin[2]), math.atan2(lin[2], lin[1]))
+    x0 = np.array([lin[0], kt0, a0, lin[3]])
+
+    def model(x):
+        return (x[0] + x[1] * np.cos(theta + x[2])) * phi + x[3] * phi ** 3
+
+    def residual(x):
+        return model(x) - k4
+
+    def jac(x):
+        return np.column_stack([phi, np.cos(theta + x[2]) * phi, -x[1] * np.sin(theta + x[2]) * phi, phi ** 3])
+
+    out, x = _lsq(residual, jac, x0, ["k44", "k_phi_t", "alpha_phi", "k_phi3"], len(k4),
+                  float(np.sqrt(np.mean(k4 ** 2))))
+    kt, al = _canonical_amplitude_phase(out["k_phi_t"], out["alpha_phi"])
+    if (kt, al) != (out["k_phi_t"], out["alpha_phi"]):  # the canonical form shifts the interval too
+        shift = al - out["alpha_phi"]
+        out["alpha_phi_ci95"] = [v + shift for v in out["alpha_phi_ci95"]]
+        lo, hi = out["k_phi_t_ci95"]
+        out["k_phi_t_ci95"] = sorted([abs(lo), abs(hi)]) if lo * hi > 0 else [0.0, max(abs(lo), abs(hi))]
+        out["k_phi_t"], out["alpha_phi"] = kt, al
+    return out
+
+
+def _window(truth: Truth, t_start: float, t_end: float | None) -> np.ndarray:
+    end = truth.t[-1] if t_end is None else t_end
+    mask = (truth.t >= t_start) & (truth.t <= end)
+    if np.count_nonzero(mask) < 8:
+        raise ValueError(f"identify: window [{t_start}, {end}] s holds {np.count_nonzero(mask)} samples "
+                         f"(the log spans [{truth.t[0]}, {truth.t[-1]}] s)")
+    return mask
+
+
+def identify(log_path: str, t_start: float = 0.0, t_end: float | None = None, filter_time: float | None = None,
+             build_dir: str | None = None, truth: Truth | None = None) -> dict:
+    """Chapter 4 identification of one 6-DOF log: {"timevarying": {...}, "mathieu": {...}, "run": {...}}.
+
+    Each model holds k44, k_phi_t, alpha_phi, k_phi3 [SI], their `_ci95` intervals and the fit
+    residual (residual_rms [N m], residual_rel = rms / rms(k4)). `truth` skips re-reading the log.
+    """
+    tr = truth if truth is not None else read_truth(log_path, build_dir)
+    if filter_time is None:
+        filter_time = float(tr.cfg("plant.mathieu_filter_time", 50.0))
+    m = _window(tr, t_start, t_end)
+    theta_m, wf = mathieu_phase(tr.t, tr.omega_e, filter_time)
+    tv = fit_spring(tr.phi[m], tr.k4[m], tr.wave_phase[m])         # (4.12), (4.14)
+    ma = fit_spring(tr.phi[m], tr.k4[m], theta_m[m])                # (4.13), (4.15)
+    tv["phase"] = "integral of the true omega_e (PLANT_TRUTH.wave_phase)"
+    ma["phase"] = f"omega_e,f t, first-order low-pass of omega_e, T_f = {filter_time} s"
+    ma["filter_time"] = filter_time
+    run = {
+        "log": os.path.abspath(log_path) if log_path else None,
+        "t_start": float(tr.t[m][0]),
+        "t_end": float(tr.t[m][-1]),
+        "mean_speed": float(np.mean(tr.u[m])),
+        "mean_omega_e": float(np.mean(tr.omega_e[m])),
+        "omega_phi_plant": tr.omega_phi,
+        "max_abs_roll_deg": float(np.degrees(np.max(np.abs(tr.phi[m])))),
+        "plant_model": tr.cfg("plant.model"),
+        "wave_amplitude": tr.cfg("waves.amplitude"),
+        "wave_length": tr.cfg("waves.length"),
+    }
+    return {"timevarying": tv, "mathieu": ma, "run": run}
+
+
+# --------------------------------------------------------------------------- Chapter 5
+def hydrostatic_kappa(phi: np.ndarray, k4: np.ndarray) -> dict:
+    """(5.2)-(5.3): kappa = [kappa1, kappa4] minimising sum |k4 - kappa1 phi - kappa4 phi^3|^2 (calm water)."""
+    phi, k4 = np.asarray(phi, float), np.asarray(k4, float)
+    basis = np.column_stack([phi, phi ** 3])
+    x0, *_ = np.linalg.lstsq(basis, k4, rcond=None)
+    out, _ = _lsq(lambda x: basis @ x - k4, lambda x: basis, x0, ["kappa1", "kappa4"], len(k4),
+                  float(np.sqrt(np.mean(k4 ** 2))))
+    return out
+
+
+def hydrodynamic_kappa(phi: np.ndarray, k4: np.ndarray, theta: np.ndarray, kappa1: float, kappa4: float) -> dict:
+    """(5.4)-(5.5): [kappa2, kappa3, kappa5, kappa6] minimising
+    sum |k4 - ([kappa1 + kappa2 cos(theta + kappa3)] phi + kappa4 phi^3 - kappa5 sin(theta + kappa6))|^2
+    with kappa1, kappa4 fixed. kappa2, kappa5 >= 0; the phases in (-pi, pi]."""
+    phi, k4, theta = (np.asarray(a, float) for a in (phi, k4, theta))
+    y = k4 - kappa1 * phi - kappa4 * phi ** 3
+    c, s = np.cos(theta), np.sin(theta)
+    # kappa2 cos(th + k3) phi = [k2 cos k3] c phi - [k2 sin k3] s phi
+    # -kappa5 sin(th + k6)   = -[k5 cos k6] s - [k5 sin k6] c
+    basis = np.column_stack([c * phi, -s * phi, -s, -c])
+    lin, *_ = np.linalg.lstsq(basis, y, rcond=None)
+    x0 = np.array([math.hypot(lin[0], lin[1]), math.atan2(lin[1], lin[0]),
+                   math.hypot(lin[2], lin[3]), math.atan2(lin[3], lin[2])])
+
+    def residual(x):
+        return x[0] * np.cos(theta + x[1]) * phi - x[2] * np.sin(theta + x[3]) - y
+
+    def jac(x):
+        return np.column_stack([np.cos(theta + x[1]) * phi, -x[0] * np.sin(theta + x[1]) * phi,
+                                -np.sin(theta + x[3]), -x[2] * np.cos(theta + x[3])])
+
+    out, x = _lsq(residual, jac, x0, ["kappa2", "kappa3", "kappa5", "kappa6"], len(k4),
+                  float(np.sqrt(np.mean(k4 ** 2))))
+    for a, b in (("kappa2", "kappa3"), ("kappa5", "kappa6")):
+        amp, ph = _canonical_amplitude_phase(out[a], out[b])
+        if (amp, ph) != (out[a], out[b]):
+            shift = ph - out[b]
+            out[b + "_ci95"] = [v + shift for v in out[b + "_ci95"]]
+            lo, hi = out[a + "_ci95"]
+            out[a + "_ci95"] = sorted([abs(lo), abs(hi)]) if lo * hi > 0 else [0.0, max(abs(lo), abs(hi))]
+            out[a], out[b] = amp, ph
+    return out
+
+
+def sum_of_sines(psi: np.ndarray, coeffs) -> np.ndarray:
+    """(5.6)-(5.9): sum_j a_j sin(b_j psi + c_j), coeffs = [a1, b1, c1, a2, b2, c2, ...], psi [rad]."""
+    psi = np.asarray(psi, float)
+    out = np.zeros_like(psi)
+    for j in range(0, len(coeffs), 3):
+        out = out + coeffs[j] * np.sin(coeffs[j + 1] * psi + coeffs[j + 2])
+    return out
+
+
+def fit_heading_function(psi: np.ndarray, values: np.ndarray, terms: int, max_rate: float = 6.0) -> dict:
+    """Fit (5.6)-(5.9), a sum of `terms` sinusoids a sin(b psi + c) in psi [rad], by least squares.
+
+    The problem is linear in (a cos c, a sin c) once the rates b are fixed, so the rates are
+    searched on a grid (0.25 ... max_rate rad/rad, distinct, ascending) with the amplitudes and
+    phases solved linearly; the best grid point starts scipy's least_squares over all 3 terms
+    parameters. max_rate 6 over [0, pi/2] allows 1.5 periods per term, enough for the smooth
+    curves of Figures 5.1-5.4 and not enough to thread every sweep point.
+    """
+    from itertools import combinations
+
+    from scipy.optimize import least_squares
+
+    psi, values = np.asarray(psi, float), np.asarray(values, float)
+    if len(psi) < 3 * terms:
+        raise ValueError(f"fit_heading_function: {len(psi)} points for {3 * terms} parameters")
+    rates = np.arange(0.25, max_rate + 1e-9, 0.25)
+    best = None
+    for bs in combinations(rates, terms):
+        cols = []
+        for b in bs:
+            cols += [np.sin(b * psi), np.cos(b * psi)]
+        basis = np.column_stack(cols)
+        lin, *_ = np.linalg.lstsq(basis, values, rcond=None)
+        ssr = float(np.sum((basis @ lin - values) ** 2))
+        if best is None or ssr < best[0]:
+            best = (ssr, bs, lin)
+    _, bs, lin = best
+    x0 = []
+    for j, b in enumerate(bs):
+        # a sin(b psi + c) = a cos c sin(b psi) + a sin c cos(b psi)
+        x0 += [math.hypot(lin[2 * j], lin[2 * j + 1]), b, math.atan2(lin[2 * j + 1], lin[2 * j])]
+    sol = least_squares(lambda x: sum_of_sines(psi, x) - values, np.array(x0), method="lm", x_scale="jac")
+    coeffs = [float(v) for v in sol.x]
+    resid = sum_of_sines(psi, coeffs) - values
+    scale = float(np.sqrt(np.mean(values ** 2)))
+    rms = float(np.sqrt(np.mean(resid ** 2)))
+    return {"coefficients": coeffs, "residual_rms": rms, "residual_rel": rms / scale if scale > 0 else float("nan"),
+            "points": int(len(psi))}
+
+
+def relative_heading(heading: float, wave_direction: float) -> float:
+    """The thesis' psi of Chapter 5 [rad]: 0 in head seas, pi/2 in beam seas, signed (waves from
+    starboard > 0). heading psi (NED) and the direction the waves travel towards, beta_w."""
+    x = heading - wave_direction - math.pi
+    return math.atan2(math.sin(x), math.cos(x))
+
+
+def _logs_of(paths) -> list[str]:
+    """Log files of the arguments: files as given; a tools/sweep.py folder (results.jsonl) gives
+    the kept logs of its finished ("ok") cells; any other folder every *.lcmlog below it."""
+    out = []
+    for p in paths:
+        results = os.path.join(p, "results.jsonl")
+        if os.path.isdir(p) and os.path.isfile(results):
+            with open(results) as f:
+                recs = [json.loads(line) for line in f if line.strip()]
+            out += sorted(r["log"] for r in recs if r.get("status") == "ok" and r.get("log"))
+        elif os.path.isdir(p):
+            out += sorted(glob.glob(os.path.join(p, "**", "*.lcmlog"), recursive=True))
+        else:
+            out.append(p)
+    if not out:
+        raise ValueError(f"identify --kappa: no .lcmlog files in {list(paths)}")
+    return out
+
+
+def kappa_procedure(decay_log: str, sweep_logs, t_start: float = 0.0, build_dir: str | None = None,
+                    psi_range_deg=(0.0, 90.0)) -> dict:
+    """Chapter 5: (5.3) on the calm-water decay run, (5.5) on every sweep log, (5.6)-(5.9) over psi.
+
+    Each sweep log is one constant (u, psi) run; its cell is read from the logged scenario
+    (ship.speed, ship.heading_deg, waves.direction_deg). Returns a dict with `hydrostatic`,
+    `cells` (one per log) and `functions` (coefficients of (5.6)-(5.9), psi in rad).
+    """
+    decay = read_truth(decay_log, build_dir)
+    if decay.cfg("waves.amplitude", 0.0) not in (0, 0.0):
+        raise ValueError(f"identify --kappa: the decay run {decay_log} has waves.amplitude = "
+                         f"{decay.cfg('waves.amplitude')}; (5.3) needs calm water (waves.amplitude = 0)")
+    hydro = hydrostatic_kappa(decay.phi, decay.k4)
+    k1, k4c = hydro["kappa1"], hydro["kappa4"]
+    cells = []
+    for path in _logs_of(sweep_logs):
+        tr = read_truth(path, build_dir)
+        m = _window(tr, t_start, None)
+        u_nom = float(tr.cfg("ship.speed"))
+        psi = relative_heading(math.radians(float(tr.cfg("ship.heading_deg"))),
+                               math.radians(float(tr.cfg("waves.direction_deg"))))
+        fit = hydrodynamic_kappa(tr.phi[m], tr.k4[m], tr.wave_phase[m], k1, k4c)
+        fit.update({"log": os.path.abspath(path), "u": u_nom, "psi": psi, "psi_deg": math.degrees(psi),
+                    "mean_speed": float(np.mean(tr.u[m])), "mean_omega_e": float(np.mean(tr.omega_e[m])),
+                    "max_abs_roll_deg": float(np.degrees(np.max(np.abs(tr.phi[m])))),
+                    "wave_amplitude": float(tr.cfg("waves.amplitude"))})
+        cells.append(fit)
+    amplitudes = {c["wave_amplitude"] for c in cells}
+    if len(amplitudes) != 1:
+        raise ValueError(f"identify --kappa: the sweep logs have different wave amplitudes {sorted(amplitudes)}")
+    lo, hi = (math.radians(v) for v in psi_range_deg)
+    use = [c for c in cells if lo - 1e-9 <= c["psi"] <= hi + 1e-9]
+    if len(use) < 12:
+        raise ValueError(f"identify --kappa: {len(use)} sweep cells with psi in {psi_range_deg} deg; need >= 12")
+    psi = np.array([c["psi"] for c in use])
+    # Phases: unwrap along psi for each speed so that one smooth function can pass through them.
+    for name in ("kappa3", "kappa6"):
+        by_u = {}
+        for c in use:
+            by_u.setdefault(c["u"], []).append(c)
+        for row in by_u.values():
+            row.sort(key=lambda c: c["psi"])
+            un = np.unwrap([c[name] for c in row])
+            # keep the row's values near the phase of the first row so that rows agree
+            for c, v in zip(row, un):
+                c[name + "_unwrapped"] = float(v)
+        ref = np.median([c[name + "_unwrapped"] for c in use])
+        for c in use:
+            v = c[name + "_unwrapped"]
+            c[name + "_unwrapped"] = float(v - 2 * math.pi * round((v - ref) / (2 * math.pi)))
+    k5 = np.array([c["kappa5"] for c in use])
+    # kappa6 is undefined where kappa5 ~ 0 (head seas, Section 5.1.2): fitted only where the
+    # direct moment is at least 5 % of its largest value.
+    direct = k5 >= 0.05 * np.max(k5)
+    functions = {
+        "kappa2": fit_heading_function(psi, np.array([c["kappa2"] for c in use]), 3),            # (5.6)
+        "kappa3": fit_heading_function(psi, np.array([c["kappa3_unwrapped"] for c in use]), 2),  # (5.7)
+        "kappa5": fit_heading_function(psi, k5, 2),                                              # (5.8)
+        "kappa6": fit_heading_function(psi[direct],
+                                       np.array([c["kappa6_unwrapped"] for c in use])[direct], 2),  # (5.9)
+    }
+    return {"hydrostatic": hydro, "cells": cells, "functions": functions,
+            "reference_wave_amplitude": amplitudes.pop(), "psi_min": lo, "psi_max": hi,
+            "decay_log": os.path.abspath(decay_log)}
+
+
+KAPPA_SPEEDS = [float(u) for u in range(0, 11)]           # m/s, Figures 5.1-5.4
+KAPPA_HEADINGS = [float(h) for h in range(0, 91, 10)]     # deg off head seas
+
+
+def run_kappa_sweep(out_dir: str, detune: str | None = None, base: str | None = None,
+                    speeds=None, headings=None, duration: float = 600.0, initial_roll_deg: float = 5.0,
+                    decay_roll_deg: float = 30.0, jobs: int = 2) -> tuple[str, list[str]]:
+    """Runs the 6-DOF runs of Chapter 5 through tools/sweep.py: one calm-water free decay from
+    decay_roll_deg (5.3) and one run per (u, psi) of the grid (5.5), base = ch4-constant-speed
+    (Table 4.1 wave, (3.15) holding u and psi). Waves travel towards 180 deg; psi is the ship's
+    heading, so psi = 0 is head seas and psi = 90 deg beam seas with the waves from starboard.
+    initial_roll_deg (default 5) gives every cell a roll to identify kappa2, kappa3 from where
+    no parametric roll builds up (the thesis does not give its initial roll). Returns
+    (decay log, sweep logs)."""
+    import subprocess
+
+    if HERE not in sys.path:
+        sys.path.insert(0, HERE)
+    from sweep import run_sweep
+
+    root = os.path.dirname(HERE)
+    if detune is None:
+        detune = next((p for p in (os.path.join(root, b, "bin", "detune") for b in ("build-ident", "build"))
+                       if os.path.isfile(p)), None)
+        if detune is None:
+            raise FileNotFoundError("identify: no detune binary under build-ident/ or build/ (build first)")
+    base = base or os.path.join(root, "sil", "scenarios", "ch4-constant-speed.toml")
+    os.makedirs(out_dir, exist_ok=True)
+    decay_log = os.path.join(out_dir, "decay.lcmlog")
+    if not os.path.isfile(decay_log):
+        cmd = [detune, "sim", base, "--set", "run.transport=memq", "--set", "waves.amplitude=0",
+               "--set", f"ship.initial_roll_deg={decay_roll_deg}", "--set", f"run.duration={duration}",
+               "--log", decay_log, "--summary", os.path.join(out_dir, "decay_summary.json")]
+        r = subprocess.run(cmd, capture_output=True, text=True)
+        if r.returncode != 0:
+            raise RuntimeError(f"identify: {' '.join(cmd)} failed ({r.returncode}): {r.stderr.strip()}")
+    grid = {"ship.speed": list(speeds or KAPPA_SPEEDS), "ship.heading_deg": list(headings or KAPPA_HEADINGS)}
+    records = run_sweep(base, grid, os.path.join(out_dir, "sweep"), detune=detune, jobs=jobs, keep_logs=True,
+                        sets={"run.duration": duration, "ship.initial_roll_deg": initial_roll_deg})
+    failed = [r for r in records if r["status"] != "ok"]
+    if failed:
+        raise RuntimeError(f"identify: {len(failed)} sweep cells failed, first {failed[0]['params']}: "
+                           f"{failed[0].get('error')}")
+    return decay_log, [r["log"] for r in records]
+
+
+def heading_toml(result: dict, m44: float, d44: float) -> str:
+    """The parameter file of the reduced plant's heading law (5.1), plant.heading_file."""
+    f = result["functions"]
+
+    def arr(v):
+        return "[" + ", ".join(repr(float(x)) for x in v) + "]"
+
+    lines = [
+        "# Heading-dependent 1-DOF roll model (5.1) of Breu (2013), identified by tools/identify.py --kappa",
+        f"# from the calm-water decay run {os.path.basename(result['decay_log'])} and "
+        f"{len(result['cells'])} constant (u, psi) runs.",
+        "# kappa_i(psi) = sum_j a_j sin(b_j psi + c_j), coefficients [a1, b1, c1, a2, b2, c2, ...],",
+        "# psi [rad] = 0 head seas, pi/2 beam seas; SI units (N m per rad^n).",
+        "[heading_roll]",
+        f"# m44, d44 of (5.1) are not identified: the reduced plant's plant.m44, plant.d44 "
+        f"(the 6-DOF hull's: {m44:.4g}, {d44:.4g}).",
+        f"kappa1 = {result['hydrostatic']['kappa1']!r}   # (5.3) N m/rad",
+        f"kappa4 = {result['hydrostatic']['kappa4']!r}   # (5.3) N m/rad^3",
+        f"kappa2 = {arr(f['kappa2']['coefficients'])}   # (5.6) N m/rad",
+        f"kappa3 = {arr(f['kappa3']['coefficients'])}   # (5.7) rad",
+        f"kappa5 = {arr(f['kappa5']['coefficients'])}   # (5.8) N m",
+        f"kappa6 = {arr(f['kappa6']['coefficients'])}   # (5.9) rad",
+        f"reference_wave_amplitude = {result['reference_wave_amplitude']!r}   # m: kappa2, kappa5 scale with zeta0",
+        f"psi_min = {result['psi_min']!r}   # rad: the functions are evaluated with |psi| clamped to",
+        f"psi_max = {result['psi_max']!r}   # rad  [psi_min, psi_max], the range they were fitted on",
+        "",
+    ]
+    return "\n".join(lines)
+
+
+# --------------------------------------------------------------------------- command line
+def _json_default(o):
+    if isinstance(o, (np.floating, np.integer)):
+        return o.item()
+    raise TypeError(type(o))
+
+
+def main(argv=None) -> int:
+    ap = argparse.ArgumentParser(description=__doc__.split("\n\n")[0],
+                                 formatter_class=argparse.RawDescriptionHelpFormatter)
+    ap.add_argument("logs", nargs="*", help="6-DOF run log (Chapter 4), or with --kappa the sweep logs / folders")
+    ap.add_argument("--out", required=True, help="output folder")
+    ap.add_argument("--t-start", type=float, default=0.0, help="start of the fitted window [s] (default 0)")
+    ap.add_argument("--t-end", type=float, default=None, help="end of the fitted window [s] (default: the log's end)")
+    ap.add_argument("--filter-time", type=float, default=None,
+                    help="Mathieu model: omega_e low-pass time constant [s] (default: the run's plant.mathieu_filter_time)")
+    ap.add_argument("--kappa", action="store_true", help="Chapter 5 procedure (5.2)-(5.9) over a sweep's logs")
+    ap.add_argument("--decay", help="--kappa: calm-water free-decay run of the same ship (5.3)")
+    ap.add_argument("--run-sweep", action="store_true",
+                    help="--kappa: first run the decay and the (u, psi) sweep (tools/sweep.py) into OUT/runs; "
+                         "LOGS may then be omitted")
+    ap.add_argument("--duration", type=float, default=600.0, help="--run-sweep: seconds per run (default 600)")
+    ap.add_argument("--jobs", type=int, default=2, help="--run-sweep: parallel detune processes (default 2)")
+    ap.add_argument("--detune", default=None, help="--run-sweep: detune binary")
+    ap.add_argument("--m44", type=float, default=1.63e10, help="--kappa: m44 written to the parameter file [kg m^2]")
+    ap.add_argument("--d44", type=float, default=2.48e8, help="--kappa: d44 written to the parameter file [kg m^2/s]")
+    ap.add_argument("--build", default=None, help="build folder with generated/python (default: build/)")
+    a = ap.parse_args(argv)
+    os.makedirs(a.out, exist_ok=True)
+    if a.kappa:
+        if a.run_sweep:
+            a.decay, swept = run_kappa_sweep(os.path.join(a.out, "runs"), detune=a.detune, duration=a.duration,
+                                             jobs=a.jobs)
+            a.logs = a.logs or swept
+        if not a.decay:
+            ap.error("--kappa needs --decay CALM_LOG (or --run-sweep)")
+        if not a.logs:
+            ap.error("--kappa needs the sweep logs (or --run-sweep)")
+        res = kappa_procedure(a.decay, a.logs, t_start=a.t_start, build_dir=a.build)
+        with open(os.path.join(a.out, "kappa.json"), "w") as f:
+            json.dump(res, f, indent=2, default=_json_default)
+        with open(os.path.join(a.out, "heading_roll.toml"), "w") as f:
+            f.write(heading_toml(res, a.m44, a.d44))
+        h = res["hydrostatic"]
+        print(f"kappa1 = {h['kappa1']:.5g} N m  kappa4 = {h['kappa4']:.5g} N m  (residual {h['residual_rel']:.3g})")
+        for name, fit in res["functions"].items():
+            print(f"{name}: {['%.5g' % c for c in fit['coefficients']]}  rel. residual {fit['residual_rel']:.3f}")
+        print(f"wrote {os.path.join(a.out, 'heading_roll.toml')} and kappa.json ({len(res['cells'])} cells)")
+        return 0
+    if len(a.logs) != 1:
+        ap.error("give one log (or --kappa for a sweep)")
+    res = identify(a.logs[0], t_start=a.t_start, t_end=a.t_end, filter_time=a.filter_time, build_dir=a.build)
+    path = os.path.join(a.out, "identified.json")
+    with open(path, "w") as f:
+        json.dump(res, f, indent=2, default=_json_default)
+    for model in ("timevarying", "mathieu"):
+        r = res[model]
+        print(f"{model:11s} k44 {r['k44']:.5g}  k_phi_t {r['k_phi_t']:.5g}  alpha_phi {r['alpha_phi']:.4f} rad  "
+              f"k_phi3 {r['k_phi3']:.5g}  residual {r['residual_rel']:.3%} of rms(k4)")
+    print(f"wrote {path}")
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
