@@ -33,9 +33,11 @@ demo: build
 golden: build
 	$(BUILD)/bin/detune sim tests/data/golden.toml --log tests/data/golden.lcmlog --summary $(BUILD)/golden-summary.json
 
-# Plant benchmark (tests/bench): medians of 5 repetitions; figures in the README.
+# Every performance figure in one table and out/bench/bench.json (tools/bench.py: plant,
+# callgrind instruction counts, LCM lockstep, demo wall time); the README's Performance section
+# shows it. Not part of make test (ctest runs only its --smoke mode).
 bench: build
-	$(BUILD)/bin/bench_plant --benchmark_repetitions=5 --benchmark_report_aggregates_only=true
+	$(VENV)/bin/python tools/bench.py --build $(BUILD) --out out/bench
 
 clean:
 	rm -rf $(BUILD) out

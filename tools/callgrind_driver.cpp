@@ -1,12 +1,33 @@
-// Driver for tools/callgrind_bridge.sh: runs each Chapter 7 detuning module
-// in closed loop with the 3-DOF ship of tests/firmware/ship3dof.hpp, so that
-// callgrind can count the instructions of each module's step function on
-// representative inputs (activation, transients, steady state). Prints the
-// number of calls of each step function (the script divides by it).
+// Driver for tools/callgrind_bridge.sh (built by CMake: tests/bench/CMakeLists.txt).
+//   callgrind_driver es|lces|mpc|all [STEPS]: each Chapter 7 detuning module in
+//     closed loop with the 3-DOF ship of tests/firmware/ship3dof.hpp, so that
+//     callgrind can count the instructions of each module's step function on
+//     representative inputs (activation, transients, steady state). Prints the
+//     number of calls of each step function (the script divides by it).
+//   callgrind_driver bridge LAW CYCLES: the whole bridge cycle, dtn_bridge_step(),
+//     with detuning law LAW (bridge.detuning names) in the closed loop of
+//     tests/embedded/closed_loop.hpp (reduced ship, sensors, lockstep), on the
+//     scenario of that law (law_scenario below). The measured stretch is CYCLES
+//     consecutive cycles from the first cycle in which the law is active (for
+//     none: from the first cycle with the parametric-roll alarm, where a law would
+//     have started); callgrind's instrumentation is on only in the stretch, and
+//     one dump is written after each cycle in it (run with --instr-atstart=no
+//     --toggle-collect=dtn_bridge_step: each dump is one call, inclusive).
+//     Exit status 3: LAW is not in this build of the bridge.
 #include <cmath>
 #include <cstdio>
+#include <cstdlib>
 #include <cstring>
 #include <memory>
+#include <string>
+
+#if __has_include(<valgrind/callgrind.h>)
+#include <valgrind/callgrind.h>
+#else  // valgrind's headers absent: the client requests are no-ops (the counts need valgrind anyway)
+#define CALLGRIND_START_INSTRUMENTATION
+#define CALLGRIND_STOP_INSTRUMENTATION
+#define CALLGRIND_DUMP_STATS
+#endif
 
 #include "detune/amplitude_detector.h"
 #include "detune/control_allocation.h"
@@ -16,6 +37,7 @@
 #include "detune/limit_cycle_es.h"
 #include "detune/mpc.h"
 #include "detune/speed_controller.h"
+#include "closed_loop.hpp"
 #include "ship3dof.hpp"
 
 using ship3::kDeg;
@@ -145,12 +167,87 @@ static void mpc_loop(int steps)
     }
 }
 
+// The scenario each law is measured on (closed_loop.hpp): none and es on ch7-es (the
+// Table 7.1 ship in parametric roll), ramp on ch6-s3, es_lcm on ch7-es-lcm, mpc on ch7-mpc.
+static bool law_scenario(const std::string& law, detune::embedded_test::Scenario* sc)
+{
+    using namespace detune::embedded_test;
+    if (law == "none") {
+        *sc = kCh7[0];
+        sc->law = DTN_DETUNING_NONE;
+        return true;
+    }
+    if (law == "ramp") {
+        *sc = kCh6[2];
+        return true;
+    }
+    for (const Scenario& s : all_scenarios()) {
+        if (law == law_name(s.law)) {
+            *sc = s;
+            return true;
+        }
+    }
+    return false;
+}
+
+static int bridge_loop(const std::string& law, long cycles)
+{
+    using namespace detune::embedded_test;
+    Scenario sc{};
+    if (!law_scenario(law, &sc)) {
+        std::fprintf(stderr, "callgrind_driver: law %s is not in this build of the bridge\n", law.c_str());
+        return 3;
+    }
+    ClosedLoop loop(sc);
+    bool measuring = false;
+    long measured = 0;
+    double t0 = -1.0, t1 = -1.0;
+    long active = 0;
+    loop.run(
+        [&](const Cycle& c) {
+            if (measuring) {
+                t1 = c.t;
+                active += c.command->mode == DTN_MODE_ACTIVE ? 1 : 0;
+                if (measured == cycles) {
+                    measuring = false;
+                    CALLGRIND_STOP_INSTRUMENTATION;
+                    loop.stop();
+                }
+                return;
+            }
+            const bool started = sc.law == DTN_DETUNING_NONE ? (c.status->alarms & DTN_ALARM_PARAMETRIC_ROLL) != 0
+                                                             : c.command->mode == DTN_MODE_ACTIVE;
+            if (measured == 0 && started) {
+                measuring = true;
+                t0 = c.t + 1.0 / ClosedLoop::kBridgeHz;
+                CALLGRIND_START_INSTRUMENTATION;
+            }
+        },
+        [&](bool before) {
+            if (measuring && !before) {
+                CALLGRIND_DUMP_STATS;
+                ++measured;
+            }
+        });
+    std::printf("bridge law %s scenario %s measured %ld cycles t %.1f %.1f s active %ld\n", law.c_str(), sc.name,
+                measured, t0, t1, active);
+    return measured > 0 ? 0 : 1;
+}
+
 int main(int argc, char **argv)
 {
     const char *which = argc > 1 ? argv[1] : "all";
-    if (!std::strcmp(which, "es") || !std::strcmp(which, "all")) es_loop(6000);
-    if (!std::strcmp(which, "lces") || !std::strcmp(which, "all")) lces_loop(6000);
-    if (!std::strcmp(which, "mpc") || !std::strcmp(which, "all")) mpc_loop(10000);
+    if (!std::strcmp(which, "bridge")) {
+        if (argc != 4) {
+            std::fprintf(stderr, "usage: %s bridge LAW CYCLES\n", argv[0]);
+            return 2;
+        }
+        return bridge_loop(argv[2], std::atol(argv[3]));
+    }
+    const int scale = argc > 2 ? std::atoi(argv[2]) : 0; // steps of each loop (0: the defaults below)
+    if (!std::strcmp(which, "es") || !std::strcmp(which, "all")) es_loop(scale > 0 ? scale : 6000);
+    if (!std::strcmp(which, "lces") || !std::strcmp(which, "all")) lces_loop(scale > 0 ? scale : 6000);
+    if (!std::strcmp(which, "mpc") || !std::strcmp(which, "all")) mpc_loop(scale > 0 ? scale : 10000);
     std::printf("calls dtn_es_step %ld\ncalls dtn_allocation_step %ld\ncalls dtn_lces_step %ld\n"
                 "calls dtn_l1_speed_step %ld\ncalls dtn_l1_heading_step %ld\ncalls dtn_mpc_step %ld\n"
                 "calls dtn_mpc_nlp %ld\ncalls dtn_speed_controller_step %ld\ncalls dtn_heading_controller_step %ld\n",

@@ -176,7 +176,8 @@ public:
         const auto decimation = static_cast<std::int64_t>(std::llround(1.0 / (kBridgeHz * kPlantDt)));
         const auto steps = static_cast<std::int64_t>(std::llround(sc_.duration / kPlantDt));
         double t = 0.0;
-        for (std::int64_t step = 0; step <= steps; ++step) {
+        stop_ = false;
+        for (std::int64_t step = 0; step <= steps && !stop_; ++step) {
             const bool last = step == steps;
             const std::int64_t utime = std::llround(static_cast<double>(step) * kPlantDt * 1e6);
             const plant::ShipKinematics k = ship_.kinematics(x_, t);
@@ -207,6 +208,8 @@ public:
     }
 
     const dtn_bridge_params_t& params() const { return params_; }
+    // Ends run() after the current cycle (from on_cycle): a benchmark that has what it measures.
+    void stop() { stop_ = true; }
 
 private:
     static void stamp(dtn_sample_header_t& h, std::int64_t utime) {
@@ -266,6 +269,7 @@ private:
     dtn_bridge_params_t params_{};
     dtn_bridge_state_t state_{};
     dtn_bridge_inputs_t inputs_{};
+    bool stop_ = false;
 };
 
 }  // namespace detune::embedded_test

@@ -1,0 +1,245 @@
+// LCM lockstep round trip between two processes, the way the plant and the bridge nodes
+// exchange messages (sil/nodes/plant_node.cpp, bridge_node.cpp), without their models: the
+// transport's share of a lockstep step.
+//   plant role (this process): per plant step k (dt 0.05 s), the sensor messages due at k at
+//     the scenario-default rates (MRU 20 Hz, gyro, tachometer and rudder indicator 10 Hz, speed
+//     log 2 Hz, GNSS 1 Hz), PLANT_TRUTH, then SIM_TICK{k}; on bridge cycles (10 Hz: every 2nd
+//     step) it waits for BRIDGE_CMD{k};
+//   bridge role (a forked child): decodes every message (decode_exact, as the bridge node),
+//     and answers each bridge-cycle tick with BRIDGE_STATUS and BRIDGE_CMD{k}.
+// Round trip = from the first publish of a bridge-cycle step to the decoded BRIDGE_CMD of that
+// step (sensors + truth + tick out, status + command back). Steps per second = plant steps over
+// the wall time of the whole run (both roles, every message).
+// Usage: bench_lcm [STEPS [URL]]   (default 4000 steps, udpm://239.255.76.67:7693?ttl=0 -- a
+// port of its own, so that it cannot cross a SIL run on the default 7667)
+// Prints one JSON object on stdout.
+#include <signal.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <algorithm>
+#include <chrono>
+#include <cstdio>
+#include <cstdlib>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+#include "detune/command_t.hpp"
+#include "detune/gnss_t.hpp"
+#include "detune/gyro_t.hpp"
+#include "detune/mru_t.hpp"
+#include "detune/rudder_t.hpp"
+#include "detune/shaft_t.hpp"
+#include "detune/speedlog_t.hpp"
+#include "detune/status_t.hpp"
+#include "detune/tick_t.hpp"
+#include "detune/truth_t.hpp"
+#include "nodes/bus.hpp"
+#include "nodes/channels.hpp"
+#include "nodes/transport.hpp"
+
+using Clock = std::chrono::steady_clock;
+namespace ch = detune::sil::channel;
+
+namespace {
+
+constexpr int64_t kHandshake = -1;  // tick/command step of the start handshake
+constexpr int kDecimation = 2;      // bridge at 10 Hz, plant at 20 Hz
+
+class BridgeRole {
+public:
+    explicit BridgeRole(lcm::LCM& lcm) : lcm_(lcm), bus_(lcm, nullptr) {
+        for (const char* c : {ch::kMru, ch::kGyro, ch::kSpeedLog, ch::kGnss, ch::kShaft, ch::kRudder, ch::kTruth})
+            lcm.subscribe(c, &BridgeRole::on_sensor, this);
+        lcm.subscribe(ch::kTick, &BridgeRole::on_tick, this);
+    }
+    int run() {
+        while (!done_) {
+            if (lcm_.handleTimeout(5000) <= 0) return 1;  // the plant went away
+        }
+        return bad_ == 0 ? 0 : 1;
+    }
+
+private:
+    void on_sensor(const lcm::ReceiveBuffer* rbuf, const std::string& channel) {
+        bool ok = true;
+        if (channel == ch::kMru) ok = detune::sil::decode_exact(rbuf, mru_);
+        else if (channel == ch::kGyro) ok = detune::sil::decode_exact(rbuf, gyro_);
+        else if (channel == ch::kSpeedLog) ok = detune::sil::decode_exact(rbuf, speedlog_);
+        else if (channel == ch::kGnss) ok = detune::sil::decode_exact(rbuf, gnss_);
+        else if (channel == ch::kShaft) ok = detune::sil::decode_exact(rbuf, shaft_);
+        else if (channel == ch::kRudder) ok = detune::sil::decode_exact(rbuf, rudder_);
+        else ok = detune::sil::decode_exact(rbuf, truth_);
+        bad_ += ok ? 0 : 1;
+    }
+    void on_tick(const lcm::ReceiveBuffer* rbuf, const std::string&) {
+        detune::tick_t tick{};
+        if (!detune::sil::decode_exact(rbuf, tick)) {
+            ++bad_;
+            return;
+        }
+        if (!tick.bridge_cycle) return;
+        detune::status_t status{};
+        status.utime = tick.utime;
+        status.seq = seq_;
+        status.step = tick.step;
+        status.roll_amplitude = mru_.roll;
+        bus_.publish(ch::kStatus, status);
+        detune::command_t command{};
+        command.utime = tick.utime;
+        command.seq = seq_++;
+        command.step = tick.step;
+        command.source_id = 2;
+        command.shaft_speed_setpoint = shaft_.shaft_speed;
+        command.rudder_angle_setpoint = rudder_.angle;
+        bus_.publish(ch::kCommand, command);
+        if (tick.last) done_ = true;
+    }
+
+    lcm::LCM& lcm_;
+    detune::sil::Bus bus_;
+    detune::mru_t mru_{};
+    detune::gyro_t gyro_{};
+    detune::speedlog_t speedlog_{};
+    detune::gnss_t gnss_{};
+    detune::shaft_t shaft_{};
+    detune::rudder_t rudder_{};
+    detune::truth_t truth_{};
+    int64_t seq_ = 0;
+    long bad_ = 0;
+    bool done_ = false;
+};
+
+class PlantRole {
+public:
+    explicit PlantRole(lcm::LCM& lcm) : lcm_(lcm), bus_(lcm, nullptr) {
+        lcm.subscribe(ch::kCommand, &PlantRole::on_command, this);
+    }
+
+    // Ticks of the handshake until the bridge answers (its subscriptions are then in place).
+    void handshake() {
+        const auto deadline = Clock::now() + std::chrono::seconds(10);
+        while (answered_ != kHandshake) {
+            if (Clock::now() > deadline) throw std::runtime_error("the bridge role did not answer in 10 s");
+            detune::tick_t tick{0, 0, kHandshake, true, false};
+            bus_.publish(ch::kTick, tick);
+            lcm_.handleTimeout(20);
+        }
+        while (lcm_.handleTimeout(0) > 0) {
+        }
+    }
+
+    void run(int64_t steps, std::vector<double>& rtt_us) {
+        for (int64_t k = 0; k < steps; ++k) {
+            const bool cycle = k % kDecimation == 0 || k == steps - 1;
+            const bool last = k == steps - 1;
+            const int64_t utime = k * 50000;
+            const auto t0 = Clock::now();
+            publish_sensors(k, utime);
+            detune::truth_t truth{};
+            truth.utime = utime;
+            truth.seq = k;
+            truth.step = k;
+            bus_.publish(ch::kTruth, truth);
+            detune::tick_t tick{utime, seq_tick_++, k, cycle, last};
+            bus_.publish(ch::kTick, tick);
+            if (!cycle) continue;
+            const auto deadline = t0 + std::chrono::seconds(5);
+            while (answered_ != k) {
+                if (Clock::now() > deadline)
+                    throw std::runtime_error("no BRIDGE_CMD for step " + std::to_string(k) + " within 5 s");
+                lcm_.handleTimeout(100);
+            }
+            rtt_us.push_back(std::chrono::duration<double, std::micro>(Clock::now() - t0).count());
+        }
+    }
+
+private:
+    void on_command(const lcm::ReceiveBuffer* rbuf, const std::string&) {
+        detune::command_t c{};
+        if (detune::sil::decode_exact(rbuf, c)) answered_ = c.step;
+    }
+    template <class M>
+    void stamp_publish(const char* channel, M m, int64_t utime, int64_t& seq) {
+        m.utime = utime;
+        m.seq = seq++;
+        bus_.publish(channel, m);
+    }
+    void publish_sensors(int64_t k, int64_t utime) {
+        detune::mru_t mru{};
+        mru.roll = 0.1;
+        stamp_publish(ch::kMru, mru, utime, seq_[0]);  // 20 Hz: every step
+        if (k % 2 == 0) {                              // 10 Hz
+            stamp_publish(ch::kGyro, detune::gyro_t{}, utime, seq_[1]);
+            stamp_publish(ch::kShaft, detune::shaft_t{}, utime, seq_[2]);
+            stamp_publish(ch::kRudder, detune::rudder_t{}, utime, seq_[3]);
+        }
+        if (k % 10 == 0) stamp_publish(ch::kSpeedLog, detune::speedlog_t{}, utime, seq_[4]);  // 2 Hz
+        if (k % 20 == 0) stamp_publish(ch::kGnss, detune::gnss_t{}, utime, seq_[5]);          // 1 Hz
+    }
+
+    lcm::LCM& lcm_;
+    detune::sil::Bus bus_;
+    int64_t answered_ = -2;
+    int64_t seq_tick_ = 0;
+    int64_t seq_[6] = {};
+};
+
+double percentile(std::vector<double> v, double q) {
+    std::sort(v.begin(), v.end());
+    const double pos = q * static_cast<double>(v.size() - 1);
+    const auto i = static_cast<std::size_t>(pos);
+    const double f = pos - static_cast<double>(i);
+    return i + 1 < v.size() ? v[i] * (1.0 - f) + v[i + 1] * f : v[i];
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+    const int64_t steps = argc > 1 ? std::atoll(argv[1]) : 4000;
+    const std::string url = argc > 2 ? argv[2] : "udpm://239.255.76.67:7693?ttl=0";
+    if (steps < 2) {
+        std::fprintf(stderr, "usage: %s [STEPS >= 2 [URL]]\n", argv[0]);
+        return 2;
+    }
+    std::fflush(stdout);
+    const pid_t child = fork();
+    if (child < 0) {
+        std::perror("fork");
+        return 1;
+    }
+    try {
+        auto lcm = detune::sil::open_lcm(url);
+        if (child == 0) {
+            BridgeRole bridge(*lcm);
+            std::_Exit(bridge.run());
+        }
+        PlantRole plant(*lcm);
+        plant.handshake();
+        std::vector<double> rtt;
+        rtt.reserve(static_cast<std::size_t>(steps));
+        const auto t0 = Clock::now();
+        plant.run(steps, rtt);
+        const double wall = std::chrono::duration<double>(Clock::now() - t0).count();
+        int status = 0;
+        waitpid(child, &status, 0);
+        if (!WIFEXITED(status) || WEXITSTATUS(status) != 0) {
+            std::fprintf(stderr, "bench_lcm: the bridge role failed (status %d)\n", status);
+            return 1;
+        }
+        std::printf("{\"url\": \"%s\", \"steps\": %lld, \"bridge_cycles\": %zu, \"wall_s\": %.6f, "
+                    "\"steps_per_s\": %.1f, \"roundtrip_us_median\": %.2f, \"roundtrip_us_p99\": %.2f, "
+                    "\"roundtrip_us_max\": %.2f}\n",
+                    url.c_str(), static_cast<long long>(steps), rtt.size(), wall, static_cast<double>(steps) / wall,
+                    percentile(rtt, 0.5), percentile(rtt, 0.99), percentile(rtt, 1.0));
+    } catch (const std::exception& e) {
+        std::fprintf(stderr, "bench_lcm: %s\n", e.what());
+        if (child > 0) {
+            kill(child, SIGTERM);
+            waitpid(child, nullptr, 0);
+        }
+        return 1;
+    }
+    return 0;
+}
