@@ -308,14 +308,17 @@ def sum_of_sines(psi: np.ndarray, coeffs) -> np.ndarray:
     return out
 
 
-def fit_heading_function(psi: np.ndarray, values: np.ndarray, terms: int, max_rate: float = 6.0) -> dict:
+def fit_heading_function(psi: np.ndarray, values: np.ndarray, terms: int, max_rate: float = 6.0,
+                         min_separation: float = 1.0) -> dict:
     """Fit (5.6)-(5.9), a sum of `terms` sinusoids a sin(b psi + c) in psi [rad], by least squares.
 
     The problem is linear in (a cos c, a sin c) once the rates b are fixed, so the rates are
-    searched on a grid (0.25 ... max_rate rad/rad, distinct, ascending) with the amplitudes and
-    phases solved linearly; the best grid point starts scipy's least_squares over all 3 terms
-    parameters. max_rate 6 over [0, pi/2] allows 1.5 periods per term, enough for the smooth
-    curves of Figures 5.1-5.4 and not enough to thread every sweep point.
+    searched on a grid (0.25 ... max_rate rad/rad in steps of 0.25, ascending, at least
+    min_separation apart) with the amplitudes and phases solved linearly; the best grid point starts scipy's least_squares
+    over all 3 terms parameters, each rate bounded to its grid cell (+-0.125), so that two terms
+    cannot merge into a nearly cancelling pair of large amplitudes. max_rate 6 over [0, pi/2]
+    allows 1.5 periods per term, enough for the smooth curves of Figures 5.1-5.4 and not enough
+    to thread every sweep point.
     """
     from itertools import combinations
 
@@ -327,6 +330,8 @@ def fit_heading_function(psi: np.ndarray, values: np.ndarray, terms: int, max_ra
     rates = np.arange(0.25, max_rate + 1e-9, 0.25)
     best = None
     for bs in combinations(rates, terms):
+        if any(b2 - b1 < min_separation for b1, b2 in zip(bs, bs[1:])):
+            continue  # nearly equal rates: a cancelling pair that threads the points
         cols = []
         for b in bs:
             cols += [np.sin(b * psi), np.cos(b * psi)]
@@ -340,7 +345,12 @@ def fit_heading_function(psi: np.ndarray, values: np.ndarray, terms: int, max_ra
     for j, b in enumerate(bs):
         # a sin(b psi + c) = a cos c sin(b psi) + a sin c cos(b psi)
         x0 += [math.hypot(lin[2 * j], lin[2 * j + 1]), b, math.atan2(lin[2 * j + 1], lin[2 * j])]
-    sol = least_squares(lambda x: sum_of_sines(psi, x) - values, np.array(x0), method="lm", x_scale="jac")
+    lo, hi = [], []
+    for b in bs:
+        lo += [-np.inf, b - 0.125, -np.inf]
+        hi += [np.inf, b + 0.125, np.inf]
+    sol = least_squares(lambda x: sum_of_sines(psi, x) - values, np.array(x0), method="trf", x_scale="jac",
+                        bounds=(lo, hi))
     coeffs = [float(v) for v in sol.x]
     resid = sum_of_sines(psi, coeffs) - values
     scale = float(np.sqrt(np.mean(values ** 2)))

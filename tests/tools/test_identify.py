@@ -113,6 +113,25 @@ class Chapter4(unittest.TestCase):
         self.assertGreater(math.degrees(a6), 20.0)  # the 6-DOF ship is in parametric roll (~33 deg)
         self.assertLess(abs(a1 / a6 - 1.0), 0.15, msg=f"6-DOF {math.degrees(a6):.2f} deg, 1-DOF {math.degrees(a1):.2f} deg")
 
+    def test_committed_heading_functions_reproduce_the_6dof_amplitude(self):
+        """data/heading_roll/dtc281.toml ((5.6)-(5.9) identified by identify.py --kappa
+        --run-sweep on this hull) in the heading law (5.1) at the Table 4.1 speed in head seas:
+        steady amplitude within 15 % of the 6-DOF run's (measured +7.5 %; the thesis, Section
+        5.2.1: the 1-DOF models slightly overestimate).
+        Started from 5 deg of roll, as the identification runs: with the calm-water kappa1 of
+        (5.3) (1.366e9 against k44 = 1.58e9 identified in these waves) omega_e/omega_phi is
+        2.23 here, just above the linear band of kappa2(0) = 6.1e8, so from 0.5 deg the (5.1)
+        ship does not roll up at 7.9 m/s (it does at 7.5 m/s), while the large-roll state
+        exists and matches (docs/choices.md)."""
+        log = os.path.join(self.tmp.name, "heading.lcmlog")
+        wait(sim("ch4-constant-speed.toml", log, "plant.model=reduced", "bridge.command=actuators",
+                 "plant.roll_law=heading", f"plant.heading_file={os.path.join(REPO, 'data', 'heading_roll', 'dtc281.toml')}",
+                 f"ship.speed={self.ident['run']['mean_speed']!r}", "ship.initial_roll_deg=5"))
+        red = identify.read_truth(log, BUILD)
+        a6 = compare_models.steady_amplitude(self.const.t, self.const.phi, 400.0)
+        a1 = compare_models.steady_amplitude(red.t, red.phi, 400.0)
+        self.assertLess(abs(a1 / a6 - 1.0), 0.15, msg=f"6-DOF {math.degrees(a6):.2f} deg, (5.1) {math.degrees(a1):.2f} deg")
+
     def test_ramp_phase_timevarying_tracks_mathieu_drifts(self):
         """Table 4.2 ramp: after the ramp (700-950 s) the time-varying model's roll is in phase
         with the 6-DOF roll, the Mathieu model's is not (Figure 4.3)."""
