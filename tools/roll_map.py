@@ -133,6 +133,29 @@ def run_model(label: str, base: str, cells: list[dict], sets: dict, out_dir: str
                            timeout=opts.timeout)
 
 
+def make_parser(doc: str, default_base: str, default_out: str, duration_default: float = 1000.0):
+    """The map tools' command line: --base, --out, --keep-logs, --ident-start and the common options."""
+    import argparse
+
+    ap = argparse.ArgumentParser(description=doc.split("\n\n")[0],
+                                 formatter_class=argparse.RawDescriptionHelpFormatter, epilog=doc)
+    ap.add_argument("--base", default=default_base, help=f"base scenario (default {os.path.basename(default_base)})")
+    ap.add_argument("--out", default=default_out, help=f"output folder (default {default_out})")
+    ap.add_argument("--keep-logs", action="store_true", help="keep every run's LCM log")
+    ap.add_argument("--ident-start", type=float, default=0.0, help="start of the identification fit window [s]")
+    add_common_args(ap, duration_default)
+    return ap
+
+
+def report(tool: str, rows: list[dict], total_s: float, out: str, where) -> int:
+    """Print the outcome of a map (failed runs with `where(row)` naming the cell); exit status."""
+    failed = [r for r in rows if r["status"] != "ok"]
+    print(f"{tool}: {len(rows) - len(failed)}/{len(rows)} runs ok in {total_s:.0f} s; {out}")
+    for r in failed:
+        print(f"  FAILED {r['model']} {where(r)}: {r['error']}", file=sys.stderr)
+    return 1 if failed else 0
+
+
 def add_common_args(ap, duration_default: float = 1000.0) -> None:
     ap.add_argument("--detune", default=sweep.DEFAULT_DETUNE, help="detune binary (default build/bin/detune)")
     ap.add_argument("--jobs", type=int, default=2, help="local pool size (default 2)")

@@ -128,9 +128,7 @@ def identify_cells(records: list[dict], out_dir: str, build: str | None, keep_lo
 
 
 def main(argv=None) -> int:
-    ap = argparse.ArgumentParser(description=__doc__.split("\n\n")[0],
-                                 formatter_class=argparse.RawDescriptionHelpFormatter, epilog=__doc__)
-    ap.add_argument("--base", default=DEFAULT_BASE, help="base scenario (default ch4-constant-speed.toml)")
+    ap = roll_map.make_parser(__doc__, DEFAULT_BASE, "out/maps/fig4.2")
     ap.add_argument("--speeds", default="0.5:8:4", help="initial speeds A:B:N or list [m/s] (default coarse 0.5:8:4)")
     ap.add_argument("--amplitudes", default="0:6:3", help="wave amplitudes zeta0 A:B:N or list [m] (default 0:6:3)")
     ap.add_argument("--models", default=",".join(MODELS), help="comma list of 6dof, timevarying, mathieu")
@@ -139,10 +137,6 @@ def main(argv=None) -> int:
     g.add_argument("--plant-coefficients", action="store_true", help="the reduced plant's default coefficients")
     ap.add_argument("--cubic-min-roll", type=float, default=2.0,
                     help="per-cell: below this 6-DOF roll [deg] k_phi3 is not identified (default 2)")
-    ap.add_argument("--ident-start", type=float, default=0.0, help="per-cell: start of the fit window [s]")
-    ap.add_argument("--keep-logs", action="store_true", help="keep every run's LCM log")
-    ap.add_argument("--out", default="out/maps/fig4.2", help="output folder")
-    roll_map.add_common_args(ap)
     a = ap.parse_args(argv)
     t_wall = time.monotonic()
 
@@ -264,12 +258,8 @@ def main(argv=None) -> int:
         "definition": "maximum steady roll = max |roll| over the last 100 s of the run (summary final_roll_amplitude_deg)",
         "wall_time": timing, "failed": sum(r["status"] != "ok" for r in rows),
         "rows": [{k: roll_map.nan_to_none(v) for k, v in r.items()} for r in rows]})
-    failed = [r for r in rows if r["status"] != "ok"]
-    print(f"stability_map_amplitude: {len(rows) - len(failed)}/{len(rows)} runs ok in {timing['total_s']:.0f} s; {a.out}")
-    for r in failed:
-        print(f"  FAILED {r['model']} u={r['speed_mps']:g} zeta0={r['zeta0_m']:g}: {r['error']}", file=sys.stderr)
-    return 1 if failed else 0
-
+    return roll_map.report("stability_map_amplitude", rows, timing["total_s"], a.out,
+                           lambda r: f"u={r['speed_mps']:g} zeta0={r['zeta0_m']:g}")
 
 if __name__ == "__main__":
     sys.exit(main())

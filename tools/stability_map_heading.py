@@ -29,6 +29,7 @@ Maximum steady roll: tools/roll_map.py.
 from __future__ import annotations
 
 import argparse
+import json
 import math
 import os
 import sys
@@ -46,15 +47,9 @@ DECAY_ROLL_DEG = 20.0  # initial roll of the calm-water decay: phi^3 must matter
 
 
 def main(argv=None) -> int:
-    ap = argparse.ArgumentParser(description=__doc__.split("\n\n")[0],
-                                 formatter_class=argparse.RawDescriptionHelpFormatter, epilog=__doc__)
-    ap.add_argument("--base", default=DEFAULT_BASE, help="base scenario (default ch4-constant-speed.toml)")
+    ap = roll_map.make_parser(__doc__, DEFAULT_BASE, "out/maps/fig5.5")
     ap.add_argument("--speeds", default="0:8:3", help="surge speeds A:B:N or list [m/s] (default coarse 0:8:3)")
     ap.add_argument("--headings", default="0:90:4", help="headings psi A:B:N or list [deg] (default coarse 0:90:4)")
-    ap.add_argument("--ident-start", type=float, default=0.0, help="start of the (5.5) fit window [s]")
-    ap.add_argument("--keep-logs", action="store_true", help="keep the 6-DOF logs after the identification")
-    ap.add_argument("--out", default="out/maps/fig5.5", help="output folder")
-    roll_map.add_common_args(ap)
     a = ap.parse_args(argv)
     t_wall = time.monotonic()
     import identify  # tools/identify.py (the identification helper's)
@@ -89,7 +84,18 @@ def main(argv=None) -> int:
     kappa, ident_error = None, None
     t0 = time.monotonic()
     logs = [r["log"] for r in rec6 if r["status"] == "ok" and r.get("log") and os.path.exists(r["log"])]
-    if decay["status"] != "ok":
+    kappa_path = os.path.join(a.out, "kappa.json")
+    wanted = {os.path.abspath(r["log"]) for r in rec6 if r["status"] == "ok" and r.get("log")}
+    previous = None
+    if os.path.exists(kappa_path):  # a resumed map: the logs were deleted after the first identification
+        with open(kappa_path) as f:
+            previous = json.load(f)
+        if {os.path.abspath(c["log"]) for c in previous["cells"]} != wanted:
+            previous = None
+    if previous is not None and len(logs) < len(wanted):
+        kappa = previous
+        print(f"stability_map_heading: identification read back from {kappa_path}", file=sys.stderr)
+    elif decay["status"] != "ok":
         ident_error = f"calm-water decay run failed: {decay.get('error')}"
     else:
         try:
@@ -163,14 +169,11 @@ def main(argv=None) -> int:
         "definition": "maximum steady roll = max |roll| over the last 100 s of the run (summary final_roll_amplitude_deg)",
         "wall_time": timing, "failed": sum(r["status"] != "ok" for r in rows),
         "rows": [{k: roll_map.nan_to_none(v) for k, v in r.items()} for r in rows]})
-    failed = [r for r in rows if r["status"] != "ok"]
-    print(f"stability_map_heading: {len(rows) - len(failed)}/{len(rows)} runs ok in {timing['total_s']:.0f} s; {a.out}")
     if ident_error:
         print(f"stability_map_heading: no 1-DOF maps: {ident_error}", file=sys.stderr)
-    for r in failed:
-        print(f"  FAILED {r['model']} u={r['speed_mps']:g} psi={r['heading_deg']:g}: {r['error']}", file=sys.stderr)
-    return 1 if failed or ident_error else 0
-
+    rc = roll_map.report("stability_map_heading", rows, timing["total_s"], a.out,
+                         lambda r: f"u={r['speed_mps']:g} psi={r['heading_deg']:g}")
+    return 1 if ident_error else rc
 
 if __name__ == "__main__":
     sys.exit(main())
