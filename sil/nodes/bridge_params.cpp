@@ -18,6 +18,7 @@ dtn_bridge_params_t bridge_params_from(const Scenario& s) {
     p.detuning = detuning == "ramp"     ? DTN_DETUNING_RAMP
                  : detuning == "es"     ? DTN_DETUNING_ES
                  : detuning == "es_lcm" ? DTN_DETUNING_ES_LCM
+                 : detuning == "mpc"    ? DTN_DETUNING_MPC
                                         : DTN_DETUNING_NONE;
     p.omega_phi = s.real("bridge.omega_phi");
     p.command_mode = s.string("bridge.command") == "generalised_force" ? DTN_COMMAND_GENERALISED_FORCE
@@ -57,6 +58,11 @@ dtn_bridge_params_t bridge_params_from(const Scenario& s) {
         p.es.cost.omega_phi = p.omega_phi;
         bound_by_allocation(p.es);
     }
+
+    p.mpc.cost.omega_phi = p.omega_phi;
+    p.mpc.psi_dev_max = s.radians("bridge.mpc.heading_band_deg");
+    p.mpc.u_min = s.real("bridge.mpc.speed_min");
+    p.mpc.u_max = s.real("bridge.mpc.speed_max");
 
     const std::string& source = s.string("bridge.estimate_source");
     p.estimate_source = source == "ekf"          ? DTN_ESTIMATE_EKF

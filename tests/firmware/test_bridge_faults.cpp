@@ -228,7 +228,7 @@ TEST_CASE("bridge faults: lost MRU holds every law's set-points where the law le
     // The held set-point is the law's own last one, not the speed controller's (which the
     // L1 loops of es_lcm bypass): with es_lcm the speed set-point must not jump back to the
     // nominal 7.44 m/s, i.e. into the resonance the law was leaving.
-    for (auto law : {DTN_DETUNING_RAMP, DTN_DETUNING_ES, DTN_DETUNING_ES_LCM}) {
+    for (auto law : {DTN_DETUNING_RAMP, DTN_DETUNING_ES, DTN_DETUNING_ES_LCM, DTN_DETUNING_MPC}) {
         INFO("law " << law);
         Bridge b;
         Sea sea;

@@ -20,57 +20,71 @@ namespace {
 // Floquet); the limit-cycle ES knows no band and stops where the roll amplitude stops
 // falling, i.e. at the edge itself, so for it the proof of leaving the band is the roll
 // dying out (below 0.05 deg from ~17 deg), and the ratio only has to be below the centre.
-void check_chapter7(const std::string& scenario, const std::string& law, double band_edge) {
-    INFO(scenario << " with bridge.detuning = " << law);
-    auto run = [&](const std::string& detuning) {
+// heading_band_deg: the bound the law keeps |psi - psi_0| within (the allocation's band, or the
+// MPC's state bound (7.25)). Every law is run activating at 3 deg (the thesis) and at 5 and
+// 10 deg (Figures 7.6 and 7.12).
+void check_chapter7(const std::string& scenario, const std::string& law, double band_edge, double heading_band_deg) {
+    auto run = [&](const std::string& detuning, double activate_deg, const std::string& log) {
         return run_in_process(Scenario::load(std::string(DETUNE_SCENARIO_DIR) + "/" + scenario + ".toml",
-                                             {"run.transport=memq", "bridge.detuning=" + detuning}),
-                              std::string(DETUNE_TEST_OUT) + "/" + scenario + "-" + detuning + ".lcmlog");
+                                             {"run.transport=memq", "bridge.detuning=" + detuning,
+                                              "bridge.activate_roll_deg=" + std::to_string(activate_deg)}),
+                              log);
     };
-    const RunSummary off = run("none");
-    const RunSummary on = run(law);
+    const std::string out = std::string(DETUNE_TEST_OUT) + "/" + scenario;
+    const RunSummary off = run("none", 3.0, out + "-none.lcmlog");
     CHECK(off.max_abs_roll_deg > 15.0);  // the issue: uncontrolled beyond 15 deg
-    REQUIRE(on.activation_time_s.has_value());
-    // Activation at the first 3 deg of detected amplitude; < 2 deg left within 600 s of it:
-    // the run ends at 1200 s and the final window is 1100-1200 s.
-    CHECK(*on.activation_time_s < 500.0);
-    CHECK(on.final_roll_amplitude_deg < 2.0);
-    CHECK(on.final_freq_ratio < band_edge);
-    CHECK(on.final_roll_amplitude_deg < 0.05);
-    CHECK(on.missed_commands == 0);
-    // Heading never beyond the allocation's 25 deg band (+0.6 deg: the heading loop's
-    // overshoot under the reference, measured in the L1/PD tracking tests); commands in limits.
-    const std::string on_log = std::string(DETUNE_TEST_OUT) + "/" + scenario + "-" + law + ".lcmlog";
-    lcm::LogFile log(on_log, "r");
-    double max_heading = 0, max_rudder = 0, min_shaft = 1e9, max_shaft = -1e9;
-    while (const lcm::LogEvent* e = log.readNextEvent()) {
-        if (e->channel == "PLANT_TRUTH") {
-            detune::truth_t t{};
-            REQUIRE(t.decode(e->data, 0, e->datalen) == e->datalen);
-            max_heading = std::max(max_heading, std::fabs(t.eta[5]) * 180.0 / M_PI);
-        } else if (e->channel == "BRIDGE_CMD") {
-            detune::command_t c{};
-            REQUIRE(c.decode(e->data, 0, e->datalen) == e->datalen);
-            max_rudder = std::max(max_rudder, std::fabs(c.rudder_angle_setpoint) * 180.0 / M_PI);
-            min_shaft = std::min(min_shaft, c.shaft_speed_setpoint);
-            max_shaft = std::max(max_shaft, c.shaft_speed_setpoint);
+    for (double activate_deg : {3.0, 5.0, 10.0}) {
+        INFO(scenario << " with bridge.detuning = " << law << ", activation at " << activate_deg << " deg");
+        const std::string on_log = out + "-" + law + "-" + std::to_string(int(activate_deg)) + "deg.lcmlog";
+        const RunSummary on = run(law, activate_deg, on_log);
+        REQUIRE(on.activation_time_s.has_value());
+        // < 2 deg left within 600 s of activation: the run ends at 1200 s and the final
+        // window is 1100-1200 s.
+        CHECK(*on.activation_time_s < 500.0);
+        CHECK(on.max_abs_roll_deg_after_activation.value_or(0.0) >= activate_deg);
+        CHECK(on.final_roll_amplitude_deg < 2.0);
+        CHECK(on.final_freq_ratio < band_edge);
+        CHECK(on.final_roll_amplitude_deg < 0.05);
+        CHECK(on.missed_commands == 0);
+        // Heading never beyond the law's band (+0.6 deg: the heading loop's overshoot under
+        // the reference, measured in the L1/PD tracking tests; for the MPC the bound holds at
+        // its sample instants); commands within the actuator limits.
+        lcm::LogFile log(on_log, "r");
+        double max_heading = 0, max_rudder = 0, min_shaft = 1e9, max_shaft = -1e9;
+        while (const lcm::LogEvent* e = log.readNextEvent()) {
+            if (e->channel == "PLANT_TRUTH") {
+                detune::truth_t t{};
+                REQUIRE(t.decode(e->data, 0, e->datalen) == e->datalen);
+                max_heading = std::max(max_heading, std::fabs(t.eta[5]) * 180.0 / M_PI);
+            } else if (e->channel == "BRIDGE_CMD") {
+                detune::command_t c{};
+                REQUIRE(c.decode(e->data, 0, e->datalen) == e->datalen);
+                max_rudder = std::max(max_rudder, std::fabs(c.rudder_angle_setpoint) * 180.0 / M_PI);
+                min_shaft = std::min(min_shaft, c.shaft_speed_setpoint);
+                max_shaft = std::max(max_shaft, c.shaft_speed_setpoint);
+            }
         }
+        CHECK(max_heading <= heading_band_deg + 0.6);
+        CHECK(max_rudder <= 35.0);
+        CHECK(min_shaft >= 0.0);
+        CHECK(max_shaft <= 2.5);
+        ReplayOptions o;
+        o.log_path = on_log;
+        o.compare = true;
+        CHECK(replay(o).identical);
     }
-    CHECK(max_heading <= 25.6);
-    CHECK(max_rudder <= 35.0);
-    CHECK(min_shaft >= 0.0);
-    CHECK(max_shaft <= 2.5);
-    ReplayOptions o;
-    o.log_path = on_log;
-    o.compare = true;
-    CHECK(replay(o).identical);
 }
 }  // namespace
 
 TEST_CASE("ch7-es: extremum seeking with allocation removes the roll, heading within its band") {
-    check_chapter7("ch7-es", "es", 1.785);
+    check_chapter7("ch7-es", "es", 1.785, 25.0);
 }
 
 TEST_CASE("ch7-es-lcm-l1: limit-cycle extremum seeking removes the roll without knowing the band") {
-    check_chapter7("ch7-es-lcm-l1", "es_lcm", 1.80);
+    check_chapter7("ch7-es-lcm-l1", "es_lcm", 1.80, 25.0);
+}
+
+// Section 7.3: the MPC minimises (7.20)-(7.22), whose minimum lies below the band like (7.29)'s.
+TEST_CASE("ch7-mpc: nonlinear MPC on thrust and rudder removes the roll, heading within (7.25)") {
+    check_chapter7("ch7-mpc", "mpc", 1.785, 30.0);
 }

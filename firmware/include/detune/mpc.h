@@ -90,6 +90,9 @@ typedef struct {
     dtn_real_t tau_cmd;         /* input in force: thrust (N) and rudder (rad) */
     dtn_real_t delta_cmd;
     dtn_real_t last_cost;
+    dtn_real_t speed_predicted;   /* the last solve's predictions, reported until the next one */
+    dtn_real_t heading_predicted;
+    dtn_real_t omega_e_final;
     int32_t solves, failures;
     bool primed;
 } dtn_mpc_state_t;
@@ -97,9 +100,9 @@ typedef struct {
 typedef struct {
     dtn_real_t thrust_setpoint;   /* effective thrust tau_1c, N */
     dtn_real_t rudder_setpoint;   /* delta_r, rad */
-    dtn_real_t speed_predicted;   /* u at the end of this sample (for status: u_d), m/s */
-    dtn_real_t heading_predicted; /* psi at the end of this sample (psi_d), rad */
-    dtn_real_t omega_e_final;     /* omega_e at the end of the horizon, rad/s */
+    dtn_real_t speed_predicted;   /* u at the end of the sample of the last solve (for status: u_d), m/s */
+    dtn_real_t heading_predicted; /* psi at the end of that sample (psi_d), rad */
+    dtn_real_t omega_e_final;     /* omega_e at the end of its horizon, rad/s */
     dtn_real_t cost;              /* J of the accepted plan */
     dtn_real_t violation;         /* largest bound/constraint violation of the last solve (scaled) */
     int32_t violation_index;      /* where: move variable (< 2M) or constraint 2M + [u_1..u_N, psi_1..psi_N, dv] */

@@ -233,6 +233,11 @@ dtn_status_t dtn_mpc_step(dtn_mpc_state_t *s, const dtn_mpc_params_t *p, const d
     out->violation_index = -1;
     out->plan_age = s->plan_age;
     out->cost = s->last_cost;
+    out->speed_predicted = s->speed_predicted;
+    out->heading_predicted = s->heading_predicted;
+    out->omega_e_final = s->omega_e_final;
+    out->plan_stale = s->have_plan && s->plan_age > 0;
+    out->no_plan = !s->have_plan;
     if (!DTN_ISFINITE(u) || !DTN_ISFINITE(psi) || !DTN_ISFINITE(r) || !DTN_ISFINITE(thrust) ||
         !DTN_ISFINITE(rudder) || !DTN_ISFINITE(sea->omega_0) || !DTN_ISFINITE(sea->gravity) ||
         !DTN_ISFINITE(sea->wave_direction) || !(sea->gravity > DTN_R(0.0))) {
@@ -243,8 +248,6 @@ dtn_status_t dtn_mpc_step(dtn_mpc_state_t *s, const dtn_mpc_params_t *p, const d
     }
     if (s->counter > 0) {
         --s->counter;
-        out->plan_stale = s->plan_age > 0;
-        out->no_plan = !s->have_plan;
         return DTN_OK;
     }
     s->counter = s->decimation - 1;
@@ -422,6 +425,9 @@ dtn_status_t dtn_mpc_step(dtn_mpc_state_t *s, const dtn_mpc_params_t *p, const d
         out->heading_predicted = dtn_wrap_pi(psi);
         out->omega_e_final = dtn_encounter_frequency(sea, u, psi);
     }
+    s->speed_predicted = out->speed_predicted;
+    s->heading_predicted = out->heading_predicted;
+    s->omega_e_final = out->omega_e_final;
     out->thrust_setpoint = s->tau_cmd;
     out->rudder_setpoint = s->delta_cmd;
     out->plan_age = s->plan_age;
