@@ -412,6 +412,7 @@ def kappa_procedure(decay_log: str, sweep_logs, t_start: float = 0.0, build_dir:
                     "max_abs_roll_deg": float(np.degrees(np.max(np.abs(tr.phi[m])))),
                     "wave_amplitude": float(tr.cfg("waves.amplitude"))})
         cells.append(fit)
+    cells.sort(key=lambda c: (c["u"], c["psi"], c["log"]))  # same fit whatever order the logs come in
     amplitudes = {c["wave_amplitude"] for c in cells}
     if len(amplitudes) != 1:
         raise ValueError(f"identify --kappa: the sweep logs have different wave amplitudes {sorted(amplitudes)}")
