@@ -440,6 +440,8 @@ def kappa_procedure(decay_log: str, sweep_logs, t_start: float = 0.0, build_dir:
     # kappa6 is undefined where kappa5 ~ 0 (head seas, Section 5.1.2): fitted only where the
     # direct moment is at least 5 % of its largest value.
     direct = k5 >= 0.05 * np.max(k5)
+    for c, d in zip(use, direct):
+        c["kappa6_used"] = bool(d)
     functions = {
         "kappa2": fit_heading_function(psi, np.array([c["kappa2"] for c in use]), 3),            # (5.6)
         "kappa3": fit_heading_function(psi, np.array([c["kappa3_unwrapped"] for c in use]), 2),  # (5.7)
@@ -528,6 +530,46 @@ def heading_toml(result: dict, m44: float, d44: float) -> str:
     return "\n".join(lines)
 
 
+def write_kappa_figures(result: dict, out_dir: str) -> None:
+    """Figures 5.1-5.4: kappa2, kappa3, kappa5, kappa6 of every (u, psi) run against psi (one
+    colour per speed) with the fitted heading functions (5.6)-(5.9); DIR/kappa_functions.png and
+    the numbers behind it, DIR/kappa_cells.csv (one row per run)."""
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    cells = result["cells"]
+    cols = ["u", "psi_deg", "kappa2", "kappa3", "kappa5", "kappa6", "residual_rel", "max_abs_roll_deg", "mean_speed"]
+    with open(os.path.join(out_dir, "kappa_cells.csv"), "w") as f:
+        f.write("u_m_s,psi_deg,kappa2_Nm,kappa3_rad,kappa5_Nm,kappa6_rad,residual_rel,max_abs_roll_deg,mean_speed_m_s\n")
+        for c in cells:
+            f.write(",".join(repr(float(c[k])) for k in cols) + "\n")
+    speeds = sorted({c["u"] for c in cells})
+    cmap = plt.get_cmap("viridis")
+    fig, axes = plt.subplots(2, 2, figsize=(11, 8))
+    grid = np.linspace(result["psi_min"], result["psi_max"], 200)
+    panels = (("kappa2", "kappa2", r"$\kappa_2$ (N m)", "(5.6), Figure 5.1"),
+              ("kappa3", "kappa3_unwrapped", r"$\kappa_3$ (rad)", "(5.7), Figure 5.2"),
+              ("kappa5", "kappa5", r"$\kappa_5$ (N m)", "(5.8), Figure 5.3"),
+              ("kappa6", "kappa6_unwrapped", r"$\kappa_6$ (rad)", "(5.9), Figure 5.4"))
+    for ax, (name, key, label, title) in zip(axes.flat, panels):
+        for i, u in enumerate(speeds):
+            row = [c for c in cells if c["u"] == u and key in c and (name != "kappa6" or c.get("kappa6_used"))]
+            ax.plot([c["psi_deg"] for c in row], [c[key] for c in row], "o", ms=3,
+                    color=cmap(i / max(len(speeds) - 1, 1)), label=f"u = {u:g} m/s")
+        ax.plot(np.degrees(grid), sum_of_sines(grid, result["functions"][name]["coefficients"]), "r-", lw=1.5,
+                label="fitted function")
+        ax.set_xlabel(r"$\psi$ (deg, 0 = head seas)")
+        ax.set_ylabel(label)
+        ax.set_title(f"{label} per (u, psi) run and {title}")
+        ax.grid(True, lw=0.3)
+    axes[0, 0].legend(fontsize=6, ncol=2)
+    fig.tight_layout()
+    fig.savefig(os.path.join(out_dir, "kappa_functions.png"), dpi=110)
+    plt.close(fig)
+
+
 # --------------------------------------------------------------------------- command line
 def _json_default(o):
     if isinstance(o, (np.floating, np.integer)):
@@ -571,11 +613,13 @@ def main(argv=None) -> int:
             json.dump(res, f, indent=2, default=_json_default)
         with open(os.path.join(a.out, "heading_roll.toml"), "w") as f:
             f.write(heading_toml(res, a.m44, a.d44))
+        write_kappa_figures(res, a.out)
         h = res["hydrostatic"]
         print(f"kappa1 = {h['kappa1']:.5g} N m  kappa4 = {h['kappa4']:.5g} N m  (residual {h['residual_rel']:.3g})")
         for name, fit in res["functions"].items():
             print(f"{name}: {['%.5g' % c for c in fit['coefficients']]}  rel. residual {fit['residual_rel']:.3f}")
-        print(f"wrote {os.path.join(a.out, 'heading_roll.toml')} and kappa.json ({len(res['cells'])} cells)")
+        print(f"wrote {os.path.join(a.out, 'heading_roll.toml')}, kappa.json, kappa_cells.csv, kappa_functions.png "
+              f"({len(res['cells'])} cells)")
         return 0
     if len(a.logs) != 1:
         ap.error("give one log (or --kappa for a sweep)")
