@@ -243,6 +243,27 @@ class Chapter5Fits(unittest.TestCase):
         # residual is rounding (the sum of sines is not unique, so compare values, not coefficients).
         self.assertLess(r["residual_rel"], 1e-8)
 
+    def test_kappa_figures_and_table(self):
+        """write_kappa_figures: one CSV row per run with the values it was given, and the PNG."""
+        cells = []
+        for u in (0.0, 5.0):
+            for deg in (0.0, 45.0, 90.0):
+                psi = math.radians(deg)
+                cells.append({"u": u, "psi": psi, "psi_deg": deg, "kappa2": 5e8 + 1e7 * u, "kappa3": 2.0,
+                              "kappa3_unwrapped": 2.0, "kappa5": 1e8 * math.sin(psi), "kappa6": 1.0 + psi,
+                              "kappa6_unwrapped": 1.0 + psi, "kappa6_used": deg > 0, "residual_rel": 0.1,
+                              "max_abs_roll_deg": 5.0, "mean_speed": u})
+        const = {"coefficients": [1.0, 0.0, math.pi / 2]}
+        res = {"cells": cells, "psi_min": 0.0, "psi_max": math.pi / 2,
+               "functions": {k: const for k in ("kappa2", "kappa3", "kappa5", "kappa6")}}
+        with tempfile.TemporaryDirectory(prefix="detune-kappa-") as d:
+            identify.write_kappa_figures(res, d)
+            rows = np.loadtxt(os.path.join(d, "kappa_cells.csv"), delimiter=",", skiprows=1)
+            self.assertEqual(rows.shape, (6, 9))
+            self.assertEqual(rows[4, 0], 5.0)                    # u of the 5th run
+            self.assertAlmostEqual(rows[4, 4], 1e8 * math.sin(math.radians(45.0)), delta=1e-3)  # its kappa5
+            self.assertGreater(os.path.getsize(os.path.join(d, "kappa_functions.png")), 10000)
+
     def test_fit_spring_recovers_s(self):
         s = [1.58e9, 7.7e8, 2.21, 1.8e9]
         k4 = (s[0] + s[1] * np.cos(self.theta + s[2])) * self.phi + s[3] * self.phi ** 3
