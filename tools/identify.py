@@ -186,6 +186,9 @@ def fit_spring(phi: np.ndarray, k4: np.ndarray, theta: np.ndarray) -> dict:
     phi, k4, theta = (np.asarray(a, dtype=float) for a in (phi, k4, theta))
     if not (len(phi) == len(k4) == len(theta)) or len(phi) < 8:
         raise ValueError(f"fit_spring: need >= 8 equal-length samples, got {len(phi)}, {len(k4)}, {len(theta)}")
+    if not np.max(np.abs(phi)) > 1e-9:
+        raise ValueError("fit_spring: the roll is zero throughout: (4.12)/(4.13) cannot be identified "
+                         "(start the run with an initial roll)")
     c, s = np.cos(theta), np.sin(theta)
     basis = np.column_stack([phi, c * phi, -s * phi, phi ** 3])
     lin, *_ = np.linalg.lstsq(basis, k4, rcond=None)
@@ -258,6 +261,8 @@ def identify(log_path: str, t_start: float = 0.0, t_end: float | None = None, fi
 def hydrostatic_kappa(phi: np.ndarray, k4: np.ndarray) -> dict:
     """(5.2)-(5.3): kappa = [kappa1, kappa4] minimising sum |k4 - kappa1 phi - kappa4 phi^3|^2 (calm water)."""
     phi, k4 = np.asarray(phi, float), np.asarray(k4, float)
+    if not np.max(np.abs(phi)) > 1e-9:
+        raise ValueError("hydrostatic_kappa: the decay run does not roll: (5.3) needs an initial roll")
     basis = np.column_stack([phi, phi ** 3])
     x0, *_ = np.linalg.lstsq(basis, k4, rcond=None)
     out, _ = _lsq(lambda x: basis @ x - k4, lambda x: basis, x0, ["kappa1", "kappa4"], len(k4),

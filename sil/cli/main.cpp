@@ -96,6 +96,24 @@ pid_t spawn_bridge(const RunOptions& o) {
     return pid;
 }
 
+// The bridge as a child process: `detune sim` starts it, and kills and restarts
+// it for a [[faults]] bridge_process entry.
+class ChildBridge : public detune::sil::BridgeProcess {
+public:
+    explicit ChildBridge(const RunOptions& o) : options_(o), pid_(spawn_bridge(o)) {}
+    void kill() override {
+        ::kill(pid_, SIGKILL);  // no goodbye: the bridge computer just dies
+        waitpid(pid_, nullptr, 0);
+        pid_ = -1;
+    }
+    void restart() override { pid_ = spawn_bridge(options_); }
+    pid_t pid() const { return pid_; }
+
+private:
+    RunOptions options_;
+    pid_t pid_;
+};
+
 // Wait for the child; kill it if it does not end within `timeout` seconds.
 int reap(pid_t pid, double timeout) {
     const auto deadline = std::chrono::steady_clock::now() + std::chrono::duration<double>(timeout);
@@ -119,15 +137,18 @@ int cmd_sim(RunOptions o) {
         summary = detune::sil::run_in_process(scenario, o.log_path);
     } else {
         auto lcm = detune::sil::open_lcm(scenario.string("run.lcm_url"));
-        const pid_t child = spawn_bridge(o);
+        ChildBridge bridge(o);
         try {
-            summary = detune::sil::run_plant_node(scenario, *lcm, o.log_path);
+            summary = detune::sil::run_plant_node(scenario, *lcm, o.log_path, &bridge);
         } catch (...) {
-            kill(child, SIGTERM);
-            waitpid(child, nullptr, 0);
+            if (bridge.pid() > 0) {
+                kill(bridge.pid(), SIGTERM);
+                waitpid(bridge.pid(), nullptr, 0);
+            }
             throw;
         }
-        const int rc = reap(child, 10.0);
+        // A bridge killed for good by a fault (duration 0) has nothing to report.
+        const int rc = bridge.pid() > 0 ? reap(bridge.pid(), 10.0) : 0;
         if (rc != 0) throw std::runtime_error("the bridge process ended with status " + std::to_string(rc));
     }
     write_summary(summary, o.summary_path);

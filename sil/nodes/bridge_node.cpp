@@ -35,7 +35,8 @@ BridgeNode::BridgeNode(const Scenario& scenario, Bus& bus)
       bus_(bus),
       params_(bridge_params_from(scenario)),
       source_id_(static_cast<int32_t>(scenario.integer("bridge.source_id"))),
-      realtime_(scenario.string("run.mode") == "realtime") {
+      realtime_(scenario.string("run.mode") == "realtime"),
+      plant_timeout_(scenario.real("bridge.plant_timeout")) {
     const dtn_status_t status = dtn_bridge_init(&state_, &params_);
     if (status != DTN_OK)
         throw ScenarioError(scenario.source() + ": the bridge firmware rejects these parameters: " +
@@ -66,9 +67,13 @@ void BridgeNode::on_run_config(const lcm::ReceiveBuffer* rbuf, const std::string
         ++rejected_;
         return;
     }
-    if (m.source_id != kPlantSourceId) return;
+    if (m.source_id == source_id_) return;  // our own announcement, looped back
+    if (m.source_id != kPlantSourceId) {     // neither the plant nor us: not a node of this run
+        ++rejected_;
+        return;
+    }
     plant_seen_ = true;
-    last_activity_ = wall_seconds();
+    heard_from_plant();
     announce();  // answer the plant's hello with the configuration we run
 }
 
@@ -82,6 +87,8 @@ void BridgeNode::take(const lcm::ReceiveBuffer* rbuf, int index, dtn_sample_head
         return;
     }
     last_seq_[index] = m.seq;
+    sampled_[index] = true;
+    heard_from_plant();
     latest_utime_ = std::max(latest_utime_, m.utime);
     stamp(header, m.utime);
     fill(m);
@@ -128,10 +135,14 @@ void BridgeNode::on_tick(const lcm::ReceiveBuffer* rbuf, const std::string&) {
         return;
     }
     plant_seen_ = true;
-    last_activity_ = wall_seconds();
+    heard_from_plant();
     latest_utime_ = std::max(latest_utime_, m.utime);
     last_seq_[kTickIdx] = std::max(last_seq_[kTickIdx], m.seq);
-    if (!realtime_ && (m.bridge_cycle || m.last)) cycle(m.utime, m.step);
+    if (first_tick_utime_ < 0) {
+        first_tick_utime_ = m.utime;
+        first_tick_step_ = m.step;
+    }
+    if (!realtime_ && (m.bridge_cycle || m.last) && (ready_to_start() || m.last)) cycle(m.utime, m.step);
     if (m.last) finished_ = true;
 }
 
@@ -177,6 +188,7 @@ void BridgeNode::cycle(int64_t utime, int64_t step) {
     for (int i = 0; i < 7; ++i) s.consumed_seq[i] = last_seq_[i];
     s.rejected_messages = rejected_;
     bus_.publish(channel::kStatus, s);
+    last_status_ = s;
 
     detune::command_t c{};
     c.utime = utime;
@@ -192,12 +204,59 @@ void BridgeNode::cycle(int64_t utime, int64_t step) {
     bus_.publish(channel::kCommand, c);
 }
 
+// Before its first cycle: does the bridge hold what it starts from?
+// At step 0 the ship is where the scenario put it, the condition init assumes.
+bool BridgeNode::ready_to_start() const {
+    if (cycles_ > 0 || first_tick_step_ == 0) return true;
+    const bool speed = sampled_[kSpeedIdx] || sampled_[kGnssIdx];
+    if (sampled_[kShaftIdx] && sampled_[kRudderIdx] && speed) return true;
+    return first_tick_utime_ >= 0 && static_cast<double>(latest_utime_ - first_tick_utime_) * 1e-6 >= kStartWait;
+}
+
+void BridgeNode::heard_from_plant() {
+    const double now = wall_seconds();
+    if (plant_silent_)
+        std::cerr << "detune bridge: the plant is back after " << now - last_activity_ << " s of silence\n";
+    plant_silent_ = false;
+    last_activity_ = now;
+}
+
+// The plant watchdog, on the wall clock (in lockstep the bridge's only clock is
+// the plant's tick, which is what has stopped). After bridge.plant_timeout of
+// silence: PLANT_SILENT, and a status with it at the bridge rate (the last
+// cycle's status, step -1) -- but no command: there is nothing new to command,
+// the last one stands and the actuators' own hold rule takes over. Returns
+// true once the silence has lasted run.command_timeout: time to give up.
+bool BridgeNode::watchdog() {
+    if (!plant_seen_ || finished_) return false;
+    const double now = wall_seconds();
+    const double silence = now - last_activity_;
+    if (silence <= plant_timeout_) return false;
+    if (!plant_silent_) {
+        plant_silent_ = true;
+        last_silent_status_ = now - params_.dt;  // the alarm goes out now
+        std::cerr << "detune bridge: ALARM: nothing from the plant for " << silence << " s (PLANT_SILENT)\n";
+    }
+    if (now - last_silent_status_ >= params_.dt) {
+        last_silent_status_ = now;
+        detune::status_t s = last_status_;
+        s.utime = latest_utime_;
+        s.seq = seq_status_++;
+        s.step = -1;
+        s.source_id = source_id_;
+        s.alarms = static_cast<int32_t>(static_cast<uint32_t>(s.alarms) | DTN_ALARM_PLANT_SILENT);
+        for (int i = 0; i < 7; ++i) s.consumed_seq[i] = last_seq_[i];
+        s.rejected_messages = rejected_;
+        bus_.publish(channel::kStatus, s);
+    }
+    return silence > scenario_.real("run.command_timeout");
+}
+
 int BridgeNode::run_lockstep() {
-    const double silence = scenario_.real("run.command_timeout");
     while (!finished_) {
-        bus_.lcm().handleTimeout(100);
-        if (plant_seen_ && wall_seconds() - last_activity_ > silence) {
-            std::cerr << "detune bridge: ALARM: no SIM_TICK for " << silence << " s, the plant has gone silent\n";
+        bus_.lcm().handleTimeout(20);  // the watchdog's resolution: 20 ms
+        if (watchdog()) {
+            std::cerr << "detune bridge: the plant has been silent for run.command_timeout; giving up\n";
             return 3;
         }
     }
@@ -213,11 +272,12 @@ int BridgeNode::run_realtime() {
             const auto left = std::chrono::duration_cast<std::chrono::milliseconds>(next - Clock::now()).count();
             bus_.lcm().handleTimeout(static_cast<int>(std::max<int64_t>(1, left)));
         }
-        if (plant_seen_ && !finished_) cycle(latest_utime_, -1);
-        if (plant_seen_ && wall_seconds() - last_activity_ > scenario_.real("run.command_timeout")) {
-            std::cerr << "detune bridge: ALARM: the plant has gone silent\n";
+        // A silent plant gives nothing new to cycle on (its time has stopped).
+        if (watchdog()) {
+            std::cerr << "detune bridge: the plant has been silent for run.command_timeout; giving up\n";
             return 3;
         }
+        if (plant_seen_ && !finished_ && !plant_silent_ && ready_to_start()) cycle(latest_utime_, -1);
     }
     return 0;
 }

@@ -14,6 +14,7 @@
 #include <detune/rudder_t.hpp>
 #include <detune/shaft_t.hpp>
 #include <detune/speedlog_t.hpp>
+#include <detune/status_t.hpp>
 #include <detune/tick_t.hpp>
 
 #include <cstdint>
@@ -36,6 +37,11 @@ public:
     int run_lockstep();
     int run_realtime();
 
+    // The plant watchdog (the run loops call it; in one process the plant lends it
+    // time while it waits). Returns true once the plant has been silent for
+    // run.command_timeout.
+    bool watchdog();
+
     // One bridge cycle now, stamped utime and answering `step` (replay of real-time logs).
     void cycle_now(int64_t utime, int64_t step) { cycle(utime, step); }
 
@@ -51,6 +57,16 @@ private:
     void on_tick(const lcm::ReceiveBuffer* rbuf, const std::string& channel);
     void on_run_config(const lcm::ReceiveBuffer* rbuf, const std::string& channel);
     void announce();
+    bool ready_to_start() const;
+    void heard_from_plant();
+
+    // A (re)started bridge starts from the measured actuators and speed
+    // (firmware: prime_from_measurements), so, joining a run in progress
+    // (first tick after step 0), its first cycle waits for a
+    // tachometer, rudder-indicator and speed sample -- or this much plant time
+    // after its first tick, so that a failed sensor cannot keep it from starting
+    // (3 s: the speed log's stale timeout; every channel is due within 1 s).
+    static constexpr double kStartWait = 3.0;  // s of plant time
 
     const Scenario& scenario_;
     Bus& bus_;
@@ -67,7 +83,14 @@ private:
     int64_t rejected_ = 0;
     bool finished_ = false;
     bool plant_seen_ = false;
-    double last_activity_ = 0.0;  // wall clock of the last tick, s
+    double last_activity_ = 0.0;  // wall clock of the last message accepted from the plant, s
+    // Plant watchdog (docs/faults.md): PLANT_SILENT after bridge.plant_timeout of wall time.
+    double plant_timeout_;
+    bool plant_silent_ = false;
+    double last_silent_status_ = 0.0;  // wall clock of the last watchdog status, s
+    detune::status_t last_status_{};   // of the last cycle, repeated by the watchdog
+    bool sampled_[7] = {false, false, false, false, false, false, false};  // per input channel
+    int64_t first_tick_utime_ = -1, first_tick_step_ = -1;
 };
 
 }  // namespace detune::sil

@@ -69,7 +69,7 @@ detune::run_config_t make_run_config(const Scenario& scenario, int32_t source_id
     return m;
 }
 
-PlantNode::PlantNode(const Scenario& scenario, Bus& bus)
+PlantNode::PlantNode(const Scenario& scenario, Bus& bus, BridgeProcess* bridge_process)
     : scenario_(scenario),
       bus_(bus),
       sim_(make_plant_simulation(scenario)),
@@ -79,6 +79,10 @@ PlantNode::PlantNode(const Scenario& scenario, Bus& bus)
       bridge_source_id_(static_cast<int32_t>(scenario.integer("bridge.source_id"))),
       realtime_(scenario.string("run.mode") == "realtime"),
       command_timeout_(scenario.real("run.command_timeout")),
+      bridge_process_(bridge_process),
+      command_hold_(scenario.real("plant.command_hold_s")),
+      max_missed_(scenario.integer("run.max_missed_commands")),
+      step_wall_(scenario.real("plant.dt") / scenario.real("run.speed_factor")),
       accumulator_(scenario.real("run.duration")),
       faults_(scenario.faults(), static_cast<uint64_t>(scenario.integer("run.seed"))),
       mse_estimate_(scenario.string("report.mse_estimate")) {
@@ -96,6 +100,10 @@ PlantNode::PlantNode(const Scenario& scenario, Bus& bus)
         w.report.start_s = f.start;
         w.report.duration_s = f.duration;
         w.report.magnitude = f.magnitude;
+        w.spec = f;
+        if (f.channel == "bridge_process" && !bridge_process_)
+            throw ScenarioError(scenario.source() + ": a bridge_process fault needs `detune sim`, which owns the "
+                                "bridge process (`detune plant` alone cannot kill or restart it)");
         fault_watch_.push_back(w);
     }
     auto& lcm = bus_.lcm();
@@ -124,7 +132,25 @@ void PlantNode::on_run_config(const lcm::ReceiveBuffer* rbuf, const std::string&
         return;
     }
     if (m.source_id == kPlantSourceId) return;  // our own, looped back
-    if (bridge_config_seen_) return;            // handshake repeats are not logged (they are timing-dependent)
+    if (m.source_id != bridge_source_id_) {     // not the bridge of this run
+        ++summary_.rejected_messages;
+        return;
+    }
+    if (bridge_config_seen_) {
+        // A bridge that announces itself while the plant has lost it, or has just
+        // restarted it, is a new session: its sequence numbers start again from 0.
+        // (Other repeats are the handshake's, timing-dependent and not logged.)
+        if (!bridge_lost_ && !bridge_down_ && Clock::now() >= excused_until_) return;
+        bus_.record(channel, utime_of(std::max<int64_t>(current_step_, 0)), rbuf);
+        if (static_cast<uint64_t>(m.scenario_hash) != scenario_.hash()) {
+            ++summary_.rejected_messages;
+            std::cerr << "detune plant: a bridge with a different scenario announced itself; ignored\n";
+            return;
+        }
+        last_command_seq_ = -1;
+        last_status_seq_ = -1;
+        return;
+    }
     bridge_config_seen_ = true;
     bridge_hash_ = static_cast<uint64_t>(m.scenario_hash);
     bus_.record(channel, utime_of(0), rbuf);
@@ -140,8 +166,10 @@ void PlantNode::on_status(const lcm::ReceiveBuffer* rbuf, const std::string& cha
     bus_.record(channel, m.utime, rbuf);
     if (last_status_seq_ >= 0 && m.seq > last_status_seq_ + 1) summary_.lost_messages += m.seq - last_status_seq_ - 1;
     last_status_seq_ = std::max(last_status_seq_, m.seq);
-    if (m.mode == 1) accumulator_.on_activation(static_cast<double>(m.utime) * 1e-6);
     watch_faults_status(static_cast<double>(m.utime) * 1e-6, m);
+    // A watchdog status repeats an old cycle's figures: nothing new for the summary.
+    if ((static_cast<uint32_t>(m.alarms) & DTN_ALARM_PLANT_SILENT) != 0u) return;
+    if (m.mode == 1) accumulator_.on_activation(static_cast<double>(m.utime) * 1e-6);
     // The status answers the current step (lockstep), whose truth was just published.
     const double estimate = mse_estimate_ == "ekf"          ? m.omega_e_ekf
                             : mse_estimate_ == "aranovskii" ? m.omega_e_aranovskii
@@ -153,13 +181,14 @@ void PlantNode::on_command(const lcm::ReceiveBuffer* rbuf, const std::string& ch
     detune::command_t m{};
     const bool decoded = decode_exact(rbuf, m);
     bus_.record(channel, decoded ? m.utime : utime_of(std::max<int64_t>(current_step_, 0)), rbuf);
+    if (plant_silent_) return;  // a dead plant executes nothing (logged by the SIL, not an error)
     // Only a well-formed command from our bridge, newer than the last one, for this step
     // (lockstep) and with finite set-points is applied.
     const bool ok = decoded && m.source_id == bridge_source_id_ && m.seq > last_command_seq_ &&
                     std::isfinite(m.shaft_speed_setpoint) && std::isfinite(m.rudder_angle_setpoint) &&
                     std::isfinite(m.surge_force) && std::isfinite(m.yaw_moment) &&
                     (m.command_mode == 0 || (m.command_mode == 1 && sim_->supports_generalised_force())) &&
-                    (realtime_ || m.step == current_step_);
+                    (realtime_ || m.step == current_step_ || late_but_welcome(m.step));
     if (!ok) {
         ++summary_.rejected_messages;
         return;
@@ -171,7 +200,17 @@ void PlantNode::on_command(const lcm::ReceiveBuffer* rbuf, const std::string& ch
     applied_forces_.generalised_force = m.command_mode == 1;
     applied_forces_.surge_force = m.surge_force;
     applied_forces_.yaw_moment = m.yaw_moment;
-    command_for_step_ = true;
+    command_for_step_ = realtime_ || m.step == current_step_;
+    last_command_time_ = static_cast<double>(utime_of(std::max<int64_t>(current_step_, 0))) * 1e-6;
+    watch_faults_command(m);
+}
+
+// While the bridge is lost nothing waits for anyone: a command for an earlier
+// step (a restarted bridge's first answers can miss their step's short wall
+// window) is the latest there is and is applied, as in real time -- in order,
+// by its sequence number. Back in lockstep only an answer to this step counts.
+bool PlantNode::late_but_welcome(int64_t step) const {
+    return bridge_lost_ && step >= 0 && step < current_step_;
 }
 
 void PlantNode::handshake() {
@@ -205,7 +244,9 @@ void PlantNode::publish_step(int64_t step, bool bridge_cycle, bool last) {
     auto send = [&](SensorChannel c, const char* name, const auto& message) {
         faults_.submit(c, time, FaultInjector::Outgoing{name, utime, Bus::encode(message)});
     };
+    // A dead plant publishes nothing; the ship it simulates sails on all the same.
     sensors_->sample_due(step, k, [&](auto reading) {
+        if (plant_silent_) return;
         using R = std::decay_t<decltype(reading)>;
         if (!faults_.apply(time, reading)) return;  // dropout: the sensor says nothing
         if constexpr (std::is_same_v<R, plant::MruReading>) {
@@ -225,9 +266,10 @@ void PlantNode::publish_step(int64_t step, bool bridge_cycle, bool last) {
             send(kRudderChannel, channel::kRudder, detune::rudder_t{utime, seq_sensor_[5]++, reading.angle});
         }
     });
-    for (const auto& m : faults_.due(time)) bus_.publish_raw(m.channel, m.utime, m.bytes);
+    for (const auto& m : faults_.due(time))
+        if (!plant_silent_) bus_.publish_raw(m.channel, m.utime, m.bytes);
     // The command the actuators execute over the coming step (actuator faults applied).
-    effective_ = applied_;
+    actuators_without_bridge(time);
     faults_.apply(time, k, effective_);
 
     const PlantTruth t = sim_->truth();
@@ -251,12 +293,31 @@ void PlantNode::publish_step(int64_t step, bool bridge_cycle, bool last) {
     for (int i = 0; i < 6; ++i) truth.k[i] = t.k[i];
     truth.shaft_setpoint = effective_.shaft_speed_setpoint;
     truth.rudder_setpoint = effective_.rudder_angle_setpoint;
-    bus_.publish(channel::kTruth, truth);
+    if (!plant_silent_) bus_.publish(channel::kTruth, truth);
     accumulator_.on_truth(static_cast<double>(step) * dt_, t.eta[3], t.omega_e / t.omega_phi, t.nu[0]);
     watch_faults_truth(time, t.eta[3]);
 
+    if (plant_silent_) return;
     detune::tick_t tick{utime, seq_tick_++, step, bridge_cycle, last};
     bus_.publish(channel::kTick, tick);
+}
+
+// The actuators' own rule when commands stop coming (docs/faults.md): hold the
+// last command for plant.command_hold_s, then the safe state -- rudder (or yaw
+// moment) to midships, so the ship keeps roughly its course, and shaft speed (or
+// surge force) held, so it keeps steerage way and its heading to the sea (a
+// stopped ship falls beam-on, the worst heading for roll).
+void PlantNode::actuators_without_bridge(double t) {
+    effective_ = applied_;
+    const bool safe = t - last_command_time_ > command_hold_ + 1e-9;
+    if (safe && !safe_state_) {
+        std::cerr << "detune plant: t = " << t << " s: no command for " << t - last_command_time_
+                  << " s; actuators to their safe state (rudder midships, shaft held)\n";
+        for (auto& w : fault_watch_)
+            if (w.down && !w.report.safe_state_at_s) w.report.safe_state_at_s = t;
+    }
+    safe_state_ = safe;
+    if (safe) effective_.rudder_angle_setpoint = 0.0;
 }
 
 bool PlantNode::wait_for_command(int64_t step) {
@@ -277,10 +338,12 @@ void PlantNode::run() {
     for (int64_t step = 0; step <= steps_; ++step) {
         const bool last = step == steps_;
         const bool cycle = step % decimation_ == 0 || last;
+        const double time = static_cast<double>(step) * dt_;
+        current_step_ = step;
+        process_faults(time);
         if (realtime_) {
             const double speed = scenario_.real("run.speed_factor");
-            const auto due = wall_start + std::chrono::duration<double>(static_cast<double>(step) * dt_ / speed);
-            current_step_ = step;
+            const auto due = wall_start + std::chrono::duration<double>(time / speed);
             // Take everything waiting even when behind schedule: a socket left
             // unread overflows and UDP drops what the log should have.
             while (bus_.lcm().handleTimeout(0) > 0) {
@@ -290,22 +353,40 @@ void PlantNode::run() {
                 bus_.lcm().handleTimeout(static_cast<int>(std::max<int64_t>(1, std::min<int64_t>(left, 20))));
             }
             publish_step(step, false, last);
+            // Real time does not wait for commands; a bridge two cycles late is missing.
+            if (cycle && time - last_command_time_ > 2.0 * static_cast<double>(decimation_) * dt_)
+                detect_bridge_loss();
+        } else if (plant_silent_) {
+            publish_step(step, cycle, last);  // publishes nothing: the plant is down
+            pace(false);
+        } else if (bridge_lost_) {
+            // Nobody answers: run on at the wall pace of run.speed_factor (a restarted
+            // bridge needs real time to come up), taking a command whenever one comes.
+            command_for_step_ = false;
+            publish_step(step, cycle, last);
+            pace(cycle);
+            if (cycle && command_for_step_) {
+                bridge_lost_ = false;
+                consecutive_missed_ = 0;
+                std::cerr << "detune plant: t = " << time << " s: the bridge answers again; back in lockstep\n";
+            } else if (cycle) {
+                on_missed(step);
+            }
         } else {
             publish_step(step, cycle, last);
             if (cycle && !wait_for_command(step)) {
-                ++summary_.missed_commands;
-                ++consecutive_missed_;
-                std::cerr << "detune plant: step " << step << " (t = " << static_cast<double>(step) * dt_
-                          << " s): no BRIDGE_CMD within " << command_timeout_ << " s; holding the last command ("
-                          << summary_.missed_commands << " missed)\n";
-                if (consecutive_missed_ >= 3)
-                    throw std::runtime_error("the bridge stopped answering (3 consecutive missed commands)");
+                std::cerr << "detune plant: step " << step << " (t = " << time << " s): no BRIDGE_CMD within "
+                          << command_timeout_ << " s; the plant runs on at wall pace until the bridge answers\n";
+                bridge_lost_ = true;
+                pace_due_ = Clock::now();
+                on_missed(step);
             } else if (cycle) {
                 consecutive_missed_ = 0;
             }
         }
         if (!last) {
             PlantCommand c = applied_forces_;
+            if (safe_state_) c.yaw_moment = 0.0;  // the safe state in generalised-force mode
             c.actuators = effective_;
             sim_->step(c, dt_);
         }
@@ -313,6 +394,103 @@ void PlantNode::run() {
     }
     if (realtime_) bus_.lcm().handleTimeout(200);  // let the last status/command in
     wall_time_ = std::chrono::duration<double>(Clock::now() - wall_start).count();
+}
+
+// Lockstep without a partner (bridge lost, plant down): one plant step per
+// plant.dt / run.speed_factor of wall time, handling what arrives meanwhile;
+// until_command: stop early once this step's command is in.
+void PlantNode::pace(bool until_command) {
+    if (pace_due_ < Clock::now() - std::chrono::seconds(1)) pace_due_ = Clock::now();  // do not race to catch up
+    pace_due_ += std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(step_wall_));
+    while (Clock::now() < pace_due_ && !(until_command && command_for_step_)) {
+        const auto left = std::chrono::duration_cast<std::chrono::milliseconds>(pace_due_ - Clock::now()).count();
+        bus_.lcm().handleTimeout(static_cast<int>(std::max<int64_t>(1, std::min<int64_t>(left, 20))));
+        if (bridge_process_) bridge_process_->idle();
+    }
+}
+
+// A bridge cycle without a command. Counted always; towards the give-up rule
+// only when no injected fault has the bridge down (or just restarted).
+void PlantNode::on_missed(int64_t step) {
+    ++summary_.missed_commands;
+    detect_bridge_loss();
+    if (bridge_down_ || Clock::now() < excused_until_) return;
+    ++consecutive_missed_;
+    if (max_missed_ > 0 && consecutive_missed_ >= max_missed_)
+        throw std::runtime_error("the bridge stopped answering (" + std::to_string(consecutive_missed_) +
+                                 " bridge cycles in a row without a command, run.max_missed_commands; last step " +
+                                 std::to_string(step) + ")");
+}
+
+// The plant notices that the bridge is gone: an injected bridge kill is detected.
+void PlantNode::detect_bridge_loss() {
+    for (auto& w : fault_watch_)
+        if (w.down && w.report.channel == "bridge_process" && !w.report.detected) {
+            w.report.detected = true;
+            w.report.detection_delay_s = std::chrono::duration<double>(Clock::now() - w.down_wall).count();
+        }
+}
+
+// Injected process faults, at plant time t: take the bridge down / bring it back
+// (through the BridgeProcess `detune sim` gave us), or silence this plant.
+void PlantNode::process_faults(double t) {
+    for (auto& w : fault_watch_) {
+        const bool bridge = w.spec.channel == "bridge_process";
+        if (!bridge && w.spec.channel != "plant_process") continue;
+        const bool active = w.spec.active(t);
+        if (active && !w.down && !w.over) {
+            w.down = true;
+            w.down_wall = Clock::now();
+            std::cerr << "detune plant: t = " << t << " s: injected fault: " << w.spec.channel << " killed\n";
+            if (bridge) {
+                bridge_process_->kill();
+                bridge_down_ = true;
+            } else {
+                plant_silent_ = true;
+                pace_due_ = Clock::now();
+            }
+        } else if (!active && w.down) {
+            w.down = false;
+            w.over = true;
+            w.up_wall = Clock::now();
+            std::cerr << "detune plant: t = " << t << " s: injected fault over: " << w.spec.channel << " restarted\n";
+            if (bridge) {
+                bridge_process_->restart();
+                bridge_down_ = false;
+                // The new bridge needs real time to come up and announce itself.
+                excused_until_ = Clock::now() + std::chrono::duration_cast<Clock::duration>(
+                                                    std::chrono::duration<double>(command_timeout_));
+            } else {
+                plant_silent_ = false;
+            }
+        }
+    }
+}
+
+// After a bridge restart: when it rejoined, and whether its commands jump.
+void PlantNode::watch_faults_command(const detune::command_t& m) {
+    constexpr double deg = 180.0 / M_PI;
+    for (auto& w : fault_watch_) {
+        if (w.spec.channel != "bridge_process" || !w.over) continue;
+        auto& r = w.report;
+        if (!w.have_restart_command) {
+            w.have_restart_command = true;
+            r.rejoined_after_s = std::chrono::duration<double>(Clock::now() - w.up_wall).count();
+            const PlantTruth t = sim_->truth();
+            r.first_shaft_offset = std::fabs(m.shaft_speed_setpoint - t.shaft_speed);
+            r.first_rudder_offset_deg = std::fabs(m.rudder_angle_setpoint - t.rudder_angle) * deg;
+            r.max_shaft_step = 0.0;
+            r.max_rudder_step_deg = 0.0;
+        } else {
+            r.max_shaft_step = std::max(*r.max_shaft_step,
+                                        std::fabs(m.shaft_speed_setpoint - w.last_restart_command.shaft_speed_setpoint));
+            r.max_rudder_step_deg =
+                std::max(*r.max_rudder_step_deg,
+                         std::fabs(m.rudder_angle_setpoint - w.last_restart_command.rudder_angle_setpoint) * deg);
+        }
+        w.last_restart_command.shaft_speed_setpoint = m.shaft_speed_setpoint;
+        w.last_restart_command.rudder_angle_setpoint = m.rudder_angle_setpoint;
+    }
 }
 
 void PlantNode::watch_faults_truth(double t, double roll) {
@@ -337,6 +515,14 @@ void PlantNode::watch_faults_status(double t, const detune::status_t& m) {
     last_bridge_rejected_ = m.rejected_messages;
     for (auto& w : fault_watch_) {
         auto& r = w.report;
+        if (w.spec.channel == "plant_process") {  // the bridge's watchdog, on the wall clock
+            if (w.down && !r.detected && (static_cast<uint32_t>(m.alarms) & DTN_ALARM_PLANT_SILENT) != 0u) {
+                r.detected = true;
+                r.detection_delay_s = std::chrono::duration<double>(Clock::now() - w.down_wall).count();
+            }
+            continue;
+        }
+        if (w.spec.channel == "bridge_process") continue;  // detected by the plant, not the bridge
         if (!w.started || r.detected || t < r.start_s) continue;
         const SensorChannel c = FaultInjector::channel_of(r.channel);
         bool seen = false;

@@ -17,14 +17,27 @@
 #include <detune/run_config_t.hpp>
 #include <detune/status_t.hpp>
 
+#include <chrono>
 #include <memory>
 #include <optional>
 
 namespace detune::sil {
 
+// What the SIL does to the bridge for a [[faults]] bridge_process kill: `detune
+// sim` owns the bridge (a child process over udpm, a node in this process over
+// memq) and kills it and starts a fresh one when the plant says so.
+class BridgeProcess {
+public:
+    virtual ~BridgeProcess() = default;
+    virtual void kill() = 0;     // gone at once, as after SIGKILL: no goodbye
+    virtual void restart() = 0;  // a new bridge, same scenario, fresh firmware state
+    virtual void idle() {}       // the plant waits: a bridge in this process may run its watchdog
+};
+
 class PlantNode {
 public:
-    PlantNode(const Scenario& scenario, Bus& bus);
+    // bridge_process: needed only by scenarios that kill the bridge (ScenarioError otherwise).
+    PlantNode(const Scenario& scenario, Bus& bus, BridgeProcess* bridge_process = nullptr);
     ~PlantNode();
     PlantNode(const PlantNode&) = delete;
     PlantNode& operator=(const PlantNode&) = delete;
@@ -42,6 +55,13 @@ private:
     void on_status(const lcm::ReceiveBuffer* rbuf, const std::string& channel);
     void on_run_config(const lcm::ReceiveBuffer* rbuf, const std::string& channel);
     int64_t utime_of(int64_t step) const;
+    void process_faults(double t);
+    void actuators_without_bridge(double t);
+    void pace(bool until_command);
+    void on_missed(int64_t step);
+    void detect_bridge_loss();
+    bool late_but_welcome(int64_t step) const;
+    void watch_faults_command(const detune::command_t& m);
 
     const Scenario& scenario_;
     Bus& bus_;
@@ -58,6 +78,19 @@ private:
     plant::ActuatorInput applied_{};   // the bridge's last accepted command
     PlantCommand applied_forces_{};    // its generalised-force part
     plant::ActuatorInput effective_{}; // what the actuators execute (faults applied)
+    // Process faults and the loss of the bridge (docs/faults.md).
+    using Clock = std::chrono::steady_clock;
+    BridgeProcess* bridge_process_;
+    double command_hold_;            // plant.command_hold_s
+    int64_t max_missed_;             // run.max_missed_commands
+    double step_wall_;               // plant.dt / run.speed_factor: the wall pace without a partner, s
+    double last_command_time_ = 0.0; // plant time of the last applied command, s
+    bool safe_state_ = false;        // the actuators are in their safe state
+    bool bridge_lost_ = false;       // lockstep: a command was missed, the plant runs on at wall pace
+    bool bridge_down_ = false;       // an injected bridge_process fault has the bridge down
+    bool plant_silent_ = false;      // an injected plant_process fault: the plant says and does nothing
+    Clock::time_point pace_due_{};
+    Clock::time_point excused_until_{};  // misses before this do not count to max_missed_
     int64_t current_step_ = -1;
     bool command_for_step_ = false;
     int64_t last_command_seq_ = -1;
@@ -78,6 +111,12 @@ private:
         bool started = false;
         plant::ActuatorInput command_at_start{};
         int64_t rejected_at_start = 0;
+        FaultSpec spec;
+        // Process faults.
+        bool down = false, over = false;
+        Clock::time_point down_wall{}, up_wall{};
+        bool have_restart_command = false;
+        plant::ActuatorInput last_restart_command{};
     };
     std::vector<FaultWatch> fault_watch_;
     int64_t last_bridge_rejected_ = 0;

@@ -99,7 +99,15 @@ std::string RunSummary::to_json() const {
           << ", \"detection_delay_s\": " << optional_number(f.detection_delay_s)
           << ", \"max_abs_roll_deg_after\": " << number(f.max_abs_roll_deg_after)
           << ", \"max_shaft_excursion\": " << number(f.max_shaft_excursion)
-          << ", \"max_rudder_excursion_deg\": " << number(f.max_rudder_excursion_deg) << "}";
+          << ", \"max_rudder_excursion_deg\": " << number(f.max_rudder_excursion_deg);
+        if (f.channel == "bridge_process" || f.channel == "plant_process")
+            o << ", \"safe_state_at_s\": " << optional_number(f.safe_state_at_s)
+              << ", \"rejoined_after_s\": " << optional_number(f.rejoined_after_s)
+              << ", \"first_shaft_offset\": " << optional_number(f.first_shaft_offset)
+              << ", \"first_rudder_offset_deg\": " << optional_number(f.first_rudder_offset_deg)
+              << ", \"max_shaft_step\": " << optional_number(f.max_shaft_step)
+              << ", \"max_rudder_step_deg\": " << optional_number(f.max_rudder_step_deg);
+        o << "}";
     }
     o << (faults.empty() ? "" : "\n  ") << "]\n"
       << "}\n";

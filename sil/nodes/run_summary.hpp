@@ -18,6 +18,13 @@ struct FaultReport {
     double max_abs_roll_deg_after = 0;        // worst roll from the start to the end of the run
     double max_shaft_excursion = 0;           // max |n_d - n_d(start)| afterwards, rev/s
     double max_rudder_excursion_deg = 0;      // max |delta_d - delta_d(start)| afterwards, deg
+    // Process faults; detection_delay_s is then wall-clock time (the watchdogs run on it).
+    std::optional<double> safe_state_at_s;    // plant time the actuators went to their safe state
+    std::optional<double> rejoined_after_s;   // bridge restart -> its first command applied, wall s
+    // The restarted bridge's first command against the actuators it found (true shaft
+    // speed, rudder angle), and the largest change between its consecutive commands.
+    std::optional<double> first_shaft_offset, first_rudder_offset_deg;
+    std::optional<double> max_shaft_step, max_rudder_step_deg;
 };
 
 struct RunSummary {

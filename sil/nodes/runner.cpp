@@ -8,10 +8,11 @@
 
 namespace detune::sil {
 
-RunSummary run_plant_node(const Scenario& scenario, lcm::LCM& lcm, const std::string& log_path) {
+RunSummary run_plant_node(const Scenario& scenario, lcm::LCM& lcm, const std::string& log_path,
+                          BridgeProcess* bridge_process) {
     EventLog log(log_path);
     Bus bus(lcm, &log);
-    PlantNode plant(scenario, bus);
+    PlantNode plant(scenario, bus, bridge_process);
     plant.run();
     log.flush();
     return plant.summary();
@@ -23,8 +24,22 @@ RunSummary run_in_process(const Scenario& scenario, const std::string& log_path)
                             ": run.mode = \"realtime\" needs run.transport = \"udpm\" (plant and bridge in two processes)");
     auto lcm = open_lcm("memq://");
     Bus bridge_bus(*lcm, nullptr);  // only the plant logs: it sees every message of the run
-    BridgeNode bridge(scenario, bridge_bus);
-    return run_plant_node(scenario, *lcm, log_path);
+    // In one process "killing" the bridge destroys its node, firmware state and all.
+    class InProcessBridge : public BridgeProcess {
+    public:
+        InProcessBridge(const Scenario& s, Bus& b) : scenario_(s), bus_(b) { restart(); }
+        void kill() override { node_.reset(); }
+        void restart() override { node_ = std::make_unique<BridgeNode>(scenario_, bus_); }
+        void idle() override {
+            if (node_) (void)node_->watchdog();  // no loop of its own: it cannot give up and exit
+        }
+
+    private:
+        const Scenario& scenario_;
+        Bus& bus_;
+        std::unique_ptr<BridgeNode> node_;
+    } bridge(scenario, bridge_bus);
+    return run_plant_node(scenario, *lcm, log_path, &bridge);
 }
 
 }  // namespace detune::sil

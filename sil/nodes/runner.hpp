@@ -2,6 +2,7 @@
 // in one process over memq (tests, machines without a multicast route).
 #pragma once
 
+#include "nodes/plant_node.hpp"
 #include "nodes/run_summary.hpp"
 #include "scenario/scenario.hpp"
 
@@ -11,8 +12,10 @@
 
 namespace detune::sil {
 
-// The plant node on `lcm` (a bridge must answer on it), logging to log_path.
-RunSummary run_plant_node(const Scenario& scenario, lcm::LCM& lcm, const std::string& log_path);
+// The plant node on `lcm` (a bridge must answer on it), logging to log_path;
+// bridge_process: what kills and restarts the bridge for [[faults]] bridge_process.
+RunSummary run_plant_node(const Scenario& scenario, lcm::LCM& lcm, const std::string& log_path,
+                          BridgeProcess* bridge_process = nullptr);
 
 // Plant and bridge in this process on one memq:// LCM; lockstep only.
 RunSummary run_in_process(const Scenario& scenario, const std::string& log_path);

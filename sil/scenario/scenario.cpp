@@ -113,7 +113,8 @@ const std::vector<std::pair<std::string, std::vector<std::string>>>& fault_kinds
     static const std::vector<std::string> sensor{"dropout", "freeze", "bias", "noise", "spike", "delay", "reorder"};
     static const std::vector<std::pair<std::string, std::vector<std::string>>> kinds{
         {"mru", sensor},    {"gyro", sensor},  {"speedlog", sensor},       {"gnss", sensor},
-        {"shaft", sensor},  {"rudder", sensor}, {"rudder_gear", {"stuck"}}, {"propulsion", {"limit"}}};
+        {"shaft", sensor},  {"rudder", sensor}, {"rudder_gear", {"stuck"}}, {"propulsion", {"limit"}},
+        {"bridge_process", {"kill"}}, {"plant_process", {"kill"}}};
     return kinds;
 }
 
@@ -171,6 +172,9 @@ static std::vector<FaultSpec> parse_faults(const toml::node& node, const std::st
         }
         if ((f.kind == "delay" || f.kind == "noise" || f.kind == "limit") && !(f.magnitude > 0.0))
             throw ScenarioError(where + ": a " + f.kind + " fault needs magnitude > 0");
+        // The plant writes summary.json: it must come back to finish the run.
+        if (f.channel == "plant_process" && !(f.duration > 0.0))
+            throw ScenarioError(where + ": a plant_process kill needs duration > 0 (the plant comes back to end the run)");
         faults_.push_back(f);
     }
     return faults_;
@@ -294,6 +298,15 @@ void Scenario::check_consistency() const {
     if (std::fabs(steps - std::round(steps)) > 1e-6 * steps) {
         std::ostringstream m;
         m << source_ << ": 'run.duration' = " << real("run.duration") << " s is not a whole number of plant.dt steps";
+        throw ScenarioError(m.str());
+    }
+    // In real time the plant publishes once per plant.dt / speed_factor of wall time: the
+    // bridge's watchdog must allow at least two such gaps, or it would cry wolf.
+    const double gap = dt / real("run.speed_factor");
+    if (string("run.mode") == "realtime" && 2.0 * gap > real("bridge.plant_timeout")) {
+        std::ostringstream m;
+        m << source_ << ": 'bridge.plant_timeout' = " << real("bridge.plant_timeout")
+          << " s is shorter than two plant steps in real time (2 plant.dt / run.speed_factor = " << 2.0 * gap << " s)";
         throw ScenarioError(m.str());
     }
 }

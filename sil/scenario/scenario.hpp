@@ -47,7 +47,9 @@ struct FaultSpec {
 };
 
 // The channels and kinds a fault may name: sensors take dropout, freeze, bias,
-// noise, spike, delay, reorder; rudder_gear takes stuck; propulsion takes limit.
+// noise, spike, delay, reorder; rudder_gear takes stuck; propulsion takes limit;
+// bridge_process and plant_process take kill (the process is down from start
+// for duration, then restarted; docs/faults.md).
 const std::vector<std::pair<std::string, std::vector<std::string>>>& fault_kinds();
 
 class Scenario {

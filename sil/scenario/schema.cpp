@@ -37,6 +37,9 @@ std::vector<KeySpec> make_schema() {
         real("run.speed_factor", 1.0, 0.0, 1000.0, "-", "real time only: simulated seconds per wall second", true),
         integer("run.seed", 1, 0, 9.0e15, "seed of every sensor-noise generator"),
         real("run.command_timeout", 10.0, 0.0, 600.0, "s (wall)", "lockstep: how long the plant waits for BRIDGE_CMD", true),
+        integer("run.max_missed_commands", 3, 0, 1e9,
+                "lockstep: the plant gives up after this many bridge cycles in a row without a command (0 = never); "
+                "cycles while an injected bridge_process fault has the bridge down do not count"),
         choice("run.transport", "udpm", {"udpm", "memq"},
                "udpm: plant and bridge are two processes; memq: one process (tests, no multicast route)"),
         text("run.lcm_url", "udpm://239.255.76.67:7667?ttl=0", "LCM URL for udpm (ttl=0 keeps traffic on this host)"),
@@ -64,6 +67,9 @@ std::vector<KeySpec> make_schema() {
         real("plant.mathieu_filter_time", 50.0, 0.0, 1e4, "s", "mathieu law: time constant of the low-pass on omega_e", true),
         real("plant.direct_roll_moment", 0.0, 0.0, 1e11, "N m", "k_wphi of the direct wave roll moment (9.27); 0 = off"),
         real("plant.direct_roll_phase", 0.2741, -10.0, 10.0, "rad", "alpha_wphi of the direct wave roll moment (9.27)"),
+        real("plant.command_hold_s", 5.0, 0.0, 1e4, "s",
+             "without a command the actuators hold the last one this long, then go to their safe state: "
+             "rudder (or yaw moment) to midships, shaft speed (or surge force) held"),
         // ship
         real("ship.speed", 7.44, 0.0, 15.0, "m/s", "initial and nominal surge speed"),
         real("ship.heading_deg", 0.0, -360.0, 360.0, "deg", "initial and nominal heading (NED, from north)"),
@@ -83,18 +89,13 @@ std::vector<KeySpec> make_schema() {
         integer("waves.components", 50, 1, 1000, "irregular: number of regular components"),
         // bridge
         real("bridge.rate_hz", 10.0, 0.0, 1000.0, "Hz", "bridge cycle rate; 1/(rate*plant.dt) must be an integer", true),
-        choice("bridge.detuning", "ramp", {"none", "ramp", "es", "es_lcm", "mpc"},
+        choice("bridge.detuning", "ramp", {"none", "ramp", "es", "es_lcm"},
                "detuning law: none (monitor only), ramp (Chapter 6), es (Section 7.4 extremum seeking + allocation), "
-               "es_lcm (Section 7.5: limit-cycle ES + allocation + L1 adaptive speed/heading), "
-               "mpc (Section 7.3: nonlinear MPC on thrust and rudder)"),
+               "es_lcm (Section 7.5: limit-cycle ES + allocation + L1 adaptive speed/heading)"),
         real("bridge.omega_phi", 0.32797, 0.01, 3.0, "rad/s",
              "natural roll frequency the bridge assumes (Table 6.1 ship; Table 7.1: 0.3012)"),
         real("bridge.allocation.heading_band_deg", 25.0, 0.0, 90.0, "deg",
              "es: how far the allocation may turn the ship from the mission heading"),
-        real("bridge.mpc.heading_band_deg", 30.0, 0.0, 90.0, "deg",
-             "mpc: state bound (7.25) on |psi - psi_0| (Figure 7.4 turns to 30 deg)", true),
-        real("bridge.mpc.speed_min", 3.0, 0.0, 30.0, "m/s", "mpc: lower speed bound of (7.25)"),
-        real("bridge.mpc.speed_max", 12.0, 0.0, 30.0, "m/s", "mpc: upper speed bound of (7.25)", true),
         choice("bridge.activation", "roll", {"roll", "time"},
                "when detuning starts: roll amplitude above activate_roll_deg, or at activate_time"),
         real("bridge.activate_roll_deg", 3.0, 0.0, 45.0, "deg", "roll-amplitude activation level", true),
@@ -111,6 +112,8 @@ std::vector<KeySpec> make_schema() {
                "what BRIDGE_CMD asks: shaft/rudder set-points, or surge force and yaw moment by (3.15) (6dof only)"),
         real("bridge.max_acceleration", 0.02, 0.0, 1.0, "m/s^2", "rate limit of the speed set-point", true),
         integer("bridge.source_id", 7, 1, 2147483647, "source id carried by BRIDGE_CMD / BRIDGE_STATUS"),
+        real("bridge.plant_timeout", 0.5, 0.0, 60.0, "s (wall)",
+             "the bridge raises PLANT_SILENT when nothing has come from the plant for this long", true),
         // observers
         real("observer.aranovskii.ko", 0.0, 0.0, 1e4, "-", "fixed gain of (9.14) for the whole run; 0 = the switching gain (9.15)"),
         real("observer.aranovskii.ko1", 10.0, 0.0, 1e4, "-", "(9.15) gain while t < t_init", true),

@@ -13,6 +13,15 @@ add_test(NAME "sil: two processes over udpm give byte-identical logs"
           ${PROJECT_SOURCE_DIR}/sil/scenarios/ch6-s2.toml ${CMAKE_BINARY_DIR}/test-out/two-process)
 set_tests_properties("sil: two processes over udpm give byte-identical logs" PROPERTIES SKIP_RETURN_CODE 77)
 
+# Process faults with real processes: a bridge killed (SIGKILL) and respawned by
+# `detune sim`, a plant process killed, a declared plant outage (docs/faults.md).
+add_test(NAME "sil: process faults over udpm (bridge killed and respawned, plant killed)"
+  COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/process_faults_two_process.sh $<TARGET_FILE:detune>
+          ${CMAKE_BINARY_DIR}/test-out/process-faults
+  WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
+set_tests_properties("sil: process faults over udpm (bridge killed and respawned, plant killed)"
+  PROPERTIES SKIP_RETURN_CODE 77)
+
 # The README's table of scenario keys is `detune keys` verbatim.
 add_test(NAME "docs: README scenario keys are the schema"
   COMMAND bash -c "diff <(\"$<TARGET_FILE:detune>\" keys) <(sed -n '/scenario-keys:begin/,/scenario-keys:end/p' README.md | sed '1d;$d')"

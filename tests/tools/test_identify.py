@@ -243,6 +243,12 @@ class Chapter5Fits(unittest.TestCase):
         # residual is rounding (the sum of sines is not unique, so compare values, not coefficients).
         self.assertLess(r["residual_rel"], 1e-8)
 
+    def test_zero_roll_is_refused(self):
+        with self.assertRaisesRegex(ValueError, "roll is zero"):
+            identify.fit_spring(np.zeros_like(self.t), np.zeros_like(self.t), self.theta)
+        with self.assertRaisesRegex(ValueError, "does not roll"):
+            identify.hydrostatic_kappa(np.zeros_like(self.t), np.zeros_like(self.t))
+
     def test_kappa_figures_and_table(self):
         """write_kappa_figures: one CSV row per run with the values it was given, and the PNG."""
         cells = []
