@@ -89,13 +89,18 @@ std::vector<KeySpec> make_schema() {
         integer("waves.components", 50, 1, 1000, "irregular: number of regular components"),
         // bridge
         real("bridge.rate_hz", 10.0, 0.0, 1000.0, "Hz", "bridge cycle rate; 1/(rate*plant.dt) must be an integer", true),
-        choice("bridge.detuning", "ramp", {"none", "ramp", "es", "es_lcm"},
+        choice("bridge.detuning", "ramp", {"none", "ramp", "es", "es_lcm", "mpc"},
                "detuning law: none (monitor only), ramp (Chapter 6), es (Section 7.4 extremum seeking + allocation), "
-               "es_lcm (Section 7.5: limit-cycle ES + allocation + L1 adaptive speed/heading)"),
+               "es_lcm (Section 7.5: limit-cycle ES + allocation + L1 adaptive speed/heading), "
+               "mpc (Section 7.3: nonlinear MPC on thrust and rudder)"),
         real("bridge.omega_phi", 0.32797, 0.01, 3.0, "rad/s",
              "natural roll frequency the bridge assumes (Table 6.1 ship; Table 7.1: 0.3012)"),
         real("bridge.allocation.heading_band_deg", 25.0, 0.0, 90.0, "deg",
              "es: how far the allocation may turn the ship from the mission heading"),
+        real("bridge.mpc.heading_band_deg", 30.0, 0.0, 90.0, "deg",
+             "mpc: state bound (7.25) on |psi - psi_0| (Figure 7.4 turns to 30 deg)", true),
+        real("bridge.mpc.speed_min", 3.0, 0.0, 30.0, "m/s", "mpc: lower speed bound of (7.25)"),
+        real("bridge.mpc.speed_max", 12.0, 0.0, 30.0, "m/s", "mpc: upper speed bound of (7.25)", true),
         choice("bridge.activation", "roll", {"roll", "time"},
                "when detuning starts: roll amplitude above activate_roll_deg, or at activate_time"),
         real("bridge.activate_roll_deg", 3.0, 0.0, 45.0, "deg", "roll-amplitude activation level", true),

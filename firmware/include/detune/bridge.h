@@ -30,6 +30,7 @@
 #include "detune/l1_adaptive.h"
 #include "detune/generalised_force.h"
 #include "detune/actuator_monitor.h"
+#include "detune/mpc.h"
 
 #ifdef __cplusplus
 extern "C" {
@@ -69,6 +70,8 @@ enum {
     DTN_ALARM_SPEED_FROM_GNSS = 1u << 13,   /* speed controller runs on SOG */
     DTN_ALARM_HEADING_FROM_GNSS = 1u << 14, /* heading controller runs on COG */
     DTN_ALARM_DETUNING_HELD = 1u << 15,     /* an active detuning law is paused (no roll measurement) */
+    DTN_ALARM_MPC_NO_FRESH_PLAN = 1u << 16, /* mpc: the last solve was rejected; an older plan (or the
+                                               input in force) is used */
     DTN_ALARM_PLANT_SILENT = 1u << 17       /* never set by dtn_bridge_step(): the node adapter's watchdog
                                                found no message from the plant (sil/, docs/faults.md) */
 };
@@ -117,7 +120,8 @@ typedef enum {
     DTN_DETUNING_NONE = 0, /* monitor only: never change speed or heading */
     DTN_DETUNING_RAMP = 1, /* Chapter 6 ramp (6.10)-(6.12) */
     DTN_DETUNING_ES = 2,   /* Section 7.4: extremum seeking on (7.29) + control allocation (7.39)-(7.40) */
-    DTN_DETUNING_ES_LCM = 3 /* Section 7.5: limit-cycle ES (roll amplitude) + allocation + L1 speed/heading */
+    DTN_DETUNING_ES_LCM = 3, /* Section 7.5: limit-cycle ES (roll amplitude) + allocation + L1 speed/heading */
+    DTN_DETUNING_MPC = 4     /* Section 7.3: nonlinear MPC on thrust and rudder (7.20)-(7.27) */
 } dtn_detuning_kind_t;
 
 typedef struct {
@@ -156,6 +160,7 @@ typedef struct {
     dtn_lces_params_t lces;
     dtn_l1_speed_params_t l1_speed;
     dtn_l1_heading_params_t l1_heading;
+    dtn_mpc_params_t mpc; /* with DTN_DETUNING_MPC its cost's omega_phi must be the bridge's omega_phi */
     bool l1_heading_enabled; /* es_lcm: L1 heading loop (7.65)-(7.74); false = the PD (7.43). Off by
                                 default: in the SIL its adaptation, which does not know the bridge's
                                 rudder rate limit, turned the course-unstable ship in circles. */
@@ -207,6 +212,8 @@ typedef struct {
     dtn_real_t heading_setpoint;    /* psi_d in force (the allocation turns the ship), rad */
     dtn_real_t law_speed_setpoint;  /* u_d the detuning stage last handed the speed loop, m/s */
     dtn_real_t law_omega_e_desired; /* omega_e,d it last asked for, rad/s */
+    dtn_mpc_state_t mpc;            /* only with DTN_DETUNING_MPC (solver work memory, ~49 KB) */
+    bool mpc_in_control;            /* the MPC drove thrust and rudder last cycle */
 } dtn_bridge_state_t;
 
 /* Defaults: the Table 7.1 ship, head seas, Chapter 6 ramp, 10 Hz.

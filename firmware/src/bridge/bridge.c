@@ -45,6 +45,8 @@ void dtn_bridge_default_params(dtn_bridge_params_t *p)
     dtn_lces_default_params(&p->lces);
     dtn_l1_speed_default_params(&p->l1_speed);
     dtn_l1_heading_default_params(&p->l1_heading);
+    dtn_mpc_default_params(&p->mpc);
+    p->mpc.cost.omega_phi = p->omega_phi;
     /* The steering gear's own limit (2.3 deg/s, Section 7.5.3's rudder): a
      * set-point faster than the gear only stores a jump in it. */
     p->rudder_rate_max = DTN_R(2.3) * DTN_R(0.017453292519943295);
@@ -70,6 +72,7 @@ void dtn_bridge_set_dt(dtn_bridge_params_t *p, dtn_real_t dt)
     p->lces.es.dt = dt;
     p->l1_speed.dt = dt;
     p->l1_heading.dt = dt;
+    p->mpc.dt = dt;
     p->generalised_force.dt = dt;
     p->actuators.dt = dt;
 }
@@ -91,6 +94,41 @@ static bool allocate(dtn_bridge_state_t *state, const dtn_bridge_params_t *param
         *alarms |= DTN_ALARM_SETPOINT_LIMIT;
     }
     return true;
+}
+
+/* Section 7.3: the MPC commands thrust and rudder itself. Its prediction
+ * starts from the measured speed, heading and yaw rate, the actual thrust
+ * (the tachometer through the propeller model (7.51)) and the rudder angle.
+ * It needs no roll measurement once active. Returns false (nothing run) when
+ * one of its inputs is missing. */
+static bool mpc_step(dtn_bridge_state_t *state, const dtn_bridge_params_t *params, const dtn_sea_t *sea,
+                     bool just_activated, bool inputs_ok, dtn_real_t u, dtn_real_t n, dtn_real_t delta,
+                     dtn_mpc_output_t *out)
+{
+    if (!inputs_ok) {
+        return false;
+    }
+    const dtn_real_t thrust = dtn_propeller_effective_thrust(&state->speed_ctl, &params->speed, n, u);
+    if (just_activated || !state->mpc.primed) {
+        const dtn_real_t omega_e0 = dtn_encounter_frequency(sea, params->nominal_speed, params->nominal_heading);
+        dtn_mpc_reset(&state->mpc, &params->mpc, params->nominal_heading, omega_e0, thrust, delta);
+    }
+    return dtn_mpc_step(&state->mpc, &params->mpc, sea, u, state->heading, state->yaw_rate, thrust, delta, out) ==
+           DTN_OK;
+}
+
+/* The effective thrust tau asked of the propeller -> shaft set-point, by
+ * (7.51) inverted at the measured speed, within the shaft limits. */
+static dtn_real_t shaft_for_thrust(const dtn_bridge_state_t *state, const dtn_bridge_params_t *params,
+                                   dtn_real_t tau, dtn_real_t u, uint32_t *alarms)
+{
+    dtn_real_t n = params->speed.n_min;
+    const bool below = dtn_propeller_shaft_speed_for_thrust(&state->speed_ctl, &params->speed, tau, u, &n);
+    const dtn_real_t n_cl = dtn_saturate(n, params->speed.n_min, params->speed.n_max);
+    if (below || n_cl != n) {
+        *alarms |= DTN_ALARM_SETPOINT_LIMIT;
+    }
+    return n_cl;
 }
 
 /* The mission speed at bridge time t (the nominal speed with its planned change). */
@@ -118,7 +156,8 @@ static dtn_status_t check_params(const dtn_bridge_params_t *p)
     }
     if (p->amplitude.dt != p->dt || p->ramp.dt != p->dt || p->speed.dt != p->dt ||
         p->heading.dt != p->dt || p->ekf.dt != p->dt || p->aranovskii.dt != p->dt || p->es.dt != p->dt ||
-        p->allocation.dt != p->dt || p->generalised_force.dt != p->dt || p->actuators.dt != p->dt) {
+        p->allocation.dt != p->dt || p->generalised_force.dt != p->dt || p->actuators.dt != p->dt ||
+        p->mpc.dt != p->dt) {
         return DTN_ERR_DT;
     }
     const dtn_real_t m[] = {p->mission_speed_change, p->mission_change_start, p->mission_change_duration};
@@ -140,7 +179,7 @@ static dtn_status_t check_params(const dtn_bridge_params_t *p)
     if ((unsigned)p->command_mode > (unsigned)DTN_COMMAND_GENERALISED_FORCE) {
         return DTN_ERR_RANGE;
     }
-    if ((unsigned)p->detuning > (unsigned)DTN_DETUNING_ES_LCM ||
+    if ((unsigned)p->detuning > (unsigned)DTN_DETUNING_MPC ||
         !(p->omega_0 > DTN_R(0.0)) || !(p->gravity > DTN_R(0.0)) ||
         !(p->omega_phi > DTN_R(0.0))) {
         return DTN_ERR_RANGE;
@@ -166,6 +205,10 @@ static dtn_status_t check_composition(const dtn_bridge_params_t *p)
     if (p->detuning == DTN_DETUNING_ES &&
         DTN_SQRT(p->speed.k_up / p->speed.shaft_time_constant) < p->es.inner_bandwidth * (DTN_R(1.0) - DTN_R(1e-9))) {
         return DTN_ERR_TIME_SCALE;
+    }
+    /* The MPC's objective (7.20) must see the resonance where the bridge believes it is. */
+    if (p->detuning == DTN_DETUNING_MPC && p->mpc.cost.omega_phi != p->omega_phi) {
+        return DTN_ERR_RANGE;
     }
     if (p->detuning == DTN_DETUNING_RAMP) {
         const dtn_sea_t sea = sea_of(p);
@@ -238,6 +281,9 @@ dtn_status_t dtn_bridge_init(dtn_bridge_state_t *state, const dtn_bridge_params_
         if (st == DTN_OK) {
             st = dtn_l1_heading_init(&state->l1_heading, &params->l1_heading);
         }
+    }
+    if (st == DTN_OK && params->detuning == DTN_DETUNING_MPC) {
+        st = dtn_mpc_init(&state->mpc, &params->mpc);
     }
     if (st == DTN_OK) {
         if (!DTN_ISFINITE(params->rudder_rate_max) || !(params->rudder_rate_max > DTN_R(0.0)) ||
@@ -538,7 +584,45 @@ dtn_status_t dtn_bridge_step(dtn_bridge_state_t *state, const dtn_bridge_params_
     const dtn_real_t u_mission = mission_speed(params, t);
     dtn_real_t u_d = u_mission;
     dtn_real_t omega_e_d = dtn_encounter_frequency(&sea, u_d, psi_d);
-    if (sup.active && !mru_ok) {
+    /* Actuators as they are (the command in force when an indicator is lost). */
+    const dtn_real_t n_meas = mon.usable[DTN_INPUT_SHAFT] ? inputs->shaft.shaft_speed
+                                                          : state->last_command.shaft_speed_setpoint;
+    const dtn_real_t delta_meas =
+        mon.usable[DTN_INPUT_RUDDER] ? inputs->rudder.angle : state->last_command.rudder_angle_setpoint;
+    const bool mpc_law = params->detuning == DTN_DETUNING_MPC && sup.active;
+    dtn_mpc_output_t mpc_out;
+    bool mpc_ran = false;
+    if (mpc_law) {
+        /* u_d, psi_d and omega_e,d are what the plan predicts for the end of
+         * this sample and of the horizon (for the status and a fallback). */
+        const bool inputs_ok = mru_ok && speed_ok && state->have_speed && heading_ok && state->have_heading &&
+                               yaw_rate_ok && state->have_yaw_rate;
+        mpc_ran = mpc_step(state, params, &sea, !state->mpc_in_control, inputs_ok, u_meas, n_meas, delta_meas,
+                           &mpc_out);
+        if (mpc_ran) {
+            u_d = mpc_out.speed_predicted;
+            psi_d = mpc_out.heading_predicted;
+            omega_e_d = mpc_out.omega_e_final;
+            cost = mpc_out.cost;
+            if (mpc_out.plan_stale || mpc_out.no_plan) {
+                alarms |= DTN_ALARM_MPC_NO_FRESH_PLAN;
+            }
+        } else {
+            /* Without one of its inputs (the roll among them, as for every law)
+             * the MPC stops and the speed and heading loops hold the speed and
+             * heading it last predicted, taking over from the shaft in force and
+             * the heading the ship is on; the MPC restarts from the actuators as
+             * they are when its inputs return. */
+            alarms |= DTN_ALARM_DETUNING_HELD;
+            u_d = state->law_speed_setpoint;
+            omega_e_d = state->law_omega_e_desired;
+            if (state->mpc_in_control) {
+                dtn_speed_controller_reset(&state->speed_ctl, u_d, state->last_command.shaft_speed_setpoint);
+                dtn_heading_controller_reset(&state->heading_ctl, state->heading);
+            }
+        }
+        state->heading_setpoint = psi_d;
+    } else if (sup.active && !mru_ok) {
         /* Lost MRU: stop detuning where it is (speed and heading set-points held,
          * the law paused) until the roll is measured again; then it resumes from
          * the same point, so nothing jumps. Whatever the law: the set-points are
@@ -620,10 +704,11 @@ dtn_status_t dtn_bridge_step(dtn_bridge_state_t *state, const dtn_bridge_params_
     dtn_real_t thrust = state->last_thrust;
     dtn_real_t speed_sp = state->speed_ctl.u_d_limiter.primed ? state->speed_ctl.u_d_limiter.y : params->nominal_speed;
     const bool l1 = params->detuning == DTN_DETUNING_ES_LCM; /* Section 7.5: L1 adaptive inner loops */
-    const dtn_real_t n_meas = mon.usable[DTN_INPUT_SHAFT] ? inputs->shaft.shaft_speed : shaft;
-    const dtn_real_t delta_meas =
-        mon.usable[DTN_INPUT_RUDDER] ? inputs->rudder.angle : state->last_command.rudder_angle_setpoint;
-    if (l1 && speed_ok && state->have_speed) {
+    if (mpc_ran) {
+        thrust = mpc_out.thrust_setpoint;
+        shaft = shaft_for_thrust(state, params, thrust, u_meas, &alarms);
+        speed_sp = mpc_out.speed_predicted;
+    } else if (l1 && speed_ok && state->have_speed) {
         dtn_l1_speed_output_t lo;
         if (dtn_l1_speed_step(&state->l1_speed, &params->l1_speed, u_d, state->speed, n_meas, &lo) == DTN_OK) {
             shaft = lo.shaft_speed_setpoint;
@@ -650,8 +735,11 @@ dtn_status_t dtn_bridge_step(dtn_bridge_state_t *state, const dtn_bridge_params_
     /* Without heading or yaw rate: rudder to midships (through the rate limit). */
     dtn_real_t rudder = DTN_R(0.0);
     dtn_real_t psi_sp = dtn_wrap_pi(psi_d);
-    if (l1 && params->l1_heading_enabled && heading_ok && yaw_rate_ok && state->have_heading &&
-        state->have_yaw_rate) {
+    if (mpc_ran) {
+        rudder = mpc_out.rudder_setpoint;
+        psi_sp = dtn_wrap_pi(mpc_out.heading_predicted);
+    } else if (l1 && params->l1_heading_enabled && heading_ok && yaw_rate_ok && state->have_heading &&
+               state->have_yaw_rate) {
         dtn_l1_heading_output_t ho;
         if (dtn_l1_heading_step(&state->l1_heading, &params->l1_heading, psi_d, state->heading, state->yaw_rate,
                                 delta_meas, &ho) == DTN_OK) {
@@ -686,6 +774,7 @@ dtn_status_t dtn_bridge_step(dtn_bridge_state_t *state, const dtn_bridge_params_
     rudder = dtn_rate_limiter_step(&state->rudder_limiter, rudder);
     shaft = dtn_rate_limiter_step(&state->shaft_limiter, shaft);
     state->last_thrust = thrust;
+    state->mpc_in_control = mpc_ran;
 
     command->shaft_speed_setpoint = shaft;
     command->rudder_angle_setpoint = rudder;
