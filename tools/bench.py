@@ -2,6 +2,7 @@
 """`make bench`: every performance figure of Detune in one table and in out/bench/bench.json.
 
     .venv/bin/python tools/bench.py [--build build] [--out out/bench] [--reps 5] [--smoke]
+    .venv/bin/python tools/bench.py --print out/bench/bench.json     (the table again)
 
 Figures (medians over repetitions where a figure varies from run to run; instruction counts are
 deterministic and measured once):
@@ -87,7 +88,7 @@ def machine(build):
         "ram_gib": round(int(mem.group(1)) / 2**20, 1) if mem else None,
         "os": f"{osr.group(1) if osr else u.system}, {u.system} {u.release} {u.machine}",
         "compiler": compiler,
-        "build_type": (btype.group(1) if btype else "") or "RelWithDebInfo (the project's default)",
+        "build_type": (btype.group(1) if btype else "") or "RelWithDebInfo",
         "load_average_start": read("/proc/loadavg").split()[:3],
     }
 
@@ -266,8 +267,8 @@ def table(r):
         "one run" if not r["smoke"] else "SMOKE: a 5 s run")
     w = [max(len(x[i]) for x in rows) for i in range(4)]
     lines = [f"Detune benchmarks{' (SMOKE: not figures)' if r['smoke'] else ''}, {r['date']}",
-             f"machine: {m['cpu']}, {m['cores']} cores, {m['ram_gib']} GiB, {m['os']}, {m['compiler']} "
-             f"({m['build_type']}); load {' '.join(m['load_average_start'])} at the start",
+             f"machine: {m['cpu']}, {m['cores']} cores, {m['ram_gib']} GiB, {m['os']}, {m['compiler']}, "
+             f"{m['build_type']}; load {' '.join(m['load_average_start'])} at the start",
              ""]
     lines += [f"{a:<{w[0]}}  {b:>{w[1]}}  {c:<{w[2]}}  {d}" for a, b, c, d in rows]
     lines.append("instructions: valgrind --tool=callgrind, host x86-64 build (deterministic, one run); "
@@ -282,7 +283,12 @@ def main():
     ap.add_argument("--reps", type=int, default=5)
     ap.add_argument("--smoke", action="store_true")
     ap.add_argument("--no-demo", action="store_true", help="leave the demo out (demo_wall_s then missing)")
+    ap.add_argument("--print", metavar="BENCH_JSON", help="print the table of an earlier bench.json and stop")
     a = ap.parse_args()
+    if a.print:
+        with open(a.print) as f:
+            print(table(json.load(f)))
+        return
     build = os.path.abspath(a.build)
     reps = 1 if a.smoke else a.reps
     if shutil.which("valgrind") is None:

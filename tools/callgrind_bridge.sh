@@ -47,20 +47,25 @@ has() { local s; for s in "${sections[@]}"; do [ "$s" = "$1" ] && return 0; done
 # (from the "calls=" lines: the cost line after one is the callee's inclusive cost).
 dump_costs() { # DIR FN...
   local dir="$1"; shift
-  for f in "$dir"/cg.out.*; do  # the numbered dumps (the end-of-run dump cg.out is not one of them)
-    awk -v fns="$*" '
-      BEGIN { n = split(fns, a, " "); for (i = 1; i <= n; ++i) want[a[i]] = i }
-      /^c?fn=\(/ {
-        id = $1; sub(/^c?fn=/, "", id); name = $0; sub(/^[^ ]* ?/, "", name)
-        if (name != "") names[id] = name
-        if ($0 ~ /^cfn=/) callee = names[id]
-        next }
-      /^calls=/ { incall = 1; next }
-      incall { if (callee in want) inc[want[callee]] += $2; incall = 0; next }
-      /^summary:/ { total = $2 }
-      END { if (total > 0) { printf "%.0f", total; for (i = 1; i <= n; ++i) printf " %.0f", inc[i]; printf "\n" } }
-    ' "$f"
-  done
+  local files=("$dir"/cg.out.*)  # the numbered dumps (the end-of-run dump cg.out is not one of them)
+  [ -e "${files[0]}" ] || return 0
+  awk -v fns="$*" '
+    function emit(  i) {
+      if (total > 0) { printf "%.0f", total; for (i = 1; i <= n; ++i) printf " %.0f", inc[i] + 0; printf "\n" }
+      total = 0; incall = 0; split("", inc); split("", names)
+    }
+    BEGIN { n = split(fns, a, " "); for (i = 1; i <= n; ++i) want[a[i]] = i }
+    FNR == 1 && NR > 1 { emit() }
+    /^c?fn=\(/ {
+      id = $1; sub(/^c?fn=/, "", id); name = $0; sub(/^[^ ]* ?/, "", name)
+      if (name != "") names[id] = name
+      if ($0 ~ /^cfn=/) callee = names[id]
+      next }
+    /^calls=/ { incall = 1; next }
+    incall { if (callee in want) inc[want[callee]] += $2; incall = 0; next }
+    /^summary:/ { total = $2 }
+    END { emit() }
+  ' "${files[@]}"
 }
 median_col() { sort -n -k1,1 | awk '{v[NR] = $1} END {print (NR ? v[int((NR + 1) / 2)] : 0)}'; }
 max_col() { sort -n -k1,1 | tail -n 1; }

@@ -66,7 +66,7 @@ inline const Scenario kCh6[3] = {
     ch6("ch6-s3", 6.67, 0.83, 55.0, -3.5778e-4, 144.0, 0.03),
 };
 
-// Chapter 7 (sil/scenarios/ch7-es.toml, ch7-es-lcm-l1.toml): the Table 7.1 ship on the gm roll
+// Chapter 7 (sil/scenarios/ch7-es.toml, ch7-es-lcm-l1.toml, ch7-mpc.toml): the Table 7.1 ship on the gm roll
 // law, lambda 325.3 m, omega_phi 0.3012 rad/s, the law switched on when the roll amplitude
 // first exceeds 3 deg, 1200 s.
 inline Scenario ch7(const char* name, dtn_detuning_kind_t law, double speed) {
