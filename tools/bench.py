@@ -57,10 +57,6 @@ def run(cmd, env=None, check=True):
     return p
 
 
-def nice(cmd):
-    return cmd  # the caller (make bench) decides on nice; figures are medians either way
-
-
 def read(path, default=""):
     try:
         with open(path) as f:
@@ -317,7 +313,7 @@ def main():
         f.write(text + "\n")
     print(text)
     print(f"written: {os.path.relpath(os.path.join(a.out, 'bench.json'), TOP)}")
-    bad = check(r)
+    bad = [k for k in check(r) if not (a.no_demo and k == "demo_wall_s")]
     if bad:
         raise SystemExit(f"bench: missing or not finite and positive: {', '.join(bad)}")
 
