@@ -84,6 +84,28 @@ def grid_of(rows: list[dict], xkey: str, ykey: str, vkey: str):
     return np.array(xs), np.array(ys), v
 
 
+def status_grid(rows: list[dict], xkey: str, ykey: str):
+    """The rows' status ("ok", "failed", "skipped") on the grid of grid_of (missing cells "")."""
+    xs = sorted({r[xkey] for r in rows})
+    ys = sorted({r[ykey] for r in rows})
+    g = np.full((len(ys), len(xs)), "", dtype=object)
+    for r in rows:
+        g[ys.index(r[ykey]), xs.index(r[xkey])] = r["status"]
+    return g
+
+
+def physical_1dof(sets: dict) -> str | None:
+    """Why a 1-DOF coefficient set cannot run in the reduced plant, or None. (4.10)/(6.6) assume
+    k44 > 0 and a hardening k_phi3 >= 0 (the schema's ranges); a fit can give a softening cubic
+    where the 6-DOF ship rolls far, and (6.25) has no limit cycle then (alpha < 0)."""
+    k44, k3 = sets.get("plant.k44"), sets.get("plant.k_phi3")
+    if k44 is not None and not k44 > 0.0:
+        return f"fitted k44 = {k44:.4g} N m/rad is not > 0"
+    if k3 is not None and k3 < 0.0:
+        return f"fitted k_phi3 = {k3:.4g} N m/rad^3 < 0 (softening): (4.10) needs k_phi3 >= 0"
+    return None
+
+
 def plot_maps(path: str, panels: list[dict], xlabel: str, ylabel: str, suptitle: str,
               secondary_x=None) -> None:
     """One filled-contour panel per entry {"title", "x", "y", "v"[y, x]}, shared colour scale
@@ -107,10 +129,14 @@ def plot_maps(path: str, panels: list[dict], xlabel: str, ylabel: str, suptitle:
         else:
             cs = ax.scatter(np.repeat(x[None, :], len(y), 0), np.repeat(y[:, None], len(x), 1), c=v,
                             vmin=0, vmax=vmax, cmap="viridis")
-        bad = ~np.isfinite(p["v"])
-        if np.any(bad):
-            yy, xx = np.nonzero(bad)
-            ax.plot(x[xx], y[yy], "rx", ms=6, label="failed run")
+        status = p.get("status")
+        skipped = (status == "skipped") if status is not None else np.zeros(p["v"].shape, bool)
+        bad = ~np.isfinite(p["v"]) & ~skipped
+        for mask, style, label in ((bad, "rx", "failed run"), (skipped, "wo", p.get("skipped_label", "not run"))):
+            if np.any(mask):
+                yy, xx = np.nonzero(mask)
+                ax.plot(x[xx], y[yy], style, ms=4, mec="k", mew=0.5, label=label)
+        if np.any(bad) or np.any(skipped):
             ax.legend(fontsize=7, loc="lower right")
         ax.plot(*np.meshgrid(x, y), "k.", ms=1.5, alpha=0.5)
         ax.set_title(p["title"], fontsize=10)
@@ -149,8 +175,10 @@ def make_parser(doc: str, default_base: str, default_out: str, duration_default:
 
 def report(tool: str, rows: list[dict], total_s: float, out: str, where) -> int:
     """Print the outcome of a map (failed runs with `where(row)` naming the cell); exit status."""
-    failed = [r for r in rows if r["status"] != "ok"]
-    print(f"{tool}: {len(rows) - len(failed)}/{len(rows)} runs ok in {total_s:.0f} s; {out}")
+    failed = [r for r in rows if r["status"] == "failed"]
+    skipped = [r for r in rows if r["status"] == "skipped"]
+    print(f"{tool}: {len(rows) - len(failed) - len(skipped)}/{len(rows)} runs ok, {len(skipped)} not run "
+          f"(non-physical fitted coefficients, in map.csv), {len(failed)} failed, in {total_s:.0f} s; {out}")
     for r in failed:
         print(f"  FAILED {r['model']} {where(r)}: {r['error']}", file=sys.stderr)
     return 1 if failed else 0

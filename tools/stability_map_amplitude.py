@@ -214,6 +214,10 @@ def main(argv=None) -> int:
                 notes[i] = {"k_phi3_source": src, "residual_rel": entry[m]["residual_rel"]}
             else:
                 notes[i] = {"k_phi3_source": "plant default"}
+            why = roll_map.physical_1dof(cell)
+            if why:
+                notes[i] = {**notes.get(i, {}), "skip": why, "skipped": True, "sets": cell}
+                continue
             red_cells.append((i, cell))
         sets = {**common, "plant.model": "reduced", "plant.roll_law": m, "bridge.command": "actuators"}
         recs = roll_map.run_model(m, a.base, [c for _, c in red_cells], sets, a.out, a) if red_cells else []
@@ -221,7 +225,8 @@ def main(argv=None) -> int:
         records[m] = [by_index.get(i) for i in range(len(cells))]
         for i in range(len(cells)):
             if by_index.get(i) is None:
-                records[m][i] = {"status": "failed", "error": notes[i]["skip"], "params": {}}
+                records[m][i] = {"status": "skipped" if notes[i].get("skipped") else "failed",
+                                 "error": notes[i]["skip"], "params": dict(notes[i].get("sets", {}))}
         timing[f"{m}_s"] = time.monotonic() - t0
         for i, rec in enumerate(records[m]):
             rec["_note"] = notes.get(i, {})
@@ -237,14 +242,16 @@ def main(argv=None) -> int:
             p = rec.get("params") or {}
             for k in COEFF_KEYS:  # the values set (plant.k_phi_t is at 2.5 m; the plant scales it)
                 row["plant." + k] = p.get("plant." + k)
-            row.update({k: v for k, v in rec.get("_note", {}).items() if k != "skip"})
+            row.update({k: v for k, v in rec.get("_note", {}).items() if k not in ("skip", "skipped", "sets")})
             rows.append(row)
     roll_map.write_rows(os.path.join(a.out, "map.csv"), rows)
     panels = []
     for m in models:
         mr = [r for r in rows if r["model"] == m]
         x, y, v = roll_map.grid_of(mr, "ratio", "zeta0_m", "steady_roll_deg")
-        panels.append({"title": TITLES[m], "x": x, "y": y, "v": v})
+        panels.append({"title": TITLES[m], "x": x, "y": y, "v": v,
+                       "status": roll_map.status_grid(mr, "ratio", "zeta0_m"),
+                       "skipped_label": "not run: fitted $k_{\\phi 3}$ < 0"})
     roll_map.plot_maps(os.path.join(a.out, "fig4_2.png"), panels, r"$\omega_e/\omega_\phi$ (−)", r"$\zeta_0$ (m)",
                        f"Maximum steady roll angle (last 100 s of {a.duration:g} s), head seas, λ = "
                        f"{roll_model.get(eff, 'waves.length'):g} m, ωφ = {omega_phi:g} rad/s; 1-DOF coefficients: {mode}",
@@ -256,7 +263,8 @@ def main(argv=None) -> int:
         "speeds_mps": speeds, "zeta0_m": zetas, "omega_phi": omega_phi, "omega_0": w0, "k_w": kw,
         "duration_s": a.duration, "coefficients": mode, "identified_file": fixed["path"] if fixed else None,
         "definition": "maximum steady roll = max |roll| over the last 100 s of the run (summary final_roll_amplitude_deg)",
-        "wall_time": timing, "failed": sum(r["status"] != "ok" for r in rows),
+        "wall_time": timing, "failed": sum(r["status"] == "failed" for r in rows),
+        "skipped": sum(r["status"] == "skipped" for r in rows),
         "rows": [{k: roll_map.nan_to_none(v) for k, v in r.items()} for r in rows]})
     return roll_map.report("stability_map_amplitude", rows, timing["total_s"], a.out,
                            lambda r: f"u={r['speed_mps']:g} zeta0={r['zeta0_m']:g}")

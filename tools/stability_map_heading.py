@@ -116,15 +116,21 @@ def main(argv=None) -> int:
             if kc is None:
                 skipped[i] = f"no 6-DOF identification for this cell ({r.get('error', 'run failed')})"
                 continue
-            pc_cells.append({**c, "plant.k44": k1, "plant.k_phi3": k4, "plant.k_phi_t": kc["kappa2"] * scale,
-                             "plant.alpha_phi": kc["kappa3"], "plant.direct_roll_moment": kc["kappa5"] * scale,
-                             "plant.direct_roll_phase": kc["kappa6"]})
+            sets = {**c, "plant.k44": k1, "plant.k_phi3": k4, "plant.k_phi_t": kc["kappa2"] * scale,
+                    "plant.alpha_phi": kc["kappa3"], "plant.direct_roll_moment": kc["kappa5"] * scale,
+                    "plant.direct_roll_phase": kc["kappa6"]}
+            why = roll_map.physical_1dof(sets)
+            if why:
+                skipped[i] = why
+                continue
+            pc_cells.append(sets)
             pc_index.append(i)
         t0 = time.monotonic()
         red = {**common, "plant.model": "reduced", "bridge.command": "actuators"}
         recs = roll_map.run_model("percell", a.base, pc_cells, {**red, "plant.roll_law": "timevarying"}, a.out, a)
         by_i = dict(zip(pc_index, recs))
-        records["percell"] = [by_i.get(i) or {"status": "failed", "error": skipped[i], "params": {}}
+        records["percell"] = [by_i.get(i) or {"status": "skipped" if "fitted" in skipped[i] else "failed",
+                                              "error": skipped[i], "params": {}}
                               for i in range(len(cells))]
         timing["percell_s"] = time.monotonic() - t0
         if has_heading_law:
@@ -158,7 +164,9 @@ def main(argv=None) -> int:
     panels = []
     for m in records:
         x, y, v = roll_map.grid_of([r for r in rows if r["model"] == m], "heading_deg", "speed_mps", "steady_roll_deg")
-        panels.append({"title": TITLES[m], "x": x, "y": y, "v": v})
+        panels.append({"title": TITLES[m], "x": x, "y": y, "v": v,
+                       "status": roll_map.status_grid([r for r in rows if r["model"] == m], "heading_deg", "speed_mps"),
+                       "skipped_label": "not run: non-physical fitted κ"})
     roll_map.plot_maps(os.path.join(a.out, "fig5_5-5_7.png"), panels, "ψ (°)", "u (m/s)",
                        f"Maximum steady roll angle (last 100 s of {a.duration:g} s), ζ0 = {zeta0:g} m, "
                        f"λ = {roll_model.get(eff, 'waves.length'):g} m; ψ = 0 head seas, 90° beam seas")
@@ -167,7 +175,8 @@ def main(argv=None) -> int:
         "figures": "Breu (2013) Figures 5.5-5.7", "base": os.path.abspath(a.base), "speeds_mps": speeds,
         "headings_deg": headings, "zeta0_m": zeta0, "duration_s": a.duration, "identification_error": ident_error,
         "definition": "maximum steady roll = max |roll| over the last 100 s of the run (summary final_roll_amplitude_deg)",
-        "wall_time": timing, "failed": sum(r["status"] != "ok" for r in rows),
+        "wall_time": timing, "failed": sum(r["status"] == "failed" for r in rows),
+        "skipped": sum(r["status"] == "skipped" for r in rows),
         "rows": [{k: roll_map.nan_to_none(v) for k, v in r.items()} for r in rows]})
     if ident_error:
         print(f"stability_map_heading: no 1-DOF maps: {ident_error}", file=sys.stderr)
