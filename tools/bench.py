@@ -102,6 +102,9 @@ def plant(build, reps, smoke):
         run(cmd)
         with open(out) as f:
             rows = json.load(f)["benchmarks"]
+    for r in rows:
+        if r.get("error_occurred"):
+            raise SystemExit(f"bench: bench_plant {r['name']}: {r.get('error_message', 'failed')}")
 
     def figure(name, counter):
         vals = [r[counter] for r in rows if r.get("run_name", r["name"]).split("/")[0] == name

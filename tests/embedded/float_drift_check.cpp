@@ -41,11 +41,19 @@
 // anyway: for every figure below, the float build's difference from the
 // double build must be no larger than the largest difference between the
 // double build's runs with seeds 2..5 and seed 1 -- the float build's drift
-// cannot be told from a different noise sequence:
-//   max and rms |d shaft set-point|, |d rudder set-point|, |d roll| over the run;
-//   |d peak roll|; |d final roll amplitude| (max |roll| over the last 100 s);
-//   |d settled omega_e estimate| (mean over the last 200 s);
-//   |d activation cycle|.
+// cannot be told from a different noise sequence -- or than what the
+// instruments resolve, whichever is larger (a figure at its floor, such as a
+// final roll of 0.001 deg, differs between seeds by 1e-5 deg, which no sensor
+// could see; the resolutions are the Chapter 6 ones):
+//   max and rms |d shaft set-point| (resolution 0.005 rev/s), |d rudder
+//   set-point| (0.1 deg), |d roll| (0.02 deg) over the run;
+//   |d peak roll|, |d final roll amplitude| (max |roll| over the last 100 s)
+//   (0.02 deg);
+//   |d settled omega_e estimate| (mean over the last 200 s) (2e-4 rad/s: the
+//   speed log's 0.01 m/s quantum through (7.16), k_w du = omega_0^2 / g du
+//   = 0.0193 x 0.01);
+//   |d activation cycle| (1 cycle: the detected amplitude crosses 3 deg a
+//   cycle earlier or later).
 // And the float build must itself meet the Chapter 7 SIL test's end
 // criterion (tests/sil/chapter7_test.cpp): final roll amplitude < 0.05 deg.
 #include <algorithm>
@@ -104,6 +112,8 @@ const char* const kFigureNames[Drift::kFigures] = {
     "max|dshaft| rev/s", "rms dshaft rev/s", "max|drudder| deg", "rms drudder deg", "max|droll| deg",
     "rms droll deg", "|dpeak roll| deg", "|dfinal roll| deg", "|dsettled w_e| rad/s", "|dactivation| cycles"};
 const double kFigureScale[Drift::kFigures] = {1, 1, 1 / kDeg, 1 / kDeg, 1 / kDeg, 1 / kDeg, 1 / kDeg, 1 / kDeg, 1, 1};
+// What the instruments resolve, per figure (in the printed units; see the top).
+const double kFigureResolution[Drift::kFigures] = {0.005, 0.005, 0.1, 0.1, 0.02, 0.02, 0.02, 0.02, 2e-4, 1};
 
 double final_amplitude(const std::vector<Row>& r) {
     double m = 0;
@@ -186,7 +196,8 @@ int main(int argc, char** argv) {
         return 1;
     }
 
-    const double shaft_bound = 0.005, shaft_rms_bound = 0.001, rudder_bound = 0.1 * kDeg, roll_bound = 0.02 * kDeg;
+    const double shaft_bound = kFigureResolution[0], shaft_rms_bound = 0.001, rudder_bound = kFigureResolution[2] * kDeg,
+                 roll_bound = kFigureResolution[4] * kDeg;
     int failures = 0;
     std::printf("float vs double firmware, closed loop (reduced plant, 10 Hz bridge):\n");
     for (const auto& [name, law] : scenarios) {
@@ -238,12 +249,13 @@ int main(int argc, char** argv) {
                         "float (< %.2f)\n",
                         name.c_str(), law.c_str(), d.size(), peak_roll(d) / kDeg, final_amplitude(d) / kDeg,
                         final_float / kDeg, kFinalRollBound / kDeg);
-            std::printf("%-11s        %-22s %12s %12s\n", "", "figure", "float", "noise seeds");
+            std::printf("%-11s        %-22s %12s %12s %12s\n", "", "figure", "float", "noise seeds", "resolution");
             for (int i = 0; i < Drift::kFigures; ++i) {
                 const double v = fd.figure(i) * kFigureScale[i], b = bound.figure(i) * kFigureScale[i];
-                const bool fig_ok = have_reference && v <= b;
+                const bool fig_ok = have_reference && v <= std::max(b, kFigureResolution[i]);
                 ok = ok && fig_ok;
-                std::printf("%-11s        %-22s %12.4g %12.4g%s\n", "", kFigureNames[i], v, b, fig_ok ? "" : "  FAILED");
+                std::printf("%-11s        %-22s %12.4g %12.4g %12.4g%s\n", "", kFigureNames[i], v, b,
+                            kFigureResolution[i], fig_ok ? "" : "  FAILED");
             }
         }
         if (!ok) {
