@@ -34,8 +34,9 @@
 // (its set-point moves in 0.005 rev/s steps even before activation) and the
 // NMPC picks among active sets, so a rounding difference of 1e-7 changes
 // which step is taken, and the two builds take different paths to the same
-// end. No instrument-sized per-cycle bound holds (seen: up to 0.5 rev/s and
-// 2.5 deg of set-point, 1.5 deg of roll apart, mid-search, for es). The
+// end. No instrument-sized per-cycle bound holds (seen when this was written:
+// set-points up to 0.5 rev/s and 2.4 deg, roll up to 2.6 deg apart mid-search
+// for es; noise seeds part them by 1.1 rev/s, 5.4 deg and 10 deg). The
 // reference is what the same double build does under another realisation of
 // the sensor noise (run.seed 2..5), a perturbation the bridge must tolerate
 // anyway: for every figure below, the float build's difference from the
