@@ -402,6 +402,10 @@ void PlantNode::run() {
 void PlantNode::pace(bool until_command) {
     if (pace_due_ < Clock::now() - std::chrono::seconds(1)) pace_due_ = Clock::now();  // do not race to catch up
     pace_due_ += std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(step_wall_));
+    // What is already waiting is handled whatever the clock says (over memq: all
+    // of the bridge's answer, so a run in one process does not depend on the load).
+    while (!(until_command && command_for_step_) && bus_.lcm().handleTimeout(0) > 0) {
+    }
     while (Clock::now() < pace_due_ && !(until_command && command_for_step_)) {
         const auto left = std::chrono::duration_cast<std::chrono::milliseconds>(pace_due_ - Clock::now()).count();
         bus_.lcm().handleTimeout(static_cast<int>(std::max<int64_t>(1, std::min<int64_t>(left, 20))));
@@ -481,13 +485,14 @@ void PlantNode::watch_faults_command(const detune::command_t& m) {
             r.first_rudder_offset_deg = std::fabs(m.rudder_angle_setpoint - t.rudder_angle) * deg;
             r.max_shaft_step = 0.0;
             r.max_rudder_step_deg = 0.0;
-        } else {
+        } else if (m.seq == w.last_restart_seq + 1) {  // consecutive: none lost or ignored in between
             r.max_shaft_step = std::max(*r.max_shaft_step,
                                         std::fabs(m.shaft_speed_setpoint - w.last_restart_command.shaft_speed_setpoint));
             r.max_rudder_step_deg =
                 std::max(*r.max_rudder_step_deg,
                          std::fabs(m.rudder_angle_setpoint - w.last_restart_command.rudder_angle_setpoint) * deg);
         }
+        w.last_restart_seq = m.seq;
         w.last_restart_command.shaft_speed_setpoint = m.shaft_speed_setpoint;
         w.last_restart_command.rudder_angle_setpoint = m.rudder_angle_setpoint;
     }

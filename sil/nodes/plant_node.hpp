@@ -117,6 +117,7 @@ private:
         Clock::time_point down_wall{}, up_wall{};
         bool have_restart_command = false;
         plant::ActuatorInput last_restart_command{};
+        int64_t last_restart_seq = -1;
     };
     std::vector<FaultWatch> fault_watch_;
     int64_t last_bridge_rejected_ = 0;

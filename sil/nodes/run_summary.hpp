@@ -22,7 +22,8 @@ struct FaultReport {
     std::optional<double> safe_state_at_s;    // plant time the actuators went to their safe state
     std::optional<double> rejoined_after_s;   // bridge restart -> its first command applied, wall s
     // The restarted bridge's first command against the actuators it found (true shaft
-    // speed, rudder angle), and the largest change between its consecutive commands.
+    // speed, rudder angle), and the largest change between its consecutive commands
+    // (seq n and n + 1, both applied).
     std::optional<double> first_shaft_offset, first_rudder_offset_deg;
     std::optional<double> max_shaft_step, max_rudder_step_deg;
 };

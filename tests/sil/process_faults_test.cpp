@@ -92,9 +92,10 @@ TEST_CASE("process faults: a killed bridge - the plant holds, then its safe stat
     CHECK(r.steps == 6000);  // the run went on to its end: the plant kept stepping without the bridge
 
     // Detected by the plant when the first command after the kill is run.command_timeout = 1 s late
-    // (0.5 s of slack: a loaded machine may schedule the plant late).
+    // (0.5 s of slack: a loaded machine may schedule the plant late; 2 ms early: the wait
+    // counts whole milliseconds).
     CHECK(f.detected);
-    CHECK(*f.detection_delay_s >= 1.0);
+    CHECK(*f.detection_delay_s >= 1.0 - 0.002);
     CHECK(*f.detection_delay_s <= 1.5);
     // Bridge cycles without a command: 150.0 s to 169.9 s at 10 Hz. The restarted bridge answers
     // at once, at 170.0 s: every channel it starts from is due at a whole second.
@@ -221,10 +222,13 @@ TEST_CASE("process faults: specs are checked") {
 
 namespace {
 // A scripted bridge for the plant's adapter: on each bridge-cycle tick it sends
-// the bad commands of `bad(step)`, then the good one (shaft 1.0 rev/s).
+// bad commands (unless !send_bad), then the good one (shaft 1.0 rev/s); after
+// `answers` ticks it falls silent.
 struct ScriptedBridge {
     lcm::LCM& lcm;
     const Scenario& scenario;
+    bool send_bad = true;
+    int answers = 1 << 30;
     int64_t seq = 10;
     void on_config(const lcm::ReceiveBuffer*, const std::string&, const detune::run_config_t* m) {
         if (m->source_id == kPlantSourceId) {
@@ -243,7 +247,13 @@ struct ScriptedBridge {
     }
     void on_tick(const lcm::ReceiveBuffer*, const std::string&, const detune::tick_t* t) {
         if (!t->bridge_cycle && !t->last) return;
+        if (answers-- <= 0) return;
         const int64_t k = t->step;
+        if (!send_bad) {
+            const auto good = command(k, ++seq, 1.0);
+            lcm.publish(channel::kCommand, &good);
+            return;
+        }
         const double bad = 2.4;  // never to be applied
         std::vector<uint8_t> bytes(static_cast<size_t>(command(k, seq + 1, bad).getEncodedSize()));
         command(k, seq + 1, bad).encode(bytes.data(), 0, static_cast<int>(bytes.size()));
@@ -313,4 +323,33 @@ TEST_CASE("LCM robustness: the bridge refuses and counts oversized, foreign-type
     lcm->publish(channel::kRunConfig, &own);
     drain();
     CHECK(bridge.rejected_messages() == 3);
+}
+
+TEST_CASE("process faults: a bridge that dies unannounced - the plant gives up after run.max_missed_commands") {
+    auto run = [](const std::string& extra, RunSummary* out) -> std::string {
+        const Scenario s = Scenario::parse(
+            "[run]\nduration = 10.0\ntransport = \"memq\"\ncommand_timeout = 0.3\nspeed_factor = 20.0\n" + extra,
+            "dies.toml");
+        auto lcm = open_lcm("memq://");
+        ScriptedBridge bridge{*lcm, s};
+        bridge.send_bad = false;
+        bridge.answers = 5;  // 0.0 ... 0.4 s, then nothing
+        lcm->subscribe(channel::kRunConfig, &ScriptedBridge::on_config, &bridge);
+        lcm->subscribe(channel::kTick, &ScriptedBridge::on_tick, &bridge);
+        try {
+            *out = run_plant_node(s, *lcm, log_path("dies"));
+        } catch (const std::runtime_error& e) {
+            return e.what();
+        }
+        return "";
+    };
+    RunSummary r;
+    // Default 3: the first miss after 0.3 s of waiting, two more cycles at wall pace.
+    CHECK(run("", &r).find("3 bridge cycles in a row without a command, run.max_missed_commands; last step 14") !=
+          std::string::npos);
+    // 0 = never give up: the plant runs to the end; 101 bridge cycles (0.0 ... 10.0 s), 5 answered.
+    CHECK(run("max_missed_commands = 0\n", &r).empty());
+    CHECK(r.steps == 200);
+    CHECK(r.missed_commands == 96);
+    CHECK(r.faults.empty());
 }
