@@ -86,7 +86,7 @@ duration = 20.0
 )";
 }  // namespace
 
-TEST_CASE("process faults: a killed bridge - the plant holds, then its safe state; the restart rejoins without a jump") {
+TEST_CASE("process faults: a killed bridge - the plant holds, then its safe state, and the restart rejoins without a jump") {
     const RunSummary r = run_one_fault(kBridgeKill, "bridge-kill");
     const FaultReport& f = r.faults[0];
     CHECK(r.steps == 6000);  // the run went on to its end: the plant kept stepping without the bridge
