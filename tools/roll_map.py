@@ -173,6 +173,17 @@ def make_parser(doc: str, default_base: str, default_out: str, duration_default:
     return ap
 
 
+def base_scenario(tool: str, detune: str, base: str) -> dict:
+    """The effective base scenario (tools/roll_model.py), or exit 2 naming what went wrong."""
+    import roll_model
+
+    try:
+        return roll_model.effective_scenario(detune, base)
+    except RuntimeError as e:
+        print(f"{tool}: {e}", file=sys.stderr)
+        raise SystemExit(2) from None
+
+
 def report(tool: str, rows: list[dict], total_s: float, out: str, where) -> int:
     """Print the outcome of a map (failed runs with `where(row)` naming the cell); exit status."""
     failed = [r for r in rows if r["status"] == "failed"]

@@ -151,11 +151,7 @@ def main(argv=None) -> int:
     if mode == "per-cell" and reduced_models and "6dof" not in models:
         ap.error("per-cell coefficients need the 6dof model in --models (or --identified / --plant-coefficients)")
     os.makedirs(a.out, exist_ok=True)
-    try:
-        eff = roll_model.effective_scenario(a.detune, a.base)
-    except RuntimeError as e:
-        print(f"stability_map_amplitude: {e}", file=sys.stderr)
-        return 2
+    eff = roll_map.base_scenario("stability_map_amplitude", a.detune, a.base)
     omega_phi = float(roll_model.get(eff, "bridge.omega_phi"))
     w0, kw = roll_model.wave_numbers(eff)
     keys = roll_model.schema_keys(a.detune)

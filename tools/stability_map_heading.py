@@ -56,11 +56,7 @@ def main(argv=None) -> int:
 
     speeds, headings = roll_map.linspec(a.speeds), roll_map.linspec(a.headings)
     os.makedirs(a.out, exist_ok=True)
-    try:
-        eff = roll_model.effective_scenario(a.detune, a.base)
-    except RuntimeError as e:
-        print(f"stability_map_heading: {e}", file=sys.stderr)
-        return 2
+    eff = roll_map.base_scenario("stability_map_heading", a.detune, a.base)
     keys = roll_model.schema_keys(a.detune)
     has_heading_law = "plant.heading_file" in keys
     zeta0 = float(roll_model.get(eff, "waves.amplitude"))
