@@ -1,9 +1,10 @@
 #!/usr/bin/env python3
 """Fails if the Cortex-M7 link map or the image's symbol table names heap,
 printf-family or exception/unwinding machinery, or if an object of ours (the
-firmware library, the entry) puts anything in .data or .bss (the firmware has
-no mutable globals; library contributions, e.g. newlib's errno block, are
-listed).
+firmware library) puts anything in .data or .bss, or the entry anything in
+.data (the firmware has no mutable globals; the entry's one bridge instance,
+params, state and messages, is zeroed .bss and listed, as are library
+contributions, e.g. newlib's errno block).
 
 Usage: check_map.py --map detune_firmware_arm.map --elf image.elf --nm arm-none-eabi-nm
 """
@@ -53,7 +54,7 @@ def main():
             size, obj = int(im.group(2), 16), im.group(3)
             if size == 0:
                 continue
-            if "libdetune_firmware_arm.a" in obj or obj.endswith("main.c.obj"):
+            if "libdetune_firmware_arm.a" in obj or (obj.endswith("main.c.obj") and sec == "data"):
                 print(f"check_map: {obj} puts {size} bytes in .{sec}: the firmware may have no "
                       "mutable or initialised globals")
                 ok = False
@@ -63,7 +64,7 @@ def main():
     if not ok:
         return 1
     print("check_map: no malloc/calloc/realloc/free, no printf family, no exception/unwind "
-          "machinery in the map or the symbol table; no .data/.bss from firmware/ or the entry")
+          "machinery in the map or the symbol table; no .data/.bss from firmware/, no .data from the entry")
     for (sec, obj), size in sorted(lib_bytes.items()):
         print(f"check_map:   .{sec} {size:5d} B from {obj}")
     return 0

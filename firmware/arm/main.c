@@ -40,11 +40,13 @@ static inline void dtn_arm_touch(const void *p)
 
 __attribute__((noreturn)) void Reset_Handler(void)
 {
-    dtn_bridge_params_t params;
-    dtn_bridge_state_t state;
-    dtn_bridge_inputs_t inputs;
-    dtn_bridge_command_t command;
-    dtn_bridge_status_t status;
+    /* In .bss, not on the stack: the state holds the MPC's solver work memory
+     * (~49 KB), and the stack report is to show what bridge_step() itself needs. */
+    static dtn_bridge_params_t params;
+    static dtn_bridge_state_t state;
+    static dtn_bridge_inputs_t inputs;
+    static dtn_bridge_command_t command;
+    static dtn_bridge_status_t status;
 
     const uint32_t *src = &_sidata;
     for (uint32_t *dst = &_sdata; dst < &_edata; ++dst, ++src) {

@@ -69,6 +69,7 @@ dtn_bridge_params_t bridge_params_from(const Scenario& s) {
                         : source == "aranovskii" ? DTN_ESTIMATE_ARANOVSKII
                         : source == "fused"      ? DTN_ESTIMATE_FUSED
                                                  : DTN_ESTIMATE_KNOWN;
+    p.ekf_always = s.string("observer.ekf.run") == "always";
     // EKF: prior (8.26) for the frequencies, the scenario's own speed and sea direction.
     p.ekf.wave_direction = p.wave_direction;
     p.ekf.x0[DTN_EKF_SPEED] = s.real("ship.speed");

@@ -129,6 +129,9 @@ std::vector<KeySpec> make_schema() {
         real("observer.aranovskii.t_lp", 40.0, 0.0, 1e4, "s", "window of the amplitude estimator (9.1.2)", true),
         choice("observer.aranovskii.assume", "auto", {"auto", "parametric", "direct"},
                "roll at omega_e/2 (parametric), at omega_e (direct), or switched on the amplitude (auto)"),
+        choice("observer.ekf.run", "when_used", {"when_used", "always"},
+               "when_used: the EKF steps only with bridge.estimate_source = ekf or fused (it is ~24k of a "
+               "cycle's instructions); always: every cycle, for its estimate in the status"),
         choice("observer.ekf.roll_model", "timevarying", {"timevarying", "gm"},
                "the EKF's roll model (8.2): Table 6.1 coefficients (timevarying) or Table 7.1 (gm)"),
         real("observer.ekf.omega_0_prior", 0.5, 0.05, 3.0, "rad/s", "initial omega_0 of the EKF ((8.26): 0.5)"),

@@ -19,6 +19,8 @@
 // does not); the cycle must not.
 #include <catch2/catch.hpp>
 
+#include <cmath>
+
 #include <cstddef>
 #include <cstdlib>
 #include <new>
@@ -79,7 +81,7 @@ void operator delete(void* p, std::size_t) noexcept { operator delete(p); }
 void operator delete[](void* p, std::size_t) noexcept { operator delete(p); }
 
 using detune::embedded_test::ClosedLoop;
-using detune::embedded_test::kCh6;
+using detune::embedded_test::all_scenarios;
 
 TEST_CASE("embedded: the allocation counters see malloc, calloc, realloc, free and new", "[embedded]") {
     g_alloc = Counters{};
@@ -103,9 +105,9 @@ TEST_CASE("embedded: the allocation counters see malloc and free called from a s
     CHECK(g_alloc.in_bridge == 2);
 }
 
-TEST_CASE("embedded: no allocation from the first dtn_bridge_step on, Chapter 6 scenarios 1-3 (1000 s at 10 Hz)",
+TEST_CASE("embedded: no allocation from the first dtn_bridge_step on, Chapter 6 and 7 scenarios (every law, 10 Hz)",
           "[embedded]") {
-    for (const auto& sc : kCh6) {
+    for (const auto& sc : all_scenarios()) {
         INFO(sc.name);
         g_alloc = Counters{};
         long cycles = 0;
@@ -123,8 +125,8 @@ TEST_CASE("embedded: no allocation from the first dtn_bridge_step on, Chapter 6 
                 });
             g_alloc.armed_loop = false;
         }
-        // 1000 s at 10 Hz: cycles at t = 0, 0.1, ..., 1000 s.
-        CHECK(cycles == 10001);
+        // At 10 Hz: cycles at t = 0, 0.1, ..., duration.
+        CHECK(cycles == std::lround(sc.duration * 10.0) + 1);
         // The detuning ran (the scenario is not a monitor-only run).
         CHECK(active_cycles > 0);
         CHECK(g_alloc.in_bridge == 0);

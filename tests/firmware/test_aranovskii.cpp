@@ -36,7 +36,7 @@ bool finite(const dtn_aranovskii_output_t &o)
 
 } // namespace
 
-TEST_CASE("aranovskii: defaults are the Section 9.2 switching case; init checks")
+TEST_CASE("aranovskii: defaults are the Section 9.2 switching case, init checks")
 {
     dtn_aranovskii_params_t p;
     dtn_aranovskii_state_t s;

@@ -122,7 +122,7 @@ TEST_CASE("bridge faults: frozen MRU is detected after its freeze time and holds
     b.check_no_jumps();
 }
 
-TEST_CASE("bridge faults: stale MRU after 0.5 s; the yaw rate comes from the gyro")
+TEST_CASE("bridge faults: stale MRU after 0.5 s, the yaw rate comes from the gyro")
 {
     Bridge b;
     Sea sea;
@@ -145,7 +145,7 @@ TEST_CASE("bridge faults: stale MRU after 0.5 s; the yaw rate comes from the gyr
     b.check_no_jumps();
 }
 
-TEST_CASE("bridge faults: lost speed log -> GNSS speed; lost both -> shaft held")
+TEST_CASE("bridge faults: lost speed log -> GNSS speed, lost both -> shaft held")
 {
     Bridge b;
     Sea sea;
@@ -174,7 +174,7 @@ TEST_CASE("bridge faults: lost speed log -> GNSS speed; lost both -> shaft held"
     b.check_no_jumps();
 }
 
-TEST_CASE("bridge faults: lost gyro -> GNSS course; lost both -> rudder to midships at its rate limit")
+TEST_CASE("bridge faults: lost gyro -> GNSS course, lost both -> rudder to midships at its rate limit")
 {
     Bridge b;
     Sea sea;

@@ -120,7 +120,7 @@ TEST_CASE("ekf: initial output is x0 with the 3-sigma bounds of P0 (8.14), (8.25
     CHECK(s.out.x[DTN_EKF_OMEGA_E] == 0.62);
 }
 
-TEST_CASE("ekf: sequential updates touch only the fresh measurements; none fresh = prediction")
+TEST_CASE("ekf: sequential updates touch only the fresh measurements, none fresh = prediction")
 {
     dtn_ekf_params_t p;
     dtn_ekf_state_t s;

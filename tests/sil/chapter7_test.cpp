@@ -1,4 +1,5 @@
 // Chapter 7 detuning laws in the bridge, on the Table 7.1 ship (reduced plant, gm law).
+#include "detune/plant/default_hull.hpp"
 #include "nodes/replay.hpp"
 #include "nodes/runner.hpp"
 #include "scenario/scenario.hpp"
@@ -23,7 +24,11 @@ namespace {
 // heading_band_deg: the bound the law keeps |psi - psi_0| within (the allocation's band, or the
 // MPC's state bound (7.25)). Every law is run activating at 3 deg (the thesis) and at 5 and
 // 10 deg (Figures 7.6 and 7.12).
-void check_chapter7(const std::string& scenario, const std::string& law, double band_edge, double heading_band_deg) {
+// roll_left_deg: what "the roll has died out" means: 0.05 deg on the reduced plant (from ~17 deg);
+// the 6-DOF ship keeps 0.1-0.2 deg of wave-driven roll outside the band (heave and pitch coupling
+// in head seas), so 0.5 deg there.
+void check_chapter7(const std::string& scenario, const std::string& law, double band_edge, double heading_band_deg,
+                    double roll_left_deg = 0.05) {
     auto run = [&](const std::string& detuning, double activate_deg, const std::string& log) {
         return run_in_process(Scenario::load(std::string(DETUNE_SCENARIO_DIR) + "/" + scenario + ".toml",
                                              {"run.transport=memq", "bridge.detuning=" + detuning,
@@ -44,7 +49,7 @@ void check_chapter7(const std::string& scenario, const std::string& law, double 
         CHECK(on.max_abs_roll_deg_after_activation.value_or(0.0) >= activate_deg);
         CHECK(on.final_roll_amplitude_deg < 2.0);
         CHECK(on.final_freq_ratio < band_edge);
-        CHECK(on.final_roll_amplitude_deg < 0.05);
+        CHECK(on.final_roll_amplitude_deg < roll_left_deg);
         CHECK(on.missed_commands == 0);
         // Heading never beyond the law's band (+0.6 deg: the heading loop's overshoot under
         // the reference, measured in the L1/PD tracking tests; for the MPC the bound holds at
@@ -87,4 +92,15 @@ TEST_CASE("ch7-es-lcm-l1: limit-cycle extremum seeking removes the roll without 
 // Section 7.3: the MPC minimises (7.20)-(7.22), whose minimum lies below the band like (7.29)'s.
 TEST_CASE("ch7-mpc: nonlinear MPC on thrust and rudder removes the roll, heading within (7.25)") {
     check_chapter7("ch7-mpc", "mpc", 1.785, 30.0);
+}
+
+// On the 6-DOF panel ship (DTC hull): the band's lower edge is at omega_e/omega_phi = 1.90
+// (docs/hull.md). Of the three laws only ES transfers as it is (docs/chapter7.md: the MPC's
+// prediction model and the limit-cycle seeker's tuning are the Table 7.1 ship's).
+TEST_CASE("ch7-es-6dof: extremum seeking with allocation on the 6-DOF ship leaves the band") {
+    if (detune::plant::find_default_hull().empty()) {
+        WARN("data/hulls/dtc281.stl missing (tools/setup.sh prepares it): 6-DOF Chapter 7 test not run");
+        return;
+    }
+    check_chapter7("ch7-es-6dof", "es", 1.90, 25.0, 0.5);
 }

@@ -155,6 +155,8 @@ typedef struct {
     dtn_ekf_params_t ekf;
     dtn_aranovskii_params_t aranovskii;
     dtn_real_t fused_bound_ratio; /* FUSED uses the EKF once its omega_0 bound < this x omega_0 */
+    bool ekf_always; /* step the EKF every cycle, not only when the estimate source uses it (it is
+                        most of a cycle's cost); otherwise the status repeats its last output */
     dtn_es_params_t es;
     dtn_allocation_params_t allocation;
     dtn_lces_params_t lces;

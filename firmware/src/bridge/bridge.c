@@ -45,6 +45,7 @@ void dtn_bridge_default_params(dtn_bridge_params_t *p)
     dtn_lces_default_params(&p->lces);
     dtn_l1_speed_default_params(&p->l1_speed);
     dtn_l1_heading_default_params(&p->l1_heading);
+    p->l1_heading_enabled = true; /* (7.65)-(7.74), the steering gear's rate limit inside its D(s) */
     dtn_mpc_default_params(&p->mpc);
     p->mpc.cost.omega_phi = p->omega_phi;
     /* The steering gear's own limit (2.3 deg/s, Section 7.5.3's rudder): a
@@ -110,8 +111,14 @@ static bool mpc_step(dtn_bridge_state_t *state, const dtn_bridge_params_t *param
     }
     const dtn_real_t thrust = dtn_propeller_effective_thrust(&state->speed_ctl, &params->speed, n, u);
     if (just_activated || !state->mpc.primed) {
-        const dtn_real_t omega_e0 = dtn_encounter_frequency(sea, params->nominal_speed, params->nominal_heading);
+        /* omega_e,0 of (7.22): the encounter frequency of the cruise the ship
+         * was on when the roll set in, at the speed it made (a speed loop that
+         * falls short of the nominal speed would otherwise shift the objective). */
+        const dtn_real_t omega_e0 = dtn_encounter_frequency(sea, u, params->nominal_heading);
         dtn_mpc_reset(&state->mpc, &params->mpc, params->nominal_heading, omega_e0, thrust, delta);
+    } else if (!state->mpc_in_control) {
+        /* Back after a hold: from the actuators as they are now, same objective. */
+        dtn_mpc_reset(&state->mpc, &params->mpc, params->nominal_heading, state->mpc.omega_e0, thrust, delta);
     }
     return dtn_mpc_step(&state->mpc, &params->mpc, sea, u, state->heading, state->yaw_rate, thrust, delta, out) ==
            DTN_OK;
@@ -516,7 +523,11 @@ dtn_status_t dtn_bridge_step(dtn_bridge_state_t *state, const dtn_bridge_params_
     const dtn_real_t psi_meas = state->have_heading ? state->heading : params->nominal_heading;
     const dtn_sea_t known_sea = sea_of(params);
 
-    /* Both observers run every cycle, whatever the source, so the status carries both. */
+    /* The signal-based observer runs every cycle, whatever the source (it is
+     * cheap and the status carries it); the EKF, most of a cycle's cost, only
+     * when the source needs it or ekf_always asks for its estimate anyway. */
+    const bool run_ekf = params->ekf_always || params->estimate_source == DTN_ESTIMATE_EKF ||
+                         params->estimate_source == DTN_ESTIMATE_FUSED;
     dtn_ekf_input_t ekf_in;
     ekf_in.roll = inputs->mru.roll;
     ekf_in.roll_rate = inputs->mru.roll_rate;
@@ -529,7 +540,11 @@ dtn_status_t dtn_bridge_step(dtn_bridge_state_t *state, const dtn_bridge_params_
                          (mon.usable[DTN_INPUT_SPEEDLOG] || mon.usable[DTN_INPUT_GNSS]);
     ekf_in.heading_valid = heading_ok && state->have_heading;
     dtn_ekf_output_t ekf_out;
-    (void)dtn_ekf_step(&state->ekf, &params->ekf, &ekf_in, &ekf_out);
+    if (run_ekf) {
+        (void)dtn_ekf_step(&state->ekf, &params->ekf, &ekf_in, &ekf_out);
+    } else {
+        ekf_out = state->ekf.out; /* its last estimate (the prior until it runs) */
+    }
     dtn_aranovskii_output_t ara_out = state->aranovskii.out;
     if (mon.usable[DTN_INPUT_MRU]) {
         (void)dtn_aranovskii_step(&state->aranovskii, &params->aranovskii, state->roll, &ara_out);
@@ -597,7 +612,7 @@ dtn_status_t dtn_bridge_step(dtn_bridge_state_t *state, const dtn_bridge_params_
          * this sample and of the horizon (for the status and a fallback). */
         const bool inputs_ok = mru_ok && speed_ok && state->have_speed && heading_ok && state->have_heading &&
                                yaw_rate_ok && state->have_yaw_rate;
-        mpc_ran = mpc_step(state, params, &sea, !state->mpc_in_control, inputs_ok, u_meas, n_meas, delta_meas,
+        mpc_ran = mpc_step(state, params, &sea, sup.just_activated, inputs_ok, u_meas, n_meas, delta_meas,
                            &mpc_out);
         if (mpc_ran) {
             u_d = mpc_out.speed_predicted;
