@@ -39,6 +39,20 @@ dtn_bridge_params_t bridge_params_from(const Scenario& s) {
     p.ramp.eps = s.real("bridge.ramp.rate");
     p.ramp.duration = s.real("bridge.ramp.duration");
     p.speed.u_dot_max = s.real("bridge.max_acceleration");
+    // The bridge's ship model (defaults: Table 7.1): ITTC form factor of (7.1) for the speed
+    // controller (7.41)-(7.42) and the MPC, Nomoto (7.6) for the MPC and the heading loop,
+    // whose PD gains (7.43) are placed on it (the defaults give the firmware's own gains).
+    p.speed.form_factor = s.real("bridge.form_factor");
+    p.mpc.form_factor = p.speed.form_factor;
+    p.heading.nomoto_t = s.real("bridge.nomoto_t");
+    p.heading.nomoto_k = s.real("bridge.nomoto_k");
+    p.mpc.nomoto_t = p.heading.nomoto_t;
+    p.mpc.nomoto_k = p.heading.nomoto_k;
+    p.heading.omega_ref = s.real("bridge.heading.omega_ref");
+    if (dtn_heading_controller_place_poles(&p.heading, s.real("bridge.heading.omega_n"), s.real("bridge.heading.zeta")) !=
+        DTN_OK) {
+        p.heading.k_p = 0.0;  // refused by dtn_bridge_init (DTN_ERR_RANGE): no usable heading loop
+    }
     // Both seekers keep their estimate within the encounter frequencies the allocation can
     // reach (its speed limits and heading band, with the prior sea state).
     auto bound_by_allocation = [&](dtn_es_params_t& es) {
@@ -60,6 +74,15 @@ dtn_bridge_params_t bridge_params_from(const Scenario& s) {
     }
 
     p.mpc.cost.omega_phi = p.omega_phi;
+    auto& r = p.mission_return;
+    r.enabled = s.string("bridge.return.enabled") == "on";
+    r.omega_phi = p.omega_phi;
+    r.roll_quiet = s.radians("bridge.return.roll_quiet_deg");
+    r.quiet_time = s.real("bridge.return.quiet_time");
+    r.roll_abort = s.radians("bridge.return.roll_abort_deg");
+    r.speed_rate = s.real("bridge.return.speed_rate");
+    r.heading_rate = s.radians("bridge.return.heading_rate_deg");
+    r.ratio_margin = s.real("bridge.return.ratio_margin");
     p.mpc.psi_dev_max = s.radians("bridge.mpc.heading_band_deg");
     p.mpc.u_min = s.real("bridge.mpc.speed_min");
     p.mpc.u_max = s.real("bridge.mpc.speed_max");

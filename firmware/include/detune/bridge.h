@@ -31,6 +31,7 @@
 #include "detune/generalised_force.h"
 #include "detune/actuator_monitor.h"
 #include "detune/mpc.h"
+#include "detune/mission_return.h"
 
 #ifdef __cplusplus
 extern "C" {
@@ -72,8 +73,10 @@ enum {
     DTN_ALARM_DETUNING_HELD = 1u << 15,     /* an active detuning law is paused (no roll measurement) */
     DTN_ALARM_MPC_NO_FRESH_PLAN = 1u << 16, /* mpc: the last solve was rejected; an older plan (or the
                                                input in force) is used */
-    DTN_ALARM_PLANT_SILENT = 1u << 17       /* never set by dtn_bridge_step(): the node adapter's watchdog
+    DTN_ALARM_PLANT_SILENT = 1u << 17,      /* never set by dtn_bridge_step(): the node adapter's watchdog
                                                found no message from the plant (sil/, docs/faults.md) */
+    DTN_ALARM_RETURNING = 1u << 18          /* information: the set-points are returning to the mission
+                                               (mission_return.h) */
 };
 
 /* What the command asks of the ship: actuator set-points, or (Section 3.2.1,
@@ -163,6 +166,7 @@ typedef struct {
     dtn_l1_speed_params_t l1_speed;
     dtn_l1_heading_params_t l1_heading;
     dtn_mpc_params_t mpc; /* with DTN_DETUNING_MPC its cost's omega_phi must be the bridge's omega_phi */
+    dtn_mission_return_params_t mission_return; /* its omega_phi must be the bridge's omega_phi */
     bool l1_heading_enabled; /* es_lcm: L1 heading loop (7.65)-(7.74); false = the PD (7.43). Off by
                                 default: in the SIL its adaptation, which does not know the bridge's
                                 rudder rate limit, turned the course-unstable ship in circles. */
@@ -216,6 +220,7 @@ typedef struct {
     dtn_real_t law_omega_e_desired; /* omega_e,d it last asked for, rad/s */
     dtn_mpc_state_t mpc;            /* only with DTN_DETUNING_MPC (solver work memory, ~49 KB) */
     bool mpc_in_control;            /* the MPC drove thrust and rudder last cycle */
+    dtn_mission_return_state_t mission_return;
 } dtn_bridge_state_t;
 
 /* Defaults: the Table 7.1 ship, head seas, Chapter 6 ramp, 10 Hz.

@@ -45,9 +45,10 @@ void dtn_bridge_default_params(dtn_bridge_params_t *p)
     dtn_lces_default_params(&p->lces);
     dtn_l1_speed_default_params(&p->l1_speed);
     dtn_l1_heading_default_params(&p->l1_heading);
-    p->l1_heading_enabled = true; /* (7.65)-(7.74), the steering gear's rate limit inside its D(s) */
     dtn_mpc_default_params(&p->mpc);
     p->mpc.cost.omega_phi = p->omega_phi;
+    dtn_mission_return_default_params(&p->mission_return);
+    p->mission_return.omega_phi = p->omega_phi;
     /* The steering gear's own limit (2.3 deg/s, Section 7.5.3's rudder): a
      * set-point faster than the gear only stores a jump in it. */
     p->rudder_rate_max = DTN_R(2.3) * DTN_R(0.017453292519943295);
@@ -74,6 +75,7 @@ void dtn_bridge_set_dt(dtn_bridge_params_t *p, dtn_real_t dt)
     p->l1_speed.dt = dt;
     p->l1_heading.dt = dt;
     p->mpc.dt = dt;
+    p->mission_return.dt = dt;
     p->generalised_force.dt = dt;
     p->actuators.dt = dt;
 }
@@ -164,7 +166,7 @@ static dtn_status_t check_params(const dtn_bridge_params_t *p)
     if (p->amplitude.dt != p->dt || p->ramp.dt != p->dt || p->speed.dt != p->dt ||
         p->heading.dt != p->dt || p->ekf.dt != p->dt || p->aranovskii.dt != p->dt || p->es.dt != p->dt ||
         p->allocation.dt != p->dt || p->generalised_force.dt != p->dt || p->actuators.dt != p->dt ||
-        p->mpc.dt != p->dt) {
+        p->mpc.dt != p->dt || p->mission_return.dt != p->dt) {
         return DTN_ERR_DT;
     }
     const dtn_real_t m[] = {p->mission_speed_change, p->mission_change_start, p->mission_change_duration};
@@ -214,7 +216,8 @@ static dtn_status_t check_composition(const dtn_bridge_params_t *p)
         return DTN_ERR_TIME_SCALE;
     }
     /* The MPC's objective (7.20) must see the resonance where the bridge believes it is. */
-    if (p->detuning == DTN_DETUNING_MPC && p->mpc.cost.omega_phi != p->omega_phi) {
+    if ((p->detuning == DTN_DETUNING_MPC && p->mpc.cost.omega_phi != p->omega_phi) ||
+        (p->mission_return.enabled && p->mission_return.omega_phi != p->omega_phi)) {
         return DTN_ERR_RANGE;
     }
     if (p->detuning == DTN_DETUNING_RAMP) {
@@ -291,6 +294,9 @@ dtn_status_t dtn_bridge_init(dtn_bridge_state_t *state, const dtn_bridge_params_
     }
     if (st == DTN_OK && params->detuning == DTN_DETUNING_MPC) {
         st = dtn_mpc_init(&state->mpc, &params->mpc);
+    }
+    if (st == DTN_OK) {
+        st = dtn_mission_return_init(&state->mission_return, &params->mission_return);
     }
     if (st == DTN_OK) {
         if (!DTN_ISFINITE(params->rudder_rate_max) || !(params->rudder_rate_max > DTN_R(0.0)) ||
@@ -604,7 +610,9 @@ dtn_status_t dtn_bridge_step(dtn_bridge_state_t *state, const dtn_bridge_params_
                                                           : state->last_command.shaft_speed_setpoint;
     const dtn_real_t delta_meas =
         mon.usable[DTN_INPUT_RUDDER] ? inputs->rudder.angle : state->last_command.rudder_angle_setpoint;
-    const bool mpc_law = params->detuning == DTN_DETUNING_MPC && sup.active;
+    /* Once the return to the mission has begun, the law's set-points are no longer used. */
+    const bool returning = state->mission_return.phase != DTN_RETURN_WAITING;
+    const bool mpc_law = params->detuning == DTN_DETUNING_MPC && sup.active && !returning;
     dtn_mpc_output_t mpc_out;
     bool mpc_ran = false;
     if (mpc_law) {
@@ -707,6 +715,31 @@ dtn_status_t dtn_bridge_step(dtn_bridge_state_t *state, const dtn_bridge_params_
         if (DTN_ISFINITE(ramp.speed_setpoint) && DTN_ISFINITE(ramp.omega_e_desired)) {
             u_d = ramp.speed_setpoint;
             omega_e_d = ramp.omega_e_desired;
+        }
+    }
+
+    /* ---- return to the mission ----------------------------------------- */
+    /* Once the roll has stayed quiet, the set-points go back towards the
+     * mission as far as they stay clear of the band the law left (only with a
+     * healthy MRU: the return watches the roll). */
+    if (sup.active && params->mission_return.enabled && mru_ok) {
+        dtn_mission_return_output_t ret;
+        if (dtn_mission_return_step(&state->mission_return, &params->mission_return, &sea, amplitude, u_d, psi_d,
+                                    u_mission, params->nominal_heading, &ret) == DTN_OK &&
+            ret.in_control) {
+            if (mpc_ran || state->mpc_in_control) {
+                /* The MPC hands thrust and rudder back to the speed and heading loops. */
+                mpc_ran = false;
+                dtn_speed_controller_reset(&state->speed_ctl, ret.speed_setpoint,
+                                           state->last_command.shaft_speed_setpoint);
+                dtn_heading_controller_reset(&state->heading_ctl, state->heading);
+            }
+            u_d = ret.speed_setpoint;
+            psi_d = ret.heading_setpoint;
+            omega_e_d = dtn_encounter_frequency(&sea, u_d, psi_d);
+            state->heading_setpoint = psi_d;
+            alarms |= (state->mission_return.phase == DTN_RETURN_STOPPED) ? DTN_ALARM_DETUNING_HELD
+                                                                          : DTN_ALARM_RETURNING;
         }
     }
 
