@@ -27,6 +27,13 @@ thesis' k_hd = 2500 satisfies it, and (b) over the firmware's projection box
 for information: with k_hd = 2500 it does not hold there, and the k that
 would make it hold is too large for the 10 Hz discrete filter loop.
 
+The heading law limits its rudder inside D(s) to the steering gear's rate
+(2.3 deg/s) and stops (35 deg) by clamping the filter input
+(firmware/include/detune/l1_adaptive.h). While neither limit is reached the
+clamp is inactive and the loop is the linear one checked here, with the same
+k, omega_0, omega_n, A_m; when one is reached the loop is a saturated one,
+which (7.74), a small-gain condition on the linear loop, does not cover.
+
 Exit status 0 when (7.64) and (7.74)(a) hold, 1 otherwise. Needs numpy, scipy.
 """
 import argparse

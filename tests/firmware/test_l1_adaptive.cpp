@@ -16,6 +16,7 @@
 #include <cmath>
 
 #include "detune/l1_adaptive.h"
+#include "detune/rate_limiter.h"
 #include "ship3dof.hpp"
 
 using ship3::kDeg;
@@ -80,6 +81,8 @@ TEST_CASE("L1: init checks")
     CHECK(hcode([](auto &q) { q.a_m2 = 0.1; }) == DTN_ERR_RANGE);
     CHECK(hcode([](auto &q) { q.omega_min = 1.0; }) == DTN_ERR_ORDER);
     CHECK(hcode([](auto &q) { q.omega0 = 1.0; }) == DTN_ERR_RANGE);
+    CHECK(hcode([](auto &q) { q.delta_rate_max = 0.0; }) == DTN_ERR_RANGE);
+    CHECK(hcode([](auto &q) { q.delta_rate_max = INFINITY; }) == DTN_ERR_NOT_FINITE);
     // omega_max k = 0.1 * 2500: the discrete loop at dt = 0.1 s is unstable.
     CHECK(hcode([](auto &q) { q.omega_max = 0.1; }) == DTN_ERR_TIME_SCALE);
     // q = 1 (the thesis' "arbitrary" Q = I): adaptation at ~190 rad/s, too fast for 10 ms.
@@ -148,6 +151,11 @@ TEST_CASE("L1 heading: Figure 7.14 tracking with the Nomoto model, rudder servo 
     sh.yaw_disturbance = [](double t) { return 0.0005 * std::sin(0.1 * t); }; // sigma(t), rad/s^2
     dtn_l1_heading_params_t p;
     dtn_l1_heading_default_params(&p);
+    // Figure 7.14 has the servo (7.54) but no steering-gear rate limit (the
+    // default 1 rad/s is never reached): its +-35 deg rudder against the
+    // 0.1 rad/s disturbance (0.0005 / k_n/t_n = 23 deg of rudder to cancel
+    // it) moves at up to 3.5 deg/s, more than a 2.3 deg/s gear gives.
+    REQUIRE(p.delta_rate_max == 1.0);
     dtn_l1_heading_state_t s;
     REQUIRE(dtn_l1_heading_init(&s, &p) == DTN_OK);
     const double dt = p.dt;
@@ -171,7 +179,7 @@ TEST_CASE("L1 heading: Figure 7.14 tracking with the Nomoto model, rudder servo 
         }
         for (int i = 0; i < 2; ++i) sh.step(0.5 * dt, sh.steady_shaft(7.5), o.rudder_setpoint);
     }
-    // Bounds asserted (measured 4.8, 0.38, 0.02 deg):
+    // Bounds asserted (measured 4.78, 0.40, 0.02 deg):
     //   |psi - psi_d| <= 5.5 deg: A_m (omega 0.1 rad/s, zeta 0.7) is the
     //     desired closed loop and lags a 0.05 rad/s sinusoid by 43 deg
     //     (|1 - 0.975 e^-43j| * 5 deg = 3.6 deg), plus the ramp's lag;
@@ -183,9 +191,97 @@ TEST_CASE("L1 heading: Figure 7.14 tracking with the Nomoto model, rudder servo 
     CHECK(e_ref <= 0.6 * kDeg);
     CHECK(e_pred <= 0.05 * kDeg);
     CHECK(d_max <= p.delta_max);
-    // omegah near k_n / t_n = 1.24e-3 (measured within 39 %): L1 bounds the
+    // omegah near k_n / t_n = 1.24e-3 (measured within 40 %): L1 bounds the
     // tracking, not the estimates; this only shows the sign and size are learnt.
     CHECK(w_err <= 0.5);
+}
+
+namespace {
+struct GearRun {
+    double e_track = 0.0; // max |psi - psi_d| after 100 s, rad
+    double psi_max = 0.0; // max |psi|, rad (the heading is not wrapped: a circle shows as > pi)
+    double r_max = 0.0;   // max |r|, rad/s
+    double d_max = 0.0;   // max |rudder set-point|, rad
+    double rate_max = 0.0; // max |law output step| / dt, rad/s
+    double limiter_max = 0.0; // max |bridge limiter output - law output|, rad
+};
+
+// The L1 heading law in the bridge's loop: its set-point through the bridge's
+// 2.3 deg/s rate limiter (bridge.c, rudder_limiter), the servo (7.54) with
+// t_delta = 5 s and the +-35 deg stops of ship3dof.hpp, on the course-unstable
+// Nomoto ship of Table 7.1 (t_n = -160.15 s), a constant yaw moment of 1e-4
+// rad/s^2 (4.6 deg of rudder to hold), unknown parameters starting at zero.
+// ref = 0: Figure 7.14's reference without its sinusoidal disturbance;
+// ref = 1: a 25 deg turn at 0.2 deg/s from 100 s (the allocation's band and
+// about its heading rate).
+GearRun run_with_gear(const dtn_l1_heading_params_t &p, int ref)
+{
+    ship3::Ship sh;
+    sh.x[2] = 0.0;
+    sh.yaw_disturbance = [](double) { return 1.0e-4; };
+    dtn_l1_heading_state_t s;
+    REQUIRE(dtn_l1_heading_init(&s, &p) == DTN_OK);
+    dtn_rate_limiter_params_t rp;
+    dtn_rate_limiter_default_params(&rp);
+    rp.dt = p.dt;
+    rp.rate_max = 2.3 * kDeg;
+    dtn_rate_limiter_state_t rl;
+    REQUIRE(dtn_rate_limiter_init(&rl, &rp) == DTN_OK);
+    dtn_rate_limiter_reset(&rl, 0.0);
+    GearRun g;
+    double last = 0.0;
+    for (int k = 0; k < 12000; ++k) { // 1200 s
+        const double t = k * p.dt;
+        const double psi_d = ref == 0 ? kDeg * (5.0 * std::sin(0.05 * t) + std::clamp((t - 200.0) * 0.1, 0.0, 10.0))
+                                      : kDeg * std::clamp((t - 100.0) * 0.2, 0.0, 25.0);
+        dtn_l1_heading_output_t o;
+        REQUIRE(dtn_l1_heading_step(&s, &p, psi_d, sh.psi(), sh.r(), sh.x[6], &o) == DTN_OK);
+        const double d = dtn_rate_limiter_step(&rl, o.rudder_setpoint);
+        if (t > 100.0) g.e_track = std::max(g.e_track, std::fabs(sh.psi() - psi_d));
+        g.psi_max = std::max(g.psi_max, std::fabs(sh.psi()));
+        g.r_max = std::max(g.r_max, std::fabs(sh.r()));
+        g.d_max = std::max(g.d_max, std::fabs(o.rudder_setpoint));
+        g.rate_max = std::max(g.rate_max, std::fabs(o.rudder_setpoint - last) / p.dt);
+        g.limiter_max = std::max(g.limiter_max, std::fabs(d - o.rudder_setpoint));
+        last = o.rudder_setpoint;
+        for (int i = 0; i < 2; ++i) sh.step(0.5 * p.dt, sh.steady_shaft(7.5), d);
+    }
+    return g;
+}
+} // namespace
+
+TEST_CASE("L1 heading: steering-gear rate limit and rudder stops in the loop, course-unstable ship, no circling")
+{
+    dtn_l1_heading_params_t p;
+    dtn_l1_heading_default_params(&p);
+    p.delta_rate_max = 2.3 * kDeg; // the gear's, inside D(s)
+    for (int ref = 0; ref < 2; ++ref) {
+        const GearRun g = run_with_gear(p, ref);
+        INFO("reference " << ref << ": max |psi - psi_d| " << g.e_track / kDeg << " deg, max |psi| " << g.psi_max / kDeg
+                          << " deg, max |r| " << g.r_max / kDeg << " deg/s, max |delta| " << g.d_max / kDeg << " deg");
+        // Measured 4.86 / 2.86 deg (max |psi| 14.95 / 25.16 deg, max |delta|
+        // 29.5 / 23.1 deg in the start-up with zero estimates): the A_m lag of the sinusoid (3.6 deg, as in
+        // Figure 7.14) or of the ramp (a 0.2 deg/s ramp through A_m lags by
+        // 2 zeta/omega 0.2 = 2.8 deg); 0.6 deg of margin, as in Figure 7.14.
+        CHECK(g.e_track <= (ref == 0 ? 5.5 : 3.5) * kDeg);
+        // No circling: the heading never goes more than 1 deg past the
+        // reference's extreme (15 or 25 deg; measured 14.95, 25.16).
+        CHECK(g.psi_max <= (ref == 0 ? 16.0 : 26.0) * kDeg);
+        CHECK(g.r_max <= 1.0 * kDeg); // the reference's own rate is <= 0.35 deg/s
+        CHECK(g.d_max <= p.delta_max);
+        // The law itself stays within the gear's rate (rounding of the affine
+        // clamp: 1e-9 rad/s), so the bridge's limiter after it changes nothing.
+        CHECK(g.rate_max <= p.delta_rate_max + 1e-9);
+        CHECK(g.limiter_max <= 1e-9);
+    }
+    // The cause, shown: the same loop with a law that does not know the gear
+    // (its own limit far above 2.3 deg/s, as before the rate limit went into
+    // D(s)) winds up against the bridge's limiter and turns the ship in circles
+    // (measured: max |psi| 2409 deg within 1200 s).
+    dtn_l1_heading_params_t unaware = p;
+    unaware.delta_rate_max = 1.0;
+    const GearRun u = run_with_gear(unaware, 1);
+    CHECK(u.psi_max > 180.0 * kDeg);
 }
 
 TEST_CASE("L1: non-finite input rejected, finite input gives finite output")

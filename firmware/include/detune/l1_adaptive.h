@@ -50,6 +50,29 @@
  * [lo, hi] (the exact projection of the Euler step), so it never leaves it.
  * Control saturation (shaft or rudder limits) is fed back: eta and the
  * predictor use the applied (clamped) control, which is the anti-windup.
+ *
+ * ---- the steering gear inside D(s) (heading) -----------------------------
+ * The rudder set-point is rate limited (delta_rate_max, the gear's 2.3 deg/s)
+ * and saturated (delta_max) inside the filter: delta_(k+1) = a + b e_k is
+ * affine in the filter input (b = -k c^T Gamma of the ZOH filter), and e_k is
+ * clamped to the interval that keeps delta_(k+1) within delta_max and within
+ * delta_rate_max dt of delta_k. The law then never asks for a rudder the gear
+ * cannot give, and eta and the predictor carry the rudder it can. Without it
+ * (a bridge rate limiter after the law, unknown to it) the filter integrates
+ * the difference, the estimates wind up and the course-unstable Table 7.1
+ * ship turns in circles (tests/firmware/test_l1_adaptive.cpp). Limitation,
+ * measured, why the bridge does not use this loop yet (issue 5): with
+ * k = 2500 the loop C(s) has omega k = 3.1 rad/s, and heading and yaw-rate
+ * noise reach the command amplified by k dt = 250 rad per rad/s^2 of eta
+ * (sigmah moves Gamma P B x~ dt per step); the SIL's sensors (0.1 deg,
+ * 0.01 deg/s) give an RMS command rate of ~190 deg/s, 80 times the gear's
+ * (0.7 deg/s without noise), and with the gear in the loop the ship is lost
+ * again; without noise, in the closed limit-cycle ES loop of
+ * tests/firmware/test_limit_cycle_es.cpp, a 2.3 deg/s gear inside D(s) also
+ * lets the heading run away (max |psi| 13 rad). Lower Gamma (down to 0.1), tighter omega/theta bounds, measurement
+ * pre-filters or the rudder indicator in the predictor did not cure it; a
+ * C(s) slow enough for the gear (omega k ~ 0.2 rad/s) breaks (7.74) with the
+ * thesis' A_m. The default therefore leaves the gear out.
  */
 #ifndef DETUNE_L1_ADAPTIVE_H
 #define DETUNE_L1_ADAPTIVE_H
@@ -158,8 +181,9 @@ typedef struct {
     dtn_real_t theta0[2], sigma0, omega0;  /* initial estimates */
     dtn_real_t proj_eps;      /* (0, 1) */
     dtn_real_t delta_max;     /* rudder limit, rad, (0, pi/2] */
+    dtn_real_t delta_rate_max; /* rudder set-point rate limit (the steering gear's), rad/s, > 0 */
     dtn_real_t yaw_rate_max;  /* measured r clipped, rad/s, > 0 */
-    bool use_rudder_feedback; /* eta and the predictor use the measured rudder angle */
+    bool use_rudder_feedback; /* the predictor and omegah's regressor use the measured rudder angle */
 } dtn_l1_heading_params_t;
 
 typedef struct {
@@ -168,6 +192,7 @@ typedef struct {
     dtn_real_t k_g;
     dtn_real_t h;
     dtn_l1_filter_t d;
+    dtn_real_t filter_b;      /* -k c^T Gamma: d delta_(k+1) / d e */
     dtn_real_t x_hat[2];
     dtn_real_t theta_hat[2], sigma_hat, omega_hat;
     dtn_real_t delta;         /* last applied rudder set-point */
@@ -180,7 +205,7 @@ typedef struct {
     dtn_real_t psi_hat;          /* predictor heading, rad, (-pi, pi] */
     dtn_real_t r_hat;            /* predictor yaw rate, rad/s */
     dtn_real_t theta_hat[2], sigma_hat, omega_hat;
-    bool saturated;              /* rudder at +-delta_max */
+    bool saturated;              /* rudder at +-delta_max, or the filter input clamped (rate or stop) */
     bool estimate_at_bound;
 } dtn_l1_heading_output_t;
 
@@ -193,6 +218,9 @@ typedef struct {
  * bounds theta_1 in [-0.1, 0.1], theta_2 in [-0.5, 0.5], sigma in
  * [-0.01, 0.01] rad/s^2, omega in [0, 5e-3] (4x the true gain); initial
  * estimates 0 (the thesis' Figure 7.14); proj_eps = 0.1; delta_max = 35 deg;
+ * delta_rate_max = 1 rad/s (no gear limit: the loop of Section 7.5.3 and
+ * Figure 7.14; the bridge's and the plant's gear is 2.3 deg/s, see above for
+ * what setting it does and does not do); use_rudder_feedback = false;
  * substeps = 10; yaw_rate_max = 1 rad/s; dt = 0.1 s. */
 void dtn_l1_heading_default_params(dtn_l1_heading_params_t *params);
 

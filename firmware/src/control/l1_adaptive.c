@@ -347,6 +347,7 @@ void dtn_l1_heading_default_params(dtn_l1_heading_params_t *p)
     p->omega0 = DTN_R(0.0);
     p->proj_eps = DTN_R(0.1);
     p->delta_max = DTN_R(0.61086523819801535); /* 35 deg */
+    p->delta_rate_max = DTN_R(1.0); /* rad/s: no gear limit, the loop of Section 7.5.3 (see the header) */
     p->yaw_rate_max = DTN_R(1.0);
     p->use_rudder_feedback = false;
 }
@@ -361,7 +362,7 @@ static dtn_status_t heading_check(const dtn_l1_heading_params_t *p)
                             p->theta_min[0], p->theta_max[0], p->theta_min[1], p->theta_max[1],
                             p->sigma_min, p->sigma_max, p->omega_min, p->omega_max,
                             p->theta0[0], p->theta0[1], p->sigma0, p->omega0, p->proj_eps,
-                            p->delta_max, p->yaw_rate_max};
+                            p->delta_max, p->delta_rate_max, p->yaw_rate_max};
     st = dtn_check_finite(v, (int)(sizeof v / sizeof v[0]));
     if (st != DTN_OK) {
         return st;
@@ -371,7 +372,7 @@ static dtn_status_t heading_check(const dtn_l1_heading_params_t *p)
         !(p->k > DTN_R(0.0)) || !(p->omega_0 > DTN_R(0.0)) || !(p->omega_n > DTN_R(0.0)) ||
         !(p->proj_eps > DTN_R(0.0)) || !(p->proj_eps < DTN_R(1.0)) || p->omega_min < DTN_R(0.0) ||
         !(p->delta_max > DTN_R(0.0)) || p->delta_max > DTN_R(1.5707963267948966) ||
-        !(p->yaw_rate_max > DTN_R(0.0))) {
+        !(p->delta_rate_max > DTN_R(0.0)) || !(p->yaw_rate_max > DTN_R(0.0))) {
         return DTN_ERR_RANGE;
     }
     if (!(p->theta_min[0] < p->theta_max[0]) || !(p->theta_min[1] < p->theta_max[1]) ||
@@ -405,6 +406,7 @@ dtn_status_t dtn_l1_heading_init(dtn_l1_heading_state_t *s, const dtn_l1_heading
     s->k_g = -p->a_m1; /* -1/(C^T A_m^-1 B), A_m^-1 B = [1/a_m1, 0]^T */
     s->h = p->dt / (dtn_real_t)p->substeps;
     filter_init(&s->d, p->omega_0, p->omega_n, p->dt);
+    s->filter_b = -p->k * (s->d.c[0] * s->d.gam[0] + s->d.c[1] * s->d.gam[1]); /* < 0: gam, c > 0 */
     /* The loop delta -> eta has gain omegah in [omega_min, omega_max]; the
      * Jury conditions are affine in it, so the end points decide. */
     if (!loop_stable(&s->d, p->omega_max * p->k) ||
@@ -467,22 +469,36 @@ dtn_status_t dtn_l1_heading_step(dtn_l1_heading_state_t *s, const dtn_l1_heading
                              dtn_saturate(r, -p->yaw_rate_max, p->yaw_rate_max)};
     const dtn_real_t xd = dtn_angle_diff(psi_d, s->psi_origin);
 
-    /* Control law (7.72) from the filter state; the rudder limit is applied
-     * and the applied value enters eta and the predictor. */
+    /* Control law (7.72) with the steering gear inside D(s): the filter
+     * output delta_k = -k c^T x_k was planned last step to lie within the
+     * rudder limit and within delta_rate_max dt of delta_(k-1) (the clamp
+     * below only removes rounding), so the rudder the law asks for is one
+     * the gear can follow, and eta carries the rudder actually commanded. */
+    const dtn_real_t step_max = p->delta_rate_max * p->dt;
     const dtn_real_t cmd = -p->k * filter_out(&s->d);
-    const dtn_real_t delta_cmd = dtn_saturate(cmd, -p->delta_max, p->delta_max);
-    /* The rudder angle in eta and the predictor: the commanded one, or with
-     * rudder feedback the measured one (the servo lag (7.54) is then seen). */
+    const dtn_real_t delta_cmd =
+        dtn_saturate(dtn_saturate(cmd, s->delta - step_max, s->delta + step_max), -p->delta_max, p->delta_max);
+    /* The rudder that drives the predictor and the regressor of omegah: the
+     * commanded one, or with rudder feedback the rudder indicator (servo lag
+     * (7.54) and the gear's own rate limit then enter the predictor as they
+     * are, not as an error the estimates must absorb). */
     const dtn_real_t delta =
         p->use_rudder_feedback ? dtn_saturate(delta_meas, -DTN_R(2.0) * p->delta_max, DTN_R(2.0) * p->delta_max)
                                : delta_cmd;
     s->delta = delta_cmd;
-    const dtn_real_t e = s->omega_hat * delta + s->theta_hat[0] * x[0] + s->theta_hat[1] * x[1] +
+    const dtn_real_t e = s->omega_hat * delta_cmd + s->theta_hat[0] * x[0] + s->theta_hat[1] * x[1] +
                          s->sigma_hat - s->k_g * xd;
-    const bool hold = (cmd > p->delta_max && e < DTN_R(0.0)) || (cmd < -p->delta_max && e > DTN_R(0.0));
-    if (!hold) {
-        filter_step(&s->d, e);
-    }
+    /* delta_(k+1) = a + b e is affine in the filter input (b = -k c^T Gamma
+     * < 0): e is clamped to the interval that keeps delta_(k+1) inside the
+     * rudder limit and the rate window around delta_k. This is the
+     * anti-windup: the filter never integrates a rudder the gear cannot give. */
+    const dtn_real_t a = -p->k * (s->d.c[0] * (s->d.phi[0][0] * s->d.x[0] + s->d.phi[0][1] * s->d.x[1]) +
+                                  s->d.c[1] * (s->d.phi[1][1] * s->d.x[1]));
+    const dtn_real_t lo = dtn_saturate(delta_cmd - step_max, -p->delta_max, p->delta_max);
+    const dtn_real_t hi = dtn_saturate(delta_cmd + step_max, -p->delta_max, p->delta_max);
+    const dtn_real_t e_c = dtn_saturate(e, (hi - a) / s->filter_b, (lo - a) / s->filter_b);
+    filter_step(&s->d, e_c);
+    const bool limited = (e_c != e);
 
     /* Predictor (7.67) and adaptation (7.69)-(7.71) over [t_k, t_k + dt]. */
     bool at = false;
@@ -515,7 +531,7 @@ dtn_status_t dtn_l1_heading_step(dtn_l1_heading_state_t *s, const dtn_l1_heading
     out->theta_hat[1] = s->theta_hat[1];
     out->sigma_hat = s->sigma_hat;
     out->omega_hat = s->omega_hat;
-    out->saturated = (delta_cmd != cmd);
+    out->saturated = limited || DTN_FABS(delta_cmd) >= p->delta_max;
     out->estimate_at_bound = at;
     return DTN_OK;
 }
