@@ -11,8 +11,10 @@ low-pass-filtered omega_e) to the 6-DOF pressure moment k4 by nonlinear least
 squares (4.14)/(4.15), and writes DIR/identified.json.
 
 Chapter 5 (--kappa): kappa1, kappa4 from a calm-water free-decay run
-(5.2)-(5.3); kappa2, kappa3, kappa5, kappa6 for every (u, psi) run of a sweep
-(5.4)-(5.5); then the heading functions (5.6)-(5.9), written to
+(5.2)-(5.3) and (default, --restoring seaway) as the mean restoring in the
+waves, (5.5) over all the sweep's runs at once with kappa1, kappa4 common;
+kappa2, kappa3, kappa5, kappa6 for every (u, psi) run of a sweep (5.4)-(5.5)
+with those kappa1, kappa4; then the heading functions (5.6)-(5.9), written to
 DIR/heading_roll.toml (loaded by the reduced plant, plant.roll_law =
 "heading", plant.heading_file) and DIR/kappa.json (per-run values, fits).
 
@@ -27,6 +29,13 @@ Choices where the thesis is ambiguous (docs/choices.md has the long form):
   plant's mathieu law integrates it, with omega_e,f the first-order low-pass
   (time constant --filter-time, default the run's plant.mathieu_filter_time)
   of the logged true omega_e, started at omega_e(0).
+- kappa1, kappa4: Section 5.1.1 takes them from calm water. On this hull the
+  restoring in the Table 4.1 wave is 11-13 % stiffer on average over the wave
+  cycle, at every (u, psi) (the mean waterplane and sinkage in a wave as long
+  as the ship), and (5.4) has no other term that can carry it, so the calm
+  value puts (5.1)'s resonance at the wrong encounter frequency. They stay
+  constants, as (5.1) has them, but fitted in the seaway (--restoring calm:
+  the thesis' literal procedure).
 - Confidence intervals: covariance s^2 (J^T J)^-1 of the least-squares
   Jacobian J at the optimum, s^2 = SSR / (N - p), 95 % = +-1.96 sigma. The
   residuals of a 20 Hz log are strongly correlated in time, so these intervals
@@ -34,7 +43,7 @@ Choices where the thesis is ambiguous (docs/choices.md has the long form):
 
 API (importable, no side effects): `identify(log_path, ...) -> dict`,
 `fit_spring(...)`, `read_truth(...)`, `hydrostatic_kappa(...)`,
-`hydrodynamic_kappa(...)`, `fit_heading_function(...)`, `kappa_procedure(...)`.
+`hydrodynamic_kappa(...)`, `seaway_kappa(...)`, `fit_heading_function(...)`, `kappa_procedure(...)`.
 """
 from __future__ import annotations
 
@@ -270,16 +279,55 @@ def hydrostatic_kappa(phi: np.ndarray, k4: np.ndarray) -> dict:
     return out
 
 
+def _hydrodynamic_basis(phi: np.ndarray, theta: np.ndarray) -> np.ndarray:
+    """Columns of (5.4) in which kappa2, kappa3, kappa5, kappa6 enter linearly:
+    kappa2 cos(th + k3) phi = [k2 cos k3] c phi - [k2 sin k3] s phi,
+    -kappa5 sin(th + k6)   = -[k5 cos k6] s - [k5 sin k6] c."""
+    c, s = np.cos(theta), np.sin(theta)
+    return np.column_stack([c * phi, -s * phi, -s, -c])
+
+
+def seaway_kappa(runs) -> dict:
+    """kappa1, kappa4 of (5.4) as the mean restoring of the ship in the seaway: (5.5) over all
+    constant (u, psi) runs at once, kappa1 and kappa4 common to every run (constants, as Section
+    5.1 has them), kappa2, kappa3, kappa5, kappa6 free per run.
+
+    runs: iterable of (phi, k4, theta) arrays of each run. The joint problem is linear in
+    [kappa1, kappa4] and in each run's [k2 cos k3, k2 sin k3, k5 cos k6, k5 sin k6], so the
+    per-run parameters are projected out exactly (variable projection: each run's k4, phi and
+    phi^3 minus their least-squares part on that run's (5.4) columns) and least_squares solves the
+    remaining two-parameter problem, whose residual is that of the joint (5.5) at its optimum.
+    Returns kappa1, kappa4 [SI] with 95 % intervals (white-noise, optimistic as above), the
+    residual (residual_rel = rms / rms(k4) over all runs) and the number of runs."""
+    ys, cols, scale, count = [], [], [], 0
+    for phi, k4, theta in runs:
+        phi, k4, theta = (np.asarray(a, float) for a in (phi, k4, theta))
+        q, _ = np.linalg.qr(_hydrodynamic_basis(phi, theta))
+        def project(v, q=q):
+            return v - q @ (q.T @ v)
+        ys.append(project(k4))
+        cols.append(np.column_stack([project(phi), project(phi ** 3)]))
+        scale.append(k4)
+        count += 1
+    if count < 1:
+        raise ValueError("seaway_kappa: no runs")
+    y, basis = np.concatenate(ys), np.vstack(cols)
+    if not np.max(np.abs(basis[:, 0])) > 1e-9:
+        raise ValueError("seaway_kappa: the runs do not roll: (5.5) cannot see kappa1 (start them with a roll)")
+    x0, *_ = np.linalg.lstsq(basis, y, rcond=None)
+    out, _ = _lsq(lambda x: basis @ x - y, lambda x: basis, x0, ["kappa1", "kappa4"], len(y),
+                  float(np.sqrt(np.mean(np.concatenate(scale) ** 2))))
+    out["runs"] = count
+    return out
+
+
 def hydrodynamic_kappa(phi: np.ndarray, k4: np.ndarray, theta: np.ndarray, kappa1: float, kappa4: float) -> dict:
     """(5.4)-(5.5): [kappa2, kappa3, kappa5, kappa6] minimising
     sum |k4 - ([kappa1 + kappa2 cos(theta + kappa3)] phi + kappa4 phi^3 - kappa5 sin(theta + kappa6))|^2
     with kappa1, kappa4 fixed. kappa2, kappa5 >= 0; the phases in (-pi, pi]."""
     phi, k4, theta = (np.asarray(a, float) for a in (phi, k4, theta))
     y = k4 - kappa1 * phi - kappa4 * phi ** 3
-    c, s = np.cos(theta), np.sin(theta)
-    # kappa2 cos(th + k3) phi = [k2 cos k3] c phi - [k2 sin k3] s phi
-    # -kappa5 sin(th + k6)   = -[k5 cos k6] s - [k5 sin k6] c
-    basis = np.column_stack([c * phi, -s * phi, -s, -c])
+    basis = _hydrodynamic_basis(phi, theta)
     lin, *_ = np.linalg.lstsq(basis, y, rcond=None)
     x0 = np.array([math.hypot(lin[0], lin[1]), math.atan2(lin[1], lin[0]),
                    math.hypot(lin[2], lin[3]), math.atan2(lin[3], lin[2])])
@@ -373,7 +421,8 @@ def relative_heading(heading: float, wave_direction: float) -> float:
 
 def _logs_of(paths) -> list[str]:
     """Log files of the arguments: files as given; a tools/sweep.py folder (results.jsonl) gives
-    the kept logs of its finished ("ok") cells; any other folder every *.lcmlog below it."""
+    the kept logs of its finished ("ok") cells; any other folder every *.lcmlog below it. A log
+    named twice (a resumed sweep appends a cell's record again) counts once."""
     out = []
     for p in paths:
         results = os.path.join(p, "results.jsonl")
@@ -387,41 +436,62 @@ def _logs_of(paths) -> list[str]:
             out.append(p)
     if not out:
         raise ValueError(f"identify --kappa: no .lcmlog files in {list(paths)}")
-    return out
+    return list(dict.fromkeys(os.path.abspath(p) for p in out))
+
+
+RESTORING = ("seaway", "calm")  # where kappa1, kappa4 of (5.1) come from (kappa_procedure)
 
 
 def kappa_procedure(decay_log: str, sweep_logs, t_start: float = 0.0, build_dir: str | None = None,
-                    psi_range_deg=(0.0, 90.0)) -> dict:
+                    psi_range_deg=(0.0, 90.0), restoring: str = "seaway") -> dict:
     """Chapter 5: (5.3) on the calm-water decay run, (5.5) on every sweep log, (5.6)-(5.9) over psi.
 
     Each sweep log is one constant (u, psi) run; its cell is read from the logged scenario
-    (ship.speed, ship.heading_deg, waves.direction_deg). Returns a dict with `hydrostatic`,
+    (ship.speed, ship.heading_deg, waves.direction_deg). kappa1, kappa4 of (5.4)-(5.5) and of the
+    parameter file: restoring = "seaway" (default) the mean restoring in the waves, seaway_kappa
+    over the sweep runs with psi in psi_range_deg; "calm" the free decay's (5.3), as Section 5.1.1
+    writes it (on this hull 11-13 % below the seaway's, docs/choices.md). (5.3) is reported either
+    way. Returns a dict with `hydrostatic` (5.3), `restoring` (the kappa1, kappa4 used, `source`),
     `cells` (one per log) and `functions` (coefficients of (5.6)-(5.9), psi in rad).
     """
+    if restoring not in RESTORING:
+        raise ValueError(f"identify --kappa: restoring must be one of {RESTORING}, got {restoring!r}")
     decay = read_truth(decay_log, build_dir)
     if decay.cfg("waves.amplitude", 0.0) not in (0, 0.0):
         raise ValueError(f"identify --kappa: the decay run {decay_log} has waves.amplitude = "
                          f"{decay.cfg('waves.amplitude')}; (5.3) needs calm water (waves.amplitude = 0)")
     hydro = hydrostatic_kappa(decay.phi, decay.k4)
-    k1, k4c = hydro["kappa1"], hydro["kappa4"]
-    cells = []
+    lo, hi = (math.radians(v) for v in psi_range_deg)
+    runs = []
     for path in _logs_of(sweep_logs):
         tr = read_truth(path, build_dir)
         m = _window(tr, t_start, None)
-        u_nom = float(tr.cfg("ship.speed"))
         psi = relative_heading(math.radians(float(tr.cfg("ship.heading_deg"))),
                                math.radians(float(tr.cfg("waves.direction_deg"))))
-        fit = hydrodynamic_kappa(tr.phi[m], tr.k4[m], tr.wave_phase[m], k1, k4c)
-        fit.update({"log": os.path.abspath(path), "u": u_nom, "psi": psi, "psi_deg": math.degrees(psi),
-                    "mean_speed": float(np.mean(tr.u[m])), "mean_omega_e": float(np.mean(tr.omega_e[m])),
-                    "max_abs_roll_deg": float(np.degrees(np.max(np.abs(tr.phi[m])))),
-                    "wave_amplitude": float(tr.cfg("waves.amplitude"))})
+        runs.append({"log": os.path.abspath(path), "u": float(tr.cfg("ship.speed")), "psi": psi,
+                     "phi": tr.phi[m], "k4": tr.k4[m], "theta": tr.wave_phase[m],
+                     "mean_speed": float(np.mean(tr.u[m])), "mean_omega_e": float(np.mean(tr.omega_e[m])),
+                     "wave_amplitude": float(tr.cfg("waves.amplitude"))})
+    if restoring == "seaway":
+        fitted = [(r["phi"], r["k4"], r["theta"]) for r in runs if lo - 1e-9 <= r["psi"] <= hi + 1e-9]
+        rest = seaway_kappa(fitted)
+    else:
+        rest = dict(hydro)
+    rest["source"] = restoring
+    k1, k4c = rest["kappa1"], rest["kappa4"]
+    cells = []
+    for r in runs:
+        fit = hydrodynamic_kappa(r["phi"], r["k4"], r["theta"], k1, k4c)
+        fit.update({"log": r["log"], "u": r["u"], "psi": r["psi"], "psi_deg": math.degrees(r["psi"]),
+                    "mean_speed": r["mean_speed"], "mean_omega_e": r["mean_omega_e"],
+                    "max_abs_roll_deg": float(np.degrees(np.max(np.abs(r["phi"])))),
+                    "wave_amplitude": r["wave_amplitude"]})
         cells.append(fit)
+    del runs
     cells.sort(key=lambda c: (c["u"], c["psi"], c["log"]))  # same fit whatever order the logs come in
     amplitudes = {c["wave_amplitude"] for c in cells}
     if len(amplitudes) != 1:
         raise ValueError(f"identify --kappa: the sweep logs have different wave amplitudes {sorted(amplitudes)}")
-    lo, hi = (math.radians(v) for v in psi_range_deg)
     use = [c for c in cells if lo - 1e-9 <= c["psi"] <= hi + 1e-9]
     if len(use) < 12:
         raise ValueError(f"identify --kappa: {len(use)} sweep cells with psi in {psi_range_deg} deg; need >= 12")
@@ -454,7 +524,7 @@ def kappa_procedure(decay_log: str, sweep_logs, t_start: float = 0.0, build_dir:
         "kappa6": fit_heading_function(psi[direct],
                                        np.array([c["kappa6_unwrapped"] for c in use])[direct], 2),  # (5.9)
     }
-    return {"hydrostatic": hydro, "cells": cells, "functions": functions,
+    return {"hydrostatic": hydro, "restoring": rest, "cells": cells, "functions": functions,
             "reference_wave_amplitude": amplitudes.pop(), "psi_min": lo, "psi_max": hi,
             "decay_log": os.path.abspath(decay_log)}
 
@@ -508,6 +578,21 @@ def run_kappa_sweep(out_dir: str, detune: str | None = None, base: str | None = 
 def heading_toml(result: dict, m44: float, d44: float) -> str:
     """The parameter file of the reduced plant's heading law (5.1), plant.heading_file."""
     f = result["functions"]
+    rest, calm = result["restoring"], result["hydrostatic"]
+    if rest["source"] == "seaway":
+        origin = (f"seaway_kappa: (5.5) over the {rest['runs']} runs at once, kappa1, kappa4 common, "
+                  "the mean restoring in these waves")
+        restoring_lines = [
+            f"# kappa1, kappa4: {origin}; the calm-water decay (5.3) gives "
+            f"{calm['kappa1']:.5g}, {calm['kappa4']:.5g} (docs/choices.md).",
+            f"kappa1 = {rest['kappa1']!r}   # (5.5), seaway N m/rad",
+            f"kappa4 = {rest['kappa4']!r}   # (5.5), seaway N m/rad^3",
+        ]
+    else:
+        restoring_lines = [
+            f"kappa1 = {rest['kappa1']!r}   # (5.3) N m/rad",
+            f"kappa4 = {rest['kappa4']!r}   # (5.3) N m/rad^3",
+        ]
 
     def arr(v):
         return "[" + ", ".join(repr(float(x)) for x in v) + "]"
@@ -521,8 +606,7 @@ def heading_toml(result: dict, m44: float, d44: float) -> str:
         "[heading_roll]",
         f"# m44, d44 of (5.1) are not identified: the reduced plant's plant.m44, plant.d44 "
         f"(the 6-DOF hull's: {m44:.4g}, {d44:.4g}).",
-        f"kappa1 = {result['hydrostatic']['kappa1']!r}   # (5.3) N m/rad",
-        f"kappa4 = {result['hydrostatic']['kappa4']!r}   # (5.3) N m/rad^3",
+        *restoring_lines,
         f"kappa2 = {arr(f['kappa2']['coefficients'])}   # (5.6) N m/rad",
         f"kappa3 = {arr(f['kappa3']['coefficients'])}   # (5.7) rad",
         f"kappa5 = {arr(f['kappa5']['coefficients'])}   # (5.8) N m",
@@ -593,6 +677,9 @@ def main(argv=None) -> int:
                     help="Mathieu model: omega_e low-pass time constant [s] (default: the run's plant.mathieu_filter_time)")
     ap.add_argument("--kappa", action="store_true", help="Chapter 5 procedure (5.2)-(5.9) over a sweep's logs")
     ap.add_argument("--decay", help="--kappa: calm-water free-decay run of the same ship (5.3)")
+    ap.add_argument("--restoring", choices=RESTORING, default="seaway",
+                    help="--kappa: kappa1, kappa4 of (5.1) from the sweep runs in waves (seaway, default: the "
+                         "mean restoring in the seaway) or from the calm-water decay (calm, (5.3) as written)")
     ap.add_argument("--run-sweep", action="store_true",
                     help="--kappa: first run the decay and the (u, psi) sweep (tools/sweep.py) into OUT/runs; "
                          "LOGS may then be omitted")
@@ -613,14 +700,18 @@ def main(argv=None) -> int:
             ap.error("--kappa needs --decay CALM_LOG (or --run-sweep)")
         if not a.logs:
             ap.error("--kappa needs the sweep logs (or --run-sweep)")
-        res = kappa_procedure(a.decay, a.logs, t_start=a.t_start, build_dir=a.build)
+        res = kappa_procedure(a.decay, a.logs, t_start=a.t_start, build_dir=a.build, restoring=a.restoring)
         with open(os.path.join(a.out, "kappa.json"), "w") as f:
             json.dump(res, f, indent=2, default=_json_default)
         with open(os.path.join(a.out, "heading_roll.toml"), "w") as f:
             f.write(heading_toml(res, a.m44, a.d44))
         write_kappa_figures(res, a.out)
-        h = res["hydrostatic"]
-        print(f"kappa1 = {h['kappa1']:.5g} N m  kappa4 = {h['kappa4']:.5g} N m  (residual {h['residual_rel']:.3g})")
+        h, r = res["hydrostatic"], res["restoring"]
+        print(f"(5.3) calm water: kappa1 = {h['kappa1']:.5g} N m  kappa4 = {h['kappa4']:.5g} N m  "
+              f"(residual {h['residual_rel']:.3g})")
+        if r["source"] == "seaway":
+            print(f"seaway ({r['runs']} runs): kappa1 = {r['kappa1']:.5g} N m  kappa4 = {r['kappa4']:.5g} N m  "
+                  f"(joint (5.5) residual {r['residual_rel']:.3g}) - used")
         for name, fit in res["functions"].items():
             print(f"{name}: {['%.5g' % c for c in fit['coefficients']]}  rel. residual {fit['residual_rel']:.3f}")
         print(f"wrote {os.path.join(a.out, 'heading_roll.toml')}, kappa.json, kappa_cells.csv, kappa_functions.png "

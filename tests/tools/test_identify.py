@@ -116,17 +116,16 @@ class Chapter4(unittest.TestCase):
     def test_committed_heading_functions_reproduce_the_6dof_amplitude(self):
         """data/heading_roll/dtc281.toml ((5.6)-(5.9) identified by identify.py --kappa
         --run-sweep on this hull) in the heading law (5.1) at the Table 4.1 speed in head seas:
-        steady amplitude within 15 % of the 6-DOF run's (measured +7.5 %; the thesis, Section
-        5.2.1: the 1-DOF models slightly overestimate).
-        Started from 5 deg of roll, as the identification runs: with the calm-water kappa1 of
-        (5.3) (1.366e9 against k44 = 1.58e9 identified in these waves) omega_e/omega_phi is
-        2.23 here, just above the linear band of kappa2(0) = 6.1e8, so from 0.5 deg the (5.1)
-        ship does not roll up at 7.9 m/s (it does at 7.5 m/s), while the large-roll state
-        exists and matches (docs/choices.md)."""
+        steady amplitude within 15 % of the 6-DOF run's (the thesis, Section 5.2.1: the 1-DOF
+        models slightly overestimate). Both from the scenario's 0.5 deg: with kappa1 = 1.542e9
+        fitted in the waves (seaway_kappa) omega_e/omega_phi = 2.09 here, inside the band; with
+        the calm-water kappa1 of (5.3), 1.366e9, it was 2.22, above the band's upper edge, and
+        from 0.5 deg the (5.1) ship did not roll up at all (docs/choices.md). Measured: 31.9 deg
+        against the 6-DOF ship's 32.8 deg (last 100 s)."""
         log = os.path.join(self.tmp.name, "heading.lcmlog")
         wait(sim("ch4-constant-speed.toml", log, "plant.model=reduced", "bridge.command=actuators",
                  "plant.roll_law=heading", f"plant.heading_file={os.path.join(REPO, 'data', 'heading_roll', 'dtc281.toml')}",
-                 f"ship.speed={self.ident['run']['mean_speed']!r}", "ship.initial_roll_deg=5"))
+                 f"ship.speed={self.ident['run']['mean_speed']!r}"))
         red = identify.read_truth(log, BUILD)
         a6 = compare_models.steady_amplitude(self.const.t, self.const.phi, 400.0)
         a1 = compare_models.steady_amplitude(red.t, red.phi, 400.0)
@@ -179,6 +178,7 @@ class HeadingLawFile(unittest.TestCase):
         with tempfile.TemporaryDirectory(prefix="detune-heading-") as d:
             const = lambda v: {"coefficients": [v, 0.0, math.pi / 2]}  # v sin(0 psi + pi/2) = v
             res = {"hydrostatic": {"kappa1": 1.7533e9, "kappa4": 2.2627e9},
+                   "restoring": {"kappa1": 1.7533e9, "kappa4": 2.2627e9, "source": "calm"},
                    "functions": {"kappa2": const(7.1373e8), "kappa3": const(0.2741), "kappa5": const(0.0),
                                  "kappa6": const(0.0)},
                    "reference_wave_amplitude": 2.5, "psi_min": 0.0, "psi_max": math.pi / 2,
@@ -234,6 +234,24 @@ class Chapter5Fits(unittest.TestCase):
             self.assertAlmostEqual(r["kappa5"] / k5, 1.0, delta=1e-8)
             self.assertAlmostEqual(math.remainder(r["kappa3"] - k3, 2 * math.pi), 0.0, delta=1e-8)
             self.assertAlmostEqual(math.remainder(r["kappa6"] - k6, 2 * math.pi), 0.0, delta=1e-8)
+
+    def test_seaway_restoring(self):
+        """seaway_kappa: kappa1, kappa4 common to several runs, each with its own kappa2, kappa3,
+        kappa5, kappa6 (5.4), are recovered exactly from noise-free data."""
+        k1, k4c = 1.54e9, 2.03e9
+        runs = []
+        for k2, k3, k5, k6, w in ((7e8, 2.2, 0.0, 0.0, 0.62), (6e8, 1.8, 7e7, 2.5, 0.55), (5.5e8, 1.9, 1.1e8, -3.1, 0.47)):
+            theta = w * self.t
+            k4 = ((k1 + k2 * np.cos(theta + k3)) * self.phi + k4c * self.phi ** 3
+                  - k5 * np.sin(theta + k6))  # (5.4)
+            runs.append((self.phi, k4, theta))
+        r = identify.seaway_kappa(runs)
+        self.assertEqual(r["runs"], 3)
+        self.assertAlmostEqual(r["kappa1"] / k1, 1.0, delta=1e-9)  # exact data: rounding only
+        self.assertAlmostEqual(r["kappa4"] / k4c, 1.0, delta=1e-8)
+        self.assertLess(r["residual_rel"], 1e-8)
+        with self.assertRaisesRegex(ValueError, "do not roll"):
+            identify.seaway_kappa([(np.zeros_like(self.t), np.zeros_like(self.t), self.theta)])
 
     def test_heading_function(self):
         psi = np.radians(np.arange(0.0, 90.1, 5.0))
