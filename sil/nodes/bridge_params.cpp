@@ -53,30 +53,10 @@ dtn_bridge_params_t bridge_params_from(const Scenario& s) {
         DTN_OK) {
         p.heading.k_p = 0.0;  // refused by dtn_bridge_init (DTN_ERR_RANGE): no usable heading loop
     }
-    // Both seekers keep their estimate within the encounter frequencies the allocation can
-    // reach (its speed limits and heading band, with the prior sea state).
-    auto bound_by_allocation = [&](dtn_es_params_t& es) {
-        p.allocation.psi_dev_max = s.radians("bridge.allocation.heading_band_deg");
-        const dtn_sea_t sea{p.omega_0, p.gravity, p.wave_direction};
-        double lo = 0, hi = 0;
-        if (dtn_allocation_reachable(&p.allocation, &sea, p.nominal_heading, &lo, &hi) == DTN_OK) {
-            es.theta_min = lo;
-            es.theta_max = hi;
-        }
-    };
-    if (p.detuning == DTN_DETUNING_ES_LCM) bound_by_allocation(p.lces.es);
-    if (p.detuning == DTN_DETUNING_ES) {
-        // The seeker needs the speed loop faster than its 0.05 rad/s inner bandwidth:
-        // k_up = 0.05 gives sqrt(k_up / T_p,n) = 0.05 rad/s with damping 0.5 on the shaft lag.
-        p.speed.k_up = 0.05;
-        p.es.cost.omega_phi = p.omega_phi;
-        bound_by_allocation(p.es);
-    }
+    p.allocation.psi_dev_max = s.radians("bridge.allocation.heading_band_deg");
 
-    p.mpc.cost.omega_phi = p.omega_phi;
     auto& r = p.mission_return;
     r.enabled = s.string("bridge.return.enabled") == "on";
-    r.omega_phi = p.omega_phi;
     r.roll_quiet = s.radians("bridge.return.roll_quiet_deg");
     r.quiet_time = s.real("bridge.return.quiet_time");
     r.roll_abort = s.radians("bridge.return.roll_abort_deg");
@@ -123,6 +103,7 @@ dtn_bridge_params_t bridge_params_from(const Scenario& s) {
     a.assume = assume == "parametric" ? DTN_ARANOVSKII_PARAMETRIC
                : assume == "direct"   ? DTN_ARANOVSKII_DIRECT
                                       : DTN_ARANOVSKII_AUTO;
+    dtn_bridge_derive_params(&p);
     return p;
 }
 

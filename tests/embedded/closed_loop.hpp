@@ -144,24 +144,8 @@ public:
         params_.ramp.eps = r(sc.ramp_rate);
         params_.ramp.duration = r(sc.ramp_duration);
         params_.speed.u_dot_max = r(sc.max_acceleration);
-        const auto bound_by_allocation = [&](dtn_es_params_t& es) {
-            params_.allocation.psi_dev_max = r(kHeadingBandDeg * kDeg);
-            const dtn_sea_t sea{params_.omega_0, params_.gravity, params_.wave_direction};
-            dtn_real_t lo = 0, hi = 0;
-            if (dtn_allocation_reachable(&params_.allocation, &sea, params_.nominal_heading, &lo, &hi) == DTN_OK) {
-                es.theta_min = lo;
-                es.theta_max = hi;
-            }
-        };
-        if (sc.law == DTN_DETUNING_ES_LCM) bound_by_allocation(params_.lces.es);
-        if (sc.law == DTN_DETUNING_ES) {
-            params_.speed.k_up = r(0.05);
-            params_.es.cost.omega_phi = params_.omega_phi;
-            bound_by_allocation(params_.es);
-        }
-#ifdef DETUNE_HAVE_MPC_LAW
-        if (sc.law == DTN_DETUNING_MPC) params_.mpc.cost.omega_phi = params_.omega_phi;
-#endif
+        params_.allocation.psi_dev_max = r(kHeadingBandDeg * kDeg);
+        dtn_bridge_derive_params(&params_);
         inputs_ = dtn_bridge_inputs_t{};
         const dtn_status_t st = dtn_bridge_init(&state_, &params_);
         if (st != DTN_OK)

@@ -235,6 +235,17 @@ void dtn_bridge_default_params(dtn_bridge_params_t *params);
 /* Sets dt in the bridge params and in every sub-module's params. */
 void dtn_bridge_set_dt(dtn_bridge_params_t *params, dtn_real_t dt);
 
+/* Fills the sub-module params that follow from the others; call it after
+ * setting omega_phi, the sea (omega_0, wave_direction, gravity), the nominal
+ * heading, the allocation's limits and the detuning law:
+ *   - the ES objective (7.29), the MPC objective (7.20) and the mission return
+ *     take the bridge's omega_phi;
+ *   - both seekers keep omega_e,d within what the allocation can reach (its
+ *     speed limits and heading band, at the prior sea state);
+ *   - with ES, the speed loop gets at least the bandwidth the seeker's time-
+ *     scale check asks: sqrt(k_up / T_p,n) >= es.inner_bandwidth. */
+void dtn_bridge_derive_params(dtn_bridge_params_t *params);
+
 /* Checks every sub-module's params (all share params->dt: a different
  * sub-module dt gives DTN_ERR_DT) and resets state. Also rejects
  *   DTN_ERR_RANGE       a bad detuning kind; omega_0, g or omega_phi <= 0;

@@ -80,6 +80,37 @@ void dtn_bridge_set_dt(dtn_bridge_params_t *p, dtn_real_t dt)
     p->actuators.dt = dt;
 }
 
+void dtn_bridge_derive_params(dtn_bridge_params_t *p)
+{
+    if (p == NULL) {
+        return;
+    }
+    p->es.cost.omega_phi = p->omega_phi;
+    p->mpc.cost.omega_phi = p->omega_phi;
+    p->mission_return.omega_phi = p->omega_phi;
+    const dtn_sea_t sea = {p->omega_0, p->gravity, p->wave_direction};
+    dtn_real_t lo = DTN_R(0.0);
+    dtn_real_t hi = DTN_R(0.0);
+    if (dtn_allocation_reachable(&p->allocation, &sea, p->nominal_heading, &lo, &hi) == DTN_OK) {
+        p->es.theta_min = lo;
+        p->es.theta_max = hi;
+        p->lces.es.theta_min = lo;
+        p->lces.es.theta_max = hi;
+    }
+    /* The seeker treats the speed loop as static: its bandwidth sqrt(k_up / T_p,n)
+     * (the shaft lag with damping >= 0.5) must reach the seeker's inner bandwidth. */
+    const dtn_real_t t_pn = p->speed.shaft_time_constant;
+    dtn_real_t k_up_min = p->es.inner_bandwidth * p->es.inner_bandwidth * t_pn;
+    if (t_pn > DTN_R(0.0) && k_up_min * t_pn > DTN_R(1.0)) {
+        /* Not above the speed controller's damping bound k_up T_p,n <= 1 (rounding at
+         * equality included); if that is too slow, init refuses the pair. */
+        k_up_min = DTN_R(1.0) / t_pn;
+    }
+    if (p->detuning == DTN_DETUNING_ES && p->speed.k_up < k_up_min) {
+        p->speed.k_up = k_up_min;
+    }
+}
+
 /* Both seekers end in the allocation (7.39)-(7.40): omega_e,d -> (u_d, psi_d)
  * around the measured (u, psi). Returns false (set-points untouched) if it
  * refused its input. */

@@ -103,7 +103,10 @@ dtn_status_t dtn_mission_return_step(dtn_mission_return_state_t *s, const dtn_mi
         s->phase = DTN_RETURN_RETURNING;
         s->speed = u_law;
         s->heading = dtn_wrap_pi(psi_law);
-        s->side = (dtn_encounter_frequency(sea, u_law, psi_law) < DTN_R(2.0) * p->omega_phi) ? -1 : 1;
+        s->side = 1;
+        if (dtn_encounter_frequency(sea, u_law, psi_law) < DTN_R(2.0) * p->omega_phi) {
+            s->side = -1;
+        }
         out->in_control = true;
     }
     if (amplitude > p->roll_abort) {
