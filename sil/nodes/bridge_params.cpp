@@ -40,15 +40,17 @@ dtn_bridge_params_t bridge_params_from(const Scenario& s) {
     p.ramp.duration = s.real("bridge.ramp.duration");
     p.speed.u_dot_max = s.real("bridge.max_acceleration");
     // The bridge's ship model (defaults: Table 7.1): ITTC form factor of (7.1) for the speed
-    // controller (7.41)-(7.42) and the MPC, Nomoto (7.6) for the MPC and the heading loop,
-    // whose PD gains (7.43) are placed on it (the defaults give the firmware's own gains).
+    // controller (7.41)-(7.42) and, separately, for the MPC's prediction, Nomoto (7.6) for the
+    // MPC and the heading loop, whose PD gains (7.43) are placed on it (the defaults give the
+    // firmware's own gains).
     p.speed.form_factor = s.real("bridge.form_factor");
-    p.mpc.form_factor = p.speed.form_factor;
+    p.mpc.form_factor = s.real("bridge.mpc.form_factor");
     p.heading.nomoto_t = s.real("bridge.nomoto_t");
     p.heading.nomoto_k = s.real("bridge.nomoto_k");
     p.mpc.nomoto_t = p.heading.nomoto_t;
     p.mpc.nomoto_k = p.heading.nomoto_k;
     p.heading.omega_ref = s.real("bridge.heading.omega_ref");
+    p.lces.es.demod_phase = s.radians("bridge.lces.demod_phase_deg");
     if (dtn_heading_controller_place_poles(&p.heading, s.real("bridge.heading.omega_n"), s.real("bridge.heading.zeta")) !=
         DTN_OK) {
         p.heading.k_p = 0.0;  // refused by dtn_bridge_init (DTN_ERR_RANGE): no usable heading loop

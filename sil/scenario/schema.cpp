@@ -129,7 +129,9 @@ std::vector<KeySpec> make_schema() {
         // The bridge's ship model (defaults: Table 7.1, the reduced plant's ship); docs/chapter7.md
         // "6-DOF" for the DTC hull's, identified by tools/identify_manoeuvring.py.
         real("bridge.form_factor", 0.1, -1.0, 100.0, "-",
-             "k_f of the ITTC resistance (7.1) in the speed controller (7.41)-(7.42) and the MPC's model", true),
+             "k_f of the ITTC resistance (7.1) in the speed controller (7.41)-(7.42)", true),
+        real("bridge.mpc.form_factor", 0.1, -1.0, 100.0, "-",
+             "mpc: k_f of the ITTC resistance (7.1) of its prediction model (the resistance in the sea it is in)", true),
         real("bridge.nomoto_t", -160.15, -1e4, 1e4, "s",
              "t_n of the Nomoto model (7.6) (nonzero) of the MPC and the heading controller's pole placement"),
         real("bridge.nomoto_k", -0.1986, -10.0, 10.0, "1/s",
@@ -139,6 +141,9 @@ std::vector<KeySpec> make_schema() {
         real("bridge.heading.zeta", 0.9, 0.0, 10.0, "-", "closed-loop damping of the PD heading loop (7.44)", true),
         real("bridge.heading.omega_ref", 0.03, 0.0, 1.0, "rad/s",
              "natural frequency of the heading reference model (at most bridge.heading.omega_n)", true),
+        real("bridge.lces.demod_phase_deg", 0.0, -90.0, 90.0, "deg",
+             "es_lcm: demodulation phase phi_d of the seeker (Figure 7.15), the lag of the roll amplitude "
+             "behind the perturbation"),
         integer("bridge.source_id", 7, 1, 2147483647, "source id carried by BRIDGE_CMD / BRIDGE_STATUS"),
         real("bridge.plant_timeout", 0.5, 0.0, 60.0, "s (wall)",
              "the bridge raises PLANT_SILENT when nothing has come from the plant for this long", true),

@@ -69,6 +69,23 @@ TEST_CASE("heading controller: pole placement gains and the (7.44) stability che
     CHECK(q.k_p == Approx(50.0 * 0.0016 / 0.1).epsilon(1e-12));
     CHECK(q.k_d == Approx((2.0 * 0.9 * 0.04 * 50.0 - 1.0) / 0.1).epsilon(1e-12));
     CHECK(dtn_heading_controller_init(&s, &q) == DTN_OK);
+
+    // The 6-DOF DTC hull (docs/chapter7.md "6-DOF"): course-stable, positive rudder turns to port
+    // (t_n > 0 > k_n): k_p < 0, and k_d of either sign; init's (7.44) check accepts them.
+    dtn_heading_controller_params_t d = p;
+    d.nomoto_t = 6.6;
+    d.nomoto_k = -0.00288;
+    d.omega_ref = 0.01;
+    REQUIRE(dtn_heading_controller_place_poles(&d, 0.03, 2.5) == DTN_OK);
+    CHECK(d.k_p == Approx(6.6 * 0.0009 / -0.00288).epsilon(1e-12));
+    CHECK(d.k_p < 0.0);
+    CHECK(d.k_d == Approx((2.0 * 2.5 * 0.03 * 6.6 - 1.0) / -0.00288).epsilon(1e-12));
+    CHECK(dtn_heading_controller_init(&s, &d) == DTN_OK);
+    REQUIRE(dtn_heading_controller_place_poles(&d, 0.04, 0.9) == DTN_OK);  // 2 zeta w t_n < 1: k_d > 0
+    CHECK(d.k_d > 0.0);
+    CHECK(dtn_heading_controller_init(&s, &d) == DTN_OK);
+    CHECK(dtn_heading_controller_place_poles(&d, 0.0, 0.9) == DTN_ERR_RANGE);
+    CHECK(dtn_heading_controller_place_poles(&d, 0.04, 0.0) == DTN_ERR_RANGE);
 }
 
 TEST_CASE("heading controller: reference model is the exact ZOH of the third-order model")

@@ -95,12 +95,22 @@ TEST_CASE("ch7-mpc: nonlinear MPC on thrust and rudder removes the roll, heading
 }
 
 // On the 6-DOF panel ship (DTC hull): the band's lower edge is at omega_e/omega_phi = 1.90
-// (docs/hull.md). Of the three laws only ES transfers as it is (docs/chapter7.md: the MPC's
-// prediction model and the limit-cycle seeker's tuning are the Table 7.1 ship's).
+// (docs/hull.md). ES transfers as it is; the MPC and the limit-cycle ES need the bridge's model of
+// this hull (bridge.form_factor, bridge.nomoto_t/k, the heading loop placed on it; the MPC's
+// resistance in waves), docs/chapter7.md "6-DOF". ch7-es-lcm-l1-6dof is not tested: with the
+// same model its roll falls below 2 deg only 655-771 s after activation (docs/chapter7.md).
 TEST_CASE("ch7-es-6dof: extremum seeking with allocation on the 6-DOF ship leaves the band") {
     if (detune::plant::find_default_hull().empty()) {
         WARN("data/hulls/dtc281.stl missing (tools/setup.sh prepares it): 6-DOF Chapter 7 test not run");
         return;
     }
     check_chapter7("ch7-es-6dof", "es", 1.90, 25.0, 0.5);
+}
+
+TEST_CASE("ch7-mpc-6dof: the MPC with the identified model of the 6-DOF ship leaves the band") {
+    if (detune::plant::find_default_hull().empty()) {
+        WARN("data/hulls/dtc281.stl missing (tools/setup.sh prepares it): 6-DOF Chapter 7 test not run");
+        return;
+    }
+    check_chapter7("ch7-mpc-6dof", "mpc", 1.90, 30.0, 0.5);
 }

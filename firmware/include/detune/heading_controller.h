@@ -57,11 +57,14 @@ typedef struct {
 } dtn_heading_controller_output_t;
 
 /* Gains from pole placement of (7.44): divide by t_n and match
- * s^2 + 2 zeta w s + w^2, giving (all with t_n k_n > 0)
+ * s^2 + 2 zeta w s + w^2, giving
  *     k_p = t_n w^2 / k_n,   k_d = (2 zeta w t_n - 1) / k_n.
  * For Table 7.1 (t_n = -160.15, k_n = -0.1986) this is
- *     k_p = |t_n| w^2 / |k_n|,   k_d = (2 zeta w |t_n| + 1) / |k_n|.
- * Returns DTN_ERR_RANGE if the result is not finite or not > 0. */
+ *     k_p = |t_n| w^2 / |k_n|,   k_d = (2 zeta w |t_n| + 1) / |k_n|  (both > 0);
+ * for a course-stable ship whose positive rudder turns to port (t_n > 0 > k_n,
+ * the 6-DOF plant) k_p < 0, and k_d < 0 once 2 zeta w t_n > 1.
+ * Returns DTN_ERR_RANGE if w or zeta is not > 0 or the result is not finite
+ * or k_p = 0. */
 dtn_status_t dtn_heading_controller_place_poles(dtn_heading_controller_params_t *params,
                                                 dtn_real_t omega_n, dtn_real_t zeta);
 

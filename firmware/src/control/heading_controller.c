@@ -17,7 +17,13 @@ dtn_status_t dtn_heading_controller_place_poles(dtn_heading_controller_params_t 
     /* (7.44) divided by t_n, matched to s^2 + 2 zeta omega_n s + omega_n^2. */
     const dtn_real_t kp = p->nomoto_t * omega_n * omega_n / p->nomoto_k;
     const dtn_real_t kd = (DTN_R(2.0) * zeta * omega_n * p->nomoto_t - DTN_R(1.0)) / p->nomoto_k;
-    if (!DTN_ISFINITE(kp) || !DTN_ISFINITE(kd) || !(kp > DTN_R(0.0)) || !(kd > DTN_R(0.0))) {
+    /* Any finite result places the poles: the coefficients of (7.44) become t_n,
+     * 2 zeta omega_n t_n and omega_n^2 t_n, of one sign. The signs of the gains
+     * follow the model: both > 0 for Table 7.1 (t_n, k_n < 0); k_p < 0 for a
+     * course-stable ship whose positive rudder turns to port (t_n > 0 > k_n, the
+     * 6-DOF plant's rudder), with k_d < 0 too once 2 zeta omega_n t_n > 1. */
+    if (!(omega_n > DTN_R(0.0)) || !(zeta > DTN_R(0.0)) || !DTN_ISFINITE(kp) || !DTN_ISFINITE(kd) ||
+        kp == DTN_R(0.0)) {
         return DTN_ERR_RANGE;
     }
     p->k_p = kp;
