@@ -3,7 +3,7 @@
 from calm-water runs of `detune sim`, for the scenario keys bridge.form_factor,
 bridge.nomoto_t and bridge.nomoto_k.
 
-    .venv/bin/python tools/identify_manoeuvring.py [--detune build/bin/detune] [--out out/identify]
+    .venv/bin/python tools/identify_manoeuvring.py [--detune build/bin/detune] [--out out/identify] [--waves]
 
 1. Resistance (speed/shaft table): calm water (waves.amplitude = 0), detuning none,
    set-points --speeds; the steady (u, n) of the last 200 s of each run gives the
@@ -14,9 +14,12 @@ bridge.nomoto_t and bridge.nomoto_k.
    by linear least squares in (1 + k_f) (Table 7.1's S, Lpp, nu, rho: the bridge's).
 2. Nomoto (7.6), t_n r' + r = k_n delta: calm water at --nomoto-speed; at t = 200 s a
    gyro bias fault of 5 deg makes the heading autopilot move the rudder, and a stuck
-   rudder-gear fault 4 s later holds it where it is (a rudder step of about -6 deg,
-   held to the end). (t_n, k_n) are fitted by output error (scipy least_squares) to
-   the true yaw rate from the true rudder angle over the held part.
+   rudder-gear fault 4 s later holds it where it is (a rudder step of -2.6 deg at the
+   default 6 m/s set-point, held to the end). (t_n, k_n) are fitted by output error
+   (scipy least_squares) to the true yaw rate from the true rudder angle over the held part.
+3. With --waves: the speed/shaft table of 1. once more in the 2.5-m, 281-m head sea of the
+   Chapter 6/7 6-DOF scenarios (from 0 deg of roll, 600 s, --wave-speeds), the resistance
+   there and its form factor at each speed (the MPC's bridge.mpc.form_factor).
 
 Prints the table and the fitted values; writes OUT/identified.json.
 """
@@ -148,6 +151,8 @@ def main() -> int:
     ap.add_argument("--nomoto-speed", type=float, default=6.0)
     ap.add_argument("--nomoto-duration", type=float, default=1500.0)
     ap.add_argument("--bias-deg", type=float, default=5.0)
+    ap.add_argument("--waves", action="store_true", help="also the table in the 2.5-m, 281-m head sea")
+    ap.add_argument("--wave-speeds", type=float, nargs="*", default=[4.0, 5.0, 6.0])
     a = ap.parse_args()
     res = resistance(a.detune, a.out, a.speeds, a.duration)
     print("| set-point (m/s) | u (m/s) | n (rev/s) | thrust (kN) | k_f at this speed | fit error |")
@@ -161,8 +166,18 @@ def main() -> int:
           f"({nom['speed_range'][0]:.2f}-{nom['speed_range'][1]:.2f}): t_n = {nom['nomoto_t']:.1f} s, "
           f"k_n = {nom['nomoto_k']:.5f} 1/s, rms residual {nom['rms_residual']:.2e} rad/s "
           f"(yaw rate rms {nom['r_rms']:.2e})")
+    out = {"resistance": res, "nomoto": nom}
+    if a.waves:
+        sea = resistance(a.detune, a.out, a.wave_speeds, 600.0, amplitude=2.5)
+        print("in the 2.5-m, 281-m head sea:")
+        print("| set-point (m/s) | u (m/s) | n (rev/s) | thrust (kN) | k_f at this speed | max roll (deg) |")
+        print("|---|---|---|---|---|---|")
+        for row in sea["rows"]:
+            print(f"| {row['setpoint']:g} | {row['u']:.3f} | {row['n']:.3f} | {row['thrust'] / 1e3:.0f} "
+                  f"| {row['k_f_pointwise']:.2f} | {row['max_roll_deg']:.2f} |")
+        out["resistance_in_waves"] = sea
     with open(os.path.join(a.out, "identified.json"), "w") as f:
-        json.dump({"resistance": res, "nomoto": nom}, f, indent=1)
+        json.dump(out, f, indent=1, default=float)
     return 0
 
 
