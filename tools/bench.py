@@ -209,19 +209,33 @@ def demo(build, smoke):
     return {"demo_wall_s": time.monotonic() - t0}
 
 
-def leaves(v):
+# Members that break a figure down into shares: one may be 0 (the EKF does not run in a cycle
+# whose estimate source does not use it), so they are checked for >= 0, not > 0.
+SHARES = ("ekf_median", "aranovskii_median", "without_observers_median", "without_observers_max")
+
+
+def leaves(v, shares=False):
     """The numbers of a figure: itself, or every member of an object (recursively; members whose
-    names start with '_' are labels, not figures)."""
+    names start with '_' are labels, not figures). shares: the breakdown members instead."""
     if isinstance(v, dict):
-        return [x for k, m in v.items() if not k.startswith("_") for x in leaves(m)] or [None]
-    return [v]
+        out = []
+        for k, m in v.items():
+            if k.startswith("_"):
+                continue
+            if isinstance(m, dict):
+                out += leaves(m, shares)
+            elif (k in SHARES) == shares:
+                out.append(m)
+        return out or ([] if shares else [None])
+    return [] if shares else [v]
 
 
 def check(result):
     """Every required figure present, finite and positive (objects: every member)."""
+    number = lambda x: isinstance(x, (int, float)) and not isinstance(x, bool) and math.isfinite(x)
     return [k for k in REQUIRED
-            if not all(isinstance(x, (int, float)) and not isinstance(x, bool) and math.isfinite(x) and x > 0
-                       for x in leaves(result.get(k)))]
+            if not all(number(x) and x > 0 for x in leaves(result.get(k)))
+            or not all(number(x) and x >= 0 for x in leaves(result.get(k), shares=True))]
 
 
 def table(r):

@@ -145,6 +145,32 @@ TEST_CASE("bridge faults: stale MRU after 0.5 s, the yaw rate comes from the gyr
     b.check_no_jumps();
 }
 
+TEST_CASE("bridge faults: stale tachometer or rudder indicator after 1 s raises SHAFT_FAULT or RUDDER_FAULT")
+{
+    for (auto ch : {DTN_INPUT_SHAFT, DTN_INPUT_RUDDER}) {
+        INFO("channel " << ch);
+        const uint32_t alarm = ch == DTN_INPUT_SHAFT ? DTN_ALARM_SHAFT_FAULT : DTN_ALARM_RUDDER_FAULT;
+        Bridge b;
+        Sea sea;
+        REQUIRE(dtn_bridge_init(&b.s, &b.p) == DTN_OK);
+        double detected = -1.0, cleared = -1.0;
+        for (int64_t k = 0; k < 1200; ++k) {
+            auto in = sea.at(k);
+            const double t = 0.1 * static_cast<double>(k);
+            dtn_sample_header_t &h = ch == DTN_INPUT_SHAFT ? in.shaft.h : in.rudder.h;
+            if (t >= 30.0 && t < 80.0) h.fresh = false, h.utime_us = 299 * 100000LL; // silent from 29.9 s
+            b.step(in);
+            if (detected < 0.0 && b.alarm(alarm)) detected = t;
+            if (detected > 0.0 && cleared < 0.0 && t >= 80.0 && !b.alarm(alarm)) cleared = t;
+            if (t > 31.0 && t < 80.0) REQUIRE(b.fault(ch, DTN_FAULT_STALE));
+        }
+        // Last sample at 29.9 s, stale when more than 1 s old: at 30.9 s (+ one cycle).
+        CHECK(detected == Approx(30.9).margin(0.1 + 1e-9));
+        CHECK(cleared == Approx(80.0).margin(0.1 + 1e-9)); // healthy again with the first sample back
+        b.check_no_jumps();                                 // a lost indicator moves no set-point
+    }
+}
+
 TEST_CASE("bridge faults: lost speed log -> GNSS speed, lost both -> shaft held")
 {
     Bridge b;
