@@ -37,10 +37,9 @@ def run(detune: str, scenario: str, out_dir: str, sets: list[str]) -> dict:
     with open(os.path.join(out_dir, "summary.json")) as f:
         summary = json.load(f)
     truth = read_log(os.path.join(out_dir, "run.lcmlog"), os.path.dirname(os.path.dirname(detune))).table("PLANT_TRUTH")
-    heading = np.asarray(truth["eta"])[:, 5]
+    heading = np.asarray(truth["eta"])[:, 5]  # every ch7 scenario's mission heading is 0
     summary["final_heading_deg"] = math.degrees(math.remainder(heading[-1], 2 * math.pi))
     summary["max_abs_heading_deg"] = float(np.degrees(np.abs(np.remainder(heading + math.pi, 2 * math.pi) - math.pi)).max())
-    summary["final_speed_true_mps"] = float(np.asarray(truth["nu"])[-1, 0])
     return summary
 
 
@@ -61,7 +60,7 @@ def main() -> int:
             rows.append({"scenario": sc, "activate_roll_deg": act, "uncontrolled": off, "controlled": on})
             print(f"| {sc} | {act:g} deg | {off['max_abs_roll_deg']:.2f} / {off['final_roll_amplitude_deg']:.2f} "
                   f"| {on['max_abs_roll_deg']:.2f} / {on['final_roll_amplitude_deg']:.3f} | {on['final_freq_ratio']:.3f} "
-                  f"| {on['final_speed_true_mps']:.2f} / {on['final_heading_deg']:.1f} | {on['max_abs_heading_deg']:.1f} |",
+                  f"| {on['final_speed_mps']:.2f} / {on['final_heading_deg']:.1f} | {on['max_abs_heading_deg']:.1f} |",
                   flush=True)
     os.makedirs(a.out, exist_ok=True)
     with open(os.path.join(a.out, "chapter7.json"), "w") as f:

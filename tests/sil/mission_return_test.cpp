@@ -28,7 +28,7 @@ void check_return(const std::string& scenario) {
                        {"run.transport=memq", "run.duration=2400", "bridge.return.enabled=on"}),
         log_path);
     lcm::LogFile log(log_path, "r");
-    double t_return = -1, psi_start = 0, u_start = 0, psi_end = 0, u_end = 0, max_roll_after = 0, max_ratio_after = 0;
+    double t_return = -1, u_start = 0, psi_end = 0, u_end = 0, max_roll_after = 0, max_ratio_after = 0;
     while (const lcm::LogEvent* e = log.readNextEvent()) {
         if (e->channel == "BRIDGE_STATUS" && t_return < 0) {
             detune::status_t st{};
@@ -40,7 +40,7 @@ void check_return(const std::string& scenario) {
             psi_end = std::remainder(t.eta[5], 2 * M_PI) * 180.0 / M_PI;
             u_end = t.nu[0];
             if (t_return < 0) continue;
-            if (u_start == 0) psi_start = psi_end, u_start = u_end;
+            if (u_start == 0) u_start = u_end;
             max_roll_after = std::max(max_roll_after, std::fabs(t.eta[3]) * 180.0 / M_PI);
             max_ratio_after = std::max(max_ratio_after, t.omega_e / t.omega_phi);
         }
@@ -48,7 +48,6 @@ void check_return(const std::string& scenario) {
     REQUIRE(t_return > 0);
     CHECK(t_return > *s.activation_time_s + 300.0);  // not before 300 s of quiet roll
     CHECK(std::fabs(psi_end) < 0.5);                 // home to the mission heading 0 (measured 0.0)
-    CHECK(std::fabs(psi_end) < std::fabs(psi_start) + 0.5);
     CHECK(u_end > u_start + 0.15);                   // faster, as far as the margin allows (measured +0.2-0.9 m/s)
     // Ratio <= 1.75 on the set-points; the true one lags them by the speed loop: +0.01.
     CHECK(max_ratio_after <= 1.76);

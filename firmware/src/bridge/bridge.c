@@ -132,9 +132,9 @@ static bool allocate(dtn_bridge_state_t *state, const dtn_bridge_params_t *param
 
 /* Section 7.3: the MPC commands thrust and rudder itself. Its prediction
  * starts from the measured speed, heading and yaw rate, the actual thrust
- * (the tachometer through the propeller model (7.51)) and the rudder angle.
- * It needs no roll measurement once active. Returns false (nothing run) when
- * one of its inputs is missing. */
+ * (the tachometer through the propeller model (7.51)) and the rudder angle;
+ * the roll enters only through inputs_ok (as every law, it stops without the
+ * MRU). Returns false (nothing run) when one of its inputs is missing. */
 static bool mpc_step(dtn_bridge_state_t *state, const dtn_bridge_params_t *params, const dtn_sea_t *sea,
                      bool just_activated, bool inputs_ok, dtn_real_t u, dtn_real_t n, dtn_real_t delta,
                      dtn_mpc_output_t *out)
@@ -155,6 +155,15 @@ static bool mpc_step(dtn_bridge_state_t *state, const dtn_bridge_params_t *param
     }
     return dtn_mpc_step(&state->mpc, &params->mpc, sea, u, state->heading, state->yaw_rate, thrust, delta, out) ==
            DTN_OK;
+}
+
+/* The MPC gives thrust and rudder back to the speed and heading loops: the
+ * speed loop takes over at the set-point u_d from the shaft in force, the
+ * heading loop's reference from the heading the ship is on. */
+static void hand_over_from_mpc(dtn_bridge_state_t *state, dtn_real_t u_d)
+{
+    dtn_speed_controller_reset(&state->speed_ctl, u_d, state->last_command.shaft_speed_setpoint);
+    dtn_heading_controller_reset(&state->heading_ctl, state->heading);
 }
 
 /* The effective thrust tau asked of the propeller -> shaft set-point, by
@@ -671,8 +680,7 @@ dtn_status_t dtn_bridge_step(dtn_bridge_state_t *state, const dtn_bridge_params_
             u_d = state->law_speed_setpoint;
             omega_e_d = state->law_omega_e_desired;
             if (state->mpc_in_control) {
-                dtn_speed_controller_reset(&state->speed_ctl, u_d, state->last_command.shaft_speed_setpoint);
-                dtn_heading_controller_reset(&state->heading_ctl, state->heading);
+                hand_over_from_mpc(state, u_d);
             }
         }
         state->heading_setpoint = psi_d;
@@ -759,11 +767,8 @@ dtn_status_t dtn_bridge_step(dtn_bridge_state_t *state, const dtn_bridge_params_
                                     u_mission, params->nominal_heading, &ret) == DTN_OK &&
             ret.in_control) {
             if (mpc_ran || state->mpc_in_control) {
-                /* The MPC hands thrust and rudder back to the speed and heading loops. */
                 mpc_ran = false;
-                dtn_speed_controller_reset(&state->speed_ctl, ret.speed_setpoint,
-                                           state->last_command.shaft_speed_setpoint);
-                dtn_heading_controller_reset(&state->heading_ctl, state->heading);
+                hand_over_from_mpc(state, ret.speed_setpoint);
             }
             u_d = ret.speed_setpoint;
             psi_d = ret.heading_setpoint;
