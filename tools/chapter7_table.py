@@ -7,8 +7,9 @@ and controlled, at the activation levels of Figures 7.6 / 7.12.
 Runs `detune sim` (memq, one process) for each scenario with
 bridge.detuning = none and with its own law, and prints a Markdown table of
 max |roll|, the final roll amplitude (max |roll| over the last 100 s), the
-final true frequency ratio, speed and heading, and the largest heading
-deviation from the mission heading; the same rows go to OUT/chapter7.json.
+final true frequency ratio, speed and heading, the largest heading
+deviation from the mission heading, and how long after activation the roll
+took to fall below 2 deg for good (summary.json roll_below_2deg_after_s); the same rows go to OUT/chapter7.json.
 """
 from __future__ import annotations
 
@@ -43,6 +44,11 @@ def run(detune: str, scenario: str, out_dir: str, sets: list[str]) -> dict:
     return summary
 
 
+def settle(summary: dict) -> str:
+    t = summary.get("roll_below_2deg_after_s")
+    return "not within the run" if t is None else f"{t:.0f}"
+
+
 def main() -> int:
     ap = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
     ap.add_argument("--detune", default="build/bin/detune")
@@ -51,8 +57,8 @@ def main() -> int:
     a = ap.parse_args()
     rows = []
     print("| scenario | activation | uncontrolled max / final (deg) | controlled max / final (deg) | final ratio "
-          "| final speed (m/s) / heading (deg) | max heading dev. (deg) |")
-    print("|---|---|---|---|---|---|---|")
+          "| final speed (m/s) / heading (deg) | max heading dev. (deg) | below 2 deg after (s) |")
+    print("|---|---|---|---|---|---|---|---|")
     for sc in a.scenarios:
         off = run(a.detune, sc, os.path.join(a.out, sc, "none"), ["bridge.detuning=none"])
         for act in ACTIVATION_DEG:
@@ -60,7 +66,8 @@ def main() -> int:
             rows.append({"scenario": sc, "activate_roll_deg": act, "uncontrolled": off, "controlled": on})
             print(f"| {sc} | {act:g} deg | {off['max_abs_roll_deg']:.2f} / {off['final_roll_amplitude_deg']:.2f} "
                   f"| {on['max_abs_roll_deg']:.2f} / {on['final_roll_amplitude_deg']:.3f} | {on['final_freq_ratio']:.3f} "
-                  f"| {on['final_speed_mps']:.2f} / {on['final_heading_deg']:.1f} | {on['max_abs_heading_deg']:.1f} |",
+                  f"| {on['final_speed_mps']:.2f} / {on['final_heading_deg']:.1f} | {on['max_abs_heading_deg']:.1f} "
+                  f"| {settle(on)} |",
                   flush=True)
     os.makedirs(a.out, exist_ok=True)
     with open(os.path.join(a.out, "chapter7.json"), "w") as f:

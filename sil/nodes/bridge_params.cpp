@@ -51,6 +51,9 @@ dtn_bridge_params_t bridge_params_from(const Scenario& s) {
     p.mpc.nomoto_k = p.heading.nomoto_k;
     p.heading.omega_ref = s.real("bridge.heading.omega_ref");
     p.lces.es.demod_phase = s.radians("bridge.lces.demod_phase_deg");
+    p.lces.es.gain = s.real("bridge.lces.gain");
+    p.lces.es.theta_rate_max = s.real("bridge.lces.rate_max");
+    p.lces.hold_amplitude = s.radians("bridge.lces.hold_roll_deg");
     if (dtn_heading_controller_place_poles(&p.heading, s.real("bridge.heading.omega_n"), s.real("bridge.heading.zeta")) !=
         DTN_OK) {
         p.heading.k_p = 0.0;  // refused by dtn_bridge_init (DTN_ERR_RANGE): no usable heading loop

@@ -8,6 +8,7 @@
 namespace detune::sil {
 namespace {
 constexpr double kRadToDeg = 180.0 / M_PI;
+constexpr double kSettledRollDeg = 2.0;  // issue 5: "final roll amplitude < 2 deg within 600 s of activation"
 
 std::string quoted(const std::string& s) {
     std::ostringstream o;
@@ -38,7 +39,11 @@ void RunSummaryAccumulator::on_truth(double t, double roll, double freq_ratio, d
     last_ratio_ = freq_ratio;
     last_speed_ = speed;
     max_roll_ = std::max(max_roll_, a);
-    if (activation_ && t >= *activation_) max_after_ = std::max(max_after_, a);
+    if (activation_ && t >= *activation_) {
+        max_after_ = std::max(max_after_, a);
+        above_2deg_at_end_ = a >= kSettledRollDeg;
+        if (above_2deg_at_end_) last_above_2deg_ = t;
+    }
     if (t >= duration_ - final_window_ - 1e-9) max_final_ = std::max(max_final_, a);
 }
 
@@ -60,6 +65,9 @@ void RunSummaryAccumulator::finish(RunSummary& out) const {
     out.activation_time_s = activation_;
     out.max_abs_roll_deg_after_activation = activation_ ? std::optional<double>(max_after_) : std::nullopt;
     out.final_roll_amplitude_deg = max_final_;
+    out.roll_below_2deg_after_s = std::nullopt;
+    if (activation_ && !above_2deg_at_end_)
+        out.roll_below_2deg_after_s = last_above_2deg_ ? *last_above_2deg_ - *activation_ : 0.0;
     out.initial_freq_ratio = initial_ratio_;
     out.final_freq_ratio = last_ratio_;
     out.final_speed_mps = last_speed_;
@@ -77,6 +85,7 @@ std::string RunSummary::to_json() const {
       << "  \"activation_time_s\": " << optional_number(activation_time_s) << ",\n"
       << "  \"max_abs_roll_deg_after_activation\": " << optional_number(max_abs_roll_deg_after_activation) << ",\n"
       << "  \"final_roll_amplitude_deg\": " << number(final_roll_amplitude_deg) << ",\n"
+      << "  \"roll_below_2deg_after_s\": " << optional_number(roll_below_2deg_after_s) << ",\n"
       << "  \"initial_freq_ratio\": " << number(initial_freq_ratio) << ",\n"
       << "  \"final_freq_ratio\": " << number(final_freq_ratio) << ",\n"
       << "  \"final_speed_mps\": " << number(final_speed_mps) << ",\n"

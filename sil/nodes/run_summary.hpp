@@ -35,6 +35,10 @@ struct RunSummary {
     std::optional<double> activation_time_s;
     std::optional<double> max_abs_roll_deg_after_activation;
     double final_roll_amplitude_deg = 0;  // max |roll| over the last 100 s
+    // The settling criterion: from activation to the last instant |roll| >= 2 deg
+    // (after it the roll stays below 2 deg to the end of the run); 0 if it never reached
+    // 2 deg after activation; nullopt without activation or if the last step still had it.
+    std::optional<double> roll_below_2deg_after_s;
     double initial_freq_ratio = 0, final_freq_ratio = 0;  // true omega_e / omega_phi
     double final_speed_mps = 0;
     // Mean squared error of the bridge's omega_e estimate against the true omega_e
@@ -69,6 +73,8 @@ private:
     bool have_first_ = false;
     double initial_ratio_ = 0, last_ratio_ = 0, last_speed_ = 0;
     double max_roll_ = 0, max_after_ = 0, max_final_ = 0;
+    std::optional<double> last_above_2deg_;  // last t >= activation with |roll| >= 2 deg
+    bool above_2deg_at_end_ = false;
     std::optional<double> activation_;
     double window_[2] = {0, 0};
     double sq_error_sum_ = 0;

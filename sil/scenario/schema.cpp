@@ -144,6 +144,14 @@ std::vector<KeySpec> make_schema() {
         real("bridge.lces.demod_phase_deg", 0.0, -90.0, 90.0, "deg",
              "es_lcm: demodulation phase phi_d of the seeker (Figure 7.15), the lag of the roll amplitude "
              "behind the perturbation"),
+        real("bridge.lces.gain", 2.0e-4, 0.0, 1.0, "-",
+             "es_lcm: integrator gain k of the seeker (Figure 7.15) on the detected roll amplitude (rad)", true),
+        real("bridge.lces.rate_max", 2.0e-4, 0.0, 0.1, "rad/s^2",
+             "es_lcm: largest rate of the seeker's omega_e,d (the allocation then moves speed and heading at most "
+             "this fast divided by d omega_e / d u)", true),
+        real("bridge.lces.hold_roll_deg", 0.0, 0.0, 45.0, "deg",
+             "es_lcm: the seeker holds omega_e,d while the detected roll amplitude is below this (0: never); "
+             "below it the amplitude is no longer the limit cycle's"),
         integer("bridge.source_id", 7, 1, 2147483647, "source id carried by BRIDGE_CMD / BRIDGE_STATUS"),
         real("bridge.plant_timeout", 0.5, 0.0, 60.0, "s (wall)",
              "the bridge raises PLANT_SILENT when nothing has come from the plant for this long", true),

@@ -14,6 +14,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <random>
 
 #include "detune/l1_adaptive.h"
 #include "detune/rate_limiter.h"
@@ -214,10 +215,19 @@ struct GearRun {
 // ref = 0: Figure 7.14's reference without its sinusoidal disturbance;
 // ref = 1: a 25 deg turn at 0.2 deg/s from 100 s (the allocation's band and
 // about its heading rate).
-GearRun run_with_gear(const dtn_l1_heading_params_t &p, int ref)
+// Sensor noise as in the SIL (white, per 0.1 s sample): heading sigma_psi, yaw rate sigma_r (rad,
+// rad/s); rudder_effect scales the ship's k_n (the model error an adaptive law is for).
+struct SensorNoise {
+    double sigma_psi = 0.0, sigma_r = 0.0, rudder_effect = 1.0;
+};
+
+GearRun run_with_gear(const dtn_l1_heading_params_t &p, int ref, SensorNoise noise = {})
 {
     ship3::Ship sh;
     sh.x[2] = 0.0;
+    sh.P.kn *= noise.rudder_effect;
+    std::mt19937_64 rng(1);
+    std::normal_distribution<double> n01(0.0, 1.0);
     sh.yaw_disturbance = [](double) { return 1.0e-4; };
     dtn_l1_heading_state_t s;
     REQUIRE(dtn_l1_heading_init(&s, &p) == DTN_OK);
@@ -235,7 +245,8 @@ GearRun run_with_gear(const dtn_l1_heading_params_t &p, int ref)
         const double psi_d = ref == 0 ? kDeg * (5.0 * std::sin(0.05 * t) + std::clamp((t - 200.0) * 0.1, 0.0, 10.0))
                                       : kDeg * std::clamp((t - 100.0) * 0.2, 0.0, 25.0);
         dtn_l1_heading_output_t o;
-        REQUIRE(dtn_l1_heading_step(&s, &p, psi_d, sh.psi(), sh.r(), sh.x[6], &o) == DTN_OK);
+        const double psi_m = sh.psi() + noise.sigma_psi * n01(rng), r_m = sh.r() + noise.sigma_r * n01(rng);
+        REQUIRE(dtn_l1_heading_step(&s, &p, psi_d, psi_m, r_m, sh.x[6], &o) == DTN_OK);
         const double d = dtn_rate_limiter_step(&rl, o.rudder_setpoint);
         if (t > 100.0) g.e_track = std::max(g.e_track, std::fabs(sh.psi() - psi_d));
         g.psi_max = std::max(g.psi_max, std::fabs(sh.psi()));
@@ -282,6 +293,41 @@ TEST_CASE("L1 heading: steering-gear rate limit and rudder stops in the loop, co
     unaware.delta_rate_max = 1.0;
     const GearRun u = run_with_gear(unaware, 1);
     CHECK(u.psi_max > 180.0 * kDeg);
+}
+
+// Why the bridge steers es_lcm with the PD (7.43) and not with this law (docs/chapter7.md "Not done
+// yet"): the SIL's sensor noise (heading 0.1 deg, yaw rate 0.01 deg/s) in the same loop. The
+// ship's rudder effect k_n/t_n = 1.24e-3 1/s^2 is small, so the law's disturbance estimate, a
+// filtered second derivative of the heading, asks for rudder far faster than the gear gives;
+// with the filter input clamped nearly all the time the loop is open and the ship circles.
+TEST_CASE("L1 heading: with the SIL's sensor noise the thesis gains circle; the one quieter design found is fragile")
+{
+    const SensorNoise sil{0.1 * kDeg, 0.01 * kDeg, 1.0};
+    dtn_l1_heading_params_t thesis;
+    dtn_l1_heading_default_params(&thesis);
+    thesis.delta_rate_max = 2.3 * kDeg;
+    const GearRun t = run_with_gear(thesis, 1, sil);
+    INFO("thesis gains, SIL noise: max |psi| " << t.psi_max / kDeg << " deg");
+    CHECK(t.psi_max > 180.0 * kDeg); // measured 3,787 deg within 1200 s
+    // Even 1e-3 deg of heading noise alone does it.
+    const GearRun tiny = run_with_gear(thesis, 1, SensorNoise{1e-3 * kDeg, 0.0, 1.0});
+    INFO("thesis gains, 1e-3 deg heading noise: max |psi| " << tiny.psi_max / kDeg << " deg");
+    CHECK(tiny.psi_max > 180.0 * kDeg);
+    // The quietest design of a search over k 100-2500, Gamma 0.01-100, Q and a kinematic heading
+    // filter: k = 250 (C(s) at 0.31 rad/s), Gamma = 1, the rudder effect bounded away from 0.
+    dtn_l1_heading_params_t quiet = thesis;
+    quiet.k = 250.0;
+    quiet.gamma = 1.0;
+    quiet.omega_min = 3.0e-4;
+    quiet.omega0 = 3.0e-4;
+    const GearRun q = run_with_gear(quiet, 1, sil);
+    INFO("k = 250, Gamma = 1: max |psi - psi_d| " << q.e_track / kDeg << " deg, max |psi| " << q.psi_max / kDeg);
+    CHECK(q.psi_max <= 26.0 * kDeg); // follows the 25 deg turn (measured 25.56 deg, tracking 3.2 deg)
+    // ... but (7.74) fails for it (||G|| L = 7.5 at the Table 7.1 values, tools/l1_norm_check.py
+    // --k-hd 250), and half the rudder effect, the kind of error it should adapt to, circles.
+    const GearRun weak = run_with_gear(quiet, 1, SensorNoise{sil.sigma_psi, sil.sigma_r, 0.5});
+    INFO("k = 250, Gamma = 1, half the rudder effect: max |psi| " << weak.psi_max / kDeg << " deg");
+    CHECK(weak.psi_max > 180.0 * kDeg); // measured 5,604 deg
 }
 
 TEST_CASE("L1: non-finite input rejected, finite input gives finite output")

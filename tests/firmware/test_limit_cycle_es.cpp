@@ -66,6 +66,51 @@ TEST_CASE("limit-cycle ES: minimises a static amplitude map, stops where it is f
     CHECK(a_end < 1.0 * kDeg);
 }
 
+TEST_CASE("limit-cycle ES: hold_amplitude holds theta on a decaying roll the perturbation does not cause")
+{
+    // Outside the band the roll dies out whatever the perturbation does: a
+    // synthetic phi = 1.8 deg e^(-t/150 s) sin(0.3 t), independent of theta.
+    // The filters see a falling amplitude, which the demodulation turns into
+    // a spurious gradient (the thesis' scheme moves theta on it); below
+    // hold_amplitude = 2 deg theta must stay where it was.
+    auto drift = [](double hold) {
+        dtn_lces_params_t p;
+        dtn_lces_default_params(&p);
+        p.es.theta_min = 0.3;
+        p.es.theta_max = 0.7;
+        p.hold_amplitude = hold;
+        dtn_lces_state_t s;
+        REQUIRE(dtn_lces_init(&s, &p) == DTN_OK);
+        dtn_lces_reset(&s, &p, 0.55);
+        dtn_lces_output_t o{};
+        double max_dev = 0.0, max_setpoint_dev = 0.0;
+        for (int k = 0; k < 6000; ++k) { // 600 s
+            const double t = k * 0.1;
+            REQUIRE(dtn_lces_step(&s, &p, 1.8 * kDeg * std::exp(-t / 150.0) * std::sin(0.3 * t), &o) == DTN_OK);
+            max_dev = std::max(max_dev, std::fabs(o.theta - 0.55));
+            max_setpoint_dev = std::max(max_setpoint_dev, std::fabs(o.omega_e_desired - 0.55));
+        }
+        return std::make_pair(max_dev, max_setpoint_dev);
+    };
+    const auto free_run = drift(0.0);
+    const auto held = drift(2.0 * kDeg);
+    INFO("theta drift without hold " << free_run.first << " rad/s, with hold " << held.first);
+    // Measured: 0.0147 rad/s without the hold (0.05 of omega_e / omega_phi at 0.29 rad/s,
+    // a third of the way back across the 6-DOF hull's 1.90-2.06 band).
+    CHECK(free_run.first > 1.0e-3);
+    CHECK(held.first == 0.0);       // held exactly: theta is restored each step
+    // The perturbation goes on around the held theta (a = 0.008 rad/s).
+    CHECK(held.second == Approx(0.008).epsilon(1e-3));
+    // The hold is a parameter like the others: negative or non-finite is refused.
+    dtn_lces_params_t p;
+    dtn_lces_default_params(&p);
+    dtn_lces_state_t s;
+    p.hold_amplitude = -1e-3;
+    CHECK(dtn_lces_init(&s, &p) == DTN_ERR_RANGE);
+    p.hold_amplitude = NAN;
+    CHECK(dtn_lces_init(&s, &p) == DTN_ERR_NOT_FINITE);
+}
+
 TEST_CASE("limit-cycle ES: closed loop with the L1 controllers (Section 7.5.5)")
 {
     // Section 7.5.5: u0 = 7 m/s, psi0 = 0, head seas, activation at 3 deg;

@@ -43,9 +43,10 @@ void check_chapter7(const std::string& scenario, const std::string& law, double 
         const std::string on_log = out + "-" + law + "-" + std::to_string(int(activate_deg)) + "deg.lcmlog";
         const RunSummary on = run(law, activate_deg, on_log);
         REQUIRE(on.activation_time_s.has_value());
-        // < 2 deg left within 600 s of activation: the run ends at 1200 s and the final
-        // window is 1100-1200 s.
+        // < 2 deg left within 600 s of activation (the issue), and from then on to the end.
         CHECK(*on.activation_time_s < 500.0);
+        REQUIRE(on.roll_below_2deg_after_s.has_value());
+        CHECK(*on.roll_below_2deg_after_s <= 600.0);
         CHECK(on.max_abs_roll_deg_after_activation.value_or(0.0) >= activate_deg);
         CHECK(on.final_roll_amplitude_deg < 2.0);
         CHECK(on.final_freq_ratio < band_edge);
@@ -97,8 +98,8 @@ TEST_CASE("ch7-mpc: nonlinear MPC on thrust and rudder removes the roll, heading
 // On the 6-DOF panel ship (DTC hull): the band's lower edge is at omega_e/omega_phi = 1.90
 // (docs/hull.md). ES transfers as it is; the MPC and the limit-cycle ES need the bridge's model of
 // this hull (bridge.form_factor, bridge.nomoto_t/k, the heading loop placed on it; the MPC's
-// resistance in waves), docs/chapter7.md "6-DOF". ch7-es-lcm-l1-6dof is not tested: with the
-// same model its roll falls below 2 deg only 655-771 s after activation (docs/chapter7.md).
+// resistance in waves), docs/chapter7.md "6-DOF"; the limit-cycle ES also its seeker's rate and
+// its hold below 2 deg (sil/scenarios/ch7-es-lcm-l1-6dof.toml).
 TEST_CASE("ch7-es-6dof: extremum seeking with allocation on the 6-DOF ship leaves the band") {
     if (detune::plant::find_default_hull().empty()) {
         WARN("data/hulls/dtc281.stl missing (tools/setup.sh prepares it): 6-DOF Chapter 7 test not run");
@@ -113,4 +114,12 @@ TEST_CASE("ch7-mpc-6dof: the MPC with the identified model of the 6-DOF ship lea
         return;
     }
     check_chapter7("ch7-mpc-6dof", "mpc", 1.90, 30.0, 0.5);
+}
+
+TEST_CASE("ch7-es-lcm-l1-6dof: limit-cycle ES with the L1 speed loop on the 6-DOF ship leaves the band") {
+    if (detune::plant::find_default_hull().empty()) {
+        WARN("data/hulls/dtc281.stl missing (tools/setup.sh prepares it): 6-DOF Chapter 7 test not run");
+        return;
+    }
+    check_chapter7("ch7-es-lcm-l1-6dof", "es_lcm", 1.90, 25.0, 0.5);
 }

@@ -168,8 +168,8 @@ typedef struct {
     dtn_mpc_params_t mpc; /* with DTN_DETUNING_MPC its cost's omega_phi must be the bridge's omega_phi */
     dtn_mission_return_params_t mission_return; /* its omega_phi must be the bridge's omega_phi */
     bool l1_heading_enabled; /* es_lcm: L1 heading loop (7.65)-(7.74); false = the PD (7.43). Off by
-                                default: in the SIL its adaptation, which does not know the bridge's
-                                rudder rate limit, turned the course-unstable ship in circles. */
+                                default: with the SIL's sensor noise its rudder demand saturates the
+                                2.3 deg/s gear and the ship circles (docs/chapter7.md "Not done yet"). */
     dtn_real_t aranovskii_min_amplitude; /* rad: below it the roll carries no frequency worth
                                             trusting and omega_0 is held (see bridge.c) */
     dtn_real_t rudder_rate_max;    /* rate limit of the rudder set-point, rad/s (no jumps) */

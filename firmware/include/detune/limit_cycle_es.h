@@ -38,6 +38,7 @@ typedef struct {
     dtn_es_params_t es;                       /* es.cost is not used */
     dtn_real_t amplitude_scale;               /* J = A / amplitude_scale, rad, > 0 */
     dtn_real_t omega_phi_min;                 /* lowest roll frequency expected, rad/s, > 0 */
+    dtn_real_t hold_amplitude;                /* theta is held while A < this, rad, >= 0 (0: never) */
 } dtn_lces_params_t;
 
 typedef struct {
@@ -67,7 +68,14 @@ typedef struct {
  *     2e-4 xi once the roll has gone (xi ~ 1e-3): a larger k keeps theta
  *     coasting on the filters' memory of the falling amplitude;
  *   amplitude_scale = 1 deg = 0.01745 rad (J of order 1-20 in parametric roll);
- *   omega_phi_min = 0.25 rad/s (roll periods up to 25 s). */
+ *   omega_phi_min = 0.25 rad/s (roll periods up to 25 s);
+ *   hold_amplitude = 0 (the seeker never holds: the scheme of Figure 7.15).
+ * hold_amplitude > 0 is a guard the thesis does not have: outside the band
+ * the roll decays over a few perturbation periods, and the seeker reads
+ * that decay (not caused by the perturbation) as a gradient; on the 6-DOF
+ * ship it climbed back into the band from a detuning that had already
+ * taken the roll below 1 deg (docs/chapter7.md). Below hold_amplitude the
+ * detected amplitude is taken to be no limit cycle and theta is held. */
 void dtn_lces_default_params(dtn_lces_params_t *params);
 
 dtn_status_t dtn_lces_init(dtn_lces_state_t *state, const dtn_lces_params_t *params);
@@ -81,7 +89,8 @@ void dtn_lces_reset(dtn_lces_state_t *state, const dtn_lces_params_t *params, dt
 dtn_real_t dtn_lces_observe(dtn_lces_state_t *state, const dtn_lces_params_t *params, dtn_real_t phi,
                             dtn_status_t *status);
 
-/* One step with the measured roll angle phi (rad): detector, then ES on A.
+/* One step with the measured roll angle phi (rad): detector, then ES on A
+ * (theta held while A < hold_amplitude; the filters run on).
  * Non-finite phi: nothing changes, the last output held, DTN_ERR_INPUT. */
 dtn_status_t dtn_lces_step(dtn_lces_state_t *state, const dtn_lces_params_t *params, dtn_real_t phi,
                            dtn_lces_output_t *out);

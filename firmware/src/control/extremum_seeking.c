@@ -248,3 +248,12 @@ dtn_status_t dtn_es_step_cost(dtn_es_state_t *state, const dtn_es_params_t *para
     out->limited = (state->theta != th);
     return DTN_OK;
 }
+
+void dtn_es_hold(dtn_es_state_t *state, dtn_real_t theta_before)
+{
+    if (state == NULL || !DTN_ISFINITE(theta_before)) {
+        return;
+    }
+    state->setpoint += theta_before - state->theta;
+    state->theta = theta_before;
+}

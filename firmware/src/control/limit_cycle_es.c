@@ -22,6 +22,7 @@ void dtn_lces_default_params(dtn_lces_params_t *p)
     p->es.theta_rate_max = DTN_R(2.0e-4);
     p->amplitude_scale = DTN_R(0.017453292519943295);
     p->omega_phi_min = DTN_R(0.25);
+    p->hold_amplitude = DTN_R(0.0);
 }
 
 dtn_status_t dtn_lces_init(dtn_lces_state_t *state, const dtn_lces_params_t *p)
@@ -39,12 +40,13 @@ dtn_status_t dtn_lces_init(dtn_lces_state_t *state, const dtn_lces_params_t *p)
     if (st != DTN_OK) {
         return st;
     }
-    const dtn_real_t v[2] = {p->amplitude_scale, p->omega_phi_min};
-    st = dtn_check_finite(v, 2);
+    const dtn_real_t v[3] = {p->amplitude_scale, p->omega_phi_min, p->hold_amplitude};
+    st = dtn_check_finite(v, 3);
     if (st != DTN_OK) {
         return st;
     }
-    if (!(p->amplitude_scale > DTN_R(0.0)) || !(p->omega_phi_min > DTN_R(0.0))) {
+    if (!(p->amplitude_scale > DTN_R(0.0)) || !(p->omega_phi_min > DTN_R(0.0)) ||
+        p->hold_amplitude < DTN_R(0.0)) {
         return DTN_ERR_RANGE;
     }
     /* The detector is part of the ES loop's plant: it must follow the
@@ -85,7 +87,13 @@ dtn_status_t dtn_lces_step(dtn_lces_state_t *state, const dtn_lces_params_t *p, 
     dtn_status_t st = DTN_OK;
     const dtn_real_t a = dtn_amplitude_detector_step(&state->detector, &p->detector, phi, &st);
     dtn_es_output_t eo;
+    const dtn_real_t theta_before = state->es.theta;
     st = dtn_es_step_cost(&state->es, &p->es, a / p->amplitude_scale, &eo);
+    if (st == DTN_OK && a < p->hold_amplitude) {
+        dtn_es_hold(&state->es, theta_before);
+        eo.omega_e_desired = state->es.setpoint;
+        eo.theta = state->es.theta;
+    }
     out->omega_e_desired = eo.omega_e_desired;
     out->theta = eo.theta;
     out->amplitude = a;
