@@ -145,7 +145,7 @@ std::vector<KeySpec> make_schema() {
              "es_lcm: demodulation phase phi_d of the seeker (Figure 7.15), the lag of the roll amplitude "
              "behind the perturbation"),
         real("bridge.lces.gain", 2.0e-4, 0.0, 1.0, "-",
-             "es_lcm: integrator gain k of the seeker (Figure 7.15) on the detected roll amplitude (rad)", true),
+             "es_lcm: integrator gain k of the seeker (Figure 7.15), whose cost is the detected roll amplitude in deg", true),
         real("bridge.lces.rate_max", 2.0e-4, 0.0, 0.1, "rad/s^2",
              "es_lcm: largest rate of the seeker's omega_e,d (the allocation then moves speed and heading at most "
              "this fast divided by d omega_e / d u)", true),

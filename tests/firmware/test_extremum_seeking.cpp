@@ -89,7 +89,7 @@ TEST_CASE("extremum seeking: a static quadratic map converges to its minimum")
     double out = 0.58;
     double lo = 1e9, hi = -1e9;
     for (int k = 0; k < 20000; ++k) { // 2000 s
-        REQUIRE(dtn_es_step_cost(&s, &p, 50.0 * (out - target) * (out - target), &o) == DTN_OK);
+        REQUIRE(dtn_es_step_cost(&s, &p, 50.0 * (out - target) * (out - target), false, &o) == DTN_OK);
         out = o.omega_e_desired;
         REQUIRE(std::fabs(o.omega_e_desired - o.theta) <= p.amplitude * (1.0 + 1e-12));
         if (k >= 15000) {
@@ -123,7 +123,7 @@ TEST_CASE("extremum seeking: non-finite input is rejected and the output held")
     const dtn_es_state_t before = s;
     const double last = o.omega_e_desired;
     CHECK(dtn_es_step(&s, &p, NAN, &o) == DTN_ERR_INPUT);
-    CHECK(dtn_es_step_cost(&s, &p, INFINITY, &o) == DTN_ERR_INPUT);
+    CHECK(dtn_es_step_cost(&s, &p, INFINITY, false, &o) == DTN_ERR_INPUT);
     CHECK(o.omega_e_desired == last);
     CHECK(s.theta == before.theta);
     CHECK(s.phase == before.phase);

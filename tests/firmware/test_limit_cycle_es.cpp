@@ -98,7 +98,7 @@ TEST_CASE("limit-cycle ES: hold_amplitude holds theta on a decaying roll the per
     // Measured: 0.0147 rad/s without the hold (0.05 of omega_e / omega_phi at 0.29 rad/s,
     // a third of the way back across the 6-DOF hull's 1.90-2.06 band).
     CHECK(free_run.first > 1.0e-3);
-    CHECK(held.first == 0.0);       // held exactly: theta is restored each step
+    CHECK(held.first == 0.0);       // held exactly: no gradient step is taken
     // The perturbation goes on around the held theta (a = 0.008 rad/s).
     CHECK(held.second == Approx(0.008).epsilon(1e-3));
     // The hold is a parameter like the others: negative or non-finite is refused.

@@ -43,12 +43,12 @@ void check_chapter7(const std::string& scenario, const std::string& law, double 
         const std::string on_log = out + "-" + law + "-" + std::to_string(int(activate_deg)) + "deg.lcmlog";
         const RunSummary on = run(law, activate_deg, on_log);
         REQUIRE(on.activation_time_s.has_value());
-        // < 2 deg left within 600 s of activation (the issue), and from then on to the end.
+        // < 2 deg left within 600 s of activation (the issue), and from then on to the end;
+        // activation before 500 s leaves at least 100 s of the 1200 s run to show it stays.
         CHECK(*on.activation_time_s < 500.0);
         REQUIRE(on.roll_below_2deg_after_s.has_value());
         CHECK(*on.roll_below_2deg_after_s <= 600.0);
         CHECK(on.max_abs_roll_deg_after_activation.value_or(0.0) >= activate_deg);
-        CHECK(on.final_roll_amplitude_deg < 2.0);
         CHECK(on.final_freq_ratio < band_edge);
         CHECK(on.final_roll_amplitude_deg < roll_left_deg);
         CHECK(on.missed_commands == 0);

@@ -160,14 +160,11 @@ void dtn_es_reset(dtn_es_state_t *state, const dtn_es_params_t *params, dtn_real
 dtn_status_t dtn_es_step(dtn_es_state_t *state, const dtn_es_params_t *params, dtn_real_t omega_e,
                          dtn_es_output_t *out);
 
-/* Undoes the last step's gradient step: theta goes back to theta_before and
- * the set-point keeps that step's perturbation around it (the filters have
- * still seen the cost). For a caller that judges the step uninformative. */
-void dtn_es_hold(dtn_es_state_t *state, dtn_real_t theta_before);
-
-/* One step with a given cost J. Non-finite J: nothing changes, *out repeats
- * the last set-point, DTN_ERR_INPUT. */
-dtn_status_t dtn_es_step_cost(dtn_es_state_t *state, const dtn_es_params_t *params, dtn_real_t cost,
+/* One step with a given cost J. hold: the filters see J and the
+ * perturbation goes on, but theta does not move (for a caller that judges
+ * this J uninformative). Non-finite J: nothing changes, *out repeats the
+ * last set-point, DTN_ERR_INPUT. */
+dtn_status_t dtn_es_step_cost(dtn_es_state_t *state, const dtn_es_params_t *params, dtn_real_t cost, bool hold,
                               dtn_es_output_t *out);
 
 #ifdef __cplusplus

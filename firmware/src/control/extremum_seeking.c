@@ -190,13 +190,13 @@ dtn_status_t dtn_es_step(dtn_es_state_t *state, const dtn_es_params_t *params, d
         return DTN_ERR_NULL;
     }
     if (!DTN_ISFINITE(omega_e)) {
-        return dtn_es_step_cost(state, params, omega_e, out); /* rejects it */
+        return dtn_es_step_cost(state, params, omega_e, false, out); /* rejects it */
     }
-    return dtn_es_step_cost(state, params, dtn_detuning_cost(&params->cost, omega_e, state->omega_e0),
+    return dtn_es_step_cost(state, params, dtn_detuning_cost(&params->cost, omega_e, state->omega_e0), false,
                             out);
 }
 
-dtn_status_t dtn_es_step_cost(dtn_es_state_t *state, const dtn_es_params_t *params, dtn_real_t cost,
+dtn_status_t dtn_es_step_cost(dtn_es_state_t *state, const dtn_es_params_t *params, dtn_real_t cost, bool hold,
                               dtn_es_output_t *out)
 {
     if (state == NULL || params == NULL || out == NULL) {
@@ -220,10 +220,10 @@ dtn_status_t dtn_es_step_cost(dtn_es_state_t *state, const dtn_es_params_t *para
                               : state->phase;
     const dtn_real_t hp = dtn_filter1_step(&state->hp, j);
     const dtn_real_t xi = dtn_filter1_step(&state->lp, hp * DTN_SIN(ph - params->demod_phase));
-    /* Gradient step (minimisation), projected on [theta_min, theta_max]. */
+    /* Gradient step (minimisation; none while held), projected on [theta_min, theta_max]. */
     const dtn_real_t dmax = params->theta_rate_max * params->dt;
     const dtn_real_t th =
-        state->theta + dtn_saturate(-params->gain * params->dt * xi, -dmax, dmax);
+        hold ? state->theta : state->theta + dtn_saturate(-params->gain * params->dt * xi, -dmax, dmax);
     state->theta = dtn_saturate(th, params->theta_min, params->theta_max);
 
     /* Advance the phase and output the set-point of the next interval. */
@@ -247,13 +247,4 @@ dtn_status_t dtn_es_step_cost(dtn_es_state_t *state, const dtn_es_params_t *para
     out->gradient = xi;
     out->limited = (state->theta != th);
     return DTN_OK;
-}
-
-void dtn_es_hold(dtn_es_state_t *state, dtn_real_t theta_before)
-{
-    if (state == NULL || !DTN_ISFINITE(theta_before)) {
-        return;
-    }
-    state->setpoint += theta_before - state->theta;
-    state->theta = theta_before;
 }

@@ -87,13 +87,7 @@ dtn_status_t dtn_lces_step(dtn_lces_state_t *state, const dtn_lces_params_t *p, 
     dtn_status_t st = DTN_OK;
     const dtn_real_t a = dtn_amplitude_detector_step(&state->detector, &p->detector, phi, &st);
     dtn_es_output_t eo;
-    const dtn_real_t theta_before = state->es.theta;
-    st = dtn_es_step_cost(&state->es, &p->es, a / p->amplitude_scale, &eo);
-    if (st == DTN_OK && a < p->hold_amplitude) {
-        dtn_es_hold(&state->es, theta_before);
-        eo.omega_e_desired = state->es.setpoint;
-        eo.theta = state->es.theta;
-    }
+    st = dtn_es_step_cost(&state->es, &p->es, a / p->amplitude_scale, a < p->hold_amplitude, &eo);
     out->omega_e_desired = eo.omega_e_desired;
     out->theta = eo.theta;
     out->amplitude = a;
