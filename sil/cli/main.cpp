@@ -101,12 +101,19 @@ pid_t spawn_bridge(const RunOptions& o) {
 class ChildBridge : public detune::sil::BridgeProcess {
 public:
     explicit ChildBridge(const RunOptions& o) : options_(o), pid_(spawn_bridge(o)) {}
+    // pid_ <= 0 (no child): nothing to kill; ::kill(-1, ...) would signal every
+    // process of the user.
     void kill() override {
+        if (pid_ <= 0) return;
         ::kill(pid_, SIGKILL);  // no goodbye: the bridge computer just dies
         waitpid(pid_, nullptr, 0);
         pid_ = -1;
     }
-    void restart() override { pid_ = spawn_bridge(options_); }
+    // One child at a time: a bridge still running is killed (and reaped) first.
+    void restart() override {
+        if (pid_ > 0) kill();
+        pid_ = spawn_bridge(options_);
+    }
     pid_t pid() const { return pid_; }
 
 private:

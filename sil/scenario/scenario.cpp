@@ -120,6 +120,7 @@ const std::vector<std::pair<std::string, std::vector<std::string>>>& fault_kinds
 
 static std::vector<FaultSpec> parse_faults(const toml::node& node, const std::string& source_name) {
     std::vector<FaultSpec> faults_;
+    std::vector<std::string> where_of_fault;  // each entry's position, for the overlap message
     const auto* array = node.as_array();
     if (!array) throw ScenarioError(where_of(source_name, node.source()) + ": 'faults' must be an array of tables ([[faults]])");
     for (const auto& item : *array) {
@@ -175,7 +176,25 @@ static std::vector<FaultSpec> parse_faults(const toml::node& node, const std::st
         // The plant writes summary.json: it must come back to finish the run.
         if (f.channel == "plant_process" && !(f.duration > 0.0))
             throw ScenarioError(where + ": a plant_process kill needs duration > 0 (the plant comes back to end the run)");
+        // A process is down once at a time: a second kill while it is down (or in the
+        // step it comes back) would kill nothing, or restart a second one.
+        if (f.channel == "bridge_process" || f.channel == "plant_process") {
+            auto end_of = [](const FaultSpec& g) { return g.duration > 0.0 ? g.start + g.duration : INFINITY; };
+            for (size_t i = 0; i < faults_.size(); ++i) {
+                const FaultSpec& g = faults_[i];
+                if (g.channel != f.channel || !(f.start <= end_of(g) && g.start <= end_of(f))) continue;
+                auto describe = [](const FaultSpec& h) {
+                    return "the " + h.channel + " kill at " + format_real(h.start) + " s " +
+                           (h.duration > 0.0 ? "for " + format_real(h.duration) + " s" : std::string("to the end"));
+                };
+                throw ScenarioError(where + ": " + describe(f) + " overlaps (or meets) " + describe(g) + " (" +
+                                    where_of_fault[i] +
+                                    "): one process is down once at a time; start the second kill after the "
+                                    "first one's restart");
+            }
+        }
         faults_.push_back(f);
+        where_of_fault.push_back(where);
     }
     return faults_;
 }

@@ -216,6 +216,24 @@ TEST_CASE("process faults: specs are checked") {
               .find("not a fault of bridge_process (allowed: kill)") != std::string::npos);
     CHECK(error_of("[[faults]]\nchannel = \"bridge_process\"\nkind = \"kill\"\nstart = 5\n")
               .find("a bridge_process fault needs `detune sim`") != std::string::npos);
+    // One process is down once at a time: overlapping kills on one channel are refused, naming both.
+    auto kill = [](const char* channel, double start, double duration) {
+        return "[[faults]]\nchannel = \"" + std::string(channel) + "\"\nkind = \"kill\"\nstart = " +
+               std::to_string(start) + "\nduration = " + std::to_string(duration) + "\n";
+    };
+    CHECK(error_of(kill("bridge_process", 100, 20) + kill("bridge_process", 110, 20))
+              .find("p.toml:6:1: the bridge_process kill at 110.0 s for 20.0 s overlaps (or meets) the "
+                    "bridge_process kill at 100.0 s for 20.0 s (p.toml:1:1)") != std::string::npos);
+    CHECK(error_of(kill("bridge_process", 100, 0) + kill("bridge_process", 200, 5))
+              .find("the bridge_process kill at 200.0 s for 5.0 s overlaps (or meets) the bridge_process kill at "
+                    "100.0 s to the end") != std::string::npos);
+    CHECK(error_of(kill("plant_process", 10, 2) + kill("plant_process", 12, 2))
+              .find("the plant_process kill at 12.0 s for 2.0 s overlaps (or meets) the plant_process kill at "
+                    "10.0 s for 2.0 s") != std::string::npos);
+    // Apart in time, or on the two channels: accepted (the bridge kill then needs `detune sim`).
+    CHECK(error_of(kill("plant_process", 10, 2) + kill("plant_process", 13, 2)).empty());
+    CHECK(error_of(kill("plant_process", 10, 2) + kill("bridge_process", 10, 2))
+              .find("a bridge_process fault needs `detune sim`") != std::string::npos);
     CHECK(error_of("[run]\nmode = \"realtime\"\nspeed_factor = 0.1\n")
               .find("'bridge.plant_timeout' = 0.5 s is shorter than two plant steps") != std::string::npos);
 }
