@@ -1,19 +1,12 @@
 // Chapter 7 detuning laws in the bridge, on the Table 7.1 ship (reduced plant, gm law).
-#include "detune/plant/default_hull.hpp"
 #include "nodes/replay.hpp"
-#include "nodes/runner.hpp"
-#include "scenario/scenario.hpp"
-
-#include <lcm/lcm-cpp.hpp>
-#include <detune/command_t.hpp>
-#include <detune/truth_t.hpp>
-
-#include <catch2/catch.hpp>
+#include "sil_test_util.hpp"
 
 #include <cmath>
 #include <string>
 
 using namespace detune::sil;
+using namespace siltest;
 
 namespace {
 // band_edge: the largest final frequency ratio accepted. ES minimises (7.29), whose minimum
@@ -29,19 +22,17 @@ namespace {
 // in head seas), so 0.5 deg there.
 void check_chapter7(const std::string& scenario, const std::string& law, double band_edge, double heading_band_deg,
                     double roll_left_deg = 0.05) {
-    auto run = [&](const std::string& detuning, double activate_deg, const std::string& log) {
-        return run_in_process(Scenario::load(std::string(DETUNE_SCENARIO_DIR) + "/" + scenario + ".toml",
-                                             {"run.transport=memq", "bridge.detuning=" + detuning,
-                                              "bridge.activate_roll_deg=" + std::to_string(activate_deg)}),
-                              log);
+    auto run = [&](const std::string& detuning, double activate_deg, const std::string& log_name) {
+        return run_scenario(scenario,
+                            {"bridge.detuning=" + detuning, "bridge.activate_roll_deg=" + std::to_string(activate_deg)},
+                            log_name);
     };
-    const std::string out = std::string(DETUNE_TEST_OUT) + "/" + scenario;
-    const RunSummary off = run("none", 3.0, out + "-none.lcmlog");
+    const RunSummary off = run("none", 3.0, scenario + "-none");
     CHECK(off.max_abs_roll_deg > 15.0);  // the issue: uncontrolled beyond 15 deg
     for (double activate_deg : {3.0, 5.0, 10.0}) {
         INFO(scenario << " with bridge.detuning = " << law << ", activation at " << activate_deg << " deg");
-        const std::string on_log = out + "-" + law + "-" + std::to_string(int(activate_deg)) + "deg.lcmlog";
-        const RunSummary on = run(law, activate_deg, on_log);
+        const std::string on_name = scenario + "-" + law + "-" + std::to_string(int(activate_deg)) + "deg";
+        const RunSummary on = run(law, activate_deg, on_name);
         REQUIRE(on.activation_time_s.has_value());
         // < 2 deg left within 600 s of activation (the issue), and from then on to the end;
         // activation before 500 s leaves at least 100 s of the 1200 s run to show it stays.
@@ -55,27 +46,21 @@ void check_chapter7(const std::string& scenario, const std::string& law, double 
         // Heading never beyond the law's band (+0.6 deg: the heading loop's overshoot under
         // the reference, measured in the L1/PD tracking tests; for the MPC the bound holds at
         // its sample instants); commands within the actuator limits.
-        lcm::LogFile log(on_log, "r");
+        const Log log = read_log(out_path(on_name));
+        REQUIRE(log.undecodable == 0);
         double max_heading = 0, max_rudder = 0, min_shaft = 1e9, max_shaft = -1e9;
-        while (const lcm::LogEvent* e = log.readNextEvent()) {
-            if (e->channel == "PLANT_TRUTH") {
-                detune::truth_t t{};
-                REQUIRE(t.decode(e->data, 0, e->datalen) == e->datalen);
-                max_heading = std::max(max_heading, std::fabs(t.eta[5]) * 180.0 / M_PI);
-            } else if (e->channel == "BRIDGE_CMD") {
-                detune::command_t c{};
-                REQUIRE(c.decode(e->data, 0, e->datalen) == e->datalen);
-                max_rudder = std::max(max_rudder, std::fabs(c.rudder_angle_setpoint) * 180.0 / M_PI);
-                min_shaft = std::min(min_shaft, c.shaft_speed_setpoint);
-                max_shaft = std::max(max_shaft, c.shaft_speed_setpoint);
-            }
+        for (const auto& t : log.truth) max_heading = std::max(max_heading, std::fabs(t.eta[5]) * 180.0 / M_PI);
+        for (const auto& c : log.commands) {
+            max_rudder = std::max(max_rudder, std::fabs(c.rudder_angle_setpoint) * 180.0 / M_PI);
+            min_shaft = std::min(min_shaft, c.shaft_speed_setpoint);
+            max_shaft = std::max(max_shaft, c.shaft_speed_setpoint);
         }
         CHECK(max_heading <= heading_band_deg + 0.6);
         CHECK(max_rudder <= 35.0);
         CHECK(min_shaft >= 0.0);
         CHECK(max_shaft <= 2.5);
         ReplayOptions o;
-        o.log_path = on_log;
+        o.log_path = out_path(on_name);
         o.compare = true;
         CHECK(replay(o).identical);
     }
@@ -101,25 +86,16 @@ TEST_CASE("ch7-mpc: nonlinear MPC on thrust and rudder removes the roll, heading
 // resistance in waves), docs/chapter7.md "6-DOF"; the limit-cycle ES also its seeker's rate and
 // its hold below 2 deg (sil/scenarios/ch7-es-lcm-l1-6dof.toml).
 TEST_CASE("ch7-es-6dof: extremum seeking with allocation on the 6-DOF ship leaves the band") {
-    if (detune::plant::find_default_hull().empty()) {
-        WARN("data/hulls/dtc281.stl missing (tools/setup.sh prepares it): 6-DOF Chapter 7 test not run");
-        return;
-    }
+    SIL_SKIP_WITHOUT_HULL("6-DOF Chapter 7 test");
     check_chapter7("ch7-es-6dof", "es", 1.90, 25.0, 0.5);
 }
 
 TEST_CASE("ch7-mpc-6dof: the MPC with the identified model of the 6-DOF ship leaves the band") {
-    if (detune::plant::find_default_hull().empty()) {
-        WARN("data/hulls/dtc281.stl missing (tools/setup.sh prepares it): 6-DOF Chapter 7 test not run");
-        return;
-    }
+    SIL_SKIP_WITHOUT_HULL("6-DOF Chapter 7 test");
     check_chapter7("ch7-mpc-6dof", "mpc", 1.90, 30.0, 0.5);
 }
 
 TEST_CASE("ch7-es-lcm-l1-6dof: limit-cycle ES with the L1 speed loop on the 6-DOF ship leaves the band") {
-    if (detune::plant::find_default_hull().empty()) {
-        WARN("data/hulls/dtc281.stl missing (tools/setup.sh prepares it): 6-DOF Chapter 7 test not run");
-        return;
-    }
+    SIL_SKIP_WITHOUT_HULL("6-DOF Chapter 7 test");
     check_chapter7("ch7-es-lcm-l1-6dof", "es_lcm", 1.90, 25.0, 0.5);
 }

@@ -2,30 +2,18 @@
 // injected by the plant node, detected (or not) by the bridge, and reported in
 // the summary. A faulty run still repeats exactly and replays bit for bit.
 #include "nodes/replay.hpp"
-#include "nodes/runner.hpp"
-#include "scenario/scenario.hpp"
-
-#include <catch2/catch.hpp>
+#include "sil_test_util.hpp"
 
 #include <string>
 
 using namespace detune::sil;
 
+using siltest::kFaultBase;
+
 namespace {
-const char* kBase = R"(
-[run]
-duration = 300.0
-transport = "memq"
-[ship]
-speed = 7.44
-initial_roll_deg = 0.5
-[bridge]
-detuning = "ramp"
-activation = "roll"
-)";
 std::string error_of(const std::string& faults) {
     try {
-        Scenario::parse(std::string(kBase) + faults, "f.toml");
+        Scenario::parse(kFaultBase + faults, "f.toml");
     } catch (const ScenarioError& e) {
         return e.what();
     }
@@ -56,7 +44,7 @@ TEST_CASE("fault specs are validated with the file position") {
 }
 
 TEST_CASE("injected faults are detected in the documented times and reported") {
-    const Scenario s = Scenario::parse(std::string(kBase) + R"(
+    const Scenario s = Scenario::parse(kFaultBase + R"(
 [[faults]]
 channel = "mru"
 kind = "dropout"
@@ -86,7 +74,7 @@ duration = 100.0
 magnitude = 1.0
 )",
                                        "f.toml");
-    const std::string log = std::string(DETUNE_TEST_OUT) + "/faults.lcmlog";
+    const std::string log = siltest::out_path("faults");
     const RunSummary r = run_in_process(s, log);
     REQUIRE(r.faults.size() == 5);
     CHECK(r.missed_commands == 0);

@@ -1,18 +1,12 @@
 // The return to the mission after detuning (bridge.return.*), in the SIL on the reduced plant.
-#include "nodes/runner.hpp"
-#include "scenario/scenario.hpp"
-
-#include <lcm/lcm-cpp.hpp>
-#include <detune/status_t.hpp>
-#include <detune/truth_t.hpp>
-
-#include <catch2/catch.hpp>
+#include "sil_test_util.hpp"
 
 #include <algorithm>
 #include <cmath>
 #include <string>
 
 using namespace detune::sil;
+using namespace siltest;
 
 namespace {
 constexpr uint32_t kReturning = 1u << 18;  // DTN_ALARM_RETURNING
@@ -22,28 +16,27 @@ constexpr uint32_t kReturning = 1u << 18;  // DTN_ALARM_RETURNING
 // frequency ratio goes back towards the band the law left.
 void check_return(const std::string& scenario) {
     INFO(scenario);
-    const std::string log_path = std::string(DETUNE_TEST_OUT) + "/" + scenario + "-return.lcmlog";
-    const RunSummary s = run_in_process(
-        Scenario::load(std::string(DETUNE_SCENARIO_DIR) + "/" + scenario + ".toml",
-                       {"run.transport=memq", "run.duration=2400", "bridge.return.enabled=on"}),
-        log_path);
-    lcm::LogFile log(log_path, "r");
-    double t_return = -1, u_start = 0, psi_end = 0, u_end = 0, max_roll_after = 0, max_ratio_after = 0;
-    while (const lcm::LogEvent* e = log.readNextEvent()) {
-        if (e->channel == "BRIDGE_STATUS" && t_return < 0) {
-            detune::status_t st{};
-            REQUIRE(st.decode(e->data, 0, e->datalen) == e->datalen);
-            if (st.alarms & kReturning) t_return = static_cast<double>(st.utime) * 1e-6;
-        } else if (e->channel == "PLANT_TRUTH") {
-            detune::truth_t t{};
-            REQUIRE(t.decode(e->data, 0, e->datalen) == e->datalen);
-            psi_end = std::remainder(t.eta[5], 2 * M_PI) * 180.0 / M_PI;
-            u_end = t.nu[0];
-            if (t_return < 0) continue;
-            if (u_start == 0) u_start = u_end;
-            max_roll_after = std::max(max_roll_after, std::fabs(t.eta[3]) * 180.0 / M_PI);
-            max_ratio_after = std::max(max_ratio_after, t.omega_e / t.omega_phi);
+    const std::string log_name = scenario + "-return";
+    const RunSummary s = run_scenario(scenario, {"run.duration=2400", "bridge.return.enabled=on"}, log_name);
+    const Log log = read_log(out_path(log_name));
+    REQUIRE(log.undecodable == 0);
+    // The first status with RETURNING set: when the return began. It answers the step whose
+    // truth has its utime; "after" is the truth from the next step on.
+    int64_t return_utime = -1;
+    for (const auto& st : log.status)
+        if (st.alarms & kReturning) {
+            return_utime = st.utime;
+            break;
         }
+    const double t_return = return_utime < 0 ? -1.0 : seconds(return_utime);
+    double u_start = 0, psi_end = 0, u_end = 0, max_roll_after = 0, max_ratio_after = 0;
+    for (const auto& t : log.truth) {
+        psi_end = std::remainder(t.eta[5], 2 * M_PI) * 180.0 / M_PI;
+        u_end = t.nu[0];
+        if (return_utime < 0 || t.utime <= return_utime) continue;
+        if (u_start == 0) u_start = u_end;
+        max_roll_after = std::max(max_roll_after, std::fabs(t.eta[3]) * 180.0 / M_PI);
+        max_ratio_after = std::max(max_ratio_after, t.omega_e / t.omega_phi);
     }
     REQUIRE(t_return > 0);
     CHECK(t_return > *s.activation_time_s + 300.0);  // not before 300 s of quiet roll

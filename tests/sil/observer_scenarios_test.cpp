@@ -2,10 +2,7 @@
 // sensors, LCM, bridge): the figures summary.json reports, and the orderings
 // the thesis argues. The observers' own verification (expm, Joseph form,
 // equilibrium, convergence times) is in tests/observers/.
-#include "nodes/runner.hpp"
-#include "scenario/scenario.hpp"
-
-#include <catch2/catch.hpp>
+#include "sil_test_util.hpp"
 
 #include <cmath>
 #include <string>
@@ -14,9 +11,7 @@ using namespace detune::sil;
 
 namespace {
 RunSummary run(const std::string& name, std::vector<std::string> overrides, const std::string& tag) {
-    overrides.push_back("run.transport=memq");
-    return run_in_process(Scenario::load(std::string(DETUNE_SCENARIO_DIR) + "/" + name + ".toml", overrides),
-                          std::string(DETUNE_TEST_OUT) + "/" + tag + ".lcmlog");
+    return siltest::run_scenario(name, std::move(overrides), tag);
 }
 }  // namespace
 

@@ -8,6 +8,7 @@
 #include "nodes/plant_node.hpp"
 #include "nodes/runner.hpp"
 #include "nodes/transport.hpp"
+#include "sil_test_util.hpp"
 
 #include "detune/bridge.h"
 
@@ -26,68 +27,33 @@
 #include <vector>
 
 using namespace detune::sil;
+using namespace siltest;
 
 namespace {
 constexpr double kDeg = 180.0 / M_PI;
 
-std::string log_path(const std::string& name) { return std::string(DETUNE_TEST_OUT) + "/" + name + ".lcmlog"; }
-
-// The messages of a run log, decoded.
-struct Log {
-    std::vector<detune::truth_t> truth;
-    std::vector<detune::status_t> status;
-    std::vector<detune::command_t> commands;
-};
-Log read_log(const std::string& path) {
-    Log out;
-    lcm::LogFile log(path, "r");
-    REQUIRE(log.good());
-    while (const lcm::LogEvent* e = log.readNextEvent()) {
-        const std::string c = e->channel;
-        if (c == channel::kTruth) {
-            detune::truth_t m{};
-            if (m.decode(e->data, 0, e->datalen) == e->datalen) out.truth.push_back(m);
-        } else if (c == channel::kStatus) {
-            detune::status_t m{};
-            if (m.decode(e->data, 0, e->datalen) == e->datalen) out.status.push_back(m);
-        } else if (c == channel::kCommand) {
-            detune::command_t m{};
-            if (m.decode(e->data, 0, e->datalen) == e->datalen) out.commands.push_back(m);
-        }
-    }
-    return out;
-}
-double seconds(int64_t utime) { return static_cast<double>(utime) * 1e-6; }
-
-// Run a scenario with one fault in this process; its log is test-out/NAME.lcmlog.
-RunSummary run_one_fault(const std::string& toml, const std::string& name) {
-    const RunSummary r = run_in_process(Scenario::parse(toml, name + ".toml"), log_path(name));
+// Run a scenario with one fault in this process; its log is out_path(name).
+RunSummary run_one_fault(const std::string& toml, const std::string& name,
+                         const std::vector<std::string>& overrides = {}) {
+    const RunSummary r = run_in_process(Scenario::parse(toml, name + ".toml", overrides), out_path(name));
     REQUIRE(r.faults.size() == 1);
     return r;
 }
 
-const char* kBridgeKill = R"(
-[run]
-duration = 300.0
-transport = "memq"
-command_timeout = 1.0
-speed_factor = 20.0
-[ship]
-speed = 7.44
-initial_roll_deg = 0.5
-[bridge]
-detuning = "ramp"
-activation = "roll"
+// The fault tests' ship, its bridge killed at 150 s for 20 s; a command 1 s late is missing,
+// and the plant runs on at 20 times real time without it.
+const std::string kBridgeKill = kFaultBase + R"(
 [[faults]]
 channel = "bridge_process"
 kind = "kill"
 start = 150.0
 duration = 20.0
 )";
+const std::vector<std::string> kBridgeKillRun{"run.command_timeout=1.0", "run.speed_factor=20.0"};
 }  // namespace
 
 TEST_CASE("process faults: a killed bridge - the plant holds, then its safe state, and the restart rejoins without a jump") {
-    const RunSummary r = run_one_fault(kBridgeKill, "bridge-kill");
+    const RunSummary r = run_one_fault(kBridgeKill, "bridge-kill", kBridgeKillRun);
     const FaultReport& f = r.faults[0];
     CHECK(r.steps == 6000);  // the run went on to its end: the plant kept stepping without the bridge
 
@@ -105,7 +71,7 @@ TEST_CASE("process faults: a killed bridge - the plant holds, then its safe stat
     REQUIRE(f.safe_state_at_s);
     CHECK(*f.safe_state_at_s == Approx(154.95).margin(1e-6));
 
-    const Log log = read_log(log_path("bridge-kill"));
+    const Log log = read_log(out_path("bridge-kill"));
     const detune::command_t* last = nullptr;  // the dead bridge's last command
     for (const auto& c : log.commands)
         if (seconds(c.utime) < 150.0) last = &c;
@@ -183,7 +149,7 @@ duration = 2.0
     CHECK(*f.detection_delay_s < 1.0);
     CHECK(!f.safe_state_at_s);  // 2 s without commands: inside plant.command_hold_s = 5 s
 
-    const Log log = read_log(log_path("plant-kill"));
+    const Log log = read_log(out_path("plant-kill"));
     int silent = 0;
     for (const auto& st : log.status) {
         if ((static_cast<uint32_t>(st.alarms) & DTN_ALARM_PLANT_SILENT) == 0u) continue;
@@ -306,7 +272,7 @@ TEST_CASE("LCM robustness: the plant refuses and counts malformed, foreign and o
     ScriptedBridge bridge{*lcm, s};
     lcm->subscribe(channel::kRunConfig, &ScriptedBridge::on_config, &bridge);
     lcm->subscribe(channel::kTick, &ScriptedBridge::on_tick, &bridge);
-    const std::string path = std::string(DETUNE_TEST_OUT) + "/robust.lcmlog";
+    const std::string path = out_path("robust");
     const RunSummary r = run_plant_node(s, *lcm, path);
     CHECK(r.missed_commands == 0);
     // 11 bridge cycles (0.0 ... 1.0 s): 4 bad commands each, and one out of order from the second on.
@@ -355,7 +321,7 @@ TEST_CASE("process faults: a bridge that dies unannounced - the plant gives up a
         lcm->subscribe(channel::kRunConfig, &ScriptedBridge::on_config, &bridge);
         lcm->subscribe(channel::kTick, &ScriptedBridge::on_tick, &bridge);
         try {
-            *out = run_plant_node(s, *lcm, log_path("dies"));
+            *out = run_plant_node(s, *lcm, out_path("dies"));
         } catch (const std::runtime_error& e) {
             return e.what();
         }

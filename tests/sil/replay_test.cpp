@@ -2,20 +2,17 @@
 // status and command bit for bit; a what-if configuration is reported at its
 // first differing field.
 #include "nodes/replay.hpp"
-#include "nodes/runner.hpp"
-#include "scenario/scenario.hpp"
-
-#include <catch2/catch.hpp>
+#include "sil_test_util.hpp"
 
 #include <fstream>
 #include <iterator>
 #include <string>
 
 using namespace detune::sil;
+using siltest::scenario_path;
 
 namespace {
-std::string scenario_path(const std::string& name) { return std::string(DETUNE_SCENARIO_DIR) + "/" + name + ".toml"; }
-std::string out_path(const std::string& name) { return std::string(DETUNE_TEST_OUT) + "/replay-" + name + ".lcmlog"; }
+std::string out_path(const std::string& name) { return siltest::out_path("replay-" + name); }
 std::string bytes_of(const std::string& path) {
     std::ifstream in(path, std::ios::binary);
     return std::string(std::istreambuf_iterator<char>(in), {});

@@ -1,12 +1,8 @@
 // End-to-end runs of the Chapter 6 scenarios, plant and bridge in one process
 // over memq (the two-process udpm run is tests/sil/two_process_determinism.sh).
-#include "nodes/channels.hpp"
-#include "nodes/runner.hpp"
-#include "scenario/scenario.hpp"
+#include "sil_test_util.hpp"
 
 #include <detune/run_config_t.hpp>
-
-#include <catch2/catch.hpp>
 
 #include <cmath>
 #include <fstream>
@@ -16,15 +12,13 @@
 
 using detune::sil::RunSummary;
 using detune::sil::Scenario;
+namespace channel = detune::sil::channel;
+using namespace siltest;
 
 namespace {
 
-std::string scenario_path(const std::string& name) { return std::string(DETUNE_SCENARIO_DIR) + "/" + name + ".toml"; }
-std::string out_path(const std::string& name) { return std::string(DETUNE_TEST_OUT) + "/" + name + ".lcmlog"; }
-
 RunSummary run(const std::string& name, std::vector<std::string> overrides, const std::string& log_name) {
-    overrides.push_back("run.transport=memq");
-    return detune::sil::run_in_process(Scenario::load(scenario_path(name), overrides), out_path(log_name));
+    return run_scenario(name, std::move(overrides), log_name);
 }
 
 std::string file_bytes(const std::string& path) {
@@ -100,7 +94,7 @@ TEST_CASE("the log holds every message of the run and both nodes' configuration"
     while (const lcm::LogEvent* e = log.readNextEvent()) {
         ++events;
         ++count[e->channel];
-        if (e->channel == detune::sil::channel::kRunConfig) {
+        if (e->channel == channel::kRunConfig) {
             detune::run_config_t m{};
             REQUIRE(m.decode(e->data, 0, e->datalen) == e->datalen);
             config_text[m.source_id] = std::string(reinterpret_cast<const char*>(m.text), m.text_length);
@@ -108,15 +102,15 @@ TEST_CASE("the log holds every message of the run and both nodes' configuration"
     }
     CHECK(events == summary.messages_logged);
     const int64_t steps = 2001;  // 100 s / 0.05 s + the step at t = 100 s
-    CHECK(count["PLANT_TRUTH"] == steps);
-    CHECK(count["SIM_TICK"] == steps);
-    CHECK(count["SENSOR_MRU"] == steps);           // 20 Hz = every step
-    CHECK(count["SENSOR_GYRO"] == (steps + 1) / 2);  // 10 Hz
-    CHECK(count["SENSOR_SPEEDLOG"] == 201);         // 2 Hz over 100 s, both ends included
-    CHECK(count["SENSOR_GNSS"] == 101);
-    CHECK(count["BRIDGE_CMD"] == 1001);             // one answer per 10 Hz bridge cycle
-    CHECK(count["BRIDGE_STATUS"] == 1001);
-    CHECK(count["RUN_CONFIG"] == 2);                // the plant's and the bridge's, once each
+    CHECK(count[channel::kTruth] == steps);
+    CHECK(count[channel::kTick] == steps);
+    CHECK(count[channel::kMru] == steps);           // 20 Hz = every step
+    CHECK(count[channel::kGyro] == (steps + 1) / 2);  // 10 Hz
+    CHECK(count[channel::kSpeedLog] == 201);         // 2 Hz over 100 s, both ends included
+    CHECK(count[channel::kGnss] == 101);
+    CHECK(count[channel::kCommand] == 1001);             // one answer per 10 Hz bridge cycle
+    CHECK(count[channel::kStatus] == 1001);
+    CHECK(count[channel::kRunConfig] == 2);                // the plant's and the bridge's, once each
     CHECK(config_text[detune::sil::kPlantSourceId] == s.effective_toml());
     CHECK(config_text[static_cast<int32_t>(s.integer("bridge.source_id"))] == s.effective_toml());
 }

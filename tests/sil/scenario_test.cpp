@@ -1,8 +1,7 @@
 // Scenario files: every bad input is refused before anything runs, with a
 // message naming the file, the key and what is allowed.
 #include "scenario/scenario.hpp"
-
-#include <catch2/catch.hpp>
+#include "sil_test_util.hpp"
 
 #include <cmath>
 #include <string>
@@ -95,13 +94,13 @@ TEST_CASE("the effective scenario re-parses to the same scenario") {
 TEST_CASE("every shipped scenario loads") {
     for (const char* name : {"default", "ch6-s1", "ch6-s2", "ch6-s3"}) {
         INFO(name);
-        const Scenario s = Scenario::load(std::string(DETUNE_SCENARIO_DIR) + "/" + name + ".toml");
+        const Scenario s = Scenario::load(siltest::scenario_path(name));
         CHECK(s.real("run.duration") == 1000.0);
         CHECK(s.string("bridge.detuning") == "ramp");
     }
     for (const char* name : {"ch8-ekf", "ch9-constant-speed", "ch9-speed-ramp", "ch9-switching"}) {
         INFO(name);
-        const Scenario s = Scenario::load(std::string(DETUNE_SCENARIO_DIR) + "/" + name + ".toml");
+        const Scenario s = Scenario::load(siltest::scenario_path(name));
         CHECK(s.string("bridge.detuning") == "none");
         CHECK(s.string("bridge.estimate_source") != "known");
     }

@@ -1,29 +1,16 @@
 // The 6-DOF panel plant behind the same LCM interfaces as the reduced one.
 #include "nodes/replay.hpp"
-#include "nodes/runner.hpp"
-#include "scenario/scenario.hpp"
-
-#include "detune/plant/default_hull.hpp"
-
-#include <lcm/lcm-cpp.hpp>
-#include <detune/truth_t.hpp>
-
-#include <catch2/catch.hpp>
+#include "sil_test_util.hpp"
 
 #include <cmath>
 #include <string>
 
 using namespace detune::sil;
+using namespace siltest;
 
 TEST_CASE("6dof plant: a Chapter 6 run over LCM, k in the truth, replayed bit for bit") {
-    if (detune::plant::find_default_hull().empty()) {
-        WARN("data/hulls/dtc281.stl missing (tools/setup.sh prepares it): 6-DOF SIL test not run");
-        return;
-    }
-    const std::string log = std::string(DETUNE_TEST_OUT) + "/six-dof.lcmlog";
-    const Scenario s = Scenario::load(std::string(DETUNE_SCENARIO_DIR) + "/ch6-s1.toml",
-                                      {"run.transport=memq", "plant.model=6dof", "run.duration=120"});
-    const RunSummary r = run_in_process(s, log);
+    SIL_SKIP_WITHOUT_HULL("6-DOF SIL test");
+    const RunSummary r = run_scenario("ch6-s1", {"plant.model=6dof", "run.duration=120"}, "six-dof");
     CHECK(r.plant_model == "6dof");
     CHECK(r.missed_commands == 0);
     CHECK(r.steps == 2400);
@@ -32,32 +19,25 @@ TEST_CASE("6dof plant: a Chapter 6 run over LCM, k in the truth, replayed bit fo
     CHECK(r.initial_freq_ratio < 2.4);
     // The truth carries k = k_p - k_g; in waves its heave and pitch parts are large and its
     // roll part k4 is the roll moment the identification of Chapter 4 fits.
-    lcm::LogFile file(log, "r");
+    const Log log = read_log(out_path("six-dof"));
+    REQUIRE(log.undecodable == 0);
     double max_k3 = 0, max_k4_diff = 0;
-    while (const lcm::LogEvent* e = file.readNextEvent()) {
-        if (e->channel != "PLANT_TRUTH") continue;
-        detune::truth_t t{};
-        REQUIRE(t.decode(e->data, 0, e->datalen) == e->datalen);
+    for (const auto& t : log.truth) {
         max_k3 = std::max(max_k3, std::fabs(t.k[2]));
         max_k4_diff = std::max(max_k4_diff, std::fabs(t.k[3] - t.roll_moment));
     }
     CHECK(max_k3 > 1e6);         // 2.5 m waves on a 281 m hull: MN of heave force
     CHECK(max_k4_diff == 0.0);   // the same number, logged twice by design
     ReplayOptions o;
-    o.log_path = log;
+    o.log_path = out_path("six-dof");
     o.compare = true;
     CHECK(replay(o).identical);
 }
 
 TEST_CASE("6dof plant: the generalised-force command (3.15) holds Table 4.1's speed in parametric roll") {
-    if (detune::plant::find_default_hull().empty()) {
-        WARN("data/hulls/dtc281.stl missing (tools/setup.sh prepares it): 6-DOF SIL test not run");
-        return;
-    }
-    const Scenario s = Scenario::load(std::string(DETUNE_SCENARIO_DIR) + "/ch4-constant-speed.toml",
-                                      {"run.transport=memq", "run.duration=600"});
-    REQUIRE(s.string("bridge.command") == "generalised_force");
-    const RunSummary r = run_in_process(s, std::string(DETUNE_TEST_OUT) + "/ch4-gf.lcmlog");
+    SIL_SKIP_WITHOUT_HULL("6-DOF SIL test");
+    REQUIRE(Scenario::load(scenario_path("ch4-constant-speed")).string("bridge.command") == "generalised_force");
+    const RunSummary r = run_scenario("ch4-constant-speed", {"run.duration=600"}, "ch4-gf");
     CHECK(r.missed_commands == 0);
     // (3.15)'s integral holds the mean speed; the waves make the speed oscillate about it
     // (+-0.1 m/s here), so the speed at the end is within 0.15 m/s of 7.90.
@@ -66,8 +46,6 @@ TEST_CASE("6dof plant: the generalised-force command (3.15) holds Table 4.1's sp
     CHECK(r.final_roll_amplitude_deg > 15.0);
     CHECK(r.final_roll_amplitude_deg < 35.0);
     // The reduced plant refuses the mode (it is driven by propeller and rudder only).
-    CHECK_THROWS_WITH(run_in_process(Scenario::load(std::string(DETUNE_SCENARIO_DIR) + "/ch6-s1.toml",
-                                                    {"run.transport=memq", "bridge.command=generalised_force"}),
-                                     std::string(DETUNE_TEST_OUT) + "/gf-reduced.lcmlog"),
+    CHECK_THROWS_WITH(run_scenario("ch6-s1", {"bridge.command=generalised_force"}, "gf-reduced"),
                       Catch::Contains("needs plant.model = \"6dof\""));
 }
