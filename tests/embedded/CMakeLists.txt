@@ -20,19 +20,10 @@ target_link_options(test_zero_alloc PRIVATE -Wl,--wrap=malloc,--wrap=calloc,--wr
 catch_discover_tests(test_zero_alloc)
 
 # The closed loop of closed_loop.hpp (reduced ship + bridge, no LCM), for the
-# drift test and the bridge-cycle benchmark (tools/callgrind_driver.cpp). Its
-# scenario list includes the NMPC law once bridge.h declares it.
-set(detune_bridge_h ${detune_top}/firmware/include/detune/bridge.h)
-set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS ${detune_bridge_h})
-file(STRINGS ${detune_bridge_h} detune_mpc_law REGEX "DTN_DETUNING_MPC *=")
+# drift test and the bridge-cycle benchmark (tools/callgrind_driver.cpp).
 add_library(detune_closed_loop INTERFACE)
 target_include_directories(detune_closed_loop INTERFACE ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(detune_closed_loop INTERFACE detune_plant)
-if(detune_mpc_law)
-  target_compile_definitions(detune_closed_loop INTERFACE DETUNE_HAVE_MPC_LAW)
-else()
-  message(STATUS "bridge.h has no DTN_DETUNING_MPC: the closed-loop tests and benchmarks leave the mpc law out")
-endif()
 
 # Float build drift: the same closed loops with the double and the float
 # firmware in two executables (the two builds share symbol names), compared.

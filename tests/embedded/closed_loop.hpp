@@ -84,22 +84,17 @@ inline const char* law_name(dtn_detuning_kind_t law) {
         case DTN_DETUNING_RAMP: return "ramp";
         case DTN_DETUNING_ES: return "es";
         case DTN_DETUNING_ES_LCM: return "es_lcm";
-#ifdef DETUNE_HAVE_MPC_LAW
         case DTN_DETUNING_MPC: return "mpc";
-#endif
         default: return "?";
     }
 }
 
 // Every closed-loop scenario of the embedded tests: Chapter 6 (the ramp), then Chapter 7 (the
-// seekers, and the NMPC where the bridge has it: DETUNE_HAVE_MPC_LAW, set by
-// tests/embedded/CMakeLists.txt when bridge.h declares DTN_DETUNING_MPC).
+// seekers and the NMPC).
 inline std::vector<Scenario> all_scenarios() {
     std::vector<Scenario> v(std::begin(kCh6), std::end(kCh6));
     v.insert(v.end(), std::begin(kCh7), std::end(kCh7));
-#ifdef DETUNE_HAVE_MPC_LAW
     v.push_back(ch7("ch7-mpc", DTN_DETUNING_MPC, 7.5));
-#endif
     return v;
 }
 

@@ -45,9 +45,15 @@ TEST_CASE("actuator monitor: a healthy gear and shaft raise nothing, a stuck rud
     }
     CHECK(detected == Approx(-5.0 * std::log(0.7) + 10.0).margin(0.2));  // two 0.1 s cycles
     CHECK_FALSE(s.shaft_fault);
-    // An invalid reading holds the timer; a fresh agreeing one clears it.
+    // An invalid reading holds the timer (exactly: it neither grows nor resets); a fresh
+    // agreeing one clears it. The command goes to 0 and the reading follows the model there.
+    const double held_time = s.rudder_mismatch_time;
     REQUIRE(dtn_actuator_monitor_step(&s, &p, 0.0, 2.0, 0.0, false, 2.0, true) == DTN_OK);
+    CHECK(s.rudder_mismatch_time == held_time);
     CHECK(s.rudder_fault);
+    REQUIRE(dtn_actuator_monitor_step(&s, &p, 0.0, 2.0, s.rudder_model, true, 2.0, true) == DTN_OK);
+    CHECK(s.rudder_mismatch_time == 0.0);
+    CHECK_FALSE(s.rudder_fault);
     CHECK(dtn_actuator_monitor_step(&s, &p, NAN, 2.0, 0.0, true, 2.0, true) == DTN_ERR_INPUT);
     p.shaft_time = 0.0;
     CHECK(dtn_actuator_monitor_init(&s, &p) == DTN_ERR_RANGE);

@@ -259,9 +259,9 @@ TEST_CASE("bridge faults: lost MRU holds every law's set-points where the law le
         Bridge b;
         Sea sea;
         b.p.detuning = law;
-        if (law == DTN_DETUNING_ES) b.p.speed.k_up = 0.05; // the seeker's time-scale check
+        dtn_bridge_derive_params(&b.p); // as the SIL does: the seekers' time scales and bounds
         REQUIRE(dtn_bridge_init(&b.s, &b.p) == DTN_OK);
-        double held = -1.0;
+        double held = -1.0, held_heading = 0.0;
         for (int64_t k = 0; k < 4000; ++k) {
             auto in = sea.at(k);
             const double t = 0.1 * static_cast<double>(k);
@@ -269,12 +269,19 @@ TEST_CASE("bridge faults: lost MRU holds every law's set-points where the law le
             b.step(in);
             if (t >= 301.0 && t < 350.0) {
                 REQUIRE(b.alarm(DTN_ALARM_DETUNING_HELD));
-                if (held < 0.0) held = b.st.speed_setpoint;
+                // The law's psi_d (the status reports the reference model's output, which
+                // keeps converging on it).
+                if (held < 0.0) held = b.st.speed_setpoint, held_heading = b.s.heading_setpoint;
                 REQUIRE(b.st.speed_setpoint == held);
+                REQUIRE(b.s.heading_setpoint == held_heading);
             }
         }
         CHECK(b.st.activation_time > 0.0);     // active before the outage (4 deg > 3 deg)
-        CHECK(std::fabs(held - 7.44) > 0.1);   // the law had moved the set-point, and that was held
+        // The law had moved the set-point, and that was held (measured at 300 s: 2.24, 0.99,
+        // 0.68 m/s below the nominal for ramp, es, es_lcm; 0.12 m/s and 0.48 deg for the MPC,
+        // which slows least because it also turns); 0.1 m/s is twice the speed log's noise.
+        INFO("held speed set-point " << held << " m/s, heading " << held_heading * 180.0 / M_PI << " deg");
+        CHECK(std::fabs(held - 7.44) > 0.1);
         b.check_no_jumps();
     }
 }

@@ -28,13 +28,14 @@ TEST_CASE("generalised force (3.15): PI surge and P yaw with the Section 3.2.1 g
     CHECK(out.yaw_moment == Approx(8.18e11 * e).epsilon(1e-9)); // psi - psi_d = -1 deg across +-180
     // Limits hold and stop the integral (no wind-up): a huge error saturates, then the force
     // comes back as soon as the error does.
-    for (int k = 0; k < 100; ++k) {
+    REQUIRE(dtn_generalised_force_step(&s, &p, 20.0, 7.9, 0.0, 0.0, 0.0, 0.0, &out) == DTN_OK);
+    const double integral = s.int_u;  // once the output is at its limit
+    for (int k = 0; k < 99; ++k) {
         REQUIRE(dtn_generalised_force_step(&s, &p, 20.0, 7.9, 0.0, 0.0, 0.0, 0.0, &out) == DTN_OK);
-        REQUIRE(std::fabs(out.surge_force) <= p.surge_force_max);
+        REQUIRE(std::fabs(out.surge_force) == p.surge_force_max);
     }
-    const double integral = s.int_u;
+    CHECK(s.int_u == integral);  // 99 more steps of a 12 m/s error integrated nothing
     REQUIRE(dtn_generalised_force_step(&s, &p, 7.9, 7.9, 0.0, 0.0, 0.0, 0.0, &out) == DTN_OK);
-    CHECK(s.int_u == integral);  // at u = u_d nothing is added
     CHECK(std::fabs(out.surge_force) < p.surge_force_max);
     // Non-finite input is refused.
     CHECK(dtn_generalised_force_step(&s, &p, NAN, 7.9, 0.0, 0.0, 0.0, 0.0, &out) == DTN_ERR_INPUT);

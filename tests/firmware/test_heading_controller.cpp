@@ -77,8 +77,7 @@ TEST_CASE("heading controller: pole placement gains and the (7.44) stability che
     d.nomoto_k = -0.00288;
     d.omega_ref = 0.01;
     REQUIRE(dtn_heading_controller_place_poles(&d, 0.03, 2.5) == DTN_OK);
-    CHECK(d.k_p == Approx(6.6 * 0.0009 / -0.00288).epsilon(1e-12));
-    CHECK(d.k_p < 0.0);
+    CHECK(d.k_p == Approx(6.6 * 0.0009 / -0.00288).epsilon(1e-12)); // < 0
     CHECK(d.k_d == Approx((2.0 * 2.5 * 0.03 * 6.6 - 1.0) / -0.00288).epsilon(1e-12));
     CHECK(dtn_heading_controller_init(&s, &d) == DTN_OK);
     REQUIRE(dtn_heading_controller_place_poles(&d, 0.04, 0.9) == DTN_OK);  // 2 zeta w t_n < 1: k_d > 0

@@ -107,7 +107,9 @@ typedef struct {
     dtn_real_t heading_setpoint;    /* psi_d, rad (reference-model output) */
     dtn_real_t thrust_demand;       /* N, effective thrust the speed controller asks for */
     dtn_real_t activation_time;     /* s since the bridge started; negative if not active */
-    dtn_real_t detuning_cost;       /* J of (7.29) at the estimated omega_e (ES), else 0 */
+    dtn_real_t detuning_cost;       /* the active law's cost: J of (7.29) at the estimated omega_e (es),
+                                       J of (7.20) of the last plan (mpc), the detected roll amplitude
+                                       in rad (es_lcm); 0 otherwise */
     dtn_estimate_source_t estimate_source; /* the source used this cycle (FUSED resolved) */
     dtn_real_t omega_e_ekf, omega_e_ekf_bound;   /* EKF estimate and its (8.25) half-width, rad/s */
     dtn_real_t omega_0_ekf, omega_0_ekf_bound;

@@ -47,7 +47,7 @@ void dtn_generalised_force_preload(dtn_generalised_force_state_t *state,
                                    const dtn_generalised_force_params_t *params, dtn_real_t surge_force);
 
 /* One step with u, u_d (m/s), psi, psi_d (rad), r and psi_d' (rad/s). Non-finite
- * input: the state is held and the last output repeated, DTN_ERR_INPUT. The
+ * input: the state is held, *out is not written, DTN_ERR_INPUT. The
  * integrals stop while the output is at its limit (no wind-up). */
 dtn_status_t dtn_generalised_force_step(dtn_generalised_force_state_t *state,
                                         const dtn_generalised_force_params_t *params, dtn_real_t u,

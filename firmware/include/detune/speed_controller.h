@@ -115,8 +115,13 @@ bool dtn_propeller_shaft_speed_for_thrust(const dtn_speed_controller_state_t *st
                                           const dtn_speed_controller_params_t *params,
                                           dtn_real_t tau, dtn_real_t u, dtn_real_t *n);
 
-/* Steady-state shaft speed at speed u: the inversion of the drag
- * -(x_u + x_|u|u |u|) u, clamped to [n_min, n_max]. */
+/* Steady-state thrust at speed u, (7.41) with u' = 0: the drag
+ * -(x_u + x_|u|u |u|) u. */
+dtn_real_t dtn_speed_controller_steady_thrust(const dtn_speed_controller_params_t *params, dtn_real_t u);
+
+/* Steady-state shaft speed at speed u (|u| <= u_abs_max): the thrust of
+ * dtn_speed_controller_steady_thrust through (7.51) inverted, clamped to
+ * [n_min, n_max]. */
 dtn_real_t dtn_speed_controller_steady_shaft_speed(const dtn_speed_controller_state_t *state,
                                                    const dtn_speed_controller_params_t *params,
                                                    dtn_real_t u);

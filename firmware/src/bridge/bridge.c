@@ -112,22 +112,21 @@ void dtn_bridge_derive_params(dtn_bridge_params_t *p)
 }
 
 /* Both seekers end in the allocation (7.39)-(7.40): omega_e,d -> (u_d, psi_d)
- * around the measured (u, psi). Returns false (set-points untouched) if it
- * refused its input. */
-static bool allocate(dtn_bridge_state_t *state, const dtn_bridge_params_t *params, const dtn_sea_t *sea,
+ * around the measured (u, psi). If it refuses its input the set-points are
+ * left untouched. */
+static void allocate(dtn_bridge_state_t *state, const dtn_bridge_params_t *params, const dtn_sea_t *sea,
                      dtn_real_t omega_e_d, dtn_real_t u, dtn_real_t psi, bool seeker_limited, dtn_real_t *u_d,
                      dtn_real_t *psi_d, uint32_t *alarms)
 {
     dtn_allocation_output_t alloc;
     if (dtn_allocation_step(&state->allocation, &params->allocation, sea, omega_e_d, u, psi, &alloc) != DTN_OK) {
-        return false;
+        return;
     }
     *u_d = alloc.speed_setpoint;
     *psi_d = alloc.heading_setpoint;
     if (alloc.speed_limited || alloc.heading_limited || seeker_limited) {
         *alarms |= DTN_ALARM_SETPOINT_LIMIT;
     }
-    return true;
 }
 
 /* Section 7.3: the MPC commands thrust and rudder itself. Its prediction
@@ -361,8 +360,7 @@ dtn_status_t dtn_bridge_init(dtn_bridge_state_t *state, const dtn_bridge_params_
     const dtn_sea_t sea_at_init = sea_of(params);
     state->nominal_shaft_speed =
         dtn_speed_controller_steady_shaft_speed(&state->speed_ctl, &params->speed, u0);
-    state->nominal_thrust =
-        -(params->speed.x_u + dtn_surge_quadratic_damping(&params->speed, u0) * DTN_FABS(u0)) * u0;
+    state->nominal_thrust = dtn_speed_controller_steady_thrust(&params->speed, u0);
     dtn_speed_controller_reset(&state->speed_ctl, u0, state->nominal_shaft_speed);
     state->speed = u0;
     state->heading = dtn_wrap_pi(params->nominal_heading);
@@ -426,7 +424,7 @@ static void prime_from_measurements(dtn_bridge_state_t *state, const dtn_bridge_
     u = dtn_saturate(u, params->speed.u_d_min, params->speed.u_d_max);
     dtn_speed_controller_reset(&state->speed_ctl, u, state->last_command.shaft_speed_setpoint);
     /* The thrust that holds u: the speed loops' starting demand. */
-    state->last_thrust = -(params->speed.x_u + dtn_surge_quadratic_damping(&params->speed, u) * DTN_FABS(u)) * u;
+    state->last_thrust = dtn_speed_controller_steady_thrust(&params->speed, u);
     if (params->detuning == DTN_DETUNING_ES_LCM) {
         dtn_l1_speed_reset(&state->l1_speed, &params->l1_speed, u, state->last_thrust);
     }
@@ -736,7 +734,7 @@ dtn_status_t dtn_bridge_step(dtn_bridge_state_t *state, const dtn_bridge_params_
             }
         }
         if (seeker_ok) {
-            (void)allocate(state, params, &sea, omega_e_d, u_meas, psi_meas, limited, &u_d, &psi_d, &alarms);
+            allocate(state, params, &sea, omega_e_d, u_meas, psi_meas, limited, &u_d, &psi_d, &alarms);
         }
         state->heading_setpoint = psi_d;
     } else if (params->detuning == DTN_DETUNING_RAMP) {

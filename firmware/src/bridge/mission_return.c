@@ -123,14 +123,14 @@ dtn_status_t dtn_mission_return_step(dtn_mission_return_state_t *s, const dtn_mi
         s->heading = psi_next;
     } else {
         out->margin_limited = true;
-        /* omega_e is affine in u at a given heading (7.16): omega_e = omega_0 + u g(psi). */
-        const dtn_real_t g = dtn_encounter_frequency(sea, DTN_R(1.0), psi_next) - sea->omega_0;
-        /* A hair inside the margin, so rounding cannot put it on the wrong side. */
+        /* The speed that puts omega_e on the margin at the next heading, (7.16)
+         * inverted; a hair inside the margin, so rounding cannot put it on the
+         * wrong side. None in beam seas (speed has no authority there). */
         const dtn_real_t margin_omega =
             (DTN_R(2.0) + (dtn_real_t)s->side * (p->ratio_margin + DTN_R(1e-6))) * p->omega_phi;
         bool turned = false;
-        if (DTN_FABS(g) > DTN_R(1e-9)) {
-            const dtn_real_t u_margin = (margin_omega - sea->omega_0) / g;
+        dtn_real_t u_margin = DTN_R(0.0);
+        if (dtn_speed_for_encounter_frequency(sea, margin_omega, psi_next, DTN_R(1e-6), &u_margin) == DTN_OK) {
             const dtn_real_t u_turn = towards(s->speed, u_margin, p->speed_rate * p->dt);
             if (u_margin >= DTN_R(0.0) && clear_of_band(s, p, sea, u_turn, psi_next)) {
                 s->speed = u_turn;

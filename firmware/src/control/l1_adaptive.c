@@ -63,12 +63,19 @@ static dtn_real_t filter_out(const dtn_l1_filter_t *f)
     return f->c[0] * f->x[0] + f->c[1] * f->x[1];
 }
 
+/* The state after one step with input e (phi[1][0] = 0: D(s)'s pole at 0). */
+static void filter_next(const dtn_l1_filter_t *f, dtn_real_t e, dtn_real_t x[2])
+{
+    x[0] = f->phi[0][0] * f->x[0] + f->phi[0][1] * f->x[1] + f->gam[0] * e;
+    x[1] = f->phi[1][1] * f->x[1] + f->gam[1] * e;
+}
+
 static void filter_step(dtn_l1_filter_t *f, dtn_real_t e)
 {
-    const dtn_real_t x0 = f->phi[0][0] * f->x[0] + f->phi[0][1] * f->x[1] + f->gam[0] * e;
-    const dtn_real_t x1 = f->phi[1][1] * f->x[1] + f->gam[1] * e;
-    f->x[0] = dtn_clip_big(x0);
-    f->x[1] = dtn_clip_big(x1);
+    dtn_real_t x[2];
+    filter_next(f, e, x);
+    f->x[0] = dtn_clip_big(x[0]);
+    f->x[1] = dtn_clip_big(x[1]);
 }
 
 /* Is the discrete loop x+ = (Phi - g k Gamma C) x stable (Jury, 2x2)? */
@@ -492,8 +499,9 @@ dtn_status_t dtn_l1_heading_step(dtn_l1_heading_state_t *s, const dtn_l1_heading
      * < 0): e is clamped to the interval that keeps delta_(k+1) inside the
      * rudder limit and the rate window around delta_k. This is the
      * anti-windup: the filter never integrates a rudder the gear cannot give. */
-    const dtn_real_t a = -p->k * (s->d.c[0] * (s->d.phi[0][0] * s->d.x[0] + s->d.phi[0][1] * s->d.x[1]) +
-                                  s->d.c[1] * (s->d.phi[1][1] * s->d.x[1]));
+    dtn_real_t free_next[2];
+    filter_next(&s->d, DTN_R(0.0), free_next);
+    const dtn_real_t a = -p->k * (s->d.c[0] * free_next[0] + s->d.c[1] * free_next[1]);
     const dtn_real_t lo = dtn_saturate(delta_cmd - step_max, -p->delta_max, p->delta_max);
     const dtn_real_t hi = dtn_saturate(delta_cmd + step_max, -p->delta_max, p->delta_max);
     const dtn_real_t e_c = dtn_saturate(e, (hi - a) / s->filter_b, (lo - a) / s->filter_b);

@@ -160,13 +160,17 @@ bool dtn_propeller_shaft_speed_for_thrust(const dtn_speed_controller_state_t *s,
     return false;
 }
 
+dtn_real_t dtn_speed_controller_steady_thrust(const dtn_speed_controller_params_t *p, dtn_real_t u)
+{
+    return -(p->x_u + dtn_surge_quadratic_damping(p, u) * DTN_FABS(u)) * u;
+}
+
 dtn_real_t dtn_speed_controller_steady_shaft_speed(const dtn_speed_controller_state_t *s,
                                                    const dtn_speed_controller_params_t *p,
                                                    dtn_real_t u)
 {
     u = dtn_saturate(u, -p->u_abs_max, p->u_abs_max);
-    /* (7.41) with u' = 0 and u = u_d: the thrust that balances the damping. */
-    const dtn_real_t tau = -(p->x_u + dtn_surge_quadratic_damping(p, u) * DTN_FABS(u)) * u;
+    const dtn_real_t tau = dtn_speed_controller_steady_thrust(p, u);
     dtn_real_t n = p->n_min;
     (void)dtn_propeller_shaft_speed_for_thrust(s, p, tau, u, &n);
     return dtn_saturate(n, p->n_min, p->n_max);
