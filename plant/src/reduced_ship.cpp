@@ -19,7 +19,8 @@ ReducedShip::ReducedShip(const ReducedShipParams& params, const RegularWave& wav
   k_phi_t_eff_ = p_.k_phi_t * ratio;
   gm_a_eff_ = p_.gm_amplitude * ratio;
   k_wphi_eff_ = p_.k_wphi * ratio;
-  heading_ratio_ = wave_.amplitude / p_.heading.reference_wave_amplitude;
+  heading_ = p_.heading_law();
+  heading_ratio_ = wave_.amplitude / heading_.reference_wave_amplitude;
 }
 
 double ReducedShip::relative_heading(const State& x) const {
@@ -58,7 +59,7 @@ double ReducedShip::encounter_frequency(const State& x) const {
 
 double ReducedShip::natural_roll_frequency() const {
   if (p_.roll_law == RollLaw::gm) return std::sqrt(rho_g_nabla_ * p_.gm_mean / roll_mass_gm_);
-  if (p_.roll_law == RollLaw::heading) return std::sqrt(p_.heading.kappa1 / p_.m44);  // (5.1)
+  if (p_.roll_law == RollLaw::heading) return std::sqrt(heading_.kappa1 / p_.m44);  // (5.1)
   return std::sqrt(p_.k44 / p_.m44);  // (4.10)/(4.11)
 }
 
@@ -75,7 +76,7 @@ double ReducedShip::restoring_moment(const State& x, double t) const {
       return (p_.k44 + k_phi_t_eff_ * std::cos(x[OmegaEFiltered] * t + p_.alpha_phi)) * phi +
              p_.k_phi3 * phi * phi * phi;
     case RollLaw::heading: {  // (5.1) spring with (5.6), (5.7) at the clamped |psi|
-      const HeadingRollParams& h = p_.heading;
+      const HeadingRollParams& h = heading_;
       const double a = std::clamp(std::abs(relative_heading(x)), h.psi_min, h.psi_max);
       return (h.kappa1 + heading_ratio_ * h.kappa2(a) * std::cos(x[WavePhase] + h.kappa3(a))) * phi +
              h.kappa4 * phi * phi * phi;
@@ -95,7 +96,7 @@ double ReducedShip::wave_roll_moment(const State& x, double t) const {
     case RollLaw::heading: {  // right-hand side of (5.1) with (5.8), (5.9)
       // Identified on one side (waves from starboard, psi > 0); from port the mirrored ship
       // feels the opposite moment. The parametric term is even in psi.
-      const HeadingRollParams& h = p_.heading;
+      const HeadingRollParams& h = heading_;
       const double psi = relative_heading(x);
       const double a = std::clamp(std::abs(psi), h.psi_min, h.psi_max);
       const double side = psi < 0.0 ? -1.0 : 1.0;

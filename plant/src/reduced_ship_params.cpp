@@ -30,7 +30,37 @@ void validate_sine_sum(const char* field, const SineSum& s) {
             "coefficients must be finite", s.a[j] + s.b[j] + s.c[j]);
   }
 }
+
+void validate_heading(const HeadingRollParams& h) {
+  using detail::require;
+  using detail::require_finite;
+  using detail::require_positive;
+  require_positive("ReducedShipParams.heading.kappa1", h.kappa1);
+  require_finite("ReducedShipParams.heading.kappa4", h.kappa4);
+  validate_sine_sum("ReducedShipParams.heading.kappa2", h.kappa2);
+  validate_sine_sum("ReducedShipParams.heading.kappa3", h.kappa3);
+  validate_sine_sum("ReducedShipParams.heading.kappa5", h.kappa5);
+  validate_sine_sum("ReducedShipParams.heading.kappa6", h.kappa6);
+  require_positive("ReducedShipParams.heading.reference_wave_amplitude", h.reference_wave_amplitude);
+  require(std::isfinite(h.psi_min) && h.psi_min >= 0.0, "ReducedShipParams.heading.psi_min",
+          "must be finite and >= 0", h.psi_min);
+  require(std::isfinite(h.psi_max) && h.psi_max >= h.psi_min && h.psi_max <= 3.141592653589793,
+          "ReducedShipParams.heading.psi_max", "must be in [psi_min, pi]", h.psi_max);
+}
 }  // namespace
+
+HeadingRollParams ReducedShipParams::heading_law() const {
+  if (heading) return *heading;
+  HeadingRollParams h;  // (4.10) + (9.27) at every heading
+  h.kappa1 = k44;
+  h.kappa4 = k_phi3;
+  h.kappa2 = SineSum::constant(k_phi_t);
+  h.kappa3 = SineSum::constant(alpha_phi);
+  h.kappa5 = SineSum::constant(k_wphi);
+  h.kappa6 = SineSum::constant(alpha_wphi);
+  h.reference_wave_amplitude = reference_wave_amplitude;
+  return h;
+}
 
 using detail::require;
 using detail::require_finite;
@@ -89,19 +119,7 @@ void ReducedShipParams::validate() const {
   require_nonnegative("ReducedShipParams.k_phi3", k_phi3);
   require_nonnegative("ReducedShipParams.k_wphi", k_wphi);
   require_finite("ReducedShipParams.alpha_wphi", alpha_wphi);
-  require_positive("ReducedShipParams.heading.kappa1", heading.kappa1);
-  require_finite("ReducedShipParams.heading.kappa4", heading.kappa4);
-  validate_sine_sum("ReducedShipParams.heading.kappa2", heading.kappa2);
-  validate_sine_sum("ReducedShipParams.heading.kappa3", heading.kappa3);
-  validate_sine_sum("ReducedShipParams.heading.kappa5", heading.kappa5);
-  validate_sine_sum("ReducedShipParams.heading.kappa6", heading.kappa6);
-  require_positive("ReducedShipParams.heading.reference_wave_amplitude",
-                   heading.reference_wave_amplitude);
-  require(std::isfinite(heading.psi_min) && heading.psi_min >= 0.0,
-          "ReducedShipParams.heading.psi_min", "must be finite and >= 0", heading.psi_min);
-  require(std::isfinite(heading.psi_max) && heading.psi_max >= heading.psi_min &&
-              heading.psi_max <= 3.141592653589793,
-          "ReducedShipParams.heading.psi_max", "must be in [psi_min, pi]", heading.psi_max);
+  if (heading) validate_heading(*heading);
   require_positive("ReducedShipParams.omega_e_filter_time_constant",
                    omega_e_filter_time_constant);
 }

@@ -85,7 +85,8 @@ class ReducedShip {
   double roll_mass_gm_;     // Ix - a44
   double rho_g_nabla_;      // rho g nabla
   double k_phi_t_eff_, gm_a_eff_, k_wphi_eff_;  // scaled by zeta0 / reference amplitude
-  double heading_ratio_;    // zeta0 / heading.reference_wave_amplitude (kappa2, kappa5)
+  HeadingRollParams heading_;  // p_.heading_law(): the functions of the heading law (5.1)
+  double heading_ratio_;    // zeta0 / heading_.reference_wave_amplitude (kappa2, kappa5)
 };
 
 }  // namespace detune::plant

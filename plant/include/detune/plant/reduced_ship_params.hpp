@@ -1,6 +1,8 @@
 #pragma once
 // Parameters of the surge-roll-yaw ship of Section 7.1 with its actuators (7.51)-(7.54).
 // Defaults: the 281 m container ship of Breu (2013), Tables 6.1, 7.1, 9.1 and Section 3.2.1.
+#include <optional>
+
 #include "detune/plant/actuators.hpp"
 #include "detune/plant/angle.hpp"
 
@@ -33,18 +35,18 @@ struct SineSum {
 //   m44 phi'' + d44 phi' + [kappa1 + kappa2(psi) cos(theta + kappa3(psi))] phi + kappa4 phi^3
 //     = kappa5(psi) sin(theta + kappa6(psi)),   theta = integral of omega_e dt,
 // psi = the heading relative to the waves (0 head seas, pi/2 beam seas). m44, d44 are those of
-// the timevarying law. Defaults: the Table 6.1 constants and no direct moment, so the law is
-// the timevarying law (4.10) at every heading until identified functions are loaded
-// (tools/identify.py --kappa writes them; the scenario key plant.heading_file loads them).
+// the timevarying law. Identified functions come from tools/identify.py --kappa (the scenario
+// key plant.heading_file loads them); without them the law is built from the timevarying
+// coefficients (ReducedShipParams::heading_law()).
 struct HeadingRollParams {
-  double kappa1 = 1.7533e9;                   // [N m/rad] hydrostatic (5.2)-(5.3)
-  double kappa4 = 2.2627e9;                   // [N m/rad^3] hydrostatic (5.2)-(5.3)
-  SineSum kappa2 = SineSum::constant(7.1373e8);  // [N m/rad] at reference_wave_amplitude (5.6)
-  SineSum kappa3 = SineSum::constant(0.2741);    // [rad] (5.7)
-  SineSum kappa5 = SineSum::constant(0.0);       // [N m] at reference_wave_amplitude (5.8)
-  SineSum kappa6 = SineSum::constant(0.0);       // [rad] (5.9)
+  double kappa1 = 0.0;   // [N m/rad] hydrostatic (5.2)-(5.3)
+  double kappa4 = 0.0;   // [N m/rad^3] hydrostatic (5.2)-(5.3)
+  SineSum kappa2;        // [N m/rad] at reference_wave_amplitude (5.6)
+  SineSum kappa3;        // [rad] (5.7)
+  SineSum kappa5;        // [N m] at reference_wave_amplitude (5.8)
+  SineSum kappa6;        // [rad] (5.9)
   // kappa2 and kappa5 scale with zeta0 / reference_wave_amplitude (as k_phi_t, k_wphi).
-  double reference_wave_amplitude = 2.5;      // [m]
+  double reference_wave_amplitude = 0.0;      // [m]
   // The functions are evaluated at |psi| clamped to the range they were fitted on.
   double psi_min = 0.0;                       // [rad]
   double psi_max = 1.5707963267948966;        // [rad] (0 ... 90 deg in Chapter 5)
@@ -109,11 +111,18 @@ struct ReducedShipParams : PropulsionParams, SteeringGearParams {
   double k_wphi = 0.0;          // [kg m^2/s^2] at reference_wave_amplitude
   double alpha_wphi = 0.2741;   // [rad] (Table 9.1)
 
-  // heading law (5.1)
-  HeadingRollParams heading;
+  // heading law (5.1): identified functions, or none (see heading_law()).
+  std::optional<HeadingRollParams> heading;
 
   // mathieu law: omega_e,f_dot = (omega_e - omega_e,f) / T_f (first-order low-pass)
   double omega_e_filter_time_constant = 50.0;  // T_f [s]
+
+  // The functions the heading law uses: `heading` when set, otherwise constants taken from
+  // the timevarying members (kappa1 = k44, kappa4 = k_phi3, kappa2 = k_phi_t,
+  // kappa3 = alpha_phi, kappa5 = k_wphi, kappa6 = alpha_wphi at reference_wave_amplitude),
+  // so the law is the timevarying law (4.10) + (9.27) at every heading; only the side of
+  // the direct moment follows psi (mirrored for waves from port, as for fitted functions).
+  HeadingRollParams heading_law() const;
 
   // Throws std::invalid_argument naming the first non-physical field.
   void validate() const;
