@@ -54,6 +54,35 @@ TITLES = {"6dof": "Figure 5.5: 6-DOF model", "percell": "Figure 5.6: 1-DOF model
 DECAY_ROLL_DEG = 20.0  # initial roll of the calm-water decay: phi^3 must matter for kappa4
 
 
+def percell_records(base: str, cells: list[dict], recid: list[dict], kappa: dict, scale: float, sets: dict,
+                    out: str, opts) -> list[dict]:
+    """The "percell" model (Figure 5.5 right): one (4.10) + (9.27) run per cell with the values the
+    cell's own identification took (kappa1, kappa4 the heading file's, kappa2, kappa5 scaled by
+    `scale` = reference amplitude / zeta0). One record per cell; a cell without an identification is
+    "failed", one whose set roll_map.physical_1dof refuses is "skipped" (not run). kappa4 is the
+    same for every cell, so a softening fit (kappa4 < 0) skips them all and nothing runs."""
+    by_log = {os.path.abspath(c["log"]): c for c in kappa["cells"]}
+    k1, k4 = kappa["restoring"]["kappa1"], kappa["restoring"]["kappa4"]  # the heading file's
+    pc_cells, pc_index, not_run = [], [], {}  # not_run[i] = (status, reason)
+    for i, (c, r) in enumerate(zip(cells, recid)):
+        kc = by_log.get(os.path.abspath(r["log"])) if r.get("log") else None
+        if kc is None:
+            not_run[i] = ("failed", f"no 6-DOF identification for this cell ({r.get('error', 'run failed')})")
+            continue
+        cell = {**c, "plant.k44": k1, "plant.k_phi3": k4, "plant.k_phi_t": kc["kappa2"] * scale,
+                "plant.alpha_phi": kc["kappa3"], "plant.direct_roll_moment": kc["kappa5"] * scale,
+                "plant.direct_roll_phase": kc["kappa6"]}
+        why = roll_map.physical_1dof(cell)
+        if why:
+            not_run[i] = ("skipped", why)
+            continue
+        pc_cells.append(cell)
+        pc_index.append(i)
+    recs = roll_map.run_model("percell", base, pc_cells, sets, out, opts) if pc_cells else []
+    by_i = dict(zip(pc_index, recs))
+    return [by_i.get(i) or {"status": not_run[i][0], "error": not_run[i][1], "params": {}} for i in range(len(cells))]
+
+
 def main(argv=None) -> int:
     ap = roll_map.make_parser(__doc__, DEFAULT_BASE, "out/maps/fig5.5")
     ap.add_argument("--speeds", default="0:8:3", help="surge speeds A:B:N or list [m/s] (default coarse 0:8:3)")
@@ -156,31 +185,10 @@ def main(argv=None) -> int:
                     shutil.rmtree(os.path.join(a.out, "sweeps", "functions"), ignore_errors=True)
         with open(heading_path, "w") as f:
             f.write(text)
-        by_log = {os.path.abspath(c["log"]): c for c in kappa["cells"]}
-        k1, k4 = kappa["restoring"]["kappa1"], kappa["restoring"]["kappa4"]  # the heading file's
-        scale = reference / zeta0 if zeta0 > 0 else 0.0
-        pc_cells, pc_index, skipped = [], [], {}
-        for i, (c, r) in enumerate(zip(cells, recid)):
-            kc = by_log.get(os.path.abspath(r["log"])) if r.get("log") else None
-            if kc is None:
-                skipped[i] = f"no 6-DOF identification for this cell ({r.get('error', 'run failed')})"
-                continue
-            sets = {**c, "plant.k44": k1, "plant.k_phi3": k4, "plant.k_phi_t": kc["kappa2"] * scale,
-                    "plant.alpha_phi": kc["kappa3"], "plant.direct_roll_moment": kc["kappa5"] * scale,
-                    "plant.direct_roll_phase": kc["kappa6"]}
-            why = roll_map.physical_1dof(sets)
-            if why:
-                skipped[i] = why
-                continue
-            pc_cells.append(sets)
-            pc_index.append(i)
         t0 = time.monotonic()
         red = {**common, "plant.model": "reduced", "bridge.command": "actuators"}
-        recs = roll_map.run_model("percell", a.base, pc_cells, {**red, "plant.roll_law": "timevarying"}, a.out, a)
-        by_i = dict(zip(pc_index, recs))
-        records["percell"] = [by_i.get(i) or {"status": "skipped" if "fitted" in skipped[i] else "failed",
-                                              "error": skipped[i], "params": {}}
-                              for i in range(len(cells))]
+        records["percell"] = percell_records(a.base, cells, recid, kappa, reference / zeta0 if zeta0 > 0 else 0.0,
+                                             {**red, "plant.roll_law": "timevarying"}, a.out, a)
         timing["percell_s"] = time.monotonic() - t0
         if has_heading_law:
             t0 = time.monotonic()

@@ -15,6 +15,7 @@ sys.path.insert(0, os.path.join(REPO, "tools"))
 import mathieu_regions  # noqa: E402
 import roll_model  # noqa: E402
 import stability_map_amplitude as sma  # noqa: E402
+import stability_map_heading as smh  # noqa: E402
 
 DETUNE = os.environ.get("DETUNE_BIN", os.path.join(REPO, "build", "bin", "detune"))
 BUILD = os.environ.get("DETUNE_BUILD", os.path.join(REPO, "build"))
@@ -32,6 +33,24 @@ def cell(rows, model, u, z):
         if r["model"] == model and float(r["speed_mps"]) == u and float(r["zeta0_m"]) == z:
             return r
     raise KeyError((model, u, z))
+
+
+class HeadingMapPerCellTest(unittest.TestCase):
+    def test_no_percell_run_survives(self):
+        # A softening seaway fit (kappa4 < 0) is the same for every cell, so roll_map.physical_1dof
+        # refuses every cell: the map gets "skipped" records and runs nothing (the base does not
+        # exist, so a run would fail), and a cell without an identification is "failed".
+        cells = [{"ship.speed": u, "ship.heading_deg": 0.0} for u in (4.0, 8.0, 6.0)]
+        recid = [{"status": "ok", "log": "/x/a.lcmlog"}, {"status": "ok", "log": "/x/b.lcmlog"},
+                 {"status": "failed", "error": "detune sim failed"}]
+        kc = {"kappa2": 6e8, "kappa3": 0.3, "kappa5": 1e7, "kappa6": 0.2}
+        kappa = {"restoring": {"kappa1": 1.7e9, "kappa4": -1.0e9},
+                 "cells": [{"log": "/x/a.lcmlog", **kc}, {"log": "/x/b.lcmlog", **kc}]}
+        recs = smh.percell_records(os.path.join(OUT, "no-such-base.toml"), cells, recid, kappa, 1.0, {},
+                                   os.path.join(OUT, "percell-none"), None)
+        self.assertEqual([r["status"] for r in recs], ["skipped", "skipped", "failed"])
+        self.assertIn("k_phi3", recs[0]["error"])
+        self.assertIn("detune sim failed", recs[2]["error"])
 
 
 class CoarseMapTest(unittest.TestCase):
