@@ -7,6 +7,7 @@
 #include <detune/run_config_t.hpp>
 #include <detune/status_t.hpp>
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <cstring>
@@ -28,12 +29,21 @@ void stamp(dtn_sample_header_t& h, int64_t utime) {
     h.fresh = true;
 }
 
+// The longest stale timeout of the channels a (re)started bridge starts from.
+double start_wait_of(const dtn_bridge_params_t& p) {
+    double wait = 0.0;
+    for (int c : {DTN_INPUT_SHAFT, DTN_INPUT_RUDDER, DTN_INPUT_SPEEDLOG, DTN_INPUT_GNSS})
+        wait = std::max(wait, static_cast<double>(p.inputs.channel[c].timeout));
+    return wait;
+}
+
 }  // namespace
 
 BridgeNode::BridgeNode(const Scenario& scenario, Bus& bus)
     : scenario_(scenario),
       bus_(bus),
       params_(bridge_params_from(scenario)),
+      start_wait_(start_wait_of(params_)),
       source_id_(static_cast<int32_t>(scenario.integer("bridge.source_id"))),
       realtime_(scenario.string("run.mode") == "realtime"),
       plant_timeout_(scenario.real("bridge.plant_timeout")) {
@@ -87,7 +97,6 @@ void BridgeNode::take(const lcm::ReceiveBuffer* rbuf, int index, dtn_sample_head
         return;
     }
     last_seq_[index] = m.seq;
-    sampled_[index] = true;
     heard_from_plant();
     latest_utime_ = std::max(latest_utime_, m.utime);
     stamp(header, m.utime);
@@ -208,9 +217,10 @@ void BridgeNode::cycle(int64_t utime, int64_t step) {
 // At step 0 the ship is where the scenario put it, the condition init assumes.
 bool BridgeNode::ready_to_start() const {
     if (cycles_ > 0 || first_tick_step_ == 0) return true;
-    const bool speed = sampled_[kSpeedIdx] || sampled_[kGnssIdx];
-    if (sampled_[kShaftIdx] && sampled_[kRudderIdx] && speed) return true;
-    return first_tick_utime_ >= 0 && static_cast<double>(latest_utime_ - first_tick_utime_) * 1e-6 >= kStartWait;
+    auto sampled = [&](int index) { return last_seq_[index] >= 0; };
+    const bool speed = sampled(kSpeedIdx) || sampled(kGnssIdx);
+    if (sampled(kShaftIdx) && sampled(kRudderIdx) && speed) return true;
+    return first_tick_utime_ >= 0 && static_cast<double>(latest_utime_ - first_tick_utime_) * 1e-6 >= start_wait_;
 }
 
 void BridgeNode::heard_from_plant() {

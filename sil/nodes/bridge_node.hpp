@@ -60,24 +60,26 @@ private:
     bool ready_to_start() const;
     void heard_from_plant();
 
+    const Scenario& scenario_;
+    Bus& bus_;
+    dtn_bridge_params_t params_{};
     // A (re)started bridge starts from the measured actuators and speed
     // (firmware: prime_from_measurements), so, joining a run in progress
     // (first tick after step 0), its first cycle waits for a
     // tachometer, rudder-indicator and speed sample -- or this much plant time
-    // after its first tick, so that a failed sensor cannot keep it from starting
-    // (3 s: the speed log's stale timeout; every channel is due within 1 s).
-    static constexpr double kStartWait = 3.0;  // s of plant time
-
-    const Scenario& scenario_;
-    Bus& bus_;
-    dtn_bridge_params_t params_{};
+    // after its first tick, so that a failed sensor cannot keep it from starting:
+    // the longest stale timeout of those channels (params_.inputs; 3 s by default,
+    // the speed log's and the GNSS's), by when the firmware calls a missing one stale.
+    double start_wait_;  // s of plant time
     dtn_bridge_state_t state_{};
     dtn_bridge_inputs_t inputs_{};
     std::vector<lcm::Subscription*> subscriptions_;
     int32_t source_id_;
     bool realtime_;
     int64_t seq_command_ = 0, seq_status_ = 0;
-    int64_t last_seq_[7] = {-1, -1, -1, -1, -1, -1, -1};  // per input channel, see status_t.consumed_seq
+    // Per input channel, see status_t.consumed_seq; -1 until a sample is taken
+    // (take() accepts only increasing sequence numbers, from 0 on).
+    int64_t last_seq_[7] = {-1, -1, -1, -1, -1, -1, -1};
     int64_t latest_utime_ = 0;
     int64_t cycles_ = 0;
     int64_t rejected_ = 0;
@@ -89,7 +91,6 @@ private:
     bool plant_silent_ = false;
     double last_silent_status_ = 0.0;  // wall clock of the last watchdog status, s
     detune::status_t last_status_{};   // of the last cycle, repeated by the watchdog
-    bool sampled_[7] = {false, false, false, false, false, false, false};  // per input channel
     int64_t first_tick_utime_ = -1, first_tick_step_ = -1;
 };
 

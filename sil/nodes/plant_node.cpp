@@ -95,11 +95,6 @@ PlantNode::PlantNode(const Scenario& scenario, Bus& bus, BridgeProcess* bridge_p
     applied_ = sim_->holding_command();
     for (const auto& f : scenario.faults()) {
         FaultWatch w;
-        w.report.channel = f.channel;
-        w.report.kind = f.kind;
-        w.report.start_s = f.start;
-        w.report.duration_s = f.duration;
-        w.report.magnitude = f.magnitude;
         w.spec = f;
         if (f.channel == "bridge_process" && !bridge_process_)
             throw ScenarioError(scenario.source() + ": a bridge_process fault needs `detune sim`, which owns the "
@@ -140,7 +135,7 @@ void PlantNode::on_run_config(const lcm::ReceiveBuffer* rbuf, const std::string&
         // A bridge that announces itself while the plant has lost it, or has just
         // restarted it, is a new session: its sequence numbers start again from 0.
         // (Other repeats are the handshake's, timing-dependent and not logged.)
-        if (!bridge_lost_ && !bridge_down_ && Clock::now() >= excused_until_) return;
+        if (!bridge_lost_ && !process_down("bridge_process") && Clock::now() >= excused_until_) return;
         bus_.record(channel, utime_of(std::max<int64_t>(current_step_, 0)), rbuf);
         if (static_cast<uint64_t>(m.scenario_hash) != scenario_.hash()) {
             ++summary_.rejected_messages;
@@ -181,7 +176,7 @@ void PlantNode::on_command(const lcm::ReceiveBuffer* rbuf, const std::string& ch
     detune::command_t m{};
     const bool decoded = decode_exact(rbuf, m);
     bus_.record(channel, decoded ? m.utime : utime_of(std::max<int64_t>(current_step_, 0)), rbuf);
-    if (plant_silent_) return;  // a dead plant executes nothing (logged by the SIL, not an error)
+    if (process_down("plant_process")) return;  // a dead plant executes nothing (logged by the SIL, not an error)
     // Only a well-formed command from our bridge, newer than the last one, for this step
     // (lockstep) and with finite set-points is applied.
     const bool ok = decoded && m.source_id == bridge_source_id_ && m.seq > last_command_seq_ &&
@@ -245,8 +240,9 @@ void PlantNode::publish_step(int64_t step, bool bridge_cycle, bool last) {
         faults_.submit(c, time, FaultInjector::Outgoing{name, utime, Bus::encode(message)});
     };
     // A dead plant publishes nothing; the ship it simulates sails on all the same.
+    const bool plant_silent = process_down("plant_process");
     sensors_->sample_due(step, k, [&](auto reading) {
-        if (plant_silent_) return;
+        if (plant_silent) return;
         using R = std::decay_t<decltype(reading)>;
         if (!faults_.apply(time, reading)) return;  // dropout: the sensor says nothing
         if constexpr (std::is_same_v<R, plant::MruReading>) {
@@ -267,7 +263,7 @@ void PlantNode::publish_step(int64_t step, bool bridge_cycle, bool last) {
         }
     });
     for (const auto& m : faults_.due(time))
-        if (!plant_silent_) bus_.publish_raw(m.channel, m.utime, m.bytes);
+        if (!plant_silent) bus_.publish_raw(m.channel, m.utime, m.bytes);
     // The command the actuators execute over the coming step (actuator faults applied).
     actuators_without_bridge(time);
     faults_.apply(time, k, effective_);
@@ -293,11 +289,11 @@ void PlantNode::publish_step(int64_t step, bool bridge_cycle, bool last) {
     for (int i = 0; i < 6; ++i) truth.k[i] = t.k[i];
     truth.shaft_setpoint = effective_.shaft_speed_setpoint;
     truth.rudder_setpoint = effective_.rudder_angle_setpoint;
-    if (!plant_silent_) bus_.publish(channel::kTruth, truth);
+    if (!plant_silent) bus_.publish(channel::kTruth, truth);
     accumulator_.on_truth(static_cast<double>(step) * dt_, t.eta[3], t.omega_e / t.omega_phi, t.nu[0]);
     watch_faults_truth(time, t.eta[3]);
 
-    if (plant_silent_) return;
+    if (plant_silent) return;
     detune::tick_t tick{utime, seq_tick_++, step, bridge_cycle, last};
     bus_.publish(channel::kTick, tick);
 }
@@ -348,15 +344,12 @@ void PlantNode::run() {
             // unread overflows and UDP drops what the log should have.
             while (bus_.lcm().handleTimeout(0) > 0) {
             }
-            while (Clock::now() < due) {
-                const auto left = std::chrono::duration_cast<std::chrono::milliseconds>(due - Clock::now()).count();
-                bus_.lcm().handleTimeout(static_cast<int>(std::max<int64_t>(1, std::min<int64_t>(left, 20))));
-            }
+            wait_until(due, false);
             publish_step(step, false, last);
             // Real time does not wait for commands; a bridge two cycles late is missing.
             if (cycle && time - last_command_time_ > 2.0 * static_cast<double>(decimation_) * dt_)
                 detect_bridge_loss();
-        } else if (plant_silent_) {
+        } else if (process_down("plant_process")) {
             publish_step(step, cycle, last);  // publishes nothing: the plant is down
             pace(false);
         } else if (bridge_lost_) {
@@ -406,11 +399,26 @@ void PlantNode::pace(bool until_command) {
     // of the bridge's answer, so a run in one process does not depend on the load).
     while (!(until_command && command_for_step_) && bus_.lcm().handleTimeout(0) > 0) {
     }
-    while (Clock::now() < pace_due_ && !(until_command && command_for_step_)) {
-        const auto left = std::chrono::duration_cast<std::chrono::milliseconds>(pace_due_ - Clock::now()).count();
+    wait_until(pace_due_, until_command);
+}
+
+// Handle what arrives until the wall clock reaches `due` (until_command: or this
+// step's command is in), in polls of 1 to 20 ms; between polls a bridge in this
+// process may run its watchdog (BridgeProcess::idle, a no-op for a child process).
+template <class TimePoint>
+void PlantNode::wait_until(TimePoint due, bool until_command) {
+    while (Clock::now() < due && !(until_command && command_for_step_)) {
+        const auto left = std::chrono::duration_cast<std::chrono::milliseconds>(due - Clock::now()).count();
         bus_.lcm().handleTimeout(static_cast<int>(std::max<int64_t>(1, std::min<int64_t>(left, 20))));
         if (bridge_process_) bridge_process_->idle();
     }
+}
+
+// Is the process of `channel` (bridge_process, plant_process) down by an injected fault?
+bool PlantNode::process_down(const char* channel) const {
+    for (const auto& w : fault_watch_)
+        if (w.down && w.spec.channel == channel) return true;
+    return false;
 }
 
 // A bridge cycle without a command. Counted always; towards the give-up rule
@@ -418,7 +426,7 @@ void PlantNode::pace(bool until_command) {
 void PlantNode::on_missed(int64_t step) {
     ++summary_.missed_commands;
     detect_bridge_loss();
-    if (bridge_down_ || Clock::now() < excused_until_) return;
+    if (process_down("bridge_process") || Clock::now() < excused_until_) return;
     ++consecutive_missed_;
     if (max_missed_ > 0 && consecutive_missed_ >= max_missed_)
         throw std::runtime_error("the bridge stopped answering (" + std::to_string(consecutive_missed_) +
@@ -429,7 +437,7 @@ void PlantNode::on_missed(int64_t step) {
 // The plant notices that the bridge is gone: an injected bridge kill is detected.
 void PlantNode::detect_bridge_loss() {
     for (auto& w : fault_watch_)
-        if (w.down && w.report.channel == "bridge_process" && !w.report.detected) {
+        if (w.down && w.spec.channel == "bridge_process" && !w.report.detected) {
             w.report.detected = true;
             w.report.detection_delay_s = std::chrono::duration<double>(Clock::now() - w.down_wall).count();
         }
@@ -446,13 +454,10 @@ void PlantNode::process_faults(double t) {
             w.down = true;
             w.down_wall = Clock::now();
             std::cerr << "detune plant: t = " << t << " s: injected fault: " << w.spec.channel << " killed\n";
-            if (bridge) {
+            if (bridge)
                 bridge_process_->kill();
-                bridge_down_ = true;
-            } else {
-                plant_silent_ = true;
+            else
                 pace_due_ = Clock::now();
-            }
         } else if (!active && w.down) {
             w.down = false;
             w.over = true;
@@ -460,12 +465,9 @@ void PlantNode::process_faults(double t) {
             std::cerr << "detune plant: t = " << t << " s: injected fault over: " << w.spec.channel << " restarted\n";
             if (bridge) {
                 bridge_process_->restart();
-                bridge_down_ = false;
                 // The new bridge needs real time to come up and announce itself.
                 excused_until_ = Clock::now() + std::chrono::duration_cast<Clock::duration>(
                                                     std::chrono::duration<double>(command_timeout_));
-            } else {
-                plant_silent_ = false;
             }
         }
     }
@@ -477,8 +479,7 @@ void PlantNode::watch_faults_command(const detune::command_t& m) {
     for (auto& w : fault_watch_) {
         if (w.spec.channel != "bridge_process" || !w.over) continue;
         auto& r = w.report;
-        if (!w.have_restart_command) {
-            w.have_restart_command = true;
+        if (!r.rejoined_after_s) {
             r.rejoined_after_s = std::chrono::duration<double>(Clock::now() - w.up_wall).count();
             const PlantTruth t = sim_->truth();
             r.first_shaft_offset = std::fabs(m.shaft_speed_setpoint - t.shaft_speed);
@@ -500,7 +501,7 @@ void PlantNode::watch_faults_command(const detune::command_t& m) {
 
 void PlantNode::watch_faults_truth(double t, double roll) {
     for (auto& w : fault_watch_) {
-        if (t < w.report.start_s) continue;
+        if (t < w.spec.start) continue;
         if (!w.started) {
             w.started = true;
             w.command_at_start = applied_;
@@ -528,27 +529,35 @@ void PlantNode::watch_faults_status(double t, const detune::status_t& m) {
             continue;
         }
         if (w.spec.channel == "bridge_process") continue;  // detected by the plant, not the bridge
-        if (!w.started || r.detected || t < r.start_s) continue;
-        const SensorChannel c = FaultInjector::channel_of(r.channel);
+        if (!w.started || r.detected || t < w.spec.start) continue;
+        const SensorChannel c = FaultInjector::channel_of(w.spec.channel);
         bool seen = false;
         if (c != kSensorChannels) {
             // A channel fault bit, or (reordered/duplicated messages) the adapter refusing some.
             seen = m.input_faults[c] != 0 || m.rejected_messages > w.rejected_at_start;
-        } else if (r.channel == "rudder_gear") {
+        } else if (w.spec.channel == "rudder_gear") {
             seen = (static_cast<uint32_t>(m.alarms) & DTN_ALARM_RUDDER_FAULT) != 0u;
-        } else if (r.channel == "propulsion") {
+        } else if (w.spec.channel == "propulsion") {
             seen = (static_cast<uint32_t>(m.alarms) & DTN_ALARM_SHAFT_FAULT) != 0u;
         }
         if (seen) {
             r.detected = true;
-            r.detection_delay_s = t - r.start_s;
+            r.detection_delay_s = t - w.spec.start;
         }
     }
 }
 
 RunSummary PlantNode::summary() const {
     RunSummary s = summary_;
-    for (const auto& w : fault_watch_) s.faults.push_back(w.report);
+    for (const auto& w : fault_watch_) {
+        FaultReport r = w.report;
+        r.channel = w.spec.channel;
+        r.kind = w.spec.kind;
+        r.start_s = w.spec.start;
+        r.duration_s = w.spec.duration;
+        r.magnitude = w.spec.magnitude;
+        s.faults.push_back(r);
+    }
     accumulator_.finish(s);
     s.wall_time_s = wall_time_;
     if (bus_.log()) {

@@ -48,6 +48,7 @@ public:
     RunSummary summary() const;
 
 private:
+    using Clock = std::chrono::steady_clock;
     void handshake();
     void publish_step(int64_t step, bool bridge_cycle, bool last);
     bool wait_for_command(int64_t step);
@@ -58,6 +59,9 @@ private:
     void process_faults(double t);
     void actuators_without_bridge(double t);
     void pace(bool until_command);
+    template <class TimePoint>
+    void wait_until(TimePoint due, bool until_command);  // a steady_clock time point
+    bool process_down(const char* channel) const;
     void on_missed(int64_t step);
     void detect_bridge_loss();
     bool late_but_welcome(int64_t step) const;
@@ -79,7 +83,6 @@ private:
     PlantCommand applied_forces_{};    // its generalised-force part
     plant::ActuatorInput effective_{}; // what the actuators execute (faults applied)
     // Process faults and the loss of the bridge (docs/faults.md).
-    using Clock = std::chrono::steady_clock;
     BridgeProcess* bridge_process_;
     double command_hold_;            // plant.command_hold_s
     int64_t max_missed_;             // run.max_missed_commands
@@ -87,8 +90,8 @@ private:
     double last_command_time_ = 0.0; // plant time of the last applied command, s
     bool safe_state_ = false;        // the actuators are in their safe state
     bool bridge_lost_ = false;       // lockstep: a command was missed, the plant runs on at wall pace
-    bool bridge_down_ = false;       // an injected bridge_process fault has the bridge down
-    bool plant_silent_ = false;      // an injected plant_process fault: the plant says and does nothing
+    // An injected bridge_process fault has the bridge down: process_down("bridge_process");
+    // an injected plant_process fault, the plant says and does nothing: process_down("plant_process").
     Clock::time_point pace_due_{};
     Clock::time_point excused_until_{};  // misses before this do not count to max_missed_
     int64_t current_step_ = -1;
@@ -107,15 +110,14 @@ private:
     double last_truth_omega_e_ = 0.0;
     FaultInjector faults_;
     struct FaultWatch {
-        FaultReport report;
+        FaultSpec spec;       // the [[faults]] entry (summary() copies it into the report)
+        FaultReport report;   // what was seen of it
         bool started = false;
         plant::ActuatorInput command_at_start{};
         int64_t rejected_at_start = 0;
-        FaultSpec spec;
-        // Process faults.
+        // Process faults. The restarted bridge's first command is in once report.rejoined_after_s is.
         bool down = false, over = false;
         Clock::time_point down_wall{}, up_wall{};
-        bool have_restart_command = false;
         plant::ActuatorInput last_restart_command{};
         int64_t last_restart_seq = -1;
     };
