@@ -13,7 +13,8 @@ namespace {
 // is at 1.72, inside Region I (the band's lower edge is 1.785 for the linearised (7.4),
 // Floquet); the limit-cycle ES knows no band and stops where the roll amplitude stops
 // falling, i.e. at the edge itself, so for it the proof of leaving the band is the roll
-// dying out (below 0.05 deg from ~17 deg), and the ratio only has to be below the centre.
+// dying out (below 0.05 deg from ~17 deg), and its ratio bound on the reduced plant is 1.80,
+// just above that edge. On the 6-DOF ship every law has the band's lower edge there, 1.90.
 // heading_band_deg: the bound the law keeps |psi - psi_0| within (the allocation's band, or the
 // MPC's state bound (7.25)). Every law is run activating at 3 deg (the thesis) and at 5 and
 // 10 deg (Figures 7.6 and 7.12).

@@ -1,6 +1,8 @@
 // The return to the mission after detuning (bridge.return.*), in the SIL on the reduced plant.
 #include "sil_test_util.hpp"
 
+#include "detune/bridge.h"
+
 #include <algorithm>
 #include <cmath>
 #include <string>
@@ -9,8 +11,6 @@ using namespace detune::sil;
 using namespace siltest;
 
 namespace {
-constexpr uint32_t kReturning = 1u << 18;  // DTN_ALARM_RETURNING
-
 // Runs the scenario 2400 s with the return on (quiet 1 deg for 300 s, margin 0.25: ratio <= 1.75)
 // and checks: the heading comes home, the speed rises, and neither the roll nor the true
 // frequency ratio goes back towards the band the law left.
@@ -24,7 +24,7 @@ void check_return(const std::string& scenario) {
     // truth has its utime; "after" is the truth from the next step on.
     int64_t return_utime = -1;
     for (const auto& st : log.status)
-        if (st.alarms & kReturning) {
+        if (static_cast<uint32_t>(st.alarms) & DTN_ALARM_RETURNING) {
             return_utime = st.utime;
             break;
         }
@@ -40,8 +40,17 @@ void check_return(const std::string& scenario) {
     }
     REQUIRE(t_return > 0);
     CHECK(t_return > *s.activation_time_s + 300.0);  // not before 300 s of quiet roll
-    CHECK(std::fabs(psi_end) < 0.5);                 // home to the mission heading 0 (measured 0.0)
-    CHECK(u_end > u_start + 0.15);                   // faster, as far as the margin allows (measured +0.2-0.9 m/s)
+    // Home to the mission heading 0: the heading reference (bridge.heading.omega_n = 0.04 rad/s)
+    // settles within minutes of the return's start, long before 2400 s; what is left is the
+    // gyro's noise through the heading loop (sensors.gyro.noise_deg = 0.1 deg, 1 sigma): 0.5 deg
+    // is five sigma of it (measured 0.004 deg).
+    CHECK(std::fabs(psi_end) < 0.5);
+    // Faster, as far as the margin allows: the return stops at the speed whose ratio set-point is
+    // 1.75 (4.72-4.75 m/s in these scenarios), and the laws leave the ship 0.18 m/s (MPC, at ratio
+    // 1.72) to 0.91 m/s (ES) below it. 0.15 m/s is the smallest of those gaps less 0.03 m/s of
+    // margin (a sample of the true speed, which the waves and the speed loop move a little), so a
+    // return that did not raise the speed fails it on every law.
+    CHECK(u_end > u_start + 0.15);
     // Ratio <= 1.75 on the set-points; the true one lags them by the speed loop: +0.01.
     CHECK(max_ratio_after <= 1.76);
     // No re-excitation: the roll after the return began stays below the 1-deg quiet level

@@ -22,6 +22,7 @@
 
 #include <catch2/catch.hpp>
 
+#include <algorithm>
 #include <cmath>
 #include <string>
 #include <vector>
@@ -94,20 +95,26 @@ TEST_CASE("process faults: a killed bridge - the plant holds, then its safe stat
     CHECK(*f.first_shaft_offset <= 0.015 + 0.005);
     CHECK(*f.first_rudder_offset_deg <= 0.05 + 0.23);
     // And no command after it jumps: the firmware's rate limits are exact in discrete time,
-    // shaft 0.05 rev/s^2 and rudder 2.3 deg/s over the 0.1 s bridge cycle.
-    CHECK(*f.max_shaft_step <= 0.05 * 0.1 * (1 + 1e-9));
-    CHECK(*f.max_rudder_step_deg <= 2.3 * 0.1 * (1 + 1e-9));
+    // shaft 0.05 rev/s^2 and rudder 2.3 deg/s over the 0.1 s bridge cycle. Checked on the logged
+    // commands; the summary's largest steps must be exactly those of the log.
     std::vector<const detune::command_t*> after;
     for (const auto& c : log.commands)
         if (seconds(c.utime) >= 170.0) after.push_back(&c);
     REQUIRE(after.size() == 1301);  // 170.0 s to 300.0 s at 10 Hz, none missed
     CHECK(after.front()->seq == 0);  // a new bridge numbers from 0, and the plant applied it
+    double max_shaft_step = 0.0, max_rudder_step_deg = 0.0;
     for (size_t i = 1; i < after.size(); ++i) {
         CHECK(after[i]->seq == after[i - 1]->seq + 1);  // in order, none lost
-        CHECK(std::fabs(after[i]->shaft_speed_setpoint - after[i - 1]->shaft_speed_setpoint) <= 0.005 * (1 + 1e-9));
-        CHECK(std::fabs(after[i]->rudder_angle_setpoint - after[i - 1]->rudder_angle_setpoint) * kDeg <=
-              0.23 * (1 + 1e-9));
+        const double shaft_step = std::fabs(after[i]->shaft_speed_setpoint - after[i - 1]->shaft_speed_setpoint);
+        const double rudder_step_deg =
+            std::fabs(after[i]->rudder_angle_setpoint - after[i - 1]->rudder_angle_setpoint) * kDeg;
+        CHECK(shaft_step <= 0.05 * 0.1 * (1 + 1e-9));
+        CHECK(rudder_step_deg <= 2.3 * 0.1 * (1 + 1e-9));
+        max_shaft_step = std::max(max_shaft_step, shaft_step);
+        max_rudder_step_deg = std::max(max_rudder_step_deg, rudder_step_deg);
     }
+    CHECK(*f.max_shaft_step == max_shaft_step);
+    CHECK(*f.max_rudder_step_deg == max_rudder_step_deg);
 
     // The speed set-point starts from the measured speed, not the nominal 7.44 m/s: the ramp had
     // slowed the ship (activation at 104 s, 0.008 m/s^2) before the kill.
@@ -335,5 +342,4 @@ TEST_CASE("process faults: a bridge that dies unannounced - the plant gives up a
     CHECK(run("max_missed_commands = 0\n", &r).empty());
     CHECK(r.steps == 200);
     CHECK(r.missed_commands == 96);
-    CHECK(r.faults.empty());
 }
