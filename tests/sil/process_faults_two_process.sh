@@ -9,13 +9,7 @@
 # Needs a multicast route on loopback; as root it adds one, otherwise it skips (exit 77).
 set -euo pipefail
 detune=$1 out=$2
-if ! ip route show 224.0.0.0/4 2>/dev/null | grep -q "dev lo"; then
-  if [ "$(id -u)" = 0 ]; then
-    ip route add 224.0.0.0/4 dev lo
-  else
-    echo "SKIP: no multicast route and not root (fix: ip route add 224.0.0.0/4 dev lo)"; exit 77
-  fi
-fi
+source "$(dirname "${BASH_SOURCE[0]}")/multicast_route.sh"
 # Ports of our own so that a parallel ctest run of another SIL test cannot cross-talk.
 url1="udpm://239.255.76.67:7721?ttl=0" url2="udpm://239.255.76.67:7722?ttl=0" url3="udpm://239.255.76.67:7723?ttl=0"
 rm -rf "$out"; mkdir -p "$out"
@@ -67,11 +61,13 @@ plant_args=(--set "run.lcm_url=\"$url2\"" --set run.duration=20000 --set run.com
 "$detune" plant sil/scenarios/ch6-s1.toml "${plant_args[@]}" --out "$out/plant" > /dev/null 2>&1 & plant=$!
 sleep 1.5
 if grep -q PLANT_SILENT "$out/bridge.err"; then echo "PLANT_SILENT before the kill"; cat "$out/bridge.err"; exit 1; fi
-# Poll with bash builtins only ($EPOCHREALTIME, read): a process per poll would add its own delay.
+# Poll with bash builtins only ($EPOCHREALTIME, read): a process per poll would add its own
+# delay. The 5 ms pause is a read with a timeout on a pipe nobody writes to, opened once.
+exec {pause_fd}<> <(:)
 t0=$EPOCHREALTIME
 kill -9 "$plant"
-until [[ "$(< "$out/bridge.err")" == *PLANT_SILENT* ]]; do
-  read -rt 0.005 <> <(:) || true
+until read -r -d '' bridge_err < "$out/bridge.err"; [[ "$bridge_err" == *PLANT_SILENT* ]]; do
+  read -rt 0.005 -u "$pause_fd" || true
   if (( ${EPOCHREALTIME/./} - ${t0/./} > 3000000 )); then
     echo "no PLANT_SILENT 3 s after the plant was killed"; cat "$out/bridge.err"; kill "$bridge"; exit 1
   fi

@@ -4,13 +4,7 @@
 # route on loopback; as root it adds one, otherwise it skips (exit 77).
 set -euo pipefail
 detune=$1 scenario=$2 out=$3
-if ! ip route show 224.0.0.0/4 2>/dev/null | grep -q "dev lo"; then
-  if [ "$(id -u)" = 0 ]; then
-    ip route add 224.0.0.0/4 dev lo
-  else
-    echo "SKIP: no multicast route and not root (fix: ip route add 224.0.0.0/4 dev lo)"; exit 77
-  fi
-fi
+source "$(dirname "${BASH_SOURCE[0]}")/multicast_route.sh"
 # A port of our own so that a parallel ctest run of another SIL test cannot cross-talk.
 url="udpm://239.255.76.67:7711?ttl=0"
 rm -rf "$out"
