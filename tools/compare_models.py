@@ -40,19 +40,12 @@ if HERE not in sys.path:
     sys.path.insert(0, HERE)
 
 import identify as ident  # noqa: E402
+import roll_model  # noqa: E402
 
 M44 = 1.63e10  # kg m^2, J_b11 + M_A44 of Section 3.2.1 (docs/choices.md), the 6-DOF hull's
 D44 = 2.48e8   # kg m^2/s, D44 of Section 3.2.1
 
 SCENARIOS = {"constant": "ch4-constant-speed.toml", "ramp": "ch4-speed-ramp.toml"}
-
-
-def default_detune() -> str:
-    for b in ("build-ident", "build"):
-        p = os.path.join(ROOT, b, "bin", "detune")
-        if os.path.isfile(p):
-            return p
-    raise FileNotFoundError("compare_models: no detune binary under build-ident/ or build/: build first or --detune")
 
 
 def run_scenario(detune: str, case: str, out_dir: str) -> str:
@@ -239,7 +232,7 @@ def plot(path, case, t, tr, phi_c, phi_m, wf, k_c, k_m, omega_phi):
 def main(argv=None) -> int:
     ap = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
     ap.add_argument("--out", required=True, help="output folder")
-    ap.add_argument("--detune", default=None, help="detune binary (default: build-ident/ or build/ bin/detune)")
+    ap.add_argument("--detune", default=roll_model.default_detune(), help="detune binary (default build/bin/detune)")
     ap.add_argument("--constant-log", default=None, help="6-DOF log of ch4-constant-speed (default: run it)")
     ap.add_argument("--ramp-log", default=None, help="6-DOF log of ch4-speed-ramp (default: run it)")
     ap.add_argument("--identified", default=None, help="identified.json to use (default: identify the constant log)")
@@ -248,7 +241,7 @@ def main(argv=None) -> int:
     logs = {"constant": a.constant_log, "ramp": a.ramp_log}
     for case in logs:
         if logs[case] is None:
-            logs[case] = run_scenario(a.detune or default_detune(), case, a.out)
+            logs[case] = run_scenario(a.detune, case, a.out)
     truths = {case: ident.read_truth(log) for case, log in logs.items()}
     if a.identified:
         with open(a.identified) as f:

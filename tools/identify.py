@@ -551,10 +551,9 @@ def run_kappa_sweep(out_dir: str, detune: str | None = None, base: str | None = 
 
     root = os.path.dirname(HERE)
     if detune is None:
-        detune = next((p for p in (os.path.join(root, b, "bin", "detune") for b in ("build-ident", "build"))
-                       if os.path.isfile(p)), None)
-        if detune is None:
-            raise FileNotFoundError("identify: no detune binary under build-ident/ or build/ (build first)")
+        import roll_model
+
+        detune = roll_model.default_detune()
     base = base or os.path.join(root, "sil", "scenarios", "ch4-constant-speed.toml")
     os.makedirs(out_dir, exist_ok=True)
     decay_log = os.path.join(out_dir, "decay.lcmlog")
@@ -685,7 +684,7 @@ def main(argv=None) -> int:
                          "LOGS may then be omitted")
     ap.add_argument("--duration", type=float, default=600.0, help="--run-sweep: seconds per run (default 600)")
     ap.add_argument("--jobs", type=int, default=2, help="--run-sweep: parallel detune processes (default 2)")
-    ap.add_argument("--detune", default=None, help="--run-sweep: detune binary")
+    ap.add_argument("--detune", default=None, help="--run-sweep: detune binary (default build/bin/detune)")
     ap.add_argument("--m44", type=float, default=1.63e10, help="--kappa: m44 written to the parameter file [kg m^2]")
     ap.add_argument("--d44", type=float, default=2.48e8, help="--kappa: d44 written to the parameter file [kg m^2/s]")
     ap.add_argument("--build", default=None, help="build folder with generated/python (default: build/)")

@@ -27,6 +27,7 @@ import numpy as np
 
 HERE = os.path.dirname(os.path.abspath(__file__))
 sys.path.insert(0, HERE)
+import roll_model  # noqa: E402
 import sweep  # noqa: E402
 
 PLOT_CAP_DEG = 90.0  # the thesis limits its plots to 90 deg "for the sake of presentability"
@@ -196,7 +197,7 @@ def report(tool: str, rows: list[dict], total_s: float, out: str, where) -> int:
 
 
 def add_common_args(ap, duration_default: float = 1000.0) -> None:
-    ap.add_argument("--detune", default=sweep.DEFAULT_DETUNE, help="detune binary (default build/bin/detune)")
+    ap.add_argument("--detune", default=roll_model.default_detune(), help="detune binary (default build/bin/detune)")
     ap.add_argument("--jobs", type=int, default=2, help="local pool size (default 2)")
     ap.add_argument("--scheduler", help="Dask scheduler tcp://HOST:PORT (default: local pool)")
     ap.add_argument("--duration", type=float, default=duration_default, help="run.duration of every run [s]")

@@ -131,4 +131,7 @@ def reduced_roll_params(eff: dict) -> dict:
 
 
 def default_detune() -> str:
-    return os.path.join(os.path.dirname(os.path.dirname(os.path.abspath(__file__))), "build", "bin", "detune")
+    """build/bin/detune of this repository, the tools' one default (sweep.DEFAULT_DETUNE)."""
+    import sweep  # tools/sweep.py, beside this file
+
+    return sweep.DEFAULT_DETUNE

@@ -49,6 +49,8 @@ from typing import Callable, Iterable, Mapping, Sequence
 
 HERE = os.path.dirname(os.path.abspath(__file__))
 REPO = os.path.dirname(HERE)
+# The tools' one default detune binary (roll_model.default_detune() returns it); defined here so
+# that a dask worker needs only this file.
 DEFAULT_DETUNE = os.path.join(REPO, "build", "bin", "detune")
 RESULTS = "results.jsonl"
 MANIFEST = "sweep.json"
