@@ -17,27 +17,25 @@ import argparse
 import json
 import math
 import os
-import subprocess
 import sys
 
 import numpy as np
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
 from detune_log import read_log  # noqa: E402
+import sweep  # noqa: E402
 
 SCENARIOS = ["ch7-mpc", "ch7-es", "ch7-es-lcm-l1", "ch7-mpc-6dof", "ch7-es-6dof", "ch7-es-lcm-l1-6dof"]
 ACTIVATION_DEG = [3.0, 5.0, 10.0]
 
 
-def run(detune: str, scenario: str, out_dir: str, sets: list[str]) -> dict:
+def run(detune: str, scenario: str, out_dir: str, sets: dict) -> dict:
     path = os.path.join("sil", "scenarios", scenario + ".toml")
-    args = [detune, "sim", path, "--out", out_dir, "--set", "run.transport=memq"]
-    for s in sets:
-        args += ["--set", s]
-    subprocess.run(args, check=True, stdout=subprocess.DEVNULL)
-    with open(os.path.join(out_dir, "summary.json")) as f:
-        summary = json.load(f)
-    truth = read_log(os.path.join(out_dir, "run.lcmlog"), os.path.dirname(os.path.dirname(detune))).table("PLANT_TRUTH")
+    rec = sweep.run_cell(detune, path, {}, sets, out_dir, keep_log=True)
+    if rec["status"] != "ok":
+        raise RuntimeError(f"chapter7_table: {scenario} {sets}: {rec['error']}")
+    summary = rec["summary"]
+    truth = read_log(rec["log"], os.path.dirname(os.path.dirname(detune))).table("PLANT_TRUTH")
     heading = np.asarray(truth["eta"])[:, 5]  # every ch7 scenario's mission heading is 0
     summary["final_heading_deg"] = math.degrees(math.remainder(heading[-1], 2 * math.pi))
     summary["max_abs_heading_deg"] = float(np.degrees(np.abs(np.remainder(heading + math.pi, 2 * math.pi) - math.pi)).max())
@@ -60,9 +58,9 @@ def main() -> int:
           "| final speed (m/s) / heading (deg) | max heading dev. (deg) | below 2 deg after (s) |")
     print("|---|---|---|---|---|---|---|---|")
     for sc in a.scenarios:
-        off = run(a.detune, sc, os.path.join(a.out, sc, "none"), ["bridge.detuning=none"])
+        off = run(a.detune, sc, os.path.join(a.out, sc, "none"), {"bridge.detuning": "none"})
         for act in ACTIVATION_DEG:
-            on = run(a.detune, sc, os.path.join(a.out, sc, f"{act:g}deg"), [f"bridge.activate_roll_deg={act}"])
+            on = run(a.detune, sc, os.path.join(a.out, sc, f"{act:g}deg"), {"bridge.activate_roll_deg": act})
             rows.append({"scenario": sc, "activate_roll_deg": act, "uncontrolled": off, "controlled": on})
             print(f"| {sc} | {act:g} deg | {off['max_abs_roll_deg']:.2f} / {off['final_roll_amplitude_deg']:.2f} "
                   f"| {on['max_abs_roll_deg']:.2f} / {on['final_roll_amplitude_deg']:.3f} | {on['final_freq_ratio']:.3f} "

@@ -29,7 +29,6 @@ import argparse
 import json
 import math
 import os
-import subprocess
 import sys
 
 import numpy as np
@@ -41,6 +40,7 @@ if HERE not in sys.path:
 
 import identify as ident  # noqa: E402
 import roll_model  # noqa: E402
+import sweep  # noqa: E402
 
 M44 = 1.63e10  # kg m^2, J_b11 + M_A44 of Section 3.2.1 (docs/choices.md), the 6-DOF hull's
 D44 = 2.48e8   # kg m^2/s, D44 of Section 3.2.1
@@ -50,15 +50,11 @@ SCENARIOS = {"constant": "ch4-constant-speed.toml", "ramp": "ch4-speed-ramp.toml
 
 def run_scenario(detune: str, case: str, out_dir: str) -> str:
     """detune sim of the case's ch4 scenario (memq) into out_dir/<case>/run.lcmlog; returns the log path."""
-    d = os.path.join(out_dir, case)
-    os.makedirs(d, exist_ok=True)
-    log = os.path.join(d, "run.lcmlog")
-    cmd = [detune, "sim", os.path.join(ROOT, "sil", "scenarios", SCENARIOS[case]), "--set", "run.transport=memq",
-           "--log", log, "--summary", os.path.join(d, "summary.json")]
-    r = subprocess.run(cmd, capture_output=True, text=True)
-    if r.returncode != 0:
-        raise RuntimeError(f"compare_models: {' '.join(cmd)} failed ({r.returncode}): {r.stderr.strip()}")
-    return log
+    path = os.path.join(ROOT, "sil", "scenarios", SCENARIOS[case])
+    rec = sweep.run_cell(detune, path, {}, {}, os.path.join(out_dir, case), keep_log=True)
+    if rec["status"] != "ok":
+        raise RuntimeError(f"compare_models: {path}: {rec['error']}")
+    return rec["log"]
 
 
 def simulate_1dof(t: np.ndarray, theta: np.ndarray, s: dict, phi0: float, p0: float,

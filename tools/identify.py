@@ -543,8 +543,6 @@ def run_kappa_sweep(out_dir: str, detune: str | None = None, base: str | None = 
     initial_roll_deg (default 5) gives every cell a roll to identify kappa2, kappa3 from where
     no parametric roll builds up (the thesis does not give its initial roll). Returns
     (decay log, sweep logs)."""
-    import subprocess
-
     if HERE not in sys.path:
         sys.path.insert(0, HERE)
     from sweep import run_sweep
@@ -556,14 +554,12 @@ def run_kappa_sweep(out_dir: str, detune: str | None = None, base: str | None = 
         detune = roll_model.default_detune()
     base = base or os.path.join(root, "sil", "scenarios", "ch4-constant-speed.toml")
     os.makedirs(out_dir, exist_ok=True)
-    decay_log = os.path.join(out_dir, "decay.lcmlog")
-    if not os.path.isfile(decay_log):
-        cmd = [detune, "sim", base, "--set", "run.transport=memq", "--set", "waves.amplitude=0",
-               "--set", f"ship.initial_roll_deg={decay_roll_deg}", "--set", f"run.duration={duration}",
-               "--log", decay_log, "--summary", os.path.join(out_dir, "decay_summary.json")]
-        r = subprocess.run(cmd, capture_output=True, text=True)
-        if r.returncode != 0:
-            raise RuntimeError(f"identify: {' '.join(cmd)} failed ({r.returncode}): {r.stderr.strip()}")
+    # One-cell sweep: resumed like the grid's cells (out_dir/decay/results.jsonl).
+    decay = run_sweep(base, [{"waves.amplitude": 0, "ship.initial_roll_deg": decay_roll_deg}],
+                      os.path.join(out_dir, "decay"), detune=detune, jobs=1, keep_logs=True,
+                      sets={"run.duration": duration})[0]
+    if decay["status"] != "ok":
+        raise RuntimeError(f"identify: calm-water decay run failed: {decay.get('error')}")
     grid = {"ship.speed": list(speeds or KAPPA_SPEEDS), "ship.heading_deg": list(headings or KAPPA_HEADINGS)}
     records = run_sweep(base, grid, os.path.join(out_dir, "sweep"), detune=detune, jobs=jobs, keep_logs=True,
                         sets={"run.duration": duration, "ship.initial_roll_deg": initial_roll_deg})
@@ -571,7 +567,7 @@ def run_kappa_sweep(out_dir: str, detune: str | None = None, base: str | None = 
     if failed:
         raise RuntimeError(f"identify: {len(failed)} sweep cells failed, first {failed[0]['params']}: "
                            f"{failed[0].get('error')}")
-    return decay_log, [r["log"] for r in records]
+    return decay["log"], [r["log"] for r in records]
 
 
 def heading_toml(result: dict, m44: float, d44: float) -> str:

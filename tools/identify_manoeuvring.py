@@ -29,7 +29,6 @@ import argparse
 import json
 import math
 import os
-import subprocess
 import sys
 
 import numpy as np
@@ -38,6 +37,7 @@ from scipy.optimize import least_squares
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
 from detune_log import read_log  # noqa: E402
+import sweep  # noqa: E402
 
 # The bridge's surge and propeller model (firmware defaults, Table 7.1 and Section 7.5.2).
 RHO, S, LPP, NU = 1025.0, 11800.0, 281.0, 1.519e-6
@@ -92,10 +92,10 @@ def sim(detune: str, out: str, name: str, toml: str) -> dict:
     path = os.path.join(out, name + ".toml")
     with open(path, "w") as f:
         f.write(toml)
-    d = os.path.join(out, name)
-    subprocess.run([detune, "sim", path, "--out", d, "--set", "run.transport=memq"], check=True,
-                   stdout=subprocess.DEVNULL)
-    tr = read_log(os.path.join(d, "run.lcmlog"), os.path.dirname(os.path.dirname(detune))).table("PLANT_TRUTH")
+    rec = sweep.run_cell(detune, path, {}, {}, os.path.join(out, name), keep_log=True)
+    if rec["status"] != "ok":
+        raise RuntimeError(f"identify_manoeuvring: {path}: {rec['error']}")
+    tr = read_log(rec["log"], os.path.dirname(os.path.dirname(detune))).table("PLANT_TRUTH")
     return {"t": tr["utime"] * 1e-6, "u": np.asarray(tr["nu"])[:, 0], "r": np.asarray(tr["nu"])[:, 5],
             "n": np.asarray(tr["shaft_speed"]), "delta": np.asarray(tr["rudder_angle"]),
             "psi": np.asarray(tr["eta"])[:, 5], "phi": np.asarray(tr["eta"])[:, 3]}

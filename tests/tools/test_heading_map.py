@@ -13,15 +13,16 @@ steady after ~5 roll-decay time constants 2 m44/d44 = 131 s.
 Run by ctest (tests/tools/CMakeLists.txt); by hand:
 DETUNE_BIN=build/bin/detune .venv/bin/python tests/tools/test_heading_map.py
 """
-import json
 import os
-import subprocess
-from concurrent.futures import ThreadPoolExecutor
 import sys
 import tempfile
 import unittest
 
 REPO = os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
+sys.path.insert(0, os.path.join(REPO, "tools"))
+import roll_map  # noqa: E402
+import sweep  # noqa: E402
+
 DETUNE = os.environ.get("DETUNE_BIN", os.path.join(REPO, "build", "bin", "detune"))
 BASE = os.path.join(REPO, "sil", "scenarios", "ch4-constant-speed.toml")
 HEADING_FILE = os.path.join(REPO, "data", "heading_roll", "dtc281.toml")
@@ -37,23 +38,15 @@ BEAM = (6.0, 90.0)
 OUTSIDE = ((3.0, 0.0), (7.0, 70.0))
 
 
-def run(model: str, u: float, psi: float, summary: str) -> float:
-    """Maximum steady roll [deg] of one run."""
-    sets = {"run.transport": "memq", "run.duration": DURATION, "bridge.detuning": "none", "ship.speed": u,
-            "ship.heading_deg": psi, "ship.initial_roll_deg": INITIAL_ROLL_DEG}
+def cell(model: str, u: float, psi: float) -> dict:
+    """The overrides of one run."""
+    sets = {"ship.speed": u, "ship.heading_deg": psi}
     if model == "6dof":
         sets["plant.model"] = "6dof"
     else:  # as the map's Figure 5.7 runs
         sets.update({"plant.model": "reduced", "bridge.command": "actuators", "plant.roll_law": "heading",
                      "plant.heading_file": HEADING_FILE})
-    cmd = [DETUNE, "sim", BASE, "--summary", summary]
-    for k, v in sets.items():
-        cmd += ["--set", f"{k}={v}"]
-    p = subprocess.run(cmd, cwd=REPO, stdout=subprocess.DEVNULL, stderr=subprocess.PIPE, text=True)
-    if p.returncode != 0:
-        raise RuntimeError(f"{' '.join(cmd)} failed ({p.returncode}): {p.stderr.strip()}")
-    with open(summary) as f:
-        return float(json.load(f)["final_roll_amplitude_deg"])
+    return sets
 
 
 class HeadingMapAgreement(unittest.TestCase):
@@ -63,9 +56,14 @@ class HeadingMapAgreement(unittest.TestCase):
     def setUpClass(cls):
         cls.tmp = tempfile.TemporaryDirectory(prefix="detune-heading-map-")
         keys = [(model, u, psi) for model in ("6dof", "heading") for u, psi in (HEAD_FAST, BEAM, *OUTSIDE)]
-        with ThreadPoolExecutor(max_workers=2) as pool:  # two runs at a time (the 6-DOF: ~2-6 s of CPU each)
-            futures = {k: pool.submit(run, *k, os.path.join(cls.tmp.name, "%s-%g-%g.json" % k)) for k in keys}
-            cls.roll = {k: f.result() for k, f in futures.items()}
+        # two runs at a time (the 6-DOF: ~2-6 s of CPU each)
+        recs = sweep.run_sweep(BASE, [cell(*k) for k in keys], cls.tmp.name, detune=DETUNE, jobs=2, progress=False,
+                               sets={"run.duration": DURATION, "bridge.detuning": "none",
+                                     "ship.initial_roll_deg": INITIAL_ROLL_DEG})
+        failed = [r.get("error") for r in recs if r["status"] != "ok"]
+        if failed:
+            raise RuntimeError(f"{len(failed)} runs failed, first: {failed[0]}")
+        cls.roll = {k: roll_map.steady_roll(r)[0] for k, r in zip(keys, recs)}
 
     @classmethod
     def tearDownClass(cls):

@@ -15,6 +15,7 @@ import subprocess
 import sys
 import tempfile
 import unittest
+from concurrent.futures import ThreadPoolExecutor
 
 import numpy as np
 
@@ -23,24 +24,19 @@ sys.path.insert(0, os.path.join(REPO, "tools"))
 
 import compare_models  # noqa: E402
 import identify  # noqa: E402
+import sweep  # noqa: E402
 
 BUILD = os.environ.get("DETUNE_BUILD") or os.path.join(REPO, "build")
 DETUNE = os.environ.get("DETUNE_BIN") or os.path.join(BUILD, "bin", "detune")
 SCENARIOS = os.path.join(REPO, "sil", "scenarios")
 
 
-def sim(scenario: str, log: str, *sets: str) -> subprocess.Popen:
-    cmd = [DETUNE, "sim", os.path.join(SCENARIOS, scenario), "--set", "run.transport=memq", "--log", log,
-           "--summary", log + ".json"]
-    for s in sets:
-        cmd += ["--set", s]
-    return subprocess.Popen(cmd, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
-
-
-def wait(proc: subprocess.Popen) -> None:
-    out, err = proc.communicate()
-    if proc.returncode != 0:
-        raise RuntimeError(f"{' '.join(proc.args)} failed ({proc.returncode}): {err.strip()}")
+def sim(scenario: str, cell_dir: str, **sets) -> str:
+    """One detune sim of the scenario (tools/sweep.run_cell) into cell_dir; returns its log."""
+    rec = sweep.run_cell(DETUNE, os.path.join(SCENARIOS, scenario), {}, sets, cell_dir, keep_log=True)
+    if rec["status"] != "ok":
+        raise RuntimeError(f"{scenario} {sets}: {rec['error']}")
+    return rec["log"]
 
 
 class Chapter4(unittest.TestCase):
@@ -50,11 +46,10 @@ class Chapter4(unittest.TestCase):
     def setUpClass(cls):
         cls.tmp = tempfile.TemporaryDirectory(prefix="detune-identify-")
         d = cls.tmp.name
-        cls.const_log = os.path.join(d, "const.lcmlog")
-        cls.ramp_log = os.path.join(d, "ramp.lcmlog")
-        procs = [sim("ch4-constant-speed.toml", cls.const_log), sim("ch4-speed-ramp.toml", cls.ramp_log)]
-        for p in procs:
-            wait(p)
+        with ThreadPoolExecutor(max_workers=2) as pool:  # the two 6-DOF runs at the same time
+            const = pool.submit(sim, "ch4-constant-speed.toml", os.path.join(d, "const"))
+            ramp = pool.submit(sim, "ch4-speed-ramp.toml", os.path.join(d, "ramp"))
+            cls.const_log, cls.ramp_log = const.result(), ramp.result()
         cls.const = identify.read_truth(cls.const_log, BUILD)
         cls.ramp = identify.read_truth(cls.ramp_log, BUILD)
         cls.ident = identify.identify(cls.const_log, truth=cls.const)
@@ -100,11 +95,10 @@ class Chapter4(unittest.TestCase):
         w0 = math.sqrt(9.81 * 2 * math.pi / 281.0)
         kw = 2 * math.pi / 281.0
         speed = (self.ident["run"]["mean_omega_e"] - w0) / kw  # (4.1) inverted, head seas
-        log = os.path.join(self.tmp.name, "reduced.lcmlog")
-        wait(sim("ch4-constant-speed.toml", log, "plant.model=reduced", "bridge.command=actuators",
-                 "plant.roll_law=timevarying", f"plant.k44={s['k44']!r}", f"plant.k_phi_t={s['k_phi_t']!r}",
-                 f"plant.alpha_phi={s['alpha_phi']!r}", f"plant.k_phi3={s['k_phi3']!r}", "plant.m44=1.63e10",
-                 "plant.d44=2.48e8", f"ship.speed={speed!r}"))
+        log = sim("ch4-constant-speed.toml", os.path.join(self.tmp.name, "reduced"), **{
+            "plant.model": "reduced", "bridge.command": "actuators", "plant.roll_law": "timevarying",
+            "plant.k44": s["k44"], "plant.k_phi_t": s["k_phi_t"], "plant.alpha_phi": s["alpha_phi"],
+            "plant.k_phi3": s["k_phi3"], "plant.m44": 1.63e10, "plant.d44": 2.48e8, "ship.speed": speed})
         red = identify.read_truth(log, BUILD)
         # the reduced ship really ran at that omega_e (its own speed loop holds the set-point)
         self.assertAlmostEqual(np.mean(red.omega_e[red.t > 200]), self.ident["run"]["mean_omega_e"], delta=0.002)
@@ -122,10 +116,10 @@ class Chapter4(unittest.TestCase):
         the calm-water kappa1 of (5.3), 1.366e9, it was 2.22, above the band's upper edge, and
         from 0.5 deg the (5.1) ship did not roll up at all (docs/choices.md). Measured: 31.9 deg
         against the 6-DOF ship's 32.8 deg (last 100 s)."""
-        log = os.path.join(self.tmp.name, "heading.lcmlog")
-        wait(sim("ch4-constant-speed.toml", log, "plant.model=reduced", "bridge.command=actuators",
-                 "plant.roll_law=heading", f"plant.heading_file={os.path.join(REPO, 'data', 'heading_roll', 'dtc281.toml')}",
-                 f"ship.speed={self.ident['run']['mean_speed']!r}"))
+        log = sim("ch4-constant-speed.toml", os.path.join(self.tmp.name, "heading"), **{
+            "plant.model": "reduced", "bridge.command": "actuators", "plant.roll_law": "heading",
+            "plant.heading_file": os.path.join(REPO, "data", "heading_roll", "dtc281.toml"),
+            "ship.speed": self.ident["run"]["mean_speed"]})
         red = identify.read_truth(log, BUILD)
         a6 = compare_models.steady_amplitude(self.const.t, self.const.phi, 400.0)
         a1 = compare_models.steady_amplitude(red.t, red.phi, 400.0)
@@ -186,11 +180,10 @@ class HeadingLawFile(unittest.TestCase):
             path = os.path.join(d, "heading_roll.toml")
             with open(path, "w") as f:
                 f.write(identify.heading_toml(res, 1.63e10, 2.48e8))
-            logs = [os.path.join(d, "h.lcmlog"), os.path.join(d, "t.lcmlog")]
-            common = ["run.duration=600", "ship.heading_deg=10"]
-            wait(sim("ch6-s1.toml", logs[0], "plant.roll_law=heading", f"plant.heading_file={path}",
-                     "bridge.detuning=none", *common))
-            wait(sim("ch6-s1.toml", logs[1], "plant.roll_law=timevarying", "bridge.detuning=none", *common))
+            common = {"run.duration": 600, "ship.heading_deg": 10, "bridge.detuning": "none"}
+            logs = [sim("ch6-s1.toml", os.path.join(d, "h"), **{"plant.roll_law": "heading", "plant.heading_file": path},
+                        **common),
+                    sim("ch6-s1.toml", os.path.join(d, "t"), **{"plant.roll_law": "timevarying"}, **common)]
             h, t = (identify.read_truth(x, BUILD) for x in logs)
             self.assertGreater(np.max(np.abs(t.phi)), math.radians(5.0))  # it rolls parametrically
             # Same expression up to the order of the floating-point operations: 1e-9 rad over 600 s.
