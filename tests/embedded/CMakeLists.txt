@@ -19,6 +19,12 @@ target_compile_options(test_zero_alloc PRIVATE ${DETUNE_CXX_WARNINGS} -fno-built
 target_link_options(test_zero_alloc PRIVATE -Wl,--wrap=malloc,--wrap=calloc,--wrap=realloc,--wrap=free)
 catch_discover_tests(test_zero_alloc)
 
+# The float firmware with epoch timestamps (its time differences must be taken in integers).
+add_executable(test_float_epoch_time float_epoch_time_test.cpp)
+target_link_libraries(test_float_epoch_time PRIVATE detune_test_main detune_firmware_float)
+target_compile_options(test_float_epoch_time PRIVATE ${DETUNE_CXX_WARNINGS})
+catch_discover_tests(test_float_epoch_time TEST_PREFIX "embedded: ")
+
 # The closed loop of closed_loop.hpp (reduced ship + bridge, no LCM), for the
 # drift test and the bridge-cycle benchmark (tools/callgrind_driver.cpp).
 add_library(detune_closed_loop INTERFACE)

@@ -136,9 +136,18 @@ static const dtn_sample_header_t *sample_of(const dtn_bridge_inputs_t *in, int c
     }
 }
 
-/* b - a in seconds; converted first so that no int64 difference can overflow,
- * whatever the timestamps (a fuzzed or corrupt utime may be anything). */
-static dtn_real_t seconds_between(int64_t a, int64_t b) { return ((dtn_real_t)b - (dtn_real_t)a) * DTN_R(1.0e-6); }
+/* b - a in seconds. The difference is taken in uint64 (it cannot overflow,
+ * whatever the timestamps: a fuzzed or corrupt utime may be anything) and
+ * converted afterwards: converting each absolute utime first would lose the
+ * difference in a float build (epoch microseconds, 1.7e15, are 134 s apart
+ * in float). */
+static dtn_real_t seconds_between(int64_t a, int64_t b)
+{
+    const bool forward = b >= a;
+    const uint64_t d = forward ? (uint64_t)b - (uint64_t)a : (uint64_t)a - (uint64_t)b;
+    const dtn_real_t seconds = (dtn_real_t)d * DTN_R(1.0e-6);
+    return forward ? seconds : -seconds;
+}
 
 /* Count a condition on its onset only; keep its bit while it lasts. */
 static void hold_condition(dtn_input_channel_state_t *s, dtn_fault_kind_t kind, bool on)
