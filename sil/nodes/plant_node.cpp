@@ -52,6 +52,15 @@ int64_t bridge_decimation(const Scenario& s) {
     return std::llround(1.0 / (s.real("bridge.rate_hz") * s.real("plant.dt")));
 }
 
+// The actuators' safe state (docs/faults.md), for every part of a command: rudder (or
+// yaw moment) to midships, so the ship keeps roughly its course, and shaft speed (or
+// surge force) held, so it keeps steerage way and its heading to the sea (a stopped
+// ship falls beam-on, the worst heading for roll).
+void to_safe_state(PlantCommand& c) {
+    c.actuators.rudder_angle_setpoint = 0.0;
+    c.yaw_moment = 0.0;
+}
+
 }  // namespace
 
 detune::run_config_t make_run_config(const Scenario& scenario, int32_t source_id, int64_t utime, int64_t seq) {
@@ -92,7 +101,7 @@ PlantNode::PlantNode(const Scenario& scenario, Bus& bus, BridgeProcess* bridge_p
     } catch (const std::invalid_argument& e) {
         throw ScenarioError(scenario.source() + ": sensors: " + e.what());
     }
-    applied_ = sim_->holding_command();
+    applied_.actuators = sim_->holding_command();
     for (const auto& f : scenario.faults()) {
         FaultWatch w;
         w.spec = f;
@@ -190,11 +199,11 @@ void PlantNode::on_command(const lcm::ReceiveBuffer* rbuf, const std::string& ch
     }
     if (last_command_seq_ >= 0 && m.seq > last_command_seq_ + 1) summary_.lost_messages += m.seq - last_command_seq_ - 1;
     last_command_seq_ = m.seq;
-    applied_.shaft_speed_setpoint = m.shaft_speed_setpoint;
-    applied_.rudder_angle_setpoint = m.rudder_angle_setpoint;
-    applied_forces_.generalised_force = m.command_mode == 1;
-    applied_forces_.surge_force = m.surge_force;
-    applied_forces_.yaw_moment = m.yaw_moment;
+    applied_.actuators.shaft_speed_setpoint = m.shaft_speed_setpoint;
+    applied_.actuators.rudder_angle_setpoint = m.rudder_angle_setpoint;
+    applied_.generalised_force = m.command_mode == 1;
+    applied_.surge_force = m.surge_force;
+    applied_.yaw_moment = m.yaw_moment;
     command_for_step_ = realtime_ || m.step == current_step_;
     last_command_time_ = static_cast<double>(utime_of(std::max<int64_t>(current_step_, 0))) * 1e-6;
     watch_faults_command(m);
@@ -266,7 +275,7 @@ void PlantNode::publish_step(int64_t step, bool bridge_cycle, bool last) {
         if (!plant_silent) bus_.publish_raw(m.channel, m.utime, m.bytes);
     // The command the actuators execute over the coming step (actuator faults applied).
     actuators_without_bridge(time);
-    faults_.apply(time, k, effective_);
+    faults_.apply(time, k, effective_.actuators);
 
     const PlantTruth t = sim_->truth();
     last_truth_omega_e_ = t.omega_e;
@@ -287,8 +296,8 @@ void PlantNode::publish_step(int64_t step, bool bridge_cycle, bool last) {
     truth.wave_elevation = t.wave_elevation;
     truth.roll_moment = t.roll_moment;
     for (int i = 0; i < 6; ++i) truth.k[i] = t.k[i];
-    truth.shaft_setpoint = effective_.shaft_speed_setpoint;
-    truth.rudder_setpoint = effective_.rudder_angle_setpoint;
+    truth.shaft_setpoint = effective_.actuators.shaft_speed_setpoint;
+    truth.rudder_setpoint = effective_.actuators.rudder_angle_setpoint;
     if (!plant_silent) bus_.publish(channel::kTruth, truth);
     accumulator_.on_truth(static_cast<double>(step) * dt_, t.eta[3], t.omega_e / t.omega_phi, t.nu[0]);
     watch_faults_truth(time, t.eta[3]);
@@ -299,10 +308,7 @@ void PlantNode::publish_step(int64_t step, bool bridge_cycle, bool last) {
 }
 
 // The actuators' own rule when commands stop coming (docs/faults.md): hold the
-// last command for plant.command_hold_s, then the safe state -- rudder (or yaw
-// moment) to midships, so the ship keeps roughly its course, and shaft speed (or
-// surge force) held, so it keeps steerage way and its heading to the sea (a
-// stopped ship falls beam-on, the worst heading for roll).
+// last command for plant.command_hold_s, then the safe state (to_safe_state).
 void PlantNode::actuators_without_bridge(double t) {
     effective_ = applied_;
     const bool safe = t - last_command_time_ > command_hold_ + 1e-9;
@@ -313,7 +319,7 @@ void PlantNode::actuators_without_bridge(double t) {
             if (w.down && !w.report.safe_state_at_s) w.report.safe_state_at_s = t;
     }
     safe_state_ = safe;
-    if (safe) effective_.rudder_angle_setpoint = 0.0;
+    if (safe) to_safe_state(effective_);
 }
 
 bool PlantNode::wait_for_command(int64_t step) {
@@ -378,9 +384,12 @@ void PlantNode::run() {
             }
         }
         if (!last) {
-            PlantCommand c = applied_forces_;
-            if (safe_state_) c.yaw_moment = 0.0;  // the safe state in generalised-force mode
-            c.actuators = effective_;
+            // The set-points are those fixed when the step was published; the generalised
+            // forces are the latest command's (one that came in during this step acts at
+            // once), in the safe state if the actuators are in theirs.
+            PlantCommand c = applied_;
+            if (safe_state_) to_safe_state(c);
+            c.actuators = effective_.actuators;
             sim_->step(c, dt_);
         }
         summary_.steps = step;
@@ -504,16 +513,18 @@ void PlantNode::watch_faults_truth(double t, double roll) {
         if (t < w.spec.start) continue;
         if (!w.started) {
             w.started = true;
-            w.command_at_start = applied_;
+            w.command_at_start = applied_.actuators;
             w.rejected_at_start = last_bridge_rejected_;
         }
         auto& r = w.report;
         r.max_abs_roll_deg_after = std::max(r.max_abs_roll_deg_after, std::fabs(roll) * 180.0 / M_PI);
         r.max_shaft_excursion =
-            std::max(r.max_shaft_excursion, std::fabs(applied_.shaft_speed_setpoint - w.command_at_start.shaft_speed_setpoint));
+            std::max(r.max_shaft_excursion,
+                     std::fabs(applied_.actuators.shaft_speed_setpoint - w.command_at_start.shaft_speed_setpoint));
         r.max_rudder_excursion_deg =
             std::max(r.max_rudder_excursion_deg,
-                     std::fabs(applied_.rudder_angle_setpoint - w.command_at_start.rudder_angle_setpoint) * 180.0 / M_PI);
+                     std::fabs(applied_.actuators.rudder_angle_setpoint - w.command_at_start.rudder_angle_setpoint) *
+                         180.0 / M_PI);
     }
 }
 

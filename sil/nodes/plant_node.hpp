@@ -79,9 +79,11 @@ private:
     bool realtime_;
     double command_timeout_;
 
-    plant::ActuatorInput applied_{};   // the bridge's last accepted command
-    PlantCommand applied_forces_{};    // its generalised-force part
-    plant::ActuatorInput effective_{}; // what the actuators execute (faults applied)
+    // The bridge's last accepted command, and the set-points the actuators execute over
+    // the coming step (fixed when the step is published: hold rule, safe state and
+    // actuator faults applied). The generalised forces of a command act at once (run()).
+    PlantCommand applied_{};
+    PlantCommand effective_{};
     // Process faults and the loss of the bridge (docs/faults.md).
     BridgeProcess* bridge_process_;
     double command_hold_;            // plant.command_hold_s
