@@ -319,6 +319,16 @@ void Scenario::check_consistency() const {
         m << source_ << ": 'run.duration' = " << real("run.duration") << " s is not a whole number of plant.dt steps";
         throw ScenarioError(m.str());
     }
+    // Actuator faults act on the shaft speed and rudder set-points; a bridge that commands
+    // surge force and yaw moment (3.15) has the ship driven by neither: the fault would
+    // change nothing, and summary.json would still report it as injected.
+    if (string("bridge.command") == "generalised_force")
+        for (const auto& f : faults_)
+            if (f.channel == "rudder_gear" || f.channel == "propulsion")
+                throw ScenarioError(source_ + ": a " + f.channel + " fault acts on the " +
+                                    (f.channel == "rudder_gear" ? "rudder" : "shaft speed") +
+                                    " set-point, which bridge.command = \"generalised_force\" does not use (the ship "
+                                    "is driven by surge force and yaw moment): it would change nothing");
     // In real time the plant publishes once per plant.dt / speed_factor of wall time: the
     // bridge's watchdog must allow at least two such gaps, or it would cry wolf.
     const double gap = dt / real("run.speed_factor");

@@ -41,6 +41,22 @@ TEST_CASE("fault specs are validated with the file position") {
           std::string::npos);
     CHECK(error_of("[[faults]]\nchannel = \"mru\"\nkind = \"dropout\"\nstart = 1\nsize = 2\n")
               .find("unknown key 'faults.size'") != std::string::npos);
+    // A bridge commanding surge force and yaw moment does not use the set-points an actuator
+    // fault acts on: refused. Sensor faults still act.
+    auto gf_error_of = [](const std::string& faults) {
+        try {
+            Scenario::parse(kFaultBase + faults, "f.toml", {"plant.model=6dof", "bridge.command=generalised_force"});
+        } catch (const ScenarioError& e) {
+            return std::string(e.what());
+        }
+        return std::string();
+    };
+    CHECK(gf_error_of("[[faults]]\nchannel = \"rudder_gear\"\nkind = \"stuck\"\nstart = 1\n")
+              .find("f.toml: a rudder_gear fault acts on the rudder set-point, which bridge.command = "
+                    "\"generalised_force\" does not use") != std::string::npos);
+    CHECK(gf_error_of("[[faults]]\nchannel = \"propulsion\"\nkind = \"limit\"\nstart = 1\nmagnitude = 1\n")
+              .find("f.toml: a propulsion fault acts on the shaft speed set-point") != std::string::npos);
+    CHECK(gf_error_of("[[faults]]\nchannel = \"mru\"\nkind = \"dropout\"\nstart = 1\n").empty());
 }
 
 TEST_CASE("injected faults are detected in the documented times and reported") {
