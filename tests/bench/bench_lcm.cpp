@@ -1,12 +1,16 @@
 // LCM lockstep round trip between two processes, the way the plant and the bridge nodes
 // exchange messages (sil/nodes/plant_node.cpp, bridge_node.cpp), without their models: the
 // transport's share of a lockstep step.
-//   plant role (this process): per plant step k (dt 0.05 s), the sensor messages due at k at
-//     the scenario-default rates (MRU 20 Hz, gyro, tachometer and rudder indicator 10 Hz, speed
-//     log 2 Hz, GNSS 1 Hz), PLANT_TRUTH, then SIM_TICK{k}; on bridge cycles (10 Hz: every 2nd
-//     step) it waits for BRIDGE_CMD{k};
+//   plant role (this process): per plant step k (the default plant.dt, 0.05 s), the sensor
+//     messages due at k at the scenario-default rates (sensors.*.rate_hz: MRU 20 Hz, gyro,
+//     tachometer and rudder indicator 10 Hz, speed log 2 Hz, GNSS 1 Hz), PLANT_TRUTH, then
+//     SIM_TICK{k}; on bridge cycles (bridge.rate_hz, 10 Hz: every 2nd step) it waits for
+//     BRIDGE_CMD{k};
 //   bridge role (a forked child): decodes every message (decode_exact, as the bridge node),
-//     and answers each bridge-cycle tick with BRIDGE_STATUS and BRIDGE_CMD{k}.
+//     and answers each bridge-cycle tick with BRIDGE_STATUS and BRIDGE_CMD{k} (source id: the
+//     default bridge.source_id).
+// The start handshake is its own (ticks of step -1 until the bridge role answers), not the
+// nodes' RUN_CONFIG exchange: it is not timed.
 // Round trip = from the first publish of a bridge-cycle step to the decoded BRIDGE_CMD of that
 // step (sensors + truth + tick out, status + command back). Steps per second = plant steps over
 // the wall time of the whole run (both roles, every message).
@@ -38,6 +42,9 @@
 #include "nodes/bus.hpp"
 #include "nodes/channels.hpp"
 #include "nodes/transport.hpp"
+#include "scenario/scenario.hpp"
+
+#include <cmath>
 
 using Clock = std::chrono::steady_clock;
 namespace ch = detune::sil::channel;
@@ -45,11 +52,33 @@ namespace ch = detune::sil::channel;
 namespace {
 
 constexpr int64_t kHandshake = -1;  // tick/command step of the start handshake
-constexpr int kDecimation = 2;      // bridge at 10 Hz, plant at 20 Hz
+
+// The scenario defaults the nodes would run with: the plant step, plant steps per bridge
+// cycle and per sample of each sensor, and the bridge's source id.
+struct Rates {
+    double dt;
+    int64_t decimation;
+    int64_t mru, gyro, shaft, rudder, speedlog, gnss;
+    int32_t source_id;
+};
+Rates default_rates() {
+    const auto s = detune::sil::Scenario::parse("", "bench");
+    const double dt = s.real("plant.dt");
+    auto steps_of = [&](const char* rate_key) { return std::llround(1.0 / (s.real(rate_key) * dt)); };
+    return Rates{dt,
+                 steps_of("bridge.rate_hz"),
+                 steps_of("sensors.mru.rate_hz"),
+                 steps_of("sensors.gyro.rate_hz"),
+                 steps_of("sensors.shaft.rate_hz"),
+                 steps_of("sensors.rudder.rate_hz"),
+                 steps_of("sensors.speedlog.rate_hz"),
+                 steps_of("sensors.gnss.rate_hz"),
+                 static_cast<int32_t>(s.integer("bridge.source_id"))};
+}
 
 class BridgeRole {
 public:
-    explicit BridgeRole(lcm::LCM& lcm) : lcm_(lcm), bus_(lcm, nullptr) {
+    BridgeRole(lcm::LCM& lcm, int32_t source_id) : lcm_(lcm), bus_(lcm, nullptr), source_id_(source_id) {
         for (const char* c : {ch::kMru, ch::kGyro, ch::kSpeedLog, ch::kGnss, ch::kShaft, ch::kRudder, ch::kTruth})
             lcm.subscribe(c, &BridgeRole::on_sensor, this);
         lcm.subscribe(ch::kTick, &BridgeRole::on_tick, this);
@@ -90,7 +119,7 @@ private:
         command.utime = tick.utime;
         command.seq = seq_++;
         command.step = tick.step;
-        command.source_id = 2;
+        command.source_id = source_id_;
         command.shaft_speed_setpoint = shaft_.shaft_speed;
         command.rudder_angle_setpoint = rudder_.angle;
         bus_.publish(ch::kCommand, command);
@@ -99,6 +128,7 @@ private:
 
     lcm::LCM& lcm_;
     detune::sil::Bus bus_;
+    int32_t source_id_;
     detune::mru_t mru_{};
     detune::gyro_t gyro_{};
     detune::speedlog_t speedlog_{};
@@ -113,7 +143,7 @@ private:
 
 class PlantRole {
 public:
-    explicit PlantRole(lcm::LCM& lcm) : lcm_(lcm), bus_(lcm, nullptr) {
+    PlantRole(lcm::LCM& lcm, const Rates& rates) : lcm_(lcm), bus_(lcm, nullptr), rates_(rates) {
         lcm.subscribe(ch::kCommand, &PlantRole::on_command, this);
     }
 
@@ -132,9 +162,9 @@ public:
 
     void run(int64_t steps, std::vector<double>& rtt_us) {
         for (int64_t k = 0; k < steps; ++k) {
-            const bool cycle = k % kDecimation == 0 || k == steps - 1;
+            const bool cycle = k % rates_.decimation == 0 || k == steps - 1;
             const bool last = k == steps - 1;
-            const int64_t utime = k * 50000;
+            const int64_t utime = std::llround(static_cast<double>(k) * rates_.dt * 1e6);
             const auto t0 = Clock::now();
             publish_sensors(k, utime);
             detune::truth_t truth{};
@@ -169,18 +199,17 @@ private:
     void publish_sensors(int64_t k, int64_t utime) {
         detune::mru_t mru{};
         mru.roll = 0.1;
-        stamp_publish(ch::kMru, mru, utime, seq_[0]);  // 20 Hz: every step
-        if (k % 2 == 0) {                              // 10 Hz
-            stamp_publish(ch::kGyro, detune::gyro_t{}, utime, seq_[1]);
-            stamp_publish(ch::kShaft, detune::shaft_t{}, utime, seq_[2]);
-            stamp_publish(ch::kRudder, detune::rudder_t{}, utime, seq_[3]);
-        }
-        if (k % 10 == 0) stamp_publish(ch::kSpeedLog, detune::speedlog_t{}, utime, seq_[4]);  // 2 Hz
-        if (k % 20 == 0) stamp_publish(ch::kGnss, detune::gnss_t{}, utime, seq_[5]);          // 1 Hz
+        if (k % rates_.mru == 0) stamp_publish(ch::kMru, mru, utime, seq_[0]);
+        if (k % rates_.gyro == 0) stamp_publish(ch::kGyro, detune::gyro_t{}, utime, seq_[1]);
+        if (k % rates_.shaft == 0) stamp_publish(ch::kShaft, detune::shaft_t{}, utime, seq_[2]);
+        if (k % rates_.rudder == 0) stamp_publish(ch::kRudder, detune::rudder_t{}, utime, seq_[3]);
+        if (k % rates_.speedlog == 0) stamp_publish(ch::kSpeedLog, detune::speedlog_t{}, utime, seq_[4]);
+        if (k % rates_.gnss == 0) stamp_publish(ch::kGnss, detune::gnss_t{}, utime, seq_[5]);
     }
 
     lcm::LCM& lcm_;
     detune::sil::Bus bus_;
+    Rates rates_;
     int64_t answered_ = -2;
     int64_t seq_tick_ = 0;
     int64_t seq_[6] = {};
@@ -210,12 +239,13 @@ int main(int argc, char** argv) {
         return 1;
     }
     try {
+        const Rates rates = default_rates();
         auto lcm = detune::sil::open_lcm(url);
         if (child == 0) {
-            BridgeRole bridge(*lcm);
+            BridgeRole bridge(*lcm, rates.source_id);
             std::_Exit(bridge.run());
         }
-        PlantRole plant(*lcm);
+        PlantRole plant(*lcm, rates);
         plant.handshake();
         std::vector<double> rtt;
         rtt.reserve(static_cast<std::size_t>(steps));
