@@ -154,13 +154,6 @@ def main(argv=None) -> int:
     eff = roll_map.base_scenario("stability_map_amplitude", a.detune, a.base)
     omega_phi = float(roll_model.get(eff, "bridge.omega_phi"))
     w0, kw = roll_model.wave_numbers(eff)
-    keys = roll_model.schema_keys(a.detune)
-    if reduced_models and mode != "plant":
-        missing = [k for k in ("plant.k44", "plant.k_phi_t", "plant.alpha_phi", "plant.k_phi3") if k not in keys]
-        if missing:
-            print(f"stability_map_amplitude: {a.detune} has no scenario keys {missing}: it cannot set the 1-DOF "
-                  "coefficients (build a newer detune, or --plant-coefficients)", file=sys.stderr)
-            return 2
     # plant.k_phi_t is given at 2.5 m and scaled with zeta0 by the plant (schema help, docs/choices.md)
     reference = roll_model.TABLE_6_1["reference_wave_amplitude"]
     cells = [{"ship.speed": u, "waves.amplitude": z} for z in zetas for u in speeds]

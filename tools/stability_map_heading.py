@@ -105,8 +105,6 @@ def main(argv=None) -> int:
     speeds, headings = roll_map.linspec(a.speeds), roll_map.linspec(a.headings)
     os.makedirs(a.out, exist_ok=True)
     eff = roll_map.base_scenario("stability_map_heading", a.detune, a.base)
-    keys = roll_model.schema_keys(a.detune)
-    has_heading_law = "plant.heading_file" in keys
     zeta0 = float(roll_model.get(eff, "waves.amplitude"))
     reference = roll_model.TABLE_6_1["reference_wave_amplitude"]  # plant.k_phi_t, direct moment at 2.5 m
     m44 = float(roll_model.get(eff, "plant.m44"))
@@ -190,16 +188,12 @@ def main(argv=None) -> int:
         records["percell"] = percell_records(a.base, cells, recid, kappa, reference / zeta0 if zeta0 > 0 else 0.0,
                                              {**red, "plant.roll_law": "timevarying"}, a.out, a)
         timing["percell_s"] = time.monotonic() - t0
-        if has_heading_law:
-            t0 = time.monotonic()
-            records["functions"] = roll_map.run_model(
-                "functions", a.base, cells, {**red, "plant.roll_law": "heading",
-                                             "plant.heading_file": os.path.abspath(os.path.join(a.out, "heading_roll.toml"))},
-                a.out, a)
-            timing["functions_s"] = time.monotonic() - t0
-        else:
-            print("stability_map_heading: this detune has no heading roll law (plant.heading_file): "
-                  "Figure 5.7 left out", file=sys.stderr)
+        t0 = time.monotonic()
+        records["functions"] = roll_map.run_model(
+            "functions", a.base, cells, {**red, "plant.roll_law": "heading",
+                                         "plant.heading_file": os.path.abspath(os.path.join(a.out, "heading_roll.toml"))},
+            a.out, a)
+        timing["functions_s"] = time.monotonic() - t0
     if not a.keep_logs:
         for r in rec6 + (recid if recid is not rec6 else []) + [decay]:
             if r.get("log") and os.path.exists(r["log"]):

@@ -243,7 +243,7 @@ def load_results(out_dir: str) -> dict[str, dict]:
     return records
 
 
-def _manifest(detune: str, base: str, sets: Mapping[str, object]) -> dict:
+def _manifest(base: str, sets: Mapping[str, object]) -> dict:
     with open(base, "rb") as f:
         digest = hashlib.sha256(f.read()).hexdigest()
     return {"base_scenario": os.path.abspath(base), "base_sha256": digest,
@@ -330,7 +330,7 @@ def run_sweep(base_scenario: str, grid, out_dir: str, *, sets: Mapping[str, obje
         raise SweepError(f"jobs must be at least 1, got {jobs}")
     out_dir = os.path.abspath(out_dir)
     os.makedirs(out_dir, exist_ok=True)
-    _check_manifest(out_dir, _manifest(detune, base, sets), fresh)
+    _check_manifest(out_dir, _manifest(base, sets), fresh)
 
     previous = load_results(out_dir)
     records: dict[str, dict] = {}

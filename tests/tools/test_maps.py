@@ -97,13 +97,6 @@ class CoarseMapTest(unittest.TestCase):
         self.assertAlmostEqual(float(tv["steady_roll_deg"]) / float(ma["steady_roll_deg"]), 1.0, delta=0.01)
 
     def test_6dof_with_per_cell_identification(self):
-        try:
-            import identify  # noqa: F401  (tools/identify.py)
-        except ImportError:
-            self.skipTest("tools/identify.py is not there yet")
-        keys = roll_model.schema_keys(DETUNE)
-        if "plant.k_phi_t" not in keys:
-            self.skipTest("this detune cannot set the 1-DOF coefficients (no plant.k_phi_t key)")
         out = os.path.join(OUT, "6dof")
         shutil.rmtree(out, ignore_errors=True)
         # Two cells, 400 s (the 6-DOF ship costs ~1 s of CPU per 100 s): calm water and the ch4
