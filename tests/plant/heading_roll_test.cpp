@@ -44,6 +44,11 @@ double kappa2_closed(double psi) {
          4.0e7 * std::sin(5.2 * psi + 0.3);
 }
 
+// Closed form of (5.7): the two terms written out.
+double kappa3_closed(double psi) {
+  return 0.8 * std::sin(1.7 * psi + 0.2) + 0.3 * std::sin(3.9 * psi + 1.1);
+}
+
 }  // namespace
 
 TEST_CASE("heading law: relative heading, moments of (5.1) and the side of the waves",
@@ -57,7 +62,7 @@ TEST_CASE("heading law: relative heading, moments of (5.1) and the side of the w
   const double psi = 30.0 * kDegToRad;
   CHECK(ship.relative_heading(x) == Approx(psi).epsilon(1e-12));
   // Closed form of the spring and the right-hand side of (5.1), zeta0 = reference amplitude.
-  const double spring = (1.40e9 + kappa2_closed(psi) * std::cos(1.234 + p.heading->kappa3(psi))) * 0.2 +
+  const double spring = (1.40e9 + kappa2_closed(psi) * std::cos(1.234 + kappa3_closed(psi))) * 0.2 +
                         2.0e9 * 0.2 * 0.2 * 0.2;
   CHECK(ship.restoring_moment(x, 0.0) == Approx(spring).epsilon(1e-13));
   const double k5 = 2.6e8 * std::sin(psi) + 1.0e7 * std::sin(3.0 * psi);
@@ -84,7 +89,7 @@ TEST_CASE("heading law: relative heading, moments of (5.1) and the side of the w
   // Half the wave amplitude halves kappa2 and kappa5 (they are proportional to zeta0).
   const ReducedShip half(p, head_seas(1.25));
   const double spring_half =
-      (1.40e9 + 0.5 * kappa2_closed(psi) * std::cos(1.234 + p.heading->kappa3(psi))) * 0.2 + 2.0e9 * 0.008;
+      (1.40e9 + 0.5 * kappa2_closed(psi) * std::cos(1.234 + kappa3_closed(psi))) * 0.2 + 2.0e9 * 0.008;
   CHECK(half.restoring_moment(x, 0.0) == Approx(spring_half).epsilon(1e-13));
   CHECK(half.wave_roll_moment(x, 0.0) == Approx(0.5 * k5 * std::sin(1.234 + k6)).epsilon(1e-13));
 }

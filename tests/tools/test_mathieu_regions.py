@@ -55,7 +55,10 @@ class TheoremTest(unittest.TestCase):
         for w, sign in ((low, -1.0), (high, +1.0)):
             d = mr.dimensionless(w, self.p, self.p["k_phi_t_zeta"])
             self.assertAlmostEqual(2 * d["sigma"], sign * math.sqrt(1 - 4 * d["gamma"] ** 2), places=9)
-        self.assertGreater(high, 2 * self.p["omega_phi"])
+        # The upper boundary (6.15): 0.7152 rad/s, ratio 2.181 (the region 1.775-2.181 of the
+        # maps' tests, tests/tools/test_maps.py); half a unit of the last digit, as for low.
+        self.assertAlmostEqual(high, 0.7152, delta=0.5e-4)
+        self.assertAlmostEqual(high / self.p["omega_phi"], 2.181, delta=0.5e-3)
         # The exact boundaries (Floquet exponent zero) lie within O(iota) of the first-order ones:
         # docs/choices.md puts the exact lower one at about 0.588 rad/s. Relative distance < iota
         # (= 2 k_phi_t / (m44 omega_e^2) = 0.26 here), and the sign of the Floquet exponent flips
@@ -106,7 +109,8 @@ class TheoremTest(unittest.TestCase):
         # R_III: origin locally stable (small start dies out), large start goes to the upper branch.
         r3 = rh + 0.07
         a_plus, a_minus = mr.steady_amplitude(r3 * self.p["omega_phi"], self.p)
-        self.assertTrue(math.degrees(a_minus) < 45.0 < 90.0)            # 45 deg starts above the unstable cycle
+        # 45 deg starts above the unstable cycle: (6.25) puts it at a_minus = 17.0 deg here (a_plus 40.3 deg).
+        self.assertLess(math.degrees(a_minus), 45.0)
         self.assertLess(at(r3, 0.5), 0.05)
         iota = mr.dimensionless(r3 * self.p["omega_phi"], self.p, self.p["k_phi_t_zeta"])["iota"]
         self.assertLess(abs(math.radians(at(r3, 45.0)) - a_plus) / a_plus, iota)
