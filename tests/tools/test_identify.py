@@ -90,7 +90,8 @@ class Chapter4(unittest.TestCase):
 
     def test_identified_parameters_reproduce_the_6dof_amplitude(self):
         """(4.10) with the identified s, run by the reduced plant (plant.roll_law = timevarying)
-        at the speed that gives the 6-DOF run's mean omega_e: steady amplitude within 15 %."""
+        at the speed that gives the 6-DOF run's mean omega_e: steady amplitude (mean |peak| after
+        400 s, compare_models.steady_amplitude) within 15 %. Measured: 34.0 deg against 32.8 deg."""
         s = self.ident["timevarying"]
         w0 = math.sqrt(9.81 * 2 * math.pi / 281.0)
         kw = 2 * math.pi / 281.0
@@ -114,8 +115,10 @@ class Chapter4(unittest.TestCase):
         models slightly overestimate). Both from the scenario's 0.5 deg: with kappa1 = 1.542e9
         fitted in the waves (seaway_kappa) omega_e/omega_phi = 2.09 here, inside the band; with
         the calm-water kappa1 of (5.3), 1.366e9, it was 2.22, above the band's upper edge, and
-        from 0.5 deg the (5.1) ship did not roll up at all (docs/choices.md). Measured: 31.9 deg
-        against the 6-DOF ship's 32.8 deg (last 100 s)."""
+        from 0.5 deg the (5.1) ship did not roll up at all (docs/choices.md). The amplitude here is
+        compare_models.steady_amplitude, the mean |peak| after 400 s (not the summary's max |phi|
+        over the last 100 s). Measured: 32.3 deg against the 6-DOF ship's 32.8 deg (the last-100-s
+        maxima: 32.3 and 33.0 deg)."""
         log = sim("ch4-constant-speed.toml", os.path.join(self.tmp.name, "heading"), **{
             "plant.model": "reduced", "bridge.command": "actuators", "plant.roll_law": "heading",
             "plant.heading_file": os.path.join(REPO, "data", "heading_roll", "dtc281.toml"),
