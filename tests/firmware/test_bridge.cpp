@@ -97,6 +97,22 @@ TEST_CASE("bridge: init rejects bad params with the right code")
     CHECK(dtn_bridge_init(&b.s, nullptr) == DTN_ERR_NULL);
     CHECK(code([](auto &p) { p.dt = 0.0; }) == DTN_ERR_DT);
     CHECK(code([](auto &p) { p.speed.dt = 0.2; }) == DTN_ERR_DT); // sub-module dt differs
+    // ... for every sub-module dtn_bridge_set_dt sets, the Chapter 7 ones included.
+    CHECK(code([](auto &p) { p.lces.detector.dt = 0.2; }) == DTN_ERR_DT);
+    CHECK(code([](auto &p) { p.lces.es.dt = 0.2; }) == DTN_ERR_DT);
+    CHECK(code([](auto &p) { p.l1_speed.dt = 0.2; }) == DTN_ERR_DT);
+    CHECK(code([](auto &p) { p.l1_heading.dt = 0.2; }) == DTN_ERR_DT);
+    // The ES objective (7.29) must put the resonance at the bridge's omega_phi (the defaults
+    // do; dtn_bridge_derive_params keeps them so when omega_phi changes).
+    CHECK(code([](auto &p) {
+              p.detuning = DTN_DETUNING_ES;
+              dtn_bridge_derive_params(&p);
+          }) == DTN_OK);
+    CHECK(code([](auto &p) {
+              p.detuning = DTN_DETUNING_ES;
+              dtn_bridge_derive_params(&p);
+              p.es.cost.omega_phi = 0.3012;
+          }) == DTN_ERR_RANGE);
     CHECK(code([](auto &p) { dtn_bridge_set_dt(&p, 0.05); }) == DTN_OK);
     CHECK(code([](auto &p) { p.omega_0 = NAN; }) == DTN_ERR_NOT_FINITE);
     CHECK(code([](auto &p) { p.omega_0 = 0.0; }) == DTN_ERR_RANGE);

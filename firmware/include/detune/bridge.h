@@ -162,7 +162,7 @@ typedef struct {
     dtn_real_t fused_bound_ratio; /* FUSED uses the EKF once its omega_0 bound < this x omega_0 */
     bool ekf_always; /* step the EKF every cycle, not only when the estimate source uses it (it is
                         most of a cycle's cost); otherwise the status repeats its last output */
-    dtn_es_params_t es;
+    dtn_es_params_t es; /* with DTN_DETUNING_ES its cost's omega_phi must be the bridge's omega_phi */
     dtn_allocation_params_t allocation;
     dtn_lces_params_t lces;
     dtn_l1_speed_params_t l1_speed;
@@ -252,6 +252,8 @@ void dtn_bridge_derive_params(dtn_bridge_params_t *params);
  * sub-module dt gives DTN_ERR_DT) and resets state. Also rejects
  *   DTN_ERR_RANGE       a bad detuning kind; omega_0, g or omega_phi <= 0;
  *                       nominal speed outside the speed controller's limits;
+ *                       the active objective's (or the mission return's)
+ *                       omega_phi not the bridge's;
  *   DTN_ERR_TIME_SCALE  amplitude-detector corners not below omega_phi, or a
  *                       ramp that needs more than 1.05 x the speed set-point
  *                       rate limit;

@@ -41,6 +41,7 @@ void dtn_bridge_default_params(dtn_bridge_params_t *p)
     p->fused_bound_ratio = DTN_R(0.05);
     p->aranovskii_min_amplitude = DTN_R(1.0) * DTN_R(0.017453292519943295);
     dtn_es_default_params(&p->es);
+    p->es.cost.omega_phi = p->omega_phi;
     dtn_allocation_default_params(&p->allocation);
     dtn_lces_default_params(&p->lces);
     dtn_l1_speed_default_params(&p->l1_speed);
@@ -205,7 +206,8 @@ static dtn_status_t check_params(const dtn_bridge_params_t *p)
     if (p->amplitude.dt != p->dt || p->ramp.dt != p->dt || p->speed.dt != p->dt ||
         p->heading.dt != p->dt || p->ekf.dt != p->dt || p->aranovskii.dt != p->dt || p->es.dt != p->dt ||
         p->allocation.dt != p->dt || p->generalised_force.dt != p->dt || p->actuators.dt != p->dt ||
-        p->mpc.dt != p->dt || p->mission_return.dt != p->dt) {
+        p->mpc.dt != p->dt || p->mission_return.dt != p->dt || p->lces.detector.dt != p->dt ||
+        p->lces.es.dt != p->dt || p->l1_speed.dt != p->dt || p->l1_heading.dt != p->dt) {
         return DTN_ERR_DT;
     }
     const dtn_real_t m[] = {p->mission_speed_change, p->mission_change_start, p->mission_change_duration};
@@ -254,8 +256,9 @@ static dtn_status_t check_composition(const dtn_bridge_params_t *p)
         DTN_SQRT(p->speed.k_up / p->speed.shaft_time_constant) < p->es.inner_bandwidth * (DTN_R(1.0) - DTN_R(1e-9))) {
         return DTN_ERR_TIME_SCALE;
     }
-    /* The MPC's objective (7.20) must see the resonance where the bridge believes it is. */
-    if ((p->detuning == DTN_DETUNING_MPC && p->mpc.cost.omega_phi != p->omega_phi) ||
+    /* The objectives (7.29) and (7.20) must see the resonance where the bridge believes it is. */
+    if ((p->detuning == DTN_DETUNING_ES && p->es.cost.omega_phi != p->omega_phi) ||
+        (p->detuning == DTN_DETUNING_MPC && p->mpc.cost.omega_phi != p->omega_phi) ||
         (p->mission_return.enabled && p->mission_return.omega_phi != p->omega_phi)) {
         return DTN_ERR_RANGE;
     }
