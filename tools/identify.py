@@ -245,7 +245,7 @@ def identify(log_path: str, t_start: float = 0.0, t_end: float | None = None, fi
     if filter_time is None:
         filter_time = float(tr.cfg("plant.mathieu_filter_time", 50.0))
     m = _window(tr, t_start, t_end)
-    theta_m, wf = mathieu_phase(tr.t, tr.omega_e, filter_time)
+    theta_m, _ = mathieu_phase(tr.t, tr.omega_e, filter_time)
     tv = fit_spring(tr.phi[m], tr.k4[m], tr.wave_phase[m])         # (4.12), (4.14)
     ma = fit_spring(tr.phi[m], tr.k4[m], theta_m[m])                # (4.13), (4.15)
     tv["phase"] = "integral of the true omega_e (PLANT_TRUTH.wave_phase)"
@@ -504,7 +504,8 @@ def kappa_procedure(decay_log: str, sweep_logs, t_start: float = 0.0, build_dir:
         for row in by_u.values():
             row.sort(key=lambda c: c["psi"])
             un = np.unwrap([c[name] for c in row])
-            # keep the row's values near the phase of the first row so that rows agree
+            # unwrap along each speed's row of headings; the rows are then shifted by whole turns
+            # to the median over all cells, so that rows agree
             for c, v in zip(row, un):
                 c[name + "_unwrapped"] = float(v)
         ref = np.median([c[name + "_unwrapped"] for c in use])

@@ -68,7 +68,7 @@ def dimensionless(omega_e: float, p: dict, k_phi_t: float) -> dict:
 
 def _boundary_function(sign: float, p: dict, k_phi_t: float):
     """Left side of (6.14) (sign -1) or (6.15) (sign +1) as a function of omega_e."""
-    w_phi = math.sqrt(p["k44"] / p["m44"])
+    w_phi = p["omega_phi"]  # sqrt(k44 / m44), roll_model.reduced_roll_params
 
     def f(w):
         root = 1.0 - (p["d44"] * w / k_phi_t) ** 2
@@ -85,8 +85,7 @@ def boundaries(p: dict, k_phi_t: float | None = None) -> tuple[float, float] | N
     kt = p["k_phi_t_zeta"] if k_phi_t is None else k_phi_t
     if kt <= 0.0:
         return None
-    w_phi = math.sqrt(p["k44"] / p["m44"])
-    w2 = 2.0 * w_phi
+    w2 = 2.0 * p["omega_phi"]
     if p["d44"] * w2 / kt >= 1.0:
         return None
     f_low, f_high = _boundary_function(-1.0, p, kt), _boundary_function(+1.0, p, kt)
