@@ -253,12 +253,7 @@ std::unique_ptr<PlantSimulation> make_plant_simulation(const Scenario& s) {
                                                          s.real("ship.speed"), s.radians("ship.heading_deg"),
                                                          s.radians("ship.initial_roll_deg"), mode);
         }
-        if (s.string("bridge.command") == "generalised_force")
-            throw ScenarioError(s.source() + ": bridge.command = \"generalised_force\" needs plant.model = \"6dof\" "
-                                "(the reduced model is driven by its propeller and rudder)");
-        if (s.string("waves.kind") != "regular")
-            throw ScenarioError(s.source() + ": waves.kind = \"" + s.string("waves.kind") +
-                                "\" needs plant.model = \"6dof\" (the reduced model has one regular wave)");
+        // (Scenario::check_consistency refuses generalised_force and irregular seas here.)
         return std::make_unique<ReducedShipSimulation>(params, wave, s.real("ship.speed"), s.radians("ship.heading_deg"),
                                                        s.radians("ship.initial_roll_deg"));
     } catch (const std::invalid_argument& e) {

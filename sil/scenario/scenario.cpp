@@ -319,6 +319,15 @@ void Scenario::check_consistency() const {
         m << source_ << ": 'run.duration' = " << real("run.duration") << " s is not a whole number of plant.dt steps";
         throw ScenarioError(m.str());
     }
+    // What only the 6-DOF plant can do.
+    if (string("plant.model") != "6dof") {
+        if (string("bridge.command") == "generalised_force")
+            throw ScenarioError(source_ + ": bridge.command = \"generalised_force\" needs plant.model = \"6dof\" "
+                                "(the reduced model is driven by its propeller and rudder)");
+        if (string("waves.kind") != "regular")
+            throw ScenarioError(source_ + ": waves.kind = \"" + string("waves.kind") +
+                                "\" needs plant.model = \"6dof\" (the reduced model has one regular wave)");
+    }
     // Actuator faults act on the shaft speed and rudder set-points; a bridge that commands
     // surge force and yaw moment (3.15) has the ship driven by neither: the fault would
     // change nothing, and summary.json would still report it as injected.

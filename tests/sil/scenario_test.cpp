@@ -69,6 +69,17 @@ TEST_CASE("rates must divide the plant rate") {
     CHECK(contains(error_of("[run]\nduration = 10.01\n"), "whole number of plant.dt steps"));
 }
 
+TEST_CASE("what only the 6-DOF plant can do is refused with the reduced one, before anything runs") {
+    CHECK(contains(error_of("[bridge]\ncommand = \"generalised_force\"\n"),
+                   "bad.toml: bridge.command = \"generalised_force\" needs plant.model = \"6dof\" (the reduced "
+                   "model is driven by its propeller and rudder)"));
+    CHECK(contains(error_of("[waves]\nkind = \"jonswap\"\n"),
+                   "bad.toml: waves.kind = \"jonswap\" needs plant.model = \"6dof\" (the reduced model has one "
+                   "regular wave)"));
+    CHECK(error_of("[bridge]\ncommand = \"generalised_force\"\n", {"plant.model=6dof"}).empty());
+    CHECK(error_of("[waves]\nkind = \"jonswap\"\n", {"plant.model=6dof"}).empty());
+}
+
 TEST_CASE("command-line overrides apply, with the same checks as the file") {
     const Scenario s = Scenario::parse("[ship]\nspeed = 5.0\n", "ok.toml",
                                        {"ship.speed=6.5", "bridge.detuning=none", "plant.roll_law=\"gm\""});

@@ -45,7 +45,8 @@ TEST_CASE("6dof plant: the generalised-force command (3.15) holds Table 4.1's sp
     // The issue: parametric roll builds up to a steady amplitude between 15 and 35 deg.
     CHECK(r.final_roll_amplitude_deg > 15.0);
     CHECK(r.final_roll_amplitude_deg < 35.0);
-    // The reduced plant refuses the mode (it is driven by propeller and rudder only).
-    CHECK_THROWS_WITH(run_scenario("ch6-s1", {"bridge.command=generalised_force"}, "gf-reduced"),
-                      Catch::Contains("needs plant.model = \"6dof\""));
+    // The reduced plant refuses the mode (it is driven by propeller and rudder only): refused
+    // with the scenario, before anything runs.
+    CHECK_THROWS_WITH(Scenario::load(scenario_path("ch6-s1"), {"bridge.command=generalised_force"}),
+                      Catch::Contains("ch6-s1.toml: bridge.command = \"generalised_force\" needs plant.model = \"6dof\""));
 }
