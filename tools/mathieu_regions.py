@@ -85,7 +85,8 @@ def boundaries(p: dict, k_phi_t: float | None = None) -> tuple[float, float] | N
     kt = p["k_phi_t_zeta"] if k_phi_t is None else k_phi_t
     if kt <= 0.0:
         return None
-    w2 = 2.0 * p["omega_phi"]
+    w_phi = p["omega_phi"]  # sqrt(k44 / m44), roll_model.reduced_roll_params
+    w2 = 2.0 * w_phi
     if p["d44"] * w2 / kt >= 1.0:
         return None
     f_low, f_high = _boundary_function(-1.0, p, kt), _boundary_function(+1.0, p, kt)
