@@ -198,7 +198,7 @@ def main(argv=None) -> int:
                 src = "cell"
                 if entry["max_abs_roll_deg"] < a.cubic_min_roll:
                     src = "plant default"
-                    coeffs["k_phi3"] = roll_model.TABLE_6_1["k_phi3"]
+                    coeffs["k_phi3"] = float(roll_model.get(eff, "plant.k_phi3"))  # the base's
                 cell.update(coefficient_sets(coeffs, z, reference))
                 notes[i] = {"k_phi3_source": src, "residual_rel": entry[m]["residual_rel"]}
             else:
