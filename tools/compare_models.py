@@ -42,9 +42,6 @@ import identify as ident  # noqa: E402
 import roll_model  # noqa: E402
 import sweep  # noqa: E402
 
-M44 = 1.63e10  # kg m^2, J_b11 + M_A44 of Section 3.2.1 (docs/choices.md), the 6-DOF hull's
-D44 = 2.48e8   # kg m^2/s, D44 of Section 3.2.1
-
 SCENARIOS = {"constant": "ch4-constant-speed.toml", "ramp": "ch4-speed-ramp.toml"}
 
 
@@ -58,7 +55,7 @@ def run_scenario(detune: str, case: str, out_dir: str) -> str:
 
 
 def simulate_1dof(t: np.ndarray, theta: np.ndarray, s: dict, phi0: float, p0: float,
-                  m44: float = M44, d44: float = D44) -> np.ndarray:
+                  m44: float, d44: float) -> np.ndarray:
     """Roll of m44 phi'' + d44 phi' + [k44 + k_phi_t cos(theta(t) + alpha_phi)] phi + k_phi3 phi^3 = 0,
     (4.10) with theta = the integral of omega_e, (4.11) with theta = omega_e,f t, theta given at the
     samples t. Classical RK4 on the log's own time grid (the plant's integrator and step, 0.05 s),
@@ -139,10 +136,14 @@ def steady_amplitude(t: np.ndarray, x: np.ndarray, t0: float) -> float:
     return float(np.mean(peaks)) if peaks else 0.0
 
 
-def compare(log: str, params: dict, case: str, out_dir: str | None = None, m44: float = M44,
-            d44: float = D44, truth=None) -> dict:
-    """Runs both 1-DOF models against one 6-DOF log; writes the figure and CSV if out_dir."""
+def compare(log: str, params: dict, case: str, out_dir: str | None = None, m44: float | None = None,
+            d44: float | None = None, truth=None) -> dict:
+    """Runs both 1-DOF models against one 6-DOF log; writes the figure and CSV if out_dir.
+    m44, d44 default to the run's plant.m44, plant.d44 (its RUN_CONFIG; J_b11 + M_A44 and D44
+    of Section 3.2.1, the 6-DOF hull's)."""
     tr = truth if truth is not None else ident.read_truth(log)
+    m44 = float(tr.cfg("plant.m44")) if m44 is None else m44
+    d44 = float(tr.cfg("plant.d44")) if d44 is None else d44
     t = tr.t
     ft = params["mathieu"].get("filter_time", 50.0)
     theta_m, wf = ident.mathieu_phase(t, tr.omega_e, ft)

@@ -682,8 +682,10 @@ def main(argv=None) -> int:
     ap.add_argument("--duration", type=float, default=600.0, help="--run-sweep: seconds per run (default 600)")
     ap.add_argument("--jobs", type=int, default=2, help="--run-sweep: parallel detune processes (default 2)")
     ap.add_argument("--detune", default=None, help="--run-sweep: detune binary (default build/bin/detune)")
-    ap.add_argument("--m44", type=float, default=1.63e10, help="--kappa: m44 written to the parameter file [kg m^2]")
-    ap.add_argument("--d44", type=float, default=2.48e8, help="--kappa: d44 written to the parameter file [kg m^2/s]")
+    ap.add_argument("--m44", type=float, default=None,
+                    help="--kappa: m44 written to the parameter file [kg m^2] (default the decay run's plant.m44)")
+    ap.add_argument("--d44", type=float, default=None,
+                    help="--kappa: d44 written to the parameter file [kg m^2/s] (default the decay run's plant.d44)")
     ap.add_argument("--build", default=None, help="build folder with generated/python (default: build/)")
     a = ap.parse_args(argv)
     os.makedirs(a.out, exist_ok=True)
@@ -699,6 +701,10 @@ def main(argv=None) -> int:
         res = kappa_procedure(a.decay, a.logs, t_start=a.t_start, build_dir=a.build, restoring=a.restoring)
         with open(os.path.join(a.out, "kappa.json"), "w") as f:
             json.dump(res, f, indent=2, default=_json_default)
+        if a.m44 is None or a.d44 is None:
+            decay = read_truth(a.decay, a.build)
+            a.m44 = float(decay.cfg("plant.m44")) if a.m44 is None else a.m44
+            a.d44 = float(decay.cfg("plant.d44")) if a.d44 is None else a.d44
         with open(os.path.join(a.out, "heading_roll.toml"), "w") as f:
             f.write(heading_toml(res, a.m44, a.d44))
         write_kappa_figures(res, a.out)

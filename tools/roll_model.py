@@ -21,18 +21,10 @@ import tomllib
 
 GRAVITY = 9.81  # m/s^2, the plant's (reduced_ship_params.hpp, Table 7.1)
 
-# The reduced plant's compiled-in coefficients of the timevarying/mathieu laws (Table 6.1;
-# m44 and d44 from Section 3.2.1, docs/choices.md); used where the schema has no key.
-TABLE_6_1 = {
-    "m44": 1.63e10,      # kg m^2 (plant.m44)
-    "d44": 2.48e8,       # kg m^2/s
-    "k44": 1.7533e9,     # kg m^2/s^2
-    "k_phi_t": 7.1373e8,  # kg m^2/s^2 at reference_wave_amplitude
-    "alpha_phi": 0.2741,  # rad
-    "k_phi3": 2.2627e9,  # kg m^2/s^2
-    "reference_wave_amplitude": 2.5,  # m
-}
-# Scenario keys that, where the schema has them, set the coefficients above.
+# The reduced plant's reference_wave_amplitude (reduced_ship_params.hpp, no scenario key):
+# plant.k_phi_t and plant.direct_roll_moment are given at this wave amplitude.
+REFERENCE_WAVE_AMPLITUDE = 2.5  # m
+# The scenario keys of the coefficients of (4.10)/(4.11) (every one is in the schema).
 PARAM_KEYS = {"m44": "plant.m44", "d44": "plant.d44", "k44": "plant.k44", "k_phi_t": "plant.k_phi_t",
               "alpha_phi": "plant.alpha_phi", "k_phi3": "plant.k_phi3"}
 
@@ -118,11 +110,8 @@ def wavelength_for_encounter(eff: dict, omega_e: float, u: float | None = None,
 def reduced_roll_params(eff: dict) -> dict:
     """The coefficients of (4.10) the reduced plant runs with for this effective scenario,
     k_phi_t scaled to the scenario's wave amplitude (key `k_phi_t_zeta`)."""
-    p = dict(TABLE_6_1)
-    for name, key in PARAM_KEYS.items():
-        v = get(eff, key)
-        if v is not None:
-            p[name] = float(v)
+    p = {name: float(get(eff, key)) for name, key in PARAM_KEYS.items()}
+    p["reference_wave_amplitude"] = REFERENCE_WAVE_AMPLITUDE
     zeta0 = float(get(eff, "waves.amplitude"))
     p["zeta0"] = zeta0
     p["k_phi_t_zeta"] = p["k_phi_t"] * zeta0 / p["reference_wave_amplitude"]

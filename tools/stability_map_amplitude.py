@@ -155,7 +155,7 @@ def main(argv=None) -> int:
     omega_phi = float(roll_model.get(eff, "bridge.omega_phi"))
     w0, kw = roll_model.wave_numbers(eff)
     # plant.k_phi_t is given at 2.5 m and scaled with zeta0 by the plant (schema help, docs/choices.md)
-    reference = roll_model.TABLE_6_1["reference_wave_amplitude"]
+    reference = roll_model.REFERENCE_WAVE_AMPLITUDE
     cells = [{"ship.speed": u, "waves.amplitude": z} for z in zetas for u in speeds]
     common = {"run.duration": a.duration, "bridge.detuning": "none"}
     records, timing = {}, {}
@@ -224,7 +224,7 @@ def main(argv=None) -> int:
         for c, rec in zip(cells, records[m]):
             u, z = c["ship.speed"], c["waves.amplitude"]
             steady, peak = roll_map.steady_roll(rec)
-            we = w0 + kw * u
+            we = roll_model.encounter_frequency(eff, u)
             row = {"model": m, "speed_mps": u, "zeta0_m": z, "omega_e": we, "ratio": we / omega_phi,
                    "steady_roll_deg": steady, "max_roll_deg": peak, "status": rec["status"],
                    "error": (rec.get("error") or "").splitlines()[-1] if rec["status"] != "ok" else ""}
@@ -244,8 +244,8 @@ def main(argv=None) -> int:
     roll_map.plot_maps(os.path.join(a.out, "fig4_2.png"), panels, r"$\omega_e/\omega_\phi$ (−)", r"$\zeta_0$ (m)",
                        f"Maximum steady roll angle (last 100 s of {a.duration:g} s), head seas, λ = "
                        f"{roll_model.get(eff, 'waves.length'):g} m, ωφ = {omega_phi:g} rad/s; 1-DOF coefficients: {mode}",
-                       secondary_x=("initial speed u (m/s)", lambda r: (r * omega_phi - w0) / kw,
-                                    lambda u: (w0 + kw * u) / omega_phi))
+                       secondary_x=("initial speed u (m/s)", lambda r: roll_model.speed_for_encounter(eff, r * omega_phi),
+                                    lambda u: roll_model.encounter_frequency(eff, u) / omega_phi))
     timing["total_s"] = time.monotonic() - t_wall
     roll_map.write_json(os.path.join(a.out, "map.json"), {
         "figure": "Breu (2013) Figure 4.2", "base": os.path.abspath(a.base), "models": models,

@@ -24,6 +24,7 @@ sys.path.insert(0, os.path.join(REPO, "tools"))
 
 import compare_models  # noqa: E402
 import identify  # noqa: E402
+import roll_model  # noqa: E402
 import sweep  # noqa: E402
 
 BUILD = os.environ.get("DETUNE_BUILD") or os.path.join(REPO, "build")
@@ -93,13 +94,13 @@ class Chapter4(unittest.TestCase):
         at the speed that gives the 6-DOF run's mean omega_e: steady amplitude (mean |peak| after
         400 s, compare_models.steady_amplitude) within 15 %. Measured: 34.0 deg against 32.8 deg."""
         s = self.ident["timevarying"]
-        w0 = math.sqrt(9.81 * 2 * math.pi / 281.0)
-        kw = 2 * math.pi / 281.0
-        speed = (self.ident["run"]["mean_omega_e"] - w0) / kw  # (4.1) inverted, head seas
+        eff = roll_model.effective_scenario(DETUNE, os.path.join(SCENARIOS, "ch4-constant-speed.toml"))
+        speed = roll_model.speed_for_encounter(eff, self.ident["run"]["mean_omega_e"])  # (4.1) inverted
         log = sim("ch4-constant-speed.toml", os.path.join(self.tmp.name, "reduced"), **{
             "plant.model": "reduced", "bridge.command": "actuators", "plant.roll_law": "timevarying",
             "plant.k44": s["k44"], "plant.k_phi_t": s["k_phi_t"], "plant.alpha_phi": s["alpha_phi"],
-            "plant.k_phi3": s["k_phi3"], "plant.m44": 1.63e10, "plant.d44": 2.48e8, "ship.speed": speed})
+            "plant.k_phi3": s["k_phi3"], "plant.m44": self.const.cfg("plant.m44"), "plant.d44": self.const.cfg("plant.d44"),
+            "ship.speed": speed})
         red = identify.read_truth(log, BUILD)
         # the reduced ship really ran at that omega_e (its own speed loop holds the set-point)
         self.assertAlmostEqual(np.mean(red.omega_e[red.t > 200]), self.ident["run"]["mean_omega_e"], delta=0.002)
