@@ -45,10 +45,8 @@ dtn_bridge_params_t bridge_params_from(const Scenario& s) {
     // firmware's own gains).
     p.speed.form_factor = s.real("bridge.form_factor");
     p.mpc.form_factor = s.real("bridge.mpc.form_factor");
-    p.heading.nomoto_t = s.real("bridge.nomoto_t");
+    p.heading.nomoto_t = s.real("bridge.nomoto_t");  // the MPC's too (dtn_bridge_derive_params)
     p.heading.nomoto_k = s.real("bridge.nomoto_k");
-    p.mpc.nomoto_t = p.heading.nomoto_t;
-    p.mpc.nomoto_k = p.heading.nomoto_k;
     p.heading.omega_ref = s.real("bridge.heading.omega_ref");
     p.lces.es.demod_phase = s.radians("bridge.lces.demod_phase_deg");
     p.lces.es.gain = s.real("bridge.lces.gain");
@@ -56,8 +54,13 @@ dtn_bridge_params_t bridge_params_from(const Scenario& s) {
     p.lces.hold_amplitude = s.radians("bridge.lces.hold_roll_deg");
     if (dtn_heading_controller_place_poles(&p.heading, s.real("bridge.heading.omega_n"), s.real("bridge.heading.zeta")) !=
         DTN_OK) {
-        p.heading.k_p = 0.0;  // refused by dtn_bridge_init (DTN_ERR_RANGE): no usable heading loop
+        throw ScenarioError(s.source() + ": bridge.heading.omega_n = " + std::to_string(s.real("bridge.heading.omega_n")) +
+                            " and bridge.heading.zeta = " + std::to_string(s.real("bridge.heading.zeta")) +
+                            " give no PD heading gains (7.43) on the Nomoto model bridge.nomoto_t = " +
+                            std::to_string(p.heading.nomoto_t) + " s, bridge.nomoto_k = " +
+                            std::to_string(p.heading.nomoto_k) + " 1/s");
     }
+    p.l1_heading_enabled = s.string("bridge.heading_law") == "l1";
     p.allocation.psi_dev_max = s.radians("bridge.allocation.heading_band_deg");
 
     auto& r = p.mission_return;

@@ -91,7 +91,8 @@ std::vector<KeySpec> make_schema() {
         real("bridge.rate_hz", 10.0, 0.0, 1000.0, "Hz", "bridge cycle rate; 1/(rate*plant.dt) must be an integer", true),
         choice("bridge.detuning", "ramp", {"none", "ramp", "es", "es_lcm", "mpc"},
                "detuning law: none (monitor only), ramp (Chapter 6), es (Section 7.4 extremum seeking + allocation), "
-               "es_lcm (Section 7.5: limit-cycle ES + allocation + L1 adaptive speed/heading), "
+               "es_lcm (Section 7.5: limit-cycle ES + allocation + L1 adaptive speed loop, heading loop by "
+               "bridge.heading_law), "
                "mpc (Section 7.3: nonlinear MPC on thrust and rudder)"),
         real("bridge.omega_phi", 0.32797, 0.01, 3.0, "rad/s",
              "natural roll frequency the bridge assumes (Table 6.1 ship; Table 7.1: 0.3012)"),
@@ -152,6 +153,9 @@ std::vector<KeySpec> make_schema() {
         real("bridge.lces.hold_roll_deg", 0.0, 0.0, 45.0, "deg",
              "es_lcm: the seeker holds omega_e,d while the detected roll amplitude is below this (0: never); "
              "below it the amplitude is no longer the limit cycle's"),
+        choice("bridge.heading_law", "pd", {"pd", "l1"},
+               "es_lcm: heading loop, the PD (7.43) or the L1 adaptive law (7.65)-(7.74); l1 circles the ship under "
+               "the default sensor noise (docs/chapter7.md \"Not done yet\")"),
         integer("bridge.source_id", 7, 1, 2147483647, "source id carried by BRIDGE_CMD / BRIDGE_STATUS"),
         real("bridge.plant_timeout", 0.5, 0.0, 60.0, "s (wall)",
              "the bridge raises PLANT_SILENT when nothing has come from the plant for this long", true),

@@ -77,3 +77,20 @@ TEST_CASE("bridge node: answers the tick, refuses bad sensor messages") {
     CHECK(listener.commands[1].step == 2);
     CHECK(listener.commands[1].seq == listener.commands[0].seq + 1);
 }
+
+// Scenario -> firmware parameters (sil/nodes/bridge_params.cpp): an error names the keys, and
+// the keys that choose a module reach the firmware.
+TEST_CASE("bridge params: no PD heading gains on the Nomoto model is an error naming the keys") {
+    const Scenario bad = Scenario::parse("[bridge]\nnomoto_k = 0.0\n", "nomoto.toml");
+    try {
+        (void)bridge_params_from(bad);
+        FAIL("accepted bridge.nomoto_k = 0");
+    } catch (const ScenarioError& e) {
+        const std::string what = e.what();
+        CHECK(what.find("nomoto.toml") != std::string::npos);
+        CHECK(what.find("bridge.nomoto_k") != std::string::npos);
+        CHECK(what.find("bridge.heading.omega_n") != std::string::npos);
+    }
+    CHECK_FALSE(bridge_params_from(Scenario::parse("", "pd.toml")).l1_heading_enabled);
+    CHECK(bridge_params_from(Scenario::parse("[bridge]\nheading_law = \"l1\"\n", "l1.toml")).l1_heading_enabled);
+}

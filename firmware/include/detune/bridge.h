@@ -171,7 +171,8 @@ typedef struct {
     dtn_mission_return_params_t mission_return; /* its omega_phi must be the bridge's omega_phi */
     bool l1_heading_enabled; /* es_lcm: L1 heading loop (7.65)-(7.74); false = the PD (7.43). Off by
                                 default: with the SIL's sensor noise its rudder demand saturates the
-                                2.3 deg/s gear and the ship circles (docs/chapter7.md "Not done yet"). */
+                                2.3 deg/s gear and the ship circles (docs/chapter7.md "Not done yet");
+                                the scenario key bridge.heading_law = "l1" turns it on. */
     dtn_real_t aranovskii_min_amplitude; /* rad: below it the roll carries no frequency worth
                                             trusting and omega_0 is held (see bridge.c) */
     dtn_real_t rudder_rate_max;    /* rate limit of the rudder set-point, rad/s (no jumps) */
@@ -245,7 +246,12 @@ void dtn_bridge_set_dt(dtn_bridge_params_t *params, dtn_real_t dt);
  *   - both seekers keep omega_e,d within what the allocation can reach (its
  *     speed limits and heading band, at the prior sea state);
  *   - with ES, the speed loop gets at least the bandwidth the seeker's time-
- *     scale check asks: sqrt(k_up / T_p,n) >= es.inner_bandwidth. */
+ *     scale check asks: sqrt(k_up / T_p,n) >= es.inner_bandwidth;
+ *   - the copies of the ship model and the actuator limits take the one
+ *     value: the MPC's Nomoto model is the heading loop's; the L1 heading
+ *     law's and the actuator monitor's rudder stop is heading.delta_max, their
+ *     rudder rate the bridge's rudder_rate_max; the monitor's servo time
+ *     constant is the MPC's, its shaft lag the speed loop's. */
 void dtn_bridge_derive_params(dtn_bridge_params_t *params);
 
 /* Checks every sub-module's params (all share params->dt: a different

@@ -110,6 +110,17 @@ void dtn_bridge_derive_params(dtn_bridge_params_t *p)
     if (p->detuning == DTN_DETUNING_ES && p->speed.k_up < k_up_min) {
         p->speed.k_up = k_up_min;
     }
+    /* One ship model and one set of actuator limits for every module that has a copy:
+     * the heading loop's Nomoto model and rudder stop, the bridge's rudder rate (the gear's),
+     * the MPC's servo time constant and the speed loop's shaft lag. */
+    p->mpc.nomoto_t = p->heading.nomoto_t;
+    p->mpc.nomoto_k = p->heading.nomoto_k;
+    p->l1_heading.delta_max = p->heading.delta_max;
+    p->l1_heading.delta_rate_max = p->rudder_rate_max;
+    p->actuators.rudder_angle_max = p->heading.delta_max;
+    p->actuators.rudder_rate_max = p->rudder_rate_max;
+    p->actuators.rudder_time_constant = p->mpc.rudder_time_constant;
+    p->actuators.shaft_time_constant = p->speed.shaft_time_constant;
 }
 
 /* Both seekers end in the allocation (7.39)-(7.40): omega_e,d -> (u_d, psi_d)
