@@ -133,7 +133,7 @@ DETUNE_VERTEX_LOOP void one_component(int n, const double* __restrict x, const d
                                       std::uint8_t* __restrict lazy) {
   // n is a multiple of 8. A chunk of 8 vertices all deeper than -band (above the highest
   // possible crest) is certainly dry: it gets only its depth and an immersion < 0, and is
-  // marked lazy; crossing() completes such a vertex if a cut panel needs it.
+  // marked lazy; clip_partial() completes such a vertex (resolve_lazy()) if a cut panel needs it.
   for (int c = 0; c < n; c += 8) {
     double d[8];
     for (int l = 0; l < 8; ++l) d[l] = p.r20 * x[c + l] + p.r21 * y[c + l] + p.r22 * z[c + l] + p.pz;
