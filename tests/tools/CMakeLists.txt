@@ -2,7 +2,12 @@
 # Every tests/tools/test_*.py is one ctest test; they get the detune binary, the build dir
 # (generated LCM Python types) and a scratch folder from the environment.
 file(GLOB DETUNE_TOOL_TESTS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/test_*.py)
+# The venv's Python, or the system's where there is no .venv (as tests/bench/CMakeLists.txt).
 set(DETUNE_VENV_PYTHON ${PROJECT_SOURCE_DIR}/.venv/bin/python)
+if(NOT EXISTS ${DETUNE_VENV_PYTHON})
+  find_package(Python3 COMPONENTS Interpreter QUIET)
+  set(DETUNE_VENV_PYTHON ${Python3_EXECUTABLE})
+endif()
 foreach(script ${DETUNE_TOOL_TESTS})
   get_filename_component(name ${script} NAME_WE)
   add_test(NAME "tools: ${name}" COMMAND ${DETUNE_VENV_PYTHON} ${script} -v
