@@ -2,9 +2,9 @@
 """Fails if the Cortex-M7 link map or the image's symbol table names heap,
 printf-family or exception/unwinding machinery, or if an object of ours (the
 firmware library) puts anything in .data or .bss, or the entry anything in
-.data (the firmware has no mutable globals; the entry's one bridge instance,
-params, state and messages, is zeroed .bss and listed, as are library
-contributions, e.g. newlib's errno block).
+.data or any .bss but its one bridge instance (the firmware has no mutable
+globals; the instance, params, state and messages, is zeroed .bss and listed,
+as are library contributions, e.g. newlib's errno block).
 
 Usage: check_map.py --map detune_firmware_arm.map --elf image.elf --nm arm-none-eabi-nm
 """
@@ -25,6 +25,11 @@ FORBIDDEN = re.compile(
     r"|__aeabi_unwind_cpp_pr[0-9]"
     r"|__gnu_unwind_[A-Za-z0-9_]*"
     r")(?![A-Za-z0-9_])")
+
+
+# The entry's function-local statics, one input section each (-fdata-sections): the bridge
+# instance of main.c. Any other .bss from the entry is a global that should not be there.
+ENTRY_BSS = re.compile(r"^\.bss\.(params|state|inputs|command|status)\.\d+$")
 
 
 def main():
@@ -54,7 +59,12 @@ def main():
             size, obj = int(im.group(2), 16), im.group(3)
             if size == 0:
                 continue
-            if "libdetune_firmware_arm.a" in obj or (obj.endswith("main.c.obj") and sec == "data"):
+            entry = obj.endswith("main.c.obj")
+            if entry and sec == "bss" and not ENTRY_BSS.match(im.group(1)):
+                print(f"check_map: {obj} puts {size} bytes in {im.group(1)}: the entry's only .bss is its "
+                      "one bridge instance (params, state, inputs, command, status)")
+                ok = False
+            elif "libdetune_firmware_arm.a" in obj or (entry and sec == "data"):
                 print(f"check_map: {obj} puts {size} bytes in .{sec}: the firmware may have no "
                       "mutable or initialised globals")
                 ok = False

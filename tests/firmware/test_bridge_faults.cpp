@@ -171,6 +171,34 @@ TEST_CASE("bridge faults: stale tachometer or rudder indicator after 1 s raises 
     }
 }
 
+TEST_CASE("bridge faults: a rudder or shaft that does not follow its command raises RUDDER_FAULT or SHAFT_FAULT")
+{
+    // The actuator monitor's path (firmware/src/bridge/actuator_monitor.c), not the input
+    // monitor's: the indicator and the tachometer stay fresh, noisy and in range. They agree
+    // with the commands (~0 deg, ~2.03 rev/s) until 20 s, then read 5 deg and 1.5 rev/s: the
+    // residuals, 5 deg and 0.53 rev/s, are beyond the 3 deg and 0.15 rev/s tolerances at
+    // once, so the faults come their 10 s and 30 s later, at 30 s and 50 s (+ one 0.1 s cycle).
+    Bridge b;
+    Sea sea;
+    REQUIRE(dtn_bridge_init(&b.s, &b.p) == DTN_OK);
+    double rudder_at = -1.0, shaft_at = -1.0;
+    for (int64_t k = 0; k < 600; ++k) {
+        auto in = sea.at(k);
+        const double t = 0.1 * static_cast<double>(k);
+        if (t >= 20.0) {
+            in.rudder.angle = 5.0 * kDeg + 0.05 * kDeg * sea.n(sea.gen);
+            in.shaft.shaft_speed = 1.5 + 0.005 * sea.n(sea.gen);
+        }
+        b.step(in);
+        if (rudder_at < 0.0 && b.alarm(DTN_ALARM_RUDDER_FAULT)) rudder_at = t;
+        if (shaft_at < 0.0 && b.alarm(DTN_ALARM_SHAFT_FAULT)) shaft_at = t;
+        REQUIRE(b.st.input_faults[DTN_INPUT_RUDDER] == 0u); // the samples themselves are fine
+        REQUIRE(b.st.input_faults[DTN_INPUT_SHAFT] == 0u);
+    }
+    CHECK(rudder_at == Approx(30.0).margin(0.1 + 1e-9));
+    CHECK(shaft_at == Approx(50.0).margin(0.1 + 1e-9));
+}
+
 TEST_CASE("bridge faults: lost speed log -> GNSS speed, lost both -> shaft held")
 {
     Bridge b;
