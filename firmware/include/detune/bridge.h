@@ -105,7 +105,8 @@ typedef struct {
     dtn_real_t freq_ratio_estimate; /* omega_e_estimate / omega_phi */
     dtn_real_t speed_setpoint;      /* u_d, m/s */
     dtn_real_t heading_setpoint;    /* psi_d, rad (reference-model output) */
-    dtn_real_t thrust_demand;       /* N, effective thrust the speed controller asks for */
+    dtn_real_t thrust_demand;       /* N, effective thrust asked for: the speed loop's, or the surge force
+                                       of (3.15) in generalised-force mode */
     dtn_real_t activation_time;     /* s since the bridge started; negative if not active */
     dtn_real_t detuning_cost;       /* the active law's cost: J of (7.29) at the estimated omega_e (es),
                                        J of (7.20) of the last plan (mpc), the detected roll amplitude

@@ -437,8 +437,9 @@ static void prime_from_measurements(dtn_bridge_state_t *state, const dtn_bridge_
     }
     u = dtn_saturate(u, params->speed.u_d_min, params->speed.u_d_max);
     dtn_speed_controller_reset(&state->speed_ctl, u, state->last_command.shaft_speed_setpoint);
-    /* The thrust that holds u: the speed loops' starting demand. */
+    /* The thrust that holds u: the speed loops' (and (3.15)'s) starting demand. */
     state->last_thrust = dtn_speed_controller_steady_thrust(&params->speed, u);
+    dtn_generalised_force_preload(&state->generalised_force, &params->generalised_force, state->last_thrust);
     if (params->detuning == DTN_DETUNING_ES_LCM) {
         dtn_l1_speed_reset(&state->l1_speed, &params->l1_speed, u, state->last_thrust);
     }
@@ -869,7 +870,6 @@ dtn_status_t dtn_bridge_step(dtn_bridge_state_t *state, const dtn_bridge_params_
      * shaft limiter changes nothing. */
     rudder = dtn_rate_limiter_step(&state->rudder_limiter, rudder);
     shaft = dtn_rate_limiter_step(&state->shaft_limiter, shaft);
-    state->last_thrust = thrust;
     state->mpc_in_control = mpc_ran;
 
     command->shaft_speed_setpoint = shaft;
@@ -887,7 +887,9 @@ dtn_status_t dtn_bridge_step(dtn_bridge_state_t *state, const dtn_bridge_params_
         }
         command->surge_force = gf.surge_force;
         command->yaw_moment = gf.yaw_moment;
+        thrust = gf.surge_force; /* what the ship is asked to push: the EKF's tau_1c, the status's thrust */
     }
+    state->last_thrust = thrust;
     state->last_command = *command;
     state->cycles++;
 
