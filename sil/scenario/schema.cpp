@@ -63,7 +63,8 @@ std::vector<KeySpec> make_schema() {
         real("plant.k_phi3", 2.2627e9, 0.0, 1e12, "N m/rad^3", "timevarying/mathieu cubic restoring k_phi3 (4.10) (Table 6.1)"),
         real("plant.d44", 2.48e8, 0.0, 1e12, "kg m^2/s", "timevarying/mathieu/heading linear roll damping d44 (D44, Section 3.2.1)"),
         text("plant.heading_file", "",
-             "heading law: TOML file of (5.6)-(5.9) from tools/identify.py --kappa; empty = Table 6.1 constants at every heading"),
+             "heading law: TOML file of (5.6)-(5.9) from tools/identify.py --kappa; empty = the timevarying law's "
+             "coefficients (plant.k44, plant.k_phi_t, ...) at every heading"),
         real("plant.mathieu_filter_time", 50.0, 0.0, 1e4, "s", "mathieu law: time constant of the low-pass on omega_e", true),
         real("plant.direct_roll_moment", 0.0, 0.0, 1e11, "N m", "k_wphi of the direct wave roll moment (9.27); 0 = off"),
         real("plant.direct_roll_phase", 0.2741, -10.0, 10.0, "rad", "alpha_wphi of the direct wave roll moment (9.27)"),
