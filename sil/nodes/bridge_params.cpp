@@ -61,6 +61,19 @@ dtn_bridge_params_t bridge_params_from(const Scenario& s) {
                             std::to_string(p.heading.nomoto_k) + " 1/s");
     }
     p.l1_heading_enabled = s.string("bridge.heading_law") == "l1";
+    if (p.l1_heading_enabled && !(p.heading.nomoto_k / p.heading.nomoto_t > 0.0))
+        throw ScenarioError(s.source() + ": bridge.heading_law = \"l1\" needs a rudder that turns the ship the way "
+                            "(7.65) assumes, k_n/t_n > 0; bridge.nomoto_k / bridge.nomoto_t = " +
+                            std::to_string(p.heading.nomoto_k / p.heading.nomoto_t) + " 1/s^2");
+    {
+        // A_m = [0 1; -omega_m^2, -2 zeta_m omega_m] (7.65); the rudder-effect bounds come from the
+        // Nomoto model (dtn_bridge_derive_params).
+        const double w = s.real("bridge.l1_heading.omega_m"), z = s.real("bridge.l1_heading.zeta_m");
+        p.l1_heading.a_m1 = -w * w;
+        p.l1_heading.a_m2 = -2.0 * z * w;
+        p.l1_heading.k = s.real("bridge.l1_heading.k");
+        p.l1_heading.gamma = s.real("bridge.l1_heading.gamma");
+    }
     p.allocation.psi_dev_max = s.radians("bridge.allocation.heading_band_deg");
 
     auto& r = p.mission_return;

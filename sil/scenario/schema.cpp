@@ -155,8 +155,19 @@ std::vector<KeySpec> make_schema() {
              "es_lcm: the seeker holds omega_e,d while the detected roll amplitude is below this (0: never); "
              "below it the amplitude is no longer the limit cycle's"),
         choice("bridge.heading_law", "pd", {"pd", "l1"},
-               "es_lcm: heading loop, the PD (7.43) or the L1 adaptive law (7.65)-(7.74); l1 circles the ship under "
-               "the default sensor noise (docs/chapter7.md \"Not done yet\")"),
+               "es_lcm: heading loop, the PD (7.43) or the L1 adaptive law (7.65)-(7.74) with bridge.l1_heading.* "
+               "(needs k_n/t_n > 0 in the bridge's Nomoto model)"),
+        // The bridge's L1 heading design (docs/chapter7.md "The L1 heading loop"): the thesis' A_m,
+        // k_hd and Gamma_hd (0.1 rad/s, 0.7, 2500, 100; the firmware's defaults, Figure 7.14)
+        // turn the ship in circles under the default sensor noise.
+        real("bridge.l1_heading.omega_m", 0.05, 0.0, 1.0, "rad/s",
+             "heading_law = l1: natural frequency of the desired closed loop A_m of (7.65) (thesis 0.1)", true),
+        real("bridge.l1_heading.zeta_m", 0.9, 0.0, 10.0, "-", "heading_law = l1: damping of A_m (thesis 0.7)", true),
+        real("bridge.l1_heading.k", 250.0, 0.0, 1e6, "-",
+             "heading_law = l1: feedback gain k_hd of (7.72) (thesis 2500); C(s) of (7.73) at about k k_n/t_n rad/s",
+             true),
+        real("bridge.l1_heading.gamma", 0.3, 0.0, 1e6, "-",
+             "heading_law = l1: adaptation rate Gamma_hd of (7.69)-(7.71) (thesis 100)", true),
         integer("bridge.source_id", 7, 1, 2147483647, "source id carried by BRIDGE_CMD / BRIDGE_STATUS"),
         real("bridge.plant_timeout", 0.5, 0.0, 60.0, "s (wall)",
              "the bridge raises PLANT_SILENT when nothing has come from the plant for this long", true),

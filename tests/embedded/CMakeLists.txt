@@ -23,7 +23,7 @@ catch_discover_tests(test_zero_alloc)
 add_executable(test_float_epoch_time float_epoch_time_test.cpp)
 target_link_libraries(test_float_epoch_time PRIVATE detune_test_main detune_firmware_float)
 target_compile_options(test_float_epoch_time PRIVATE ${DETUNE_CXX_WARNINGS})
-catch_discover_tests(test_float_epoch_time TEST_PREFIX "embedded: ")
+catch_discover_tests(test_float_epoch_time)
 
 # The closed loop of closed_loop.hpp (reduced ship + bridge, no LCM), for the
 # drift test and the bridge-cycle benchmark (tools/callgrind_driver.cpp).

@@ -12,7 +12,7 @@
 
 static_assert(std::is_same<dtn_real_t, float>::value, "this test is built against detune_firmware_float");
 
-TEST_CASE("float build: the MRU goes stale 0.5 s after its last sample at epoch timestamps")
+TEST_CASE("embedded: float build: the MRU goes stale 0.5 s after its last sample at epoch timestamps")
 {
     dtn_input_monitor_params_t p;
     dtn_input_monitor_default_params(&p);

@@ -16,6 +16,7 @@
 #include <cmath>
 #include <random>
 
+#include "detune/bridge.h"
 #include "detune/l1_adaptive.h"
 #include "detune/rate_limiter.h"
 #include "ship3dof.hpp"
@@ -297,7 +298,7 @@ TEST_CASE("L1 heading: steering-gear rate limit and rudder stops in the loop, co
 // ship's rudder effect k_n/t_n = 1.24e-3 1/s^2 is small, so the law's disturbance estimate, a
 // filtered second derivative of the heading, asks for rudder far faster than the gear gives;
 // with the filter input clamped nearly all the time the loop is open and the ship circles.
-TEST_CASE("L1 heading: with the SIL's sensor noise the thesis gains circle; the one quieter design found is fragile")
+TEST_CASE("L1 heading: with the SIL's sensor noise the thesis gains circle; with the thesis A_m lower gains are fragile")
 {
     const SensorNoise sil{0.1 * kDeg, 0.01 * kDeg, 1.0};
     dtn_l1_heading_params_t thesis;
@@ -314,8 +315,9 @@ TEST_CASE("L1 heading: with the SIL's sensor noise the thesis gains circle; the 
     INFO("thesis gains, 1e-3 deg heading noise: max |psi| " << tiny.psi_max / kDeg << " deg, clamped " << tiny.clamped_share);
     CHECK(tiny.psi_max > 180.0 * kDeg);
     CHECK(tiny.clamped_share > 0.5); // measured 95.8 %
-    // The quietest design of a search over k 100-2500, Gamma 0.01-100, Q and a kinematic heading
-    // filter: k = 250 (C(s) at 0.31 rad/s), Gamma = 1, the rudder effect bounded away from 0.
+    // With the thesis' A_m (0.1 rad/s), the quietest gains of a search over k 100-2500, Gamma
+    // 0.01-100, Q and a kinematic heading filter: k = 250 (C(s) at 0.31 rad/s), Gamma = 1, the
+    // rudder effect bounded away from 0. (The bridge's design also slows A_m: the next test.)
     dtn_l1_heading_params_t quiet = thesis;
     quiet.k = 250.0;
     quiet.gamma = 1.0;
@@ -333,6 +335,35 @@ TEST_CASE("L1 heading: with the SIL's sensor noise the thesis gains circle; the 
                                                                    << weak.clamped_share);
     CHECK(weak.psi_max > 180.0 * kDeg); // measured 5,604 deg
     CHECK(weak.clamped_share > 0.5);    // measured 91.2 %
+}
+
+// The bridge's design (dtn_bridge_default_params, its rudder-effect bounds from the Nomoto model
+// by dtn_bridge_derive_params) in the same loop with the SIL's noise: what an adaptive law is for,
+// the rudder effect off by a factor of 2 either way, and 2 x the noise.
+TEST_CASE("L1 heading: the bridge's design holds the course under the SIL's sensor noise")
+{
+    dtn_bridge_params_t bp;
+    dtn_bridge_default_params(&bp);
+    bp.detuning = DTN_DETUNING_ES_LCM;
+    dtn_bridge_derive_params(&bp);
+    const dtn_l1_heading_params_t &p = bp.l1_heading;
+    REQUIRE(p.delta_rate_max == Approx(2.3 * kDeg)); // the gear's, from the bridge
+    REQUIRE(p.omega_min == Approx(0.25 * 1.2401e-3).epsilon(1e-3)); // 1/4 of k_n/t_n of Table 7.1
+    for (const SensorNoise n : {SensorNoise{0.1 * kDeg, 0.01 * kDeg, 1.0}, SensorNoise{0.1 * kDeg, 0.01 * kDeg, 0.5},
+                                SensorNoise{0.1 * kDeg, 0.01 * kDeg, 2.0}, SensorNoise{0.2 * kDeg, 0.02 * kDeg, 1.0}}) {
+        const GearRun g = run_with_gear(p, 1, n);
+        INFO("noise " << n.sigma_psi / kDeg << " deg, rudder effect x" << n.rudder_effect << ": max |psi - psi_d| "
+                      << g.e_track / kDeg << " deg, max |psi| " << g.psi_max / kDeg << " deg, clamped "
+                      << g.clamped_share);
+        // The 25 deg turn at 0.2 deg/s: A_m (0.05 rad/s, zeta 0.9) lags a ramp by
+        // 2 zeta / omega_m x 0.2 deg/s = 7.2 deg while it turns, then settles.
+        CHECK(g.e_track <= 8.0 * kDeg);
+        CHECK(g.psi_max <= 26.0 * kDeg);  // no circling: at most 1 deg past the reference
+        // A closed loop: the filter input clamped in 5.6-20.4 % of the cycles (measured; 20 % with
+        // twice the noise), where the circling runs above are at 91-99.9 %: half separates them.
+        CHECK(g.clamped_share < 0.5);
+        CHECK(g.rate_max <= p.delta_rate_max + 1e-9);
+    }
 }
 
 TEST_CASE("L1: non-finite input rejected, finite input gives finite output")

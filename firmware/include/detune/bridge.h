@@ -233,7 +233,10 @@ typedef struct {
  *   head seas at psi_0 = 0); g = 9.81 m/s^2;
  *   omega_phi = sqrt(k44 / m44) with the Table 6.1 ship: k44 = 1.7533e9,
  *   m44 = J11 + MA44 = 1.41e10 + 2.20e9 = 1.63e10 -> 0.328 rad/s;
- *   sub-modules: their dtn_xxx_default_params (see each header). */
+ *   sub-modules: their dtn_xxx_default_params (see each header), except the
+ *   L1 heading law's A_m (0.05 rad/s, zeta 0.9), k_hd = 250 and Gamma_hd = 0.3:
+ *   the bridge's design for sensor noise (bridge.c; the thesis' values are
+ *   dtn_l1_heading_default_params'). */
 void dtn_bridge_default_params(dtn_bridge_params_t *params);
 
 /* Sets dt in the bridge params and in every sub-module's params. */
@@ -252,7 +255,10 @@ void dtn_bridge_set_dt(dtn_bridge_params_t *params, dtn_real_t dt);
  *     value: the MPC's Nomoto model is the heading loop's; the L1 heading
  *     law's and the actuator monitor's rudder stop is heading.delta_max, their
  *     rudder rate the bridge's rudder_rate_max; the monitor's servo time
- *     constant is the MPC's, its shaft lag the speed loop's. */
+ *     constant is the MPC's, its shaft lag the speed loop's;
+ *   - the L1 heading law's rudder-effect bounds are [1/4, 4] x k_n/t_n of the
+ *     Nomoto model, its initial estimate the lower bound (when k_n/t_n > 0;
+ *     with es_lcm and l1_heading_enabled init refuses k_n/t_n <= 0). */
 void dtn_bridge_derive_params(dtn_bridge_params_t *params);
 
 /* Checks every sub-module's params (all share params->dt: a different
@@ -260,7 +266,8 @@ void dtn_bridge_derive_params(dtn_bridge_params_t *params);
  *   DTN_ERR_RANGE       a bad detuning kind; omega_0, g or omega_phi <= 0;
  *                       nominal speed outside the speed controller's limits;
  *                       the active objective's (or the mission return's)
- *                       omega_phi not the bridge's;
+ *                       omega_phi not the bridge's; the L1 heading law on a
+ *                       Nomoto model with k_n/t_n <= 0;
  *   DTN_ERR_TIME_SCALE  amplitude-detector corners not below omega_phi, or a
  *                       ramp that needs more than 1.05 x the speed set-point
  *                       rate limit;

@@ -46,6 +46,16 @@ void dtn_bridge_default_params(dtn_bridge_params_t *p)
     dtn_lces_default_params(&p->lces);
     dtn_l1_speed_default_params(&p->l1_speed);
     dtn_l1_heading_default_params(&p->l1_heading);
+    /* The bridge's L1 heading design, not the thesis' (the module's defaults, Figure 7.14):
+     * with sensor noise (heading 0.1 deg, yaw rate 0.01 deg/s) the thesis' C(s) at ~3 rad/s
+     * and Gamma = 100 ask the 2.3 deg/s gear for ~190 deg/s and the ship circles. A_m at
+     * 0.05 rad/s (zeta 0.9), k = 250 (C(s) at ~0.3 rad/s) and Gamma = 0.3 keep the rudder
+     * demand within the gear for 1/2-2 x the rudder effect and 3 x the noise
+     * (tests/firmware/test_l1_adaptive.cpp); (7.74) does not hold for them (docs/chapter7.md). */
+    p->l1_heading.a_m1 = -DTN_R(0.05) * DTN_R(0.05);
+    p->l1_heading.a_m2 = -DTN_R(2.0) * DTN_R(0.9) * DTN_R(0.05);
+    p->l1_heading.k = DTN_R(250.0);
+    p->l1_heading.gamma = DTN_R(0.3);
     dtn_mpc_default_params(&p->mpc);
     p->mpc.cost.omega_phi = p->omega_phi;
     dtn_mission_return_default_params(&p->mission_return);
@@ -117,6 +127,16 @@ void dtn_bridge_derive_params(dtn_bridge_params_t *p)
     p->mpc.nomoto_k = p->heading.nomoto_k;
     p->l1_heading.delta_max = p->heading.delta_max;
     p->l1_heading.delta_rate_max = p->rudder_rate_max;
+    /* The L1 heading law's rudder effect omega = k_n/t_n (7.65): known to a factor of 4 either
+     * way from the Nomoto model, and started at its lower bound (the cautious guess: more
+     * rudder than needed, not less). Bounded away from 0: at omegah = 0 the filter D(s)
+     * integrates with no feedback through the rudder, and noise alone winds it up. */
+    const dtn_real_t rudder_effect = p->heading.nomoto_k / p->heading.nomoto_t;
+    if (rudder_effect > DTN_R(0.0)) {
+        p->l1_heading.omega_min = DTN_R(0.25) * rudder_effect;
+        p->l1_heading.omega_max = DTN_R(4.0) * rudder_effect;
+        p->l1_heading.omega0 = p->l1_heading.omega_min;
+    }
     p->actuators.rudder_angle_max = p->heading.delta_max;
     p->actuators.rudder_rate_max = p->rudder_rate_max;
     p->actuators.rudder_time_constant = p->mpc.rudder_time_constant;
@@ -266,6 +286,12 @@ static dtn_status_t check_composition(const dtn_bridge_params_t *p)
     if (p->detuning == DTN_DETUNING_ES &&
         DTN_SQRT(p->speed.k_up / p->speed.shaft_time_constant) < p->es.inner_bandwidth * (DTN_R(1.0) - DTN_R(1e-9))) {
         return DTN_ERR_TIME_SCALE;
+    }
+    /* The L1 heading law's rudder-effect bounds are positive: on a ship whose Nomoto model
+     * has k_n/t_n <= 0 it would steer the wrong way. */
+    if (p->detuning == DTN_DETUNING_ES_LCM && p->l1_heading_enabled &&
+        !(p->heading.nomoto_k / p->heading.nomoto_t > DTN_R(0.0))) {
+        return DTN_ERR_RANGE;
     }
     /* The objectives (7.29) and (7.20) must see the resonance where the bridge believes it is. */
     if ((p->detuning == DTN_DETUNING_ES && p->es.cost.omega_phi != p->omega_phi) ||
