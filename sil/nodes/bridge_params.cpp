@@ -61,10 +61,6 @@ dtn_bridge_params_t bridge_params_from(const Scenario& s) {
                             std::to_string(p.heading.nomoto_k) + " 1/s");
     }
     p.l1_heading_enabled = s.string("bridge.heading_law") == "l1";
-    if (p.l1_heading_enabled && !(p.heading.nomoto_k / p.heading.nomoto_t > 0.0))
-        throw ScenarioError(s.source() + ": bridge.heading_law = \"l1\" needs a rudder that turns the ship the way "
-                            "(7.65) assumes, k_n/t_n > 0; bridge.nomoto_k / bridge.nomoto_t = " +
-                            std::to_string(p.heading.nomoto_k / p.heading.nomoto_t) + " 1/s^2");
     {
         // A_m = [0 1; -omega_m^2, -2 zeta_m omega_m] (7.65); the rudder-effect bounds come from the
         // Nomoto model (dtn_bridge_derive_params).

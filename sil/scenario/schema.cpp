@@ -155,8 +155,7 @@ std::vector<KeySpec> make_schema() {
              "es_lcm: the seeker holds omega_e,d while the detected roll amplitude is below this (0: never); "
              "below it the amplitude is no longer the limit cycle's"),
         choice("bridge.heading_law", "pd", {"pd", "l1"},
-               "es_lcm: heading loop, the PD (7.43) or the L1 adaptive law (7.65)-(7.74) with bridge.l1_heading.* "
-               "(needs k_n/t_n > 0 in the bridge's Nomoto model)"),
+               "es_lcm: heading loop, the PD (7.43) or the L1 adaptive law (7.65)-(7.74) with bridge.l1_heading.*"),
         // The bridge's L1 heading design (docs/chapter7.md "The L1 heading loop"): the thesis' A_m,
         // k_hd and Gamma_hd (0.1 rad/s, 0.7, 2500, 100; the firmware's defaults, Figure 7.14)
         // turn the ship in circles under the default sensor noise.

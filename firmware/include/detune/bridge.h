@@ -256,9 +256,9 @@ void dtn_bridge_set_dt(dtn_bridge_params_t *params, dtn_real_t dt);
  *     law's and the actuator monitor's rudder stop is heading.delta_max, their
  *     rudder rate the bridge's rudder_rate_max; the monitor's servo time
  *     constant is the MPC's, its shaft lag the speed loop's;
- *   - the L1 heading law's rudder-effect bounds are [1/4, 4] x k_n/t_n of the
- *     Nomoto model, its initial estimate the lower bound (when k_n/t_n > 0;
- *     with es_lcm and l1_heading_enabled init refuses k_n/t_n <= 0). */
+ *   - the L1 heading law's rudder-effect bounds are [1/4, 4] x |k_n/t_n| of
+ *     the Nomoto model, its initial estimate the lower bound (the bridge turns
+ *     its rudder round where k_n/t_n < 0). */
 void dtn_bridge_derive_params(dtn_bridge_params_t *params);
 
 /* Checks every sub-module's params (all share params->dt: a different
@@ -266,8 +266,7 @@ void dtn_bridge_derive_params(dtn_bridge_params_t *params);
  *   DTN_ERR_RANGE       a bad detuning kind; omega_0, g or omega_phi <= 0;
  *                       nominal speed outside the speed controller's limits;
  *                       the active objective's (or the mission return's)
- *                       omega_phi not the bridge's; the L1 heading law on a
- *                       Nomoto model with k_n/t_n <= 0;
+ *                       omega_phi not the bridge's;
  *   DTN_ERR_TIME_SCALE  amplitude-detector corners not below omega_phi, or a
  *                       ramp that needs more than 1.05 x the speed set-point
  *                       rate limit;

@@ -127,11 +127,12 @@ void dtn_bridge_derive_params(dtn_bridge_params_t *p)
     p->mpc.nomoto_k = p->heading.nomoto_k;
     p->l1_heading.delta_max = p->heading.delta_max;
     p->l1_heading.delta_rate_max = p->rudder_rate_max;
-    /* The L1 heading law's rudder effect omega = k_n/t_n (7.65): known to a factor of 4 either
+    /* The L1 heading law's rudder effect omega = |k_n/t_n| (7.65) (the bridge turns the rudder
+     * round for it where k_n/t_n < 0, see rudder_sign()): known to a factor of 4 either
      * way from the Nomoto model, and started at its lower bound (the cautious guess: more
      * rudder than needed, not less). Bounded away from 0: at omegah = 0 the filter D(s)
      * integrates with no feedback through the rudder, and noise alone winds it up. */
-    const dtn_real_t rudder_effect = p->heading.nomoto_k / p->heading.nomoto_t;
+    const dtn_real_t rudder_effect = DTN_FABS(p->heading.nomoto_k / p->heading.nomoto_t);
     if (rudder_effect > DTN_R(0.0)) {
         p->l1_heading.omega_min = DTN_R(0.25) * rudder_effect;
         p->l1_heading.omega_max = DTN_R(4.0) * rudder_effect;
@@ -141,6 +142,14 @@ void dtn_bridge_derive_params(dtn_bridge_params_t *p)
     p->actuators.rudder_rate_max = p->rudder_rate_max;
     p->actuators.rudder_time_constant = p->mpc.rudder_time_constant;
     p->actuators.shaft_time_constant = p->speed.shaft_time_constant;
+}
+
+/* (7.65) takes a rudder whose positive deflection turns the ship to starboard
+ * (k_n/t_n > 0, Table 7.1). On a ship whose rudder turns it the other way (the
+ * DTC hull, docs/chapter7.md) the law steers a rudder turned round. */
+static dtn_real_t rudder_sign(const dtn_bridge_params_t *params)
+{
+    return params->heading.nomoto_k / params->heading.nomoto_t > DTN_R(0.0) ? DTN_R(1.0) : DTN_R(-1.0);
 }
 
 /* Both seekers end in the allocation (7.39)-(7.40): omega_e,d -> (u_d, psi_d)
@@ -286,12 +295,6 @@ static dtn_status_t check_composition(const dtn_bridge_params_t *p)
     if (p->detuning == DTN_DETUNING_ES &&
         DTN_SQRT(p->speed.k_up / p->speed.shaft_time_constant) < p->es.inner_bandwidth * (DTN_R(1.0) - DTN_R(1e-9))) {
         return DTN_ERR_TIME_SCALE;
-    }
-    /* The L1 heading law's rudder-effect bounds are positive: on a ship whose Nomoto model
-     * has k_n/t_n <= 0 it would steer the wrong way. */
-    if (p->detuning == DTN_DETUNING_ES_LCM && p->l1_heading_enabled &&
-        !(p->heading.nomoto_k / p->heading.nomoto_t > DTN_R(0.0))) {
-        return DTN_ERR_RANGE;
     }
     /* The objectives (7.29) and (7.20) must see the resonance where the bridge believes it is. */
     if ((p->detuning == DTN_DETUNING_ES && p->es.cost.omega_phi != p->omega_phi) ||
@@ -864,9 +867,10 @@ dtn_status_t dtn_bridge_step(dtn_bridge_state_t *state, const dtn_bridge_params_
     } else if (l1 && params->l1_heading_enabled && heading_ok && yaw_rate_ok && state->have_heading &&
                state->have_yaw_rate) {
         dtn_l1_heading_output_t ho;
+        const dtn_real_t sign = rudder_sign(params);
         if (dtn_l1_heading_step(&state->l1_heading, &params->l1_heading, psi_d, state->heading, state->yaw_rate,
-                                delta_meas, &ho) == DTN_OK) {
-            rudder = ho.rudder_setpoint;
+                                sign * delta_meas, &ho) == DTN_OK) {
+            rudder = sign * ho.rudder_setpoint;
             if (ho.saturated) {
                 alarms |= DTN_ALARM_SETPOINT_LIMIT;
             }
