@@ -13,6 +13,7 @@ add_subdirectory(lcmtypes)
 add_library(detune_sil STATIC
   scenario/schema.cpp
   scenario/scenario.cpp
+  log/output_file.cpp
   log/event_log.cpp
   nodes/transport.cpp
   nodes/run_summary.cpp
