@@ -10,11 +10,24 @@ find_package(CLI11 2 CONFIG REQUIRED)
 
 add_subdirectory(lcmtypes)
 
+pkg_check_modules(SODIUM REQUIRED IMPORTED_TARGET libsodium)
+
 add_library(detune_sil STATIC
+  auth/run_key.cpp
+  auth/authenticator.cpp
+  nodes/bus.cpp
+  nodes/sequence_gate.cpp
+  nodes/stop_request.cpp
+  nodes/run_config.cpp
+  cli/output_paths.cpp
+  cli/node_commands.cpp
   scenario/schema.cpp
   scenario/scenario.cpp
   log/output_file.cpp
+  log/log_hash.cpp
   log/event_log.cpp
+  log/log_reader.cpp
+  log/log_verifier.cpp
   nodes/transport.cpp
   nodes/run_summary.cpp
   nodes/plant_simulation.cpp
@@ -25,7 +38,8 @@ add_library(detune_sil STATIC
   nodes/runner.cpp
   nodes/replay.cpp)
 target_include_directories(detune_sil PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(detune_sil PUBLIC detune_lcmtypes detune_plant detune_firmware tomlplusplus::tomlplusplus lcm)
+target_link_libraries(detune_sil PUBLIC detune_lcmtypes detune_plant detune_firmware tomlplusplus::tomlplusplus lcm
+  CLI11::CLI11 PkgConfig::SODIUM)
 target_compile_options(detune_sil PRIVATE ${DETUNE_CXX_WARNINGS})
 
 add_executable(detune cli/main.cpp)

@@ -13,6 +13,9 @@ debian_packages+=(gcc-arm-none-eabi libnewlib-arm-none-eabi cppcheck clang libcl
 # make bench (tools/bench.py): instruction counts of the bridge cycle, observers and NMPC
 # solve by valgrind --tool=callgrind (its headers give the driver its client requests).
 debian_packages+=(valgrind)
+# The SIL bus's message authentication and the log's integrity hash (issue 12): libsodium's
+# HMAC-SHA-512-256 and BLAKE2b, a maintained library, instead of hand-written cryptography.
+debian_packages+=(libsodium-dev)
 missing=()
 for p in "${debian_packages[@]}"; do
   dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")

@@ -1,7 +1,8 @@
 #include "bridge_node.hpp"
 
 #include "nodes/channels.hpp"
-#include "nodes/plant_node.hpp"
+#include "nodes/run_config.hpp"
+#include "nodes/stop_request.hpp"
 
 #include <detune/command_t.hpp>
 #include <detune/run_config_t.hpp>
@@ -22,6 +23,7 @@ using Clock = std::chrono::steady_clock;
 double wall_seconds() { return std::chrono::duration<double>(Clock::now().time_since_epoch()).count(); }
 
 enum InputIndex { kMruIdx, kGyroIdx, kSpeedIdx, kGnssIdx, kShaftIdx, kRudderIdx, kTickIdx };
+static_assert(kTickIdx + 1 == kBridgeInputChannels, "one gate per input channel of status_t.consumed_seq");
 
 void stamp(dtn_sample_header_t& h, int64_t utime) {
     h.utime_us = utime;
@@ -52,17 +54,16 @@ BridgeNode::BridgeNode(const Scenario& scenario, Bus& bus)
         throw ScenarioError(scenario.source() + ": the bridge firmware rejects these parameters: " +
                             dtn_status_name(status));
     std::memset(&inputs_, 0, sizeof inputs_);
-    auto& lcm = bus_.lcm();
     for (const char* c : {channel::kMru, channel::kGyro, channel::kSpeedLog, channel::kGnss, channel::kShaft,
                           channel::kRudder})
-        subscriptions_.push_back(lcm.subscribe(c, &BridgeNode::on_sensor, this));
-    subscriptions_.push_back(lcm.subscribe(channel::kTick, &BridgeNode::on_tick, this));
-    subscriptions_.push_back(lcm.subscribe(channel::kRunConfig, &BridgeNode::on_run_config, this));
+        subscriptions_.push_back(bus_.subscribe(c, &BridgeNode::on_sensor, this));
+    subscriptions_.push_back(bus_.subscribe(channel::kTick, &BridgeNode::on_tick, this));
+    subscriptions_.push_back(bus_.subscribe(channel::kRunConfig, &BridgeNode::on_run_config, this));
     announce();
 }
 
 BridgeNode::~BridgeNode() {
-    for (auto* s : subscriptions_) bus_.lcm().unsubscribe(s);
+    for (auto* s : subscriptions_) bus_.unsubscribe(s);
 }
 
 void BridgeNode::announce() {
@@ -74,12 +75,11 @@ void BridgeNode::announce() {
 void BridgeNode::on_run_config(const lcm::ReceiveBuffer* rbuf, const std::string&) {
     detune::run_config_t m{};
     if (!decode_exact(rbuf, m)) {
-        ++rejected_;
+        bus_.count(Rejection::Malformed);
         return;
     }
-    if (m.source_id == source_id_) return;  // our own announcement, looped back
-    if (m.source_id != kPlantSourceId) {     // neither the plant nor us: not a node of this run
-        ++rejected_;
+    if (m.source_id != kPlantSourceId) {  // authenticated, but not the plant: not a node of this run
+        bus_.count(Rejection::ForeignSource);
         return;
     }
     plant_seen_ = true;
@@ -87,16 +87,15 @@ void BridgeNode::on_run_config(const lcm::ReceiveBuffer* rbuf, const std::string
     announce();  // answer the plant's hello with the configuration we run
 }
 
-// Decode one sensor message; a sample whose sequence number does not increase
-// (duplicate or reordered) or that does not decode exactly is refused and counted.
+// Decode one sensor message; one that does not decode exactly, with a negative
+// time, or whose sequence number the channel's gate refuses (duplicate, reordered,
+// implausible jump) is refused and counted.
 template <class Message, class Fill>
 void BridgeNode::take(const lcm::ReceiveBuffer* rbuf, int index, dtn_sample_header_t& header, Fill&& fill) {
     Message m{};
-    if (!decode_exact(rbuf, m) || m.seq <= last_seq_[index] || m.utime < 0) {
-        ++rejected_;
-        return;
-    }
-    last_seq_[index] = m.seq;
+    if (!decode_exact(rbuf, m)) return bus_.count(Rejection::Malformed);
+    if (m.utime < 0) return bus_.count(Rejection::InvalidValue);
+    if (!gates_[index].accept(m.seq)) return bus_.count(Rejection::Sequence);
     heard_from_plant();
     latest_utime_ = std::max(latest_utime_, m.utime);
     stamp(header, m.utime);
@@ -139,14 +138,12 @@ void BridgeNode::on_sensor(const lcm::ReceiveBuffer* rbuf, const std::string& ch
 
 void BridgeNode::on_tick(const lcm::ReceiveBuffer* rbuf, const std::string&) {
     detune::tick_t m{};
-    if (!decode_exact(rbuf, m)) {
-        ++rejected_;
-        return;
-    }
+    if (!decode_exact(rbuf, m)) return bus_.count(Rejection::Malformed);
+    if (m.utime < 0) return bus_.count(Rejection::InvalidValue);
+    if (!gates_[kTickIdx].accept(m.seq)) return bus_.count(Rejection::Sequence);
     plant_seen_ = true;
     heard_from_plant();
     latest_utime_ = std::max(latest_utime_, m.utime);
-    last_seq_[kTickIdx] = std::max(last_seq_[kTickIdx], m.seq);
     if (first_tick_utime_ < 0) {
         first_tick_utime_ = m.utime;
         first_tick_step_ = m.step;
@@ -194,8 +191,7 @@ void BridgeNode::cycle(int64_t utime, int64_t step) {
         s.input_faults[i] = static_cast<int32_t>(status.input_faults[i]);
         s.input_fault_count[i] = static_cast<int32_t>(status.input_fault_count[i]);
     }
-    for (int i = 0; i < 7; ++i) s.consumed_seq[i] = last_seq_[i];
-    s.rejected_messages = rejected_;
+    report_inputs(s);
     bus_.publish(channel::kStatus, s);
     last_status_ = s;
 
@@ -213,11 +209,20 @@ void BridgeNode::cycle(int64_t utime, int64_t step) {
     bus_.publish(channel::kCommand, c);
 }
 
+// What the status says of the inputs: the last sequence number taken per channel
+// (replay feeds exactly those) and the refusals so far, by reason.
+void BridgeNode::report_inputs(detune::status_t& s) const {
+    for (int i = 0; i < kBridgeInputChannels; ++i) s.consumed_seq[i] = gates_[i].last();
+    const RejectionCounts& r = bus_.rejections();
+    for (int i = 0; i < kRejectionReasons; ++i) s.rejected_by_reason[i] = r.by_reason[static_cast<size_t>(i)];
+    s.rejected_messages = r.total();
+}
+
 // Before its first cycle: does the bridge hold what it starts from?
 // At step 0 the ship is where the scenario put it, the condition init assumes.
 bool BridgeNode::ready_to_start() const {
     if (cycles_ > 0 || first_tick_step_ == 0) return true;
-    auto sampled = [&](int index) { return last_seq_[index] >= 0; };
+    auto sampled = [&](int index) { return gates_[index].started(); };
     const bool speed = sampled(kSpeedIdx) || sampled(kGnssIdx);
     if (sampled(kShaftIdx) && sampled(kRudderIdx) && speed) return true;
     return first_tick_utime_ >= 0 && static_cast<double>(latest_utime_ - first_tick_utime_) * 1e-6 >= start_wait_;
@@ -255,8 +260,7 @@ bool BridgeNode::watchdog() {
         s.step = -1;
         s.source_id = source_id_;
         s.alarms = static_cast<int32_t>(static_cast<uint32_t>(s.alarms) | DTN_ALARM_PLANT_SILENT);
-        for (int i = 0; i < 7; ++i) s.consumed_seq[i] = last_seq_[i];
-        s.rejected_messages = rejected_;
+        report_inputs(s);
         bus_.publish(channel::kStatus, s);
     }
     return silence > scenario_.real("run.command_timeout");
@@ -264,6 +268,7 @@ bool BridgeNode::watchdog() {
 
 int BridgeNode::run_lockstep() {
     while (!finished_) {
+        if (const int sig = stop_requested()) return 128 + sig;  // asked to stop: no more cycles
         bus_.lcm().handleTimeout(20);  // the watchdog's resolution: 20 ms
         if (watchdog()) {
             std::cerr << "detune bridge: the plant has been silent for run.command_timeout; giving up\n";
@@ -277,6 +282,7 @@ int BridgeNode::run_realtime() {
     const double period = params_.dt / scenario_.real("run.speed_factor");
     auto next = Clock::now();
     while (!finished_) {
+        if (const int sig = stop_requested()) return 128 + sig;
         next += std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(period));
         while (Clock::now() < next && !finished_) {
             const auto left = std::chrono::duration_cast<std::chrono::milliseconds>(next - Clock::now()).count();

@@ -6,6 +6,8 @@
 
 #include "detune/bridge.h"
 #include "nodes/bus.hpp"
+#include "nodes/channels.hpp"
+#include "nodes/sequence_gate.hpp"
 #include "scenario/scenario.hpp"
 
 #include <detune/gnss_t.hpp>
@@ -18,6 +20,7 @@
 #include <detune/tick_t.hpp>
 
 #include <cstdint>
+#include <optional>
 #include <vector>
 
 namespace detune::sil {
@@ -46,8 +49,15 @@ public:
     void cycle_now(int64_t utime, int64_t step) { cycle(utime, step); }
 
     bool finished() const { return finished_; }
+    // What a bridge whose plant died can still report (detune bridge's summary).
+    double latest_time() const { return static_cast<double>(latest_utime_) * 1e-6; }
+    int64_t last_step() const { return last_status_.step; }
+    std::optional<double> activation_time() const {
+        return last_status_.activation_time >= 0.0 ? std::optional<double>(last_status_.activation_time) : std::nullopt;
+    }
+    const RejectionCounts& rejections() const { return bus_.rejections(); }
     int64_t cycles() const { return cycles_; }
-    int64_t rejected_messages() const { return rejected_; }
+    int64_t rejected_messages() const { return bus_.rejections().total(); }
 
 private:
     void cycle(int64_t utime, int64_t step);
@@ -57,6 +67,7 @@ private:
     void on_tick(const lcm::ReceiveBuffer* rbuf, const std::string& channel);
     void on_run_config(const lcm::ReceiveBuffer* rbuf, const std::string& channel);
     void announce();
+    void report_inputs(detune::status_t& s) const;
     bool ready_to_start() const;
     void heard_from_plant();
 
@@ -77,12 +88,10 @@ private:
     int32_t source_id_;
     bool realtime_;
     int64_t seq_command_ = 0, seq_status_ = 0;
-    // Per input channel, see status_t.consumed_seq; -1 until a sample is taken
-    // (take() accepts only increasing sequence numbers, from 0 on).
-    int64_t last_seq_[7] = {-1, -1, -1, -1, -1, -1, -1};
+    // Per input channel (status_t.consumed_seq), the sequence numbers accepted.
+    SequenceGate gates_[kBridgeInputChannels];
     int64_t latest_utime_ = 0;
     int64_t cycles_ = 0;
-    int64_t rejected_ = 0;
     bool finished_ = false;
     bool plant_seen_ = false;
     double last_activity_ = 0.0;  // wall clock of the last message accepted from the plant, s

@@ -18,4 +18,6 @@ inline constexpr const char* kRunConfig = "RUN_CONFIG";
 namespace detune::sil {
 // Source ids of RUN_CONFIG (the bridge's command/status source id is a scenario key).
 inline constexpr int kPlantSourceId = 1;
+// The bridge's inputs: the six sensor channels and SIM_TICK (status_t.consumed_seq).
+inline constexpr int kBridgeInputChannels = 7;
 }  // namespace detune::sil

@@ -1,6 +1,8 @@
 #include "plant_node.hpp"
 
 #include "nodes/channels.hpp"
+#include "nodes/run_config.hpp"
+#include "nodes/stop_request.hpp"
 
 #include <detune/gnss_t.hpp>
 #include <detune/gyro_t.hpp>
@@ -63,21 +65,6 @@ void to_safe_state(PlantCommand& c) {
 
 }  // namespace
 
-detune::run_config_t make_run_config(const Scenario& scenario, int32_t source_id, int64_t utime, int64_t seq) {
-    detune::run_config_t m{};
-    m.utime = utime;
-    m.seq = seq;
-    m.source_id = source_id;
-    const std::string text = scenario.effective_toml();
-    if (text.size() > sizeof(m.text))
-        throw std::runtime_error("effective scenario is " + std::to_string(text.size()) + " bytes, RUN_CONFIG holds " +
-                                 std::to_string(sizeof(m.text)));
-    m.scenario_hash = static_cast<int64_t>(scenario.hash());
-    m.text_length = static_cast<int32_t>(text.size());
-    std::memcpy(m.text, text.data(), text.size());
-    return m;
-}
-
 PlantNode::PlantNode(const Scenario& scenario, Bus& bus, BridgeProcess* bridge_process)
     : scenario_(scenario),
       bus_(bus),
@@ -110,10 +97,9 @@ PlantNode::PlantNode(const Scenario& scenario, Bus& bus, BridgeProcess* bridge_p
                                 "bridge process (`detune plant` alone cannot kill or restart it)");
         fault_watch_.push_back(w);
     }
-    auto& lcm = bus_.lcm();
-    subscriptions_.push_back(lcm.subscribe(channel::kCommand, &PlantNode::on_command, this));
-    subscriptions_.push_back(lcm.subscribe(channel::kStatus, &PlantNode::on_status, this));
-    subscriptions_.push_back(lcm.subscribe(channel::kRunConfig, &PlantNode::on_run_config, this));
+    subscriptions_.push_back(bus_.subscribe(channel::kCommand, &PlantNode::on_command, this));
+    subscriptions_.push_back(bus_.subscribe(channel::kStatus, &PlantNode::on_status, this));
+    subscriptions_.push_back(bus_.subscribe(channel::kRunConfig, &PlantNode::on_run_config, this));
     summary_.scenario = scenario.name();
     summary_.plant_model = scenario.string("plant.model");
     summary_.roll_law = scenario.string("plant.roll_law");
@@ -124,7 +110,7 @@ PlantNode::PlantNode(const Scenario& scenario, Bus& bus, BridgeProcess* bridge_p
 }
 
 PlantNode::~PlantNode() {
-    for (auto* s : subscriptions_) bus_.lcm().unsubscribe(s);
+    for (auto* s : subscriptions_) bus_.unsubscribe(s);
 }
 
 int64_t PlantNode::utime_of(int64_t step) const { return std::llround(static_cast<double>(step) * dt_ * 1e6); }
@@ -132,12 +118,11 @@ int64_t PlantNode::utime_of(int64_t step) const { return std::llround(static_cas
 void PlantNode::on_run_config(const lcm::ReceiveBuffer* rbuf, const std::string& channel) {
     detune::run_config_t m{};
     if (!decode_exact(rbuf, m)) {
-        ++summary_.rejected_messages;
+        bus_.count(Rejection::Malformed);
         return;
     }
-    if (m.source_id == kPlantSourceId) return;  // our own, looped back
-    if (m.source_id != bridge_source_id_) {     // not the bridge of this run
-        ++summary_.rejected_messages;
+    if (m.source_id != bridge_source_id_) {  // authenticated, but not the bridge of this run
+        bus_.count(Rejection::ForeignSource);
         return;
     }
     if (bridge_config_seen_) {
@@ -147,12 +132,12 @@ void PlantNode::on_run_config(const lcm::ReceiveBuffer* rbuf, const std::string&
         if (!bridge_lost_ && !process_down("bridge_process") && Clock::now() >= excused_until_) return;
         bus_.record(channel, utime_of(std::max<int64_t>(current_step_, 0)), rbuf);
         if (static_cast<uint64_t>(m.scenario_hash) != scenario_.hash()) {
-            ++summary_.rejected_messages;
+            bus_.count(Rejection::ForeignSource);
             std::cerr << "detune plant: a bridge with a different scenario announced itself; ignored\n";
             return;
         }
-        last_command_seq_ = -1;
-        last_status_seq_ = -1;
+        command_seq_.reset();
+        status_seq_.reset();
         return;
     }
     bridge_config_seen_ = true;
@@ -162,14 +147,19 @@ void PlantNode::on_run_config(const lcm::ReceiveBuffer* rbuf, const std::string&
 
 void PlantNode::on_status(const lcm::ReceiveBuffer* rbuf, const std::string& channel) {
     detune::status_t m{};
-    if (!decode_exact(rbuf, m) || m.source_id != bridge_source_id_) {
-        ++summary_.rejected_messages;
-        bus_.record(channel, utime_of(std::max<int64_t>(current_step_, 0)), rbuf);
+    const bool decoded = decode_exact(rbuf, m);
+    bus_.record(channel, decoded ? m.utime : utime_of(std::max<int64_t>(current_step_, 0)), rbuf);
+    if (!decoded || m.source_id != bridge_source_id_) {
+        bus_.count(decoded ? Rejection::ForeignSource : Rejection::Malformed);
         return;
     }
-    bus_.record(channel, m.utime, rbuf);
-    if (last_status_seq_ >= 0 && m.seq > last_status_seq_ + 1) summary_.lost_messages += m.seq - last_status_seq_ - 1;
-    last_status_seq_ = std::max(last_status_seq_, m.seq);
+    const int64_t previous = status_seq_.last();
+    if (!status_seq_.accept(m.seq)) {
+        bus_.count(Rejection::Sequence);
+        return;
+    }
+    if (previous >= 0 && m.seq > previous + 1) summary_.lost_messages += m.seq - previous - 1;
+    bridge_rejections_ = rejections_of(m);
     watch_faults_status(static_cast<double>(m.utime) * 1e-6, m);
     // A watchdog status repeats an old cycle's figures: nothing new for the summary.
     if ((static_cast<uint32_t>(m.alarms) & DTN_ALARM_PLANT_SILENT) != 0u) return;
@@ -186,19 +176,19 @@ void PlantNode::on_command(const lcm::ReceiveBuffer* rbuf, const std::string& ch
     const bool decoded = decode_exact(rbuf, m);
     bus_.record(channel, decoded ? m.utime : utime_of(std::max<int64_t>(current_step_, 0)), rbuf);
     if (process_down("plant_process")) return;  // a dead plant executes nothing (logged by the SIL, not an error)
-    // Only a well-formed command from our bridge, newer than the last one, for this step
-    // (lockstep) and with finite set-points is applied.
-    const bool ok = decoded && m.source_id == bridge_source_id_ && m.seq > last_command_seq_ &&
-                    std::isfinite(m.shaft_speed_setpoint) && std::isfinite(m.rudder_angle_setpoint) &&
-                    std::isfinite(m.surge_force) && std::isfinite(m.yaw_moment) &&
-                    (m.command_mode == 0 || (m.command_mode == 1 && sim_->supports_generalised_force())) &&
-                    (realtime_ || m.step == current_step_ || late_but_welcome(m.step));
-    if (!ok) {
-        ++summary_.rejected_messages;
+    // Only a well-formed, authenticated command from our bridge, in sequence, answering
+    // this step's tick (lockstep; the first answer only) with finite set-points is applied.
+    const std::optional<Rejection> refused = refusal_of(decoded, m);
+    if (refused) {
+        bus_.count(*refused);
         return;
     }
-    if (last_command_seq_ >= 0 && m.seq > last_command_seq_ + 1) summary_.lost_messages += m.seq - last_command_seq_ - 1;
-    last_command_seq_ = m.seq;
+    const int64_t previous = command_seq_.last();
+    if (!command_seq_.accept(m.seq)) {
+        bus_.count(Rejection::Sequence);
+        return;
+    }
+    if (previous >= 0 && m.seq > previous + 1) summary_.lost_messages += m.seq - previous - 1;
     applied_.actuators.shaft_speed_setpoint = m.shaft_speed_setpoint;
     applied_.actuators.rudder_angle_setpoint = m.rudder_angle_setpoint;
     applied_.generalised_force = m.command_mode == 1;
@@ -207,6 +197,26 @@ void PlantNode::on_command(const lcm::ReceiveBuffer* rbuf, const std::string& ch
     command_for_step_ = realtime_ || m.step == current_step_;
     last_command_time_ = static_cast<double>(utime_of(std::max<int64_t>(current_step_, 0))) * 1e-6;
     watch_faults_command(m);
+}
+
+// Why a decoded command is not applied (nullopt: it may be, if its sequence number is in order).
+std::optional<Rejection> PlantNode::refusal_of(bool decoded, const detune::command_t& m) const {
+    if (!decoded) return Rejection::Malformed;
+    if (m.source_id != bridge_source_id_) return Rejection::ForeignSource;
+    const bool finite = std::isfinite(m.shaft_speed_setpoint) && std::isfinite(m.rudder_angle_setpoint) &&
+                        std::isfinite(m.surge_force) && std::isfinite(m.yaw_moment);
+    const bool mode = m.command_mode == 0 || (m.command_mode == 1 && sim_->supports_generalised_force());
+    if (!finite || !mode) return Rejection::InvalidValue;
+    const bool this_tick = m.step == current_step_ && !command_for_step_;
+    if (!realtime_ && !this_tick && !late_but_welcome(m.step)) return Rejection::WrongStep;
+    return std::nullopt;
+}
+
+// The bridge's own refusals, as its latest status reports them.
+RejectionCounts PlantNode::rejections_of(const detune::status_t& m) {
+    RejectionCounts r;
+    for (int i = 0; i < kRejectionReasons; ++i) r.by_reason[static_cast<size_t>(i)] = m.rejected_by_reason[i];
+    return r;
 }
 
 // While the bridge is lost nothing waits for anyone: a command for an earlier
@@ -229,8 +239,7 @@ void PlantNode::handshake() {
         bus_.lcm().handleTimeout(50);
         if (!bridge_config_seen_ && Clock::now() > next_hello) {
             // Repeat the hello for a bridge that subscribed late, without logging the repeat.
-            Bus quiet(bus_.lcm(), nullptr);
-            quiet.publish(channel::kRunConfig, config);
+            bus_.publish_unlogged(channel::kRunConfig, config);
             next_hello = Clock::now() + std::chrono::milliseconds(500);
         }
     }
@@ -338,6 +347,8 @@ void PlantNode::run() {
     const auto wall_start = Clock::now();
     handshake();
     for (int64_t step = 0; step <= steps_; ++step) {
+        if (const int sig = stop_requested()) end_early(std::string("interrupted by ") + signal_name(sig));
+        if (!summary_.complete) break;
         const bool last = step == steps_;
         const bool cycle = step % decimation_ == 0 || last;
         const double time = static_cast<double>(step) * dt_;
@@ -430,6 +441,14 @@ bool PlantNode::process_down(const char* channel) const {
     return false;
 }
 
+// The run ends before run.duration: what was done so far is reported as such.
+void PlantNode::end_early(const std::string& reason) {
+    if (!summary_.complete) return;
+    summary_.complete = false;
+    summary_.incomplete_reason = reason + " at t = " + std::to_string(static_cast<double>(current_step_) * dt_) + " s";
+    std::cerr << "detune plant: " << summary_.incomplete_reason << "; the run ends incomplete\n";
+}
+
 // A bridge cycle without a command. Counted always; towards the give-up rule
 // only when no injected fault has the bridge down (or just restarted).
 void PlantNode::on_missed(int64_t step) {
@@ -438,9 +457,9 @@ void PlantNode::on_missed(int64_t step) {
     if (process_down("bridge_process") || Clock::now() < excused_until_) return;
     ++consecutive_missed_;
     if (max_missed_ > 0 && consecutive_missed_ >= max_missed_)
-        throw std::runtime_error("the bridge stopped answering (" + std::to_string(consecutive_missed_) +
-                                 " bridge cycles in a row without a command, run.max_missed_commands; last step " +
-                                 std::to_string(step) + ")");
+        end_early("the bridge stopped answering (" + std::to_string(consecutive_missed_) +
+                  " bridge cycles in a row without a command, run.max_missed_commands; last step " +
+                  std::to_string(step) + ")");
 }
 
 // The plant notices that the bridge is gone: an injected bridge kill is detected.
@@ -570,6 +589,8 @@ RunSummary PlantNode::summary() const {
         s.faults.push_back(r);
     }
     accumulator_.finish(s);
+    s.plant_rejections = bus_.rejections();
+    s.bridge_rejections = bridge_rejections_;
     s.wall_time_s = wall_time_;
     if (bus_.log()) {
         s.messages_logged = bus_.log()->events();

@@ -10,6 +10,8 @@
 #include "nodes/bus.hpp"
 #include "nodes/fault_injector.hpp"
 #include "nodes/plant_simulation.hpp"
+#include "nodes/rejections.hpp"
+#include "nodes/sequence_gate.hpp"
 #include "nodes/run_summary.hpp"
 #include "scenario/scenario.hpp"
 
@@ -65,6 +67,9 @@ private:
     void on_missed(int64_t step);
     void detect_bridge_loss();
     bool late_but_welcome(int64_t step) const;
+    std::optional<Rejection> refusal_of(bool decoded, const detune::command_t& m) const;
+    static RejectionCounts rejections_of(const detune::status_t& m);
+    void end_early(const std::string& reason);
     void watch_faults_command(const detune::command_t& m);
 
     const Scenario& scenario_;
@@ -98,8 +103,8 @@ private:
     Clock::time_point excused_until_{};  // misses before this do not count to max_missed_
     int64_t current_step_ = -1;
     bool command_for_step_ = false;
-    int64_t last_command_seq_ = -1;
-    int64_t last_status_seq_ = -1;
+    SequenceGate command_seq_, status_seq_;
+    RejectionCounts bridge_rejections_;  // as the bridge's latest status reports them
     bool bridge_config_seen_ = false;
     uint64_t bridge_hash_ = 0;
     int64_t seq_truth_ = 0, seq_tick_ = 0;
@@ -129,8 +134,5 @@ private:
     void watch_faults_truth(double t, double roll);
     void watch_faults_status(double t, const detune::status_t& m);
 };
-
-// Build the RUN_CONFIG message of a scenario (shared by both nodes).
-detune::run_config_t make_run_config(const Scenario& scenario, int32_t source_id, int64_t utime, int64_t seq);
 
 }  // namespace detune::sil

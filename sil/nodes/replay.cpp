@@ -172,10 +172,14 @@ ReplayResult replay(const ReplayOptions& o) {
     auto lcm = open_lcm("memq://");
     std::unique_ptr<EventLog> out;
     if (!o.out_path.empty()) out = std::make_unique<EventLog>(o.out_path);
-    Bus bus(*lcm, nullptr);
+    // The replayed bridge hears the recorded inputs from a feeder of its own, on a
+    // key of this replay (the run's key is in no log).
+    const RunKey key = generate_run_key();
+    Bus bus(*lcm, nullptr, key);
+    Bus feeder(*lcm, nullptr, key);
     Capture capture;
-    lcm->subscribe(channel::kStatus, &Capture::on, &capture);
-    lcm->subscribe(channel::kCommand, &Capture::on, &capture);
+    feeder.subscribe(channel::kStatus, &Capture::on, &capture);
+    feeder.subscribe(channel::kCommand, &Capture::on, &capture);
     BridgeNode bridge(scenario, bus);
     const bool realtime = scenario.string("run.mode") == "realtime";
 
@@ -205,7 +209,7 @@ ReplayResult replay(const ReplayOptions& o) {
     };
 
     auto feed = [&](const Message& m) {
-        lcm->publish(m.channel, m.bytes.data(), static_cast<unsigned>(m.bytes.size()));
+        feeder.publish_raw(m.channel, m.utime, m.bytes);
         ++result.input_events;
         drain();
     };

@@ -28,6 +28,13 @@ std::string number(double v) {
     return o.str();
 }
 std::string optional_number(const std::optional<double>& v) { return v ? number(*v) : "null"; }
+std::string counts(const RejectionCounts& r) {
+    std::ostringstream o;
+    o << "{\"total\": " << r.total();
+    for (int i = 0; i < kRejectionReasons; ++i) o << ", " << quoted(rejection_name(i)) << ": " << r.by_reason[static_cast<size_t>(i)];
+    o << "}";
+    return o.str();
+}
 }  // namespace
 
 void RunSummaryAccumulator::on_truth(double t, double roll, double freq_ratio, double speed) {
@@ -76,6 +83,8 @@ void RunSummaryAccumulator::finish(RunSummary& out) const {
 std::string RunSummary::to_json() const {
     std::ostringstream o;
     o << "{\n"
+      << "  \"complete\": " << (complete ? "true" : "false") << ",\n"
+      << "  \"incomplete_reason\": " << (complete ? std::string("null") : quoted(incomplete_reason)) << ",\n"
       << "  \"scenario\": " << quoted(scenario) << ",\n"
       << "  \"plant_model\": " << quoted(plant_model) << ",\n"
       << "  \"roll_law\": " << quoted(roll_law) << ",\n"
@@ -94,7 +103,9 @@ std::string RunSummary::to_json() const {
       << number(estimator_mse_window_s[1]) << "],\n"
       << "  \"steps\": " << steps << ",\n"
       << "  \"missed_commands\": " << missed_commands << ",\n"
-      << "  \"rejected_messages\": " << rejected_messages << ",\n"
+      << "  \"rejected_messages\": {\"plant\": " << counts(plant_rejections) << ",\n"
+      << "                        \"bridge\": " << counts(bridge_rejections) << "},\n"
+      << "  \"foreign_messages\": " << foreign_messages() << ",\n"
       << "  \"lost_messages\": " << lost_messages << ",\n"
       << "  \"messages_logged\": " << messages_logged << ",\n"
       << "  \"wall_time_s\": " << number(wall_time_s) << ",\n"

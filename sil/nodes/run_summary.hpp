@@ -2,6 +2,8 @@
 // the bridge's status as the plant node sees them.
 #pragma once
 
+#include "nodes/rejections.hpp"
+
 #include <cstdint>
 #include <optional>
 #include <string>
@@ -29,6 +31,10 @@ struct FaultReport {
 };
 
 struct RunSummary {
+    // false: the run ended before run.duration (interrupted, a node lost); the figures
+    // are of what was simulated, and incomplete_reason says why and when.
+    bool complete = true;
+    std::string incomplete_reason;
     std::string scenario, plant_model, roll_law, detuning;
     double duration_s = 0;
     double max_abs_roll_deg = 0;
@@ -47,13 +53,15 @@ struct RunSummary {
     double estimator_mse_window_s[2] = {0, 0};
     int64_t steps = 0;
     int64_t missed_commands = 0;
-    int64_t rejected_messages = 0;
+    // What each node refused, by reason (the bridge's from its latest authenticated status).
+    RejectionCounts plant_rejections, bridge_rejections;
     int64_t lost_messages = 0;  // bridge status/commands never received (sequence gaps)
     int64_t messages_logged = 0;
     double wall_time_s = 0;
     std::string log_file;
     std::vector<FaultReport> faults;
 
+    int64_t foreign_messages() const { return plant_rejections.foreign() + bridge_rejections.foreign(); }
     std::string to_json() const;
 };
 

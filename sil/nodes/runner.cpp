@@ -8,14 +8,16 @@
 
 namespace detune::sil {
 
-RunSummary run_plant_node(const Scenario& scenario, lcm::LCM& lcm, const std::string& log_path,
+RunSummary run_plant_node(const Scenario& scenario, lcm::LCM& lcm, const std::string& log_path, const RunKey& key,
                           BridgeProcess* bridge_process) {
     EventLog log(log_path);
-    Bus bus(lcm, &log);
+    Bus bus(lcm, &log, key);
     PlantNode plant(scenario, bus, bridge_process);
     plant.run();
-    log.flush();
-    return plant.summary();
+    RunSummary summary = plant.summary();
+    log.close();  // the integrity record, then renamed onto its name: complete or not, the log is whole
+    summary.messages_logged = log.events();
+    return summary;
 }
 
 RunSummary run_in_process(const Scenario& scenario, const std::string& log_path) {
@@ -23,13 +25,18 @@ RunSummary run_in_process(const Scenario& scenario, const std::string& log_path)
         throw ScenarioError(scenario.source() +
                             ": run.mode = \"realtime\" needs run.transport = \"udpm\" (plant and bridge in two processes)");
     auto lcm = open_lcm("memq://");
-    Bus bridge_bus(*lcm, nullptr);  // only the plant logs: it sees every message of the run
+    const RunKey key = generate_run_key();
+    Bus bridge_bus(*lcm, nullptr, key);  // only the plant logs: it sees every message of the run
     // In one process "killing" the bridge destroys its node, firmware state and all.
     class InProcessBridge : public BridgeProcess {
     public:
         InProcessBridge(const Scenario& s, Bus& b) : scenario_(s), bus_(b) { restart(); }
         void kill() override { node_.reset(); }
-        void restart() override { node_ = std::make_unique<BridgeNode>(scenario_, bus_); }
+        void restart() override {
+            node_.reset();
+            bus_.reboot();  // a new bridge: a new boot id, so its old messages cannot be replayed to it
+            node_ = std::make_unique<BridgeNode>(scenario_, bus_);
+        }
         void idle() override {
             if (node_) (void)node_->watchdog();  // no loop of its own: it cannot give up and exit
         }
@@ -39,7 +46,7 @@ RunSummary run_in_process(const Scenario& scenario, const std::string& log_path)
         Bus& bus_;
         std::unique_ptr<BridgeNode> node_;
     } bridge(scenario, bridge_bus);
-    return run_plant_node(scenario, *lcm, log_path, &bridge);
+    return run_plant_node(scenario, *lcm, log_path, key, &bridge);
 }
 
 }  // namespace detune::sil

@@ -2,6 +2,7 @@
 // in one process over memq (tests, machines without a multicast route).
 #pragma once
 
+#include "auth/run_key.hpp"
 #include "nodes/plant_node.hpp"
 #include "nodes/run_summary.hpp"
 #include "scenario/scenario.hpp"
@@ -14,7 +15,7 @@ namespace detune::sil {
 
 // The plant node on `lcm` (a bridge must answer on it), logging to log_path;
 // bridge_process: what kills and restarts the bridge for [[faults]] bridge_process.
-RunSummary run_plant_node(const Scenario& scenario, lcm::LCM& lcm, const std::string& log_path,
+RunSummary run_plant_node(const Scenario& scenario, lcm::LCM& lcm, const std::string& log_path, const RunKey& key,
                           BridgeProcess* bridge_process = nullptr);
 
 // Plant and bridge in this process on one memq:// LCM; lockstep only.

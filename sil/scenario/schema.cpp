@@ -23,6 +23,9 @@ KeySpec choice(std::string key, std::string def, std::vector<std::string> choice
     return KeySpec{std::move(key), KeyType::String, "\"" + def + "\"", 0, 0, false, std::move(choices), "",
                    std::move(help)};
 }
+KeySpec boolean(std::string key, bool def, std::string help) {
+    return KeySpec{std::move(key), KeyType::Boolean, def ? "true" : "false", 0, 0, false, {}, "", std::move(help)};
+}
 KeySpec text(std::string key, std::string def, std::string help) {
     return KeySpec{std::move(key), KeyType::String, "\"" + def + "\"", 0, 0, false, {}, "", std::move(help)};
 }
@@ -42,7 +45,11 @@ std::vector<KeySpec> make_schema() {
                 "cycles while an injected bridge_process fault has the bridge down do not count"),
         choice("run.transport", "udpm", {"udpm", "memq"},
                "udpm: plant and bridge are two processes; memq: one process (tests, no multicast route)"),
-        text("run.lcm_url", "udpm://239.255.76.67:7667?ttl=0", "LCM URL for udpm (ttl=0 keeps traffic on this host)"),
+        text("run.lcm_url", "auto",
+             "LCM URL for udpm; auto: `detune sim` gives each run a free port of its own on udpm://239.255.76.67 "
+             "(ttl=0 keeps traffic on this host), nodes started by hand meet on port 7667"),
+        boolean("run.tolerate_foreign", false,
+                "a run whose bus carried refused traffic (unauthenticated, bad MAC, replayed) exits 0 instead of 6"),
         real("report.mse_start", 0.0, 0.0, 1e6, "s", "start of the window of summary.json's estimator_mse"),
         real("report.mse_end", 1e6, 0.0, 1e6, "s", "end of that window (clipped to run.duration)"),
         choice("report.mse_estimate", "used", {"used", "ekf", "aranovskii"},
@@ -167,7 +174,8 @@ std::vector<KeySpec> make_schema() {
              true),
         real("bridge.l1_heading.gamma", 0.3, 0.0, 1e6, "-",
              "heading_law = l1: adaptation rate Gamma_hd of (7.69)-(7.71) (thesis 100)", true),
-        integer("bridge.source_id", 7, 1, 2147483647, "source id carried by BRIDGE_CMD / BRIDGE_STATUS"),
+        integer("bridge.source_id", 7, 2, 2147483647,
+                "source id carried by BRIDGE_CMD / BRIDGE_STATUS (1 is the plant's, on its RUN_CONFIG)"),
         real("bridge.plant_timeout", 0.5, 0.0, 60.0, "s (wall)",
              "the bridge raises PLANT_SILENT when nothing has come from the plant for this long", true),
         // observers

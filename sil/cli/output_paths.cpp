@@ -1,0 +1,45 @@
+#include "cli/output_paths.hpp"
+
+#include "detune/plant/default_hull.hpp"
+
+#include <filesystem>
+#include <stdexcept>
+
+namespace detune::cli {
+namespace {
+
+namespace fs = std::filesystem;
+
+bool same_file(const std::string& a, const std::string& b) {
+    std::error_code ec;
+    if (fs::exists(a, ec) && fs::exists(b, ec)) return fs::equivalent(a, b, ec) && !ec;
+    return fs::weakly_canonical(a, ec) == fs::weakly_canonical(b, ec);
+}
+
+[[noreturn]] void refuse(const NamedPath& output, const NamedPath& other, const char* what) {
+    throw std::invalid_argument("the " + output.role + " (" + output.path + ") is the same file as the " + other.role +
+                                " (" + other.path + "): it would " + what + "; choose another path");
+}
+
+}  // namespace
+
+void refuse_colliding_paths(const std::vector<NamedPath>& outputs, const std::vector<NamedPath>& inputs) {
+    for (size_t i = 0; i < outputs.size(); ++i) {
+        for (const auto& in : inputs)
+            if (!in.path.empty() && same_file(outputs[i].path, in.path)) refuse(outputs[i], in, "overwrite it");
+        for (size_t j = i + 1; j < outputs.size(); ++j)
+            if (same_file(outputs[i].path, outputs[j].path)) refuse(outputs[j], outputs[i], "replace it");
+    }
+}
+
+void refuse_colliding_paths(const std::string& log_path, const std::string& summary_path,
+                            const sil::Scenario& scenario, const std::string& scenario_path) {
+    std::string hull = scenario.string("plant.hull");
+    if (hull.empty() && scenario.string("plant.model") == "6dof") hull = plant::find_default_hull();
+    refuse_colliding_paths({{"log", log_path}, {"summary", summary_path}},
+                           {{"scenario file", scenario_path},
+                            {"hull (plant.hull)", hull},
+                            {"heading file (plant.heading_file)", scenario.string("plant.heading_file")}});
+}
+
+}  // namespace detune::cli
