@@ -28,6 +28,7 @@ add_library(detune_sil STATIC
   log/event_log.cpp
   log/log_reader.cpp
   log/log_verifier.cpp
+  log/recorded_log.cpp
   nodes/transport.cpp
   nodes/run_summary.cpp
   nodes/plant_simulation.cpp

@@ -18,13 +18,21 @@ namespace {
 using detune::sil::Scenario;
 using namespace detune::cli;
 
+// Exit status: 0 replayed (identical with --compare), 4 diverged, 5 the log
+// does not prove its integrity (refused; or replayed in part with --allow-truncated: 0/4).
 int cmd_replay(const detune::sil::ReplayOptions& o) {
     const auto r = detune::sil::replay(o);
+    if (r.refused) {
+        std::cerr << "detune replay: " << r.log_problem
+                  << "\n  refused: the log does not prove its integrity; --allow-truncated replays its verified part\n";
+        return 5;
+    }
     std::cout << "detune replay: " << o.log_path << ": " << r.input_events << " bridge inputs, " << r.replayed_outputs
               << " outputs replayed (" << r.recorded_outputs << " recorded)";
     if (!o.out_path.empty()) std::cout << ", written to " << o.out_path;
     std::cout << "\n";
     if (!r.note.empty()) std::cout << "  note: " << r.note << "\n";
+    if (!r.log_problem.empty()) std::cout << "  DAMAGED LOG: " << r.log_problem << "\n  " << r.replayed_part << "\n";
     if (!o.compare) return 0;
     if (r.identical) {
         std::cout << "  identical: " << r.compared << " BRIDGE_STATUS/BRIDGE_CMD messages equal bit for bit";
@@ -94,6 +102,8 @@ int main(int argc, char** argv) {
     replay_cmd->add_option("--set", replay.overrides, "override a key of the recorded (or given) scenario");
     replay_cmd->add_flag("--compare", replay.compare, "compare with the recorded outputs; exit 4 on any difference");
     replay_cmd->add_option("--out", replay.out_path, "write the recorded inputs and the replayed outputs to this log");
+    replay_cmd->add_flag("--allow-truncated", replay.allow_truncated,
+                         "replay the verified part of a truncated or damaged log instead of refusing it (exit 5)");
 
     HydrostaticsOptions hydro;
     auto* hydro_cmd = app.add_subcommand("hydrostatics", "calm-water hydrostatics of a hull mesh (JSON)");

@@ -1,6 +1,8 @@
 #include "nodes/replay.hpp"
 
+#include "cli/output_paths.hpp"
 #include "log/event_log.hpp"
+#include "log/recorded_log.hpp"
 #include "nodes/bridge_node.hpp"
 #include "nodes/bus.hpp"
 #include "nodes/channels.hpp"
@@ -16,6 +18,7 @@
 #include <functional>
 #include <iomanip>
 #include <memory>
+#include <optional>
 #include <sstream>
 #include <stdexcept>
 
@@ -132,17 +135,26 @@ std::string describe_divergence(const Message& recorded, const Message& replayed
     return s.str();
 }
 
-// The text of the bridge's RUN_CONFIG in the log.
-std::string recorded_bridge_config(const std::string& path) {
-    lcm::LogFile log(path, "r");
-    if (!log.good()) throw std::runtime_error(path + ": cannot open the log");
-    while (const lcm::LogEvent* e = log.readNextEvent()) {
-        if (e->channel != channel::kRunConfig) continue;
-        detune::run_config_t m{};
-        if (m.decode(e->data, 0, e->datalen) != e->datalen) continue;
-        if (m.source_id != kPlantSourceId) return std::string(reinterpret_cast<const char*>(m.text), m.text_length);
-    }
-    throw std::runtime_error(path + ": the log has no RUN_CONFIG from a bridge (is it a Detune run log?)");
+// The text of the bridge's RUN_CONFIG in the sound part of the log.
+std::string recorded_bridge_config(const RecordedLog& log) {
+    std::optional<std::string> text;
+    log.for_each_sound_message([&](const LogFrame& e) {
+        if (text || e.channel != channel::kRunConfig) return;
+        auto m = std::make_unique<detune::run_config_t>();  // 16 KiB
+        if (m->decode(e.data, 0, e.size) != e.size) return;
+        if (m->source_id != kPlantSourceId)
+            text = std::string(reinterpret_cast<const char*>(m->text), static_cast<size_t>(m->text_length));
+    });
+    if (!text) throw std::runtime_error(log.path() + ": the log has no RUN_CONFIG from a bridge (is it a Detune run log?)");
+    return *text;
+}
+
+// Which part of a damaged log --allow-truncated replays.
+std::string sound_part(const LogVerification& v) {
+    std::ostringstream s;
+    s << "only the verified part was replayed: " << v.sound_messages << " of " << v.messages
+      << " messages read, up to " << describe(v.sound_end);
+    return s.str();
 }
 
 // Captures what the replayed bridge publishes.
@@ -161,11 +173,25 @@ struct Capture {
 }  // namespace
 
 ReplayResult replay(const ReplayOptions& o) {
-    const std::string recorded_text = recorded_bridge_config(o.log_path);
+    // Before anything runs: --out must destroy neither the log nor the what-if scenario.
+    if (!o.out_path.empty())
+        cli::refuse_colliding_paths({{"output log (--out)", o.out_path}},
+                                    {{"log being replayed", o.log_path},
+                                     {"what-if scenario (--config)", o.config_path.value_or("")}});
+    const RecordedLog log(o.log_path);
+    ReplayResult result;
+    result.log_problem = log.problem();
+    if (!result.log_problem.empty()) {
+        if (!o.allow_truncated) {
+            result.refused = true;
+            return result;
+        }
+        result.replayed_part = sound_part(log.verification());
+    }
+    const std::string recorded_text = recorded_bridge_config(log);
     const bool what_if = o.config_path.has_value() || !o.overrides.empty();
     const Scenario scenario = o.config_path ? Scenario::load(*o.config_path, o.overrides)
                                             : Scenario::parse(recorded_text, o.log_path + " (RUN_CONFIG)", o.overrides);
-    ReplayResult result;
     if (!what_if && scenario.effective_toml() != recorded_text)
         result.note = "the scenario schema has keys the recording did not have; they take their defaults";
 
@@ -217,15 +243,13 @@ ReplayResult replay(const ReplayOptions& o) {
     // what a cycle saw; each recorded status says which inputs it had taken.
     std::deque<Message> waiting;
 
-    lcm::LogFile log(o.log_path, "r");
-    if (!log.good()) throw std::runtime_error(o.log_path + ": cannot open the log");
-    while (const lcm::LogEvent* e = log.readNextEvent()) {
-        const auto* bytes = static_cast<const uint8_t*>(e->data);
-        Message m{e->channel, e->timestamp, {bytes, bytes + e->datalen}};
-        if (is_bridge_output(e->channel)) {
+    log.for_each_sound_message([&](const LogFrame& e) {
+        const std::string channel_name(e.channel);
+        Message m{channel_name, e.utime, {e.data, e.data + e.size}};
+        if (is_bridge_output(channel_name)) {
             ++result.recorded_outputs;
             detune::status_t s{};
-            if (realtime && e->channel == channel::kStatus && s.decode(e->data, 0, e->datalen) == e->datalen) {
+            if (realtime && channel_name == channel::kStatus && s.decode(e.data, 0, e.size) == e.size) {
                 for (auto it = waiting.begin(); it != waiting.end();) {
                     const bool readable = it->bytes.size() >= 24;
                     if (!readable || int64_at(it->bytes, 16) <= s.consumed_seq[input_index(it->channel)]) {
@@ -240,14 +264,14 @@ ReplayResult replay(const ReplayOptions& o) {
             }
             if (o.compare) recorded.push_back(std::move(m));
         } else {
-            if (out) out->write(e->channel, e->timestamp, e->data, e->datalen);
-            if (input_index(e->channel) >= 0) {
+            if (out) out->write(channel_name, e.utime, e.data, e.size);
+            if (input_index(channel_name) >= 0) {
                 if (realtime) waiting.push_back(std::move(m));
                 else feed(m);
             }
         }
         settle();
-    }
+    });
     settle();
     // Replayed outputs past the end of the recording (a real-time plant stops
     // listening before the bridge's last answer) are reported, not a divergence;
@@ -261,7 +285,7 @@ ReplayResult replay(const ReplayOptions& o) {
           << std::setprecision(3) << recorded.front().utime * 1e-6 << " s on have no replayed counterpart";
         result.first_divergence = s.str();
     }
-    if (out) out->flush();
+    if (out) out->close();
     return result;
 }
 

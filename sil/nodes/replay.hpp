@@ -4,6 +4,12 @@
 // order, to a fresh BridgeNode over an in-process memq LCM reproduces every
 // cycle. With --compare each replayed BRIDGE_STATUS and BRIDGE_CMD must equal
 // the recorded one byte for byte (ArduPilot's check_replay rule).
+//
+// The log is verified first (log/log_verifier.hpp): a truncated or altered
+// log is refused, nothing replayed -- a replay of it would compare against
+// records nobody can vouch for, and --out would launder it into a log whose
+// integrity records verify. With allow_truncated the part proven sound (up
+// to its last verified integrity record) is replayed, and the result says so.
 #pragma once
 
 #include <cstdint>
@@ -18,6 +24,7 @@ struct ReplayOptions {
     std::optional<std::string> config_path;  // what-if: run this scenario instead of the recorded one
     std::vector<std::string> overrides;      // --set on top of the recorded (or given) scenario
     bool compare = false;
+    bool allow_truncated = false;  // a damaged log: replay its sound part instead of refusing it
     std::string out_path;  // write recorded inputs + replayed outputs here (empty: none)
 };
 
@@ -30,9 +37,15 @@ struct ReplayResult {
     bool identical = true;
     std::string first_divergence;  // empty if identical
     std::string note;              // e.g. schema keys added since the recording
+    // The log's integrity: empty if it proved it, else what is wrong and where
+    // ("<log>: truncated at event #n, byte offset x, t = y s: ...").
+    std::string log_problem;
+    bool refused = false;          // damaged and not allow_truncated: nothing was replayed
+    std::string replayed_part;     // allow_truncated on a damaged log: which part was replayed
 };
 
-// Throws std::runtime_error (unreadable log, no bridge RUN_CONFIG) or ScenarioError.
+// Throws std::invalid_argument (--out is the log or the --config file),
+// std::runtime_error (unreadable log, no bridge RUN_CONFIG) or ScenarioError.
 ReplayResult replay(const ReplayOptions& options);
 
 }  // namespace detune::sil
