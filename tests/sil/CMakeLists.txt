@@ -4,7 +4,9 @@ target_link_libraries(test_sil PRIVATE detune_test_main detune_sil)
 target_compile_options(test_sil PRIVATE ${DETUNE_CXX_WARNINGS})
 target_compile_definitions(test_sil PRIVATE
   DETUNE_SCENARIO_DIR="${PROJECT_SOURCE_DIR}/sil/scenarios"
-  DETUNE_TEST_OUT="${CMAKE_BINARY_DIR}/test-out")
+  DETUNE_TEST_OUT="${CMAKE_BINARY_DIR}/test-out"
+  DETUNE_CLI="$<TARGET_FILE:detune>")  # log_integrity_test.cpp runs `detune replay` for its exit status
+add_dependencies(test_sil detune)
 catch_discover_tests(test_sil TEST_PREFIX "sil: ")
 
 # Two processes over UDP multicast, through the real command line.
