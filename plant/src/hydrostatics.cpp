@@ -6,6 +6,9 @@
 #include <cmath>
 #include <cstdio>
 #include <stdexcept>
+#include <string>
+#include <utility>
+#include <vector>
 
 #include "detune/plant/angle.hpp"
 #include "detune/plant/panel_forces.hpp"
@@ -114,9 +117,28 @@ CalmWaterProperties calm_water(const Mesh& mesh, const Pose& pose) {
   return c;
 }
 
+double hull_depth(const Mesh& mesh) { return mesh.max_corner().z() - mesh.min_corner().z(); }
+
+namespace {
+
+std::string number_text(double v) {  // %.10g: what the report prints
+  char b[32];
+  std::snprintf(b, sizeof b, "%.10g", v);
+  return b;
+}
+
+}  // namespace
+
 Pose pose_at_draught(const Mesh& mesh, double draught) {
-  detail::require(std::isfinite(draught) && draught >= 0.0, "draught", "must be finite and >= 0",
-                  draught);
+  const double depth = hull_depth(mesh);
+  const std::string got = "draught " + number_text(draught) + " m";
+  if (!(std::isfinite(draught) && draught > 0.0))
+    throw std::invalid_argument(got + ": must be finite and > 0 (above the keel)");
+  if (draught > depth)
+    throw std::invalid_argument(got + " is above the hull's depth " + number_text(depth) +
+                                " m (keel to its highest point): the hull would be fully "
+                                "submerged, and the hydrostatics of a floating hull are not "
+                                "defined there");
   Pose p;
   p.heave = draught - mesh.max_corner().z();
   return p;
@@ -130,9 +152,14 @@ double upright_heave(const Mesh& mesh, double volume) {
   const double zmin = mesh.min_corner().z(), zmax = mesh.max_corner().z();
   double lo = -zmax, hi = -zmin;  // keel at the surface .. fully submerged
   const double vmax = calm_water(mesh, Pose{hi, 0.0, 0.0}).volume;
-  detail::require(volume > 0.0 && volume < vmax, "mass",
-                  "the hull cannot float it (displaced volume must be in (0, closed volume))",
-                  volume);
+  if (!(volume > 0.0 && volume < vmax)) {
+    char b[256];
+    std::snprintf(b, sizeof b,
+                  "mass: displaces %.6g m^3 of water, the closed hull only %.6g m^3: it cannot "
+                  "float (the displaced volume must be in (0, closed volume))",
+                  volume, vmax);
+    throw std::invalid_argument(b);
+  }
   for (int i = 0; i < 200 && hi - lo > 1e-12 * std::max(1.0, zmax - zmin); ++i) {
     const double mid = 0.5 * (lo + hi);
     (calm_water(mesh, Pose{mid, 0.0, 0.0}).volume < volume ? lo : hi) = mid;
@@ -142,10 +169,30 @@ double upright_heave(const Mesh& mesh, double volume) {
 
 }  // namespace
 
+namespace {
+
+// 1e-9 of the displaced volume for the heave force, of the displaced volume times the hull's
+// largest extent for the moments (all over rho g): a draught error of 1e-9 V / A_wp, about
+// 1e-8 m for the default hull. Newton stops when its step is below 1e-10 m and 1e-12 rad,
+// i.e. residuals near A_wp 1e-10 m^3 and V GM 1e-12 m^4 (1e-11 and 1e-14 of these scales).
+Eigen::Vector3d residual_tolerance(const Mesh& mesh, double displaced_volume) {
+  constexpr double kRelative = 1e-9;
+  const double extent = (mesh.max_corner() - mesh.min_corner()).maxCoeff();
+  const double force = kRelative * displaced_volume, moment = force * extent;
+  return Eigen::Vector3d(force, moment, moment);
+}
+
+}  // namespace
+
 Equilibrium solve_equilibrium(const Mesh& mesh, const MassProperties& mp, double rho, double g,
                               int max_iterations) {
   detail::require_positive("mass", mp.mass);
-  detail::require(mp.cg.allFinite(), "cg", "must be finite", 0.0);
+  if (!mp.cg.allFinite()) {
+    char b[160];
+    std::snprintf(b, sizeof b, "cg: must be finite (got %g, %g, %g)", mp.cg.x(), mp.cg.y(),
+                  mp.cg.z());
+    throw std::invalid_argument(b);
+  }
   detail::require_positive("water_density", rho);
   detail::require_positive("gravity", g);
   PanelForceOptions opt;
@@ -181,13 +228,14 @@ Equilibrium solve_equilibrium(const Mesh& mesh, const MassProperties& mp, double
     x += dx;
     r = residual(x);
     e.iterations = it + 1;
-    if (std::abs(dx[0]) < 1e-10 && std::abs(dx[1]) < 1e-12 && std::abs(dx[2]) < 1e-12) {
-      e.converged = true;
-      break;
-    }
+    if (std::abs(dx[0]) < 1e-10 && std::abs(dx[1]) < 1e-12 && std::abs(dx[2]) < 1e-12) break;
   }
   e.pose = Pose{x[0], x[1], x[2]};
-  e.residual = r.cwiseAbs().maxCoeff();
+  e.residual = r.cwiseAbs();
+  e.tolerance = residual_tolerance(mesh, mp.mass / rho);
+  // A vanishing step alone is no equilibrium: where the hull is out of the water the
+  // Jacobian is zero and so is every step. Converged means the forces balance.
+  e.converged = r.allFinite() && (e.residual.array() <= e.tolerance.array()).all();
   e.props = calm_water(mesh, e.pose);
   const Eigen::Matrix3d R = e.pose.rotation();
   const double zg = (R * mp.cg).z() + e.pose.heave;
@@ -206,6 +254,45 @@ Eigen::Vector3d place_cg(const Mesh& mesh, double mass, double gm_t, double rho)
   return Eigen::Vector3d(c.cob.x(), c.cob.y(), zg_ned - heave);
 }
 
+namespace {
+
+[[noreturn]] void refuse_unconverged(const Equilibrium& e) {
+  char b[512];
+  std::snprintf(b, sizeof b,
+                "static equilibrium not found: after %d Newton iterations the residuals are "
+                "heave force %.3g m^3, roll moment %.3g m^4, pitch moment %.3g m^4 (over rho g; "
+                "tolerances %.3g, %.3g, %.3g): no result",
+                e.iterations, e.residual[0], e.residual[1], e.residual[2], e.tolerance[0],
+                e.tolerance[1], e.tolerance[2]);
+  throw std::runtime_error(b);
+}
+
+// The report's fields by name, for the finiteness check and the JSON writer alike.
+std::vector<std::pair<const char*, double>> scalar_fields(const HydrostaticReport& r) {
+  std::vector<std::pair<const char*, double>> f{
+      {"volume_m3", r.volume_m3},       {"cob_m[0]", r.cob_m.x()},
+      {"cob_m[1]", r.cob_m.y()},        {"cob_m[2]", r.cob_m.z()},
+      {"waterplane_area_m2", r.waterplane_area_m2}, {"bm_t_m", r.bm_t_m},
+      {"bm_l_m", r.bm_l_m},             {"wetted_area_m2", r.wetted_area_m2}};
+  if (r.has_mass) {
+    f.insert(f.end(), {{"draught_m", r.draught_m}, {"trim_deg", r.trim_deg},
+                       {"heel_deg", r.heel_deg}, {"gm_t_m", r.gm_t_m}, {"gm_l_m", r.gm_l_m}});
+  }
+  return f;
+}
+
+// NaN and Inf are not JSON, and not a hydrostatic figure: refused naming the field.
+void require_finite_fields(const HydrostaticReport& r) {
+  for (const auto& [name, value] : scalar_fields(r))
+    if (!std::isfinite(value)) {
+      char b[160];
+      std::snprintf(b, sizeof b, "hydrostatics: %s is not finite (%g): no result", name, value);
+      throw std::runtime_error(b);
+    }
+}
+
+}  // namespace
+
 HydrostaticReport hydrostatics(const Mesh& mesh, std::optional<double> draught,
                                std::optional<MassProperties> mass, double rho, double g) {
   if (!draught && !mass)
@@ -216,6 +303,7 @@ HydrostaticReport hydrostatics(const Mesh& mesh, std::optional<double> draught,
     if (draught) pose_at_draught(mesh, *draught);  // range check only
     const MassProperties body{mass->mass, mesh.frame.to_body(mass->cg)};
     const Equilibrium e = solve_equilibrium(mesh, body, rho, g);
+    if (!e.converged) refuse_unconverged(e);
     c = e.props;
     r.has_mass = true;
     r.trim_deg = e.pose.pitch / kDegToRad;
@@ -236,26 +324,23 @@ HydrostaticReport hydrostatics(const Mesh& mesh, std::optional<double> draught,
   r.bm_t_m = c.bm_t;
   r.bm_l_m = c.bm_l;
   r.wetted_area_m2 = c.wetted_area;
+  require_finite_fields(r);
   return r;
 }
 
 std::string HydrostaticReport::to_json() const {
-  char b[1024];
-  int n = std::snprintf(b, sizeof b,
-                        "{\"volume_m3\": %.10g, \"cob_m\": [%.10g, %.10g, %.10g], "
-                        "\"waterplane_area_m2\": %.10g, \"bm_t_m\": %.10g, \"bm_l_m\": %.10g, "
-                        "\"wetted_area_m2\": %.10g",
-                        volume_m3, cob_m.x(), cob_m.y(), cob_m.z(), waterplane_area_m2, bm_t_m,
-                        bm_l_m, wetted_area_m2);
+  require_finite_fields(*this);
+  const auto n = number_text;
+  std::string j = "{\"volume_m3\": " + n(volume_m3) + ", \"cob_m\": [" + n(cob_m.x()) + ", " +
+                  n(cob_m.y()) + ", " + n(cob_m.z()) + "], \"waterplane_area_m2\": " +
+                  n(waterplane_area_m2) + ", \"bm_t_m\": " + n(bm_t_m) + ", \"bm_l_m\": " +
+                  n(bm_l_m) + ", \"wetted_area_m2\": " + n(wetted_area_m2);
   if (has_mass)
-    n += std::snprintf(b + n, sizeof b - n,
-                       ", \"draught_m\": %.10g, \"trim_deg\": %.10g, \"heel_deg\": %.10g, "
-                       "\"gm_t_m\": %.10g, \"gm_l_m\": %.10g, \"iterations\": %d, "
-                       "\"converged\": %s",
-                       draught_m, trim_deg, heel_deg, gm_t_m, gm_l_m, iterations,
-                       converged ? "true" : "false");
-  std::snprintf(b + n, sizeof b - n, "}");
-  return b;
+    j += ", \"draught_m\": " + n(draught_m) + ", \"trim_deg\": " + n(trim_deg) +
+         ", \"heel_deg\": " + n(heel_deg) + ", \"gm_t_m\": " + n(gm_t_m) + ", \"gm_l_m\": " +
+         n(gm_l_m) + ", \"iterations\": " + std::to_string(iterations) +
+         ", \"converged\": " + (converged ? "true" : "false");
+  return j + "}";
 }
 
 }  // namespace detune::plant

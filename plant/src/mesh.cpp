@@ -5,6 +5,7 @@
 #include <cctype>
 #include <cmath>
 #include <cstdint>
+#include <cstdio>
 #include <cstring>
 #include <fstream>
 #include <map>
@@ -103,33 +104,73 @@ Eigen::Vector3d Mesh::max_corner() const {
 
 namespace {
 
-[[noreturn]] void fail_facet(const Mesh& m, std::size_t f, const std::string& what) {
-  throw std::runtime_error(m.source + ": facet " + std::to_string(f) + ": " + what);
-}
-
 std::uint64_t edge_key(int a, int b) {
   return (static_cast<std::uint64_t>(static_cast<std::uint32_t>(a)) << 32) |
          static_cast<std::uint32_t>(b);
 }
 
-}  // namespace
+// A vertex as the file has it, for messages: the welded index means nothing to a reader.
+std::string file_point(const Mesh& m, int v) {
+  const Eigen::Vector3d p = m.frame.to_file(m.vertices[static_cast<std::size_t>(v)]);
+  char b[96];
+  std::snprintf(b, sizeof b, "(%.9g, %.9g, %.9g)", p.x(), p.y(), p.z());
+  return b;
+}
 
-void check_mesh(const Mesh& m) {
-  if (m.faces.empty()) throw std::runtime_error(m.source + ": no facets");
-  // Directed edge -> number of uses; a closed, consistently oriented 2-manifold uses every
-  // directed edge once and its reverse once.
+std::string edge_name(const Mesh& m, int a, int b) {
+  return file_point(m, a) + "-" + file_point(m, b);
+}
+
+void check_finite(const Mesh& m, const MeshPlaces& at) {
+  for (std::size_t v = 0; v < m.vertices.size(); ++v)
+    if (!m.vertices[v].allFinite()) throw std::runtime_error(at.vertex(v) + ": vertex is not finite");
+}
+
+void check_extent(const Mesh& m, const MeshPlaces& at) {
+  for (std::size_t v = 0; v < m.vertices.size(); ++v) {
+    const Eigen::Vector3d& p = m.vertices[v];
+    if (!(p.cwiseAbs().maxCoeff() <= kMaxMeshCoordinate))
+      throw std::runtime_error(at.vertex(v) + ": vertex " + file_point(m, static_cast<int>(v)) +
+                               " is more than 1e5 m from the body origin (wrong units, or a "
+                               "corrupt vertex?)");
+  }
+}
+
+void check_indices_and_use(const Mesh& m, const MeshPlaces& at) {
+  std::vector<bool> used(m.vertices.size(), false);
+  for (std::size_t f = 0; f < m.faces.size(); ++f) {
+    const int n = m.face_size(f);
+    for (int i = 0; i < n; ++i) {
+      const int a = m.faces[f][i];
+      if (a < 0 || static_cast<std::size_t>(a) >= m.vertices.size())
+        throw std::runtime_error(at.face(f) + ": vertex index " + std::to_string(a) +
+                                 " out of range (" + std::to_string(m.vertices.size()) +
+                                 " vertices)");
+      used[static_cast<std::size_t>(a)] = true;
+    }
+    for (int i = 0; i < n; ++i)
+      for (int j = i + 1; j < n; ++j)
+        if (m.faces[f][i] == m.faces[f][j])
+          throw std::runtime_error(at.face(f) + ": repeated vertex " + file_point(m, m.faces[f][i]));
+  }
+  for (std::size_t v = 0; v < used.size(); ++v)
+    if (!used[v])
+      throw std::runtime_error(
+          at.vertex(v) + ": vertex " + file_point(m, static_cast<int>(v)) +
+          " is used by no facet" +
+          (m.dropped_degenerate > 0 ? " (facets with a repeated vertex are dropped at load: " +
+                                          std::to_string(m.dropped_degenerate) + " here)"
+                                    : std::string()) +
+          "; an unused vertex would still count in the hull's extent (keel, depth)");
+}
+
+// A closed, consistently oriented 2-manifold uses every directed edge once and its reverse once.
+void check_closed(const Mesh& m, const MeshPlaces& at) {
   std::unordered_map<std::uint64_t, int> directed;
   directed.reserve(m.faces.size() * 8);
   for (std::size_t f = 0; f < m.faces.size(); ++f) {
     const int n = m.face_size(f);
-    for (int i = 0; i < n; ++i) {
-      const int a = m.faces[f][i], b = m.faces[f][(i + 1) % n];
-      if (a < 0 || b < 0 || a >= static_cast<int>(m.vertices.size()) ||
-          b >= static_cast<int>(m.vertices.size()))
-        fail_facet(m, f, "vertex index out of range");
-      if (a == b) fail_facet(m, f, "repeated vertex");
-      ++directed[edge_key(a, b)];
-    }
+    for (int i = 0; i < n; ++i) ++directed[edge_key(m.faces[f][i], m.faces[f][(i + 1) % n])];
   }
   for (std::size_t f = 0; f < m.faces.size(); ++f) {
     const int n = m.face_size(f);
@@ -139,31 +180,63 @@ void check_mesh(const Mesh& m) {
       const auto rev = directed.find(edge_key(b, a));
       const int opposite = rev == directed.end() ? 0 : rev->second;
       if (same + opposite == 1)
-        fail_facet(m, f, "open edge " + std::to_string(a) + "-" + std::to_string(b) +
-                             " (the mesh is not closed)");
+        throw std::runtime_error(at.face(f) + ": open edge " + edge_name(m, a, b) +
+                                 " (the mesh is not closed)");
       if (same + opposite > 2)
-        fail_facet(m, f, "edge " + std::to_string(a) + "-" + std::to_string(b) + " shared by " +
-                             std::to_string(same + opposite) + " facets (not a 2-manifold)");
+        throw std::runtime_error(at.face(f) + ": edge " + edge_name(m, a, b) + " shared by " +
+                                 std::to_string(same + opposite) +
+                                 " facets (not a 2-manifold)");
       if (same != 1)
-        fail_facet(m, f, "orientation inconsistent with its neighbour across edge " +
-                             std::to_string(a) + "-" + std::to_string(b) +
-                             " (normals must all point outwards)");
+        throw std::runtime_error(at.face(f) +
+                                 ": orientation inconsistent with its neighbour across edge " +
+                                 edge_name(m, a, b) + " (normals must all point outwards)");
     }
   }
-  if (!m.stored_normals.empty()) {
-    for (std::size_t f = 0; f < m.faces.size() && f < m.stored_normals.size(); ++f) {
-      const Eigen::Vector3d a = m.area_vector(f);
-      const Eigen::Vector3d& s = m.stored_normals[f];
-      // Zero stored normals are allowed (many writers leave them); a real unit normal that
-      // points against the right-hand rule of the vertex order is not.
-      if (s.norm() > 0.5 && a.norm() > 0.0 && s.dot(a) < -0.5 * s.norm() * a.norm())
-        fail_facet(m, f, "stored normal points against the vertex order");
-    }
+}
+
+void check_stored_normals(const Mesh& m, const MeshPlaces& at) {
+  for (std::size_t f = 0; f < m.faces.size() && f < m.stored_normals.size(); ++f) {
+    const Eigen::Vector3d a = m.area_vector(f);
+    const Eigen::Vector3d& s = m.stored_normals[f];
+    // Zero stored normals are allowed (many writers leave them, and NaN ones of degenerate
+    // facets fail the test below); a real unit normal that points against the right-hand
+    // rule of the vertex order is not.
+    if (s.norm() > 0.5 && a.norm() > 0.0 && s.dot(a) < -0.5 * s.norm() * a.norm())
+      throw std::runtime_error(at.face(f) + ": stored normal points against the vertex order");
   }
+}
+
+void check_volume(const Mesh& m) {
   const double v = m.signed_volume();
-  if (!(v > 0.0))
-    fail_facet(m, 0, "normals point inwards (signed volume " + std::to_string(v) +
-                         " m^3 <= 0)");
+  char b[64];
+  std::snprintf(b, sizeof b, "%.9g", v);
+  if (!std::isfinite(v))
+    throw std::runtime_error(m.source + ": the enclosed volume is not finite (" + b + ")");
+  if (v == 0.0)
+    throw std::runtime_error(m.source + ": the mesh encloses no volume (flat or degenerate)");
+  if (v < 0.0)
+    throw std::runtime_error(m.source + ": normals point inwards (signed volume " + b +
+                             " m^3 < 0)");
+}
+
+}  // namespace
+
+MeshPlaces MeshPlaces::by_index(const Mesh& m) {
+  const std::string source = m.source;
+  return {[source](std::size_t f) { return source + ": facet " + std::to_string(f); },
+          [source](std::size_t v) { return source + ": vertex " + std::to_string(v); }};
+}
+
+void check_mesh(const Mesh& m) { check_mesh(m, MeshPlaces::by_index(m)); }
+
+void check_mesh(const Mesh& m, const MeshPlaces& places) {
+  if (m.faces.empty()) throw std::runtime_error(m.source + ": no facets");
+  check_finite(m, places);
+  check_indices_and_use(m, places);  // before the extent: an unused vertex is refused as such
+  check_extent(m, places);
+  check_closed(m, places);
+  if (!m.stored_normals.empty()) check_stored_normals(m, places);
+  check_volume(m);
 }
 
 Mesh make_mesh(const std::vector<Eigen::Vector3d>& file_vertices,
@@ -186,71 +259,12 @@ Mesh make_mesh(const std::vector<Eigen::Vector3d>& file_vertices,
 
 namespace {
 
-struct Soup {  // what a loader collects before welding
-  std::vector<Eigen::Vector3d> points;           // file frame, 3 or 4 per facet
-  std::vector<std::array<int, 4>> facets;        // indices into points
-  std::vector<Eigen::Vector3d> normals;          // file frame (STL only)
-};
-
-// Welds bit-identical points, maps to the body frame, drops facets with a repeated vertex.
-Mesh weld(const Soup& s, const MeshFrame& frame, const std::string& source, bool has_normals) {
-  struct Key {
-    double x, y, z;
-    bool operator==(const Key& o) const {
-      return std::memcmp(this, &o, sizeof(Key)) == 0;
-    }
-  };
-  struct Hash {
-    std::size_t operator()(const Key& k) const {
-      std::uint64_t h[3];
-      std::memcpy(h, &k, sizeof h);
-      std::uint64_t x = h[0] * 0x9E3779B97F4A7C15ull ^ (h[1] + 0x632BE59BD9B4E019ull) *
-                        0xBF58476D1CE4E5B9ull ^ (h[2] + 0x94D049BB133111EBull);
-      return static_cast<std::size_t>(x ^ (x >> 31));
-    }
-  };
-  std::unordered_map<Key, int, Hash> index;
-  index.reserve(s.points.size());
-  std::vector<Eigen::Vector3d> verts;
-  std::vector<int> map(s.points.size());
-  for (std::size_t i = 0; i < s.points.size(); ++i) {
-    Key k{s.points[i].x() + 0.0, s.points[i].y() + 0.0, s.points[i].z() + 0.0};  // -0 -> +0
-    auto it = index.find(k);
-    if (it == index.end()) {
-      it = index.emplace(k, static_cast<int>(verts.size())).first;
-      verts.push_back(s.points[i]);
-    }
-    map[i] = it->second;
-  }
-  std::vector<std::array<int, 4>> faces;
-  std::vector<Eigen::Vector3d> normals;
-  faces.reserve(s.facets.size());
-  std::size_t dropped = 0;
-  for (std::size_t f = 0; f < s.facets.size(); ++f) {
-    std::array<int, 4> g{-1, -1, -1, -1};
-    const int n = s.facets[f][3] < 0 ? 3 : 4;
-    for (int i = 0; i < n; ++i) g[i] = map[s.facets[f][i]];
-    bool repeated = false;
-    for (int i = 0; i < n; ++i)
-      for (int j = i + 1; j < n; ++j) repeated |= g[i] == g[j];
-    if (repeated) {
-      ++dropped;
-      continue;
-    }
-    faces.push_back(g);
-    if (has_normals) normals.push_back(s.normals[f]);
-  }
-  Mesh m = make_mesh(verts, faces, frame, source);
-  m.dropped_degenerate = dropped;
-  for (const auto& n : normals) m.stored_normals.push_back(frame.axes * n);
-  return m;
-}
-
 std::string read_file(const std::string& path) {
   std::ifstream in(path, std::ios::binary);
   if (!in) throw std::runtime_error(path + ": cannot open");
   std::ostringstream ss;
   ss << in.rdbuf();
+  if (in.bad()) throw std::runtime_error(path + ": read failed");
   return ss.str();
 }
 
@@ -262,119 +276,11 @@ std::string lower(std::string s) {
 }  // namespace
 
 Mesh load_stl(const std::string& path, const MeshFrame& frame) {
-  const std::string data = read_file(path);
-  Soup s;
-  bool binary = false;
-  if (data.size() >= 84) {
-    std::uint32_t n;
-    std::memcpy(&n, data.data() + 80, 4);
-    binary = data.size() == 84 + 50 * static_cast<std::size_t>(n);
-  }
-  if (binary) {
-    std::uint32_t n;
-    std::memcpy(&n, data.data() + 80, 4);
-    s.points.reserve(3 * n);
-    for (std::uint32_t f = 0; f < n; ++f) {
-      float v[12];
-      std::memcpy(v, data.data() + 84 + 50 * static_cast<std::size_t>(f), sizeof v);
-      s.normals.emplace_back(v[0], v[1], v[2]);
-      const int b = static_cast<int>(s.points.size());
-      for (int i = 0; i < 3; ++i) s.points.emplace_back(v[3 + 3 * i], v[4 + 3 * i], v[5 + 3 * i]);
-      s.facets.push_back({b, b + 1, b + 2, -1});
-    }
-  } else {
-    if (lower(data.substr(0, std::min<std::size_t>(data.size(), 5))) != "solid")
-      throw std::runtime_error(path + ": neither ASCII STL ('solid ...') nor binary STL "
-                                      "(size != 84 + 50 n)");
-    std::istringstream in(data);
-    std::string tok;
-    int line_vertices = 0;
-    Eigen::Vector3d normal = Eigen::Vector3d::Zero();
-    while (in >> tok) {
-      if (tok == "facet") {
-        std::string w;
-        in >> w;  // "normal"
-        if (!(in >> normal.x() >> normal.y() >> normal.z()))
-          throw std::runtime_error(path + ": facet " + std::to_string(s.facets.size()) +
-                                   ": bad normal");
-        line_vertices = 0;
-      } else if (tok == "vertex") {
-        Eigen::Vector3d p;
-        if (!(in >> p.x() >> p.y() >> p.z()))
-          throw std::runtime_error(path + ": facet " + std::to_string(s.facets.size()) +
-                                   ": bad vertex");
-        s.points.push_back(p);
-        ++line_vertices;
-      } else if (tok == "endfacet") {
-        if (line_vertices != 3)
-          throw std::runtime_error(path + ": facet " + std::to_string(s.facets.size()) +
-                                   ": has " + std::to_string(line_vertices) +
-                                   " vertices, STL needs 3");
-        const int b = static_cast<int>(s.points.size()) - 3;
-        s.facets.push_back({b, b + 1, b + 2, -1});
-        s.normals.push_back(normal);
-      }
-    }
-  }
-  if (s.facets.empty()) throw std::runtime_error(path + ": no facets");
-  Mesh m = weld(s, frame, path, true);
-  check_mesh(m);
-  return m;
+  return parse_stl(read_file(path), path, frame);
 }
 
 Mesh load_obj(const std::string& path, const MeshFrame& frame) {
-  const std::string data = read_file(path);
-  std::istringstream in(data);
-  std::string line;
-  std::vector<Eigen::Vector3d> verts;
-  std::vector<std::array<int, 4>> facets;
-  int lineno = 0;
-  while (std::getline(in, line)) {
-    ++lineno;
-    std::istringstream ls(line);
-    std::string tok;
-    if (!(ls >> tok)) continue;
-    if (tok == "v") {
-      Eigen::Vector3d p;
-      if (!(ls >> p.x() >> p.y() >> p.z()))
-        throw std::runtime_error(path + ":" + std::to_string(lineno) + ": bad vertex");
-      verts.push_back(p);
-    } else if (tok == "f") {
-      std::vector<int> idx;
-      std::string w;
-      while (ls >> w) {
-        int i = 0;
-        try {
-          i = std::stoi(w.substr(0, w.find('/')));
-        } catch (const std::exception&) {
-          throw std::runtime_error(path + ":" + std::to_string(lineno) + ": facet " +
-                                   std::to_string(facets.size()) + ": bad vertex index '" + w + "'");
-        }
-        const int k = i < 0 ? static_cast<int>(verts.size()) + i : i - 1;
-        if (k < 0 || k >= static_cast<int>(verts.size()))
-          throw std::runtime_error(path + ":" + std::to_string(lineno) + ": facet " +
-                                   std::to_string(facets.size()) +
-                                   ": vertex index out of range");
-        idx.push_back(k);
-      }
-      if (idx.size() < 3)
-        throw std::runtime_error(path + ":" + std::to_string(lineno) + ": facet " +
-                                 std::to_string(facets.size()) + ": fewer than 3 vertices");
-      if (idx.size() <= 4) {
-        facets.push_back({idx[0], idx[1], idx[2], idx.size() == 4 ? idx[3] : -1});
-      } else {
-        for (std::size_t i = 1; i + 1 < idx.size(); ++i)
-          facets.push_back({idx[0], idx[i], idx[i + 1], -1});
-      }
-    }
-  }
-  if (facets.empty()) throw std::runtime_error(path + ": no facets");
-  Soup s;
-  s.points = verts;
-  s.facets = facets;
-  Mesh m = weld(s, frame, path, false);
-  check_mesh(m);
-  return m;
+  return parse_obj(read_file(path), path, frame);
 }
 
 Mesh load_mesh(const std::string& path, const MeshFrame& frame) {

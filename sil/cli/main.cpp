@@ -9,7 +9,9 @@
 
 #include <CLI/CLI.hpp>
 
+#include <cmath>
 #include <cstdio>
+#include <cstdlib>
 #include <iostream>
 #include <optional>
 
@@ -44,29 +46,61 @@ int cmd_replay(const detune::sil::ReplayOptions& o) {
     return 4;
 }
 
+// Numbers as the user typed them: parsed here, strictly, so that a refusal can quote them.
 struct HydrostaticsOptions {
     std::string mesh;
-    std::optional<double> draught, mass;
+    std::optional<std::string> draught, mass;
     std::string cg, convention = "z-up";
 };
 
+// The finite number the whole of `text` spells (std::strtod; "1e5x", "", "nan" refused).
+double finite_number(const std::string& option, const std::string& text, const char* unit) {
+    char* end = nullptr;
+    const double v = std::strtod(text.c_str(), &end);
+    if (text.empty() || end != text.c_str() + text.size() || !std::isfinite(v))
+        throw std::invalid_argument(option + " '" + text + "': expected a finite number in " + unit);
+    return v;
+}
+
+// "X,Y,Z": exactly three finite numbers, each named when it is not one.
+Eigen::Vector3d parse_cg(const std::string& text) {
+    Eigen::Vector3d c;
+    std::size_t start = 0;
+    for (int i = 0; i < 3; ++i) {
+        const std::size_t comma = text.find(',', start);
+        if ((i < 2) != (comma != std::string::npos))
+            throw std::invalid_argument("--cg '" + text + "': expected X,Y,Z in metres (three numbers)");
+        const std::string part = text.substr(start, comma == std::string::npos ? comma : comma - start);
+        c[i] = finite_number("--cg " + std::string(1, "XYZ"[i]), part, "m");
+        start = comma + 1;
+    }
+    return c;
+}
+
 // The figures a naval architect checks first, as JSON. The mesh file is x forward,
 // z up with the keel at z = 0 (--convention body: already x forward, y starboard, z down).
+// Exit 1 with the message for a bad mesh or argument, a draught outside (0, hull depth]
+// and a static equilibrium that did not converge (its residuals named): never a JSON with
+// a NaN, an Inf or an unconverged result.
 int cmd_hydrostatics(const HydrostaticsOptions& o) {
     using detune::plant::MeshFrame;
-    const MeshFrame frame = o.convention == "body" ? MeshFrame::body() : MeshFrame::z_up();
-    const auto mesh = detune::plant::load_mesh(o.mesh, frame);
-    std::optional<detune::plant::MassProperties> mass;
     if (o.mass.has_value() != !o.cg.empty())
         throw std::invalid_argument("--mass and --cg go together (the CG as X,Y,Z in the mesh file's frame, m)");
-    if (o.mass) {
-        double c[3];
-        if (std::sscanf(o.cg.c_str(), "%lf,%lf,%lf", &c[0], &c[1], &c[2]) != 3)
-            throw std::invalid_argument("--cg '" + o.cg + "': expected X,Y,Z in metres");
-        mass = detune::plant::MassProperties{*o.mass, Eigen::Vector3d(c[0], c[1], c[2])};
+    if (!o.draught && !o.mass) throw std::invalid_argument("give --draught T, or --mass KG --cg X,Y,Z (or both)");
+    std::optional<double> draught;
+    if (o.draught) {
+        draught = finite_number("--draught", *o.draught, "m");
+        if (!(*draught > 0.0)) throw std::invalid_argument("--draught '" + *o.draught + "': must be > 0 m");
     }
-    if (!o.draught && !mass) throw std::invalid_argument("give --draught T, or --mass KG --cg X,Y,Z (or both)");
-    std::cout << detune::plant::hydrostatics(mesh, o.draught, mass).to_json() << "\n";
+    std::optional<detune::plant::MassProperties> mass;
+    if (o.mass) {
+        const double kg = finite_number("--mass", *o.mass, "kg");
+        if (!(kg > 0.0)) throw std::invalid_argument("--mass '" + *o.mass + "': must be > 0 kg");
+        mass = detune::plant::MassProperties{kg, parse_cg(o.cg)};
+    }
+    const MeshFrame frame = o.convention == "body" ? MeshFrame::body() : MeshFrame::z_up();
+    const auto mesh = detune::plant::load_mesh(o.mesh, frame);
+    std::cout << detune::plant::hydrostatics(mesh, draught, mass).to_json() << "\n";
     return 0;
 }
 

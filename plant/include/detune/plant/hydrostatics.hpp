@@ -37,7 +37,11 @@ struct CalmWaterProperties {
 // Hydrostatics of `mesh` (body frame) in calm water at `pose`.
 CalmWaterProperties calm_water(const Mesh& mesh, const Pose& pose);
 
+// Keel (largest body z) to the highest point (smallest body z) [m].
+double hull_depth(const Mesh& mesh);
+
 // Upright, even keel, with the mesh's deepest point (largest body z) `draught` below the surface.
+// Throws std::invalid_argument, with the number and the depth, unless 0 < draught <= depth.
 Pose pose_at_draught(const Mesh& mesh, double draught);
 
 struct MassProperties {
@@ -51,8 +55,11 @@ struct Equilibrium {
   double gm_t = 0.0;   // z_G - z_B + BM_T (NED, z down) [m]
   double gm_l = 0.0;   // z_G - z_B + BM_L [m]
   int iterations = 0;
-  bool converged = false;
-  double residual = 0.0;  // max |k3|/(rho g), |k4|/(rho g), |k5|/(rho g) [m^3, m^4]
+  bool converged = false;  // every residual within its tolerance (not just a small step)
+  // |k3|, |k4|, |k5| / (rho g) at the pose [m^3, m^4, m^4], and what converged allows:
+  // 1e-9 of the displaced volume, and of it times the hull's largest extent.
+  Eigen::Vector3d residual = Eigen::Vector3d::Zero();
+  Eigen::Vector3d tolerance = Eigen::Vector3d::Zero();
 };
 
 // Heave, roll and pitch where the calm-water k = k_p - k_g of (3.9) vanishes for the mass and

@@ -7,6 +7,7 @@
 #include <Eigen/Geometry>
 #include <array>
 #include <cstddef>
+#include <functional>
 #include <string>
 #include <vector>
 
@@ -61,18 +62,49 @@ struct Mesh {
   Eigen::Vector3d max_corner() const;
 };
 
-// Checks that the mesh is closed (every edge shared by exactly two faces, traversed once in each
-// direction, which is also per-facet consistency of the orientation), that stored normals agree
-// with the vertex order, and that the normals point outwards (signed volume > 0). Throws
-// std::runtime_error "<source>: facet <i>: <what>" naming the first offending facet.
-void check_mesh(const Mesh& mesh);
+// The most facets (STL), faces or vertices (OBJ) a mesh file may have: vertex indices are
+// int and loading takes ~200 bytes per facet. The default hull has 4,934 facets.
+inline constexpr std::size_t kMaxMeshFacets = 10'000'000;
+// The largest |coordinate| of a body-frame vertex [m]: the largest ship is under 500 m long,
+// and beyond this a file is in other units or corrupt (and cubes of such coordinates in the
+// volume integrals head for overflow).
+inline constexpr double kMaxMeshCoordinate = 1e5;
 
-// Loaders: weld vertices with bit-identical coordinates (STL is a triangle soup), map them
-// with `frame`, drop facets with a repeated vertex (counted in dropped_degenerate) and run
-// check_mesh(). Throw std::runtime_error naming the file on I/O or parse errors.
+// How messages name a face or a vertex of a mesh: the loaders name the file's place
+// ("<file>:<line>: facet <n>"), the default names the mesh's own index ("<source>: facet <f>").
+struct MeshPlaces {
+  std::function<std::string(std::size_t face)> face;
+  std::function<std::string(std::size_t vertex)> vertex;
+  static MeshPlaces by_index(const Mesh& mesh);
+};
+
+// Checks, in this order, and throws std::runtime_error "<place>: <what>" at the first failure:
+// faces exist; every vertex is finite; every face index names a vertex; every vertex is used
+// by a face (an unused one would still count in the extent: keel, depth); every vertex is
+// within kMaxMeshCoordinate; the mesh is closed (every edge shared by exactly two faces, traversed once in
+// each direction, which is also per-facet consistency of the orientation); stored normals
+// agree with the vertex order; the enclosed volume is finite and positive (zero: flat;
+// negative: normals inwards).
+void check_mesh(const Mesh& mesh, const MeshPlaces& places);
+void check_mesh(const Mesh& mesh);  // places by index
+
+// Parsers: `bytes` is the whole file, `source` names it in messages. They refuse, naming the
+// place (line, facet, OBJ vertex number): anything that is not the format, a number that is
+// not one or not finite, a facet count that disagrees with the size (binary STL) or exceeds
+// kMaxMeshFacets, an index out of range; then they weld vertices with bit-identical
+// coordinates (STL is a triangle soup), map them with `frame`, drop facets with a repeated
+// vertex (counted in dropped_degenerate) and run check_mesh() with the file's places.
+// ASCII or binary STL (binary when the size is 84 + 50 n for the header's n).
+Mesh parse_stl(const std::string& bytes, const std::string& source,
+               const MeshFrame& frame = MeshFrame::z_up());
+// OBJ: "v x y z [w | r g b]" and "f i j k [l ...]" (also i/t/n forms and negative, relative
+// indices); faces with more than four vertices are fan-triangulated. vt, vn, vp, g, o, s, mg,
+// usemtl, mtllib, l and p statements are ignored, any other is refused.
+Mesh parse_obj(const std::string& text, const std::string& source,
+               const MeshFrame& frame = MeshFrame::z_up());
+
+// Loaders: the file's bytes through the parsers above; "cannot open" naming the file.
 Mesh load_stl(const std::string& path, const MeshFrame& frame = MeshFrame::z_up());
-// OBJ: "v x y z" and "f i j k [l ...]" (also i/t/n forms and negative indices); faces with
-// more than four vertices are fan-triangulated.
 Mesh load_obj(const std::string& path, const MeshFrame& frame = MeshFrame::z_up());
 // By extension (.stl, .obj, case-insensitive); throws std::invalid_argument otherwise.
 Mesh load_mesh(const std::string& path, const MeshFrame& frame = MeshFrame::z_up());
