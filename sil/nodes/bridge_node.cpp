@@ -1,5 +1,6 @@
 #include "bridge_node.hpp"
 
+#include "nodes/bridge_params.hpp"
 #include "nodes/channels.hpp"
 #include "nodes/run_config.hpp"
 #include "nodes/stop_request.hpp"
@@ -51,8 +52,7 @@ BridgeNode::BridgeNode(const Scenario& scenario, Bus& bus)
       plant_timeout_(scenario.real("bridge.plant_timeout")) {
     const dtn_status_t status = dtn_bridge_init(&state_, &params_);
     if (status != DTN_OK)
-        throw ScenarioError(scenario.source() + ": the bridge firmware rejects these parameters: " +
-                            dtn_status_name(status));
+        throw ScenarioError(scenario.source() + ": " + describe_bridge_refusal(scenario, params_, state_.refused, status));
     std::memset(&inputs_, 0, sizeof inputs_);
     for (const char* c : {channel::kMru, channel::kGyro, channel::kSpeedLog, channel::kGnss, channel::kShaft,
                           channel::kRudder})

@@ -1,10 +1,15 @@
 // Scenario -> firmware parameters. Everything not named by a scenario key keeps
-// the firmware's documented defaults (dtn_*_default_params).
+// the firmware's documented defaults (dtn_*_default_params). And back: the one
+// table from a parameter dtn_bridge_init refuses to the keys it is made from.
+#include "nodes/bridge_params.hpp"
+
+#include "detune/encounter.h"
+#include "detune/plant/reduced_ship_params.hpp"
 #include "nodes/bridge_node.hpp"
 
-#include "detune/plant/reduced_ship_params.hpp"
-
 #include <cmath>
+#include <map>
+#include <sstream>
 
 namespace detune::sil {
 
@@ -122,6 +127,140 @@ dtn_bridge_params_t bridge_params_from(const Scenario& s) {
                                       : DTN_ARANOVSKII_AUTO;
     dtn_bridge_derive_params(&p);
     return p;
+}
+
+namespace {
+
+// The keys of each refusable parameter, as bridge_params_from() above fills it. Every
+// group includes bridge.rate_hz when its checks involve dt (Nyquist, discretisation).
+const std::map<dtn_bridge_param_t, std::vector<std::string>>& keys_table() {
+    static const std::vector<std::string> allocation_reach{"bridge.allocation.heading_band_deg", "waves.length",
+                                                           "waves.direction_deg", "ship.heading_deg"};
+    auto with = [](std::vector<std::string> a, const std::vector<std::string>& b) {
+        a.insert(a.end(), b.begin(), b.end());
+        return a;
+    };
+    static const std::map<dtn_bridge_param_t, std::vector<std::string>> table{
+        {DTN_BRIDGE_PARAM_DT, {"bridge.rate_hz"}},
+        {DTN_BRIDGE_PARAM_MISSION,
+         {"bridge.mission.speed_change", "bridge.mission.change_start", "bridge.mission.change_duration"}},
+        {DTN_BRIDGE_PARAM_NOMINAL, {"ship.speed", "ship.heading_deg"}},
+        {DTN_BRIDGE_PARAM_SEA, {"waves.length", "waves.direction_deg"}},
+        {DTN_BRIDGE_PARAM_OMEGA_PHI, {"bridge.omega_phi"}},
+        {DTN_BRIDGE_PARAM_ESTIMATE_SOURCE, {"bridge.estimate_source"}},
+        {DTN_BRIDGE_PARAM_COMMAND_MODE, {"bridge.command"}},
+        {DTN_BRIDGE_PARAM_DETUNING, {"bridge.detuning"}},
+        {DTN_BRIDGE_PARAM_AMPLITUDE, {"bridge.rate_hz"}},
+        {DTN_BRIDGE_PARAM_SUPERVISOR, {"bridge.activation", "bridge.activate_roll_deg", "bridge.activate_time"}},
+        {DTN_BRIDGE_PARAM_RAMP, {"bridge.ramp.rate", "bridge.ramp.duration", "bridge.rate_hz"}},
+        {DTN_BRIDGE_PARAM_SPEED,
+         {"bridge.max_acceleration", "bridge.form_factor", "bridge.detuning", "bridge.rate_hz"}},
+        {DTN_BRIDGE_PARAM_HEADING,
+         {"bridge.nomoto_t", "bridge.nomoto_k", "bridge.heading.omega_n", "bridge.heading.zeta",
+          "bridge.heading.omega_ref", "bridge.rate_hz"}},
+        {DTN_BRIDGE_PARAM_INPUTS, {}},
+        {DTN_BRIDGE_PARAM_EKF,
+         {"observer.ekf.roll_model", "observer.ekf.omega_0_prior", "observer.ekf.omega_e_prior", "ship.speed",
+          "waves.direction_deg", "bridge.rate_hz"}},
+        {DTN_BRIDGE_PARAM_GENERALISED_FORCE, {"bridge.command", "bridge.rate_hz"}},
+        {DTN_BRIDGE_PARAM_ACTUATORS, {"bridge.rate_hz"}},
+        {DTN_BRIDGE_PARAM_ARANOVSKII,
+         {"observer.aranovskii.ko", "observer.aranovskii.ko1", "observer.aranovskii.ko2", "observer.aranovskii.ko3",
+          "observer.aranovskii.t_init", "observer.aranovskii.sigma_r_deg", "observer.aranovskii.t_lp",
+          "observer.aranovskii.assume", "bridge.rate_hz"}},
+        {DTN_BRIDGE_PARAM_ES, with({"bridge.omega_phi", "bridge.rate_hz"}, allocation_reach)},
+        {DTN_BRIDGE_PARAM_ALLOCATION, {"bridge.allocation.heading_band_deg", "bridge.rate_hz"}},
+        {DTN_BRIDGE_PARAM_LCES,
+         with({"bridge.lces.demod_phase_deg", "bridge.lces.gain", "bridge.lces.rate_max", "bridge.lces.hold_roll_deg",
+               "bridge.rate_hz"},
+              allocation_reach)},
+        {DTN_BRIDGE_PARAM_L1_SPEED, {"bridge.rate_hz"}},
+        {DTN_BRIDGE_PARAM_L1_HEADING,
+         {"bridge.l1_heading.omega_m", "bridge.l1_heading.zeta_m", "bridge.l1_heading.k", "bridge.l1_heading.gamma",
+          "bridge.nomoto_t", "bridge.nomoto_k", "bridge.rate_hz"}},
+        {DTN_BRIDGE_PARAM_MPC,
+         {"bridge.mpc.heading_band_deg", "bridge.mpc.speed_min", "bridge.mpc.speed_max", "bridge.mpc.form_factor",
+          "bridge.nomoto_t", "bridge.nomoto_k", "bridge.omega_phi", "bridge.rate_hz"}},
+        {DTN_BRIDGE_PARAM_MISSION_RETURN,
+         {"bridge.return.enabled", "bridge.return.roll_quiet_deg", "bridge.return.quiet_time",
+          "bridge.return.roll_abort_deg", "bridge.return.speed_rate", "bridge.return.heading_rate_deg",
+          "bridge.return.ratio_margin", "bridge.omega_phi", "bridge.rate_hz"}},
+        {DTN_BRIDGE_PARAM_RUDDER_RATE, {"bridge.rate_hz"}},
+        {DTN_BRIDGE_PARAM_GNSS_HEADING_SOG, {}},
+        {DTN_BRIDGE_PARAM_SPEED_RANGE, {"ship.speed", "bridge.mission.speed_change"}},
+        {DTN_BRIDGE_PARAM_DETECTOR_CORNERS, {"bridge.omega_phi"}},
+        {DTN_BRIDGE_PARAM_ES_TIME_SCALE, {"bridge.detuning"}},
+        {DTN_BRIDGE_PARAM_OBJECTIVE_OMEGA_PHI, {"bridge.omega_phi"}},
+        {DTN_BRIDGE_PARAM_RAMP_GEOMETRY, {"waves.direction_deg", "ship.heading_deg"}},
+        {DTN_BRIDGE_PARAM_RAMP_RATE,
+         {"bridge.ramp.rate", "bridge.max_acceleration", "waves.length", "waves.direction_deg", "ship.heading_deg"}},
+    };
+    return table;
+}
+
+// Why a cross-module check refused, with the firmware's own limits; empty for the rest.
+std::string why_refused(const dtn_bridge_params_t& p, dtn_bridge_param_t refused) {
+    std::ostringstream w;
+    if (refused == DTN_BRIDGE_PARAM_SPEED_RANGE) {
+        w << "the nominal speed and the mission's end speed must lie in the speed controller's set-point range ["
+          << p.speed.u_d_min << ", " << p.speed.u_d_max << "] m/s";
+    } else if (refused == DTN_BRIDGE_PARAM_DETECTOR_CORNERS) {
+        w << "the roll-amplitude detector's filter corners (" << p.amplitude.omega_h << " and " << p.amplitude.omega_l
+          << " rad/s) must lie below the bridge's omega_phi = " << p.omega_phi << " rad/s";
+    } else if (refused == DTN_BRIDGE_PARAM_RAMP_GEOMETRY) {
+        w << "the ramp detunes by speed, which has no authority on omega_e near beam seas: |cos(wave direction - "
+             "heading)| = "
+          << std::fabs(std::cos(p.wave_direction - p.nominal_heading)) << " is below " << p.ramp.min_abs_cos;
+    } else if (refused == DTN_BRIDGE_PARAM_RAMP_RATE) {
+        const dtn_sea_t sea{p.omega_0, p.gravity, p.wave_direction};
+        const double c = std::fabs(std::cos(p.wave_direction - p.nominal_heading));
+        w << "the ramp asks the speed set-point for |eps| / (k cos) = "
+          << std::fabs(p.ramp.eps) / (dtn_wave_number(&sea) * c) << " m/s^2, more than 1.05 x its rate limit "
+          << p.speed.u_dot_max << " m/s^2";
+    }
+    return w.str();
+}
+
+// 'key' = value unit, as the scenario holds it.
+std::string key_and_value(const Scenario& s, const std::string& key) {
+    for (const auto& spec : scenario_schema()) {
+        if (spec.key != key) continue;
+        std::ostringstream v;
+        v << "'" << key << "' = ";
+        switch (spec.type) {
+            case KeyType::Real: v << s.real(key); break;
+            case KeyType::Integer: v << s.integer(key); break;
+            case KeyType::Boolean: v << (s.boolean(key) ? "true" : "false"); break;
+            case KeyType::String: v << '"' << s.string(key) << '"'; break;
+        }
+        if (!spec.unit.empty() && spec.unit != "-") v << " " << spec.unit;
+        return v.str();
+    }
+    throw std::logic_error("bridge_params.cpp names a key the schema does not have: " + key);
+}
+
+}  // namespace
+
+const std::vector<std::string>& scenario_keys_of(dtn_bridge_param_t param) {
+    static const std::vector<std::string> none;
+    const auto it = keys_table().find(param);
+    return it == keys_table().end() ? none : it->second;
+}
+
+std::string describe_bridge_refusal(const Scenario& scenario, const dtn_bridge_params_t& params,
+                                    dtn_bridge_param_t refused, dtn_status_t status) {
+    std::ostringstream m;
+    m << "the bridge firmware refuses its " << dtn_bridge_param_name(refused) << " (" << dtn_status_name(status) << ")";
+    const std::string why = why_refused(params, refused);
+    if (!why.empty()) m << ": " << why;
+    const auto& keys = scenario_keys_of(refused);
+    if (keys.empty()) {
+        m << "; no scenario key sets it (the firmware's own defaults)";
+        return m.str();
+    }
+    m << "; from ";
+    for (size_t i = 0; i < keys.size(); ++i) m << (i ? ", " : "") << key_and_value(scenario, keys[i]);
+    return m.str();
 }
 
 }  // namespace detune::sil

@@ -1,5 +1,7 @@
 #include "scenario.hpp"
 
+#include "text_bounds.hpp"
+
 #include <toml++/toml.h>
 
 #include <algorithm>
@@ -96,6 +98,37 @@ std::string format_real(double v) {
     std::string t = s.str();
     if (t.find_first_of(".eEn") == std::string::npos) t += ".0";
     return t;
+}
+
+// A run.name becomes a folder name (out/<run.name>): one plain file name of the
+// POSIX portable filename characters A-Z a-z 0-9 . _ -, at most 255 bytes (NAME_MAX),
+// not starting with '.' (not ".", "..", nor hidden) or '-' (not an option).
+void check_plain_name(const std::string& name, const std::string& where) {
+    const bool portable = std::all_of(name.begin(), name.end(), [](char c) {
+        return (c >= 'A' && c <= 'Z') || (c >= 'a' && c <= 'z') || (c >= '0' && c <= '9') || c == '.' || c == '_' ||
+               c == '-';
+    });
+    if (!name.empty() && portable && name.size() <= 255 && name[0] != '.' && name[0] != '-') return;
+    std::ostringstream s;
+    s << where << ": 'run.name' = " << toml::value<std::string>(name)
+      << " is not a plain file name (it names the output folder out/<run.name>): use 1 to 255 of A-Z a-z 0-9 . _ -, "
+         "not starting with '.' or '-'";
+    throw ScenarioError(s.str());
+}
+
+// The scenario text, at most kMaxScenarioBytes of it (one more byte tells a longer file).
+std::string read_bounded(const std::string& path) {
+    std::ifstream in(path, std::ios::binary);
+    if (!in) throw ScenarioError(path + ": cannot open scenario file");
+    std::string text(kMaxScenarioBytes + 1, '\0');
+    in.read(text.data(), static_cast<std::streamsize>(text.size()));
+    if (in.bad()) throw ScenarioError(path + ": cannot read scenario file");
+    text.resize(static_cast<size_t>(in.gcount()));
+    if (text.size() > kMaxScenarioBytes)
+        throw ScenarioError(path + ": the scenario file is more than " + std::to_string(kMaxScenarioBytes) +
+                            " bytes, the most a scenario may have (the effective scenario must fit RUN_CONFIG's " +
+                            std::to_string(kMaxEffectiveTomlBytes) + ")");
+    return text;
 }
 
 std::string toml_literal(const Value& v) {
@@ -215,6 +248,8 @@ void Scenario::set_checked(const KeySpec& spec, const Value& v, const std::strin
         const bool below = spec.min_open ? !(x > spec.min) : !(x >= spec.min);
         if (!std::isfinite(x) || below || !(x <= spec.max)) {
             std::ostringstream s;
+            // Integer bounds in full (2147483647, not 2.14748e+09).
+            if (spec.type == KeyType::Integer) s << std::setprecision(17);
             s << where << ": '" << spec.key << "' = " << toml_literal(v) << " is out of range "
               << (spec.min_open ? "(" : "[") << spec.min << ", " << spec.max << "]"
               << (spec.unit.empty() || spec.unit == "-" ? "" : " " + spec.unit);
@@ -231,21 +266,26 @@ void Scenario::set_checked(const KeySpec& spec, const Value& v, const std::strin
         }
         if (!ok) throw ScenarioError(where + ": '" + spec.key + "' = \"" + s + "\" is not one of: " + list);
     }
+    if (spec.key == "run.name" && !std::get<std::string>(v).empty()) check_plain_name(std::get<std::string>(v), where);
     values_[spec.key] = v;
 }
 
 Scenario Scenario::load(const std::string& path, const std::vector<std::string>& overrides) {
-    std::ifstream in(path, std::ios::binary);
-    if (!in) throw ScenarioError(path + ": cannot open scenario file");
-    std::stringstream buffer;
-    buffer << in.rdbuf();
-    Scenario s = parse(buffer.str(), path, overrides);
-    if (s.string("run.name").empty()) s.values_["run.name"] = std::filesystem::path(path).stem().string();
-    return s;
+    return from_text(read_bounded(path), path, overrides, std::filesystem::path(path).stem().string());
 }
 
 Scenario Scenario::parse(const std::string& text, const std::string& source_name,
                          const std::vector<std::string>& overrides) {
+    return from_text(text, source_name, overrides, "");
+}
+
+Scenario Scenario::from_text(const std::string& text, const std::string& source_name,
+                             const std::vector<std::string>& overrides, const std::string& fallback_name) {
+    // Before toml++ sees the text: its recursion has no bound of its own.
+    const TextBoundViolation bound = check_text_bounds(text);
+    if (bound.line > 0)
+        throw ScenarioError(source_name + ":" + std::to_string(bound.line) + ":" + std::to_string(bound.column) + ": " +
+                            bound.what);
     Scenario s;
     s.source_ = source_name;
     for (const auto& spec : scenario_schema()) {
@@ -293,32 +333,16 @@ Scenario Scenario::parse(const std::string& text, const std::string& source_name
         }
         s.set_checked(*spec, v, where);
     }
+    if (s.string("run.name").empty() && !fallback_name.empty())
+        s.set_checked(*find_spec("run.name"), fallback_name, source_name + ": run.name taken from the file name");
     s.check_consistency();
     return s;
 }
 
 void Scenario::check_consistency() const {
-    const double dt = real("plant.dt");
-    auto check_divides = [&](const std::string& rate_key) {
-        const double steps = 1.0 / (real(rate_key) * dt);
-        if (std::fabs(steps - std::round(steps)) > 1e-9 * steps || std::round(steps) < 1.0) {
-            std::ostringstream m;
-            m << source_ << ": '" << rate_key << "' = " << real(rate_key) << " Hz must divide the plant rate 1/plant.dt = "
-              << 1.0 / dt << " Hz (1/(rate*dt) = " << steps << " is not a whole number of plant steps)";
-            throw ScenarioError(m.str());
-        }
-    };
-    check_divides("bridge.rate_hz");
-    for (const auto& spec : scenario_schema())
-        if (spec.key.rfind("sensors.", 0) == 0 && spec.key.size() > 8 &&
-            spec.key.compare(spec.key.size() - 8, 8, ".rate_hz") == 0)
-            check_divides(spec.key);
-    const double steps = real("run.duration") / dt;
-    if (std::fabs(steps - std::round(steps)) > 1e-6 * steps) {
-        std::ostringstream m;
-        m << source_ << ": 'run.duration' = " << real("run.duration") << " s is not a whole number of plant.dt steps";
-        throw ScenarioError(m.str());
-    }
+    check_steps();
+    check_rates();
+    check_windows();
     // What only the 6-DOF plant can do.
     if (string("plant.model") != "6dof") {
         if (string("bridge.command") == "generalised_force")
@@ -340,13 +364,101 @@ void Scenario::check_consistency() const {
                                     "is driven by surge force and yaw moment): it would change nothing");
     // In real time the plant publishes once per plant.dt / speed_factor of wall time: the
     // bridge's watchdog must allow at least two such gaps, or it would cry wolf.
-    const double gap = dt / real("run.speed_factor");
+    const double gap = real("plant.dt") / real("run.speed_factor");
     if (string("run.mode") == "realtime" && 2.0 * gap > real("bridge.plant_timeout")) {
         std::ostringstream m;
         m << source_ << ": 'bridge.plant_timeout' = " << real("bridge.plant_timeout")
           << " s is shorter than two plant steps in real time (2 plant.dt / run.speed_factor = " << 2.0 * gap << " s)";
         throw ScenarioError(m.str());
     }
+    check_effective_size();
+}
+
+// plant.dt against run.duration: a whole number of steps, at least one and at most
+// kMaxPlantSteps, each at least the microsecond every timestamp counts in.
+void Scenario::check_steps() const {
+    const double dt = real("plant.dt"), duration = real("run.duration");
+    std::ostringstream m;
+    m << source_ << ": ";
+    if (dt < kMinPlantDt) {
+        m << "'plant.dt' = " << dt << " s is shorter than " << kMinPlantDt
+          << " s, the resolution of every message's utime (whole microseconds): steps would repeat timestamps";
+        throw ScenarioError(m.str());
+    }
+    const double steps = duration / dt;
+    if (!(steps >= 1.0 - 1e-6) || !(steps <= kMaxPlantSteps)) {
+        m << "'run.duration' = " << duration << " s at 'plant.dt' = " << dt << " s is " << steps
+          << " plant steps; a run has 1 to " << kMaxPlantSteps
+          << " (no step runs nothing; more is the schema's longest run at the default step)";
+        throw ScenarioError(m.str());
+    }
+    if (std::fabs(steps - std::round(steps)) > 1e-6 * steps) {
+        m << "'run.duration' = " << duration << " s is not a whole number of plant.dt steps";
+        throw ScenarioError(m.str());
+    }
+}
+
+// The bridge and every sensor run on plant steps: each period a whole number of them
+// (so at most one sample or cycle per step).
+void Scenario::check_rates() const {
+    const double dt = real("plant.dt");
+    auto check_divides = [&](const std::string& rate_key) {
+        const double rate = real(rate_key), steps = 1.0 / (rate * dt);
+        std::ostringstream m;
+        m << source_ << ": '" << rate_key << "' = " << rate << " Hz ";
+        if (steps < 1.0 - 1e-9) {
+            m << "is faster than the plant, 1/plant.dt = " << 1.0 / dt
+              << " Hz (it runs on plant steps: at most one sample or cycle per step)";
+            throw ScenarioError(m.str());
+        }
+        if (std::fabs(steps - std::round(steps)) > 1e-9 * steps) {
+            m << "must divide the plant rate 1/plant.dt = " << 1.0 / dt << " Hz (1/(rate*dt) = " << steps
+              << " is not a whole number of plant steps)";
+            throw ScenarioError(m.str());
+        }
+    };
+    check_divides("bridge.rate_hz");
+    for (const auto& spec : scenario_schema())
+        if (spec.key.rfind("sensors.", 0) == 0 && spec.key.size() > 8 &&
+            spec.key.compare(spec.key.size() - 8, 8, ".rate_hz") == 0)
+            check_divides(spec.key);
+}
+
+// Windows in time must be windows: the estimator's must not end before it starts (one
+// beyond a shortened run is fine: summary.json then says estimator_mse null); a fault
+// must start inside the run (else it is never injected, yet reported as not detected);
+// a killed plant must be back before the end, since it writes summary.json.
+void Scenario::check_windows() const {
+    const double duration = real("run.duration");
+    if (real("report.mse_start") > real("report.mse_end")) {
+        std::ostringstream m;
+        m << source_ << ": 'report.mse_start' = " << real("report.mse_start") << " s is after 'report.mse_end' = "
+          << real("report.mse_end") << " s: the estimator window ends before it starts";
+        throw ScenarioError(m.str());
+    }
+    for (size_t i = 0; i < faults_.size(); ++i) {
+        const FaultSpec& f = faults_[i];
+        std::ostringstream m;
+        m << source_ << ": faults[" << i << "] (" << f.channel << " " << f.kind << ") ";
+        if (!(f.start < duration)) {
+            m << "starts at " << f.start << " s, not before the end of the run ('run.duration' = " << duration
+              << " s): it would never be injected";
+            throw ScenarioError(m.str());
+        }
+        if (f.channel == "plant_process" && !(f.start + f.duration < duration)) {
+            m << "restarts the plant at " << f.start + f.duration << " s, not before the end of the run ('run.duration' = "
+              << duration << " s): the plant writes summary.json and must be back to end the run";
+            throw ScenarioError(m.str());
+        }
+    }
+}
+
+void Scenario::check_effective_size() const {
+    const size_t size = effective_toml().size();
+    if (size > kMaxEffectiveTomlBytes)
+        throw ScenarioError(source_ + ": the effective scenario is " + std::to_string(size) +
+                            " bytes of TOML, more than the " + std::to_string(kMaxEffectiveTomlBytes) +
+                            " that RUN_CONFIG carries (fewer [[faults]] or shorter strings)");
 }
 
 const Value& Scenario::get(const std::string& key, KeyType type) const {

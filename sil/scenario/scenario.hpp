@@ -3,6 +3,7 @@
 // effective scenario as canonical TOML (logged on RUN_CONFIG, hashed).
 #pragma once
 
+#include <cstddef>
 #include <cstdint>
 #include <map>
 #include <stdexcept>
@@ -52,6 +53,19 @@ struct FaultSpec {
 // for duration, then restarted; docs/faults.md).
 const std::vector<std::pair<std::string, std::vector<std::string>>>& fault_kinds();
 
+// The bounds a scenario is checked against, besides each key's own range
+// (text_bounds.hpp bounds the text itself: size and nesting):
+// the effective scenario travels as RUN_CONFIG's text (sil/lcmtypes/run_config_t.lcm):
+inline constexpr size_t kMaxEffectiveTomlBytes = 16384;
+// every message's utime counts whole microseconds of simulation time: a shorter
+// plant step would repeat timestamps;
+inline constexpr double kMinPlantDt = 1e-6;
+// the schema's longest run (run.duration 1e6 s) at the default plant.dt 0.05 s:
+// at ~810 bytes of log per step (ch6-s1) a 16 GB log and ~35 min of wall time at
+// the reduced plant's ~480x real time. More is a mistyped plant.dt (1e-300 gives
+// 1e303 steps, which does not even fit the plant's int64 step count).
+inline constexpr double kMaxPlantSteps = 2e7;
+
 class Scenario {
 public:
     // Parse a file (path is used in messages) and apply "key=value" overrides.
@@ -75,12 +89,18 @@ public:
     const std::string& name() const { return string("run.name"); }
 
 private:
+    static Scenario from_text(const std::string& text, const std::string& source_name,
+                              const std::vector<std::string>& overrides, const std::string& fallback_name);
     std::string source_;
     std::map<std::string, Value> values_;
     std::vector<FaultSpec> faults_;
     const Value& get(const std::string& key, KeyType type) const;
     void set_checked(const KeySpec& spec, const Value& v, const std::string& where);
     void check_consistency() const;
+    void check_steps() const;
+    void check_rates() const;
+    void check_windows() const;
+    void check_effective_size() const;
 };
 
 uint64_t fnv1a64(const std::string& bytes);

@@ -5,6 +5,7 @@
 #include <cstring>
 #include <limits>
 #include <random>
+#include <string>
 
 #include "detune/bridge.h"
 #include "fw_test_util.hpp"
@@ -137,6 +138,79 @@ TEST_CASE("bridge: init rejects bad params with the right code")
               p.wave_direction = kPi / 2.0;
               p.detuning = DTN_DETUNING_NONE; // monitor only: beam seas are fine
           }) == DTN_OK);
+}
+
+TEST_CASE("bridge: init says which parameter it refused")
+{
+    // One mutation per check: the status and the parameter (group) init reports in
+    // state.refused, from which the SIL names the scenario keys (bridge_params.cpp).
+    struct Case {
+        const char *what;
+        void (*mutate)(dtn_bridge_params_t &);
+        dtn_status_t status;
+        dtn_bridge_param_t refused;
+    };
+    const Case cases[] = {
+        {"defaults", [](dtn_bridge_params_t &) {}, DTN_OK, DTN_BRIDGE_PARAM_NONE},
+        {"dt 0", [](dtn_bridge_params_t &p) { p.dt = 0.0; }, DTN_ERR_DT, DTN_BRIDGE_PARAM_DT},
+        {"speed dt", [](dtn_bridge_params_t &p) { p.speed.dt = 0.2; }, DTN_ERR_DT, DTN_BRIDGE_PARAM_DT},
+        {"mission start < 0", [](dtn_bridge_params_t &p) { p.mission_change_start = -1.0; }, DTN_ERR_RANGE,
+         DTN_BRIDGE_PARAM_MISSION},
+        {"nominal heading NaN", [](dtn_bridge_params_t &p) { p.nominal_heading = NAN; }, DTN_ERR_NOT_FINITE,
+         DTN_BRIDGE_PARAM_NOMINAL},
+        {"omega_0 NaN", [](dtn_bridge_params_t &p) { p.omega_0 = NAN; }, DTN_ERR_NOT_FINITE, DTN_BRIDGE_PARAM_SEA},
+        {"gravity < 0", [](dtn_bridge_params_t &p) { p.gravity = -9.81; }, DTN_ERR_RANGE, DTN_BRIDGE_PARAM_SEA},
+        {"omega_phi 0", [](dtn_bridge_params_t &p) { p.omega_phi = 0.0; }, DTN_ERR_RANGE,
+         DTN_BRIDGE_PARAM_OMEGA_PHI},
+        {"fused ratio 0", [](dtn_bridge_params_t &p) { p.fused_bound_ratio = 0.0; }, DTN_ERR_RANGE,
+         DTN_BRIDGE_PARAM_ESTIMATE_SOURCE},
+        {"command mode 7", [](dtn_bridge_params_t &p) { p.command_mode = static_cast<dtn_command_mode_t>(7); },
+         DTN_ERR_RANGE, DTN_BRIDGE_PARAM_COMMAND_MODE},
+        {"detuning 5", [](dtn_bridge_params_t &p) { p.detuning = static_cast<dtn_detuning_kind_t>(5); },
+         DTN_ERR_RANGE, DTN_BRIDGE_PARAM_DETUNING},
+        {"amplitude Nyquist", [](dtn_bridge_params_t &p) { p.amplitude.omega_l = 40.0; }, DTN_ERR_NYQUIST,
+         DTN_BRIDGE_PARAM_AMPLITUDE},
+        {"activation roll < 0", [](dtn_bridge_params_t &p) { p.supervisor.activate_roll = -1.0; }, DTN_ERR_RANGE,
+         DTN_BRIDGE_PARAM_SUPERVISOR},
+        {"shaft order", [](dtn_bridge_params_t &p) { p.speed.n_min = 3.0; }, DTN_ERR_ORDER, DTN_BRIDGE_PARAM_SPEED},
+        {"heading unstable", [](dtn_bridge_params_t &p) { p.heading.k_d = 4.0; }, DTN_ERR_RANGE,
+         DTN_BRIDGE_PARAM_HEADING},
+        {"rudder rate 0", [](dtn_bridge_params_t &p) { p.rudder_rate_max = 0.0; }, DTN_ERR_RANGE,
+         DTN_BRIDGE_PARAM_RUDDER_RATE},
+        {"GNSS heading SOG < 0", [](dtn_bridge_params_t &p) { p.gnss_heading_min_sog = -1.0; }, DTN_ERR_RANGE,
+         DTN_BRIDGE_PARAM_GNSS_HEADING_SOG},
+        {"nominal speed 15 > u_d_max 12", [](dtn_bridge_params_t &p) { p.nominal_speed = 15.0; }, DTN_ERR_RANGE,
+         DTN_BRIDGE_PARAM_SPEED_RANGE},
+        {"mission ends at -1 m/s", [](dtn_bridge_params_t &p) { p.mission_speed_change = -8.44; }, DTN_ERR_RANGE,
+         DTN_BRIDGE_PARAM_SPEED_RANGE},
+        {"detector corner above omega_phi", [](dtn_bridge_params_t &p) { p.amplitude.omega_l = 0.5; },
+         DTN_ERR_TIME_SCALE, DTN_BRIDGE_PARAM_DETECTOR_CORNERS},
+        {"ES objective omega_phi",
+         [](dtn_bridge_params_t &p) {
+             p.detuning = DTN_DETUNING_ES;
+             dtn_bridge_derive_params(&p);
+             p.es.cost.omega_phi = 0.3012;
+         },
+         DTN_ERR_RANGE, DTN_BRIDGE_PARAM_OBJECTIVE_OMEGA_PHI},
+        {"beam seas", [](dtn_bridge_params_t &p) { p.wave_direction = kPi / 2.0; }, DTN_ERR_GEOMETRY,
+         DTN_BRIDGE_PARAM_RAMP_GEOMETRY},
+        {"ramp too fast", [](dtn_bridge_params_t &p) { p.ramp.eps = -1e-3; }, DTN_ERR_TIME_SCALE,
+         DTN_BRIDGE_PARAM_RAMP_RATE},
+    };
+    for (const Case &c : cases) {
+        INFO(c.what);
+        Bridge b;
+        c.mutate(b.p);
+        b.s.refused = DTN_BRIDGE_PARAM_COUNT; // init must overwrite it, refusing or not
+        CHECK(b.init() == c.status);
+        CHECK(b.s.refused == c.refused);
+    }
+    // Every parameter has a name; out of range is "?".
+    for (int i = 0; i < DTN_BRIDGE_PARAM_COUNT; ++i) {
+        CHECK(std::string(dtn_bridge_param_name(static_cast<dtn_bridge_param_t>(i))) != "?");
+    }
+    CHECK(std::string(dtn_bridge_param_name(DTN_BRIDGE_PARAM_SPEED)) == "speed");
+    CHECK(std::string(dtn_bridge_param_name(DTN_BRIDGE_PARAM_COUNT)) == "?");
 }
 
 TEST_CASE("bridge: before the first samples it holds the nominal set-points")

@@ -1,9 +1,15 @@
 // Scenario files: every bad input is refused before anything runs, with a
 // message naming the file, the key and what is allowed.
+#include "nodes/bridge_params.hpp"
+#include "nodes/channels.hpp"
 #include "scenario/scenario.hpp"
+#include "scenario/text_bounds.hpp"
 #include "sil_test_util.hpp"
 
+#include <detune/run_config_t.hpp>
+
 #include <cmath>
+#include <fstream>
 #include <string>
 
 using detune::sil::Scenario;
@@ -20,6 +26,19 @@ std::string error_of(const std::string& text, const std::vector<std::string>& ov
 }
 bool contains(const std::string& haystack, const std::string& needle) {
     return haystack.find(needle) != std::string::npos;
+}
+std::string repeat(const std::string& s, int n) {
+    std::string out;
+    for (int i = 0; i < n; ++i) out += s;
+    return out;
+}
+// n [[faults]] entries, 5 s apart.
+std::string faults(int n) {
+    std::string out;
+    for (int i = 0; i < n; ++i)
+        out += "[[faults]]\nchannel = \"mru\"\nkind = \"bias\"\nstart = " + std::to_string(5 * i) +
+               ".0\nduration = 1.0\nmagnitude = 0.001\n";
+    return out;
 }
 }  // namespace
 
@@ -114,5 +133,145 @@ TEST_CASE("every shipped scenario loads") {
         const Scenario s = Scenario::load(siltest::scenario_path(name));
         CHECK(s.string("bridge.detuning") == "none");
         CHECK(s.string("bridge.estimate_source") != "known");
+    }
+}
+
+TEST_CASE("the text is bounded in size and nesting before toml++ sees it") {
+    // The 62 KB file of 31,250 dotted levels that overflowed toml++'s stack (SIGSEGV).
+    const std::string dotted = "a" + repeat(".a", 31249) + " = 1\n";
+    CHECK(dotted.size() == 62504);
+    CHECK(error_of(dotted) ==
+          "bad.toml:1:62502: this key nests 31250 levels deep, more than the 16 allowed (dotted key segments, [table] "
+          "headers, inline tables and arrays; a scenario needs 3)");
+    CHECK(contains(error_of("a = " + repeat("[", 20000) + repeat("]", 20000)),
+                   "bad.toml:1:21: this array nests 17 levels deep, more than the 16 allowed"));
+    CHECK(contains(error_of("a = " + repeat("{a=", 30) + "1" + repeat("}", 30)),
+                   "bad.toml:1:53: this key nests 17 levels deep"));
+    CHECK(contains(error_of("x = 1\n[" + repeat("a.", 19999) + "a]\n"),
+                   "bad.toml:2:40001: this table header nests 20000 levels deep"));
+    // [[a.(8).b]] puts its keys at 9 + 1, then x.(7).y adds 8: 18.
+    CHECK(contains(error_of("[[" + repeat("a.", 8) + "b]]\n" + repeat("x.", 7) + "y = 1\n"),
+                   "bad.toml:2:18: this key nests 18 levels deep"));
+    // At the bound the scan lets it through, and the schema says what is wrong.
+    CHECK(contains(error_of("a = " + repeat("[", 15) + repeat("]", 15)), "unknown key 'a'"));
+    // Brackets and dots in strings and comments are not nesting.
+    const std::string quoted = "[plant]\nhull = \"" + repeat("[{.", 40) + "\" # " + repeat("[", 40) + "\n";
+    CHECK(Scenario::parse(quoted, "ok.toml").string("plant.hull") == repeat("[{.", 40));
+    CHECK(Scenario::parse("[plant]\nhull = '''a\n" + repeat("[", 40) + "'''\n", "ok.toml").string("plant.hull") ==
+          "a\n" + repeat("[", 40));
+    // Size: a comment of kMaxScenarioBytes passes, one byte more does not.
+    const std::string comment = "#" + repeat(" ", static_cast<int>(detune::sil::kMaxScenarioBytes) - 1);
+    CHECK(error_of(comment).empty());
+    CHECK(error_of(comment + " ") == "bad.toml:1:1: the scenario is 65537 bytes, more than the 65536 allowed");
+    // A file is read only up to the bound: /dev/zero does not fill the memory.
+    try {
+        Scenario::load("/dev/zero");
+        FAIL("/dev/zero loaded");
+    } catch (const ScenarioError& e) {
+        CHECK(std::string(e.what()) ==
+              "/dev/zero: the scenario file is more than 65536 bytes, the most a scenario may have (the effective "
+              "scenario must fit RUN_CONFIG's 16384)");
+    }
+}
+
+TEST_CASE("plant.dt, run.duration and the rates are checked against each other") {
+    // Before: plant.dt = 1e-300 ran "0 steps" with exit 0 (1e303 steps do not fit an int64).
+    CHECK(error_of("", {"plant.dt=1e-300"}) ==
+          "bad.toml: 'plant.dt' = 1e-300 s is shorter than 1e-06 s, the resolution of every message's utime (whole "
+          "microseconds): steps would repeat timestamps");
+    CHECK(error_of("", {"plant.dt=1e-5"}) ==
+          "bad.toml: 'run.duration' = 1000 s at 'plant.dt' = 1e-05 s is 1e+08 plant steps; a run has 1 to 2e+07 (no "
+          "step runs nothing; more is the schema's longest run at the default step)");
+    CHECK(contains(error_of("", {"run.duration=0.01"}),
+                   "'run.duration' = 0.01 s at 'plant.dt' = 0.05 s is 0.2 plant steps"));
+    // The bounds themselves are runs: one step, and 2e7 steps.
+    CHECK(error_of("", {"run.duration=0.05"}).empty());
+    CHECK(error_of("", {"run.duration=1e6"}).empty());
+    CHECK(error_of("", {"sensors.mru.rate_hz=40"}) ==
+          "bad.toml: 'sensors.mru.rate_hz' = 40 Hz is faster than the plant, 1/plant.dt = 20 Hz (it runs on plant "
+          "steps: at most one sample or cycle per step)");
+    CHECK(contains(error_of("", {"bridge.rate_hz=100"}), "'bridge.rate_hz' = 100 Hz is faster than the plant"));
+    CHECK(error_of("", {"sensors.mru.rate_hz=20"}).empty());  // one sample per step
+}
+
+TEST_CASE("time windows lie inside the run") {
+    CHECK(error_of("[report]\nmse_start = 10.0\nmse_end = 5.0\n") ==
+          "bad.toml: 'report.mse_start' = 10 s is after 'report.mse_end' = 5 s: the estimator window ends before it "
+          "starts");
+    CHECK(error_of("[[faults]]\nchannel = \"mru\"\nkind = \"dropout\"\nstart = 1000.0\n") ==
+          "bad.toml: faults[0] (mru dropout) starts at 1000 s, not before the end of the run ('run.duration' = 1000 "
+          "s): it would never be injected");
+    CHECK(error_of("[[faults]]\nchannel = \"plant_process\"\nkind = \"kill\"\nstart = 990.0\nduration = 10.0\n") ==
+          "bad.toml: faults[0] (plant_process kill) restarts the plant at 1000 s, not before the end of the run "
+          "('run.duration' = 1000 s): the plant writes summary.json and must be back to end the run");
+    CHECK(error_of("[[faults]]\nchannel = \"plant_process\"\nkind = \"kill\"\nstart = 980.0\nduration = 10.0\n")
+              .empty());
+}
+
+TEST_CASE("bridge.source_id may not be the plant's") {
+    // Before: source_id = 1 hung for run.command_timeout, then blamed the user.
+    CHECK(error_of("", {"bridge.source_id=1"}) ==
+          "--set bridge.source_id=1: 'bridge.source_id' = 1 is out of range [2, 2147483647]");
+    CHECK(contains(error_of("[bridge]\nsource_id = 1\n"), "bad.toml:2:13: 'bridge.source_id' = 1 is out of range"));
+    for (const auto& spec : detune::sil::scenario_schema())
+        if (spec.key == "bridge.source_id") CHECK(spec.min == detune::sil::kPlantSourceId + 1);
+}
+
+TEST_CASE("run.name is a plain file name") {
+    // Before: run.name = "../../x" wrote outside out/.
+    const std::string rule =
+        " is not a plain file name (it names the output folder out/<run.name>): use 1 to 255 of A-Z a-z 0-9 . _ -, "
+        "not starting with '.' or '-'";
+    for (const char* bad : {"../../x", "a/b", ".", "..", ".hidden", "-x", "a b"}) {
+        INFO(bad);
+        CHECK(error_of("", {std::string("run.name=") + bad}) ==
+              "--set run.name=" + std::string(bad) + ": 'run.name' = '" + bad + "'" + rule);
+    }
+    CHECK(error_of("[run]\nname = \"../../x\"\n") == "bad.toml:2:8: 'run.name' = '../../x'" + rule);
+    CHECK(contains(error_of("", {"run.name=" + repeat("a", 256)}), rule));
+    CHECK(Scenario::parse("", "ok.toml", {"run.name=" + repeat("a", 255)}).name() == repeat("a", 255));
+    CHECK(Scenario::parse("", "ok.toml", {"run.name=ch6-s1_v2.0"}).name() == "ch6-s1_v2.0");
+    // The default, the file name without .toml, is held to the same rule.
+    const std::string path = std::string(DETUNE_TEST_OUT) + "/my run.toml";
+    std::ofstream(path) << "[ship]\nspeed = 6.0\n";
+    try {
+        Scenario::load(path);
+        FAIL("'my run.toml' loaded");
+    } catch (const ScenarioError& e) {
+        CHECK(std::string(e.what()) == path + ": run.name taken from the file name: 'run.name' = 'my run'" + rule);
+    }
+    CHECK(Scenario::load(path, {"run.name=my-run"}).name() == "my-run");
+}
+
+TEST_CASE("the effective scenario must fit RUN_CONFIG, at load as at run") {
+    STATIC_REQUIRE(sizeof(detune::run_config_t{}.text) == detune::sil::kMaxEffectiveTomlBytes);
+    // Before: `detune scenario` accepted this and `sim` refused it.
+    CHECK(error_of(faults(170)) ==
+          "bad.toml: the effective scenario is 17871 bytes of TOML, more than the 16384 that RUN_CONFIG carries (fewer "
+          "[[faults]] or shorter strings)");
+    CHECK(error_of(faults(100)).empty());
+}
+
+TEST_CASE("a parameter the bridge firmware refuses is named by its scenario keys and values") {
+    using namespace detune::sil;
+    // Before: "the bridge firmware rejects these parameters: parameter out of range".
+    const Scenario s = Scenario::parse("", "fast.toml", {"ship.speed=15"});
+    const dtn_bridge_params_t p = bridge_params_from(s);
+    static dtn_bridge_state_t state;  // the MPC's work memory is ~49 KB: not on the stack
+    REQUIRE(dtn_bridge_init(&state, &p) == DTN_ERR_RANGE);
+    CHECK(state.refused == DTN_BRIDGE_PARAM_SPEED_RANGE);
+    CHECK(describe_bridge_refusal(s, p, state.refused, DTN_ERR_RANGE) ==
+          "the bridge firmware refuses its nominal_speed/mission_speed_change against speed.u_d_min/u_d_max "
+          "(parameter out of range): the nominal speed and the mission's end speed must lie in the speed "
+          "controller's set-point range [0, 12] m/s; from 'ship.speed' = 15 m/s, 'bridge.mission.speed_change' = 0 "
+          "m/s");
+    // Every refusable parameter maps onto schema keys (or says that no key sets it).
+    const Scenario defaults = Scenario::parse("", "d.toml");
+    for (int i = DTN_BRIDGE_PARAM_NONE + 1; i < DTN_BRIDGE_PARAM_COUNT; ++i) {
+        const auto param = static_cast<dtn_bridge_param_t>(i);
+        INFO(dtn_bridge_param_name(param));
+        const std::string m = describe_bridge_refusal(defaults, p, param, DTN_ERR_RANGE);
+        const auto& keys = scenario_keys_of(param);
+        CHECK(contains(m, keys.empty() ? "no scenario key sets it" : "from '" + keys.front() + "' = "));
     }
 }

@@ -180,6 +180,50 @@ typedef struct {
     dtn_real_t gnss_heading_min_sog; /* COG replaces a lost heading only above this SOG, m/s */
 } dtn_bridge_params_t;
 
+/* Which parameter (or group) dtn_bridge_init refused, so that the caller can name
+ * what it set it from. A sub-module's own check is reported as its group: the
+ * sub-module says only its status. */
+typedef enum {
+    DTN_BRIDGE_PARAM_NONE = 0,          /* init accepted the params */
+    DTN_BRIDGE_PARAM_DT,                /* dt, or a sub-module dt not the bridge's */
+    DTN_BRIDGE_PARAM_MISSION,           /* mission_speed_change, _change_start, _change_duration */
+    DTN_BRIDGE_PARAM_NOMINAL,           /* nominal_speed, nominal_heading not finite */
+    DTN_BRIDGE_PARAM_SEA,               /* omega_0, wave_direction, gravity */
+    DTN_BRIDGE_PARAM_OMEGA_PHI,         /* omega_phi */
+    DTN_BRIDGE_PARAM_ESTIMATE_SOURCE,   /* estimate_source, fused_bound_ratio, aranovskii_min_amplitude */
+    DTN_BRIDGE_PARAM_COMMAND_MODE,      /* command_mode */
+    DTN_BRIDGE_PARAM_DETUNING,          /* detuning kind */
+    DTN_BRIDGE_PARAM_AMPLITUDE,         /* sub-module params: amplitude */
+    DTN_BRIDGE_PARAM_SUPERVISOR,        /* supervisor */
+    DTN_BRIDGE_PARAM_RAMP,              /* ramp */
+    DTN_BRIDGE_PARAM_SPEED,             /* speed (its shaft rate limit included) */
+    DTN_BRIDGE_PARAM_HEADING,           /* heading */
+    DTN_BRIDGE_PARAM_INPUTS,            /* inputs */
+    DTN_BRIDGE_PARAM_EKF,               /* ekf */
+    DTN_BRIDGE_PARAM_GENERALISED_FORCE, /* generalised_force */
+    DTN_BRIDGE_PARAM_ACTUATORS,         /* actuators */
+    DTN_BRIDGE_PARAM_ARANOVSKII,        /* aranovskii */
+    DTN_BRIDGE_PARAM_ES,                /* es */
+    DTN_BRIDGE_PARAM_ALLOCATION,        /* allocation */
+    DTN_BRIDGE_PARAM_LCES,              /* lces */
+    DTN_BRIDGE_PARAM_L1_SPEED,          /* l1_speed */
+    DTN_BRIDGE_PARAM_L1_HEADING,        /* l1_heading */
+    DTN_BRIDGE_PARAM_MPC,               /* mpc */
+    DTN_BRIDGE_PARAM_MISSION_RETURN,    /* mission_return */
+    DTN_BRIDGE_PARAM_RUDDER_RATE,       /* rudder_rate_max */
+    DTN_BRIDGE_PARAM_GNSS_HEADING_SOG,  /* gnss_heading_min_sog */
+    DTN_BRIDGE_PARAM_SPEED_RANGE,       /* nominal_speed (+ mission_speed_change) outside speed.u_d_min..u_d_max */
+    DTN_BRIDGE_PARAM_DETECTOR_CORNERS,  /* amplitude.omega_h, omega_l not below omega_phi */
+    DTN_BRIDGE_PARAM_ES_TIME_SCALE,     /* speed loop slower than es.inner_bandwidth */
+    DTN_BRIDGE_PARAM_OBJECTIVE_OMEGA_PHI, /* es/mpc cost or mission_return omega_phi not the bridge's */
+    DTN_BRIDGE_PARAM_RAMP_GEOMETRY,     /* ramp at |cos(wave_direction - nominal_heading)| < ramp.min_abs_cos */
+    DTN_BRIDGE_PARAM_RAMP_RATE,         /* ramp.eps needs more than 1.05 x speed.u_dot_max */
+    DTN_BRIDGE_PARAM_COUNT
+} dtn_bridge_param_t;
+
+/* The field path of a refused parameter ("speed", "ramp.eps", ...), "?" if out of range. */
+const char *dtn_bridge_param_name(dtn_bridge_param_t param);
+
 typedef struct {
     int64_t cycles;
     int64_t start_utime_us;
@@ -225,6 +269,7 @@ typedef struct {
     dtn_mpc_state_t mpc;            /* only with DTN_DETUNING_MPC (solver work memory, ~49 KB) */
     bool mpc_in_control;            /* the MPC drove thrust and rudder last cycle */
     dtn_mission_return_state_t mission_return;
+    dtn_bridge_param_t refused;     /* set by dtn_bridge_init: what it refused, or NONE */
 } dtn_bridge_state_t;
 
 /* Defaults: the Table 7.1 ship, head seas, Chapter 6 ramp, 10 Hz.
@@ -271,7 +316,10 @@ void dtn_bridge_derive_params(dtn_bridge_params_t *params);
  *                       ramp that needs more than 1.05 x the speed set-point
  *                       rate limit;
  *   DTN_ERR_GEOMETRY    ramp detuning at a nominal heading where speed has no
- *                       authority on omega_e (near beam seas). */
+ *                       authority on omega_e (near beam seas).
+ * Sets state->refused (also when it refuses) to the parameter or group it
+ * refused, DTN_BRIDGE_PARAM_NONE when it accepts; on a refusal the rest of
+ * state is unspecified. */
 dtn_status_t dtn_bridge_init(dtn_bridge_state_t *state, const dtn_bridge_params_t *params);
 
 /* One bridge cycle. Always fills `command` and `status` with finite values;
