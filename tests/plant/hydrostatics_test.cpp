@@ -2,6 +2,8 @@
 // hull against their closed forms.
 #include <catch2/catch.hpp>
 #include <cmath>
+#include <string>
+#include <vector>
 
 #include "detune/plant/angle.hpp"
 #include "detune/plant/hydrostatics.hpp"
@@ -128,4 +130,90 @@ TEST_CASE("hydrostatics: Wigley hull within 0.5 % of the closed forms", "[hydros
   CHECK(j.find("\"gm_t_m\"") != std::string::npos);
   CHECK(j.find("\"trim_deg\"") != std::string::npos);
   CHECK_THROWS_AS(hydrostatics(m, std::nullopt, std::nullopt), std::invalid_argument);
+}
+
+// ------------------------------------------------------------ no nonsense on bad input (issue 12)
+namespace {
+// The 10 m tetrahedron in the file convention (z up from the keel at z = 0), volume 1000/6 m^3.
+Mesh tetrahedron() {
+  const std::vector<Eigen::Vector3d> v{{0, 0, 0}, {10, 0, 0}, {0, 10, 0}, {0, 0, 10}};
+  const Mesh m = make_mesh(v, {{0, 2, 1, -1}, {0, 1, 3, -1}, {0, 3, 2, -1}, {1, 2, 3, -1}},
+                           MeshFrame::z_up(), "tetra");
+  check_mesh(m);
+  return m;
+}
+}  // namespace
+
+TEST_CASE("hydrostatics: a draught outside (0, hull depth] is refused with both numbers", "[hydrostatics]") {
+  const Mesh m = box_barge(100, 20, 12, 10, 4, 6, MeshFrame::z_up({50, 0, 6}));
+  CHECK(hull_depth(m) == Approx(12.0).epsilon(1e-15));
+  // At the depth itself the deck is at the surface: the closed volume L B D (1e-9: rounding).
+  CHECK(calm_water(m, pose_at_draught(m, 12.0)).volume == Approx(100.0 * 20 * 12).epsilon(1e-9));
+  const std::string above =
+      " m is above the hull's depth 12 m (keel to its highest point): the hull would be fully "
+      "submerged, and the hydrostatics of a floating hull are not defined there";
+  // The measured cases: 1e20 gave a negative volume, 1e300 "-nan" in the JSON.
+  CHECK_THROWS_WITH(hydrostatics(m, 1e20, std::nullopt), "draught 1e+20" + above);
+  CHECK_THROWS_WITH(hydrostatics(m, 1e300, std::nullopt), "draught 1e+300" + above);
+  CHECK_THROWS_WITH(pose_at_draught(m, 12.000001), "draught 12.000001" + above);
+  CHECK_THROWS_WITH(pose_at_draught(m, 0.0), "draught 0 m: must be finite and > 0 (above the keel)");
+  CHECK_THROWS_WITH(pose_at_draught(m, -1.0), "draught -1 m: must be finite and > 0 (above the keel)");
+  CHECK_THROWS_WITH(pose_at_draught(m, std::nan("")), "draught nan m: must be finite and > 0 (above the keel)");
+  // With a mass the draught is only checked, and the same way.
+  CHECK_THROWS_WITH(hydrostatics(m, 30.0, MassProperties{1025.0 * 12000, Eigen::Vector3d(50, 0, 5)}),
+                    "draught 30" + above);
+}
+
+TEST_CASE("hydrostatics: converged means the residuals are within tolerance, else no result", "[hydrostatics]") {
+  const double L = 100, B = 20, T = 6, V = L * B * T;
+  const Mesh m = box_barge(L, B, 12, 10, 4, 6, MeshFrame::z_up({L / 2, 0, T}));
+  const MassProperties heel{kRho * V, Eigen::Vector3d(0, 0.5, 1.0)};
+  // Tolerances: 1e-9 of the displaced volume, and of it times the largest extent (L).
+  const Equilibrium done = solve_equilibrium(m, heel, kRho, kG);
+  REQUIRE(done.converged);
+  CHECK(done.tolerance[0] == Approx(1e-9 * V).epsilon(1e-12));
+  CHECK(done.tolerance[1] == Approx(1e-9 * V * L).epsilon(1e-12));
+  CHECK(done.tolerance[2] == Approx(1e-9 * V * L).epsilon(1e-12));
+  // Newton reaches ~1e-11 m^3 / m^4 here (measured 3e-12, 8e-12, 7e-12): 1e3 below.
+  CHECK(done.residual.maxCoeff() < 1e-3 * done.tolerance[0]);
+  // One iteration from upright is not there yet: its roll step is limited to 0.05 rad of the
+  // 0.138 rad heel, and 3855.885 m^4 of the heeling moment 0.5 m x V = 6000 m^4 (measured;
+  // deterministic, 1e-6) is still unbalanced, 3e6 times the tolerance.
+  const Equilibrium one = solve_equilibrium(m, heel, kRho, kG, 1);
+  CHECK_FALSE(one.converged);
+  CHECK(one.residual[1] == Approx(3855.885).epsilon(1e-6));
+
+  // The tetrahedron with its CG 20 m up at a tenth of its displacement: Newton's steps vanish
+  // with the hull out of the water (zero Jacobian) and it used to report "converged": true
+  // with volume 0; now the unbalanced weight, 0.1 V = 16.7 m^3, is named and nothing returned.
+  const Mesh t = tetrahedron();
+  const MassProperties light{kRho * 0.1 * 1000.0 / 6.0, Eigen::Vector3d(0, 0, 20)};
+  CHECK_FALSE(solve_equilibrium(t, MassProperties{light.mass, t.frame.to_body(light.cg)}, kRho, kG).converged);
+  CHECK_THROWS_WITH(hydrostatics(t, std::nullopt, light),
+                    Catch::StartsWith("static equilibrium not found: after ") &&
+                        Catch::Contains("the residuals are heave force 16.7 m^3, roll moment 0 m^4, "
+                                        "pitch moment 0 m^4 (over rho g; tolerances 1.67e-08, "
+                                        "1.67e-07, 1.67e-07): no result"));
+}
+
+TEST_CASE("hydrostatics: bad mass and CG are refused saying what was given; no NaN in the JSON", "[hydrostatics]") {
+  const Mesh t = tetrahedron();
+  CHECK_THROWS_WITH(solve_equilibrium(t, MassProperties{1e5, Eigen::Vector3d(std::nan(""), 0, 12)}, kRho, kG),
+                    "cg: must be finite (got nan, 0, 12)");
+  CHECK_THROWS_WITH(hydrostatics(t, std::nullopt, MassProperties{1e9, Eigen::Vector3d(0, 0, 5)}),
+                    "mass: displaces 975610 m^3 of water, the closed hull only 166.667 m^3: it cannot "
+                    "float (the displaced volume must be in (0, closed volume))");
+  HydrostaticReport r;
+  CHECK(r.to_json() ==
+        "{\"volume_m3\": 0, \"cob_m\": [0, 0, 0], \"waterplane_area_m2\": 0, \"bm_t_m\": 0, "
+        "\"bm_l_m\": 0, \"wetted_area_m2\": 0}");
+  r.volume_m3 = std::nan("");
+  CHECK_THROWS_WITH(r.to_json(), "hydrostatics: volume_m3 is not finite (nan): no result");
+  r.volume_m3 = 1.0;
+  r.cob_m.y() = INFINITY;
+  CHECK_THROWS_WITH(r.to_json(), "hydrostatics: cob_m[1] is not finite (inf): no result");
+  r.cob_m.y() = 0.0;
+  r.has_mass = true;
+  r.gm_t_m = -INFINITY;
+  CHECK_THROWS_WITH(r.to_json(), "hydrostatics: gm_t_m is not finite (-inf): no result");
 }
