@@ -30,12 +30,13 @@ std::optional<LogFrame> LogReader::next() {
     using namespace log_format;
     if (error_ || offset_ == size_) return std::nullopt;
     const size_t left = size_ - offset_;
+    const uint8_t* p = data_ + offset_;
+    // The sync word first: a file that is no log at all is told as such, not as a short header.
+    if (left >= 4 && be(p, 4) != kSyncWord)
+        return refuse("sync word " + hex(be(p, 4)) + ", expected " + hex(kSyncWord));
     if (left < kHeaderSize)
         return refuse("the log ends inside an event header (" + std::to_string(left) + " of " +
                       std::to_string(kHeaderSize) + " bytes)");
-    const uint8_t* p = data_ + offset_;
-    const uint64_t sync = be(p, 4);
-    if (sync != kSyncWord) return refuse("sync word " + hex(sync) + ", expected " + hex(kSyncWord));
     LogFrame f;
     f.number = static_cast<int64_t>(be(p + 4, 8));
     f.utime = static_cast<int64_t>(be(p + 12, 8));

@@ -1,6 +1,8 @@
 // `detune replay`: the bridge re-run from a log reproduces every recorded
 // status and command bit for bit; a what-if configuration is reported at its
 // first differing field.
+#include "log/event_log.hpp"
+#include "nodes/channels.hpp"
 #include "nodes/replay.hpp"
 #include "sil_test_util.hpp"
 
@@ -63,10 +65,28 @@ TEST_CASE("a what-if configuration diverges and names the first differing field"
     CHECK(r.first_divergence.find("field omega_e_desired") != std::string::npos);
 }
 
-TEST_CASE("replay refuses a log without a bridge configuration") {
-    const std::string path = out_path("not-a-run");
-    { std::ofstream(path) << "not an LCM log"; }
+TEST_CASE("replay refuses a file that is not an event log, naming its first bytes") {
+    const std::string path = out_path("not-a-log");
+    { std::ofstream(path) << "not an LCM log, just text"; }
     ReplayOptions o;
     o.log_path = path;
-    CHECK_THROWS_WITH(replay(o), Catch::Contains("no RUN_CONFIG from a bridge"));
+    const ReplayResult r = replay(o);
+    CHECK(r.refused);
+    CHECK(r.input_events == 0);
+    // "not " is 0x6e6f7420: not LCM's sync word.
+    CHECK(r.log_problem == path + ": damaged at event #0, byte offset 0, t = 0.000 s: not a well-formed event: sync word "
+                                  "0x6e6f7420, expected 0xeda1da01");
+}
+
+TEST_CASE("replay refuses a sound log without a bridge configuration") {
+    const std::string path = out_path("not-a-run");
+    {
+        EventLog log(path);
+        const std::string payload = "truth";
+        log.write(channel::kTruth, 0, payload.data(), static_cast<int32_t>(payload.size()));
+        log.close();
+    }
+    ReplayOptions o;
+    o.log_path = path;
+    CHECK_THROWS_WITH(replay(o), path + ": the log has no RUN_CONFIG from a bridge (is it a Detune run log?)");
 }
