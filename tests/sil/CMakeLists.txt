@@ -37,14 +37,9 @@ add_test(NAME "sil: golden log replays bit for bit"
 # `detune hydrostatics` on the default hull: the architecture doc's figures
 # (scaled DTC at T = 11.8 m: volume ~70,700 m^3, KB ~6.5 m, BM_T ~8.4 m), within
 # 0.5 % on the volume (the issue's bound for the simplified mesh) and 0.1 m on the
-# lengths; and a half-given mass is refused (exit 1 with its message, not just any failure).
-add_test(NAME "sil: detune hydrostatics reports the default hull's figures"
-  COMMAND bash -c "
-    hull=data/hulls/dtc281.stl; [ -f $hull ] || { echo 'SKIP: no default hull (tools/setup.sh prepares it)'; exit 77; }
-    out=$(\"$<TARGET_FILE:detune>\" hydrostatics $hull --draught 11.8) || exit 1
-    echo \"$out\"
-    python3 -c 'import json,sys; r=json.loads(sys.argv[1]); assert abs(r[\"volume_m3\"]/70700-1) < 0.005, r; assert abs(r[\"cob_m\"][2]-6.5) < 0.1, r; assert abs(r[\"bm_t_m\"]-8.4) < 0.1, r' \"$out\" || exit 1
-    err=$(\"$<TARGET_FILE:detune>\" hydrostatics $hull --mass 1e7 2>&1 >/dev/null); rc=$?
-    [ $rc -eq 1 ] && echo \"$err\" | grep -qF -e '--mass and --cg go together' || { echo \"--mass alone: exit $rc: $err\"; exit 1; }"
+# lengths; and every bad mesh and argument of issue 12 refused (exit 1, the exact
+# message). A missing hull fails (tools/setup.sh prepares it), as any missing input does.
+add_test(NAME "sil: detune hydrostatics reports the default hull's figures and refuses bad input"
+  COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/hydrostatics_cli.sh $<TARGET_FILE:detune>
+          ${CMAKE_BINARY_DIR}/test-out/hydrostatics
   WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
-set_tests_properties("sil: detune hydrostatics reports the default hull's figures" PROPERTIES SKIP_RETURN_CODE 77)

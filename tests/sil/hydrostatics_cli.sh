@@ -1,0 +1,98 @@
+#!/usr/bin/env bash
+# `detune hydrostatics` (issue 12, "no crash, no nonsense on bad input"):
+#  1. the default hull's figures (docs/hull.md: scaled DTC at T = 11.8 m, volume ~70,700 m^3,
+#     KB ~6.5 m, BM_T ~8.4 m) within 0.5 % on the volume (the bound for the simplified mesh)
+#     and 0.1 m on the lengths, as strict JSON (no NaN, no Infinity);
+#  2. every bad mesh and bad argument measured in issue 12 is refused: exit status 1, nothing
+#     on stdout, and exactly the expected message on stderr.
+# Run from the project root: tests/sil/hydrostatics_cli.sh DETUNE OUT_DIR
+set -euo pipefail
+detune=$1 out=$2
+hull=data/hulls/dtc281.stl
+[ -f "$hull" ] || { echo "FAIL: $hull is missing: tools/setup.sh prepares the hull (tools/prepare_hull.py)"; exit 1; }
+rm -rf "$out"; mkdir -p "$out"
+failures=0
+
+# 1. The default hull's figures.
+json=$("$detune" hydrostatics "$hull" --draught 11.8)
+echo "$json"
+python3 - "$json" <<'PY'
+import json, sys
+def no_constant(c): raise ValueError("not JSON: " + c)
+r = json.loads(sys.argv[1], parse_constant=no_constant)
+assert abs(r["volume_m3"] / 70700 - 1) < 0.005, r
+assert abs(r["cob_m"][2] - 6.5) < 0.1, r
+assert abs(r["bm_t_m"] - 8.4) < 0.1, r
+PY
+
+# 2. refused MESSAGE ARGS...: detune hydrostatics ARGS exits 1 with "detune: error: MESSAGE".
+refused() {
+  local want="detune: error: $1"; shift
+  local stdout rc=0
+  stdout=$("$detune" hydrostatics "$@" 2>"$out/stderr") || rc=$?
+  local got; got=$(cat "$out/stderr")
+  if [ "$rc" -ne 1 ] || [ -n "$stdout" ] || [ "$got" != "$want" ]; then
+    echo "FAIL: detune hydrostatics $*"
+    echo "  exit $rc (want 1), stdout '$stdout'"
+    echo "  stderr: $got"
+    echo "  want:   $want"
+    failures=$((failures + 1))
+  else
+    echo "ok: detune hydrostatics $* -> exit 1: ${got#detune: error: }"
+  fi
+}
+
+tetra_v='v 0 0 0\nv 10 0 0\nv 0 10 0\nv 0 0 10\n'
+tetra_f='f 1 3 2\nf 1 2 4\nf 1 4 3\nf 2 3 4\n'
+printf "$tetra_v$tetra_f" > "$out/tetra.obj"
+printf "${tetra_v}v 0 0 -1e30\n$tetra_f" > "$out/unused.obj"
+printf 'v 0 0 0\nv 10 0 0\nv 0 10 0\nv 0 0 nan\n'"$tetra_f" > "$out/nan.obj"
+# Binary STL of the tetrahedron with facet 1's last vertex NaN, and with a count of 5.
+python3 - "$out" <<'PY'
+import struct, sys
+nan = float("nan")
+facets = [((0, 0, -1), [(0, 0, 0), (0, 10, 0), (10, 0, 0)]),
+          ((0, -1, 0), [(0, 0, 0), (10, 0, 0), (0, 0, nan)]),
+          ((-1, 0, 0), [(0, 0, 0), (0, 0, 10), (0, 10, 0)]),
+          ((1, 1, 1), [(10, 0, 0), (0, 10, 0), (0, 0, 10)])]
+def stl(count):
+    b = b"tetra".ljust(80, b" ") + struct.pack("<I", count)
+    for n, vs in facets:
+        b += struct.pack("<3f", *n) + b"".join(struct.pack("<3f", *v) for v in vs) + b"\0\0"
+    return b
+open(sys.argv[1] + "/nan.stl", "wb").write(stl(4))
+open(sys.argv[1] + "/count.stl", "wb").write(stl(5))
+PY
+: > "$out/empty.stl"
+
+above="m (keel to its highest point): the hull would be fully submerged, and the hydrostatics of a floating hull are not defined there"
+# Before: volume 0, GM -4.5e17 m, "converged": true (exit 0).
+refused "$out/unused.obj:5: vertex 5: vertex (0, 0, -1e+30) is used by no facet; an unused vertex would still count in the hull's extent (keel, depth)" \
+  "$out/unused.obj" --mass 100000 --cg 2,2,2
+# Before: volume -3312058368 m^3; and "cob_m": [-nan, -nan, -nan] (exit 0).
+refused "draught 1e+20 m is above the hull's depth 24.00480461 $above" "$hull" --draught 1e20
+refused "draught 1e+300 m is above the hull's depth 24.00480461 $above" "$hull" --draught 1e300
+refused "--draught '0': must be > 0 m" "$hull" --draught 0
+refused "--draught 'nan': expected a finite number in m" "$hull" --draught nan
+# Before: "normals point inwards (signed volume nan m^3 <= 0)".
+refused "$out/nan.stl: facet 1 (byte 134): vertex 2 has a non-finite coordinate (NaN or Inf)" "$out/nan.stl" --draught 1
+refused "$out/nan.obj:4: vertex 4: coordinate 'nan' is not a finite number" "$out/nan.obj" --draught 1
+# Before: "cg: must be finite (got 0.000000)"; and "1,1,1x" was taken as 1,1,1.
+refused "--cg X 'nan': expected a finite number in m" "$out/tetra.obj" --mass 100000 --cg nan,0,12
+refused "--cg Z '1x': expected a finite number in m" "$out/tetra.obj" --mass 100000 --cg 1,1,1x
+refused "--cg '1,1': expected X,Y,Z in metres (three numbers)" "$out/tetra.obj" --mass 100000 --cg 1,1
+refused "--mass 'nan': expected a finite number in kg" "$out/tetra.obj" --mass nan --cg 1,1,1
+refused "--mass '-5': must be > 0 kg" "$out/tetra.obj" --mass -5 --cg 1,1,1
+refused "--mass and --cg go together (the CG as X,Y,Z in the mesh file's frame, m)" "$hull" --mass 1e7
+# Before: "converged": true with the hull out of the water (volume 0), exit 0.
+refused "static equilibrium not found: after 3 Newton iterations the residuals are heave force 16.7 m^3, roll moment 0 m^4, pitch moment 0 m^4 (over rho g; tolerances 1.67e-08, 1.67e-07, 1.67e-07): no result" \
+  "$out/tetra.obj" --mass 17083.3 --cg 0,0,20
+# Before: "converged": false, but exit 0 with the figures of wherever Newton stopped.
+refused "static equilibrium not found: after 50 Newton iterations the residuals are heave force 7.05 m^3, roll moment 42.3 m^4, pitch moment 41.1 m^4 (over rho g; tolerances 1.67e-08, 1.67e-07, 1.67e-07): no result" \
+  "$out/tetra.obj" --mass 17083.3 --cg 0,0,5
+refused "$out/empty.stl: empty file" "$out/empty.stl" --draught 1
+refused "$out/count.stl: binary STL header says 5 facets (84 + 50 x 5 = 334 bytes) but the file has 284 bytes (truncated, or not STL: ASCII STL begins with 'solid')" \
+  "$out/count.stl" --draught 1
+
+[ "$failures" -eq 0 ] || { echo "$failures case(s) failed"; exit 1; }
+echo "all refusals as expected"
