@@ -2,9 +2,17 @@
 
 The message classes are the ones lcm-gen generates at build time into
 build/generated/python (never committed); `load_types()` finds them.
+
+A Detune log ends with an integrity record (LOG_INTEGRITY, detune.log_integrity_t,
+sil/log/event_log.hpp) that counts the events before it and carries the
+BLAKE2b-256 of every byte before it; `read_log` checks it and refuses a log
+that does not prove its integrity (truncated, altered, never closed) unless
+asked not to. `detune replay` checks more (every checkpoint, every frame, the
+RUN_CONFIG hashes) and says where a log breaks.
 """
 from __future__ import annotations
 
+import hashlib
 import os
 import sys
 from dataclasses import dataclass, field
@@ -24,6 +32,7 @@ CHANNEL_TYPES = {
     "PLANT_TRUTH": "truth_t",
     "RUN_CONFIG": "run_config_t",
 }
+INTEGRITY_CHANNEL = "LOG_INTEGRITY"
 
 
 def load_types(build_dir: str | None = None):
@@ -46,7 +55,8 @@ class Run:
     """Per-channel columns: run.table("PLANT_TRUTH")["utime"], ...; run.config: channel -> text."""
     tables: dict = field(default_factory=dict)
     configs: dict = field(default_factory=dict)
-    events: int = 0
+    events: int = 0  # messages (the integrity records are the log's own, not counted)
+    integrity_problem: str | None = None  # None: the final integrity record verified
 
     def table(self, channel: str) -> dict:
         return self.tables.get(channel, {})
@@ -55,14 +65,38 @@ class Run:
         return self.table(channel).get("utime", np.zeros(0)) * 1e-6
 
 
-def read_log(path: str, build_dir: str | None = None) -> Run:
+def final_record_problem(path: str, final, events: int, messages: int) -> str | None:
+    """None if `final` (the last event, decoded) is a final record that matches the log, else why not."""
+    if final is None:
+        return "it does not end with its final integrity record (truncated, or its writer was killed)"
+    if final.events != events - 1 or final.messages != messages:
+        return (f"its final integrity record counts {final.events} events and {final.messages} messages, "
+                f"the log has {events - 1} and {messages}")
+    with open(path, "rb") as f:
+        covered = f.read(final.bytes)
+    if len(covered) != final.bytes or hashlib.blake2b(covered, digest_size=32).digest() != bytes(
+            b & 0xFF for b in final.hash):
+        return "the hash of its bytes differs from its final integrity record (the log was altered)"
+    return None
+
+
+def read_log(path: str, build_dir: str | None = None, require_integrity: bool = True) -> Run:
+    """The log's tables; a log that does not prove its integrity raises ValueError
+    naming it (require_integrity=False: read anyway, the problem in run.integrity_problem)."""
     import lcm
 
     types = load_types(build_dir)
     rows: dict[str, list] = {}
     run = Run()
     log = lcm.EventLog(path, "r")
+    events, last_record = 0, None
     for event in log:
+        events += 1
+        last_record = None
+        if event.channel == INTEGRITY_CHANNEL:
+            record = types.log_integrity_t.decode(event.data)
+            last_record = record if record.final else None
+            continue
         run.events += 1
         type_name = CHANNEL_TYPES.get(event.channel)
         if type_name is None:
@@ -79,4 +113,7 @@ def read_log(path: str, build_dir: str | None = None) -> Run:
         for f in fields:
             columns[f] = np.array([getattr(m, f) for m in msgs], dtype=float)
         run.tables[channel] = columns
+    run.integrity_problem = final_record_problem(path, last_record, events, run.events)
+    if run.integrity_problem and require_integrity:
+        raise ValueError(f"{path}: {run.integrity_problem}; `detune replay {path}` says where it breaks")
     return run
