@@ -93,3 +93,21 @@ add_executable(fuzz_bridge_inputs fuzz_bridge_inputs.cpp)
 target_link_libraries(fuzz_bridge_inputs PRIVATE fw_fuzz)
 target_compile_options(fuzz_bridge_inputs PRIVATE -fsanitize=fuzzer ${san} -Wall -Wextra -Werror)
 target_link_options(fuzz_bridge_inputs PRIVATE -fsanitize=fuzzer ${san})
+
+# fuzz_log_reader: bytes -> LogReader and verify_log (sil/log): never a crash,
+# every event inside the buffer, every reported place inside what was read.
+# The verifier checks RUN_CONFIG hashes with the scenario's fnv1a64, hence
+# scenario.cpp (toml++ compiled in header-only, instrumented too); libsodium for BLAKE2b.
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(SODIUM REQUIRED IMPORTED_TARGET libsodium)
+find_path(tomlplusplus_include toml++/toml.h REQUIRED)
+add_executable(fuzz_log_reader fuzz_log_reader.cpp ${top}/sil/log/log_reader.cpp ${top}/sil/log/log_verifier.cpp
+               ${top}/sil/log/log_hash.cpp ${top}/sil/scenario/scenario.cpp ${top}/sil/scenario/schema.cpp)
+add_dependencies(fuzz_log_reader lcm_gen_fuzz)
+target_include_directories(fuzz_log_reader PRIVATE ${top}/sil ${gen} ${lcm_inc})
+target_include_directories(fuzz_log_reader SYSTEM PRIVATE ${tomlplusplus_include})
+target_compile_definitions(fuzz_log_reader PRIVATE TOML_HEADER_ONLY=1)
+target_link_libraries(fuzz_log_reader PRIVATE PkgConfig::SODIUM)
+# lcm_coretypes.h reads doubles through an int64_t pointer (see sil/lcmtypes).
+target_compile_options(fuzz_log_reader PRIVATE -fsanitize=fuzzer ${san} -fno-strict-aliasing -Wall -Wextra -Werror)
+target_link_options(fuzz_log_reader PRIVATE -fsanitize=fuzzer ${san})
