@@ -10,10 +10,10 @@ add_dependencies(test_sil detune)
 catch_discover_tests(test_sil TEST_PREFIX "sil: ")
 
 # Two processes over UDP multicast, through the real command line.
-add_test(NAME "sil: two processes over udpm give byte-identical logs"
+add_test(NAME "sil: two processes over udpm, alone and two runs at once, give byte-identical logs"
   COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/two_process_determinism.sh $<TARGET_FILE:detune>
           ${PROJECT_SOURCE_DIR}/sil/scenarios/ch6-s2.toml ${CMAKE_BINARY_DIR}/test-out/two-process)
-set_tests_properties("sil: two processes over udpm give byte-identical logs" PROPERTIES SKIP_RETURN_CODE 77)
+set_tests_properties("sil: two processes over udpm, alone and two runs at once, give byte-identical logs" PROPERTIES SKIP_RETURN_CODE 77)
 
 # Process faults with real processes: a bridge killed (SIGKILL) and respawned by
 # `detune sim`, a plant process killed, a declared plant outage (docs/faults.md).
@@ -43,3 +43,16 @@ add_test(NAME "sil: detune hydrostatics reports the default hull's figures and r
   COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/hydrostatics_cli.sh $<TARGET_FILE:detune>
           ${CMAKE_BINARY_DIR}/test-out/hydrostatics
   WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
+
+# The attack suite: a rogue publisher on the run's transport, one run per attack
+# (forged commands, a huge-seq MRU, a forged last tick, forged status and
+# RUN_CONFIG, replayed genuine messages, a flood), each equal to the unattacked run.
+add_executable(rogue_publisher attack/rogue_publisher.cpp)
+target_link_libraries(rogue_publisher PRIVATE detune_sil)
+target_compile_options(rogue_publisher PRIVATE ${DETUNE_CXX_WARNINGS})
+add_test(NAME "sil: attack suite over udpm - no rogue publisher changes a run"
+  COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/attack/attack_suite.sh $<TARGET_FILE:detune> $<TARGET_FILE:rogue_publisher>
+          ${PROJECT_SOURCE_DIR}/sil/scenarios/ch6-s3.toml ${CMAKE_BINARY_DIR}/test-out/attacks
+  WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
+set_tests_properties("sil: attack suite over udpm - no rogue publisher changes a run" PROPERTIES SKIP_RETURN_CODE 77
+  RUN_SERIAL TRUE)

@@ -4,6 +4,7 @@
 #include "nodes/bridge_node.hpp"
 #include "nodes/channels.hpp"
 #include "nodes/transport.hpp"
+#include "sil_test_util.hpp"
 
 #include <detune/command_t.hpp>
 #include <detune/mru_t.hpp>
@@ -21,13 +22,15 @@ struct Listener {
     std::vector<detune::status_t> status;
     std::vector<detune::command_t> commands;
     std::vector<std::string> order;
-    void on_status(const lcm::ReceiveBuffer*, const std::string& c, const detune::status_t* m) {
-        status.push_back(*m);
-        order.push_back(c);
-    }
-    void on_command(const lcm::ReceiveBuffer*, const std::string& c, const detune::command_t* m) {
-        commands.push_back(*m);
-        order.push_back(c);
+    void attach(Bus& bus) {
+        siltest::listen<detune::status_t>(bus, channel::kStatus, [this](const detune::status_t& m) {
+            status.push_back(m);
+            order.push_back(channel::kStatus);
+        });
+        siltest::listen<detune::command_t>(bus, channel::kCommand, [this](const detune::command_t& m) {
+            commands.push_back(m);
+            order.push_back(channel::kCommand);
+        });
     }
 };
 void drain(lcm::LCM& lcm) {
@@ -39,23 +42,23 @@ void drain(lcm::LCM& lcm) {
 TEST_CASE("bridge node: answers the tick, refuses bad sensor messages") {
     const Scenario scenario = Scenario::parse("[run]\ntransport = \"memq\"\n", "test.toml");
     auto lcm = open_lcm("memq://");
-    Bus bus(*lcm, nullptr);
+    const RunKey key = generate_run_key();
+    Bus bus(*lcm, nullptr, key);
     BridgeNode bridge(scenario, bus);
+    Bus plant(*lcm, nullptr, key);  // the test plays the plant, with the run's key
     Listener listener;
-    lcm->subscribe(channel::kStatus, &Listener::on_status, &listener);
-    lcm->subscribe(channel::kCommand, &Listener::on_command, &listener);
+    listener.attach(plant);
 
     detune::mru_t mru{0, 0, 0.01, 0.0, 0.0, 0.0, 0.0, 0.0};
-    lcm->publish(channel::kMru, &mru);
-    lcm->publish(channel::kMru, &mru);  // duplicate sequence number
+    plant.publish(channel::kMru, mru);
+    plant.publish(channel::kMru, mru);  // duplicate sequence number
     mru.seq = 5;
-    lcm->publish(channel::kMru, &mru);
+    plant.publish(channel::kMru, mru);
     mru.seq = 3;
-    lcm->publish(channel::kMru, &mru);  // reordered (older than 5)
-    const uint8_t truncated[10] = {0};
-    lcm->publish(channel::kMru, truncated, sizeof truncated);  // not an mru_t
+    plant.publish(channel::kMru, mru);  // reordered (older than 5)
+    plant.publish_raw(channel::kMru, 0, std::vector<uint8_t>(10, 0));  // authenticated, but not an mru_t
     const detune::tick_t tick{0, 0, 0, true, false};
-    lcm->publish(channel::kTick, &tick);
+    plant.publish(channel::kTick, tick);
     drain(*lcm);
 
     REQUIRE(listener.status.size() == 1);
@@ -63,6 +66,9 @@ TEST_CASE("bridge node: answers the tick, refuses bad sensor messages") {
     CHECK(listener.order == std::vector<std::string>{channel::kStatus, channel::kCommand});  // status first
     CHECK(listener.status[0].rejected_messages == 3);  // duplicate + reordered + truncated
     CHECK(bridge.rejected_messages() == 3);
+    CHECK(bridge.rejections()[Rejection::Sequence] == 2);
+    CHECK(bridge.rejections()[Rejection::Malformed] == 1);
+    CHECK(listener.status[0].rejected_by_reason[static_cast<int>(Rejection::Sequence)] == 2);
     CHECK(listener.commands[0].step == 0);
     CHECK(listener.commands[0].source_id == scenario.integer("bridge.source_id"));
     CHECK(std::isfinite(listener.commands[0].shaft_speed_setpoint));
@@ -70,8 +76,8 @@ TEST_CASE("bridge node: answers the tick, refuses bad sensor messages") {
     // A tick that is no bridge cycle is not answered; the next cycle is, with the next seq.
     const detune::tick_t quiet{50000, 1, 1, false, false};
     const detune::tick_t next{100000, 2, 2, true, false};
-    lcm->publish(channel::kTick, &quiet);
-    lcm->publish(channel::kTick, &next);
+    plant.publish(channel::kTick, quiet);
+    plant.publish(channel::kTick, next);
     drain(*lcm);
     REQUIRE(listener.commands.size() == 2);
     CHECK(listener.commands[1].step == 2);

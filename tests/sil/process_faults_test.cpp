@@ -6,6 +6,7 @@
 #include "nodes/bridge_node.hpp"
 #include "nodes/channels.hpp"
 #include "nodes/plant_node.hpp"
+#include "nodes/run_config.hpp"
 #include "nodes/runner.hpp"
 #include "nodes/transport.hpp"
 #include "sil_test_util.hpp"
@@ -176,7 +177,7 @@ TEST_CASE("process faults: specs are checked") {
         try {
             const Scenario s = Scenario::parse(text, "p.toml");
             auto lcm = open_lcm("memq://");
-            Bus bus(*lcm, nullptr);
+            Bus bus(*lcm, nullptr, generate_run_key());
             PlantNode plant(s, bus);  // no BridgeProcess, as `detune plant`
         } catch (const ScenarioError& e) {
             return e.what();
@@ -216,16 +217,16 @@ namespace {
 // bad commands (unless !send_bad), then the good one (shaft 1.0 rev/s); after
 // `answers` ticks it falls silent.
 struct ScriptedBridge {
-    lcm::LCM& lcm;
+    Bus& bus;  // with the run's key: everything it sends is authenticated
     const Scenario& scenario;
     bool send_bad = true;
     int answers = 1 << 30;
     int64_t seq = 10;
-    void on_config(const lcm::ReceiveBuffer*, const std::string&, const detune::run_config_t* m) {
-        if (m->source_id == kPlantSourceId) {
-            const auto mine = make_run_config(scenario, 7, 0, 0);
-            lcm.publish(channel::kRunConfig, &mine);
-        }
+    void attach() {
+        siltest::listen<detune::run_config_t>(bus, channel::kRunConfig, [this](const detune::run_config_t& m) {
+            if (m.source_id == kPlantSourceId) bus.publish(channel::kRunConfig, make_run_config(scenario, 7, 0, 0));
+        });
+        siltest::listen<detune::tick_t>(bus, channel::kTick, [this](const detune::tick_t& t) { on_tick(t); });
     }
     detune::command_t command(int64_t step, int64_t s, double shaft) const {
         detune::command_t c{};
@@ -236,39 +237,35 @@ struct ScriptedBridge {
         c.shaft_speed_setpoint = shaft;
         return c;
     }
-    void on_tick(const lcm::ReceiveBuffer*, const std::string&, const detune::tick_t* t) {
-        if (!t->bridge_cycle && !t->last) return;
+    void on_tick(const detune::tick_t& t) {
+        if (!t.bridge_cycle && !t.last) return;
         if (answers-- <= 0) return;
-        const int64_t k = t->step;
+        const int64_t k = t.step;
         if (!send_bad) {
-            const auto good = command(k, ++seq, 1.0);
-            lcm.publish(channel::kCommand, &good);
+            bus.publish(channel::kCommand, command(k, ++seq, 1.0));
             return;
         }
         const double bad = 2.4;  // never to be applied
-        std::vector<uint8_t> bytes(static_cast<size_t>(command(k, seq + 1, bad).getEncodedSize()));
-        command(k, seq + 1, bad).encode(bytes.data(), 0, static_cast<int>(bytes.size()));
+        const std::vector<uint8_t> bytes = Bus::encode(command(k, seq + 1, bad));
         // (a) wrong fingerprint: a status on the command channel.
         detune::status_t st{};
         st.source_id = 7;
-        lcm.publish(channel::kCommand, &st);
+        bus.publish(channel::kCommand, st);
         // (b) truncated, (c) oversized by 8 bytes.
-        lcm.publish(channel::kCommand, bytes.data(), static_cast<unsigned>(bytes.size() - 8));
+        bus.publish_raw(channel::kCommand, 0, std::vector<uint8_t>(bytes.begin(), bytes.end() - 8));
         std::vector<uint8_t> longer = bytes;
         longer.resize(bytes.size() + 8, 0);
-        lcm.publish(channel::kCommand, longer.data(), static_cast<unsigned>(longer.size()));
+        bus.publish_raw(channel::kCommand, 0, longer);
         // (d) a foreign source id.
         auto foreign = command(k, seq + 1, bad);
         foreign.source_id = 99;
-        lcm.publish(channel::kCommand, &foreign);
+        bus.publish(channel::kCommand, foreign);
         // (e) out of order: older than the last applied.
-        if (k > 0) {
-            const auto old = command(k, seq - 1, bad);
-            lcm.publish(channel::kCommand, &old);
-        }
+        if (k > 0) bus.publish(channel::kCommand, command(k, seq - 1, bad));
         seq += 1;
-        const auto good = command(k, seq, 1.0);
-        lcm.publish(channel::kCommand, &good);
+        bus.publish(channel::kCommand, command(k, seq, 1.0));
+        // (f) a second answer to the same tick, in sequence: lockstep takes the first only.
+        if (k > 0) bus.publish(channel::kCommand, command(k, ++seq, bad));
     }
 };
 }  // namespace
@@ -276,14 +273,21 @@ struct ScriptedBridge {
 TEST_CASE("LCM robustness: the plant refuses and counts malformed, foreign and out-of-order commands") {
     const Scenario s = Scenario::parse("[run]\nduration = 1.0\ntransport = \"memq\"\n", "robust.toml");
     auto lcm = open_lcm("memq://");
-    ScriptedBridge bridge{*lcm, s};
-    lcm->subscribe(channel::kRunConfig, &ScriptedBridge::on_config, &bridge);
-    lcm->subscribe(channel::kTick, &ScriptedBridge::on_tick, &bridge);
+    const RunKey key = generate_run_key();
+    Bus bus(*lcm, nullptr, key);
+    ScriptedBridge bridge{bus, s};
+    bridge.attach();
     const std::string path = out_path("robust");
-    const RunSummary r = run_plant_node(s, *lcm, path);
+    const RunSummary r = run_plant_node(s, *lcm, path, key);
     CHECK(r.missed_commands == 0);
-    // 11 bridge cycles (0.0 ... 1.0 s): 4 bad commands each, and one out of order from the second on.
-    CHECK(r.rejected_messages == 11 * 4 + 10);
+    // 11 bridge cycles (0.0 ... 1.0 s): 4 bad commands each (3 malformed, 1 foreign), and from the
+    // second on one out of order and one second answer to the tick.
+    CHECK(r.plant_rejections.total() == 11 * 4 + 10 * 2);
+    CHECK(r.plant_rejections[Rejection::Malformed] == 11 * 3);
+    CHECK(r.plant_rejections[Rejection::ForeignSource] == 11);
+    CHECK(r.plant_rejections[Rejection::Sequence] == 10);
+    CHECK(r.plant_rejections[Rejection::WrongStep] == 10);
+    CHECK(r.foreign_messages() == 0);  // all of it authenticated: refused, but of this run
     const Log log = read_log(path);
     REQUIRE(log.truth.size() == 21);
     // From the first command on (step 0's truth is published before it) only the good ones run.
@@ -293,8 +297,10 @@ TEST_CASE("LCM robustness: the plant refuses and counts malformed, foreign and o
 TEST_CASE("LCM robustness: the bridge refuses and counts oversized, foreign-type and foreign-source messages") {
     const Scenario scenario = Scenario::parse("[run]\ntransport = \"memq\"\n", "test.toml");
     auto lcm = open_lcm("memq://");
-    Bus bus(*lcm, nullptr);
+    const RunKey key = generate_run_key();
+    Bus bus(*lcm, nullptr, key);
     BridgeNode bridge(scenario, bus);
+    Bus plant(*lcm, nullptr, key);
     auto drain = [&] {
         while (lcm->handleTimeout(0) > 0) {
         }
@@ -302,16 +308,16 @@ TEST_CASE("LCM robustness: the bridge refuses and counts oversized, foreign-type
     const detune::mru_t mru{0, 0, 0.01, 0.0, 0.0, 0.0, 0.0, 0.0};
     std::vector<uint8_t> bytes(static_cast<size_t>(mru.getEncodedSize()) + 8, 0);  // 8 bytes too many
     mru.encode(bytes.data(), 0, mru.getEncodedSize());
-    lcm->publish(channel::kMru, bytes.data(), static_cast<unsigned>(bytes.size()));
+    plant.publish_raw(channel::kMru, 0, bytes);
     const detune::gyro_t gyro{0, 0, 0.1};
-    lcm->publish(channel::kMru, &gyro);  // a gyro_t where an mru_t belongs: wrong fingerprint
-    auto stranger = make_run_config(scenario, 42, 0, 0);  // neither the plant (1) nor this bridge (7)
-    lcm->publish(channel::kRunConfig, &stranger);
+    plant.publish(channel::kMru, gyro);  // a gyro_t where an mru_t belongs: wrong fingerprint
+    plant.publish(channel::kRunConfig, make_run_config(scenario, 42, 0, 0));  // neither the plant (1) nor this bridge (7)
     drain();
     CHECK(bridge.rejected_messages() == 3);
+    CHECK(bridge.rejections()[Rejection::Malformed] == 2);
+    CHECK(bridge.rejections()[Rejection::ForeignSource] == 1);
     // Its own announcement, looped back, is no error.
-    auto own = make_run_config(scenario, 7, 0, 0);
-    lcm->publish(channel::kRunConfig, &own);
+    bus.publish(channel::kRunConfig, make_run_config(scenario, 7, 0, 0));
     drain();
     CHECK(bridge.rejected_messages() == 3);
 }
@@ -322,24 +328,25 @@ TEST_CASE("process faults: a bridge that dies unannounced - the plant gives up a
             "[run]\nduration = 10.0\ntransport = \"memq\"\ncommand_timeout = 0.3\nspeed_factor = 20.0\n" + extra,
             "dies.toml");
         auto lcm = open_lcm("memq://");
-        ScriptedBridge bridge{*lcm, s};
+        const RunKey key = generate_run_key();
+        Bus bus(*lcm, nullptr, key);
+        ScriptedBridge bridge{bus, s};
         bridge.send_bad = false;
         bridge.answers = 5;  // 0.0 ... 0.4 s, then nothing
-        lcm->subscribe(channel::kRunConfig, &ScriptedBridge::on_config, &bridge);
-        lcm->subscribe(channel::kTick, &ScriptedBridge::on_tick, &bridge);
-        try {
-            *out = run_plant_node(s, *lcm, out_path("dies"));
-        } catch (const std::runtime_error& e) {
-            return e.what();
-        }
-        return "";
+        bridge.attach();
+        *out = run_plant_node(s, *lcm, out_path("dies"), key);
+        return out->incomplete_reason;
     };
     RunSummary r;
-    // Default 3: the first miss after 0.3 s of waiting, two more cycles at wall pace.
+    // Default 3: the first miss after 0.3 s of waiting, two more cycles at wall pace; the run
+    // ends there, incomplete, with its summary and a closed log all the same.
     CHECK(run("", &r).find("3 bridge cycles in a row without a command, run.max_missed_commands; last step 14") !=
           std::string::npos);
+    CHECK_FALSE(r.complete);
+    CHECK(r.steps == 14);
     // 0 = never give up: the plant runs to the end; 101 bridge cycles (0.0 ... 10.0 s), 5 answered.
     CHECK(run("max_missed_commands = 0\n", &r).empty());
+    CHECK(r.complete);
     CHECK(r.steps == 200);
     CHECK(r.missed_commands == 96);
 }

@@ -10,8 +10,9 @@
 set -euo pipefail
 detune=$1 out=$2
 source "$(dirname "${BASH_SOURCE[0]}")/multicast_route.sh"
-# Ports of our own so that a parallel ctest run of another SIL test cannot cross-talk.
-url1="udpm://239.255.76.67:7721?ttl=0" url2="udpm://239.255.76.67:7722?ttl=0" url3="udpm://239.255.76.67:7723?ttl=0"
+# `detune sim` gives each run a port of its own (run.lcm_url = auto); the nodes started
+# by hand in 2. get one here, so that a parallel ctest run cannot cross-talk.
+url2="udpm://239.255.76.67:7722?ttl=0"
 rm -rf "$out"; mkdir -p "$out"
 # detune sim on $out/NAME.toml into $out/NAME; its output shown only if it fails.
 sim() { "$detune" sim "$out/$1.toml" --out "$out/$1" > "$out/$1.log" 2>&1 || { cat "$out/$1.log"; exit 1; }; }
@@ -22,7 +23,6 @@ cat > "$out/bridge-kill.toml" <<EOF
 duration = 300.0
 command_timeout = 1.0
 speed_factor = 20.0
-lcm_url = "$url1"
 [bridge]
 detuning = "ramp"
 [[faults]]
@@ -56,7 +56,9 @@ print("bridge killed and respawned: detected after %.3f s, rejoined %.3f s after
 PY
 
 # 2. The plant process killed outright: the bridge's watchdog on the wall clock.
-plant_args=(--set "run.lcm_url=\"$url2\"" --set run.duration=20000 --set run.command_timeout=2.0)
+"$detune" keygen "$out/run.key" > /dev/null
+plant_args=(--set "run.lcm_url=\"$url2\"" --set run.duration=20000 --set run.command_timeout=2.0
+            --key-file "$out/run.key")
 "$detune" bridge sil/scenarios/ch6-s1.toml "${plant_args[@]}" 2> "$out/bridge.err" & bridge=$!
 "$detune" plant sil/scenarios/ch6-s1.toml "${plant_args[@]}" --out "$out/plant" > /dev/null 2>&1 & plant=$!
 sleep 1.5
@@ -90,7 +92,6 @@ cat > "$out/plant-kill.toml" <<EOF
 [run]
 duration = 100.0
 command_timeout = 5.0
-lcm_url = "$url3"
 [[faults]]
 channel = "plant_process"
 kind = "kill"

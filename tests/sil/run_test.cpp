@@ -49,7 +49,8 @@ TEST_CASE("Chapter 6 scenarios: the ramp takes the ship out of parametric roll, 
         const RunSummary off = run(c.name, {"bridge.detuning=none"}, std::string(c.name) + "-uncontrolled");
         CHECK(on.missed_commands == 0);
         CHECK(off.missed_commands == 0);
-        CHECK(on.rejected_messages == 0);
+        CHECK(on.plant_rejections.total() == 0);
+        CHECK(on.bridge_rejections.total() == 0);
         CHECK(on.steps == 20000);  // 1000 s / 0.05 s
         // The issue's criterion: no roll left over the last 100 s.
         CHECK(on.final_roll_amplitude_deg < 1.0);

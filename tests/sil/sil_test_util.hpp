@@ -5,6 +5,7 @@
 #pragma once
 
 #include "detune/plant/default_hull.hpp"
+#include "nodes/bus.hpp"
 #include "nodes/channels.hpp"
 #include "nodes/runner.hpp"
 #include "scenario/scenario.hpp"
@@ -73,6 +74,16 @@ inline Log read_log(const std::string& path) {
 }
 
 inline double seconds(int64_t utime) { return static_cast<double>(utime) * 1e-6; }
+
+// A test's scripted partner subscribes through a Bus as the nodes do: `on` gets
+// every authenticated message on `channel` that decodes exactly as a Message.
+template <class Message, class Handler>
+lcm::Subscription* listen(detune::sil::Bus& bus, const std::string& channel, Handler on) {
+    return bus.subscribe(channel, [on](const lcm::ReceiveBuffer* rbuf, const std::string&) {
+        Message m{};
+        if (detune::sil::decode_exact(rbuf, m)) on(m);
+    });
+}
 
 // The fault tests' ship: Chapter 6 head seas at 7.44 m/s, the ramp activated by the roll.
 inline const std::string kFaultBase = R"(
