@@ -28,8 +28,8 @@ inline constexpr int32_t kMaxDataLength = 1 << 20;
 inline constexpr const char* kIntegrityChannel = "LOG_INTEGRITY";
 inline constexpr size_t kHashSize = 32;
 // Messages between checkpoints: a damaged byte is located within 1000
-// messages (about 9 s of a lockstep run at 113 messages per simulated second)
-// for 128 bytes of checkpoint each time (0.1 % of the log).
+// messages (8.8 s of a lockstep ch6-s3 run, 113 messages per simulated second)
+// for a 114-byte record each time (~150 KB of messages: 0.08 % of the log).
 inline constexpr int64_t kCheckpointInterval = 1000;
 
 }  // namespace detune::sil::log_format
