@@ -11,8 +11,8 @@
 # committed corpus is only read.
 set -euo pipefail
 top="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
-targets=(fuzz_lcm_decode fuzz_bridge_inputs fuzz_log_reader)
-declare -A corpus=([fuzz_lcm_decode]=lcm [fuzz_bridge_inputs]=bridge [fuzz_log_reader]=log)
+targets=(fuzz_lcm_decode fuzz_bridge_inputs fuzz_scenario_load fuzz_log_reader fuzz_mesh_load)
+declare -A corpus=([fuzz_lcm_decode]=lcm [fuzz_bridge_inputs]=bridge [fuzz_scenario_load]=scenario [fuzz_log_reader]=log [fuzz_mesh_load]=mesh)
 
 lcm_dir() {
   if [ -n "${lcm_DIR:-}" ]; then echo "$lcm_DIR"; return; fi

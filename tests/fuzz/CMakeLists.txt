@@ -94,6 +94,21 @@ target_link_libraries(fuzz_bridge_inputs PRIVATE fw_fuzz)
 target_compile_options(fuzz_bridge_inputs PRIVATE -fsanitize=fuzzer ${san} -Wall -Wextra -Werror)
 target_link_options(fuzz_bridge_inputs PRIVATE -fsanitize=fuzzer ${san})
 
+# fuzz_mesh_load: bytes -> parse_stl and parse_obj (what load_mesh runs on a
+# file's bytes): refused, or a mesh of finite, used vertices and valid faces
+# whose hydrostatics and equilibrium are refused or finite. The plant library
+# (C++17, Eigen), instrumented like the firmware above.
+find_package(Eigen3 3.3 REQUIRED NO_MODULE)
+file(GLOB_RECURSE plant_sources CONFIGURE_DEPENDS ${top}/plant/src/*.cpp)
+add_library(plant_fuzz STATIC ${plant_sources})
+target_include_directories(plant_fuzz PUBLIC ${top}/plant/include)
+target_link_libraries(plant_fuzz PUBLIC Eigen3::Eigen)
+target_compile_options(plant_fuzz PRIVATE -fsanitize=fuzzer-no-link ${san})
+add_executable(fuzz_mesh_load fuzz_mesh_load.cpp)
+target_link_libraries(fuzz_mesh_load PRIVATE plant_fuzz)
+target_compile_options(fuzz_mesh_load PRIVATE -fsanitize=fuzzer ${san} -Wall -Wextra -Werror)
+target_link_options(fuzz_mesh_load PRIVATE -fsanitize=fuzzer ${san})
+
 # fuzz_log_reader: bytes -> LogReader and verify_log (sil/log): never a crash,
 # every event inside the buffer, every reported place inside what was read.
 # The verifier checks RUN_CONFIG hashes with the scenario's fnv1a64, hence
