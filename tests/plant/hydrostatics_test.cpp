@@ -144,7 +144,7 @@ Mesh tetrahedron() {
 }
 }  // namespace
 
-TEST_CASE("hydrostatics: a draught outside (0, hull depth] is refused with both numbers", "[hydrostatics]") {
+TEST_CASE("hydrostatics: a draught outside 0 < T <= hull depth is refused with both numbers", "[hydrostatics]") {
   const Mesh m = box_barge(100, 20, 12, 10, 4, 6, MeshFrame::z_up({50, 0, 6}));
   CHECK(hull_depth(m) == Approx(12.0).epsilon(1e-15));
   // At the depth itself the deck is at the surface: the closed volume L B D (1e-9: rounding).
@@ -196,7 +196,7 @@ TEST_CASE("hydrostatics: converged means the residuals are within tolerance, els
                                         "1.67e-07, 1.67e-07): no result"));
 }
 
-TEST_CASE("hydrostatics: bad mass and CG are refused saying what was given; no NaN in the JSON", "[hydrostatics]") {
+TEST_CASE("hydrostatics: bad mass and CG are refused saying what was given, and the JSON never has a NaN", "[hydrostatics]") {
   const Mesh t = tetrahedron();
   CHECK_THROWS_WITH(solve_equilibrium(t, MassProperties{1e5, Eigen::Vector3d(std::nan(""), 0, 12)}, kRho, kG),
                     "cg: must be finite (got nan, 0, 12)");
