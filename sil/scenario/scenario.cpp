@@ -100,6 +100,19 @@ std::string format_real(double v) {
     return t;
 }
 
+// Every key's default, parsed once (a hundred TOML parses per scenario otherwise).
+const std::map<std::string, Value>& schema_defaults() {
+    static const std::map<std::string, Value> defaults = [] {
+        std::map<std::string, Value> values;
+        for (const auto& spec : scenario_schema()) {
+            auto t = toml::parse("v = " + spec.default_toml, std::string_view("schema"));
+            values[spec.key] = convert(spec, *t.get("v"), "schema default");
+        }
+        return values;
+    }();
+    return defaults;
+}
+
 // A run.name becomes a folder name (out/<run.name>): one plain file name of the
 // POSIX portable filename characters A-Z a-z 0-9 . _ -, at most 255 bytes (NAME_MAX),
 // not starting with '.' (not ".", "..", nor hidden) or '-' (not an option).
@@ -162,8 +175,10 @@ static std::vector<FaultSpec> parse_faults(const toml::node& node, const std::st
         if (!table) throw ScenarioError(where + ": each [[faults]] entry must be a table");
         FaultSpec f;
         bool have_channel = false, have_kind = false, have_start = false;
-        for (const auto& [k, v] : *table) {
-            const std::string key(k.str());
+        for (const auto& entry : *table) {
+            // Not a structured binding: C++17 lambdas (number below) cannot capture one (clang refuses).
+            const std::string key(entry.first.str());
+            const toml::node& v = entry.second;
             const std::string at = where_of(source_name, v.source());
             auto number = [&](double lo) {
                 const double x = v.is_floating_point() ? v.as_floating_point()->get()
@@ -288,10 +303,7 @@ Scenario Scenario::from_text(const std::string& text, const std::string& source_
                             bound.what);
     Scenario s;
     s.source_ = source_name;
-    for (const auto& spec : scenario_schema()) {
-        auto t = toml::parse("v = " + spec.default_toml, std::string_view("schema"));
-        s.values_[spec.key] = convert(spec, *t.get("v"), "schema default");
-    }
+    s.values_ = schema_defaults();
     toml::table table;
     try {
         table = toml::parse(text, std::string_view(source_name));

@@ -56,30 +56,65 @@ private:
     int line_ = 1, column_ = 1;
 };
 
+inline bool is_ascii(char c) { return static_cast<unsigned char>(c) < 0x80; }
+
+// toml++ 3.3 (Debian 12) classifies some non-ASCII characters as whitespace or not
+// by a lookup that reaches __builtin_unreachable for most of them (U+00A1-U+0499,
+// U+2C5E-U+3057, U+FB26-U+FEFE; marzer/tomlplusplus#190, #295, fixed upstream
+// after 3.3): undefined behaviour, found by fuzz_scenario_load. It asks only
+// outside string values (keys, quoted ones included, bare values, between tokens)
+// and in a multi-line basic string right after a backslash and after a
+// line-ending backslash. None of those places needs non-ASCII in a scenario (its
+// keys are ASCII), so there it is refused.
+inline constexpr const char* kNonAsciiRefused =
+    "a non-ASCII character where toml++ 3.3 has undefined behaviour on it (marzer/tomlplusplus#190): outside a "
+    "string value or a comment (scenario keys are ASCII), or after a backslash in a \"\"\" string";
+
+// After a backslash in a multi-line basic string: the escaped character, or for a
+// line-ending backslash the whitespace and newlines it trims; refuses non-ASCII there.
+inline bool skip_escape(Cursor& in) {
+    in.next();  // the backslash
+    const char c = in.peek();
+    if (!is_ascii(c)) return false;
+    if (c != ' ' && c != '\t' && c != '\r' && c != '\n') {
+        if (!in.done()) in.next();
+        return true;
+    }
+    while (in.peek() == ' ' || in.peek() == '\t' || in.peek() == '\r' || in.peek() == '\n') in.next();
+    return is_ascii(in.peek());
+}
+
 // Skips a string whose opening quote is next: basic "..." (backslash escapes),
 // literal '...', and their multi-line forms """...""" and '''...''' (which may
 // end in up to two more quotes of content). A one-line string ends at the end
-// of its line, as toml++ stops there with a syntax error.
-inline void skip_string(Cursor& in) {
+// of its line, as toml++ stops there with a syntax error. False where it meets
+// a non-ASCII character toml++ cannot take (a key's, or after a backslash); the
+// cursor is then on it.
+inline bool skip_string(Cursor& in, bool is_key) {
     const char quote = in.peek();
     const bool basic = quote == '"';
     const bool multi = in.peek(1) == quote && in.peek(2) == quote;
     for (int i = 0; i < (multi ? 3 : 1); ++i) in.next();
     while (!in.done()) {
         const char c = in.peek();
-        if (!multi && c == '\n') return;
+        if (!multi && c == '\n') return true;
+        if (is_key && !is_ascii(c)) return false;
         if (basic && c == '\\') {
-            in.next();
-            if (!in.done()) in.next();
+            if (multi && !skip_escape(in)) return false;
+            if (!multi) {
+                in.next();
+                if (!in.done()) in.next();
+            }
             continue;
         }
         if (c == quote && (!multi || (in.peek(1) == quote && in.peek(2) == quote))) {
             for (int i = 0; i < (multi ? 3 : 1); ++i) in.next();
             for (int extra = 0; multi && extra < 2 && in.peek() == quote; ++extra) in.next();
-            return;
+            return true;
         }
         in.next();
     }
+    return true;
 }
 
 inline void skip_comment(Cursor& in) {
@@ -117,6 +152,12 @@ private:
                               " allowed (dotted key segments, [table] headers, inline tables and arrays; a "
                               "scenario needs 3)"};
     }
+    void refuse_non_ascii() {
+        if (violation_.line == 0) violation_ = {in_.line(), in_.column(), kNonAsciiRefused};
+    }
+    void string(bool is_key) {
+        if (!skip_string(in_, is_key)) refuse_non_ascii();
+    }
     int key_base() const { return open_.empty() ? table_depth_ : open_.back().depth; }
     void begin_key() {
         expect_key_ = true;
@@ -139,7 +180,8 @@ private:
             line_start_ = false;
             if (c == '[') return table_header();
         }
-        if (c == '"' || c == '\'') return skip_string(in_);
+        if (c == '"' || c == '\'') return string(expect_key_);
+        if (!is_ascii(c)) return refuse_non_ascii();
         if (expect_key_) return key_char();
         value_char();
     }
@@ -153,9 +195,10 @@ private:
         int segments = 1;
         while (!in_.done() && in_.peek() != ']' && in_.peek() != '\n') {
             if (in_.peek() == '"' || in_.peek() == '\'') {
-                skip_string(in_);
+                string(true);
                 continue;
             }
+            if (!is_ascii(in_.peek())) return refuse_non_ascii();
             if (in_.next() == '.') ++segments;
         }
         table_depth_ = segments + (array_of_tables ? 1 : 0);

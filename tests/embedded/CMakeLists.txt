@@ -63,7 +63,7 @@ add_test(NAME "embedded: fuzz targets build (clang, libFuzzer + ASan + UBSan)"
 set_tests_properties("embedded: fuzz targets build (clang, libFuzzer + ASan + UBSan)"
                      PROPERTIES FIXTURES_SETUP detune_fuzz_build TIMEOUT 600)
 foreach(target_and_name "fuzz_lcm_decode;every LCM decoder" "fuzz_bridge_inputs;bridge input path into dtn_bridge_step"
-       "fuzz_log_reader;log reader and verifier of detune replay"
+       "fuzz_scenario_load;scenario loader" "fuzz_log_reader;log reader and verifier of detune replay"
        "fuzz_mesh_load;STL/OBJ mesh loader and hydrostatics")
   list(GET target_and_name 0 target)
   list(GET target_and_name 1 what)

@@ -6,7 +6,10 @@
 #   fuzz_bridge_inputs   bytes -> a sequence of dtn_bridge_inputs_t (any
 #                        double incl. NaN/Inf/huge, any timestamps and
 #                        valid/fresh flags) -> dtn_bridge_step: every command
-#                        finite and within the actuator limits.
+#                        finite and within the actuator limits;
+#   fuzz_scenario_load   bytes -> Scenario::parse: refused with a
+#                        ScenarioError, or an effective TOML that re-parses
+#                        to itself (same text, same hash).
 # Both with -fsanitize=fuzzer,address,undefined (UB is fatal).
 cmake_minimum_required(VERSION 3.22)
 project(detune_fuzz LANGUAGES C CXX)
@@ -108,6 +111,19 @@ add_executable(fuzz_mesh_load fuzz_mesh_load.cpp)
 target_link_libraries(fuzz_mesh_load PRIVATE plant_fuzz)
 target_compile_options(fuzz_mesh_load PRIVATE -fsanitize=fuzzer ${san} -Wall -Wextra -Werror)
 target_link_options(fuzz_mesh_load PRIVATE -fsanitize=fuzzer ${san})
+
+# fuzz_scenario_load: bytes -> Scenario::parse: a ScenarioError, or a scenario
+# whose effective TOML re-parses to the same text and hash. toml++ is compiled
+# in header-only from Debian's libtomlplusplus-dev headers (its .inl files are
+# there), so that the parser is instrumented too; the main build links the .so.
+find_path(tomlplusplus_include toml++/toml.h REQUIRED)
+add_executable(fuzz_scenario_load fuzz_scenario_load.cpp ${top}/sil/scenario/scenario.cpp
+               ${top}/sil/scenario/schema.cpp)
+target_include_directories(fuzz_scenario_load PRIVATE ${top}/sil)
+target_include_directories(fuzz_scenario_load SYSTEM PRIVATE ${tomlplusplus_include})
+target_compile_definitions(fuzz_scenario_load PRIVATE TOML_HEADER_ONLY=1)
+target_compile_options(fuzz_scenario_load PRIVATE -fsanitize=fuzzer ${san} -Wall -Wextra -Werror)
+target_link_options(fuzz_scenario_load PRIVATE -fsanitize=fuzzer ${san})
 
 # fuzz_log_reader: bytes -> LogReader and verify_log (sil/log): never a crash,
 # every event inside the buffer, every reported place inside what was read.

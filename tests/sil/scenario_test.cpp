@@ -275,3 +275,21 @@ TEST_CASE("a parameter the bridge firmware refuses is named by its scenario keys
         CHECK(contains(m, keys.empty() ? "no scenario key sets it" : "from '" + keys.front() + "' = "));
     }
 }
+
+TEST_CASE("non-ASCII where toml++ 3.3 would meet undefined behaviour is refused, in string values it is kept") {
+    // Found by fuzz_scenario_load (UBSan: "execution reached an unreachable program point" in
+    // toml++'s is_non_ascii_horizontal_whitespace, marzer/tomlplusplus#190): U+FB89 in a header.
+    const std::string refused =
+        "a non-ASCII character where toml++ 3.3 has undefined behaviour on it (marzer/tomlplusplus#190): outside a "
+        "string value or a comment (scenario keys are ASCII), or after a backslash in a \"\"\" string";
+    CHECK(error_of("[a.a.a.\xef\xae\x89]\n") == "bad.toml:1:8: " + refused);
+    CHECK(error_of("\"\xc2\xa7\" = 1\n") == "bad.toml:1:2: " + refused);       // a quoted key
+    CHECK(error_of("x = t\xcc\xaa\n") == "bad.toml:1:6: " + refused);          // a bare value
+    CHECK(error_of("s = \"\"\"\\\n\xc2\xa7\"\"\"\n") == "bad.toml:2:1: " + refused);  // the #190 example
+    CHECK(error_of("s = \"\"\"\\\xc2\xa7\"\"\"\n") == "bad.toml:1:9: " + refused);
+    // In string values and comments non-ASCII is text.
+    CHECK(Scenario::parse("[plant]\nhull = \"\xc2\xa7.stl\" # \xc2\xa7\n", "ok.toml").string("plant.hull") ==
+          "\xc2\xa7.stl");
+    CHECK(Scenario::parse("[plant]\nhull = \"\"\"a\\\n  b\xc2\xa7\"\"\"\n", "ok.toml").string("plant.hull") ==
+          "ab\xc2\xa7");
+}
