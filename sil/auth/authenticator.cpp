@@ -21,9 +21,16 @@ uint64_t get_u64(const uint8_t* p) {
     return v;
 }
 
+// When this process started (static initialisation, before main opens any socket):
+// no message sent before it can be for this process's nodes.
+const int64_t g_process_start_ns =
+    std::chrono::duration_cast<std::chrono::nanoseconds>(std::chrono::steady_clock::now().time_since_epoch()).count();
+
 }  // namespace
 
-Authenticator::Authenticator(const RunKey& key) : key_(key) {
+Authenticator::Authenticator(const RunKey& key) : Authenticator(key, g_process_start_ns) {}
+
+Authenticator::Authenticator(const RunKey& key, int64_t start_ns) : key_(key), start_ns_(start_ns) {
     static_assert(kTagBytes == crypto_auth_BYTES && kRunKeyBytes == crypto_auth_KEYBYTES);
     if (sodium_init() < 0) throw std::runtime_error("libsodium could not initialise");
     reboot();
@@ -32,8 +39,6 @@ Authenticator::Authenticator(const RunKey& key) : key_(key) {
 void Authenticator::reboot() {
     randombytes_buf(&boot_id_, sizeof boot_id_);
     counter_ = 0;
-    start_ns_ = now_ns();
-    peers_.clear();
 }
 
 int64_t Authenticator::now_ns() {

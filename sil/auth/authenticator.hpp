@@ -7,7 +7,7 @@
 // every node instance, the counter rises by one per message it sends, and the
 // send time is the host's monotonic clock, so a recorded genuine message is
 // refused when it comes again: with a counter not above the last one seen from
-// its sender, or sent before the receiving node itself started (a message from
+// its sender, or sent before the receiving process started (a message from
 // before a restart). Nothing is encrypted: the bus stays readable (lcm-spy, the
 // log), it just cannot be written to without the key. The clock rule assumes
 // both nodes on one host, which the SIL's ttl=0 transport guarantees.
@@ -38,9 +38,13 @@ public:
     static constexpr size_t kOverheadBytes = kHeaderBytes + kTagBytes;
 
     explicit Authenticator(const RunKey& key);
+    // A node that counts as started at `start_ns` (steady clock): tests of the restart rule.
+    Authenticator(const RunKey& key, int64_t start_ns);
+    static int64_t now_ns();
 
-    // A new boot: a fresh boot id and start time, no memory of the peers (a node
-    // restarted in the same process, e.g. the bridge of a memq run).
+    // A new boot id and counter: a node restarted in the same process (the bridge
+    // of a memq run). The process's start time and what was heard stay: in one
+    // process, messages queued across the restart are genuine, not replays.
     void reboot();
 
     // Envelope `payload` for `channel` into `out` (resized; reuse it to avoid allocation).
@@ -61,13 +65,12 @@ private:
     static constexpr size_t kMaxPeers = 64;  // boot ids remembered (restarts in one run)
 
     void tag(const std::string& channel, const uint8_t* header_and_payload, size_t size, uint8_t* out) const;
-    static int64_t now_ns();
     void remember(uint64_t boot, uint64_t counter);
 
     RunKey key_;
     uint64_t boot_id_ = 0;
     uint64_t counter_ = 0;
-    int64_t start_ns_ = 0;
+    int64_t start_ns_;  // the process's start
     std::unordered_map<uint64_t, Peer> peers_;
 };
 

@@ -13,7 +13,7 @@ namespace detune::sil {
 enum class Rejection : int {
     Unauthenticated,  // no envelope
     BadMac,           // the tag does not verify under the run key
-    Replayed,         // a genuine message again, or from before the node started
+    Replayed,         // a genuine message again, or sent before the receiving process started
     Malformed,        // does not decode exactly (fingerprint, size)
     ForeignSource,    // authenticated, but not from this node's partner (source id)
     Sequence,         // duplicate, reordered or an implausible jump (SequenceGate)

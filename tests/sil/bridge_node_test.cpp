@@ -100,3 +100,30 @@ TEST_CASE("bridge params: no PD heading gains on the Nomoto model is an error na
     CHECK_FALSE(bridge_params_from(Scenario::parse("", "pd.toml")).l1_heading_enabled);
     CHECK(bridge_params_from(Scenario::parse("[bridge]\nheading_law = \"l1\"\n", "l1.toml")).l1_heading_enabled);
 }
+
+TEST_CASE("bridge node: one corrupt sequence number does not switch the MRU off") {
+    // Measured before the sequence gate: one MRU with seq 10^15 made the bridge refuse
+    // every genuine sample after it (ch6-s3 rolled as if uncontrolled, 16.2 deg final).
+    const Scenario scenario = Scenario::parse("[run]\ntransport = \"memq\"\n", "test.toml");
+    auto lcm = open_lcm("memq://");
+    const RunKey key = generate_run_key();
+    Bus bus(*lcm, nullptr, key);
+    BridgeNode bridge(scenario, bus);
+    Bus plant(*lcm, nullptr, key);  // authenticated: a glitching sensor, not an attacker
+    Listener listener;
+    listener.attach(plant);
+    int64_t step = 0;
+    auto sample_and_cycle = [&](int64_t seq) {
+        plant.publish(channel::kMru, detune::mru_t{step * 50000, seq, 0.01, 0.0, 0.0, 0.0, 0.0, 0.0});
+        plant.publish(channel::kTick, detune::tick_t{step * 50000, step, step, true, false});
+        ++step;
+        drain(*lcm);
+    };
+    for (int64_t s = 0; s < 5; ++s) sample_and_cycle(s);
+    sample_and_cycle(1000000000000000);
+    for (int64_t s = 5; s < 10; ++s) sample_and_cycle(s);
+    REQUIRE(listener.status.size() == 11);
+    CHECK(bridge.rejections()[Rejection::Sequence] == 1);  // the corrupt one only
+    CHECK(listener.status.back().consumed_seq[0] == 9);    // every genuine sample after it taken
+    CHECK(listener.status[5].consumed_seq[0] == 4);        // the cycle of the corrupt one kept the last good
+}

@@ -281,12 +281,13 @@ TEST_CASE("LCM robustness: the plant refuses and counts malformed, foreign and o
     const RunSummary r = run_plant_node(s, *lcm, path, key);
     CHECK(r.missed_commands == 0);
     // 11 bridge cycles (0.0 ... 1.0 s): 4 bad commands each (3 malformed, 1 foreign), and from the
-    // second on one out of order and one second answer to the tick.
-    CHECK(r.plant_rejections.total() == 11 * 4 + 10 * 2);
+    // second on one out of order and one second answer to the tick -- but the last tick's second
+    // answer comes after the good one, when the plant has stopped listening: 9 of those.
+    CHECK(r.plant_rejections.total() == 11 * 4 + 10 + 9);
     CHECK(r.plant_rejections[Rejection::Malformed] == 11 * 3);
     CHECK(r.plant_rejections[Rejection::ForeignSource] == 11);
     CHECK(r.plant_rejections[Rejection::Sequence] == 10);
-    CHECK(r.plant_rejections[Rejection::WrongStep] == 10);
+    CHECK(r.plant_rejections[Rejection::WrongStep] == 9);
     CHECK(r.foreign_messages() == 0);  // all of it authenticated: refused, but of this run
     const Log log = read_log(path);
     REQUIRE(log.truth.size() == 21);

@@ -1,5 +1,6 @@
 // End-to-end runs of the Chapter 6 scenarios, plant and bridge in one process
 // over memq (the two-process udpm run is tests/sil/two_process_determinism.sh).
+#include "log/log_format.hpp"
 #include "sil_test_util.hpp"
 
 #include <detune/run_config_t.hpp>
@@ -93,8 +94,9 @@ TEST_CASE("the log holds every message of the run and both nodes' configuration"
     std::map<int32_t, std::string> config_text;
     int64_t events = 0;
     while (const lcm::LogEvent* e = log.readNextEvent()) {
-        ++events;
         ++count[e->channel];
+        if (e->channel == detune::sil::log_format::kIntegrityChannel) continue;  // the log's own records, not messages
+        ++events;
         if (e->channel == channel::kRunConfig) {
             detune::run_config_t m{};
             REQUIRE(m.decode(e->data, 0, e->datalen) == e->datalen);
@@ -102,6 +104,7 @@ TEST_CASE("the log holds every message of the run and both nodes' configuration"
         }
     }
     CHECK(events == summary.messages_logged);
+    CHECK(count[detune::sil::log_format::kIntegrityChannel] == events / detune::sil::log_format::kCheckpointInterval + 1);  // + the final one
     const int64_t steps = 2001;  // 100 s / 0.05 s + the step at t = 100 s
     CHECK(count[channel::kTruth] == steps);
     CHECK(count[channel::kTick] == steps);
