@@ -56,3 +56,12 @@ add_test(NAME "sil: attack suite over udpm - no rogue publisher changes a run"
   WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
 set_tests_properties("sil: attack suite over udpm - no rogue publisher changes a run" PROPERTIES SKIP_RETURN_CODE 77
   RUN_SERIAL TRUE)
+
+# Outputs complete or saying they are not: write failures (/dev/full, a full tmpfs),
+# colliding paths, SIGINT/SIGTERM, a killed bridge, a killed detune sim.
+add_test(NAME "sil: outputs over udpm - failed writes, colliding paths, interrupts and killed nodes"
+  COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/outputs_two_process.sh $<TARGET_FILE:detune>
+          ${CMAKE_BINARY_DIR}/test-out/outputs
+  WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
+set_tests_properties("sil: outputs over udpm - failed writes, colliding paths, interrupts and killed nodes"
+  PROPERTIES SKIP_RETURN_CODE 77)
