@@ -134,6 +134,14 @@ void check_extent(const Mesh& m, const MeshPlaces& at) {
                                " is more than 1e5 m from the body origin (wrong units, or a "
                                "corrupt vertex?)");
   }
+  const double extent = (m.max_corner() - m.min_corner()).maxCoeff();
+  if (!(extent >= kMinMeshExtent)) {
+    char b[32];
+    std::snprintf(b, sizeof b, "%.3g", extent);
+    throw std::runtime_error(m.source + ": the mesh is " + b +
+                             " m across at most, less than 0.1 mm: not a hull in metres "
+                             "(wrong units?)");
+  }
 }
 
 void check_indices_and_use(const Mesh& m, const MeshPlaces& at) {

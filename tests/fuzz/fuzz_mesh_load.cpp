@@ -1,12 +1,13 @@
 // libFuzzer target: the hull mesh parsers and the hydrostatics behind `detune hydrostatics`
 // (issue 12, "no crash, no nonsense on bad input").
 // Input bytes -> parse_stl() and parse_obj() (the code load_mesh() runs on a file's bytes),
-// each either refuses (an exception derived from std::exception) or returns a mesh whose every
-// vertex is finite and within kMaxMeshCoordinate, whose every face index names a vertex and
-// is used, and whose enclosed volume is finite and positive. For such a mesh, the calm-water
-// hydrostatics at a quarter, half and all of its depth, and the static equilibrium for half
-// of its closed volume's displacement with the CG at the centre of its bounding box, are
-// each either refused or finite in every field (and their JSON has no nan or inf).
+// each either refuses (an exception derived from std::exception) or returns a mesh whose
+// every vertex is finite, used and within kMaxMeshCoordinate, which spans at least
+// kMinMeshExtent, whose every face index names a vertex, and whose enclosed volume is finite
+// and positive. For such a mesh, the calm-water hydrostatics at a quarter, half and all of
+// its depth, and the static equilibrium for half of its closed volume's displacement with
+// the CG at the centre of its bounding box, are each either refused or finite in every field
+// (and their JSON has no nan or inf).
 // A violated property prints what and aborts; ASan/UBSan findings are fatal.
 #include <cmath>
 #include <cstdint>
@@ -45,6 +46,8 @@ void check_accepted_mesh(const char* parser, const Mesh& m) {
       violated(parser, "vertex " + std::to_string(v) + " beyond kMaxMeshCoordinate");
     if (!used[v]) violated(parser, "vertex " + std::to_string(v) + " unused");
   }
+  if (!((m.max_corner() - m.min_corner()).maxCoeff() >= kMinMeshExtent))
+    violated(parser, "accepted a mesh smaller than kMinMeshExtent");
   const double volume = m.signed_volume();
   if (!(std::isfinite(volume) && volume > 0.0))
     violated(parser, "accepted a mesh of volume " + std::to_string(volume));

@@ -181,6 +181,11 @@ TEST_CASE("mesh: unused and non-finite vertices are refused as such, naming them
   // Finite but absurd: beyond 1e5 m (here a file in mm read as metres would be).
   CHECK_THROWS_WITH(parse_obj("v 0 0 0\nv 2e5 0 0\nv 0 10 0\nv 0 0 10\n" + kTetraFaces, "mm.obj", body),
                     Catch::StartsWith("mm.obj:2: vertex 2: vertex (200000, 0, 0) is more than 1e5 m"));
+  // ... or absurdly small: a 1e-100 m tetrahedron used to float "converged" at 90 deg heel.
+  CHECK_THROWS_WITH(parse_obj("v 0 0 0\nv 1e-100 0 0\nv 0 1e-100 0\nv 0 0 1e-100\n" + kTetraFaces,
+                              "tiny.obj", body),
+                    "tiny.obj: the mesh is 1e-100 m across at most, less than 0.1 mm: not a hull in "
+                    "metres (wrong units?)");
 }
 
 TEST_CASE("mesh: malformed STL is refused naming the file and the place", "[mesh]") {

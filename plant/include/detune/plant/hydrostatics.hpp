@@ -64,8 +64,11 @@ struct Equilibrium {
 
 // Heave, roll and pitch where the calm-water k = k_p - k_g of (3.9) vanishes for the mass and
 // CG (body frame), by Newton's method with a finite-difference Jacobian, steps limited to 1 m
-// and 0.05 rad, at most max_iterations iterations (converged reports whether it got there).
-// Throws std::invalid_argument for mass <= 0 or a mass the closed hull cannot float.
+// and 0.05 rad, until a step is below 1e-10 m and 1e-12 rad or after max_iterations; converged
+// says whether the residuals are then within tolerance (a vanishing step alone is not enough:
+// out of the water the Jacobian, hence every step, is zero).
+// Throws std::invalid_argument for mass <= 0, a non-finite CG or a mass the closed hull cannot
+// float.
 Equilibrium solve_equilibrium(const Mesh& mesh, const MassProperties& body_cg, double water_density,
                               double gravity, int max_iterations = 50);
 
@@ -89,13 +92,16 @@ struct HydrostaticReport {
   double gm_t_m = 0.0;
   double gm_l_m = 0.0;
   int iterations = 0;
-  bool converged = true;
+  bool converged = true;  // always, in a returned report: hydrostatics() refuses otherwise
   std::string to_json() const;
 };
 
 // With mass (CG in the mesh file frame): the static equilibrium (draught, if also given, is
-// ignored except as a check that it is finite and >= 0). Without: upright at `draught`.
-// Throws std::invalid_argument if neither is given or a value is out of range.
+// ignored except as the same range check). Without: upright at `draught`.
+// Throws std::invalid_argument if neither is given or a value is out of range (a draught
+// outside (0, hull depth]), and std::runtime_error, naming the residuals, for an equilibrium
+// that did not converge, or naming the field, for a figure that is not finite: a report
+// that is returned is a result.
 HydrostaticReport hydrostatics(const Mesh& mesh, std::optional<double> draught,
                                std::optional<MassProperties> mass, double water_density = 1025.0,
                                double gravity = 9.81);

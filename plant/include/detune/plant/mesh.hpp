@@ -69,6 +69,10 @@ inline constexpr std::size_t kMaxMeshFacets = 10'000'000;
 // and beyond this a file is in other units or corrupt (and cubes of such coordinates in the
 // volume integrals head for overflow).
 inline constexpr double kMaxMeshCoordinate = 1e5;
+// The smallest extent (largest side of the bounding box) of a mesh [m]: a tenth of a
+// millimetre. Smaller is not a hull in metres, and its second moments (~extent^4) head for
+// underflow: a 1e-100 m tetrahedron floated "converged" at 90 deg of heel with BM = 0.
+inline constexpr double kMinMeshExtent = 1e-4;
 
 // How messages name a face or a vertex of a mesh: the loaders name the file's place
 // ("<file>:<line>: facet <n>"), the default names the mesh's own index ("<source>: facet <f>").
@@ -79,12 +83,14 @@ struct MeshPlaces {
 };
 
 // Checks, in this order, and throws std::runtime_error "<place>: <what>" at the first failure:
-// faces exist; every vertex is finite; every face index names a vertex; every vertex is used
-// by a face (an unused one would still count in the extent: keel, depth); every vertex is
-// within kMaxMeshCoordinate; the mesh is closed (every edge shared by exactly two faces, traversed once in
-// each direction, which is also per-facet consistency of the orientation); stored normals
+// faces exist; every vertex is finite; every face index names a vertex, none twice in a face;
+// every vertex is used by a face (an unused one would still count in the extent: keel,
+// depth); every vertex is within kMaxMeshCoordinate and the mesh spans at least
+// kMinMeshExtent; the mesh is closed (every edge shared by exactly two faces, traversed once
+// in each direction, which is also per-facet consistency of the orientation); stored normals
 // agree with the vertex order; the enclosed volume is finite and positive (zero: flat;
-// negative: normals inwards).
+// negative: normals inwards). Edges and vertices are named by their file-frame coordinates,
+// which a reader can find in the file.
 void check_mesh(const Mesh& mesh, const MeshPlaces& places);
 void check_mesh(const Mesh& mesh);  // places by index
 
