@@ -329,7 +329,7 @@ TEST_CASE("a RUN_CONFIG whose hash does not match its text is refused, even with
     require_refused(log, "damaged at " + place(ev, k, ev[k].offset) + ": RUN_CONFIG's scenario_hash " + hashes);
 }
 
-TEST_CASE("--allow-truncated replays the verified part of a truncated log and says so") {
+TEST_CASE("replay with --allow-truncated replays the verified part of a truncated log and says so") {
     const auto ev = events_of(bytes_of(base_log()));
     const size_t k = first_at(ev, "SENSOR_MRU", 10.0);
     const std::string log = damaged_copy("allow-truncated", [&](std::string& b) { b.resize(ev[k].offset); });
@@ -387,7 +387,7 @@ TEST_CASE("replay --out refuses the log being replayed and the --config file, by
     CHECK(bytes_of(log) == before);
 }
 
-TEST_CASE("an event log never closed stays .partial; a closed one verifies") {
+TEST_CASE("an event log never closed stays .partial, its checkpoints verify") {
     const std::string path = path_of("unclosed");
     fs::remove(path);
     const std::string payload = "0123456789";

@@ -112,7 +112,7 @@ TEST_CASE("a directory is not an output file") {
     CHECK_THROWS_WITH(OutputFile(dir), dir + ": is a directory, not a file to write");
 }
 
-TEST_CASE("a symbolic link to a file keeps being a link; its target is replaced") {
+TEST_CASE("a symbolic link to a file keeps being a link, its target is replaced") {
     const std::string dir = test_dir("symlink");
     write_file_atomically(dir + "/target.json", "old\n");
     fs::create_symlink("target.json", dir + "/link.json");
