@@ -16,7 +16,9 @@ deterministic and measured once):
                each observer (tools/callgrind_observers.sh).
   LCM          build/bin/bench_lcm (tests/bench/bench_lcm.cpp): plant and bridge roles in two
                processes on udpm loopback (ttl=0), lockstep round trip median and p99, steps per
-               second; medians of --reps runs. Also the steps per second of a whole `detune sim`
+               second, every message authenticated as the nodes do (HMAC-SHA-512-256 envelopes)
+               and, for the cost of that, bare; medians of --reps runs. `bench_lcm mac`: seal +
+               open of one message of each size the SIL sends, ns. Also the steps per second of a whole `detune sim`
                of the reduced-plant ch6-s3 scenario over udpm (its summary.json).
   demo         wall time of `make demo`'s recipe with the build up to date (one run: it takes
                20-60 s).
@@ -44,6 +46,7 @@ TOP = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
 REQUIRED = ("plant_real_time_factor", "plant_ns_per_panel", "plant_floor_ns_per_panel",
             "bridge_cycle_instructions", "observer_step_instructions", "mpc_solve_instructions_max",
             "mpc_solve_instructions_median", "lcm_roundtrip_us_median", "lcm_roundtrip_us_p99",
+            "lcm_roundtrip_us_median_plain", "mac_ns_per_message",
             "lockstep_steps_per_s", "demo_wall_s")
 
 
@@ -162,21 +165,29 @@ def instructions(build, smoke):
 def lcm_roundtrip(build, reps, smoke):
     exe = os.path.join(build, "bin", "bench_lcm")
     steps = "200" if smoke else "4000"
-    runs = []
+    url = "udpm://239.255.76.67:7693?ttl=0"
+    runs = {"authenticated": [], "plain": []}
     for _ in range(reps):
-        p = run([exe, steps], check=False)
-        if p.returncode != 0 and "ip route add" in p.stderr and os.geteuid() == 0:
-            # LCM's udpm needs a multicast route; on loopback: (architecture doc, sil/nodes/transport.cpp)
-            print("bench: no multicast route: ip route add 224.0.0.0/4 dev lo", file=sys.stderr)
-            run(["ip", "route", "add", "224.0.0.0/4", "dev", "lo"], check=False)
-            p = run([exe, steps], check=False)
-        if p.returncode != 0:
-            sys.stderr.write(p.stderr)
-            raise SystemExit("bench: bench_lcm failed")
-        runs.append(json.loads(p.stdout.strip().splitlines()[-1]))
-    med = lambda k: statistics.median(r[k] for r in runs)
-    return {"lcm_roundtrip_us_median": med("roundtrip_us_median"), "lcm_roundtrip_us_p99": med("roundtrip_us_p99"),
-            "lockstep_steps_per_s": med("steps_per_s"), "_lcm_steps": int(steps), "_lcm_runs": reps}
+        for mode in runs:  # interleaved, so that both meet the same load
+            p = run([exe, steps, url, mode], check=False)
+            if p.returncode != 0 and "ip route add" in p.stderr and os.geteuid() == 0:
+                # LCM's udpm needs a multicast route; on loopback: (architecture doc, sil/nodes/transport.cpp)
+                print("bench: no multicast route: ip route add 224.0.0.0/4 dev lo", file=sys.stderr)
+                run(["ip", "route", "add", "224.0.0.0/4", "dev", "lo"], check=False)
+                p = run([exe, steps, url, mode], check=False)
+            if p.returncode != 0:
+                sys.stderr.write(p.stderr)
+                raise SystemExit("bench: bench_lcm failed")
+            runs[mode].append(json.loads(p.stdout.strip().splitlines()[-1]))
+    med = lambda mode, k: statistics.median(r[k] for r in runs[mode])
+    mac = json.loads(run([exe, "mac"]).stdout.strip().splitlines()[-1])
+    return {"lcm_roundtrip_us_median": med("authenticated", "roundtrip_us_median"),
+            "lcm_roundtrip_us_p99": med("authenticated", "roundtrip_us_p99"),
+            "lockstep_steps_per_s": med("authenticated", "steps_per_s"),
+            "lcm_roundtrip_us_median_plain": med("plain", "roundtrip_us_median"),
+            "lcm_roundtrip_us_p99_plain": med("plain", "roundtrip_us_p99"),
+            "lockstep_steps_per_s_plain": med("plain", "steps_per_s"),
+            "mac_ns_per_message": mac["mac_ns"], "_lcm_steps": int(steps), "_lcm_runs": reps}
 
 
 def sim_steps(build, reps, smoke):
@@ -274,6 +285,11 @@ def table(r):
     add("LCM lockstep round trip", f"{r['lcm_roundtrip_us_median']:.0f} / {r['lcm_roundtrip_us_p99']:.0f}", "us",
         f"median / p99, medians of {r['_lcm_runs']} x {r['_lcm_steps']} steps")
     add("LCM lockstep, transport only", f"{r['lockstep_steps_per_s']:,.0f}", "steps/s", "two processes, udpm")
+    add("  the same without authentication", f"{r['lcm_roundtrip_us_median_plain']:.0f} / "
+        f"{r['lcm_roundtrip_us_p99_plain']:.0f}", "us", f"median / p99; {r['lockstep_steps_per_s_plain']:,.0f} steps/s")
+    mac = r["mac_ns_per_message"]
+    add("MAC seal + open per message", " / ".join(f"{v:,.0f}" for v in mac.values()), "ns",
+        " / ".join(k.replace("_B", " B") for k in mac))
     add("detune sim ch6-s3 (reduced, udpm)", f"{r['sim_reduced_steps_per_s']:,.0f}", "steps/s",
         f"median of {reps}, whole run")
     add("make demo (two 6-DOF runs + figures)", f"{r['demo_wall_s']:.1f}", "s wall",

@@ -30,9 +30,10 @@ const int64_t g_process_start_ns =
 
 Authenticator::Authenticator(const RunKey& key) : Authenticator(key, g_process_start_ns) {}
 
-Authenticator::Authenticator(const RunKey& key, int64_t start_ns) : key_(key), start_ns_(start_ns) {
+Authenticator::Authenticator(const RunKey& key, int64_t start_ns) : start_ns_(start_ns) {
     static_assert(kTagBytes == crypto_auth_BYTES && kRunKeyBytes == crypto_auth_KEYBYTES);
     if (sodium_init() < 0) throw std::runtime_error("libsodium could not initialise");
+    crypto_auth_hmacsha512256_init(&keyed_, key.data(), key.size());
     reboot();
 }
 
@@ -48,8 +49,7 @@ int64_t Authenticator::now_ns() {
 // The tag covers the channel name too: a genuine message moved to another channel fails.
 void Authenticator::tag(const std::string& channel, const uint8_t* header_and_payload, size_t size,
                         uint8_t* out) const {
-    crypto_auth_hmacsha512256_state state;
-    crypto_auth_hmacsha512256_init(&state, key_.data(), key_.size());
+    crypto_auth_hmacsha512256_state state = keyed_;  // HMAC's keyed pads, hashed once in the constructor
     const uint8_t length = static_cast<uint8_t>(std::min<size_t>(channel.size(), 255));
     crypto_auth_hmacsha512256_update(&state, &length, 1);
     crypto_auth_hmacsha512256_update(&state, reinterpret_cast<const uint8_t*>(channel.data()), length);

@@ -15,6 +15,8 @@
 
 #include "auth/run_key.hpp"
 
+#include <sodium.h>
+
 #include <chrono>
 #include <cstdint>
 #include <string>
@@ -67,7 +69,7 @@ private:
     void tag(const std::string& channel, const uint8_t* header_and_payload, size_t size, uint8_t* out) const;
     void remember(uint64_t boot, uint64_t counter);
 
-    RunKey key_;
+    crypto_auth_hmacsha512256_state keyed_;  // the HMAC state after the key (never the key itself)
     uint64_t boot_id_ = 0;
     uint64_t counter_ = 0;
     int64_t start_ns_;  // the process's start

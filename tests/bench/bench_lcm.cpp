@@ -14,8 +14,13 @@
 // Round trip = from the first publish of a bridge-cycle step to the decoded BRIDGE_CMD of that
 // step (sensors + truth + tick out, status + command back). Steps per second = plant steps over
 // the wall time of the whole run (both roles, every message).
-// Usage: bench_lcm [STEPS [URL]]   (default 4000 steps, udpm://239.255.76.67:7693?ttl=0 -- a
-// port of its own, so that it cannot cross a SIL run on the default 7667)
+// Both roles speak as the nodes do, every message sealed and opened by the SIL bus's
+// authentication (sil/nodes/bus.hpp: HMAC-SHA-512-256 envelopes); `plain` sends bare LCM, as
+// before authentication, for the cost of it.
+// Usage: bench_lcm [STEPS [URL [authenticated|plain]]]   (default 4000 steps,
+// udpm://239.255.76.67:7693?ttl=0 -- a port of its own, so that it cannot cross a SIL run --,
+// authenticated); bench_lcm mac: the cost of sealing and opening one message of each size the
+// SIL sends, ns per message, medians of 9 batches.
 // Prints one JSON object on stdout.
 #include <signal.h>
 #include <sys/wait.h>
@@ -39,6 +44,8 @@
 #include "detune/status_t.hpp"
 #include "detune/tick_t.hpp"
 #include "detune/truth_t.hpp"
+#include "auth/authenticator.hpp"
+#include "detune/run_config_t.hpp"
 #include "nodes/bus.hpp"
 #include "nodes/channels.hpp"
 #include "nodes/transport.hpp"
@@ -52,6 +59,30 @@ namespace ch = detune::sil::channel;
 namespace {
 
 constexpr int64_t kHandshake = -1;  // tick/command step of the start handshake
+
+// A role's link to the bus: through the SIL's authenticated Bus, or bare LCM.
+class Link {
+public:
+    Link(lcm::LCM& lcm, const detune::sil::RunKey& key, bool authenticated)
+        : lcm_(lcm), bus_(lcm, nullptr, key), authenticated_(authenticated) {}
+    template <class M>
+    void publish(const char* channel, const M& m) {
+        if (authenticated_) return bus_.publish(channel, m);
+        const auto bytes = detune::sil::Bus::encode(m);
+        lcm_.publish(channel, bytes.data(), static_cast<unsigned>(bytes.size()));
+    }
+    template <class Node>
+    void subscribe(const char* channel, void (Node::*method)(const lcm::ReceiveBuffer*, const std::string&),
+                   Node* node) {
+        if (authenticated_) bus_.subscribe(channel, method, node);
+        else lcm_.subscribe(channel, method, node);
+    }
+
+private:
+    lcm::LCM& lcm_;
+    detune::sil::Bus bus_;
+    bool authenticated_;
+};
 
 // The scenario defaults the nodes would run with: the plant step, plant steps per bridge
 // cycle and per sample of each sensor, and the bridge's source id.
@@ -78,10 +109,10 @@ Rates default_rates() {
 
 class BridgeRole {
 public:
-    BridgeRole(lcm::LCM& lcm, int32_t source_id) : lcm_(lcm), bus_(lcm, nullptr), source_id_(source_id) {
+    BridgeRole(lcm::LCM& lcm, Link& link, int32_t source_id) : lcm_(lcm), bus_(link), source_id_(source_id) {
         for (const char* c : {ch::kMru, ch::kGyro, ch::kSpeedLog, ch::kGnss, ch::kShaft, ch::kRudder, ch::kTruth})
-            lcm.subscribe(c, &BridgeRole::on_sensor, this);
-        lcm.subscribe(ch::kTick, &BridgeRole::on_tick, this);
+            link.subscribe(c, &BridgeRole::on_sensor, this);
+        link.subscribe(ch::kTick, &BridgeRole::on_tick, this);
     }
     int run() {
         while (!done_) {
@@ -127,7 +158,7 @@ private:
     }
 
     lcm::LCM& lcm_;
-    detune::sil::Bus bus_;
+    Link& bus_;
     int32_t source_id_;
     detune::mru_t mru_{};
     detune::gyro_t gyro_{};
@@ -143,8 +174,8 @@ private:
 
 class PlantRole {
 public:
-    PlantRole(lcm::LCM& lcm, const Rates& rates) : lcm_(lcm), bus_(lcm, nullptr), rates_(rates) {
-        lcm.subscribe(ch::kCommand, &PlantRole::on_command, this);
+    PlantRole(lcm::LCM& lcm, Link& link, const Rates& rates) : lcm_(lcm), bus_(link), rates_(rates) {
+        link.subscribe(ch::kCommand, &PlantRole::on_command, this);
     }
 
     // Ticks of the handshake until the bridge answers (its subscriptions are then in place).
@@ -208,7 +239,7 @@ private:
     }
 
     lcm::LCM& lcm_;
-    detune::sil::Bus bus_;
+    Link& bus_;
     Rates rates_;
     int64_t answered_ = -2;
     int64_t seq_tick_ = 0;
@@ -223,15 +254,55 @@ double percentile(std::vector<double> v, double q) {
     return i + 1 < v.size() ? v[i] * (1.0 - f) + v[i + 1] * f : v[i];
 }
 
+// Seal + open of one message of `size` bytes, ns: median of 9 batches.
+double mac_ns(size_t size) {
+    const auto key = detune::sil::generate_run_key();
+    detune::sil::Authenticator sender(key), receiver(key);
+    const std::vector<uint8_t> payload(size, 0x5a);
+    std::vector<uint8_t> sealed;
+    constexpr int kPerBatch = 20000;
+    std::vector<double> batches;
+    for (int b = 0; b < 9; ++b) {
+        const auto t0 = Clock::now();
+        for (int i = 0; i < kPerBatch; ++i) {
+            sender.seal(ch::kMru, payload.data(), payload.size(), sealed);
+            const uint8_t* p = nullptr;
+            size_t n = 0;
+            if (receiver.open(ch::kMru, sealed.data(), sealed.size(), p, n) != detune::sil::AuthVerdict::Accepted)
+                throw std::runtime_error("a sealed message did not open");
+        }
+        batches.push_back(std::chrono::duration<double, std::nano>(Clock::now() - t0).count() / kPerBatch);
+    }
+    std::sort(batches.begin(), batches.end());
+    return batches[batches.size() / 2];
+}
+
+int mac_cost() {
+    const size_t mru = static_cast<size_t>(detune::mru_t{}.getEncodedSize());
+    const size_t command = static_cast<size_t>(detune::command_t{}.getEncodedSize());
+    const size_t truth = static_cast<size_t>(detune::truth_t{}.getEncodedSize());
+    const size_t status = static_cast<size_t>(detune::status_t{}.getEncodedSize());
+    const size_t config = static_cast<size_t>(detune::run_config_t{}.getEncodedSize());
+    std::printf("{\"mac_ns\": {\"mru_%zu_B\": %.1f, \"command_%zu_B\": %.1f, \"truth_%zu_B\": %.1f, "
+                "\"status_%zu_B\": %.1f, \"run_config_%zu_B\": %.1f}, \"envelope_bytes\": %zu}\n",
+                mru, mac_ns(mru), command, mac_ns(command), truth, mac_ns(truth), status, mac_ns(status), config,
+                mac_ns(config), detune::sil::Authenticator::kOverheadBytes);
+    return 0;
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
+    if (argc > 1 && std::string(argv[1]) == "mac") return mac_cost();
     const int64_t steps = argc > 1 ? std::atoll(argv[1]) : 4000;
     const std::string url = argc > 2 ? argv[2] : "udpm://239.255.76.67:7693?ttl=0";
-    if (steps < 2) {
-        std::fprintf(stderr, "usage: %s [STEPS >= 2 [URL]]\n", argv[0]);
+    const std::string mode = argc > 3 ? argv[3] : "authenticated";
+    if (steps < 2 || (mode != "authenticated" && mode != "plain")) {
+        std::fprintf(stderr, "usage: %s [STEPS >= 2 [URL [authenticated|plain]]] | mac\n", argv[0]);
         return 2;
     }
+    const bool authenticated = mode == "authenticated";
+    const auto key = detune::sil::generate_run_key();  // drawn before the fork: both roles hold it
     std::fflush(stdout);
     const pid_t child = fork();
     if (child < 0) {
@@ -241,11 +312,12 @@ int main(int argc, char** argv) {
     try {
         const Rates rates = default_rates();
         auto lcm = detune::sil::open_lcm(url);
+        Link link(*lcm, key, authenticated);
         if (child == 0) {
-            BridgeRole bridge(*lcm, rates.source_id);
+            BridgeRole bridge(*lcm, link, rates.source_id);
             std::_Exit(bridge.run());
         }
-        PlantRole plant(*lcm, rates);
+        PlantRole plant(*lcm, link, rates);
         plant.handshake();
         std::vector<double> rtt;
         rtt.reserve(static_cast<std::size_t>(steps));
@@ -258,10 +330,10 @@ int main(int argc, char** argv) {
             std::fprintf(stderr, "bench_lcm: the bridge role failed (status %d)\n", status);
             return 1;
         }
-        std::printf("{\"url\": \"%s\", \"steps\": %lld, \"bridge_cycles\": %zu, \"wall_s\": %.6f, "
+        std::printf("{\"url\": \"%s\", \"mode\": \"%s\", \"steps\": %lld, \"bridge_cycles\": %zu, \"wall_s\": %.6f, "
                     "\"steps_per_s\": %.1f, \"roundtrip_us_median\": %.2f, \"roundtrip_us_p99\": %.2f, "
                     "\"roundtrip_us_max\": %.2f}\n",
-                    url.c_str(), static_cast<long long>(steps), rtt.size(), wall, static_cast<double>(steps) / wall,
+                    url.c_str(), mode.c_str(), static_cast<long long>(steps), rtt.size(), wall, static_cast<double>(steps) / wall,
                     percentile(rtt, 0.5), percentile(rtt, 0.99), percentile(rtt, 1.0));
     } catch (const std::exception& e) {
         std::fprintf(stderr, "bench_lcm: %s\n", e.what());
