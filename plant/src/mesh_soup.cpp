@@ -4,6 +4,7 @@
 #include <cstdint>
 #include <cstdio>
 #include <cstring>
+#include <optional>
 #include <stdexcept>
 #include <unordered_map>
 
@@ -51,12 +52,20 @@ Welded weld_points(const std::vector<Eigen::Vector3d>& points) {
   return w;
 }
 
-bool has_repeated_vertex(const std::array<int, 4>& g) {
+// The facet with cyclically repeated corners merged (a quad with two welded neighbours, as at
+// a stem, is the triangle of the other three), or nullopt when it has no area left: fewer
+// than three distinct corners, or a corner that comes back non-adjacently (a b a c).
+std::optional<std::array<int, 4>> without_repeats(const std::array<int, 4>& g) {
   const int n = g[3] < 0 ? 3 : 4;
+  std::array<int, 4> out{-1, -1, -1, -1};
+  int k = 0;
   for (int i = 0; i < n; ++i)
-    for (int j = i + 1; j < n; ++j)
-      if (g[i] == g[j]) return true;
-  return false;
+    if (g[i] != g[(i + 1) % n]) out[k++] = g[i];
+  if (k < 3) return std::nullopt;
+  for (int i = 0; i < k; ++i)
+    for (int j = i + 1; j < k; ++j)
+      if (out[i] == out[j]) return std::nullopt;
+  return out;
 }
 
 }  // namespace
@@ -89,11 +98,12 @@ Mesh mesh_from_soup(const Soup& s, const MeshFrame& frame, const std::string& so
     const int n = s.facets[f][3] < 0 ? 3 : 4;
     for (int i = 0; i < n; ++i)
       g[i] = w.vertex_of_point[static_cast<std::size_t>(s.facets[f][i])];
-    if (has_repeated_vertex(g)) {
+    const auto kept = without_repeats(g);
+    if (!kept) {
       ++dropped;
       continue;
     }
-    faces.push_back(g);
+    faces.push_back(*kept);
     facet_of_face.push_back(f);
     if (!s.normals.empty()) normals.push_back(s.normals[f]);
   }

@@ -23,8 +23,9 @@ struct Soup {
   std::function<std::string(std::size_t facet)> facet_place;
 };
 
-// Welds bit-identical points (-0 = +0), maps them with `frame`, drops facets with a repeated
-// vertex (counted in Mesh::dropped_degenerate) and runs check_mesh() naming the soup's places.
+// Welds bit-identical points (-0 = +0), maps them with `frame`, merges repeated neighbouring
+// corners (a quad with two equal neighbours becomes a triangle), drops facets left without
+// area (counted in Mesh::dropped_degenerate) and runs check_mesh() naming the soup's places.
 Mesh mesh_from_soup(const Soup& soup, const MeshFrame& frame, const std::string& source);
 
 // A word of the file as a message shows it: quoted, at most 40 characters, bytes that are not

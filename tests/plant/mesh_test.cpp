@@ -147,6 +147,15 @@ TEST_CASE("mesh: the parsers read from memory what the loaders read from files",
       "# hull\r\nv 0 0 0 1\r\nv 10 0 0 0.5 0.5 0.5\r\nv 0 10 0\r\nv 0 0 10\r\nvn 0 0 1\r\n"
       "g hull\r\nf -4/1/1 -2//1 -3\r\nf 1/1 2/1 4/1\r\nf 1 4 3 # side\r\nf 2 3 4\r\n";
   CHECK(parse_obj(forms, "forms.obj", MeshFrame::body()).signed_volume() == Approx(v).epsilon(1e-14));
+  // A quad with two equal neighbouring corners is the triangle of the other three (exporters
+  // write apex and stem panels so); it used to be dropped, leaving the mesh open. Pyramid on
+  // the unit square, 1 m high: 1/3 m^3.
+  const Mesh pyramid = parse_obj(
+      "v 0 0 0\nv 1 0 0\nv 1 1 0\nv 0 1 0\nv 0.5 0.5 1\n"
+      "f 1 4 3 2\nf 1 2 5 5\nf 2 3 5 5\nf 3 4 5 5\nf 4 1 5 5\n", "pyramid.obj", MeshFrame::body());
+  CHECK(pyramid.faces.size() == 5);
+  CHECK(pyramid.dropped_degenerate == 0);
+  CHECK(pyramid.signed_volume() == Approx(1.0 / 3.0).epsilon(1e-14));
 }
 
 TEST_CASE("mesh: unused and non-finite vertices are refused as such, naming them", "[mesh]") {

@@ -98,8 +98,9 @@ void check_mesh(const Mesh& mesh);  // places by index
 // place (line, facet, OBJ vertex number): anything that is not the format, a number that is
 // not one or not finite, a facet count that disagrees with the size (binary STL) or exceeds
 // kMaxMeshFacets, an index out of range; then they weld vertices with bit-identical
-// coordinates (STL is a triangle soup), map them with `frame`, drop facets with a repeated
-// vertex (counted in dropped_degenerate) and run check_mesh() with the file's places.
+// coordinates (STL is a triangle soup), map them with `frame`, make a quad with two equal
+// neighbouring corners a triangle, drop facets left without area (counted in
+// dropped_degenerate) and run check_mesh() with the file's places.
 // ASCII or binary STL (binary when the size is 84 + 50 n for the header's n).
 Mesh parse_stl(const std::string& bytes, const std::string& source,
                const MeshFrame& frame = MeshFrame::z_up());
