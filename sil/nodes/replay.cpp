@@ -6,6 +6,7 @@
 #include "nodes/bridge_node.hpp"
 #include "nodes/bus.hpp"
 #include "nodes/channels.hpp"
+#include "nodes/rejections.hpp"
 #include "nodes/transport.hpp"
 #include "scenario/scenario.hpp"
 
@@ -91,7 +92,8 @@ const std::vector<Field<detune::status_t>>& status_fields() {
         Field<S>{"aranovskii_parametric", [](const S& m) { return exact(int(m.aranovskii_parametric)); }},
         Field<S>{"input_faults", [](const S& m) { return join(m.input_faults, 6); }},
         Field<S>{"input_fault_count", [](const S& m) { return join(m.input_fault_count, 6); }},
-        Field<S>{"consumed_seq", [](const S& m) { return join(m.consumed_seq, 7); }}};
+        Field<S>{"consumed_seq", [](const S& m) { return join(m.consumed_seq, 7); }},
+        Field<S>{"rejected_by_reason", [](const S& m) { return join(m.rejected_by_reason, kRejectionReasons); }}};
     return f;
 }
 
@@ -119,6 +121,29 @@ std::string field_difference(const Message& recorded, const Message& replayed, c
         if (x != y) return std::string("field ") + f.name + ": recorded " + x + ", replayed " + y;
     }
     return "same fields, different bytes";
+}
+
+// A status without what its bus refused as foreign (no envelope, bad MAC, replay): that
+// traffic is in no log -- it never reached the bridge -- so a replay cannot see it, and the
+// run's summary reports it. Everything else of the status stays.
+Message without_foreign_counts(const Message& m) {
+    detune::status_t s{};
+    const int n = static_cast<int>(m.bytes.size());
+    if (m.channel != channel::kStatus || s.decode(m.bytes.data(), 0, n) != n) return m;
+    for (int i = 0; i < kForeignReasons; ++i) {
+        s.rejected_messages -= s.rejected_by_reason[i];
+        s.rejected_by_reason[i] = 0;
+    }
+    Message out = m;
+    s.encode(out.bytes.data(), 0, n);
+    return out;
+}
+
+// Recorded and replayed output equal bit for bit (statuses: but for their foreign counts).
+bool same_output(const Message& recorded, const Message& replayed) {
+    if (recorded.bytes == replayed.bytes) return true;
+    return recorded.channel == replayed.channel &&
+           without_foreign_counts(recorded).bytes == without_foreign_counts(replayed).bytes;
 }
 
 std::string describe_divergence(const Message& recorded, const Message& replayed, int64_t index) {
@@ -224,7 +249,7 @@ ReplayResult replay(const ReplayOptions& o) {
         capture.outputs.clear();
         // Pair recorded and replayed outputs in order.
         while (!pending.empty() && !recorded.empty()) {
-            if (result.identical && recorded.front().bytes != pending.front().bytes) {
+            if (result.identical && !same_output(recorded.front(), pending.front())) {
                 result.identical = false;
                 result.first_divergence = describe_divergence(recorded.front(), pending.front(), result.compared);
             }

@@ -26,6 +26,10 @@ attack() {  # attack MODE EXPECTED_STATUS [extra sim args...]
   "$detune" sim "$scenario" "${common[@]}" "$@" --out "$out/$mode" > "$out/$mode.txt" 2>&1 || rc=$?
   kill "$rogue_pid" 2>/dev/null || true; wait "$rogue_pid" 2>/dev/null || true
   if [ "$rc" != "$expected" ]; then echo "attack $mode: exit $rc, expected $expected"; cat "$out/$mode.txt"; exit 1; fi
+  # The attacked run's log replays bit for bit (its statuses but for the foreign counts, which
+  # count traffic that is in no log).
+  "$detune" replay "$out/$mode/run.lcmlog" --compare > "$out/$mode.replay.txt" 2>&1 ||
+    { echo "attack $mode: the log does not replay"; cat "$out/$mode.replay.txt"; exit 1; }
 }
 for mode in command mru tick status run_config replay flood; do attack "$mode" 6; done
 "$rogue" "$url" flood 120 > /dev/null 2>&1 & rogue_pid=$!
