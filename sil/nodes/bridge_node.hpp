@@ -5,6 +5,7 @@
 #pragma once
 
 #include "detune/bridge.h"
+#include "nodes/bridge_params.hpp"
 #include "nodes/bus.hpp"
 #include "nodes/channels.hpp"
 #include "nodes/sequence_gate.hpp"
@@ -25,8 +26,6 @@
 
 namespace detune::sil {
 
-// The firmware parameters a scenario implies (shared by the node and replay).
-dtn_bridge_params_t bridge_params_from(const Scenario& scenario);
 
 class BridgeNode {
 public:
