@@ -41,11 +41,8 @@ void drain(lcm::LCM& lcm) {
 
 TEST_CASE("bridge node: answers the tick, refuses bad sensor messages") {
     const Scenario scenario = Scenario::parse("[run]\ntransport = \"memq\"\n", "test.toml");
-    auto lcm = open_lcm("memq://");
-    const RunKey key = generate_run_key();
-    Bus bus(*lcm, nullptr, key);
-    BridgeNode bridge(scenario, bus);
-    Bus plant(*lcm, nullptr, key);  // the test plays the plant, with the run's key
+    siltest::LoneBridge lone(scenario);
+    auto& [lcm, key, bus, bridge, plant] = lone;
     Listener listener;
     listener.attach(plant);
 
@@ -104,12 +101,8 @@ TEST_CASE("bridge params: no PD heading gains on the Nomoto model is an error na
 TEST_CASE("bridge node: one corrupt sequence number does not switch the MRU off") {
     // Measured before the sequence gate: one MRU with seq 10^15 made the bridge refuse
     // every genuine sample after it (ch6-s3 rolled as if uncontrolled, 16.2 deg final).
-    const Scenario scenario = Scenario::parse("[run]\ntransport = \"memq\"\n", "test.toml");
-    auto lcm = open_lcm("memq://");
-    const RunKey key = generate_run_key();
-    Bus bus(*lcm, nullptr, key);
-    BridgeNode bridge(scenario, bus);
-    Bus plant(*lcm, nullptr, key);  // authenticated: a glitching sensor, not an attacker
+    siltest::LoneBridge lone(Scenario::parse("[run]\ntransport = \"memq\"\n", "test.toml"));
+    auto& [lcm, key, bus, bridge, plant] = lone;  // the plant authenticated: a glitching sensor, not an attacker
     Listener listener;
     listener.attach(plant);
     int64_t step = 0;

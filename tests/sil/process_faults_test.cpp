@@ -297,15 +297,9 @@ TEST_CASE("LCM robustness: the plant refuses and counts malformed, foreign and o
 
 TEST_CASE("LCM robustness: the bridge refuses and counts oversized, foreign-type and foreign-source messages") {
     const Scenario scenario = Scenario::parse("[run]\ntransport = \"memq\"\n", "test.toml");
-    auto lcm = open_lcm("memq://");
-    const RunKey key = generate_run_key();
-    Bus bus(*lcm, nullptr, key);
-    BridgeNode bridge(scenario, bus);
-    Bus plant(*lcm, nullptr, key);
-    auto drain = [&] {
-        while (lcm->handleTimeout(0) > 0) {
-        }
-    };
+    siltest::LoneBridge lone(scenario);
+    auto& [lcm, key, bus, bridge, plant] = lone;
+    auto drain = [&] { lone.drain(); };
     const detune::mru_t mru{0, 0, 0.01, 0.0, 0.0, 0.0, 0.0, 0.0};
     std::vector<uint8_t> bytes(static_cast<size_t>(mru.getEncodedSize()) + 8, 0);  // 8 bytes too many
     mru.encode(bytes.data(), 0, mru.getEncodedSize());

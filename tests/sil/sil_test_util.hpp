@@ -5,7 +5,9 @@
 #pragma once
 
 #include "detune/plant/default_hull.hpp"
+#include "nodes/bridge_node.hpp"
 #include "nodes/bus.hpp"
+#include "nodes/transport.hpp"
 #include "nodes/channels.hpp"
 #include "nodes/runner.hpp"
 #include "scenario/scenario.hpp"
@@ -18,6 +20,7 @@
 #include <catch2/catch.hpp>
 
 #include <cstdint>
+#include <memory>
 #include <string>
 #include <type_traits>
 #include <vector>
@@ -74,6 +77,25 @@ inline Log read_log(const std::string& path) {
 }
 
 inline double seconds(int64_t utime) { return static_cast<double>(utime) * 1e-6; }
+
+// A bridge node alone on an in-process bus, the test in the plant's place with the run's key.
+struct LoneBridge {
+    explicit LoneBridge(const detune::sil::Scenario& scenario)
+        : lcm(detune::sil::open_lcm("memq://")),
+          key(detune::sil::generate_run_key()),
+          bus(*lcm, nullptr, key),
+          bridge(scenario, bus),
+          plant(*lcm, nullptr, key) {}
+    void drain() {
+        while (lcm->handleTimeout(0) > 0) {
+        }
+    }
+    std::unique_ptr<lcm::LCM> lcm;
+    detune::sil::RunKey key;
+    detune::sil::Bus bus;
+    detune::sil::BridgeNode bridge;
+    detune::sil::Bus plant;  // what the test publishes as the plant
+};
 
 // A test's scripted partner subscribes through a Bus as the nodes do: `on` gets
 // every authenticated message on `channel` that decodes exactly as a Message.
