@@ -22,13 +22,13 @@
  * (a `present` mask): ROT only the yaw rate, PSXN,23 no rates; applying it
  * changes those values only.
  *
- * Positions: equirectangular projection around the reference point,
- * north = M(lat0) (lat - lat0), east = N(lat0) cos(lat_m) (lon - lon0), with the
- * WGS-84 meridian and prime-vertical radii M, N at the reference latitude and
- * lat_m the mean of lat and lat0; its error over a run's area is measured in
+ * Positions: north and east in the plane tangent to the WGS-84 ellipsoid at
+ * the reference point (local ENU, height 0), the frame of a flat-earth ship
+ * model; its distance error over a run's area is measured in
  * tests/firmware/test_nmea_decode.cpp and given in docs/nmea.md. The
- * differences are formed in minutes of arc from the sentence's digits before
- * any conversion, so the float build keeps centimetres.
+ * latitude/longitude differences are formed in minutes of arc from the
+ * sentence's digits before any conversion, and the ECEF differences without
+ * cancellation, so the float build keeps centimetres.
  */
 #ifndef DETUNE_NMEA_DECODE_H
 #define DETUNE_NMEA_DECODE_H
@@ -56,7 +56,7 @@ typedef struct {
 } dtn_nmea_counters_t;
 
 typedef struct {
-    dtn_real_t reference_latitude;  /* rad, |.| <= 85 deg: origin of north/east */
+    dtn_real_t reference_latitude;  /* rad, [-pi/2, pi/2]: origin of north/east */
     dtn_real_t reference_longitude; /* rad, [-pi, pi] */
     /* Rudder angle in rad per RSA degree, sign included, 0 < |.| <= 10: RSA
      * reads positive to starboard, while the bridge's rudder angle is a
@@ -69,8 +69,8 @@ typedef struct {
 typedef struct {
     int32_t reference_degrees[2];   /* whole degrees of latitude, longitude */
     dtn_real_t reference_minutes[2];/* and the minutes past them */
-    dtn_real_t meridian_radius;     /* M(lat0), m per rad of latitude */
-    dtn_real_t normal_radius;       /* N(lat0), m per rad of longitude at the equator */
+    dtn_real_t reference_latitude;  /* rad */
+    dtn_real_t normal_radius;       /* N(lat0), prime-vertical radius of curvature, m */
     int seapath_attitude_quality;   /* last PSXN,20 roll/pitch quality; -1: none received */
 } dtn_nmea_decode_state_t;
 

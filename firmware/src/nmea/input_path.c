@@ -24,9 +24,7 @@ dtn_status_t dtn_nmea_decode_init(dtn_nmea_decode_state_t *state, const dtn_nmea
             return DTN_ERR_NOT_FINITE;
         }
     }
-    /* 85 deg: the equirectangular projection's east scale cos(lat) vanishes at the poles. */
-    const dtn_real_t max_latitude = DTN_R(85.0) * DTN_PI / DTN_R(180.0);
-    if (DTN_FABS(params->reference_latitude) > max_latitude || DTN_FABS(params->reference_longitude) > DTN_PI ||
+    if (DTN_FABS(params->reference_latitude) > DTN_R(0.5) * DTN_PI || DTN_FABS(params->reference_longitude) > DTN_PI ||
         params->rudder_scale == DTN_R(0.0) || DTN_FABS(params->rudder_scale) > DTN_R(10.0) ||
         params->shaft_number > 99u) {
         return DTN_ERR_RANGE;

@@ -1,6 +1,6 @@
 /* GNSS positions (ddmm.mmmm, dddmm.mmmm + hemisphere) to the bridge's local
- * north/east frame: equirectangular projection around a reference point with
- * the WGS-84 radii of curvature there (nmea_decode.h). */
+ * north/east frame: the plane tangent to the WGS-84 ellipsoid at a reference
+ * point (nmea_decode.h). */
 #include <string.h>
 
 #include "../math/real_math.h"
@@ -27,7 +27,7 @@ void dtn_nmea_position_init(dtn_nmea_decode_state_t *state, const dtn_nmea_decod
     const dtn_real_t s = DTN_SIN(params->reference_latitude);
     const dtn_real_t w = DTN_R(1.0) - WGS84_E2 * s * s;
     state->normal_radius = WGS84_A / DTN_SQRT(w);
-    state->meridian_radius = WGS84_A * (DTN_R(1.0) - WGS84_E2) / (w * DTN_SQRT(w));
+    state->reference_latitude = params->reference_latitude;
 }
 
 /* An angle field and its hemisphere letter, as whole degrees and minutes with
@@ -79,6 +79,32 @@ static dtn_real_t minutes_from_reference(int32_t degrees, dtn_real_t minutes, in
     return (dtn_real_t)whole + (minutes - ref_minutes);
 }
 
+/* North and east in the plane tangent to the WGS-84 ellipsoid at the
+ * reference point (local ENU of the point at height 0), from the differences
+ * dlat, dlon to the reference. Every difference of two large numbers (ECEF
+ * coordinates near 6.4e6 m) is written as a product of small ones
+ * (sin a - sin b = 2 cos((a+b)/2) sin((a-b)/2), ...), so the float build
+ * loses nothing to cancellation. */
+static void tangent_plane(const dtn_nmea_decode_state_t *st, dtn_real_t dlat, dtn_real_t dlon, dtn_real_t *north,
+                          dtn_real_t *east)
+{
+    const dtn_real_t lat0 = st->reference_latitude, lat = lat0 + dlat;
+    const dtn_real_t mid = lat0 + DTN_R(0.5) * dlat, half = DTN_SIN(DTN_R(0.5) * dlat);
+    const dtn_real_t dsin = DTN_R(2.0) * DTN_COS(mid) * half;   /* sin lat - sin lat0 */
+    const dtn_real_t dcos = -DTN_R(2.0) * DTN_SIN(mid) * half;  /* cos lat - cos lat0 */
+    const dtn_real_t s = DTN_SIN(lat), s0 = DTN_SIN(lat0), c = DTN_COS(lat), c0 = DTN_COS(lat0);
+    const dtn_real_t w = DTN_R(1.0) - WGS84_E2 * s * s;
+    const dtn_real_t x = WGS84_E2 * dsin * (s + s0) / w;        /* w0 / w - 1 */
+    const dtn_real_t n = WGS84_A / DTN_SQRT(w), n0 = st->normal_radius;
+    const dtn_real_t dn = n0 * x / (DTN_SQRT(DTN_R(1.0) + x) + DTN_R(1.0)); /* N - N0 */
+    const dtn_real_t h = DTN_SIN(DTN_R(0.5) * dlon);
+    /* ECEF differences in the frame turned to the reference's meridian */
+    const dtn_real_t dx = -DTN_R(2.0) * n * c * h * h + dn * c + n0 * dcos;
+    const dtn_real_t dz = (DTN_R(1.0) - WGS84_E2) * (dn * s + n0 * dsin);
+    *north = -s0 * dx + c0 * dz;
+    *east = n * c * DTN_SIN(dlon);
+}
+
 dtn_nmea_error_t dtn_nmea_decode_position(const dtn_nmea_decode_state_t *state, const dtn_nmea_sentence_t *sentence,
                                           int lat_field, dtn_nmea_reading_t *reading)
 {
@@ -95,10 +121,7 @@ dtn_nmea_error_t dtn_nmea_decode_position(const dtn_nmea_decode_state_t *state, 
                                                                     state->reference_minutes[0], false);
     const dtn_real_t dlon = RAD_PER_MINUTE * minutes_from_reference(lon_deg, lon_min, state->reference_degrees[1],
                                                                     state->reference_minutes[1], true);
-    const dtn_real_t lat0 = RAD_PER_MINUTE * ((dtn_real_t)state->reference_degrees[0] * DTN_R(60.0) +
-                                              state->reference_minutes[0]);
-    reading->value[0] = state->meridian_radius * dlat;
-    reading->value[1] = state->normal_radius * DTN_COS(lat0 + DTN_R(0.5) * dlat) * dlon;
+    tangent_plane(state, dlat, dlon, &reading->value[0], &reading->value[1]);
     reading->present |= 3u;
     return DTN_NMEA_OK;
 }
