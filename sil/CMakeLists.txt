@@ -34,6 +34,7 @@ add_library(detune_sil STATIC
   nodes/plant_simulation.cpp
   nodes/plant_node.cpp
   nodes/fault_injector.cpp
+  nodes/fault_watcher.cpp
   nodes/bridge_params.cpp
   nodes/bridge_node.cpp
   nodes/runner.cpp

@@ -3,6 +3,7 @@
 #include "nodes/bridge_params.hpp"
 #include "nodes/channels.hpp"
 #include "nodes/run_config.hpp"
+#include "nodes/status_alarms.hpp"
 #include "nodes/stop_request.hpp"
 
 #include <detune/command_t.hpp>
@@ -23,8 +24,22 @@ using Clock = std::chrono::steady_clock;
 
 double wall_seconds() { return std::chrono::duration<double>(Clock::now().time_since_epoch()).count(); }
 
-enum InputIndex { kMruIdx, kGyroIdx, kSpeedIdx, kGnssIdx, kShaftIdx, kRudderIdx, kTickIdx };
-static_assert(kTickIdx + 1 == kBridgeInputChannels, "one gate per input channel of status_t.consumed_seq");
+// The bus's alarm table is the firmware's, bit for bit (and the SIL's own bits are not the firmware's).
+#define DETUNE_CHECK_FIRMWARE_ALARM(constant, token, bit) \
+    static_assert(alarm::constant == DTN_ALARM_##token, "sil/nodes/status_alarms.hpp: " #token " is not the firmware's");
+DETUNE_FIRMWARE_ALARMS(DETUNE_CHECK_FIRMWARE_ALARM)
+#undef DETUNE_CHECK_FIRMWARE_ALARM
+
+// The channel table's sensor order is the firmware's, and status_t has one entry per input.
+constexpr bool same(int sil, int firmware) { return sil == firmware; }
+static_assert(same(kSensorChannels, DTN_INPUT_COUNT) && same(kMruChannel, DTN_INPUT_MRU) &&
+                  same(kGyroChannel, DTN_INPUT_GYRO) && same(kSpeedLogChannel, DTN_INPUT_SPEEDLOG) &&
+                  same(kGnssChannel, DTN_INPUT_GNSS) && same(kShaftChannel, DTN_INPUT_SHAFT) &&
+                  same(kRudderChannel, DTN_INPUT_RUDDER),
+              "sil/nodes/channels.hpp: the sensor order is not the firmware's");
+static_assert(sizeof(detune::status_t::consumed_seq) / sizeof(int64_t) == kBridgeInputChannels &&
+                  sizeof(detune::status_t::input_faults) / sizeof(int32_t) == kSensorChannels,
+              "status_t's per-channel arrays do not match the channel table");
 
 void stamp(dtn_sample_header_t& h, int64_t utime) {
     h.utime_us = utime;
@@ -104,7 +119,7 @@ void BridgeNode::take(const lcm::ReceiveBuffer* rbuf, int index, dtn_sample_head
 
 void BridgeNode::on_sensor(const lcm::ReceiveBuffer* rbuf, const std::string& channel) {
     if (channel == channel::kMru) {
-        take<detune::mru_t>(rbuf, kMruIdx, inputs_.mru.h, [&](const detune::mru_t& m) {
+        take<detune::mru_t>(rbuf, kMruChannel, inputs_.mru.h, [&](const detune::mru_t& m) {
             auto& s = inputs_.mru;
             s.roll = m.roll;
             s.pitch = m.pitch;
@@ -114,13 +129,13 @@ void BridgeNode::on_sensor(const lcm::ReceiveBuffer* rbuf, const std::string& ch
             s.yaw_rate = m.yaw_rate;
         });
     } else if (channel == channel::kGyro) {
-        take<detune::gyro_t>(rbuf, kGyroIdx, inputs_.gyro.h,
+        take<detune::gyro_t>(rbuf, kGyroChannel, inputs_.gyro.h,
                              [&](const detune::gyro_t& m) { inputs_.gyro.heading = m.heading; });
     } else if (channel == channel::kSpeedLog) {
-        take<detune::speedlog_t>(rbuf, kSpeedIdx, inputs_.speedlog.h,
+        take<detune::speedlog_t>(rbuf, kSpeedLogChannel, inputs_.speedlog.h,
                                  [&](const detune::speedlog_t& m) { inputs_.speedlog.speed = m.speed; });
     } else if (channel == channel::kGnss) {
-        take<detune::gnss_t>(rbuf, kGnssIdx, inputs_.gnss.h, [&](const detune::gnss_t& m) {
+        take<detune::gnss_t>(rbuf, kGnssChannel, inputs_.gnss.h, [&](const detune::gnss_t& m) {
             auto& s = inputs_.gnss;
             s.north = m.north;
             s.east = m.east;
@@ -128,10 +143,10 @@ void BridgeNode::on_sensor(const lcm::ReceiveBuffer* rbuf, const std::string& ch
             s.cog = m.cog;
         });
     } else if (channel == channel::kShaft) {
-        take<detune::shaft_t>(rbuf, kShaftIdx, inputs_.shaft.h,
+        take<detune::shaft_t>(rbuf, kShaftChannel, inputs_.shaft.h,
                               [&](const detune::shaft_t& m) { inputs_.shaft.shaft_speed = m.shaft_speed; });
     } else if (channel == channel::kRudder) {
-        take<detune::rudder_t>(rbuf, kRudderIdx, inputs_.rudder.h,
+        take<detune::rudder_t>(rbuf, kRudderChannel, inputs_.rudder.h,
                                [&](const detune::rudder_t& m) { inputs_.rudder.angle = m.angle; });
     }
 }
@@ -140,7 +155,7 @@ void BridgeNode::on_tick(const lcm::ReceiveBuffer* rbuf, const std::string&) {
     detune::tick_t m{};
     if (!decode_exact(rbuf, m)) return bus_.count(Rejection::Malformed);
     if (m.utime < 0) return bus_.count(Rejection::InvalidValue);
-    if (!gates_[kTickIdx].accept(m.seq)) return bus_.count(Rejection::Sequence);
+    if (!gates_[kTickInput].accept(m.seq)) return bus_.count(Rejection::Sequence);
     plant_seen_ = true;
     heard_from_plant();
     latest_utime_ = std::max(latest_utime_, m.utime);
@@ -187,7 +202,7 @@ void BridgeNode::cycle(int64_t utime, int64_t step) {
     s.omega_0_ekf_bound = status.omega_0_ekf_bound;
     s.omega_e_aranovskii = status.omega_e_aranovskii;
     s.aranovskii_parametric = status.aranovskii_parametric;
-    for (int i = 0; i < 6; ++i) {
+    for (int i = 0; i < kSensorChannels; ++i) {
         s.input_faults[i] = static_cast<int32_t>(status.input_faults[i]);
         s.input_fault_count[i] = static_cast<int32_t>(status.input_fault_count[i]);
     }
@@ -223,8 +238,8 @@ void BridgeNode::report_inputs(detune::status_t& s) const {
 bool BridgeNode::ready_to_start() const {
     if (cycles_ > 0 || first_tick_step_ == 0) return true;
     auto sampled = [&](int index) { return gates_[index].started(); };
-    const bool speed = sampled(kSpeedIdx) || sampled(kGnssIdx);
-    if (sampled(kShaftIdx) && sampled(kRudderIdx) && speed) return true;
+    const bool speed = sampled(kSpeedLogChannel) || sampled(kGnssChannel);
+    if (sampled(kShaftChannel) && sampled(kRudderChannel) && speed) return true;
     return first_tick_utime_ >= 0 && static_cast<double>(latest_utime_ - first_tick_utime_) * 1e-6 >= start_wait_;
 }
 
@@ -259,7 +274,7 @@ bool BridgeNode::watchdog() {
         s.seq = seq_status_++;
         s.step = -1;
         s.source_id = source_id_;
-        s.alarms = static_cast<int32_t>(static_cast<uint32_t>(s.alarms) | DTN_ALARM_PLANT_SILENT);
+        s.alarms = static_cast<int32_t>(static_cast<uint32_t>(s.alarms) | alarm::kPlantSilent);
         report_inputs(s);
         bus_.publish(channel::kStatus, s);
     }

@@ -7,9 +7,8 @@
 namespace detune::sil {
 
 SensorChannel FaultInjector::channel_of(const std::string& name) {
-    static const char* const names[kSensorChannels] = {"mru", "gyro", "speedlog", "gnss", "shaft", "rudder"};
     for (int i = 0; i < kSensorChannels; ++i)
-        if (name == names[i]) return static_cast<SensorChannel>(i);
+        if (name == kSensorFaultNames[i]) return static_cast<SensorChannel>(i);
     return kSensorChannels;
 }
 

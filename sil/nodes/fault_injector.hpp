@@ -8,6 +8,7 @@
 #include "detune/plant/reduced_ship.hpp"
 #include "detune/plant/sensor_readings.hpp"
 #include "detune/plant/ship_kinematics.hpp"
+#include "nodes/channels.hpp"
 #include "scenario/scenario.hpp"
 
 #include <cstdint>
@@ -18,8 +19,6 @@
 
 namespace detune::sil {
 
-enum SensorChannel { kMruChannel, kGyroChannel, kSpeedLogChannel, kGnssChannel, kShaftChannel, kRudderChannel,
-                     kSensorChannels };
 
 class FaultInjector {
 public:

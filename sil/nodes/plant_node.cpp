@@ -2,6 +2,7 @@
 
 #include "nodes/channels.hpp"
 #include "nodes/run_config.hpp"
+#include "nodes/status_alarms.hpp"
 #include "nodes/stop_request.hpp"
 
 #include <detune/gnss_t.hpp>
@@ -13,7 +14,6 @@
 #include <detune/tick_t.hpp>
 #include <detune/truth_t.hpp>
 
-#include "detune/bridge.h"
 
 #include <chrono>
 #include <cmath>
@@ -81,6 +81,7 @@ PlantNode::PlantNode(const Scenario& scenario, Bus& bus, BridgeProcess* bridge_p
       step_wall_(scenario.real("plant.dt") / scenario.real("run.speed_factor")),
       accumulator_(scenario.real("run.duration")),
       faults_(scenario.faults(), static_cast<uint64_t>(scenario.integer("run.seed"))),
+      fault_watch_(scenario.faults()),
       mse_estimate_(scenario.string("report.mse_estimate")) {
     try {
         sensors_ = std::make_unique<plant::SensorSuite>(sensor_config(scenario), dt_,
@@ -89,14 +90,10 @@ PlantNode::PlantNode(const Scenario& scenario, Bus& bus, BridgeProcess* bridge_p
         throw ScenarioError(scenario.source() + ": sensors: " + e.what());
     }
     applied_.actuators = sim_->holding_command();
-    for (const auto& f : scenario.faults()) {
-        FaultWatch w;
-        w.spec = f;
+    for (const auto& f : scenario.faults())
         if (f.channel == "bridge_process" && !bridge_process_)
             throw ScenarioError(scenario.source() + ": a bridge_process fault needs `detune sim`, which owns the "
                                 "bridge process (`detune plant` alone cannot kill or restart it)");
-        fault_watch_.push_back(w);
-    }
     subscriptions_.push_back(bus_.subscribe(channel::kCommand, &PlantNode::on_command, this));
     subscriptions_.push_back(bus_.subscribe(channel::kStatus, &PlantNode::on_status, this));
     subscriptions_.push_back(bus_.subscribe(channel::kRunConfig, &PlantNode::on_run_config, this));
@@ -160,15 +157,15 @@ void PlantNode::on_status(const lcm::ReceiveBuffer* rbuf, const std::string& cha
     }
     if (previous >= 0 && m.seq > previous + 1) summary_.lost_messages += m.seq - previous - 1;
     bridge_rejections_ = rejections_of(m);
-    watch_faults_status(static_cast<double>(m.utime) * 1e-6, m);
+    fault_watch_.on_status(static_cast<double>(m.utime) * 1e-6, m);
     // A watchdog status repeats an old cycle's figures: nothing new for the summary.
-    if ((static_cast<uint32_t>(m.alarms) & DTN_ALARM_PLANT_SILENT) != 0u) return;
+    if (alarm::raised(m.alarms, alarm::kPlantSilent)) return;
     if (m.mode == 1) accumulator_.on_activation(static_cast<double>(m.utime) * 1e-6);
     // The status answers the current step (lockstep), whose truth was just published.
     const double estimate = mse_estimate_ == "ekf"          ? m.omega_e_ekf
                             : mse_estimate_ == "aranovskii" ? m.omega_e_aranovskii
                                                             : m.omega_e_estimate;
-    accumulator_.on_estimate(static_cast<double>(m.utime) * 1e-6, estimate, last_truth_omega_e_);
+    accumulator_.on_estimate(static_cast<double>(m.utime) * 1e-6, estimate, last_truth_.omega_e);
 }
 
 void PlantNode::on_command(const lcm::ReceiveBuffer* rbuf, const std::string& channel) {
@@ -196,7 +193,7 @@ void PlantNode::on_command(const lcm::ReceiveBuffer* rbuf, const std::string& ch
     applied_.yaw_moment = m.yaw_moment;
     command_for_step_ = realtime_ || m.step == current_step_;
     last_command_time_ = static_cast<double>(utime_of(std::max<int64_t>(current_step_, 0))) * 1e-6;
-    watch_faults_command(m);
+    fault_watch_.on_command(m, last_truth_.shaft_speed, last_truth_.rudder_angle);
 }
 
 // Why a decoded command is not applied (nullopt: it may be, if its sequence number is in order).
@@ -265,19 +262,19 @@ void PlantNode::publish_step(int64_t step, bool bridge_cycle, bool last) {
         if (!faults_.apply(time, reading)) return;  // dropout: the sensor says nothing
         if constexpr (std::is_same_v<R, plant::MruReading>) {
             send(kMruChannel, channel::kMru,
-                 detune::mru_t{utime, seq_sensor_[0]++, reading.roll, reading.pitch, reading.heave, reading.roll_rate,
+                 detune::mru_t{utime, seq_sensor_[kMruChannel]++, reading.roll, reading.pitch, reading.heave, reading.roll_rate,
                                reading.pitch_rate, reading.yaw_rate});
         } else if constexpr (std::is_same_v<R, plant::GyroReading>) {
-            send(kGyroChannel, channel::kGyro, detune::gyro_t{utime, seq_sensor_[1]++, reading.heading});
+            send(kGyroChannel, channel::kGyro, detune::gyro_t{utime, seq_sensor_[kGyroChannel]++, reading.heading});
         } else if constexpr (std::is_same_v<R, plant::SpeedLogReading>) {
-            send(kSpeedLogChannel, channel::kSpeedLog, detune::speedlog_t{utime, seq_sensor_[2]++, reading.speed});
+            send(kSpeedLogChannel, channel::kSpeedLog, detune::speedlog_t{utime, seq_sensor_[kSpeedLogChannel]++, reading.speed});
         } else if constexpr (std::is_same_v<R, plant::GnssReading>) {
             send(kGnssChannel, channel::kGnss,
-                 detune::gnss_t{utime, seq_sensor_[3]++, reading.north, reading.east, reading.sog, reading.cog});
+                 detune::gnss_t{utime, seq_sensor_[kGnssChannel]++, reading.north, reading.east, reading.sog, reading.cog});
         } else if constexpr (std::is_same_v<R, plant::ShaftReading>) {
-            send(kShaftChannel, channel::kShaft, detune::shaft_t{utime, seq_sensor_[4]++, reading.shaft_speed});
+            send(kShaftChannel, channel::kShaft, detune::shaft_t{utime, seq_sensor_[kShaftChannel]++, reading.shaft_speed});
         } else if constexpr (std::is_same_v<R, plant::RudderReading>) {
-            send(kRudderChannel, channel::kRudder, detune::rudder_t{utime, seq_sensor_[5]++, reading.angle});
+            send(kRudderChannel, channel::kRudder, detune::rudder_t{utime, seq_sensor_[kRudderChannel]++, reading.angle});
         }
     });
     for (const auto& m : faults_.due(time))
@@ -287,7 +284,7 @@ void PlantNode::publish_step(int64_t step, bool bridge_cycle, bool last) {
     faults_.apply(time, k, effective_.actuators);
 
     const PlantTruth t = sim_->truth();
-    last_truth_omega_e_ = t.omega_e;
+    last_truth_ = t;
     detune::truth_t truth{};
     truth.utime = utime;
     truth.seq = seq_truth_++;
@@ -309,7 +306,7 @@ void PlantNode::publish_step(int64_t step, bool bridge_cycle, bool last) {
     truth.rudder_setpoint = effective_.actuators.rudder_angle_setpoint;
     if (!plant_silent) bus_.publish(channel::kTruth, truth);
     accumulator_.on_truth(static_cast<double>(step) * dt_, t.eta[3], t.omega_e / t.omega_phi, t.nu[0]);
-    watch_faults_truth(time, t.eta[3]);
+    fault_watch_.on_truth(time, t.eta[3], applied_.actuators);
 
     if (plant_silent) return;
     detune::tick_t tick{utime, seq_tick_++, step, bridge_cycle, last};
@@ -324,8 +321,7 @@ void PlantNode::actuators_without_bridge(double t) {
     if (safe && !safe_state_) {
         std::cerr << "detune plant: t = " << t << " s: no command for " << t - last_command_time_
                   << " s; actuators to their safe state (rudder midships, shaft held)\n";
-        for (auto& w : fault_watch_)
-            if (w.down && !w.report.safe_state_at_s) w.report.safe_state_at_s = t;
+        fault_watch_.on_safe_state(t);
     }
     safe_state_ = safe;
     if (safe) to_safe_state(effective_);
@@ -435,11 +431,7 @@ void PlantNode::wait_until(TimePoint due, bool until_command) {
 }
 
 // Is the process of `channel` (bridge_process, plant_process) down by an injected fault?
-bool PlantNode::process_down(const char* channel) const {
-    for (const auto& w : fault_watch_)
-        if (w.down && w.spec.channel == channel) return true;
-    return false;
-}
+bool PlantNode::process_down(const char* channel) const { return fault_watch_.down(channel); }
 
 // The run ends before run.duration: what was done so far is reported as such.
 void PlantNode::end_early(const std::string& reason) {
@@ -463,34 +455,22 @@ void PlantNode::on_missed(int64_t step) {
 }
 
 // The plant notices that the bridge is gone: an injected bridge kill is detected.
-void PlantNode::detect_bridge_loss() {
-    for (auto& w : fault_watch_)
-        if (w.down && w.spec.channel == "bridge_process" && !w.report.detected) {
-            w.report.detected = true;
-            w.report.detection_delay_s = std::chrono::duration<double>(Clock::now() - w.down_wall).count();
-        }
-}
+void PlantNode::detect_bridge_loss() { fault_watch_.on_bridge_loss(); }
 
 // Injected process faults, at plant time t: take the bridge down / bring it back
 // (through the BridgeProcess `detune sim` gave us), or silence this plant.
 void PlantNode::process_faults(double t) {
-    for (auto& w : fault_watch_) {
-        const bool bridge = w.spec.channel == "bridge_process";
-        if (!bridge && w.spec.channel != "plant_process") continue;
-        const bool active = w.spec.active(t);
-        if (active && !w.down && !w.over) {
-            w.down = true;
-            w.down_wall = Clock::now();
-            std::cerr << "detune plant: t = " << t << " s: injected fault: " << w.spec.channel << " killed\n";
+    for (const auto& change : fault_watch_.process_transitions(t)) {
+        const bool bridge = change.spec->channel == "bridge_process";
+        if (change.down) {
+            std::cerr << "detune plant: t = " << t << " s: injected fault: " << change.spec->channel << " killed\n";
             if (bridge)
                 bridge_process_->kill();
             else
                 pace_due_ = Clock::now();
-        } else if (!active && w.down) {
-            w.down = false;
-            w.over = true;
-            w.up_wall = Clock::now();
-            std::cerr << "detune plant: t = " << t << " s: injected fault over: " << w.spec.channel << " restarted\n";
+        } else {
+            std::cerr << "detune plant: t = " << t << " s: injected fault over: " << change.spec->channel
+                      << " restarted\n";
             if (bridge) {
                 bridge_process_->restart();
                 // The new bridge needs real time to come up and announce itself.
@@ -501,93 +481,9 @@ void PlantNode::process_faults(double t) {
     }
 }
 
-// After a bridge restart: when it rejoined, and whether its commands jump.
-void PlantNode::watch_faults_command(const detune::command_t& m) {
-    constexpr double deg = 180.0 / M_PI;
-    for (auto& w : fault_watch_) {
-        if (w.spec.channel != "bridge_process" || !w.over) continue;
-        auto& r = w.report;
-        if (!r.rejoined_after_s) {
-            r.rejoined_after_s = std::chrono::duration<double>(Clock::now() - w.up_wall).count();
-            const PlantTruth t = sim_->truth();
-            r.first_shaft_offset = std::fabs(m.shaft_speed_setpoint - t.shaft_speed);
-            r.first_rudder_offset_deg = std::fabs(m.rudder_angle_setpoint - t.rudder_angle) * deg;
-            r.max_shaft_step = 0.0;
-            r.max_rudder_step_deg = 0.0;
-        } else if (m.seq == w.last_restart_seq + 1) {  // consecutive: none lost or ignored in between
-            r.max_shaft_step = std::max(*r.max_shaft_step,
-                                        std::fabs(m.shaft_speed_setpoint - w.last_restart_command.shaft_speed_setpoint));
-            r.max_rudder_step_deg =
-                std::max(*r.max_rudder_step_deg,
-                         std::fabs(m.rudder_angle_setpoint - w.last_restart_command.rudder_angle_setpoint) * deg);
-        }
-        w.last_restart_seq = m.seq;
-        w.last_restart_command.shaft_speed_setpoint = m.shaft_speed_setpoint;
-        w.last_restart_command.rudder_angle_setpoint = m.rudder_angle_setpoint;
-    }
-}
-
-void PlantNode::watch_faults_truth(double t, double roll) {
-    for (auto& w : fault_watch_) {
-        if (t < w.spec.start) continue;
-        if (!w.started) {
-            w.started = true;
-            w.command_at_start = applied_.actuators;
-            w.rejected_at_start = last_bridge_rejected_;
-        }
-        auto& r = w.report;
-        r.max_abs_roll_deg_after = std::max(r.max_abs_roll_deg_after, std::fabs(roll) * 180.0 / M_PI);
-        r.max_shaft_excursion =
-            std::max(r.max_shaft_excursion,
-                     std::fabs(applied_.actuators.shaft_speed_setpoint - w.command_at_start.shaft_speed_setpoint));
-        r.max_rudder_excursion_deg =
-            std::max(r.max_rudder_excursion_deg,
-                     std::fabs(applied_.actuators.rudder_angle_setpoint - w.command_at_start.rudder_angle_setpoint) *
-                         180.0 / M_PI);
-    }
-}
-
-void PlantNode::watch_faults_status(double t, const detune::status_t& m) {
-    last_bridge_rejected_ = m.rejected_messages;
-    for (auto& w : fault_watch_) {
-        auto& r = w.report;
-        if (w.spec.channel == "plant_process") {  // the bridge's watchdog, on the wall clock
-            if (w.down && !r.detected && (static_cast<uint32_t>(m.alarms) & DTN_ALARM_PLANT_SILENT) != 0u) {
-                r.detected = true;
-                r.detection_delay_s = std::chrono::duration<double>(Clock::now() - w.down_wall).count();
-            }
-            continue;
-        }
-        if (w.spec.channel == "bridge_process") continue;  // detected by the plant, not the bridge
-        if (!w.started || r.detected || t < w.spec.start) continue;
-        const SensorChannel c = FaultInjector::channel_of(w.spec.channel);
-        bool seen = false;
-        if (c != kSensorChannels) {
-            // A channel fault bit, or (reordered/duplicated messages) the adapter refusing some.
-            seen = m.input_faults[c] != 0 || m.rejected_messages > w.rejected_at_start;
-        } else if (w.spec.channel == "rudder_gear") {
-            seen = (static_cast<uint32_t>(m.alarms) & DTN_ALARM_RUDDER_FAULT) != 0u;
-        } else if (w.spec.channel == "propulsion") {
-            seen = (static_cast<uint32_t>(m.alarms) & DTN_ALARM_SHAFT_FAULT) != 0u;
-        }
-        if (seen) {
-            r.detected = true;
-            r.detection_delay_s = t - w.spec.start;
-        }
-    }
-}
-
 RunSummary PlantNode::summary() const {
     RunSummary s = summary_;
-    for (const auto& w : fault_watch_) {
-        FaultReport r = w.report;
-        r.channel = w.spec.channel;
-        r.kind = w.spec.kind;
-        r.start_s = w.spec.start;
-        r.duration_s = w.spec.duration;
-        r.magnitude = w.spec.magnitude;
-        s.faults.push_back(r);
-    }
+    s.faults = fault_watch_.reports();
     accumulator_.finish(s);
     s.plant_rejections = bus_.rejections();
     s.bridge_rejections = bridge_rejections_;

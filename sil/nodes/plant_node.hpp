@@ -9,6 +9,7 @@
 #include "detune/plant/sensors.hpp"
 #include "nodes/bus.hpp"
 #include "nodes/fault_injector.hpp"
+#include "nodes/fault_watcher.hpp"
 #include "nodes/plant_simulation.hpp"
 #include "nodes/rejections.hpp"
 #include "nodes/sequence_gate.hpp"
@@ -70,7 +71,6 @@ private:
     std::optional<Rejection> refusal_of(bool decoded, const detune::command_t& m) const;
     static RejectionCounts rejections_of(const detune::status_t& m);
     void end_early(const std::string& reason);
-    void watch_faults_command(const detune::command_t& m);
 
     const Scenario& scenario_;
     Bus& bus_;
@@ -108,31 +108,16 @@ private:
     bool bridge_config_seen_ = false;
     uint64_t bridge_hash_ = 0;
     int64_t seq_truth_ = 0, seq_tick_ = 0;
-    int64_t seq_sensor_[6] = {0, 0, 0, 0, 0, 0};
+    int64_t seq_sensor_[kSensorChannels] = {};  // per sensor channel, in SensorChannel order
 
     RunSummary summary_;
     RunSummaryAccumulator accumulator_;
     double wall_time_ = 0;
     int64_t consecutive_missed_ = 0;
-    double last_truth_omega_e_ = 0.0;
     FaultInjector faults_;
-    struct FaultWatch {
-        FaultSpec spec;       // the [[faults]] entry (summary() copies it into the report)
-        FaultReport report;   // what was seen of it
-        bool started = false;
-        plant::ActuatorInput command_at_start{};
-        int64_t rejected_at_start = 0;
-        // Process faults. The restarted bridge's first command is in once report.rejoined_after_s is.
-        bool down = false, over = false;
-        Clock::time_point down_wall{}, up_wall{};
-        plant::ActuatorInput last_restart_command{};
-        int64_t last_restart_seq = -1;
-    };
-    std::vector<FaultWatch> fault_watch_;
-    int64_t last_bridge_rejected_ = 0;
+    FaultWatcher fault_watch_;  // what became of each injected fault (summary.json's faults)
     std::string mse_estimate_;  // report.mse_estimate
-    void watch_faults_truth(double t, double roll);
-    void watch_faults_status(double t, const detune::status_t& m);
+    PlantTruth last_truth_{};   // of the step just published: the summary's omega_e, a restart's offsets
 };
 
 }  // namespace detune::sil

@@ -35,13 +35,7 @@ struct Message {
 bool is_bridge_output(const std::string& c) { return c == channel::kStatus || c == channel::kCommand; }
 
 // Index of a bridge input channel in status_t.consumed_seq, or -1.
-int input_index(const std::string& c) {
-    static const char* const inputs[7] = {channel::kMru,   channel::kGyro,   channel::kSpeedLog, channel::kGnss,
-                                          channel::kShaft, channel::kRudder, channel::kTick};
-    for (int i = 0; i < 7; ++i)
-        if (c == inputs[i]) return i;
-    return -1;
-}
+int input_index(const std::string& c) { return bridge_input_index(c); }
 
 // Every input type starts with int64 utime and int64 seq after the 8-byte fingerprint (big-endian).
 int64_t int64_at(const std::vector<uint8_t>& bytes, size_t offset) {
@@ -92,7 +86,7 @@ const std::vector<Field<detune::status_t>>& status_fields() {
         Field<S>{"aranovskii_parametric", [](const S& m) { return exact(int(m.aranovskii_parametric)); }},
         Field<S>{"input_faults", [](const S& m) { return join(m.input_faults, 6); }},
         Field<S>{"input_fault_count", [](const S& m) { return join(m.input_fault_count, 6); }},
-        Field<S>{"consumed_seq", [](const S& m) { return join(m.consumed_seq, 7); }},
+        Field<S>{"consumed_seq", [](const S& m) { return join(m.consumed_seq, kBridgeInputChannels); }},
         Field<S>{"rejected_by_reason", [](const S& m) { return join(m.rejected_by_reason, kRejectionReasons); }}};
     return f;
 }
