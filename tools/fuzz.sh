@@ -11,8 +11,8 @@
 # committed corpus is only read.
 set -euo pipefail
 top="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
-targets=(fuzz_lcm_decode fuzz_bridge_inputs fuzz_scenario_load fuzz_log_reader fuzz_mesh_load)
-declare -A corpus=([fuzz_lcm_decode]=lcm [fuzz_bridge_inputs]=bridge [fuzz_scenario_load]=scenario [fuzz_log_reader]=log [fuzz_mesh_load]=mesh)
+targets=(fuzz_lcm_decode fuzz_bridge_inputs fuzz_scenario_load fuzz_log_reader fuzz_mesh_load fuzz_nmea)
+declare -A corpus=([fuzz_lcm_decode]=lcm [fuzz_bridge_inputs]=bridge [fuzz_scenario_load]=scenario [fuzz_log_reader]=log [fuzz_mesh_load]=mesh [fuzz_nmea]=nmea)
 
 lcm_dir() {
   if [ -n "${lcm_DIR:-}" ]; then echo "$lcm_DIR"; return; fi

@@ -64,7 +64,8 @@ set_tests_properties("embedded: fuzz targets build (clang, libFuzzer + ASan + UB
                      PROPERTIES FIXTURES_SETUP detune_fuzz_build TIMEOUT 600)
 foreach(target_and_name "fuzz_lcm_decode;every LCM decoder" "fuzz_bridge_inputs;bridge input path into dtn_bridge_step"
        "fuzz_scenario_load;scenario loader" "fuzz_log_reader;log reader and verifier of detune replay"
-       "fuzz_mesh_load;STL/OBJ mesh loader and hydrostatics")
+       "fuzz_mesh_load;STL/OBJ mesh loader and hydrostatics"
+       "fuzz_nmea;NMEA 0183 and 61162-450 parser and writers")
   list(GET target_and_name 0 target)
   list(GET target_and_name 1 what)
   set(name "embedded: fuzz ${what} (${DETUNE_FUZZ_SECONDS} s)")

@@ -97,6 +97,15 @@ target_link_libraries(fuzz_bridge_inputs PRIVATE fw_fuzz)
 target_compile_options(fuzz_bridge_inputs PRIVATE -fsanitize=fuzzer ${san} -Wall -Wextra -Werror)
 target_link_options(fuzz_bridge_inputs PRIVATE -fsanitize=fuzzer ${san})
 
+# fuzz_nmea: bytes -> serial lines or a 61162-450 datagram -> the firmware's
+# NMEA parser, decoders and TAG-block reader, and every sentence the bridge then
+# writes: no crash, refused sentences change no sample, decoded values finite and
+# in range, written sentences <= 82 characters with a valid checksum.
+add_executable(fuzz_nmea fuzz_nmea.cpp)
+target_link_libraries(fuzz_nmea PRIVATE fw_fuzz)
+target_compile_options(fuzz_nmea PRIVATE -fsanitize=fuzzer ${san} -Wall -Wextra -Werror)
+target_link_options(fuzz_nmea PRIVATE -fsanitize=fuzzer ${san})
+
 # fuzz_mesh_load: bytes -> parse_stl and parse_obj (what load_mesh runs on a
 # file's bytes): refused, or a mesh of finite, used vertices and valid faces
 # whose hydrostatics and equilibrium are refused or finite. The plant library
