@@ -55,7 +55,9 @@ void print_summary(const RunSummary& s, const std::string& summary_path) {
               << " deg, activation "
               << (s.activation_time_s ? std::to_string(*s.activation_time_s) + " s" : std::string("never"))
               << ", freq ratio " << s.initial_freq_ratio << " -> " << s.final_freq_ratio << "\n"
-              << "  missed commands " << s.missed_commands << ", rejected messages: plant "
+              << "  missed commands " << s.missed_commands << ", lost messages " << s.lost_messages
+              << (s.realtime_lag_s > 0 ? ", real time up to " + std::to_string(s.realtime_lag_s * 1e3) + " ms late" : "")
+              << ", rejected messages: plant "
               << counts_line(s.plant_rejections) << ", bridge " << counts_line(s.bridge_rejections) << "\n"
               << "  " << s.messages_logged << " messages in " << s.log_file << ", summary " << summary_path << "\n";
     if (s.foreign_messages() > 0)

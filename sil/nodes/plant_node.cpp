@@ -342,6 +342,7 @@ bool PlantNode::wait_for_command(int64_t step) {
 void PlantNode::run() {
     const auto wall_start = Clock::now();
     handshake();
+    const auto schedule_start = Clock::now();  // real time: step 0 is due when the handshake is done
     for (int64_t step = 0; step <= steps_; ++step) {
         if (const int sig = stop_requested()) end_early(std::string("interrupted by ") + signal_name(sig));
         if (!summary_.complete) break;
@@ -352,12 +353,13 @@ void PlantNode::run() {
         process_faults(time);
         if (realtime_) {
             const double speed = scenario_.real("run.speed_factor");
-            const auto due = wall_start + std::chrono::duration<double>(time / speed);
+            const auto due = schedule_start + std::chrono::duration<double>(time / speed);
             // Take everything waiting even when behind schedule: a socket left
             // unread overflows and UDP drops what the log should have.
             while (bus_.lcm().handleTimeout(0) > 0) {
             }
             wait_until(due, false);
+            watch_realtime_lag(std::chrono::duration<double>(Clock::now() - due).count(), time);
             publish_step(step, false, last);
             // Real time does not wait for commands; a bridge two cycles late is missing.
             if (cycle && time - last_command_time_ > 2.0 * static_cast<double>(decimation_) * dt_)
@@ -432,6 +434,20 @@ void PlantNode::wait_until(TimePoint due, bool until_command) {
 
 // Is the process of `channel` (bridge_process, plant_process) down by an injected fault?
 bool PlantNode::process_down(const char* channel) const { return fault_watch_.down(channel); }
+
+// Real time: how far behind its schedule the plant publishes. A machine that cannot
+// hold run.speed_factor is said once, on the console, and by realtime_lag_s.
+void PlantNode::watch_realtime_lag(double lag, double t) {
+    summary_.realtime_lag_s = std::max(summary_.realtime_lag_s, lag);
+    // Two plant steps of wall time, but at least 0.1 s: the scheduler's jitter is no lag.
+    const double tolerated = std::max(2.0 * step_wall_, 0.1);
+    if (lag <= tolerated || lag_warned_) return;
+    lag_warned_ = true;
+    std::cerr << "detune plant: WARNING: t = " << t << " s: " << lag * 1e3 << " ms behind real time x "
+              << scenario_.real("run.speed_factor")
+              << ": this machine does not hold run.speed_factor; messages may be lost (summary: realtime_lag_s, "
+                 "lost_messages)\n";
+}
 
 // The run ends before run.duration: what was done so far is reported as such.
 void PlantNode::end_early(const std::string& reason) {

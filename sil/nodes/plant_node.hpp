@@ -71,6 +71,8 @@ private:
     std::optional<Rejection> refusal_of(bool decoded, const detune::command_t& m) const;
     static RejectionCounts rejections_of(const detune::status_t& m);
     void end_early(const std::string& reason);
+    void watch_realtime_lag(double lag, double t);
+    bool lag_warned_ = false;
 
     const Scenario& scenario_;
     Bus& bus_;

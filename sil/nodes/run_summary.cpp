@@ -109,6 +109,7 @@ std::string RunSummary::to_json() const {
       << "  \"lost_messages\": " << lost_messages << ",\n"
       << "  \"messages_logged\": " << messages_logged << ",\n"
       << "  \"wall_time_s\": " << number(wall_time_s) << ",\n"
+      << "  \"realtime_lag_s\": " << number(realtime_lag_s) << ",\n"
       << "  \"log_file\": " << quoted(log_file) << ",\n"
       << "  \"faults\": [";
     for (size_t i = 0; i < faults.size(); ++i) {

@@ -58,6 +58,8 @@ struct RunSummary {
     int64_t lost_messages = 0;  // bridge status/commands never received (sequence gaps)
     int64_t messages_logged = 0;
     double wall_time_s = 0;
+    // Real time: the longest the plant published behind its schedule, wall s (0 in lockstep).
+    double realtime_lag_s = 0;
     std::string log_file;
     std::vector<FaultReport> faults;
 
