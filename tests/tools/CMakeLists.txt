@@ -8,12 +8,16 @@ if(NOT EXISTS ${DETUNE_VENV_PYTHON})
   find_package(Python3 COMPONENTS Interpreter QUIET)
   set(DETUNE_VENV_PYTHON ${Python3_EXECUTABLE})
 endif()
+# The firmware's NMEA parser and writers behind a line protocol, for the pynmea2
+# cross-check (test_nmea_pynmea2.py): linked against the firmware library itself.
+add_executable(nmea_driver nmea_driver.c)
+target_link_libraries(nmea_driver PRIVATE detune_firmware)
 foreach(script ${DETUNE_TOOL_TESTS})
   get_filename_component(name ${script} NAME_WE)
   add_test(NAME "tools: ${name}" COMMAND ${DETUNE_VENV_PYTHON} ${script} -v
            WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
   set_tests_properties("tools: ${name}" PROPERTIES
-    ENVIRONMENT "DETUNE_BIN=$<TARGET_FILE:detune>;DETUNE_BUILD=${CMAKE_BINARY_DIR};DETUNE_TEST_OUT=${CMAKE_BINARY_DIR}/test-out/tools/${name}"
+    ENVIRONMENT "DETUNE_BIN=$<TARGET_FILE:detune>;DETUNE_NMEA_DRIVER=$<TARGET_FILE:nmea_driver>;DETUNE_BUILD=${CMAKE_BINARY_DIR};DETUNE_TEST_OUT=${CMAKE_BINARY_DIR}/test-out/tools/${name}"
     SKIP_RETURN_CODE 77
     TIMEOUT 300)
 endforeach()
