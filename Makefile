@@ -26,7 +26,7 @@ test: build
 demo: build
 	$(BUILD)/bin/detune sim sil/scenarios/default.toml --out out/demo
 	$(BUILD)/bin/detune sim sil/scenarios/default.toml --set bridge.detuning=none --out out/demo/uncontrolled
-	$(VENV)/bin/python tools/plot_run.py out/demo/run.lcmlog --out out/demo --build $(BUILD) \
+	$(VENV)/bin/python -m detune_tools.plot_run out/demo/run.lcmlog --out out/demo --build $(BUILD) \
 	    --compare out/demo/uncontrolled/run.lcmlog
 
 # Regenerate the golden log after a deliberate change of bridge behaviour (commit it with the change).
@@ -37,7 +37,7 @@ golden: build
 # callgrind instruction counts, LCM lockstep, demo wall time); the README's Performance section
 # shows it. Not part of make test (ctest runs only its --smoke mode).
 bench: build
-	$(VENV)/bin/python tools/bench.py --build $(BUILD) --out out/bench
+	$(VENV)/bin/python -m detune_tools.bench --build $(BUILD) --out out/bench
 
 clean:
 	rm -rf $(BUILD) out
@@ -53,12 +53,12 @@ MAPS_OUT ?= out/maps
 MAPS_JOBS ?= 2
 .PHONY: maps
 maps: build
-	$(VENV)/bin/python tools/stability_map_amplitude.py --detune $(BUILD)/bin/detune --build $(BUILD) --jobs $(MAPS_JOBS) \
+	$(VENV)/bin/python -m detune_tools.stability_map_amplitude --detune $(BUILD)/bin/detune --build $(BUILD) --jobs $(MAPS_JOBS) \
 	    --speeds 0.5:8:16 --amplitudes 0:6:13 --out $(MAPS_OUT)/fig4.2
-	$(VENV)/bin/python tools/stability_map_heading.py --detune $(BUILD)/bin/detune --build $(BUILD) --jobs $(MAPS_JOBS) \
+	$(VENV)/bin/python -m detune_tools.stability_map_heading --detune $(BUILD)/bin/detune --build $(BUILD) --jobs $(MAPS_JOBS) \
 	    --speeds 0:8:9 --headings 0:90:10 --out $(MAPS_OUT)/fig5.5
-	$(VENV)/bin/python tools/stability_map_amplitude.py --detune $(BUILD)/bin/detune --jobs $(MAPS_JOBS) \
+	$(VENV)/bin/python -m detune_tools.stability_map_amplitude --detune $(BUILD)/bin/detune --jobs $(MAPS_JOBS) \
 	    --base sil/scenarios/ch6-s1.toml --models timevarying,mathieu --plant-coefficients \
 	    --speeds 0.5:9:18 --amplitudes 0:6:13 --out $(MAPS_OUT)/fig4.2-table6.1
-	$(VENV)/bin/python tools/mathieu_regions.py --detune $(BUILD)/bin/detune --jobs $(MAPS_JOBS) \
+	$(VENV)/bin/python -m detune_tools.mathieu_regions --detune $(BUILD)/bin/detune --jobs $(MAPS_JOBS) \
 	    --map $(MAPS_OUT)/fig4.2-table6.1/map.csv --out $(MAPS_OUT)/theorem61

@@ -1,8 +1,8 @@
 #!/usr/bin/env python3
 """`make bench`: every performance figure of Detune in one table and in out/bench/bench.json.
 
-    .venv/bin/python tools/bench.py [--build build] [--out out/bench] [--reps 5] [--smoke]
-    .venv/bin/python tools/bench.py --print out/bench/bench.json     (the table again)
+    .venv/bin/python -m detune_tools.bench [--build build] [--out out/bench] [--reps 5] [--smoke]
+    .venv/bin/python -m detune_tools.bench --print out/bench/bench.json     (the table again)
 
 Figures (medians over repetitions where a figure varies from run to run; instruction counts are
 deterministic and measured once):

@@ -2,7 +2,7 @@
 """The Chapter 7 results table: every ch7 scenario on both plants, uncontrolled
 and controlled, at the activation levels of Figures 7.6 / 7.12.
 
-    .venv/bin/python tools/chapter7_table.py [--detune build/bin/detune] [--out out/chapter7]
+    .venv/bin/python -m detune_tools.chapter7_table [--detune build/bin/detune] [--out out/chapter7]
 
 Runs `detune sim` (memq, one process) for each scenario with
 bridge.detuning = none and with its own law, and prints a Markdown table of
@@ -21,9 +21,8 @@ import sys
 
 import numpy as np
 
-sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
-from detune_log import read_log  # noqa: E402
-import sweep  # noqa: E402
+from detune_tools.detune_log import read_log
+from detune_tools import sweep
 
 SCENARIOS = ["ch7-mpc", "ch7-es", "ch7-es-lcm-l1", "ch7-mpc-6dof", "ch7-es-6dof", "ch7-es-lcm-l1-6dof"]
 ACTIVATION_DEG = [3.0, 5.0, 10.0]

@@ -3,7 +3,7 @@
 model (4.10) and the Mathieu model (4.11), at constant speed (Table 4.1) and in the speed
 ramp of Table 4.2.
 
-    tools/compare_models.py --out DIR [--detune BIN] [--constant-log LOG] [--ramp-log LOG]
+    python -m detune_tools.compare_models --out DIR [--detune BIN] [--constant-log LOG] [--ramp-log LOG]
                             [--identified JSON]
 
 Without logs it runs sil/scenarios/ch4-constant-speed.toml and ch4-speed-ramp.toml (6-DOF,
@@ -35,12 +35,10 @@ import numpy as np
 
 HERE = os.path.dirname(os.path.abspath(__file__))
 ROOT = os.path.dirname(HERE)
-if HERE not in sys.path:
-    sys.path.insert(0, HERE)
 
-import identify as ident  # noqa: E402
-import roll_model  # noqa: E402
-import sweep  # noqa: E402
+from detune_tools import identify as ident
+from detune_tools import roll_model
+from detune_tools import sweep
 
 SCENARIOS = {"constant": "ch4-constant-speed.toml", "ramp": "ch4-speed-ramp.toml"}
 

@@ -13,6 +13,7 @@ RUN_CONFIG hashes) and says where a log breaks.
 from __future__ import annotations
 
 import hashlib
+import importlib.util
 import os
 import sys
 from dataclasses import dataclass, field
@@ -36,17 +37,23 @@ INTEGRITY_CHANNEL = "LOG_INTEGRITY"
 
 
 def load_types(build_dir: str | None = None):
-    """Import the generated `detune` LCM Python package."""
+    """The generated `detune` LCM Python package, imported from its folder
+    <build>/generated/python/detune by file location (a build folder has no place on
+    sys.path: it would shadow whatever else is called `detune`). Imported once."""
+    if "detune" in sys.modules:
+        return sys.modules["detune"]
     here = os.path.dirname(os.path.abspath(__file__))
     candidates = [build_dir] if build_dir else []
     candidates += [os.environ.get("DETUNE_BUILD", ""), os.path.join(here, "..", "build")]
     for b in candidates:
-        path = os.path.join(b, "generated", "python") if b else ""
-        if path and os.path.isdir(os.path.join(path, "detune")):
-            if path not in sys.path:
-                sys.path.insert(0, path)
-            import detune  # noqa: E402  (generated package)
-            return detune
+        package = os.path.join(b, "generated", "python", "detune") if b else ""
+        init = os.path.join(package, "__init__.py")
+        if package and os.path.isfile(init):
+            spec = importlib.util.spec_from_file_location("detune", init, submodule_search_locations=[package])
+            module = importlib.util.module_from_spec(spec)
+            sys.modules["detune"] = module  # before running it: its `from .status_t import ...` needs it
+            spec.loader.exec_module(module)
+            return module
     raise RuntimeError("generated LCM Python types not found: build the project first (make build)")
 
 
@@ -56,6 +63,8 @@ class Run:
     tables: dict = field(default_factory=dict)
     configs: dict = field(default_factory=dict)
     events: int = 0  # messages (the integrity records are the log's own, not counted)
+    counts: dict = field(default_factory=dict)  # channel -> messages, every channel (RUN_CONFIG too)
+    spans: dict = field(default_factory=dict)  # channel -> (first, last) utime, us
     integrity_problem: str | None = None  # None: the final integrity record verified
 
     def table(self, channel: str) -> dict:
@@ -98,6 +107,9 @@ def read_log(path: str, build_dir: str | None = None, require_integrity: bool = 
             last_record = record if record.final else None
             continue
         run.events += 1
+        run.counts[event.channel] = run.counts.get(event.channel, 0) + 1
+        first, _ = run.spans.get(event.channel, (event.timestamp, None))
+        run.spans[event.channel] = (first, event.timestamp)
         type_name = CHANNEL_TYPES.get(event.channel)
         if type_name is None:
             continue
@@ -117,3 +129,39 @@ def read_log(path: str, build_dir: str | None = None, require_integrity: bool = 
     if run.integrity_problem and require_integrity:
         raise ValueError(f"{path}: {run.integrity_problem}; `detune replay {path}` says where it breaks")
     return run
+
+
+def summary(path: str, run: Run) -> str:
+    """One line per channel: messages, first and last time, span and mean rate (the event
+    timestamps, simulation time); then the integrity verdict."""
+    lines = [f"{path}: {run.events} messages on {len(run.counts)} channels",
+             f"{'channel':<16} {'count':>7} {'first_s':>10} {'last_s':>10} {'span_s':>10} {'rate_hz':>9}"]
+    for channel in sorted(run.counts):
+        n = run.counts[channel]
+        first, last = (t * 1e-6 for t in run.spans[channel])
+        span = last - first
+        rate = f"{(n - 1) / span:9.3f}" if n > 1 and span > 0 else f"{'-':>9}"
+        lines.append(f"{channel:<16} {n:>7} {first:>10.3f} {last:>10.3f} {span:>10.3f} {rate}")
+    lines.append("integrity: " + (run.integrity_problem or "verified (the final record matches every byte)"))
+    return "\n".join(lines)
+
+
+def main(argv=None) -> int:
+    import argparse
+
+    ap = argparse.ArgumentParser(prog="python -m detune_tools.detune_log",
+                                 description="per-channel summary of a Detune log (count, time span, rate)")
+    ap.add_argument("log", help="Detune LCM event log")
+    ap.add_argument("--build", default=None, help="build folder with the generated LCM Python types")
+    a = ap.parse_args(argv)
+    try:
+        run = read_log(a.log, a.build, require_integrity=False)
+    except (OSError, RuntimeError) as e:
+        print(f"detune_log: {a.log}: {e}", file=sys.stderr)
+        return 1
+    print(summary(a.log, run))
+    return 1 if run.integrity_problem else 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())

@@ -1,8 +1,8 @@
 #!/usr/bin/env python3
 """Identify the 1-DOF roll models of Breu (2013) from a 6-DOF Detune run.
 
-    tools/identify.py LOG --out DIR [--t-start S] [--t-end S] [--filter-time S]
-    tools/identify.py --kappa --decay CALM_LOG --out DIR LOG_OR_DIR...
+    python -m detune_tools.identify LOG --out DIR [--t-start S] [--t-end S] [--filter-time S]
+    python -m detune_tools.identify --kappa --decay CALM_LOG --out DIR LOG_OR_DIR...
 
 Chapter 4 (default): fits s = [k44, k_phi_t, alpha_phi, k_phi3] of the spring
 torques (4.12) (time-varying model (4.10), phase = the true integral of omega_e)
@@ -92,9 +92,7 @@ def read_truth(log_path: str, build_dir: str | None = None) -> Truth:
     """Decode only PLANT_TRUTH and RUN_CONFIG of a Detune log (faster than detune_log.read_log)."""
     import lcm
 
-    if HERE not in sys.path:
-        sys.path.insert(0, HERE)
-    from detune_log import load_types
+    from detune_tools.detune_log import load_types
 
     if not os.path.isfile(log_path):
         raise FileNotFoundError(f"identify: log {log_path!r} does not exist")
@@ -544,13 +542,11 @@ def run_kappa_sweep(out_dir: str, detune: str | None = None, base: str | None = 
     initial_roll_deg (default 5) gives every cell a roll to identify kappa2, kappa3 from where
     no parametric roll builds up (the thesis does not give its initial roll). Returns
     (decay log, sweep logs)."""
-    if HERE not in sys.path:
-        sys.path.insert(0, HERE)
-    from sweep import run_sweep
+    from detune_tools.sweep import run_sweep
 
     root = os.path.dirname(HERE)
     if detune is None:
-        import roll_model
+        from detune_tools import roll_model
 
         detune = roll_model.default_detune()
     base = base or os.path.join(root, "sil", "scenarios", "ch4-constant-speed.toml")

@@ -3,7 +3,7 @@
 from calm-water runs of `detune sim`, for the scenario keys bridge.form_factor,
 bridge.nomoto_t and bridge.nomoto_k.
 
-    .venv/bin/python tools/identify_manoeuvring.py [--detune build/bin/detune] [--out out/identify] [--waves]
+    .venv/bin/python -m detune_tools.identify_manoeuvring [--detune build/bin/detune] [--out out/identify] [--waves]
 
 1. Resistance (speed/shaft table): calm water (waves.amplitude = 0), detuning none,
    set-points --speeds; the steady (u, n) of the last 200 s of each run gives the
@@ -35,9 +35,8 @@ import numpy as np
 from scipy.integrate import solve_ivp
 from scipy.optimize import least_squares
 
-sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
-from detune_log import read_log  # noqa: E402
-import sweep  # noqa: E402
+from detune_tools.detune_log import read_log
+from detune_tools import sweep
 
 # The bridge's surge and propeller model (firmware defaults, Table 7.1 and Section 7.5.2).
 RHO, S, LPP, NU = 1025.0, 11800.0, 281.0, 1.519e-6

@@ -1,6 +1,6 @@
 """Theorem 6.1: the first parametric-resonance region of (6.13) and its steady amplitude.
 
-    tools/mathieu_regions.py [--scenario sil/scenarios/ch6-s1.toml] [--set K=V]... [--out out/theorem61]
+    python -m detune_tools.mathieu_regions [--scenario sil/scenarios/ch6-s1.toml] [--set K=V]... [--out out/theorem61]
                              [--ratios 1.6:2.3:29] [--zeta0 2.5] [--amplitudes 0:6:13] [--map MAP.csv]
                              [--detune build/bin/detune] [--jobs 2] [--no-sim]
 
@@ -49,9 +49,8 @@ import numpy as np
 from scipy.optimize import brentq
 
 HERE = os.path.dirname(os.path.abspath(__file__))
-sys.path.insert(0, HERE)
-import roll_model  # noqa: E402
-import sweep  # noqa: E402
+from detune_tools import roll_model
+from detune_tools import sweep
 
 DEFAULT_SCENARIO = os.path.join(os.path.dirname(HERE), "sil", "scenarios", "ch6-s1.toml")
 

@@ -26,6 +26,6 @@ for cfg in -UDTN_REAL_IS_FLOAT -DDTN_REAL_IS_FLOAT; do
     --template='{file}:{line}:{column}:{severity}:{id}:{message}' \
     firmware/src 2>> "$work/findings.txt" || true
 done
-python3 "$top/tools/misra_filter.py" --findings "$work/findings.txt" \
+"$top/.venv/bin/python" -m detune_tools.misra_filter --findings "$work/findings.txt" \
   --suppressions firmware/misra-suppressions.txt --deviations firmware/MISRA-deviations.md \
   --root "$top" --cppcheck-version "$(cppcheck --version)"

@@ -3,7 +3,7 @@
 
 Run by CMake at build time (firmware/CMakeLists.txt); never commit its output.
 
-    python tools/mpc_codegen.py --out DIR [--N 30] [--M 8] [--Ts 4.0] [--max-iter 3]
+    python -m detune_tools.mpc_codegen --out DIR [--N 30] [--M 8] [--Ts 4.0] [--max-iter 3]
 
 writes DIR/dtn_mpc_solver.c (the sqpmethod + qrqp solver, plain C) and
 DIR/dtn_mpc_dims.h (its sizes and the layout of its parameter vector).

@@ -1,7 +1,7 @@
 #!/usr/bin/env python3
 """Plot one Detune run from its LCM log, in the layout of Figures 6.4-6.6.
 
-    tools/plot_run.py LOG --out DIR [--build BUILD_DIR] [--compare OTHER_LOG]
+    python -m detune_tools.plot_run LOG --out DIR [--build BUILD_DIR] [--compare OTHER_LOG]
 
 Writes DIR/run.png (roll, frequency ratio, speed, heading, rudder, shaft
 speed, bridge mode), DIR/roll.png (roll alone, with --compare the second
@@ -17,8 +17,7 @@ import sys
 
 import numpy as np
 
-sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
-from detune_log import read_log  # noqa: E402
+from detune_tools.detune_log import read_log
 
 import matplotlib  # noqa: E402
 

@@ -19,7 +19,7 @@ Steps (each printed with its numbers):
     displaced volume at T within 0.5 % of the full-resolution hull;
  6. write binary STL (x forward from the AP, y port, z up, keel at z = 0).
 
-Run: .venv/bin/python tools/prepare_hull.py [--panels 4000] [--out data/hulls/dtc281.stl]
+Run: .venv/bin/python -m detune_tools.prepare_hull [--panels 4000] [--out data/hulls/dtc281.stl]
 """
 import argparse
 import gzip

@@ -26,9 +26,8 @@ import sys
 import numpy as np
 
 HERE = os.path.dirname(os.path.abspath(__file__))
-sys.path.insert(0, HERE)
-import roll_model  # noqa: E402
-import sweep  # noqa: E402
+from detune_tools import roll_model
+from detune_tools import sweep
 
 PLOT_CAP_DEG = 90.0  # the thesis limits its plots to 90 deg "for the sake of presentability"
 
@@ -176,7 +175,7 @@ def make_parser(doc: str, default_base: str, default_out: str, duration_default:
 
 def base_scenario(tool: str, detune: str, base: str) -> dict:
     """The effective base scenario (tools/roll_model.py), or exit 2 naming what went wrong."""
-    import roll_model
+    from detune_tools import roll_model
 
     try:
         return roll_model.effective_scenario(detune, base)

@@ -121,6 +121,6 @@ def reduced_roll_params(eff: dict) -> dict:
 
 def default_detune() -> str:
     """build/bin/detune of this repository, the tools' one default (sweep.DEFAULT_DETUNE)."""
-    import sweep  # tools/sweep.py, beside this file
+    from detune_tools import sweep  # tools/sweep.py, beside this file
 
     return sweep.DEFAULT_DETUNE

@@ -38,6 +38,17 @@ if [ ! -f "$stamp" ] || ! cmp -s tools/requirements.txt "$stamp"; then
   .venv/bin/python -m pip install -q -r tools/requirements.txt
   cp tools/requirements.txt "$stamp"
 fi
+# The tools as the package detune_tools (tools/pyproject.toml), editable: `python -m
+# detune_tools.<tool>` then runs the checkout's code as it is edited. Re-installed when
+# pyproject.toml changes (or the package went missing), with the pinned setuptools of
+# requirements.txt (no build isolation: nothing fetched for it).
+tools_stamp=.venv/.detune-tools-pyproject
+if [ ! -f "$tools_stamp" ] || ! cmp -s tools/pyproject.toml "$tools_stamp" ||
+   ! .venv/bin/python -c 'import detune_tools' 2>/dev/null; then
+  echo "setup: installing the tools package detune_tools (pip install -e tools)"
+  .venv/bin/python -m pip install -q --no-build-isolation -e tools
+  cp tools/pyproject.toml "$tools_stamp"
+fi
 
 # LCM's UDP multicast between the plant and bridge processes stays on this
 # host (ttl=0); give it a route on loopback if there is none (needs root).
@@ -55,5 +66,5 @@ fi
 # package is downloaded once into ~/.cache/detune. Skipped when the file exists.
 if [ ! -f data/hulls/dtc281.stl ]; then
   echo "setup: preparing data/hulls/dtc281.stl (tools/prepare_hull.py)"
-  .venv/bin/python tools/prepare_hull.py --out data/hulls/dtc281.stl
+  .venv/bin/python -m detune_tools.prepare_hull --out data/hulls/dtc281.stl
 fi

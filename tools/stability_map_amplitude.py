@@ -1,6 +1,6 @@
 """Figure 4.2: maximum steady roll over omega_e/omega_phi x zeta0, 6-DOF vs 1-DOF vs Mathieu.
 
-    tools/stability_map_amplitude.py [--speeds 0.5:8:4] [--amplitudes 0:6:3] [--out out/maps/fig4.2]
+    python -m detune_tools.stability_map_amplitude [--speeds 0.5:8:4] [--amplitudes 0:6:3] [--out out/maps/fig4.2]
         [--models 6dof,timevarying,mathieu] [--identified identified.json | --plant-coefficients]
         [--base sil/scenarios/ch4-constant-speed.toml] [--duration 1000] [--jobs 2] [--scheduler tcp://H:P]
 
@@ -45,10 +45,9 @@ import sys
 import time
 
 HERE = os.path.dirname(os.path.abspath(__file__))
-sys.path.insert(0, HERE)
-import roll_map  # noqa: E402
-import roll_model  # noqa: E402
-import sweep  # noqa: E402
+from detune_tools import roll_map
+from detune_tools import roll_model
+from detune_tools import sweep
 
 DEFAULT_BASE = os.path.join(os.path.dirname(HERE), "sil", "scenarios", "ch4-constant-speed.toml")
 MODELS = ("6dof", "timevarying", "mathieu")
@@ -80,7 +79,7 @@ def load_identified(path: str) -> dict:
 
 def _identify_one(log: str | None, t_start: float, build: str | None) -> dict:
     """Section 4.1.2 fit of one cell's 6-DOF log (runs in a worker process)."""
-    import identify  # tools/identify.py
+    from detune_tools import identify  # tools/identify.py
 
     entry = {}
     if not log or not os.path.exists(log):

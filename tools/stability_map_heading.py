@@ -1,6 +1,6 @@
 """Figures 5.5-5.7: maximum steady roll over surge speed u x heading psi, 6-DOF vs 1-DOF (5.1).
 
-    tools/stability_map_heading.py [--speeds 0:8:3] [--headings 0:90:4] [--out out/maps/fig5.5]
+    python -m detune_tools.stability_map_heading [--speeds 0:8:3] [--headings 0:90:4] [--out out/maps/fig5.5]
         [--base sil/scenarios/ch4-constant-speed.toml] [--duration 1000] [--jobs 2] [--scheduler tcp://H:P]
 
 psi is the heading relative to the waves (0 = head seas, 90 deg = beam seas; the base
@@ -44,9 +44,8 @@ import sys
 import time
 
 HERE = os.path.dirname(os.path.abspath(__file__))
-sys.path.insert(0, HERE)
-import roll_map  # noqa: E402
-import roll_model  # noqa: E402
+from detune_tools import roll_map
+from detune_tools import roll_model
 
 DEFAULT_BASE = os.path.join(os.path.dirname(HERE), "sil", "scenarios", "ch4-constant-speed.toml")
 TITLES = {"6dof": "Figure 5.5: 6-DOF model", "percell": "Figure 5.6: 1-DOF model (5.1), per-cell κ",
@@ -100,7 +99,7 @@ def main(argv=None) -> int:
                          "(seaway, default) or the calm-water decay's (5.3) (calm)")
     a = ap.parse_args(argv)
     t_wall = time.monotonic()
-    import identify  # tools/identify.py (the identification helper's)
+    from detune_tools import identify  # tools/identify.py (the identification helper's)
 
     speeds, headings = roll_map.linspec(a.speeds), roll_map.linspec(a.headings)
     os.makedirs(a.out, exist_ok=True)

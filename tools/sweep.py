@@ -21,12 +21,12 @@ status and the tail of its stderr, reported on stderr, and does not stop the
 others. Progress goes to stderr: done/total, rate, time left.
 
 CLI:
-  sweep.py BASE.toml --grid ship.speed=0.5:12.8:17 --grid waves.amplitude=0,2.5,5 \
+  python -m detune_tools.sweep BASE.toml --grid ship.speed=0.5:12.8:17 --grid waves.amplitude=0,2.5,5 \
            [--set run.duration=600] --out out/sweep [--jobs 2] [--scheduler tcp://H:P] [--keep-logs]
   --grid KEY=A:B:N is N values evenly spaced from A to B (numpy.linspace);
   --grid KEY=V1,V2,... lists the values.
 Python:
-  from sweep import run_sweep
+  from detune_tools.sweep import run_sweep
   results = run_sweep("sil/scenarios/ch6-s1.toml", {"ship.speed": [6, 7]}, "out/sw", sets={"run.duration": 300})
 """
 from __future__ import annotations
@@ -375,14 +375,27 @@ def run_sweep(base_scenario: str, grid, out_dir: str, *, sets: Mapping[str, obje
     return [records[cell_key(c)] for c in cells]
 
 
+def _package_zip_of_this_module(folder: str) -> str:
+    """detune_tools.zip with detune_tools/__init__.py and this file: what a worker needs for run_cell."""
+    import zipfile
+
+    path = os.path.join(folder, "detune_tools.zip")
+    with zipfile.ZipFile(path, "w") as z:
+        z.write(os.path.join(HERE, "__init__.py"), "detune_tools/__init__.py")
+        z.write(os.path.abspath(__file__), "detune_tools/sweep.py")
+    return path
+
+
 def _run_dask(scheduler: str, todo: list, args_for, finished) -> None:
     try:
         from distributed import Client, as_completed
     except ImportError as e:
         raise SweepError(f"--scheduler needs dask[distributed] (tools/requirements.txt): {e}") from None
     with Client(scheduler) as client:
-        # Ship this module to the workers so that run_cell unpickles there without the repo on sys.path.
-        client.upload_file(os.path.abspath(__file__))
+        # Ship this module to the workers as detune_tools.sweep (run_cell pickles under that name),
+        # so that a worker without the tools package installed unpickles it too.
+        with tempfile.TemporaryDirectory() as tmp:
+            client.upload_file(_package_zip_of_this_module(tmp))
         futures = [client.submit(run_cell, *args_for(c), key=f"detune-cell-{cell_id(c)}", pure=False)
                    for c in todo]
         for fut in as_completed(futures):

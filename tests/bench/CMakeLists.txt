@@ -24,7 +24,7 @@ if(NOT EXISTS ${detune_python})
   set(detune_python ${Python3_EXECUTABLE})
 endif()
 add_test(NAME "bench: tools/bench.py --smoke writes every figure of bench.json"
-         COMMAND ${detune_python} ${detune_top}/tools/bench.py --smoke --build ${CMAKE_BINARY_DIR}
+         COMMAND ${detune_python} -m detune_tools.bench --smoke --build ${CMAKE_BINARY_DIR}
                  --out ${CMAKE_BINARY_DIR}/bench-smoke)
 set_tests_properties("bench: tools/bench.py --smoke writes every figure of bench.json" PROPERTIES TIMEOUT 180
                      RUN_SERIAL TRUE)

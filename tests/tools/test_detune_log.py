@@ -9,8 +9,7 @@ import sys
 import unittest
 
 REPO = os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
-sys.path.insert(0, os.path.join(REPO, "tools"))
-import detune_log  # noqa: E402
+from detune_tools import detune_log
 
 BUILD = os.environ.get("DETUNE_BUILD", os.path.join(REPO, "build"))
 OUT = os.environ.get("DETUNE_TEST_OUT", os.path.join(REPO, "build", "test-out", "tools", "test_detune_log"))

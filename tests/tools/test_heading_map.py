@@ -19,9 +19,8 @@ import tempfile
 import unittest
 
 REPO = os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
-sys.path.insert(0, os.path.join(REPO, "tools"))
-import roll_map  # noqa: E402
-import sweep  # noqa: E402
+from detune_tools import roll_map
+from detune_tools import sweep
 
 DETUNE = os.environ.get("DETUNE_BIN", os.path.join(REPO, "build", "bin", "detune"))
 BASE = os.path.join(REPO, "sil", "scenarios", "ch4-constant-speed.toml")

@@ -20,12 +20,11 @@ from concurrent.futures import ThreadPoolExecutor
 import numpy as np
 
 REPO = os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
-sys.path.insert(0, os.path.join(REPO, "tools"))
 
-import compare_models  # noqa: E402
-import identify  # noqa: E402
-import roll_model  # noqa: E402
-import sweep  # noqa: E402
+from detune_tools import compare_models
+from detune_tools import identify
+from detune_tools import roll_model
+from detune_tools import sweep
 
 BUILD = os.environ.get("DETUNE_BUILD") or os.path.join(REPO, "build")
 DETUNE = os.environ.get("DETUNE_BIN") or os.path.join(BUILD, "bin", "detune")
@@ -155,7 +154,7 @@ class Chapter4(unittest.TestCase):
 
     def test_cli_writes_identified_json(self):
         out = os.path.join(self.tmp.name, "cli")
-        p = subprocess.run([sys.executable, os.path.join(REPO, "tools", "identify.py"), self.const_log,
+        p = subprocess.run([sys.executable, "-m", "detune_tools.identify", self.const_log,
                             "--out", out, "--build", BUILD], capture_output=True, text=True)
         self.assertEqual(p.returncode, 0, p.stderr)
         with open(os.path.join(out, "identified.json")) as f:

@@ -11,11 +11,10 @@ import sys
 import unittest
 
 REPO = os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
-sys.path.insert(0, os.path.join(REPO, "tools"))
-import mathieu_regions  # noqa: E402
-import roll_model  # noqa: E402
-import stability_map_amplitude as sma  # noqa: E402
-import stability_map_heading as smh  # noqa: E402
+from detune_tools import mathieu_regions
+from detune_tools import roll_model
+from detune_tools import stability_map_amplitude as sma
+from detune_tools import stability_map_heading as smh
 
 DETUNE = os.environ.get("DETUNE_BIN", os.path.join(REPO, "build", "bin", "detune"))
 BUILD = os.environ.get("DETUNE_BUILD", os.path.join(REPO, "build"))

@@ -13,9 +13,8 @@ import numpy as np
 from scipy.integrate import solve_ivp
 
 REPO = os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
-sys.path.insert(0, os.path.join(REPO, "tools"))
-import mathieu_regions as mr  # noqa: E402
-import roll_model  # noqa: E402
+from detune_tools import mathieu_regions as mr
+from detune_tools import roll_model
 
 DETUNE = os.environ.get("DETUNE_BIN", os.path.join(REPO, "build", "bin", "detune"))
 OUT = os.environ.get("DETUNE_TEST_OUT", os.path.join(REPO, "build", "test-out", "tools", "test_mathieu_regions"))

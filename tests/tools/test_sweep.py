@@ -10,8 +10,7 @@ import sys
 import unittest
 
 REPO = os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
-sys.path.insert(0, os.path.join(REPO, "tools"))
-import sweep  # noqa: E402
+from detune_tools import sweep
 
 DETUNE = os.environ.get("DETUNE_BIN", os.path.join(REPO, "build", "bin", "detune"))
 OUT = os.environ.get("DETUNE_TEST_OUT", os.path.join(REPO, "build", "test-out", "tools", "test_sweep"))
