@@ -44,6 +44,19 @@ target_link_libraries(detune_sil PUBLIC detune_lcmtypes detune_plant detune_firm
   CLI11::CLI11 PkgConfig::SODIUM)
 target_compile_options(detune_sil PRIVATE ${DETUNE_CXX_WARNINGS})
 
-add_executable(detune cli/main.cpp)
+add_executable(detune cli/main.cpp cli/key_table.cpp cli/export_command.cpp)
+# `detune export` runs the tools package (detune_tools.export) with this checkout's venv and
+# decodes with this build's generated LCM Python types.
+target_compile_definitions(detune PRIVATE DETUNE_TOOLS_PYTHON="${PROJECT_SOURCE_DIR}/.venv/bin/python"
+                                          DETUNE_BUILD_DIR="${CMAKE_BINARY_DIR}")
 target_link_libraries(detune PRIVATE detune_sil CLI11::CLI11)
+# `detune --version`: git describe of the source tree, taken at every build (sil/cli/version.cmake).
+set(DETUNE_VERSION_HEADER ${CMAKE_CURRENT_BINARY_DIR}/generated/detune_version.hpp)
+add_custom_target(detune_version
+  COMMAND ${CMAKE_COMMAND} -DSOURCE_DIR=${PROJECT_SOURCE_DIR} -DOUTPUT=${DETUNE_VERSION_HEADER}
+          -P ${CMAKE_CURRENT_SOURCE_DIR}/cli/version.cmake
+  BYPRODUCTS ${DETUNE_VERSION_HEADER}
+  COMMENT "detune --version: git describe")
+add_dependencies(detune detune_version)
+target_include_directories(detune PRIVATE ${CMAKE_CURRENT_BINARY_DIR}/generated)
 target_compile_options(detune PRIVATE ${DETUNE_CXX_WARNINGS})

@@ -1,6 +1,9 @@
 // detune — the command line: run the SIL (plant + bridge), either node alone,
 // and inspect scenarios.
+#include "cli/export_command.hpp"
+#include "cli/key_table.hpp"
 #include "cli/node_commands.hpp"
+#include "detune_version.hpp"
 #include "nodes/replay.hpp"
 #include "scenario/scenario.hpp"
 
@@ -108,6 +111,8 @@ int cmd_hydrostatics(const HydrostaticsOptions& o) {
 
 int main(int argc, char** argv) {
     CLI::App app{"detune: frequency detuning of parametric roll — software in the loop"};
+    app.set_version_flag("--version", std::string("detune ") + DETUNE_VERSION,
+                         "print the git describe of the sources this detune was built from");
     app.require_subcommand(1);
     RunOptions sim, plant, bridge, show;
     std::string key_path;
@@ -126,7 +131,9 @@ int main(int argc, char** argv) {
     keygen_cmd->add_option("FILE", key_path, "key file to create (an existing file is refused)")->required();
     auto* scenario_cmd = app.add_subcommand("scenario", "print the effective scenario (defaults and overrides applied)");
     add_scenario_options(scenario_cmd, show);
-    app.add_subcommand("keys", "print every scenario key as a Markdown table");
+    std::string key_prefix;
+    auto* keys_cmd = app.add_subcommand("keys", "print the scenario keys as a Markdown table");
+    keys_cmd->add_option("PREFIX", key_prefix, "only the keys starting with PREFIX (e.g. plant. or bridge.detuning)");
     detune::sil::ReplayOptions replay;
     std::string replay_config;
     auto* replay_cmd = app.add_subcommand(
@@ -138,6 +145,15 @@ int main(int argc, char** argv) {
     replay_cmd->add_option("--out", replay.out_path, "write the recorded inputs and the replayed outputs to this log");
     replay_cmd->add_flag("--allow-truncated", replay.allow_truncated,
                          "replay the verified part of a truncated or damaged log instead of refusing it (exit 5)");
+
+    ExportOptions export_options;
+    auto* export_cmd = app.add_subcommand(
+        "export", "write a log's channels as tables with SI units in the column names (CSV, Parquet or MCAP)");
+    export_cmd->add_option("LOG", export_options.log_path, "recorded LCM event log")
+        ->required()->check(CLI::ExistingFile);
+    export_cmd->add_option("--format", export_options.format, "csv, parquet (pyarrow) or mcap (Foxglove, PlotJuggler)")
+        ->required()->check(CLI::IsMember({"csv", "parquet", "mcap"}));
+    export_cmd->add_option("--out", export_options.out_dir, "folder for the exported files (created)")->required();
 
     HydrostaticsOptions hydro;
     auto* hydro_cmd = app.add_subcommand("hydrostatics", "calm-water hydrostatics of a hull mesh (JSON)");
@@ -156,6 +172,7 @@ int main(int argc, char** argv) {
         if (*bridge_cmd) return cmd_bridge(bridge);
         if (*keygen_cmd) return cmd_keygen(key_path);
         if (*hydro_cmd) return cmd_hydrostatics(hydro);
+        if (*export_cmd) return cmd_export(export_options);
         if (*replay_cmd) {
             if (!replay_config.empty()) replay.config_path = replay_config;
             return cmd_replay(replay);
@@ -164,8 +181,8 @@ int main(int argc, char** argv) {
             std::cout << Scenario::load(show.scenario_path, show.overrides).effective_toml();
             return 0;
         }
-        if (app.got_subcommand("keys")) {
-            std::cout << detune::sil::schema_markdown();
+        if (*keys_cmd) {
+            std::cout << key_table(key_prefix);
             return 0;
         }
     } catch (const detune::sil::ScenarioError& e) {

@@ -1,5 +1,6 @@
 #include "scenario.hpp"
 
+#include "real_text.hpp"
 #include "text_bounds.hpp"
 
 #include <toml++/toml.h>
@@ -92,14 +93,6 @@ void flatten(const toml::table& table, const std::string& prefix, const std::str
     }
 }
 
-std::string format_real(double v) {
-    std::ostringstream s;
-    s << std::setprecision(17) << v;
-    std::string t = s.str();
-    if (t.find_first_of(".eEn") == std::string::npos) t += ".0";
-    return t;
-}
-
 // Every key's default, parsed once (a hundred TOML parses per scenario otherwise).
 const std::map<std::string, Value>& schema_defaults() {
     static const std::map<std::string, Value> defaults = [] {
@@ -145,7 +138,7 @@ std::string read_bounded(const std::string& path) {
 }
 
 std::string toml_literal(const Value& v) {
-    if (std::holds_alternative<double>(v)) return format_real(std::get<double>(v));
+    if (std::holds_alternative<double>(v)) return real_text(std::get<double>(v));
     if (std::holds_alternative<int64_t>(v)) return std::to_string(std::get<int64_t>(v));
     if (std::holds_alternative<bool>(v)) return std::get<bool>(v) ? "true" : "false";
     std::ostringstream s;
@@ -185,7 +178,7 @@ static std::vector<FaultSpec> parse_faults(const toml::node& node, const std::st
                                  : v.is_integer()      ? static_cast<double>(v.as_integer()->get())
                                                        : throw ScenarioError(at + ": faults." + key + " must be a number");
                 if (!std::isfinite(x) || x < lo)
-                    throw ScenarioError(at + ": faults." + key + " = " + format_real(x) + " must be >= " + format_real(lo));
+                    throw ScenarioError(at + ": faults." + key + " = " + real_text(x) + " must be >= " + real_text(lo));
                 return x;
             };
             if (key == "channel" || key == "kind") {
@@ -232,8 +225,8 @@ static std::vector<FaultSpec> parse_faults(const toml::node& node, const std::st
                 const FaultSpec& g = faults_[i];
                 if (g.channel != f.channel || !(f.start <= end_of(g) && g.start <= end_of(f))) continue;
                 auto describe = [](const FaultSpec& h) {
-                    return "the " + h.channel + " kill at " + format_real(h.start) + " s " +
-                           (h.duration > 0.0 ? "for " + format_real(h.duration) + " s" : std::string("to the end"));
+                    return "the " + h.channel + " kill at " + real_text(h.start) + " s " +
+                           (h.duration > 0.0 ? "for " + real_text(h.duration) + " s" : std::string("to the end"));
                 };
                 throw ScenarioError(where + ": " + describe(f) + " overlaps (or meets) " + describe(g) + " (" +
                                     where_of_fault[i] +
@@ -504,8 +497,8 @@ std::string Scenario::effective_toml() const {
     }
     for (const auto& f : faults_)
         out << "\n[[faults]]\nchannel = " << toml_literal(f.channel) << "\nkind = " << toml_literal(f.kind)
-            << "\nstart = " << format_real(f.start) << "\nduration = " << format_real(f.duration)
-            << "\nmagnitude = " << format_real(f.magnitude) << "\n";
+            << "\nstart = " << real_text(f.start) << "\nduration = " << real_text(f.duration)
+            << "\nmagnitude = " << real_text(f.magnitude) << "\n";
     return out.str();
 }
 

@@ -1,5 +1,6 @@
 // The scenario schema: the one list of keys that validation, defaults, the
 // effective (logged) scenario and the README table are all made from.
+#include "real_text.hpp"
 #include "scenario.hpp"
 
 #include <sstream>
@@ -9,12 +10,7 @@ namespace {
 
 KeySpec real(std::string key, double def, double lo, double hi, std::string unit, std::string help,
              bool lo_open = false) {
-    std::ostringstream s;
-    s.precision(17);
-    s << def;
-    std::string text = s.str();
-    if (text.find_first_of(".eEn") == std::string::npos) text += ".0";
-    return KeySpec{std::move(key), KeyType::Real, text, lo, hi, lo_open, {}, std::move(unit), std::move(help)};
+    return KeySpec{std::move(key), KeyType::Real, real_text(def), lo, hi, lo_open, {}, std::move(unit), std::move(help)};
 }
 KeySpec integer(std::string key, int64_t def, double lo, double hi, std::string help) {
     return KeySpec{std::move(key), KeyType::Integer, std::to_string(def), lo, hi, false, {}, "", std::move(help)};
