@@ -28,6 +28,8 @@ demo: build
 	$(BUILD)/bin/detune sim sil/scenarios/default.toml --set bridge.detuning=none --out out/demo/uncontrolled
 	$(VENV)/bin/python -m detune_tools.plot_run out/demo/run.lcmlog --out out/demo --build $(BUILD) \
 	    --compare out/demo/uncontrolled/run.lcmlog
+	$(VENV)/bin/python -m detune_tools.plot_run out/demo/uncontrolled/run.lcmlog --out out/demo/uncontrolled \
+	    --build $(BUILD)
 
 # Regenerate the golden log after a deliberate change of bridge behaviour (commit it with the change).
 golden: build
