@@ -309,6 +309,39 @@ def _hms(seconds: float) -> str:
 
 # ---------------------------------------------------------------------------- the sweep
 
+def _refusal(detune: str, base: str, overrides: Mapping[str, object]) -> str | None:
+    """None if `detune scenario BASE --set ...` accepts the overrides, else its message."""
+    cmd = [detune, "scenario", base]
+    for k, v in overrides.items():
+        cmd += ["--set", f"{k}={format_value(v)}"]
+    proc = subprocess.run(cmd, stdout=subprocess.DEVNULL, stderr=subprocess.PIPE, text=True)
+    if proc.returncode == 0:
+        return None
+    return proc.stderr.strip().removeprefix("detune: ")
+
+
+def validate_grid(detune: str, base: str, cells: Sequence[Mapping], sets: Mapping[str, object]) -> None:
+    """Every key and value against the scenario schema before any cell runs: the shared
+    overrides once, then each distinct value of each grid key once with them (through
+    `detune scenario`, which validates as `detune sim` does). A refusal raises SweepError
+    quoting detune's message (it names the key, the value and what is allowed), so a
+    mistyped key fails at once instead of in every cell. Constraints between keys (e.g.
+    bridge.rate_hz against plant.dt) still show in the cells that combine them."""
+    shared = {**DEFAULT_SETS, **sets}
+    problem = _refusal(detune, base, shared)
+    if problem:
+        raise SweepError(f"the shared overrides are refused, no cell run: {problem}")
+    values = {}  # key -> its distinct values, in the order of the cells
+    for c in cells:
+        for key, v in c.items():
+            values.setdefault(key, {})[format_value(v)] = None
+    for key, texts in values.items():
+        for text in texts:
+            problem = _refusal(detune, base, {**shared, key: text})
+            if problem:
+                raise SweepError(f"grid {key}={text} is refused, no cell run: {problem}")
+
+
 def run_sweep(base_scenario: str, grid, out_dir: str, *, sets: Mapping[str, object] | None = None,
               detune: str = DEFAULT_DETUNE, jobs: int = 2, scheduler: str | None = None,
               keep_logs: bool = False, timeout: float | None = None, fresh: bool = False,
@@ -328,6 +361,7 @@ def run_sweep(base_scenario: str, grid, out_dir: str, *, sets: Mapping[str, obje
     base = os.path.abspath(base_scenario)
     if jobs < 1:
         raise SweepError(f"jobs must be at least 1, got {jobs}")
+    validate_grid(detune, base, cells, sets)
     out_dir = os.path.abspath(out_dir)
     os.makedirs(out_dir, exist_ok=True)
     _check_manifest(out_dir, _manifest(base, sets), fresh)

@@ -72,10 +72,13 @@ class SweepTest(unittest.TestCase):
 
     def test_failing_cell_is_reported_and_the_others_finish(self):
         out = fresh_dir("failing")
-        cells = [{"ship.speed": 6.0}, {"ship.speed": 6.5, "plant.bogus": 1}, {"ship.speed": 7.0}]
+        # Each value passes the schema alone; together they break a rule between two keys, which
+        # only the cell that combines them can find.
+        cells = [{"ship.speed": 6.0}, {"ship.speed": 6.5, "report.mse_start": 50.0, "report.mse_end": 40.0},
+                 {"ship.speed": 7.0}]
         recs = sweep.run_sweep(BASE, cells, out, sets=SETS, detune=DETUNE, jobs=2, progress=False)
         self.assertEqual([r["status"] for r in recs], ["ok", "failed", "ok"])
-        self.assertIn("unknown key 'plant.bogus'", recs[1]["error"])   # detune's own message, from its stderr
+        self.assertIn("'report.mse_start' = 50 s is after 'report.mse_end' = 40 s", recs[1]["error"])  # detune's own
         self.assertEqual(recs[1]["returncode"], 2)
         self.assertEqual(recs[0]["summary"]["duration_s"], 60)
         # The failure is in the results file too, so a resume runs it again (and only it).
@@ -85,6 +88,33 @@ class SweepTest(unittest.TestCase):
         ran = []
         sweep.run_sweep(BASE, cells, out, sets=SETS, detune=DETUNE, progress=False, on_result=ran.append)
         self.assertEqual([r["params"] for r in ran], [cells[1]])
+
+    def test_mistyped_key_fails_before_any_cell_naming_it(self):
+        out = fresh_dir("mistyped")
+        with self.assertRaises(sweep.SweepError) as e:
+            sweep.run_sweep(BASE, {"ship.speed": [6.0, 7.0], "ship.heding_deg": [0, 10]}, out, sets=SETS,
+                            detune=DETUNE, progress=False)
+        self.assertEqual(str(e.exception),
+                         "grid ship.heding_deg=0 is refused, no cell run: --set ship.heding_deg=0: unknown key "
+                         "'ship.heding_deg' (known keys there: ship.speed, ship.heading_deg, ship.initial_roll_deg)")
+        self.assertFalse(os.path.exists(os.path.join(out, "cells")))
+        self.assertFalse(os.path.exists(os.path.join(out, sweep.RESULTS)))
+
+    def test_out_of_range_value_fails_before_any_cell(self):
+        out = fresh_dir("range")
+        rc = sweep.main([BASE, "--detune", DETUNE, "--grid", "ship.speed=6,40", "--set", "run.duration=60",
+                         "--out", out])
+        self.assertEqual(rc, 2)
+        self.assertFalse(os.path.exists(os.path.join(out, "cells")))
+        with self.assertRaises(sweep.SweepError) as e:
+            sweep.run_sweep(BASE, {"ship.speed": [6.0, 40.0]}, out, sets=SETS, detune=DETUNE, progress=False)
+        self.assertEqual(str(e.exception), "grid ship.speed=40.0 is refused, no cell run: --set ship.speed=40.0: "
+                                           "'ship.speed' = 40.0 is out of range [0, 15] m/s")
+        with self.assertRaises(sweep.SweepError) as e:
+            sweep.run_sweep(BASE, {"ship.speed": [6.0]}, out, sets={**SETS, "run.duration": -1}, detune=DETUNE,
+                            progress=False)
+        self.assertEqual(str(e.exception), "the shared overrides are refused, no cell run: --set run.duration=-1: "
+                                           "'run.duration' = -1.0 is out of range (0, 1e+06] s")
 
     def test_cli_grid_and_csv(self):
         out = fresh_dir("cli")
