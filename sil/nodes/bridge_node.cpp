@@ -65,9 +65,11 @@ BridgeNode::BridgeNode(const Scenario& scenario, Bus& bus)
       source_id_(static_cast<int32_t>(scenario.integer("bridge.source_id"))),
       realtime_(scenario.string("run.mode") == "realtime"),
       plant_timeout_(scenario.real("bridge.plant_timeout")) {
-    const dtn_status_t status = dtn_bridge_init(&state_, &params_);
-    if (status != DTN_OK)
-        throw ScenarioError(scenario.source() + ": " + describe_bridge_refusal(scenario, params_, state_.refused, status));
+    auto core = std::make_unique<InProcessBridgeCore>(params_);
+    if (core->init_status() != DTN_OK)
+        throw ScenarioError(scenario.source() + ": " +
+                            describe_bridge_refusal(scenario, params_, core->refused(), core->init_status()));
+    core_ = std::move(core);
     std::memset(&inputs_, 0, sizeof inputs_);
     for (const char* c : {channel::kMru, channel::kGyro, channel::kSpeedLog, channel::kGnss, channel::kShaft,
                           channel::kRudder})
@@ -111,7 +113,10 @@ void BridgeNode::take(const lcm::ReceiveBuffer* rbuf, int index, dtn_sample_head
     if (!decode_exact(rbuf, m)) return bus_.count(Rejection::Malformed);
     if (m.utime < 0) return bus_.count(Rejection::InvalidValue);
     if (!gates_[index].accept(m.seq)) return bus_.count(Rejection::Sequence);
+    // In real time the sensors alone drive the bridge: it needs no tick and no RUN_CONFIG.
+    plant_seen_ = true;
     heard_from_plant();
+    if (first_input_utime_ < 0) first_input_utime_ = m.utime;
     latest_utime_ = std::max(latest_utime_, m.utime);
     stamp(header, m.utime);
     fill(m);
@@ -159,10 +164,8 @@ void BridgeNode::on_tick(const lcm::ReceiveBuffer* rbuf, const std::string&) {
     plant_seen_ = true;
     heard_from_plant();
     latest_utime_ = std::max(latest_utime_, m.utime);
-    if (first_tick_utime_ < 0) {
-        first_tick_utime_ = m.utime;
-        first_tick_step_ = m.step;
-    }
+    if (first_tick_step_ < 0) first_tick_step_ = m.step;
+    if (first_input_utime_ < 0) first_input_utime_ = m.utime;
     if (!realtime_ && (m.bridge_cycle || m.last) && (ready_to_start() || m.last)) cycle(m.utime, m.step);
     if (m.last) finished_ = true;
 }
@@ -171,7 +174,7 @@ void BridgeNode::cycle(int64_t utime, int64_t step) {
     inputs_.utime_us = utime;
     dtn_bridge_command_t command{};
     dtn_bridge_status_t status{};
-    const dtn_status_t rc = dtn_bridge_step(&state_, &params_, &inputs_, &command, &status);
+    const dtn_status_t rc = core_->step(inputs_, command, status);
     for (dtn_sample_header_t* h : {&inputs_.mru.h, &inputs_.gyro.h, &inputs_.speedlog.h, &inputs_.gnss.h,
                                    &inputs_.shaft.h, &inputs_.rudder.h})
         h->fresh = false;
@@ -240,7 +243,7 @@ bool BridgeNode::ready_to_start() const {
     auto sampled = [&](int index) { return gates_[index].started(); };
     const bool speed = sampled(kSpeedLogChannel) || sampled(kGnssChannel);
     if (sampled(kShaftChannel) && sampled(kRudderChannel) && speed) return true;
-    return first_tick_utime_ >= 0 && static_cast<double>(latest_utime_ - first_tick_utime_) * 1e-6 >= start_wait_;
+    return first_input_utime_ >= 0 && static_cast<double>(latest_utime_ - first_input_utime_) * 1e-6 >= start_wait_;
 }
 
 void BridgeNode::heard_from_plant() {

@@ -5,6 +5,7 @@
 #pragma once
 
 #include "detune/bridge.h"
+#include "nodes/bridge_core.hpp"
 #include "nodes/bridge_params.hpp"
 #include "nodes/bus.hpp"
 #include "nodes/channels.hpp"
@@ -21,6 +22,7 @@
 #include <detune/tick_t.hpp>
 
 #include <cstdint>
+#include <memory>
 #include <optional>
 #include <vector>
 
@@ -77,11 +79,11 @@ private:
     // (firmware: prime_from_measurements), so, joining a run in progress
     // (first tick after step 0), its first cycle waits for a
     // tachometer, rudder-indicator and speed sample -- or this much plant time
-    // after its first tick, so that a failed sensor cannot keep it from starting:
+    // after its first input, so that a failed sensor cannot keep it from starting:
     // the longest stale timeout of those channels (params_.inputs; 3 s by default,
     // the speed log's and the GNSS's), by when the firmware calls a missing one stale.
     double start_wait_;  // s of plant time
-    dtn_bridge_state_t state_{};
+    std::unique_ptr<BridgeCore> core_;  // the bridge computer this node adapts
     dtn_bridge_inputs_t inputs_{};
     std::vector<lcm::Subscription*> subscriptions_;
     int32_t source_id_;
@@ -99,7 +101,8 @@ private:
     bool plant_silent_ = false;
     double last_silent_status_ = 0.0;  // wall clock of the last watchdog status, s
     detune::status_t last_status_{};   // of the last cycle, repeated by the watchdog
-    int64_t first_tick_utime_ = -1, first_tick_step_ = -1;
+    int64_t first_input_utime_ = -1;  // of the first input taken (a sensor sample or a tick)
+    int64_t first_tick_step_ = -1;
 };
 
 }  // namespace detune::sil

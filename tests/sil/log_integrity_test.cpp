@@ -85,10 +85,12 @@ std::string place(const std::vector<Event>& ev, size_t k, uint64_t offset) {
     return "event #" + std::to_string(k) + ", byte offset " + std::to_string(offset) + ", " + time_before(ev, k);
 }
 
-// The run every test damages: made once.
+// The run every test damages: made once per test process. Its name carries the pid:
+// ctest runs each test case in a process of its own, in parallel, and two of them
+// writing one `.partial` file would damage the log before the test does.
 const std::string& base_log() {
     static const std::string path = [] {
-        const std::string p = path_of("base");
+        const std::string p = path_of("base-" + std::to_string(::getpid()));
         run_in_process(Scenario::load(siltest::scenario_path("ch6-s3"), {"run.transport=memq", "run.duration=30"}), p);
         return p;
     }();
