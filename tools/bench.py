@@ -171,7 +171,7 @@ def lcm_roundtrip(build, reps, smoke):
         for mode in runs:  # interleaved, so that both meet the same load
             p = run([exe, steps, url, mode], check=False)
             if p.returncode != 0 and "ip route add" in p.stderr and os.geteuid() == 0:
-                # LCM's udpm needs a multicast route; on loopback: (architecture doc, sil/nodes/transport.cpp)
+                # LCM's udpm needs a multicast route; on loopback: (README "Command line", sil/nodes/transport.cpp)
                 print("bench: no multicast route: ip route add 224.0.0.0/4 dev lo", file=sys.stderr)
                 run(["ip", "route", "add", "224.0.0.0/4", "dev", "lo"], check=False)
                 p = run([exe, steps, url, mode], check=False)

@@ -1,4 +1,4 @@
-// The one channel scheme of Detune (docs/architecture.md, "Messages"): the
+// The one channel scheme of Detune (README "Messages", docs/architecture.md): the
 // channel names, the sensor channels' order and the bridge's inputs, from one
 // table. The sensor order is the firmware's dtn_input_channel_t, the order of
 // status_t's per-channel arrays and of the fault injector's channels (the bridge

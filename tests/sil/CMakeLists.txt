@@ -34,7 +34,7 @@ add_test(NAME "sil: golden log replays bit for bit"
   COMMAND bash -c "\"$<TARGET_FILE:detune>\" replay tests/data/golden.lcmlog --compare || { echo 'The bridge no longer reproduces tests/data/golden.lcmlog. If the change of behaviour is deliberate, regenerate it with `make golden` and commit it with the change.'; exit 1; }"
   WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
 
-# `detune hydrostatics` on the default hull: the architecture doc's figures
+# `detune hydrostatics` on the default hull: docs/hull.md's figures
 # (scaled DTC at T = 11.8 m: volume ~70,700 m^3, KB ~6.5 m, BM_T ~8.4 m), within
 # 0.5 % on the volume (the issue's bound for the simplified mesh) and 0.1 m on the
 # lengths; and every bad mesh and argument of issue 12 refused (exit 1, the exact

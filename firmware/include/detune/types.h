@@ -1,6 +1,6 @@
 /* Detune firmware — common scalar type and status codes.
  *
- * Every firmware module follows one contract (docs/architecture): a const
+ * Every firmware module follows one contract (docs/architecture.md, "The firmware's module contract"): a const
  * params struct, a state struct, `dtn_xxx_init(&state, &params)` that checks
  * the params and precomputes what depends on the fixed step dt, and
  * `dtn_xxx_step(&state, &params, inputs...)` that never allocates, never does
