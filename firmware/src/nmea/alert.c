@@ -22,8 +22,23 @@ static const alert_info_t ALERTS[DTN_NMEA_ALERT_COUNT] = {
 
 static bool in_range(int i) { return i >= 0 && i < DTN_NMEA_ALERT_COUNT; }
 
-char dtn_nmea_alert_priority(int i) { return in_range(i) ? ALERTS[i].priority : '\0'; }
-char dtn_nmea_alert_category(int i) { return in_range(i) ? ALERTS[i].category : '\0'; }
+char dtn_nmea_alert_priority(int i)
+{
+    char priority = '\0';
+    if (in_range(i)) {
+        priority = ALERTS[i].priority;
+    }
+    return priority;
+}
+
+char dtn_nmea_alert_category(int i)
+{
+    char category = '\0';
+    if (in_range(i)) {
+        category = ALERTS[i].category;
+    }
+    return category;
+}
 const char *dtn_nmea_alert_text(int i) { return in_range(i) ? ALERTS[i].text : ""; }
 
 void dtn_nmea_alerts_init(dtn_nmea_alerts_t *alerts)
@@ -63,8 +78,11 @@ uint32_t dtn_nmea_alerts_update(dtn_nmea_alerts_t *alerts, uint32_t alarm_bits, 
 {
     uint32_t changed = 0u;
     for (int i = 0; i < DTN_NMEA_ALERT_COUNT; ++i) {
-        const bool present = (ALERTS[i].alarm_bit == 0u) ? (mode == DTN_MODE_ACTIVE)
-                                                          : ((alarm_bits & ALERTS[i].alarm_bit) != 0u);
+        const uint32_t bit = ALERTS[i].alarm_bit;
+        bool present = mode == DTN_MODE_ACTIVE;
+        if (bit != 0u) {
+            present = (alarm_bits & bit) != 0u;
+        }
         dtn_nmea_alert_t *a = &alerts->alert[i];
         if (move_to(a, on_condition(a->state, present), utime_us)) {
             changed |= 1u << (unsigned)i;
@@ -103,7 +121,8 @@ bool dtn_nmea_alerts_command(dtn_nmea_alerts_t *alerts, const dtn_nmea_alert_com
         id >= DTN_NMEA_ALERT_FIRST_ID + (uint32_t)DTN_NMEA_ALERT_COUNT || command->instance != 1u) {
         return false;
     }
-    const int i = (int)(id - DTN_NMEA_ALERT_FIRST_ID);
+    const uint32_t offset = id - DTN_NMEA_ALERT_FIRST_ID; /* < DTN_NMEA_ALERT_COUNT */
+    const int i = (int)offset;
     bool ok = false;
     const dtn_alert_state_t next = on_command(alerts->alert[i].state, command->command, &ok);
     if (ok && move_to(&alerts->alert[i], next, utime_us)) {
@@ -134,7 +153,8 @@ static dtn_nmea_error_t read_command(const dtn_nmea_sentence_t *s, dtn_nmea_aler
     if (e == DTN_NMEA_OK) {
         e = dtn_nmea_field_char(s, 4, &c->command);
     }
-    if (e == DTN_NMEA_OK && c->command != 'A' && c->command != 'Q' && c->command != 'O' && c->command != 'S') {
+    const char k = c->command;
+    if (e == DTN_NMEA_OK && k != 'A' && k != 'Q' && k != 'O' && k != 'S') {
         e = DTN_NMEA_ERR_FIELD_SYNTAX;
     }
     return e;

@@ -63,7 +63,8 @@ dtn_nmea_error_t dtn_nmea_write_alc(dtn_nmea_alerts_t *alerts, int page, const c
     int n = 0;
     for (int i = 0; i < DTN_NMEA_ALERT_COUNT; ++i) {
         if (alerts->alert[i].state != DTN_ALERT_NORMAL) {
-            active[n++] = i;
+            active[n] = i;
+            n += 1;
         }
     }
     *pages = (n == 0) ? 1 : (n + ALC_ENTRIES_PER_SENTENCE - 1) / ALC_ENTRIES_PER_SENTENCE;

@@ -13,8 +13,15 @@ typedef enum {
     S_PSXN20, S_PSXN23, S_PSXN24, S_UNKNOWN
 } sentence_kind_t;
 
-enum { MRU_ROLL = 0, MRU_PITCH = 1, MRU_HEAVE = 2, MRU_P = 3, MRU_Q = 4, MRU_R = 5 };
-enum { GNSS_NORTH = 0, GNSS_EAST = 1, GNSS_SOG = 2, GNSS_COG = 3 };
+/* value indices of the MRU and GNSS readings (nmea_decode.h) */
+#define MRU_ROLL 0
+#define MRU_PITCH 1
+#define MRU_HEAVE 2
+#define MRU_P 3
+#define MRU_Q 4
+#define MRU_R 5
+#define GNSS_SOG 2
+#define GNSS_COG 3
 
 #define DEG DTN_R(0.017453292519943295)            /* rad per degree */
 #define DEG_PER_MIN DTN_R(2.908882086657216e-4)    /* rad/s per deg/min */
@@ -23,7 +30,8 @@ enum { GNSS_NORTH = 0, GNSS_EAST = 1, GNSS_SOG = 2, GNSS_COG = 3 };
 #define METRE DTN_R(1.0)
 #define RUDDER_FROM_PARAMS DTN_R(0.0)              /* scale taken from params.rudder_scale */
 
-/* Every unit and sign convention of the sentences read, converted once:
+/* Every unit and sign convention of the sentences read is converted once, in
+ * the table CONVERSIONS of convert_all() below:
  * SI value = scale * field value. Signs, against the bridge's body frame
  * (x forward, y starboard, z down):
  *   HDT/THS/RMC/VTG headings and courses: degrees clockwise from true north = +psi;
@@ -48,29 +56,6 @@ typedef struct {
     bool wraps; /* an angle put into (-pi, pi] */
 } conversion_t;
 
-static const conversion_t CONVERSIONS[] = {
-    {S_HDT, 0, 0, DEG, DTN_R(0.0), DTN_R(360.0), true, true},
-    {S_THS, 0, 0, DEG, DTN_R(0.0), DTN_R(360.0), true, true},
-    {S_ROT, 0, MRU_R, DEG_PER_MIN, DTN_R(-3600.0), DTN_R(3600.0), true, false},
-    {S_VBW, 0, 0, KNOT, DTN_R(-99.0), DTN_R(99.0), true, false},
-    {S_VHW, 4, 0, KNOT, DTN_R(-99.0), DTN_R(99.0), true, false},
-    {S_RMC, 6, GNSS_SOG, KNOT, DTN_R(0.0), DTN_R(99.0), false, false},
-    {S_RMC, 7, GNSS_COG, DEG, DTN_R(0.0), DTN_R(360.0), false, true},
-    {S_VTG, 4, GNSS_SOG, KNOT, DTN_R(0.0), DTN_R(99.0), false, false},
-    {S_VTG, 0, GNSS_COG, DEG, DTN_R(0.0), DTN_R(360.0), false, true},
-    {S_VTG_LEGACY, 2, GNSS_SOG, KNOT, DTN_R(0.0), DTN_R(99.0), false, false},
-    {S_VTG_LEGACY, 0, GNSS_COG, DEG, DTN_R(0.0), DTN_R(360.0), false, true},
-    {S_RSA, 0, 0, RUDDER_FROM_PARAMS, DTN_R(-90.0), DTN_R(90.0), true, false},
-    {S_RPM, 2, 0, RPM, DTN_R(-9999.0), DTN_R(9999.0), true, false},
-    {S_HRM, 0, MRU_ROLL, DEG, DTN_R(-180.0), DTN_R(180.0), true, false},
-    {S_PSXN23, 1, MRU_ROLL, DEG, DTN_R(-180.0), DTN_R(180.0), true, false},
-    {S_PSXN23, 2, MRU_PITCH, DEG, DTN_R(-90.0), DTN_R(90.0), true, false},
-    {S_PSXN23, 4, MRU_HEAVE, METRE, DTN_R(-99.0), DTN_R(99.0), false, false},
-    {S_PSXN24, 1, MRU_P, DEG, DTN_R(-360.0), DTN_R(360.0), true, false},
-    {S_PSXN24, 2, MRU_Q, DEG, DTN_R(-360.0), DTN_R(360.0), true, false},
-    {S_PSXN24, 3, MRU_R, DEG, DTN_R(-360.0), DTN_R(360.0), true, false},
-};
-#define CONVERSION_COUNT ((int)(sizeof CONVERSIONS / sizeof CONVERSIONS[0]))
 
 static sentence_kind_t standard_kind(const dtn_nmea_sentence_t *s)
 {
@@ -93,21 +78,34 @@ static sentence_kind_t standard_kind(const dtn_nmea_sentence_t *s)
 static sentence_kind_t kind_of(const dtn_nmea_sentence_t *s)
 {
     if (!s->proprietary) {
-        return (s->start == '$') ? standard_kind(s) : S_UNKNOWN;
+        const char start = s->start;
+        return (start == '$') ? standard_kind(s) : S_UNKNOWN;
     }
-    if (strcmp(s->formatter, "SXN") != 0 || s->field_count < 1 || s->field[0].length != 2u) {
+    const uint8_t length = (s->field_count >= 1) ? s->field[0].length : 0u;
+    if (strcmp(s->formatter, "SXN") != 0 || length != 2u) {
         return S_UNKNOWN;
     }
-    const char a = s->field[0].text[0], b = s->field[0].text[1];
+    const char a = s->field[0].text[0];
+    const char b = s->field[0].text[1];
     if (a != '2') {
         return S_UNKNOWN;
     }
-    return (b == '0') ? S_PSXN20 : (b == '3') ? S_PSXN23 : (b == '4') ? S_PSXN24 : S_UNKNOWN;
+    sentence_kind_t kind = S_UNKNOWN;
+    if (b == '0') {
+        kind = S_PSXN20;
+    } else if (b == '3') {
+        kind = S_PSXN23;
+    } else if (b == '4') {
+        kind = S_PSXN24;
+    } else {
+        kind = S_UNKNOWN; /* PSXN,21 events, 22 gyro calibration, ...: not read */
+    }
+    return kind;
 }
 
 static int channel_of_kind(sentence_kind_t kind)
 {
-    static const int channels[S_UNKNOWN + 1] = {
+    static const int channels[] = { /* in the order of sentence_kind_t */
         DTN_INPUT_GYRO, DTN_INPUT_GYRO, DTN_INPUT_MRU, DTN_INPUT_SPEEDLOG, DTN_INPUT_SPEEDLOG,
         DTN_INPUT_GNSS, DTN_INPUT_GNSS, DTN_INPUT_GNSS, DTN_INPUT_GNSS, DTN_INPUT_RUDDER, DTN_INPUT_SHAFT,
         DTN_INPUT_MRU, DTN_INPUT_MRU, DTN_INPUT_MRU, DTN_INPUT_MRU, DTN_NMEA_CHANNEL_UNKNOWN};
@@ -125,15 +123,25 @@ void dtn_nmea_value_range(dtn_input_channel_t channel, int value, dtn_real_t *mi
      * what is plausible for a ship: that is the input monitor's judgement. */
     static const dtn_real_t bound[DTN_INPUT_COUNT][DTN_INPUT_MAX_VALUES] = {
         {DTN_PI, DTN_R(1.5707963267948966), DTN_R(99.0), DTN_TWO_PI, DTN_TWO_PI, DTN_TWO_PI},
-        {DTN_PI},
-        {DTN_R(99.0) * KNOT},
-        {DTN_R(2.1e7), DTN_R(2.1e7), DTN_R(99.0) * KNOT, DTN_PI},
-        {DTN_R(9999.0) * RPM},
-        {DTN_R(1.5707963267948966)}};
+        {DTN_PI, DTN_R(0.0), DTN_R(0.0), DTN_R(0.0), DTN_R(0.0), DTN_R(0.0)},
+        {DTN_R(99.0) * KNOT, DTN_R(0.0), DTN_R(0.0), DTN_R(0.0), DTN_R(0.0), DTN_R(0.0)},
+        {DTN_R(2.1e7), DTN_R(2.1e7), DTN_R(99.0) * KNOT, DTN_PI, DTN_R(0.0), DTN_R(0.0)},
+        {DTN_R(9999.0) * RPM, DTN_R(0.0), DTN_R(0.0), DTN_R(0.0), DTN_R(0.0), DTN_R(0.0)},
+        {DTN_R(1.5707963267948966), DTN_R(0.0), DTN_R(0.0), DTN_R(0.0), DTN_R(0.0), DTN_R(0.0)}};
     const bool valid = (int)channel >= 0 && channel < DTN_INPUT_COUNT && value >= 0 &&
                        value < dtn_input_value_count(channel);
     *max = valid ? bound[channel][value] : DTN_R(0.0);
     *min = (valid && !(channel == DTN_INPUT_GNSS && value == GNSS_SOG)) ? -*max : DTN_R(0.0);
+}
+
+/* `e` if it is a failure; else OK if `ok`, `otherwise` if not. */
+static dtn_nmea_error_t first_error(dtn_nmea_error_t e, bool ok, dtn_nmea_error_t otherwise)
+{
+    dtn_nmea_error_t result = e;
+    if (e == DTN_NMEA_OK) {
+        result = ok ? DTN_NMEA_OK : otherwise;
+    }
+    return result;
 }
 
 /* A status field: A valid, V invalid. */
@@ -144,7 +152,15 @@ static dtn_nmea_error_t status_field(const dtn_nmea_sentence_t *s, int index)
     if (e != DTN_NMEA_OK) {
         return e;
     }
-    return (c == 'A') ? DTN_NMEA_OK : (c == 'V') ? DTN_NMEA_ERR_STATUS_INVALID : DTN_NMEA_ERR_FIELD_SYNTAX;
+    dtn_nmea_error_t result = DTN_NMEA_ERR_FIELD_SYNTAX;
+    if (c == 'A') {
+        result = DTN_NMEA_OK;
+    } else if (c == 'V') {
+        result = DTN_NMEA_ERR_STATUS_INVALID;
+    } else {
+        result = DTN_NMEA_ERR_FIELD_SYNTAX;
+    }
+    return result;
 }
 
 /* A unit or reference letter that must be `expected`. */
@@ -152,7 +168,7 @@ static dtn_nmea_error_t unit_field(const dtn_nmea_sentence_t *s, int index, char
 {
     char c = '\0';
     const dtn_nmea_error_t e = dtn_nmea_field_char(s, index, &c);
-    return (e != DTN_NMEA_OK) ? e : (c == expected) ? DTN_NMEA_OK : DTN_NMEA_ERR_UNIT;
+    return first_error(e, c == expected, DTN_NMEA_ERR_UNIT);
 }
 
 /* A GNSS mode indicator (NMEA 2.3+): autonomous, differential, float RTK,
@@ -164,7 +180,7 @@ static dtn_nmea_error_t gnss_mode_field(const dtn_nmea_sentence_t *s, int index)
     if (e != DTN_NMEA_OK) {
         return e;
     }
-    return (c == 'A' || c == 'D' || c == 'F' || c == 'P' || c == 'R') ? DTN_NMEA_OK : DTN_NMEA_ERR_STATUS_INVALID;
+    return first_error(e, c == 'A' || c == 'D' || c == 'F' || c == 'P' || c == 'R', DTN_NMEA_ERR_STATUS_INVALID);
 }
 
 /* RMC: the mode (field 11), where sent, overrides the status (field 1). */
@@ -179,7 +195,7 @@ static dtn_nmea_error_t gga_valid(const dtn_nmea_sentence_t *s)
 {
     uint32_t q = 0u;
     const dtn_nmea_error_t e = dtn_nmea_field_uint(s, 5, 9u, &q);
-    return (e != DTN_NMEA_OK) ? e : (q >= 1u && q <= 5u) ? DTN_NMEA_OK : DTN_NMEA_ERR_STATUS_INVALID;
+    return first_error(e, q >= 1u && q <= 5u, DTN_NMEA_ERR_STATUS_INVALID);
 }
 
 static dtn_nmea_error_t vtg_valid(const dtn_nmea_sentence_t *s)
@@ -221,7 +237,7 @@ static dtn_nmea_error_t ths_valid(const dtn_nmea_sentence_t *s)
 {
     char c = '\0';
     const dtn_nmea_error_t e = dtn_nmea_field_char(s, 1, &c);
-    return (e != DTN_NMEA_OK) ? e : (c == 'A') ? DTN_NMEA_OK : DTN_NMEA_ERR_STATUS_INVALID;
+    return first_error(e, c == 'A', DTN_NMEA_ERR_STATUS_INVALID);
 }
 
 static dtn_nmea_error_t check_validity(const dtn_nmea_decode_state_t *state, const dtn_nmea_decode_params_t *p,
@@ -278,7 +294,29 @@ static dtn_nmea_error_t convert(const conversion_t *row, const dtn_nmea_decode_p
 static dtn_nmea_error_t convert_all(sentence_kind_t kind, const dtn_nmea_decode_params_t *p,
                                     const dtn_nmea_sentence_t *s, dtn_nmea_reading_t *reading)
 {
-    for (int i = 0; i < CONVERSION_COUNT; ++i) {
+    static const conversion_t CONVERSIONS[] = {
+        {S_HDT, 0, 0, DEG, DTN_R(0.0), DTN_R(360.0), true, true},
+        {S_THS, 0, 0, DEG, DTN_R(0.0), DTN_R(360.0), true, true},
+        {S_ROT, 0, MRU_R, DEG_PER_MIN, DTN_R(-3600.0), DTN_R(3600.0), true, false},
+        {S_VBW, 0, 0, KNOT, DTN_R(-99.0), DTN_R(99.0), true, false},
+        {S_VHW, 4, 0, KNOT, DTN_R(-99.0), DTN_R(99.0), true, false},
+        {S_RMC, 6, GNSS_SOG, KNOT, DTN_R(0.0), DTN_R(99.0), false, false},
+        {S_RMC, 7, GNSS_COG, DEG, DTN_R(0.0), DTN_R(360.0), false, true},
+        {S_VTG, 4, GNSS_SOG, KNOT, DTN_R(0.0), DTN_R(99.0), false, false},
+        {S_VTG, 0, GNSS_COG, DEG, DTN_R(0.0), DTN_R(360.0), false, true},
+        {S_VTG_LEGACY, 2, GNSS_SOG, KNOT, DTN_R(0.0), DTN_R(99.0), false, false},
+        {S_VTG_LEGACY, 0, GNSS_COG, DEG, DTN_R(0.0), DTN_R(360.0), false, true},
+        {S_RSA, 0, 0, RUDDER_FROM_PARAMS, DTN_R(-90.0), DTN_R(90.0), true, false},
+        {S_RPM, 2, 0, RPM, DTN_R(-9999.0), DTN_R(9999.0), true, false},
+        {S_HRM, 0, MRU_ROLL, DEG, DTN_R(-180.0), DTN_R(180.0), true, false},
+        {S_PSXN23, 1, MRU_ROLL, DEG, DTN_R(-180.0), DTN_R(180.0), true, false},
+        {S_PSXN23, 2, MRU_PITCH, DEG, DTN_R(-90.0), DTN_R(90.0), true, false},
+        {S_PSXN23, 4, MRU_HEAVE, METRE, DTN_R(-99.0), DTN_R(99.0), false, false},
+        {S_PSXN24, 1, MRU_P, DEG, DTN_R(-360.0), DTN_R(360.0), true, false},
+        {S_PSXN24, 2, MRU_Q, DEG, DTN_R(-360.0), DTN_R(360.0), true, false},
+        {S_PSXN24, 3, MRU_R, DEG, DTN_R(-360.0), DTN_R(360.0), true, false},
+    };
+    for (int i = 0; i < (int)(sizeof CONVERSIONS / sizeof CONVERSIONS[0]); ++i) {
         if (CONVERSIONS[i].kind == kind) {
             const dtn_nmea_error_t e = convert(&CONVERSIONS[i], p, s, reading);
             if (e != DTN_NMEA_OK) {
@@ -293,7 +331,7 @@ static dtn_nmea_error_t convert_all(sentence_kind_t kind, const dtn_nmea_decode_
  * height, heading, roll/pitch; the bridge keeps the roll/pitch one. */
 static dtn_nmea_error_t read_seapath_quality(dtn_nmea_decode_state_t *state, const dtn_nmea_sentence_t *s)
 {
-    uint32_t quality[4] = {0u};
+    uint32_t quality[4] = {0u, 0u, 0u, 0u};
     for (int i = 0; i < 4; ++i) {
         const dtn_nmea_error_t e = dtn_nmea_field_uint(s, i + 1, 2u, &quality[i]);
         if (e != DTN_NMEA_OK) {

@@ -6,13 +6,6 @@
 
 #define MAX_DIGITS 18 /* 10^18 - 1 < INT64_MAX: 18 decimal digits never overflow */
 
-/* 10^0 ... 10^18, exact in double (10^22 is the last that is); in float each
- * entry is the nearest float, a relative error of 3e-8 at most. */
-static const dtn_real_t POWER_OF_TEN[MAX_DIGITS + 1] = {
-    DTN_R(1e0),  DTN_R(1e1),  DTN_R(1e2),  DTN_R(1e3),  DTN_R(1e4),  DTN_R(1e5),  DTN_R(1e6),
-    DTN_R(1e7),  DTN_R(1e8),  DTN_R(1e9),  DTN_R(1e10), DTN_R(1e11), DTN_R(1e12), DTN_R(1e13),
-    DTN_R(1e14), DTN_R(1e15), DTN_R(1e16), DTN_R(1e17), DTN_R(1e18)};
-
 static bool is_digit(char c) { return c >= '0' && c <= '9'; }
 
 /* Reads the digits of text[*i ..) into `out`, every one of them checked.
@@ -23,7 +16,7 @@ static dtn_nmea_error_t read_digits(const char *text, size_t n, size_t *i, bool 
                                     int *kept, dtn_nmea_decimal_t *out)
 {
     for (; *i < n && is_digit(text[*i]); ++*i) {
-        const int64_t digit = (int64_t)(text[*i] - '0');
+        const int64_t digit = (int64_t)text[*i] - (int64_t)'0';
         const bool significant = out->digits != 0 || digit != 0;
         if (*kept == MAX_DIGITS || (fraction && out->scale == MAX_DIGITS)) {
             if (!fraction && significant) {
@@ -58,7 +51,8 @@ dtn_nmea_error_t dtn_nmea_field_decimal(dtn_nmea_field_t field, dtn_nmea_decimal
     dtn_nmea_error_t e = read_digits(t, n, &i, false, &kept, out);
     size_t digit_count = i - integer_begin;
     if (e == DTN_NMEA_OK && i < n && t[i] == '.') {
-        const size_t fraction_begin = ++i;
+        i += 1u;
+        const size_t fraction_begin = i;
         e = read_digits(t, n, &i, true, &kept, out);
         digit_count += i - fraction_begin;
     }
@@ -70,6 +64,12 @@ dtn_nmea_error_t dtn_nmea_field_decimal(dtn_nmea_field_t field, dtn_nmea_decimal
 
 dtn_real_t dtn_nmea_decimal_value(const dtn_nmea_decimal_t *decimal)
 {
+    /* 10^0 ... 10^18, exact in double (10^22 is the last that is); in float each
+     * entry is the nearest float, a relative error of 3e-8 at most. */
+    static const dtn_real_t POWER_OF_TEN[MAX_DIGITS + 1] = {
+        DTN_R(1e0),  DTN_R(1e1),  DTN_R(1e2),  DTN_R(1e3),  DTN_R(1e4),  DTN_R(1e5),  DTN_R(1e6),
+        DTN_R(1e7),  DTN_R(1e8),  DTN_R(1e9),  DTN_R(1e10), DTN_R(1e11), DTN_R(1e12), DTN_R(1e13),
+        DTN_R(1e14), DTN_R(1e15), DTN_R(1e16), DTN_R(1e17), DTN_R(1e18)};
     const dtn_real_t magnitude = (dtn_real_t)decimal->digits / POWER_OF_TEN[decimal->scale];
     return decimal->negative ? -magnitude : magnitude;
 }
@@ -102,7 +102,7 @@ dtn_nmea_error_t dtn_nmea_field_uint(const dtn_nmea_sentence_t *sentence, int in
         if (!is_digit(f.text[i])) {
             return DTN_NMEA_ERR_FIELD_SYNTAX;
         }
-        const uint32_t digit = (uint32_t)(f.text[i] - '0');
+        const uint32_t digit = (uint32_t)f.text[i] - (uint32_t)'0';
         if (digit > max || value > (max - digit) / 10u) {
             return DTN_NMEA_ERR_FIELD_RANGE; /* value * 10 + digit > max, tested without overflow */
         }

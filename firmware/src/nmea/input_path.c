@@ -36,9 +36,21 @@ dtn_status_t dtn_nmea_decode_init(dtn_nmea_decode_state_t *state, const dtn_nmea
 
 static dtn_sample_header_t *header_of(dtn_bridge_inputs_t *in, dtn_input_channel_t channel)
 {
-    dtn_sample_header_t *const headers[DTN_INPUT_COUNT] = {&in->mru.h, &in->gyro.h, &in->speedlog.h,
-                                                           &in->gnss.h, &in->shaft.h, &in->rudder.h};
-    return headers[channel];
+    dtn_sample_header_t *h = &in->rudder.h;
+    if (channel == DTN_INPUT_MRU) {
+        h = &in->mru.h;
+    } else if (channel == DTN_INPUT_GYRO) {
+        h = &in->gyro.h;
+    } else if (channel == DTN_INPUT_SPEEDLOG) {
+        h = &in->speedlog.h;
+    } else if (channel == DTN_INPUT_GNSS) {
+        h = &in->gnss.h;
+    } else if (channel == DTN_INPUT_SHAFT) {
+        h = &in->shaft.h;
+    } else {
+        h = &in->rudder.h;
+    }
+    return h;
 }
 
 static dtn_real_t *value_of(dtn_bridge_inputs_t *in, dtn_input_channel_t channel, int i)
@@ -46,7 +58,7 @@ static dtn_real_t *value_of(dtn_bridge_inputs_t *in, dtn_input_channel_t channel
     dtn_real_t *const mru[] = {&in->mru.roll, &in->mru.pitch, &in->mru.heave,
                                &in->mru.roll_rate, &in->mru.pitch_rate, &in->mru.yaw_rate};
     dtn_real_t *const gnss[] = {&in->gnss.north, &in->gnss.east, &in->gnss.sog, &in->gnss.cog};
-    dtn_real_t *const single[DTN_INPUT_COUNT] = {NULL, &in->gyro.heading, &in->speedlog.speed, NULL,
+    dtn_real_t *const single[] = {NULL, &in->gyro.heading, &in->speedlog.speed, NULL,
                                                  &in->shaft.shaft_speed, &in->rudder.angle};
     if (channel == DTN_INPUT_MRU) {
         return mru[i];

@@ -11,11 +11,6 @@
 #define RAD_PER_MINUTE DTN_R(2.908882086657216e-4) /* pi / 10800 */
 #define MINUTES_HALF_TURN 10800                /* 180 deg */
 
-static const int64_t POWER_OF_TEN[19] = {
-    1, 10, 100, 1000, 10000, 100000, 1000000, 10000000, 100000000, 1000000000, 10000000000,
-    100000000000, 1000000000000, 10000000000000, 100000000000000, 1000000000000000,
-    10000000000000000, 100000000000000000, 1000000000000000000};
-
 void dtn_nmea_position_init(dtn_nmea_decode_state_t *state, const dtn_nmea_decode_params_t *params)
 {
     const dtn_real_t angle[2] = {params->reference_latitude, params->reference_longitude};
@@ -35,6 +30,10 @@ void dtn_nmea_position_init(dtn_nmea_decode_state_t *state, const dtn_nmea_decod
 static dtn_nmea_error_t read_angle(const dtn_nmea_sentence_t *s, int index, int32_t max_degrees,
                                    char positive, char negative, int32_t *degrees, dtn_real_t *minutes)
 {
+    static const int64_t POWER_OF_TEN[19] = {
+        1, 10, 100, 1000, 10000, 100000, 1000000, 10000000, 100000000, 1000000000, 10000000000,
+        100000000000, 1000000000000, 10000000000000, 100000000000000, 1000000000000000,
+        10000000000000000, 100000000000000000, 1000000000000000000};
     if (index + 1 >= s->field_count) {
         return DTN_NMEA_ERR_FIELD_COUNT;
     }
@@ -47,17 +46,22 @@ static dtn_nmea_error_t read_angle(const dtn_nmea_sentence_t *s, int index, int3
     if (e != DTN_NMEA_OK) {
         return e;
     }
-    if (d.negative || (hemisphere != positive && hemisphere != negative) || s->field[index].text[0] == '+') {
+    const char first = s->field[index].text[0]; /* the field is not empty */
+    if (d.negative || (hemisphere != positive && hemisphere != negative) || first == '+') {
         return DTN_NMEA_ERR_FIELD_SYNTAX;
     }
     const int64_t whole = d.digits / POWER_OF_TEN[d.scale]; /* dddmm */
     const int64_t fraction = d.digits % POWER_OF_TEN[d.scale];
-    const dtn_real_t m = (dtn_real_t)(whole % 100) + (dtn_real_t)fraction / (dtn_real_t)POWER_OF_TEN[d.scale];
+    const int64_t whole_minutes = whole % 100;
+    const dtn_real_t m = (dtn_real_t)whole_minutes + (dtn_real_t)fraction / (dtn_real_t)POWER_OF_TEN[d.scale];
     if (whole / 100 > (int64_t)max_degrees || m >= DTN_R(60.0) ||
         (whole / 100 == (int64_t)max_degrees && m > DTN_R(0.0))) {
         return DTN_NMEA_ERR_FIELD_RANGE;
     }
-    const int32_t sign = (hemisphere == positive) ? 1 : -1;
+    int32_t sign = 1;
+    if (hemisphere == negative) {
+        sign = -1;
+    }
     *degrees = sign * (int32_t)(whole / 100);
     *minutes = (dtn_real_t)sign * m;
     return DTN_NMEA_OK;

@@ -45,7 +45,7 @@ static dtn_nmea_error_t check_tail(const char *line, size_t length, size_t star)
     if (hi < 0 || lo < 0) {
         return DTN_NMEA_ERR_CHECKSUM_SYNTAX;
     }
-    if ((uint8_t)(hi * 16 + lo) != dtn_nmea_checksum(line + 1, star - 1u)) {
+    if ((uint32_t)hi * 16u + (uint32_t)lo != (uint32_t)dtn_nmea_checksum(&line[1], star - 1u)) {
         return DTN_NMEA_ERR_CHECKSUM;
     }
     return DTN_NMEA_OK;
@@ -102,14 +102,14 @@ static dtn_nmea_error_t split_fields(const char *line, size_t star, dtn_nmea_sen
         }
         const size_t n = i - begin;
         if (index < 0) {
-            const dtn_nmea_error_t e = split_address(line + begin, n, out);
+            const dtn_nmea_error_t e = split_address(&line[begin], n, out);
             if (e != DTN_NMEA_OK) {
                 return e;
             }
         } else if (index >= DTN_NMEA_MAX_FIELDS) {
             return DTN_NMEA_ERR_TOO_LONG; /* cannot happen within 82 characters: kept as a guard */
         } else {
-            out->field[index].text = line + begin;
+            out->field[index].text = &line[begin];
             out->field[index].length = (uint8_t)n; /* n < 82 */
         }
         ++index;
@@ -124,7 +124,7 @@ dtn_nmea_error_t dtn_nmea_parse(const char *line, size_t length, dtn_nmea_senten
     if (line == NULL || out == NULL || length == 0u) {
         return DTN_NMEA_ERR_NO_START;
     }
-    if (length > DTN_NMEA_MAX_LENGTH) {
+    if (length > (size_t)DTN_NMEA_MAX_LENGTH) {
         return DTN_NMEA_ERR_TOO_LONG;
     }
     if (line[0] != '$' && line[0] != '!') {

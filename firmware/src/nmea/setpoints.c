@@ -78,7 +78,8 @@ dtn_nmea_error_t dtn_nmea_write_status(char *buffer, size_t capacity, size_t *le
     static const char HEX[16] = {'0', '1', '2', '3', '4', '5', '6', '7', '8', '9', 'A', 'B', 'C', 'D', 'E', 'F'};
     char alarms[9];
     for (int i = 0; i < 8; ++i) {
-        alarms[i] = HEX[(status->alarms >> (unsigned)(28 - 4 * i)) & 0x0Fu];
+        const uint32_t shift = 28u - 4u * (uint32_t)i;
+        alarms[i] = HEX[(status->alarms >> shift) & 0x0Fu];
     }
     alarms[8] = '\0';
     dtn_nmea_writer_t w;

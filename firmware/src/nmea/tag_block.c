@@ -3,8 +3,6 @@
 
 #include <string.h>
 
-static const char HEADER[DTN_NMEA450_HEADER_LENGTH] = {'U', 'd', 'P', 'b', 'C', '\0'};
-
 static bool is_digit(char c) { return c >= '0' && c <= '9'; }
 static bool is_upper_or_digit(char c) { return (c >= 'A' && c <= 'Z') || is_digit(c); }
 
@@ -18,6 +16,7 @@ static int hex_value(char c)
 
 dtn_nmea_error_t dtn_nmea450_check_header(const char *datagram, size_t length)
 {
+    static const char HEADER[DTN_NMEA450_HEADER_LENGTH] = {'U', 'd', 'P', 'b', 'C', '\0'};
     if (datagram == NULL || length < (size_t)DTN_NMEA450_HEADER_LENGTH ||
         memcmp(datagram, HEADER, sizeof HEADER) != 0) {
         return DTN_NMEA_ERR_NO_HEADER;
@@ -52,7 +51,7 @@ static bool read_integer(const char *value, size_t n, size_t max_digits, int64_t
         if (!is_digit(value[i])) {
             return false;
         }
-        v = v * 10 + (int64_t)(value[i] - '0');
+        v = v * 10 + ((int64_t)value[i] - (int64_t)'0');
     }
     *out = v;
     return true;
@@ -64,7 +63,7 @@ static bool read_tag_field(const char *f, size_t n, dtn_nmea450_line_t *line, bo
     if (n < 2u || f[1] != ':' || f[0] < 'a' || f[0] > 'z') {
         return false;
     }
-    const char *v = f + 2;
+    const char *v = &f[2];
     const size_t vn = n - 2u;
     int64_t number = 0;
     bool ok = true; /* g:, t:, r:, ...: not used by the bridge, skipped */
@@ -98,7 +97,7 @@ static dtn_nmea_error_t read_tag_block(const char *text, size_t n, dtn_nmea450_l
         return DTN_NMEA_ERR_TAG_SYNTAX;
     }
     const size_t body = n - 3u;
-    if ((uint8_t)(hi * 16 + lo) != dtn_nmea_checksum(text, body)) {
+    if ((uint32_t)hi * 16u + (uint32_t)lo != (uint32_t)dtn_nmea_checksum(text, body)) {
         return DTN_NMEA_ERR_TAG_CHECKSUM;
     }
     bool has_source = false;
@@ -107,7 +106,7 @@ static dtn_nmea_error_t read_tag_block(const char *text, size_t n, dtn_nmea450_l
         if (i < body && text[i] != ',') {
             continue;
         }
-        if (!read_tag_field(text + begin, i - begin, line, &has_source)) {
+        if (!read_tag_field(&text[begin], i - begin, line, &has_source)) {
             return DTN_NMEA_ERR_TAG_SYNTAX;
         }
         begin = i + 1u;
@@ -135,8 +134,8 @@ static dtn_nmea_error_t read_line(const char *text, size_t n, dtn_nmea450_line_t
     if (close - 1u > (size_t)DTN_NMEA450_MAX_TAG_BLOCK) {
         return DTN_NMEA_ERR_TOO_LONG;
     }
-    const dtn_nmea_error_t e = read_tag_block(text + 1, close - 1u, line);
-    line->sentence = text + close + 1u;
+    const dtn_nmea_error_t e = read_tag_block(&text[1], close - 1u, line);
+    line->sentence = &text[close + 1u];
     line->sentence_length = n - close - 1u;
     return e;
 }
@@ -154,6 +153,6 @@ bool dtn_nmea450_next_line(const char *datagram, size_t length, size_t *offset,
     }
     end = (end < length) ? end + 1u : end; /* past the LF, if there is one */
     *offset = end;
-    *error = read_line(datagram + begin, end - begin, line);
+    *error = read_line(&datagram[begin], end - begin, line);
     return true;
 }

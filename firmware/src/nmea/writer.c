@@ -6,8 +6,6 @@
 
 #define MAX_FIXED DTN_R(1.0e15) /* |value| * 10^decimals below this: digits exact in an int64 */
 
-static const dtn_real_t SCALE[7] = {DTN_R(1.0), DTN_R(10.0), DTN_R(100.0), DTN_R(1000.0),
-                                    DTN_R(10000.0), DTN_R(100000.0), DTN_R(1000000.0)};
 
 /* Room for `n` more characters plus the `*hh` CR LF every sentence ends with. */
 static bool room_for(dtn_nmea_writer_t *w, size_t n)
@@ -22,7 +20,8 @@ static bool room_for(dtn_nmea_writer_t *w, size_t n)
 static void put(dtn_nmea_writer_t *w, char c)
 {
     if (room_for(w, 1u)) {
-        w->buffer[w->length++] = c;
+        w->buffer[w->length] = c;
+        w->length += 1u;
     }
 }
 
@@ -68,7 +67,8 @@ static void put_digits(dtn_nmea_writer_t *w, uint64_t v, int min_digits, int dec
     char digits[20];
     int n = 0;
     do {
-        digits[n++] = (char)('0' + (int)(v % 10u));
+        digits[n] = (char)((uint32_t)'0' + (uint32_t)(v % 10u));
+        n += 1;
         v /= 10u;
     } while ((v != 0u || n < min_digits || n <= decimals) && n < (int)sizeof digits);
     for (int i = n - 1; i >= 0; --i) {
@@ -81,6 +81,8 @@ static void put_digits(dtn_nmea_writer_t *w, uint64_t v, int min_digits, int dec
 
 void dtn_nmea_write_fixed(dtn_nmea_writer_t *w, dtn_real_t value, int decimals)
 {
+    static const dtn_real_t SCALE[7] = {DTN_R(1.0), DTN_R(10.0), DTN_R(100.0), DTN_R(1000.0),
+                                        DTN_R(10000.0), DTN_R(100000.0), DTN_R(1000000.0)};
     put(w, ',');
     const bool decimals_ok = decimals >= 0 && decimals <= 6;
     if (!decimals_ok || !DTN_ISFINITE(value) || DTN_FABS(value) * SCALE[decimals_ok ? decimals : 0] >= MAX_FIXED) {
@@ -120,13 +122,13 @@ dtn_nmea_error_t dtn_nmea_write_end(dtn_nmea_writer_t *w)
         w->error = DTN_NMEA_ERR_BUFFER;
         return w->error;
     }
-    const uint8_t sum = dtn_nmea_checksum(w->buffer + 1, w->length - 1u);
+    const uint8_t sum = dtn_nmea_checksum(&w->buffer[1], w->length - 1u);
+    const char tail[5] = {'*', HEX[sum >> 4], HEX[sum & 0x0Fu], '\r', '\n'};
     /* room_for reserved these five characters for every sentence begun */
-    w->buffer[w->length++] = '*';
-    w->buffer[w->length++] = HEX[sum >> 4];
-    w->buffer[w->length++] = HEX[sum & 0x0Fu];
-    w->buffer[w->length++] = '\r';
-    w->buffer[w->length++] = '\n';
+    for (size_t i = 0u; i < sizeof tail; ++i) {
+        w->buffer[w->length + i] = tail[i];
+    }
+    w->length += sizeof tail;
     return DTN_NMEA_OK;
 }
 
