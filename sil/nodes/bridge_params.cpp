@@ -65,7 +65,11 @@ dtn_bridge_params_t bridge_params_from(const Scenario& s) {
                             std::to_string(p.heading.nomoto_t) + " s, bridge.nomoto_k = " +
                             std::to_string(p.heading.nomoto_k) + " 1/s");
     }
-    p.l1_heading_enabled = s.string("bridge.heading_law") == "l1";
+    const std::string& speed_law = s.string("bridge.speed_law");
+    p.speed_law = speed_law == "auto" ? dtn_bridge_default_speed_law(p.detuning)
+                  : speed_law == "l1" ? DTN_SPEED_LAW_L1
+                                      : DTN_SPEED_LAW_FEEDBACK_LINEARISING;
+    p.heading_law = s.string("bridge.heading_law") == "l1" ? DTN_HEADING_LAW_L1 : DTN_HEADING_LAW_PD;
     {
         // A_m = [0 1; -omega_m^2, -2 zeta_m omega_m] (7.65); the rudder-effect bounds come from the
         // Nomoto model (dtn_bridge_derive_params).
@@ -194,6 +198,7 @@ const std::map<dtn_bridge_param_t, std::vector<std::string>>& keys_table() {
         {DTN_BRIDGE_PARAM_RAMP_GEOMETRY, {"waves.direction_deg", "ship.heading_deg"}},
         {DTN_BRIDGE_PARAM_RAMP_RATE,
          {"bridge.ramp.rate", "bridge.max_acceleration", "waves.length", "waves.direction_deg", "ship.heading_deg"}},
+        {DTN_BRIDGE_PARAM_INNER_LOOPS, {"bridge.speed_law", "bridge.heading_law"}},
     };
     return table;
 }

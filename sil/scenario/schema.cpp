@@ -95,7 +95,7 @@ std::vector<KeySpec> make_schema() {
         real("bridge.rate_hz", 10.0, 0.0, 1000.0, "Hz", "bridge cycle rate; 1/(rate*plant.dt) must be an integer", true),
         choice("bridge.detuning", "ramp", {"none", "ramp", "es", "es_lcm", "mpc"},
                "detuning law: none (monitor only), ramp (Chapter 6), es (Section 7.4 extremum seeking + allocation), "
-               "es_lcm (Section 7.5: limit-cycle ES + allocation + L1 adaptive speed loop, heading loop by "
+               "es_lcm (Section 7.5: limit-cycle ES + allocation; inner loops by bridge.speed_law and "
                "bridge.heading_law), "
                "mpc (Section 7.3: nonlinear MPC on thrust and rudder)"),
         real("bridge.omega_phi", 0.32797, 0.01, 3.0, "rad/s",
@@ -157,8 +157,13 @@ std::vector<KeySpec> make_schema() {
         real("bridge.lces.hold_roll_deg", 0.0, 0.0, 45.0, "deg",
              "es_lcm: the seeker holds omega_e,d while the detected roll amplitude is below this (0: never); "
              "below it the amplitude is no longer the limit cycle's"),
+        choice("bridge.speed_law", "auto", {"auto", "feedback_linearising", "l1"},
+               "speed loop, whatever the detuning law (the MPC commands thrust itself while it runs): the "
+               "feedback-linearising controller (7.41)-(7.42) or the L1 adaptive law of Section 7.5; auto = l1 "
+               "with es_lcm, feedback_linearising with every other law"),
         choice("bridge.heading_law", "pd", {"pd", "l1"},
-               "es_lcm: heading loop, the PD (7.43) or the L1 adaptive law (7.65)-(7.74) with bridge.l1_heading.*"),
+               "heading loop, whatever the detuning law (the MPC steers itself while it runs): the PD (7.43) or "
+               "the L1 adaptive law (7.65)-(7.74) with bridge.l1_heading.*"),
         // The bridge's L1 heading design (docs/chapter7.md "The L1 heading loop"): the thesis' A_m,
         // k_hd and Gamma_hd (0.1 rad/s, 0.7, 2500, 100; the firmware's defaults, Figure 7.14)
         // turn the ship in circles under the default sensor noise.

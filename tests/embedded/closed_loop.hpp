@@ -140,7 +140,9 @@ public:
         params_.ramp.duration = r(sc.ramp_duration);
         params_.speed.u_dot_max = r(sc.max_acceleration);
         params_.allocation.psi_dev_max = r(kHeadingBandDeg * kDeg);
-        params_.l1_heading_enabled = sc.law == DTN_DETUNING_ES_LCM; // ch7-es-lcm-l1.toml: heading_law = "l1"
+        params_.speed_law = dtn_bridge_default_speed_law(sc.law); // bridge.speed_law = "auto"
+        params_.heading_law = sc.law == DTN_DETUNING_ES_LCM ? DTN_HEADING_LAW_L1
+                                                            : DTN_HEADING_LAW_PD; // ch7-es-lcm-l1.toml: heading_law = "l1"
         dtn_bridge_derive_params(&params_);
         inputs_ = dtn_bridge_inputs_t{};
         const dtn_status_t st = dtn_bridge_init(&state_, &params_);

@@ -287,6 +287,7 @@ TEST_CASE("bridge faults: lost MRU holds every law's set-points where the law le
         Bridge b;
         Sea sea;
         b.p.detuning = law;
+        b.p.speed_law = dtn_bridge_default_speed_law(law); // as the SIL's bridge.speed_law = "auto"
         dtn_bridge_derive_params(&b.p); // as the SIL does: the seekers' time scales and bounds
         REQUIRE(dtn_bridge_init(&b.s, &b.p) == DTN_OK);
         double held = -1.0, held_heading = 0.0;

@@ -94,8 +94,18 @@ TEST_CASE("bridge params: no PD heading gains on the Nomoto model is an error na
         CHECK(what.find("bridge.nomoto_k") != std::string::npos);
         CHECK(what.find("bridge.heading.omega_n") != std::string::npos);
     }
-    CHECK_FALSE(bridge_params_from(Scenario::parse("", "pd.toml")).l1_heading_enabled);
-    CHECK(bridge_params_from(Scenario::parse("[bridge]\nheading_law = \"l1\"\n", "l1.toml")).l1_heading_enabled);
+    CHECK(bridge_params_from(Scenario::parse("", "pd.toml")).heading_law == DTN_HEADING_LAW_PD);
+    CHECK(bridge_params_from(Scenario::parse("[bridge]\nheading_law = \"l1\"\n", "l1.toml")).heading_law ==
+          DTN_HEADING_LAW_L1);
+    // bridge.speed_law = "auto": L1 with es_lcm (Section 7.5), feedback-linearising with every other law.
+    CHECK(bridge_params_from(Scenario::parse("", "ramp.toml")).speed_law == DTN_SPEED_LAW_FEEDBACK_LINEARISING);
+    CHECK(bridge_params_from(Scenario::parse("[bridge]\ndetuning = \"es_lcm\"\n", "lcm.toml")).speed_law ==
+          DTN_SPEED_LAW_L1);
+    CHECK(bridge_params_from(Scenario::parse("[bridge]\nspeed_law = \"l1\"\n", "l1.toml")).speed_law ==
+          DTN_SPEED_LAW_L1);
+    CHECK(bridge_params_from(Scenario::parse("[bridge]\ndetuning = \"es_lcm\"\nspeed_law = \"feedback_linearising\"\n",
+                                             "fl.toml"))
+              .speed_law == DTN_SPEED_LAW_FEEDBACK_LINEARISING);
 }
 
 TEST_CASE("bridge node: one corrupt sequence number does not switch the MRU off") {

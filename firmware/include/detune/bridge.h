@@ -130,6 +130,19 @@ typedef enum {
     DTN_DETUNING_MPC = 4     /* Section 7.3: nonlinear MPC on thrust and rudder (7.20)-(7.27) */
 } dtn_detuning_kind_t;
 
+/* The inner loops that turn u_d and psi_d into shaft speed and rudder angle, each chosen on
+ * its own, whatever the detuning law (the MPC, which commands thrust and rudder itself,
+ * bypasses both while it runs). */
+typedef enum {
+    DTN_SPEED_LAW_FEEDBACK_LINEARISING = 0, /* speed_controller.h, (7.41)-(7.42) */
+    DTN_SPEED_LAW_L1 = 1                    /* l1_adaptive.h, the L1 adaptive speed law of Section 7.5 */
+} dtn_speed_law_t;
+
+typedef enum {
+    DTN_HEADING_LAW_PD = 0, /* heading_controller.h, the PD (7.43) behind a reference model */
+    DTN_HEADING_LAW_L1 = 1  /* l1_adaptive.h, the L1 adaptive heading law (7.65)-(7.74) */
+} dtn_heading_law_t;
+
 typedef struct {
     dtn_real_t dt;                 /* bridge cycle period, s (fixed) */
     dtn_detuning_kind_t detuning;
@@ -170,10 +183,12 @@ typedef struct {
     dtn_l1_heading_params_t l1_heading;
     dtn_mpc_params_t mpc; /* with DTN_DETUNING_MPC its cost's omega_phi must be the bridge's omega_phi */
     dtn_mission_return_params_t mission_return; /* its omega_phi must be the bridge's omega_phi */
-    bool l1_heading_enabled; /* es_lcm: L1 heading loop (7.65)-(7.74); false = the PD (7.43). Off by
-                                default: with the SIL's sensor noise its rudder demand saturates the
-                                2.3 deg/s gear and the ship circles (docs/chapter7.md "Not done yet");
-                                the scenario key bridge.heading_law = "l1" turns it on. */
+    dtn_speed_law_t speed_law; /* default FEEDBACK_LINEARISING; Section 7.5 pairs es_lcm with L1
+                                  (dtn_bridge_default_speed_law) */
+    dtn_heading_law_t heading_law; /* default PD. The L1 law is off by default: with the SIL's sensor
+                                      noise its rudder demand saturates the 2.3 deg/s gear and the ship
+                                      circles (docs/chapter7.md "Not done yet"); the scenario key
+                                      bridge.heading_law = "l1" turns it on. */
     dtn_real_t aranovskii_min_amplitude; /* rad: below it the roll carries no frequency worth
                                             trusting and omega_0 is held (see bridge.c) */
     dtn_real_t rudder_rate_max;    /* rate limit of the rudder set-point, rad/s (no jumps) */
@@ -218,6 +233,7 @@ typedef enum {
     DTN_BRIDGE_PARAM_OBJECTIVE_OMEGA_PHI, /* es/mpc cost or mission_return omega_phi not the bridge's */
     DTN_BRIDGE_PARAM_RAMP_GEOMETRY,     /* ramp at |cos(wave_direction - nominal_heading)| < ramp.min_abs_cos */
     DTN_BRIDGE_PARAM_RAMP_RATE,         /* ramp.eps needs more than 1.05 x speed.u_dot_max */
+    DTN_BRIDGE_PARAM_INNER_LOOPS,       /* speed_law, heading_law not one of their kinds */
     DTN_BRIDGE_PARAM_COUNT
 } dtn_bridge_param_t;
 
@@ -283,6 +299,10 @@ typedef struct {
  *   the bridge's design for sensor noise (bridge.c; the thesis' values are
  *   dtn_l1_heading_default_params'). */
 void dtn_bridge_default_params(dtn_bridge_params_t *params);
+
+/* The speed loop the thesis pairs with a detuning law: the L1 adaptive law with the
+ * limit-cycle seeker (Section 7.5), the feedback-linearising controller with every other. */
+dtn_speed_law_t dtn_bridge_default_speed_law(dtn_detuning_kind_t detuning);
 
 /* Sets dt in the bridge params and in every sub-module's params. */
 void dtn_bridge_set_dt(dtn_bridge_params_t *params, dtn_real_t dt);

@@ -72,6 +72,8 @@ const char *dtn_bridge_param_name(dtn_bridge_param_t param)
         return "ramp.min_abs_cos against wave_direction - nominal_heading";
     case DTN_BRIDGE_PARAM_RAMP_RATE:
         return "ramp.eps against speed.u_dot_max";
+    case DTN_BRIDGE_PARAM_INNER_LOOPS:
+        return "speed_law/heading_law";
     case DTN_BRIDGE_PARAM_COUNT:
         break;
     }

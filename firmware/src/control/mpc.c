@@ -218,6 +218,168 @@ static double violation(const double *z, const double *g, const double *lbx, con
     return v;
 }
 
+/* The solve's bounds: moves (7.26) on the variables; states (7.25) and moves (7.27)
+ * as constraints g = [u_1..u_N, psi_1..psi_N, dv_0..dv_{M-1}]. */
+typedef struct {
+    double lbx[NW];
+    double ubx[NW];
+    double lbg[NG];
+    double ubg[NG];
+} mpc_bounds_t;
+
+/* The measured state x0 (clamped into the model's range) and the parameter
+ * vector of this solve. */
+static void fill_parameters(const dtn_mpc_state_t *s, const dtn_mpc_params_t *p, const dtn_sea_t *sea,
+                            const double x0[NX], double *pp)
+{
+    for (int i = 0; i < NX; ++i) {
+        pp[i] = x0[i];
+    }
+    pp[DTN_MPC_P_TAU_PREV] = (double)s->tau_cmd / MN;
+    pp[DTN_MPC_P_DELTA_PREV] = (double)s->delta_cmd;
+    pp[DTN_MPC_P_OMEGA_0] = (double)sea->omega_0;
+    pp[DTN_MPC_P_K_W] = (double)dtn_wave_number(sea);
+    pp[DTN_MPC_P_BETA_REL] = (double)dtn_angle_diff(sea->wave_direction, s->psi_mission);
+    pp[DTN_MPC_P_TWO_OMEGA_PHI] = 2.0 * (double)p->cost.omega_phi;
+    pp[DTN_MPC_P_OMEGA_E0] = (double)s->omega_e0;
+    pp[DTN_MPC_P_W1C1] = (double)(p->cost.w1 * p->cost.c1);
+    pp[DTN_MPC_P_C2] = (double)p->cost.c2;
+    pp[DTN_MPC_P_W2C3] = (double)(p->cost.w2 * p->cost.c3);
+    pp[DTN_MPC_P_RHO_TAU] = (double)p->rho_tau;
+    pp[DTN_MPC_P_RHO_DELTA] = (double)p->rho_delta;
+    pp[DTN_MPC_P_RHO_R] = (double)p->rho_r;
+    pp[DTN_MPC_P_M_TOT] = (double)(p->mass - p->added_mass);
+    pp[DTN_MPC_P_X_UU] = xuu(p, x0[0]);
+    pp[DTN_MPC_P_T_N] = (double)p->nomoto_t;
+    pp[DTN_MPC_P_K_N] = (double)p->nomoto_k;
+    pp[DTN_MPC_P_T_PN] = (double)p->thrust_time_constant;
+    pp[DTN_MPC_P_T_DELTA] = (double)p->rudder_time_constant;
+}
+
+/* The state bounds are widened to include the measured state over the first
+ * samples, so a ship that starts outside them (e.g. above u_max) still gets a
+ * feasible problem. */
+static void fill_bounds(const dtn_mpc_params_t *p, const double x0[NX], mpc_bounds_t *b)
+{
+    double *lbx = b->lbx;
+    double *ubx = b->ubx;
+    double *lbg = b->lbg;
+    double *ubg = b->ubg;
+    for (int k = 0; k < MM; ++k) {
+        lbx[NU * k] = (double)p->tau_min / MN;
+        ubx[NU * k] = (double)p->tau_max / MN;
+        lbx[NU * k + 1] = -(double)p->delta_max;
+        ubx[NU * k + 1] = (double)p->delta_max;
+    }
+    for (int k = 0; k < NN; ++k) {
+        const int k1 = k + 1;
+        const double relax = (k < 3) ? (double)k1 : 0.0;
+        double lo = (double)p->u_min;
+        double hi = (double)p->u_max;
+        lo = (x0[0] - 0.05 * relax < lo && relax > 0.0) ? x0[0] - 0.05 * relax : lo;
+        hi = (x0[0] + 0.05 * relax > hi && relax > 0.0) ? x0[0] + 0.05 * relax : hi;
+        lbg[k] = lo;
+        ubg[k] = hi;
+        lo = -(double)p->psi_dev_max;
+        hi = (double)p->psi_dev_max;
+        lo = (x0[1] - 0.005 * relax < lo && relax > 0.0) ? x0[1] - 0.005 * relax : lo;
+        hi = (x0[1] + 0.005 * relax > hi && relax > 0.0) ? x0[1] + 0.005 * relax : hi;
+        lbg[NN + k] = lo;
+        ubg[NN + k] = hi;
+    }
+    for (int k = 0; k < MM; ++k) { /* (7.27) */
+        lbg[2 * NN + NU * k] = -(double)p->dtau_max / MN;
+        ubg[2 * NN + NU * k] = (double)p->dtau_max / MN;
+        lbg[2 * NN + NU * k + 1] = -(double)p->ddelta_max;
+        ubg[2 * NN + NU * k + 1] = (double)p->ddelta_max;
+    }
+}
+
+/* Initial guess: the accepted plan shifted by the samples since (the
+ * multipliers with it), or the input in force held. */
+static void initial_guess(const dtn_mpc_state_t *s, const mpc_bounds_t *b, double zg[NW], double lxg[NW],
+                          double lgg[NG])
+{
+    const double *lbx = b->lbx;
+    const double *ubx = b->ubx;
+    const int sh = s->have_plan ? s->plan_age + 1 : 0;
+    for (int k = 0; k < MM; ++k) {
+        const int src = (k + sh < MM) ? k + sh : MM - 1;
+        for (int j = 0; j < NU; ++j) {
+            zg[NU * k + j] = s->have_plan ? s->z[NU * src + j]
+                                          : (j == 0 ? (double)s->tau_cmd / MN : (double)s->delta_cmd);
+            zg[NU * k + j] = zg[NU * k + j] < lbx[NU * k + j] ? lbx[NU * k + j]
+                             : (zg[NU * k + j] > ubx[NU * k + j] ? ubx[NU * k + j] : zg[NU * k + j]);
+            lxg[NU * k + j] = s->have_plan ? s->lam_x[NU * src + j] : 0.0;
+            lgg[2 * NN + NU * k + j] = s->have_plan ? s->lam_g[2 * NN + NU * src + j] : 0.0;
+        }
+    }
+    for (int k = 0; k < NN; ++k) {
+        const int src = (k + sh < NN) ? k + sh : NN - 1;
+        lgg[k] = s->have_plan ? s->lam_g[src] : 0.0;
+        lgg[NN + k] = s->have_plan ? s->lam_g[NN + src] : 0.0;
+    }
+}
+
+/* A solve within the feasibility tolerance becomes the plan; otherwise the
+ * plan in force ages by a sample and is dropped once its moves are used up. */
+static void accept_or_age(dtn_mpc_state_t *s, bool accepted, const double zr[NW],
+                          const double lxr[NW], const double lgr[NG], double fr, dtn_mpc_output_t *out)
+{
+    if (accepted) {
+        (void)memcpy(s->z, zr, sizeof s->z);
+        (void)memcpy(s->lam_x, lxr, sizeof s->lam_x);
+        (void)memcpy(s->lam_g, lgr, sizeof s->lam_g);
+        s->have_plan = true;
+        s->plan_age = 0;
+        s->last_cost = (dtn_real_t)fr;
+    } else {
+        ++s->failures;
+        out->solve_failed = true;
+        if (s->have_plan) {
+            ++s->plan_age;
+            if (s->plan_age >= MM) {
+                s->have_plan = false; /* the plan's moves are used up */
+            }
+        }
+    }
+}
+
+/* The move in use and the predictions for the status: the plan's states by the
+ * same model, from the measured state (moves from the one in use on); without a
+ * plan, the measured state. */
+static void predict(dtn_mpc_state_t *s, const dtn_mpc_params_t *p, const dtn_sea_t *sea, const double x0[NX],
+                    const double *pp, dtn_real_t u, dtn_real_t psi, dtn_mpc_output_t *out)
+{
+    if (s->have_plan) {
+        const int k = s->plan_age < MM ? s->plan_age : MM - 1;
+        /* The accepted moves satisfy the bounds; clamp against rounding. */
+        s->tau_cmd = dtn_saturate((dtn_real_t)(s->z[NU * k] * MN), p->tau_min, p->tau_max);
+        s->delta_cmd = dtn_saturate((dtn_real_t)s->z[NU * k + 1], -p->delta_max, p->delta_max);
+        /* Predictions for the status: the plan's states by the same model,
+         * from the measured state (moves from the one in use on). */
+        double xs[NX];
+        double xn[NX];
+        memcpy(xs, x0, sizeof xs);
+        for (int j = 0; j < NN; ++j) {
+            const int kv = (k + j < MM) ? k + j : MM - 1;
+            model_sample(pp, xs, &s->z[NU * kv], (double)p->sample_time, xn);
+            memcpy(xs, xn, sizeof xs);
+            if (j == 0) {
+                out->speed_predicted = (dtn_real_t)xs[0];
+                out->heading_predicted = dtn_wrap_pi((dtn_real_t)xs[1] + s->psi_mission);
+            }
+        }
+        out->omega_e_final = (dtn_real_t)(pp[DTN_MPC_P_OMEGA_0] -
+                                          pp[DTN_MPC_P_K_W] * xs[0] *
+                                              (double)DTN_COS((dtn_real_t)(pp[DTN_MPC_P_BETA_REL] - xs[1])));
+    } else {
+        out->speed_predicted = u;
+        out->heading_predicted = dtn_wrap_pi(psi);
+        out->omega_e_final = dtn_encounter_frequency(sea, u, psi);
+    }
+}
+
 dtn_status_t dtn_mpc_step(dtn_mpc_state_t *s, const dtn_mpc_params_t *p, const dtn_sea_t *sea,
                           dtn_real_t u, dtn_real_t psi, dtn_real_t r, dtn_real_t thrust,
                           dtn_real_t rudder, dtn_mpc_output_t *out)
@@ -260,89 +422,18 @@ dtn_status_t dtn_mpc_step(dtn_mpc_state_t *s, const dtn_mpc_params_t *p, const d
                            (double)dtn_saturate(thrust, DTN_R(-2.0) * DTN_FABS(p->tau_min) - DTN_R(1.0e6),
                                                 DTN_R(2.0) * p->tau_max) / MN,
                            (double)dtn_saturate(rudder, DTN_R(-1.6), DTN_R(1.6))};
-    for (int i = 0; i < NX; ++i) {
-        pp[i] = x0[i];
-    }
-    pp[DTN_MPC_P_TAU_PREV] = (double)s->tau_cmd / MN;
-    pp[DTN_MPC_P_DELTA_PREV] = (double)s->delta_cmd;
-    pp[DTN_MPC_P_OMEGA_0] = (double)sea->omega_0;
-    pp[DTN_MPC_P_K_W] = (double)dtn_wave_number(sea);
-    pp[DTN_MPC_P_BETA_REL] = (double)dtn_angle_diff(sea->wave_direction, s->psi_mission);
-    pp[DTN_MPC_P_TWO_OMEGA_PHI] = 2.0 * (double)p->cost.omega_phi;
-    pp[DTN_MPC_P_OMEGA_E0] = (double)s->omega_e0;
-    pp[DTN_MPC_P_W1C1] = (double)(p->cost.w1 * p->cost.c1);
-    pp[DTN_MPC_P_C2] = (double)p->cost.c2;
-    pp[DTN_MPC_P_W2C3] = (double)(p->cost.w2 * p->cost.c3);
-    pp[DTN_MPC_P_RHO_TAU] = (double)p->rho_tau;
-    pp[DTN_MPC_P_RHO_DELTA] = (double)p->rho_delta;
-    pp[DTN_MPC_P_RHO_R] = (double)p->rho_r;
-    pp[DTN_MPC_P_M_TOT] = (double)(p->mass - p->added_mass);
-    pp[DTN_MPC_P_X_UU] = xuu(p, x0[0]);
-    pp[DTN_MPC_P_T_N] = (double)p->nomoto_t;
-    pp[DTN_MPC_P_K_N] = (double)p->nomoto_k;
-    pp[DTN_MPC_P_T_PN] = (double)p->thrust_time_constant;
-    pp[DTN_MPC_P_T_DELTA] = (double)p->rudder_time_constant;
-
-    /* Bounds: moves (7.26) on the variables; states (7.25) and moves (7.27)
-     * as constraints g = [u_1..u_N, psi_1..psi_N, dv_0..dv_{M-1}]. The state
-     * bounds are widened to include the measured state over the first
-     * samples, so a ship that starts outside them (e.g. above u_max) still
-     * gets a feasible problem. */
-    double lbx[NW];
-    double ubx[NW];
-    double lbg[NG];
-    double ubg[NG];
-    for (int k = 0; k < MM; ++k) {
-        lbx[NU * k] = (double)p->tau_min / MN;
-        ubx[NU * k] = (double)p->tau_max / MN;
-        lbx[NU * k + 1] = -(double)p->delta_max;
-        ubx[NU * k + 1] = (double)p->delta_max;
-    }
-    for (int k = 0; k < NN; ++k) {
-        const int k1 = k + 1;
-        const double relax = (k < 3) ? (double)k1 : 0.0;
-        double lo = (double)p->u_min;
-        double hi = (double)p->u_max;
-        lo = (x0[0] - 0.05 * relax < lo && relax > 0.0) ? x0[0] - 0.05 * relax : lo;
-        hi = (x0[0] + 0.05 * relax > hi && relax > 0.0) ? x0[0] + 0.05 * relax : hi;
-        lbg[k] = lo;
-        ubg[k] = hi;
-        lo = -(double)p->psi_dev_max;
-        hi = (double)p->psi_dev_max;
-        lo = (x0[1] - 0.005 * relax < lo && relax > 0.0) ? x0[1] - 0.005 * relax : lo;
-        hi = (x0[1] + 0.005 * relax > hi && relax > 0.0) ? x0[1] + 0.005 * relax : hi;
-        lbg[NN + k] = lo;
-        ubg[NN + k] = hi;
-    }
-    for (int k = 0; k < MM; ++k) { /* (7.27) */
-        lbg[2 * NN + NU * k] = -(double)p->dtau_max / MN;
-        ubg[2 * NN + NU * k] = (double)p->dtau_max / MN;
-        lbg[2 * NN + NU * k + 1] = -(double)p->ddelta_max;
-        ubg[2 * NN + NU * k + 1] = (double)p->ddelta_max;
-    }
-
-    /* Initial guess: the accepted plan shifted by the samples since (the
-     * multipliers with it), or the input in force held. */
+    fill_parameters(s, p, sea, x0, pp);
+    mpc_bounds_t bounds;
+    (void)memset(&bounds, 0, sizeof bounds); /* every entry is set by fill_bounds; cppcheck cannot see it */
+    fill_bounds(p, x0, &bounds);
+    const double *lbx = bounds.lbx;
+    const double *ubx = bounds.ubx;
+    const double *lbg = bounds.lbg;
+    const double *ubg = bounds.ubg;
     double zg[NW];
     double lxg[NW];
     double lgg[NG];
-    const int sh = s->have_plan ? s->plan_age + 1 : 0;
-    for (int k = 0; k < MM; ++k) {
-        const int src = (k + sh < MM) ? k + sh : MM - 1;
-        for (int j = 0; j < NU; ++j) {
-            zg[NU * k + j] = s->have_plan ? s->z[NU * src + j]
-                                          : (j == 0 ? (double)s->tau_cmd / MN : (double)s->delta_cmd);
-            zg[NU * k + j] = zg[NU * k + j] < lbx[NU * k + j] ? lbx[NU * k + j]
-                             : (zg[NU * k + j] > ubx[NU * k + j] ? ubx[NU * k + j] : zg[NU * k + j]);
-            lxg[NU * k + j] = s->have_plan ? s->lam_x[NU * src + j] : 0.0;
-            lgg[2 * NN + NU * k + j] = s->have_plan ? s->lam_g[2 * NN + NU * src + j] : 0.0;
-        }
-    }
-    for (int k = 0; k < NN; ++k) {
-        const int src = (k + sh < NN) ? k + sh : NN - 1;
-        lgg[k] = s->have_plan ? s->lam_g[src] : 0.0;
-        lgg[NN + k] = s->have_plan ? s->lam_g[NN + src] : 0.0;
-    }
+    initial_guess(s, &bounds, zg, lxg, lgg);
 
     double zr[NW];
     double fr = 0.0;
@@ -350,15 +441,15 @@ dtn_status_t dtn_mpc_step(dtn_mpc_state_t *s, const dtn_mpc_params_t *p, const d
     double lxr[NW];
     double lgr[NG];
     double lpr[DTN_MPC_NP];
-    memset(zr, 0, sizeof zr);
-    memset(gr, 0, sizeof gr);
-    memset(lxr, 0, sizeof lxr);
-    memset(lgr, 0, sizeof lgr);
-    memset(lpr, 0, sizeof lpr);
+    (void)memset(zr, 0, sizeof zr);
+    (void)memset(gr, 0, sizeof gr);
+    (void)memset(lxr, 0, sizeof lxr);
+    (void)memset(lgr, 0, sizeof lgr);
+    (void)memset(lpr, 0, sizeof lpr);
     const double *arg[DTN_MPC_SZ_ARG];
     double *res[DTN_MPC_SZ_RES];
-    memset(arg, 0, sizeof arg);
-    memset(res, 0, sizeof res);
+    (void)memset(arg, 0, sizeof arg);
+    (void)memset(res, 0, sizeof res);
     arg[0] = zg;
     arg[1] = pp;
     arg[2] = lbx;
@@ -381,50 +472,8 @@ dtn_status_t dtn_mpc_step(dtn_mpc_state_t *s, const dtn_mpc_params_t *p, const d
     const double viol = (rc == 0) ? violation(zr, gr, lbx, ubx, lbg, ubg, &where) : 1e300;
     out->violation_index = where;
     out->violation = (dtn_real_t)(viol < 1e30 ? viol : 1e30);
-    if (rc == 0 && viol <= (double)p->feas_tol && fr == fr) {
-        memcpy(s->z, zr, sizeof zr);
-        memcpy(s->lam_x, lxr, sizeof lxr);
-        memcpy(s->lam_g, lgr, sizeof lgr);
-        s->have_plan = true;
-        s->plan_age = 0;
-        s->last_cost = (dtn_real_t)fr;
-    } else {
-        ++s->failures;
-        out->solve_failed = true;
-        if (s->have_plan) {
-            ++s->plan_age;
-            if (s->plan_age >= MM) {
-                s->have_plan = false; /* the plan's moves are used up */
-            }
-        }
-    }
-    if (s->have_plan) {
-        const int k = s->plan_age < MM ? s->plan_age : MM - 1;
-        /* The accepted moves satisfy the bounds; clamp against rounding. */
-        s->tau_cmd = dtn_saturate((dtn_real_t)(s->z[NU * k] * MN), p->tau_min, p->tau_max);
-        s->delta_cmd = dtn_saturate((dtn_real_t)s->z[NU * k + 1], -p->delta_max, p->delta_max);
-        /* Predictions for the status: the plan's states by the same model,
-         * from the measured state (moves from the one in use on). */
-        double xs[NX];
-        double xn[NX];
-        memcpy(xs, x0, sizeof xs);
-        for (int j = 0; j < NN; ++j) {
-            const int kv = (k + j < MM) ? k + j : MM - 1;
-            model_sample(pp, xs, &s->z[NU * kv], (double)p->sample_time, xn);
-            memcpy(xs, xn, sizeof xs);
-            if (j == 0) {
-                out->speed_predicted = (dtn_real_t)xs[0];
-                out->heading_predicted = dtn_wrap_pi((dtn_real_t)xs[1] + s->psi_mission);
-            }
-        }
-        out->omega_e_final = (dtn_real_t)(pp[DTN_MPC_P_OMEGA_0] -
-                                          pp[DTN_MPC_P_K_W] * xs[0] *
-                                              (double)DTN_COS((dtn_real_t)(pp[DTN_MPC_P_BETA_REL] - xs[1])));
-    } else {
-        out->speed_predicted = u;
-        out->heading_predicted = dtn_wrap_pi(psi);
-        out->omega_e_final = dtn_encounter_frequency(sea, u, psi);
-    }
+    accept_or_age(s, rc == 0 && viol <= (double)p->feas_tol && fr == fr, zr, lxr, lgr, fr, out);
+    predict(s, p, sea, x0, pp, u, psi, out);
     s->speed_predicted = out->speed_predicted;
     s->heading_predicted = out->heading_predicted;
     s->omega_e_final = out->omega_e_final;
