@@ -13,7 +13,8 @@ deterministic and measured once):
                dtn_bridge_step() per detuning law over a closed-loop stretch with the law active,
                median and max per cycle, with the observers' share (tools/callgrind_bridge.sh
                cycles); the NMPC solve, median and worst (callgrind_bridge.sh solves); one step of
-               each observer (tools/callgrind_observers.sh).
+               each observer (tools/callgrind_observers.sh); one NMEA sentence read, per sentence
+               type, and one 61162-450 TAG-block line (tools/callgrind_nmea.sh).
   LCM          build/bin/bench_lcm (tests/bench/bench_lcm.cpp): plant and bridge roles in two
                processes on udpm loopback (ttl=0), lockstep round trip median and p99, steps per
                second, every message authenticated as the nodes do (HMAC-SHA-512-256 envelopes)
@@ -47,7 +48,7 @@ REQUIRED = ("plant_real_time_factor", "plant_ns_per_panel", "plant_floor_ns_per_
             "bridge_cycle_instructions", "observer_step_instructions", "mpc_solve_instructions_max",
             "mpc_solve_instructions_median", "lcm_roundtrip_us_median", "lcm_roundtrip_us_p99",
             "lcm_roundtrip_us_median_plain", "mac_ns_per_message",
-            "lockstep_steps_per_s", "demo_wall_s")
+            "lockstep_steps_per_s", "demo_wall_s", "nmea_parse_instructions")
 
 
 def run(cmd, env=None, check=True):
@@ -153,8 +154,16 @@ def instructions(build, smoke):
         f = line.split()
         if len(f) == 4 and f[3].isdigit():
             obs[(f[0], f[1])] = int(f[3])
+    nmea_out = run(["bash", "tools/callgrind_nmea.sh", steps, build]).stdout
+    nmea = {}
+    for line in nmea_out.splitlines():
+        f = line.split()
+        if len(f) == 4 and f[3].isdigit():
+            nmea.setdefault(f[1], {})[f[0]] = int(f[3])
     # The bridge runs the EKF with its default phase model (the state: DTN_EKF_PHASE_STATE).
     return cycles, notes, solves, {
+        "nmea_parse_instructions": nmea["double"],
+        "nmea_parse_instructions_float": nmea["float"],
         "observer_step_instructions": {"ekf": obs[("ekf-state", "double")],
                                        "aranovskii": obs[("aranovskii", "double")]},
         "observer_step_instructions_float": {"ekf": obs[("ekf-state", "float")],
@@ -279,6 +288,11 @@ def table(r):
     o = r["observer_step_instructions"]
     add("observer step: EKF (state phase)", f"{o['ekf']:,}", "instr", "mean per step, double")
     add("observer step: Aranovskii", f"{o['aranovskii']:,}", "instr", "mean per step, double")
+    nm = {k: v for k, v in r["nmea_parse_instructions"].items() if k != "TAG"}
+    lo, hi = min(nm, key=nm.get), max(nm, key=nm.get)
+    add("NMEA sentence read (parse + decode)", f"{nm[lo]:,} - {nm[hi]:,}", "instr",
+        f"per sentence, {lo} - {hi}, {len(nm)} types, double; a 61162-450 TAG line "
+        f"{r['nmea_parse_instructions']['TAG']:,}")
     s = r["mpc"]
     add("NMPC solve (dtn_mpc_nlp)", f"{r['mpc_solve_instructions_median']:,} / {r['mpc_solve_instructions_max']:,}",
         "instr", f"median / max of {s.get('solves', 0)} solves")
