@@ -160,4 +160,6 @@ TEST_CASE("nmea alerts: ALC lists the active alerts four per sentence; HBT; ever
         CHECK(s.find(",235959.99,") != std::string::npos);
     }
     CHECK(dtn_nmea_write_alf(&a, 8, "II", b, sizeof b, &n) == DTN_NMEA_ERR_FIELD_RANGE);
+    CHECK(std::string(dtn_nmea_alert_text(4)) == "SPEED LOG FAULT"); // 15 characters + NUL in 16
+    CHECK(std::string(dtn_nmea_alert_text(8)).empty());
 }

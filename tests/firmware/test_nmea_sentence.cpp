@@ -188,5 +188,7 @@ TEST_CASE("nmea fields: unsigned integers and single letters")
     dtn_real_t r = 0;
     CHECK(dtn_nmea_field_real(&s, -1, &r) == DTN_NMEA_ERR_FIELD_COUNT);
     CHECK(std::string(dtn_nmea_error_name(DTN_NMEA_ERR_CHECKSUM)) == "checksum");
+    CHECK(std::string(dtn_nmea_error_name(DTN_NMEA_ERR_UNKNOWN_SENTENCE)) == "unknown_sentence"); // the longest
+    CHECK(std::string(dtn_nmea_error_name(DTN_NMEA_ERR_BUFFER)) == "buffer");
     CHECK(std::string(dtn_nmea_error_name(static_cast<dtn_nmea_error_t>(99))) == "unknown");
 }

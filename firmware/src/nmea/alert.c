@@ -3,11 +3,13 @@
 
 #include <string.h>
 
+#include "nmea_private.h"
+
 typedef struct {
     uint32_t alarm_bit; /* 0: raised by mode DTN_MODE_ACTIVE */
     char priority;
     char category;
-    const char *text;
+    char text[16]; /* characters, not a pointer: the table stays read-only data */
 } alert_info_t;
 
 static const alert_info_t ALERTS[DTN_NMEA_ALERT_COUNT] = {
@@ -39,7 +41,7 @@ char dtn_nmea_alert_category(int i)
     }
     return category;
 }
-const char *dtn_nmea_alert_text(int i) { return in_range(i) ? ALERTS[i].text : ""; }
+const char *dtn_nmea_alert_text(int i) { return in_range(i) ? &ALERTS[i].text[0] : ""; }
 
 void dtn_nmea_alerts_init(dtn_nmea_alerts_t *alerts)
 {
@@ -117,7 +119,7 @@ bool dtn_nmea_alerts_command(dtn_nmea_alerts_t *alerts, const dtn_nmea_alert_com
 {
     *changed = 0u;
     const uint32_t id = command->alert_id;
-    if (strcmp(command->maker, "DTN") != 0 || id < DTN_NMEA_ALERT_FIRST_ID ||
+    if (!dtn_nmea_text_equal(command->maker, "DTN") || id < DTN_NMEA_ALERT_FIRST_ID ||
         id >= DTN_NMEA_ALERT_FIRST_ID + (uint32_t)DTN_NMEA_ALERT_COUNT || command->instance != 1u) {
         return false;
     }

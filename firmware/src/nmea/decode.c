@@ -59,9 +59,9 @@ typedef struct {
 
 static sentence_kind_t standard_kind(const dtn_nmea_sentence_t *s)
 {
-    static const char *const names[] = {"HDT", "THS", "ROT", "VBW", "VHW", "GGA", "RMC", "VTG"};
+    static const char names[8][4] = {"HDT", "THS", "ROT", "VBW", "VHW", "GGA", "RMC", "VTG"};
     for (int k = 0; k < (int)(sizeof names / sizeof names[0]); ++k) {
-        if (dtn_nmea_is(s, names[k])) {
+        if (dtn_nmea_is(s, &names[k][0])) {
             /* pre-3.01 VTG: four fields, no unit letters */
             return (k == (int)S_VTG && s->field_count == 4) ? S_VTG_LEGACY : (sentence_kind_t)k;
         }
@@ -82,7 +82,7 @@ static sentence_kind_t kind_of(const dtn_nmea_sentence_t *s)
         return (start == '$') ? standard_kind(s) : S_UNKNOWN;
     }
     const uint8_t length = (s->field_count >= 1) ? s->field[0].length : 0u;
-    if (strcmp(s->formatter, "SXN") != 0 || length != 2u) {
+    if (!dtn_nmea_text_equal(s->formatter, "SXN") || length != 2u) {
         return S_UNKNOWN;
     }
     const char a = s->field[0].text[0];

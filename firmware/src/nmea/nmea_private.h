@@ -5,6 +5,10 @@
 #include "detune/nmea_decode.h"
 #include "detune/nmea_encode.h"
 
+/* True if the NUL-terminated texts a and b are equal (the firmware links no
+ * strcmp: its allow-list of library functions is libm and mem*). */
+bool dtn_nmea_text_equal(const char *a, const char *b);
+
 /* GGA/RMC position fields (latitude at lat_field, its N/S after it, longitude
  * and E/W after that) into reading->value[0..1] (north, east). */
 dtn_nmea_error_t dtn_nmea_decode_position(const dtn_nmea_decode_state_t *state, const dtn_nmea_sentence_t *sentence,

@@ -3,6 +3,8 @@
 
 #include <string.h>
 
+#include "nmea_private.h"
+
 /* Characters a sentence may carry between its start and `*`: printable ASCII
  * without the reserved ones (IEC 61162-1: `$` `!` start a sentence, `*` the
  * checksum, `\` a TAG block, `~` is reserved). A `$` here is two sentences run
@@ -145,18 +147,28 @@ dtn_nmea_error_t dtn_nmea_parse(const char *line, size_t length, dtn_nmea_senten
     return split_fields(line, star, out);
 }
 
+bool dtn_nmea_text_equal(const char *a, const char *b)
+{
+    size_t i = 0u;
+    while (a[i] != '\0' && a[i] == b[i]) {
+        ++i;
+    }
+    return a[i] == b[i];
+}
+
 bool dtn_nmea_is(const dtn_nmea_sentence_t *sentence, const char *formatter)
 {
-    return !sentence->proprietary && strcmp(sentence->formatter, formatter) == 0;
+    return !sentence->proprietary && dtn_nmea_text_equal(sentence->formatter, formatter);
 }
 
 const char *dtn_nmea_error_name(dtn_nmea_error_t error)
 {
-    static const char *const names[DTN_NMEA_ERROR_COUNT] = {
+    /* characters, not pointers: a table of pointers is relocated data, not read-only */
+    static const char names[DTN_NMEA_ERROR_COUNT][20] = {
         "ok", "too_long", "no_start", "no_crlf", "bad_character", "no_checksum", "checksum_syntax",
         "checksum", "address", "unknown_sentence", "field_count", "field_empty", "field_syntax",
         "field_range", "status_invalid", "unit", "source", "no_header", "tag_syntax", "tag_checksum",
         "tag_no_source", "buffer"};
     const int i = (int)error;
-    return (i >= 0 && i < (int)DTN_NMEA_ERROR_COUNT) ? names[i] : "unknown";
+    return (i >= 0 && i < (int)DTN_NMEA_ERROR_COUNT) ? &names[i][0] : "unknown";
 }
