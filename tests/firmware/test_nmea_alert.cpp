@@ -125,7 +125,7 @@ TEST_CASE("nmea alerts: ACN read, with its reasons")
     }
 }
 
-TEST_CASE("nmea alerts: ALC lists the active alerts four per sentence; HBT; every ALF fits")
+TEST_CASE("nmea alerts: ALC lists the active alerts four per sentence, HBT, every ALF fits")
 {
     dtn_nmea_alerts_t a;
     dtn_nmea_alerts_init(&a);

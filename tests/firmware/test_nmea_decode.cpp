@@ -68,7 +68,7 @@ struct Decoder {
 // Every sensor and its sign convention; tolerances: the value is a double
 // product of the field (exact decimal -> nearest double) and one scale
 // constant, so 4 ulp of the result.
-TEST_CASE("nmea decode: gyro HDT and THS, degrees clockwise from north into (-pi, pi]")
+TEST_CASE("nmea decode: gyro HDT and THS, degrees clockwise from north into -pi...pi")
 {
     Decoder d;
     REQUIRE(d.read("$HEHDT,270.0,T") == DTN_NMEA_OK);
@@ -179,7 +179,7 @@ TEST_CASE("nmea decode: motion sensor PSXN,23/24 (Seapath) and HRM, with PSXN,20
     CHECK(d.counters.refused[DTN_NMEA_CHANNEL_UNKNOWN][DTN_NMEA_ERR_UNKNOWN_SENTENCE] == 1u);
 }
 
-TEST_CASE("nmea decode: GNSS GGA, RMC and VTG with their validity rules (Signal K #140, #192; minmea #57)")
+TEST_CASE("nmea decode: GNSS GGA, RMC and VTG with their validity rules (Signal K #140 and #192, minmea #57)")
 {
     Decoder d(60.0, 10.0);
     // the reference ENU in double is good to ~1e-9 m here (ECEF values of 6e6 m, differences of
