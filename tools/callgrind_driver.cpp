@@ -30,11 +30,11 @@
 #endif
 
 #include "detune/amplitude_detector.h"
-#include "detune/control_allocation.h"
-#include "detune/extremum_seeking.h"
+#include "detune/allocation.h"
+#include "detune/es.h"
 #include "detune/heading_controller.h"
 #include "detune/l1_adaptive.h"
-#include "detune/limit_cycle_es.h"
+#include "detune/lces.h"
 #include "detune/mpc.h"
 #include "detune/speed_controller.h"
 #include "closed_loop.hpp"

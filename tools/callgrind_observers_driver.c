@@ -8,7 +8,7 @@
 #include <string.h>
 
 #include "detune/aranovskii.h"
-#include "detune/ekf_frequency.h"
+#include "detune/ekf.h"
 
 int main(int argc, char **argv)
 {

@@ -1,5 +1,5 @@
 // Control allocation (7.32)-(7.40) from omega_e,d to (u_d, psi_d)
-// (firmware/src/control/control_allocation.c).
+// (firmware/src/control/allocation.c).
 #include <catch2/catch.hpp>
 
 #include <algorithm>
@@ -7,7 +7,7 @@
 #include <random>
 
 #include "detune/angle.h"
-#include "detune/control_allocation.h"
+#include "detune/allocation.h"
 #include "detune/encounter.h"
 
 namespace {

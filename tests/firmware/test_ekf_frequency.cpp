@@ -1,4 +1,4 @@
-// Extended Kalman filter of thesis Chapter 8 (firmware/src/observers/ekf_frequency.c):
+// Extended Kalman filter of thesis Chapter 8 (firmware/src/observers/ekf.c):
 // params checks, the measurement-update bookkeeping, the dispersion constraint in head
 // and oblique seas, and robustness. The Chapter 8 verification case (parametric roll,
 // noise, 1000 s) is in tests/observers/test_ch8_ekf.cpp.
@@ -7,7 +7,7 @@
 #include <cmath>
 #include <cstring>
 
-#include "detune/ekf_frequency.h"
+#include "detune/ekf.h"
 #include "fw_test_util.hpp"
 
 extern "C" {

@@ -1,12 +1,12 @@
 // Extremum seeking on omega_e,d, thesis Section 7.4 / Figure 7.7
-// (firmware/src/control/extremum_seeking.c).
+// (firmware/src/control/es.c).
 #include <catch2/catch.hpp>
 
 #include <cmath>
 #include <vector>
 
-#include "detune/control_allocation.h"
-#include "detune/extremum_seeking.h"
+#include "detune/allocation.h"
+#include "detune/es.h"
 #include "detuning_loop.hpp"
 #include "ship3dof.hpp"
 

@@ -1,13 +1,13 @@
 // Extremum seeking with limit-cycle minimisation, thesis Section 7.5.4,
-// Figures 7.15-7.18 (firmware/src/control/limit_cycle_es.c).
+// Figures 7.15-7.18 (firmware/src/control/lces.c).
 #include <catch2/catch.hpp>
 
 #include <algorithm>
 #include <cmath>
 
-#include "detune/control_allocation.h"
+#include "detune/allocation.h"
 #include "detune/l1_adaptive.h"
-#include "detune/limit_cycle_es.h"
+#include "detune/lces.h"
 #include "ship3dof.hpp"
 
 using ship3::kDeg;

@@ -1,9 +1,9 @@
-// Chapter 6 ramp detuning (6.10)-(6.12) (firmware/src/control/ramp_detuning.c).
+// Chapter 6 ramp detuning (6.10)-(6.12) (firmware/src/control/ramp.c).
 #include <catch2/catch.hpp>
 
 #include <cmath>
 
-#include "detune/ramp_detuning.h"
+#include "detune/ramp.h"
 #include "fw_test_util.hpp"
 
 using fwtest::kPi;

@@ -9,7 +9,7 @@
 #include <cstdio>
 #include <vector>
 
-#include "detune/ekf_frequency.h"
+#include "detune/ekf.h"
 #include "observer_cases.hpp"
 
 using namespace obstest;
@@ -90,7 +90,7 @@ dtn_ekf_params_t ch8_params(dtn_ekf_phase_model_t model)
     p.k3 = ship.k3;
     p.m11 = ship.m11;
     p.d11 = ship.d11;
-    return p; // x0 = (8.26), P0, Qc, Rc: the defaults (see ekf_frequency.c)
+    return p; // x0 = (8.26), P0, Qc, Rc: the defaults (see ekf.c)
 }
 
 Run run(const dtn_ekf_params_t &p, Ch8Case &c, double t_end, double heading = NAN)

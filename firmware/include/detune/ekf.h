@@ -67,8 +67,8 @@
  * treated as not fresh, a non-finite tau_1c or heading by the last valid one), because
  * the filter's clock t_k must stay on the sample grid of the phase model.
  */
-#ifndef DETUNE_EKF_FREQUENCY_H
-#define DETUNE_EKF_FREQUENCY_H
+#ifndef DETUNE_EKF_H
+#define DETUNE_EKF_H
 
 #include "detune/types.h"
 
@@ -184,7 +184,7 @@ typedef struct {
     dtn_ekf_output_t out; /* last output */
 } dtn_ekf_state_t;
 
-/* Defaults (every value's reason in ekf_frequency.c):
+/* Defaults (every value's reason in ekf.c):
  *   dt = 0.1 s (thesis ts); phase_model = DTN_EKF_PHASE_STATE;
  *   roll model: Table 6.1 / Section 3.2.1 of the project's reduced plant in (4.10) form at
  *     constant speed: m44 = 1.63e10, d44 = 2.48e8, gamma2 = k44 = 1.7533e9,

@@ -18,7 +18,7 @@
  * evaluated at the encounter frequency the bridge observes (Figure 7.7 feeds
  * the ship's omega_e, not omega_e,d, into the objective). `dtn_es_step`
  * evaluates it; `dtn_es_step_cost` takes any cost (the limit-cycle ES of
- * limit_cycle_es.h gives it the roll amplitude).
+ * lces.h gives it the roll amplitude).
  *
  * Time scales (Section 7.4.1: plant fastest, then the perturbation, then
  * the filters), checked at init with the margin `time_scale_ratio` >= 1:
@@ -38,8 +38,8 @@
  * 2 pi / (omega dt) is an integer, otherwise as a phase accumulator wrapped
  * to [0, 2 pi): either way its argument stays in [0, 2 pi) forever.
  */
-#ifndef DETUNE_EXTREMUM_SEEKING_H
-#define DETUNE_EXTREMUM_SEEKING_H
+#ifndef DETUNE_ES_H
+#define DETUNE_ES_H
 
 #include "detune/filters.h"
 #include "detune/types.h"

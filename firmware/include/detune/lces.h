@@ -3,7 +3,7 @@
  * Thesis Section 7.5.4, Figures 7.15-7.18 (after Ariyur and Krstic): the
  * roll amplitude A from the limit-cycle amplitude detector of Figure 7.18
  * (amplitude_detector.h: HP, square, LP, sqrt(2 .)) replaces the objective
- * (7.29) of Figure 7.7, and the ES loop of extremum_seeking.h minimises it:
+ * (7.29) of Figure 7.7, and the ES loop of es.h minimises it:
  *
  *   phi --> detector --> A --> HP --> x sin(omega t - phi_d) --> LP --> theta' = -k xi
  *   omega_e,d = theta + a sin(omega t)
@@ -14,7 +14,7 @@
  * flat), the gradient estimate vanishes and theta stays where it is.
  *
  * Time scales: for the ES loop the "plant" now includes the roll limit
- * cycle and the detector, so besides the checks of extremum_seeking.h
+ * cycle and the detector, so besides the checks of es.h
  * (inner_bandwidth is then the slowest of the speed/heading loops and of the
  * roll-amplitude dynamics) init also refuses (DTN_ERR_TIME_SCALE) a
  * perturbation that is not time_scale_ratio slower than the detector's
@@ -22,11 +22,11 @@
  * that are not below the roll frequency the bridge assumes (omega_phi_min:
  * the HP must pass the roll, the LP must smooth its square).
  */
-#ifndef DETUNE_LIMIT_CYCLE_ES_H
-#define DETUNE_LIMIT_CYCLE_ES_H
+#ifndef DETUNE_LCES_H
+#define DETUNE_LCES_H
 
 #include "detune/amplitude_detector.h"
-#include "detune/extremum_seeking.h"
+#include "detune/es.h"
 #include "detune/types.h"
 
 #ifdef __cplusplus

@@ -42,7 +42,7 @@
 #define DETUNE_MPC_H
 
 #include "detune/encounter.h"
-#include "detune/extremum_seeking.h"
+#include "detune/es.h"
 #include "detune/types.h"
 #include "dtn_mpc_dims.h"
 

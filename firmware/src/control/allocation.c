@@ -1,5 +1,5 @@
 /* Detune firmware — control allocation (7.32)-(7.40). */
-#include "detune/control_allocation.h"
+#include "detune/allocation.h"
 
 #include <stddef.h>
 

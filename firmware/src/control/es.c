@@ -1,5 +1,5 @@
 /* Detune firmware — extremum seeking on omega_e,d (thesis Section 7.4, Figure 7.7). */
-#include "detune/extremum_seeking.h"
+#include "detune/es.h"
 
 #include <stddef.h>
 

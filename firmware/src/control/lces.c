@@ -1,5 +1,5 @@
 /* Detune firmware — extremum seeking with limit-cycle minimisation (Figures 7.15-7.18). */
-#include "detune/limit_cycle_es.h"
+#include "detune/lces.h"
 
 #include <stddef.h>
 

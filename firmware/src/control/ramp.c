@@ -1,5 +1,5 @@
 /* Detune firmware — Chapter 6 ramp detuning (6.10)-(6.12). */
-#include "detune/ramp_detuning.h"
+#include "detune/ramp.h"
 
 #include <stddef.h>
 

@@ -1,5 +1,5 @@
 /* Detune firmware — extended Kalman filter for omega_0 and omega_e (thesis Chapter 8). */
-#include "detune/ekf_frequency.h"
+#include "detune/ekf.h"
 
 #include <stddef.h>
 #include <string.h>
