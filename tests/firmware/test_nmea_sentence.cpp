@@ -191,4 +191,8 @@ TEST_CASE("nmea fields: unsigned integers and single letters")
     CHECK(std::string(dtn_nmea_error_name(DTN_NMEA_ERR_UNKNOWN_SENTENCE)) == "unknown_sentence"); // the longest
     CHECK(std::string(dtn_nmea_error_name(DTN_NMEA_ERR_BUFFER)) == "buffer");
     CHECK(std::string(dtn_nmea_error_name(static_cast<dtn_nmea_error_t>(99))) == "unknown");
+    for (int e = 0; e < DTN_NMEA_ERROR_COUNT; ++e) { // every code has its own name
+        INFO(e);
+        CHECK(std::string(dtn_nmea_error_name(static_cast<dtn_nmea_error_t>(e))) != "unknown");
+    }
 }

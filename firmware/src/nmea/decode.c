@@ -59,20 +59,33 @@ typedef struct {
 
 static sentence_kind_t standard_kind(const dtn_nmea_sentence_t *s)
 {
-    static const char names[8][4] = {"HDT", "THS", "ROT", "VBW", "VHW", "GGA", "RMC", "VTG"};
-    for (int k = 0; k < (int)(sizeof names / sizeof names[0]); ++k) {
-        if (dtn_nmea_is(s, &names[k][0])) {
-            /* pre-3.01 VTG: four fields, no unit letters */
-            return (k == (int)S_VTG && s->field_count == 4) ? S_VTG_LEGACY : (sentence_kind_t)k;
-        }
+    sentence_kind_t kind = S_UNKNOWN;
+    if (dtn_nmea_is(s, "HDT")) {
+        kind = S_HDT;
+    } else if (dtn_nmea_is(s, "THS")) {
+        kind = S_THS;
+    } else if (dtn_nmea_is(s, "ROT")) {
+        kind = S_ROT;
+    } else if (dtn_nmea_is(s, "VBW")) {
+        kind = S_VBW;
+    } else if (dtn_nmea_is(s, "VHW")) {
+        kind = S_VHW;
+    } else if (dtn_nmea_is(s, "GGA")) {
+        kind = S_GGA;
+    } else if (dtn_nmea_is(s, "RMC")) {
+        kind = S_RMC;
+    } else if (dtn_nmea_is(s, "VTG")) {
+        kind = (s->field_count == 4) ? S_VTG_LEGACY : S_VTG; /* pre-3.01: four fields, no unit letters */
+    } else if (dtn_nmea_is(s, "RSA")) {
+        kind = S_RSA;
+    } else if (dtn_nmea_is(s, "RPM")) {
+        kind = S_RPM;
+    } else if (dtn_nmea_is(s, "HRM")) {
+        kind = S_HRM;
+    } else {
+        kind = S_UNKNOWN;
     }
-    if (dtn_nmea_is(s, "RSA")) {
-        return S_RSA;
-    }
-    if (dtn_nmea_is(s, "RPM")) {
-        return S_RPM;
-    }
-    return dtn_nmea_is(s, "HRM") ? S_HRM : S_UNKNOWN;
+    return kind;
 }
 
 static sentence_kind_t kind_of(const dtn_nmea_sentence_t *s)

@@ -163,12 +163,33 @@ bool dtn_nmea_is(const dtn_nmea_sentence_t *sentence, const char *formatter)
 
 const char *dtn_nmea_error_name(dtn_nmea_error_t error)
 {
-    /* characters, not pointers: a table of pointers is relocated data, not read-only */
-    static const char names[DTN_NMEA_ERROR_COUNT][20] = {
-        "ok", "too_long", "no_start", "no_crlf", "bad_character", "no_checksum", "checksum_syntax",
-        "checksum", "address", "unknown_sentence", "field_count", "field_empty", "field_syntax",
-        "field_range", "status_invalid", "unit", "source", "no_header", "tag_syntax", "tag_checksum",
-        "tag_no_source", "buffer"};
-    const int i = (int)error;
-    return (i >= 0 && i < (int)DTN_NMEA_ERROR_COUNT) ? &names[i][0] : "unknown";
+    /* a switch of literals: a table of pointers would be relocated data, not read-only;
+     * tests/firmware/test_nmea_sentence.cpp checks that every code has a name */
+    const char *name = "unknown";
+    switch (error) {
+    case DTN_NMEA_OK: name = "ok"; break;
+    case DTN_NMEA_ERR_TOO_LONG: name = "too_long"; break;
+    case DTN_NMEA_ERR_NO_START: name = "no_start"; break;
+    case DTN_NMEA_ERR_NO_CRLF: name = "no_crlf"; break;
+    case DTN_NMEA_ERR_BAD_CHARACTER: name = "bad_character"; break;
+    case DTN_NMEA_ERR_NO_CHECKSUM: name = "no_checksum"; break;
+    case DTN_NMEA_ERR_CHECKSUM_SYNTAX: name = "checksum_syntax"; break;
+    case DTN_NMEA_ERR_CHECKSUM: name = "checksum"; break;
+    case DTN_NMEA_ERR_ADDRESS: name = "address"; break;
+    case DTN_NMEA_ERR_UNKNOWN_SENTENCE: name = "unknown_sentence"; break;
+    case DTN_NMEA_ERR_FIELD_COUNT: name = "field_count"; break;
+    case DTN_NMEA_ERR_FIELD_EMPTY: name = "field_empty"; break;
+    case DTN_NMEA_ERR_FIELD_SYNTAX: name = "field_syntax"; break;
+    case DTN_NMEA_ERR_FIELD_RANGE: name = "field_range"; break;
+    case DTN_NMEA_ERR_STATUS_INVALID: name = "status_invalid"; break;
+    case DTN_NMEA_ERR_UNIT: name = "unit"; break;
+    case DTN_NMEA_ERR_SOURCE: name = "source"; break;
+    case DTN_NMEA_ERR_NO_HEADER: name = "no_header"; break;
+    case DTN_NMEA_ERR_TAG_SYNTAX: name = "tag_syntax"; break;
+    case DTN_NMEA_ERR_TAG_CHECKSUM: name = "tag_checksum"; break;
+    case DTN_NMEA_ERR_TAG_NO_SOURCE: name = "tag_no_source"; break;
+    case DTN_NMEA_ERR_BUFFER: name = "buffer"; break;
+    default: name = "unknown"; break;
+    }
+    return name;
 }
