@@ -245,9 +245,10 @@ TEST_CASE("run.name is a plain file name") {
 
 TEST_CASE("the effective scenario must fit RUN_CONFIG, at load as at run") {
     STATIC_REQUIRE(sizeof(detune::run_config_t{}.text) == detune::sil::kMaxEffectiveTomlBytes);
-    // Before: `detune scenario` accepted this and `sim` refused it.
+    // Before: `detune scenario` accepted this and `sim` refused it. 17446 bytes with every real in its
+    // shortest round-trip text (17871 when they were printed with 17 digits).
     CHECK(error_of(faults(170)) ==
-          "bad.toml: the effective scenario is 17871 bytes of TOML, more than the 16384 that RUN_CONFIG carries (fewer "
+          "bad.toml: the effective scenario is 17446 bytes of TOML, more than the 16384 that RUN_CONFIG carries (fewer "
           "[[faults]] or shorter strings)");
     CHECK(error_of(faults(100)).empty());
 }
