@@ -6,7 +6,7 @@ The L1 norm of a stable LTI system is the integral of the absolute value of
 its impulse response (for a vector output: the largest row sum). Computed
 here by scipy.signal.impulse on a fine grid long enough for every pole to
 decay by e^-30, trapezoidal integration. The defaults are those of
-firmware/src/control/l1_adaptive.c (dtn_l1_speed_default_params,
+firmware/src/control/l1_speed.c and l1_heading.c (dtn_l1_speed_default_params,
 dtn_l1_heading_default_params) and the Table 7.1 ship.
 
 Speed, (7.64), the condition of H&C Section 2.4 for an unknown nonlinearity
@@ -29,7 +29,7 @@ would make it hold is too large for the 10 Hz discrete filter loop.
 
 The heading law limits its rudder inside D(s) to the steering gear's rate
 (2.3 deg/s) and stops (35 deg) by clamping the filter input
-(firmware/include/detune/l1_adaptive.h). While neither limit is reached the
+(firmware/include/detune/l1_heading.h). While neither limit is reached the
 clamp is inactive and the loop is the linear one checked here, with the same
 k, omega_0, omega_n, A_m; when one is reached the loop is a saturated one,
 which (7.74), a small-gain condition on the linear loop, does not cover.

@@ -17,7 +17,8 @@
 #include <random>
 
 #include "detune/bridge.h"
-#include "detune/l1_adaptive.h"
+#include "detune/l1_heading.h"
+#include "detune/l1_speed.h"
 #include "detune/rate_limiter.h"
 #include "ship3dof.hpp"
 

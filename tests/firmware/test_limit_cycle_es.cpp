@@ -6,7 +6,8 @@
 #include <cmath>
 
 #include "detune/allocation.h"
-#include "detune/l1_adaptive.h"
+#include "detune/l1_heading.h"
+#include "detune/l1_speed.h"
 #include "detune/lces.h"
 #include "ship3dof.hpp"
 

@@ -27,7 +27,8 @@
 #include "detune/es.h"
 #include "detune/allocation.h"
 #include "detune/lces.h"
-#include "detune/l1_adaptive.h"
+#include "detune/l1_heading.h"
+#include "detune/l1_speed.h"
 #include "detune/generalised_force.h"
 #include "detune/actuator_monitor.h"
 #include "detune/mpc.h"
@@ -135,12 +136,12 @@ typedef enum {
  * bypasses both while it runs). */
 typedef enum {
     DTN_SPEED_LAW_FEEDBACK_LINEARISING = 0, /* speed_controller.h, (7.41)-(7.42) */
-    DTN_SPEED_LAW_L1 = 1                    /* l1_adaptive.h, the L1 adaptive speed law of Section 7.5 */
+    DTN_SPEED_LAW_L1 = 1                    /* l1_speed.h, the L1 adaptive speed law of Section 7.5.2 */
 } dtn_speed_law_t;
 
 typedef enum {
     DTN_HEADING_LAW_PD = 0, /* heading_controller.h, the PD (7.43) behind a reference model */
-    DTN_HEADING_LAW_L1 = 1  /* l1_adaptive.h, the L1 adaptive heading law (7.65)-(7.74) */
+    DTN_HEADING_LAW_L1 = 1  /* l1_heading.h, the L1 adaptive heading law (7.65)-(7.74) */
 } dtn_heading_law_t;
 
 typedef struct {
