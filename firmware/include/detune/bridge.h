@@ -263,7 +263,7 @@ typedef struct {
     bool have_speed;                /* a finite speed has been accepted */
     dtn_real_t nominal_shaft_speed; /* steady-state n at the nominal speed, rev/s */
     dtn_real_t nominal_thrust;      /* the effective thrust that holds the nominal speed, N */
-    dtn_input_monitor_state_t monitor;
+    dtn_input_monitor_state_t inputs; /* paired with params->inputs */
     dtn_rate_limiter_state_t rudder_limiter;
     dtn_rate_limiter_state_t shaft_limiter; /* speed.n_dot_max on the shaft set-point, whatever the law */
     int64_t last_heading_utime;     /* of the heading used for the gyro yaw-rate fallback */

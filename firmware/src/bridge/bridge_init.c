@@ -137,7 +137,7 @@ static dtn_status_t init_common_modules(dtn_bridge_state_t *state, const dtn_bri
                     dtn_heading_controller_init(&state->heading_ctl, &params->heading));
     }
     if (st == DTN_OK) {
-        st = refuse(refused, DTN_BRIDGE_PARAM_INPUTS, dtn_input_monitor_init(&state->monitor, &params->inputs));
+        st = refuse(refused, DTN_BRIDGE_PARAM_INPUTS, dtn_input_monitor_init(&state->inputs, &params->inputs));
     }
     if (st == DTN_OK) {
         st = refuse(refused, DTN_BRIDGE_PARAM_EKF, dtn_ekf_init(&state->ekf, &params->ekf));

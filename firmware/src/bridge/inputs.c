@@ -152,7 +152,7 @@ void dtn_bridge_measure_inputs(dtn_bridge_state_t *state, const dtn_bridge_param
                                const dtn_bridge_inputs_t *inputs, dtn_bridge_cycle_t *cycle)
 {
     cycle->t = dtn_bridge_clock(state, inputs->utime_us);
-    cycle->rejected = dtn_input_monitor_step(&state->monitor, &params->inputs, inputs->utime_us, inputs,
+    cycle->rejected = dtn_input_monitor_step(&state->inputs, &params->inputs, inputs->utime_us, inputs,
                                              &cycle->mon) == DTN_ERR_INPUT;
     if (cycle->rejected) {
         cycle->alarms |= DTN_ALARM_INPUT_REJECTED;

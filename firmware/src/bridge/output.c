@@ -60,7 +60,7 @@ static void input_faults_out(const dtn_bridge_state_t *state, const dtn_bridge_c
         status->input_faults[ch] = cycle->mon.faults[ch];
         uint32_t n = 0u;
         for (int k = 0; k < DTN_FAULT_KINDS; ++k) {
-            n += state->monitor.channel[ch].counts[k];
+            n += state->inputs.channel[ch].counts[k];
         }
         status->input_fault_count[ch] = n;
     }
