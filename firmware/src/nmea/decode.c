@@ -141,7 +141,8 @@ void dtn_nmea_value_range(dtn_input_channel_t channel, int value, dtn_real_t *mi
         {DTN_R(2.1e7), DTN_R(2.1e7), DTN_R(99.0) * KNOT, DTN_PI, DTN_R(0.0), DTN_R(0.0)},
         {DTN_R(9999.0) * RPM, DTN_R(0.0), DTN_R(0.0), DTN_R(0.0), DTN_R(0.0), DTN_R(0.0)},
         {DTN_R(1.5707963267948966), DTN_R(0.0), DTN_R(0.0), DTN_R(0.0), DTN_R(0.0), DTN_R(0.0)}};
-    const bool valid = (int)channel >= 0 && channel < DTN_INPUT_COUNT && value >= 0 &&
+    /* One unsigned comparison: an enum may be unsigned (arm-none-eabi's short enums). */
+    const bool valid = (unsigned)channel < (unsigned)DTN_INPUT_COUNT && value >= 0 &&
                        value < dtn_input_value_count(channel);
     *max = valid ? bound[channel][value] : DTN_R(0.0);
     *min = (valid && !(channel == DTN_INPUT_GNSS && value == GNSS_SOG)) ? -*max : DTN_R(0.0);

@@ -68,7 +68,8 @@ static dtn_real_t *value_of(dtn_bridge_inputs_t *in, dtn_input_channel_t channel
 
 void dtn_nmea_apply(const dtn_nmea_reading_t *reading, int64_t utime_us, dtn_bridge_inputs_t *inputs)
 {
-    if (reading->present == 0u || (int)reading->channel < 0 || reading->channel >= DTN_INPUT_COUNT) {
+    /* One unsigned comparison: an enum may be unsigned (arm-none-eabi's short enums). */
+    if (reading->present == 0u || (unsigned)reading->channel >= (unsigned)DTN_INPUT_COUNT) {
         return;
     }
     const int n = dtn_input_value_count(reading->channel);
