@@ -7,6 +7,7 @@
 #include "nodes/channels.hpp"
 #include "nodes/plant_node.hpp"
 #include "nodes/run_config.hpp"
+#include "nodes/status_alarms.hpp"
 #include "nodes/runner.hpp"
 #include "nodes/transport.hpp"
 #include "sil_test_util.hpp"
@@ -160,7 +161,7 @@ duration = 2.0
     const Log log = read_log(out_path("plant-kill"));
     int silent = 0;
     for (const auto& st : log.status) {
-        if ((static_cast<uint32_t>(st.alarms) & DTN_ALARM_PLANT_SILENT) == 0u) continue;
+        if (!alarm::raised(st.alarms, alarm::kPlantSilent)) continue;
         ++silent;
         CHECK(st.step == -1);                   // answers no tick
         CHECK(seconds(st.utime) < 50.0);        // the last plant time the bridge knew

@@ -74,8 +74,8 @@ enum {
     DTN_ALARM_DETUNING_HELD = 1u << 15,     /* an active detuning law is paused (no roll measurement) */
     DTN_ALARM_MPC_NO_FRESH_PLAN = 1u << 16, /* mpc: the last solve was rejected; an older plan (or the
                                                input in force) is used */
-    DTN_ALARM_PLANT_SILENT = 1u << 17,      /* never set by dtn_bridge_step(): the node adapter's watchdog
-                                               found no message from the plant (sil/, docs/faults.md) */
+    /* 1u << 17 is not the firmware's: the SIL's bridge node raises PLANT_SILENT there when
+       nothing comes from the plant (sil/nodes/status_alarms.hpp, docs/faults.md). */
     DTN_ALARM_RETURNING = 1u << 18          /* information: the set-points are returning to the mission
                                                (mission_return.h) */
 };
