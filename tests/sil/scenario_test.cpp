@@ -245,12 +245,17 @@ TEST_CASE("run.name is a plain file name") {
 
 TEST_CASE("the effective scenario must fit RUN_CONFIG, at load as at run") {
     STATIC_REQUIRE(sizeof(detune::run_config_t{}.text) == detune::sil::kMaxEffectiveTomlBytes);
-    // Before: `detune scenario` accepted this and `sim` refused it. 17446 bytes with every real in its
-    // shortest round-trip text (17871 when they were printed with 17 digits).
-    CHECK(error_of(faults(170)) ==
-          "bad.toml: the effective scenario is 17446 bytes of TOML, more than the 16384 that RUN_CONFIG carries (fewer "
-          "[[faults]] or shorter strings)");
-    CHECK(error_of(faults(100)).empty());
+    // Before: `detune scenario` accepted this and `sim` refused it. Its size is counted from two that
+    // fit (every [[faults]] entry adds the same bytes), so that a new schema key does not move it.
+    REQUIRE(error_of(faults(100)).empty());
+    REQUIRE(error_of(faults(101)).empty());
+    const size_t fits = Scenario::parse(faults(100), "bad.toml").effective_toml().size();
+    const size_t per_fault = Scenario::parse(faults(101), "bad.toml").effective_toml().size() - fits;
+    const size_t expected = fits + 70 * per_fault;
+    REQUIRE(expected > detune::sil::kMaxEffectiveTomlBytes);
+    CHECK(error_of(faults(170)) == "bad.toml: the effective scenario is " + std::to_string(expected) +
+                                       " bytes of TOML, more than the 16384 that RUN_CONFIG carries (fewer "
+                                       "[[faults]] or shorter strings)");
 }
 
 TEST_CASE("a parameter the bridge firmware refuses is named by its scenario keys and values") {
