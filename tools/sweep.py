@@ -322,11 +322,13 @@ def _refusal(detune: str, base: str, overrides: Mapping[str, object]) -> str | N
 
 def validate_grid(detune: str, base: str, cells: Sequence[Mapping], sets: Mapping[str, object]) -> None:
     """Every key and value against the scenario schema before any cell runs: the shared
-    overrides once, then each distinct value of each grid key once with them (through
-    `detune scenario`, which validates as `detune sim` does). A refusal raises SweepError
-    quoting detune's message (it names the key, the value and what is allowed), so a
-    mistyped key fails at once instead of in every cell. Constraints between keys (e.g.
-    bridge.rate_hz against plant.dt) still show in the cells that combine them."""
+    overrides once on the base, then each distinct value of each grid key once on its own,
+    on a scenario of defaults (through `detune scenario`, which validates as `detune sim`
+    does). A refusal raises SweepError quoting detune's message (it names the key, the
+    value and what is allowed), so a mistyped key or an out-of-range value fails at once
+    instead of in every cell. Constraints between keys -- a grid value against the base
+    (plant.model = reduced where the base commands generalised forces) or against another
+    grid key -- are a cell's, and still show in the cells that combine them."""
     shared = {**DEFAULT_SETS, **sets}
     problem = _refusal(detune, base, shared)
     if problem:
@@ -335,11 +337,14 @@ def validate_grid(detune: str, base: str, cells: Sequence[Mapping], sets: Mappin
     for c in cells:
         for key, v in c.items():
             values.setdefault(key, {})[format_value(v)] = None
-    for key, texts in values.items():
-        for text in texts:
-            problem = _refusal(detune, base, {**shared, key: text})
-            if problem:
-                raise SweepError(f"grid {key}={text} is refused, no cell run: {problem}")
+    with tempfile.TemporaryDirectory() as d:
+        defaults = os.path.join(d, "defaults.toml")
+        open(defaults, "w").close()
+        for key, texts in values.items():
+            for text in texts:
+                problem = _refusal(detune, defaults, {key: text})
+                if problem:
+                    raise SweepError(f"grid {key}={text} is refused, no cell run: {problem}")
 
 
 def run_sweep(base_scenario: str, grid, out_dir: str, *, sets: Mapping[str, object] | None = None,
