@@ -20,6 +20,7 @@
 #include <iomanip>
 #include <memory>
 #include <optional>
+#include <set>
 #include <sstream>
 #include <stdexcept>
 
@@ -133,6 +134,24 @@ Message without_foreign_counts(const Message& m) {
     return out;
 }
 
+// The keys an effective scenario sets ("section.key", one per line "key = value" under
+// its [section]): a schema that grew since the recording has more of them, while a
+// recording whose numbers are merely printed differently has the same.
+std::set<std::string> keys_of(const std::string& toml) {
+    std::set<std::string> keys;
+    std::istringstream lines(toml);
+    std::string line, section;
+    while (std::getline(lines, line)) {
+        if (!line.empty() && line[0] == '[') {
+            section = line.substr(line.find_first_not_of('['));
+            section = section.substr(0, section.find(']'));
+        } else if (const auto eq = line.find(" = "); eq != std::string::npos) {
+            keys.insert(section + "." + line.substr(0, eq));
+        }
+    }
+    return keys;
+}
+
 // Recorded and replayed output equal bit for bit (statuses: but for their foreign counts).
 bool same_output(const Message& recorded, const Message& replayed) {
     if (recorded.bytes == replayed.bytes) return true;
@@ -211,7 +230,7 @@ ReplayResult replay(const ReplayOptions& o) {
     const bool what_if = o.config_path.has_value() || !o.overrides.empty();
     const Scenario scenario = o.config_path ? Scenario::load(*o.config_path, o.overrides)
                                             : Scenario::parse(recorded_text, o.log_path + " (RUN_CONFIG)", o.overrides);
-    if (!what_if && scenario.effective_toml() != recorded_text)
+    if (!what_if && keys_of(scenario.effective_toml()) != keys_of(recorded_text))
         result.note = "the scenario schema has keys the recording did not have; they take their defaults";
 
     auto lcm = open_lcm("memq://");
