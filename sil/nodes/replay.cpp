@@ -35,9 +35,6 @@ struct Message {
 
 bool is_bridge_output(const std::string& c) { return c == channel::kStatus || c == channel::kCommand; }
 
-// Index of a bridge input channel in status_t.consumed_seq, or -1.
-int input_index(const std::string& c) { return bridge_input_index(c); }
-
 // Every input type starts with int64 utime and int64 seq after the 8-byte fingerprint (big-endian).
 int64_t int64_at(const std::vector<uint8_t>& bytes, size_t offset) {
     int64_t v = 0;
@@ -290,7 +287,7 @@ ReplayResult replay(const ReplayOptions& o) {
             if (realtime && channel_name == channel::kStatus && s.decode(e.data, 0, e.size) == e.size) {
                 for (auto it = waiting.begin(); it != waiting.end();) {
                     const bool readable = it->bytes.size() >= 24;
-                    if (!readable || int64_at(it->bytes, 16) <= s.consumed_seq[input_index(it->channel)]) {
+                    if (!readable || int64_at(it->bytes, 16) <= s.consumed_seq[bridge_input_index(it->channel)]) {
                         feed(*it);
                         it = waiting.erase(it);
                     } else {
@@ -303,7 +300,7 @@ ReplayResult replay(const ReplayOptions& o) {
             if (o.compare) recorded.push_back(std::move(m));
         } else {
             if (out) out->write(channel_name, e.utime, e.data, e.size);
-            if (input_index(channel_name) >= 0) {
+            if (bridge_input_index(channel_name) >= 0) {
                 if (realtime) waiting.push_back(std::move(m));
                 else feed(m);
             }
