@@ -9,6 +9,10 @@
 # A run fails on a crash, a sanitizer report, a violated property, a timeout
 # or running out of memory; new inputs and artifacts go to the build dir, the
 # committed corpus is only read.
+# FUZZ_SEED (libFuzzer's -seed) fixes the mutation sequence: ctest passes 1, so
+# a test run explores the same inputs on every machine, as far as its time
+# allows (a finding there is reproducible); unset, each run draws a new seed,
+# which is how to search further (tools/fuzz.sh 600).
 set -euo pipefail
 top="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
 targets=(fuzz_lcm_decode fuzz_bridge_inputs fuzz_scenario_load fuzz_log_reader fuzz_mesh_load fuzz_nmea)
@@ -39,10 +43,11 @@ run() {
   local t="$1" secs="$2" b="${3:-$top/build/fuzz}"
   local work="$b/run-$t"
   rm -rf "$work" && mkdir -p "$work/corpus"
-  echo "fuzz: $t for ${secs} s from tests/fuzz/corpus/${corpus[$t]} ($(ls "$top/tests/fuzz/corpus/${corpus[$t]}" | wc -l) seeds)"
+  local seed="${FUZZ_SEED:-0}"
+  echo "fuzz: $t for ${secs} s from tests/fuzz/corpus/${corpus[$t]} ($(ls "$top/tests/fuzz/corpus/${corpus[$t]}" | wc -l) seeds), seed ${seed} (0: drawn)"
   # -timeout: one input may take at most 10 s; -rss_limit_mb: no leak growth.
   ASAN_OPTIONS=detect_leaks=1:abort_on_error=1 UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1 \
-    "$b/$t" -max_total_time="$secs" -timeout=10 -rss_limit_mb=2048 -print_final_stats=1 \
+    "$b/$t" -seed="$seed" -max_total_time="$secs" -timeout=10 -rss_limit_mb=2048 -print_final_stats=1 \
     -artifact_prefix="$work/" "$work/corpus" "$top/tests/fuzz/corpus/${corpus[$t]}" > "$work/log.txt" 2>&1 || {
       echo "fuzz: $t FAILED (log $work/log.txt):"; tail -60 "$work/log.txt"; exit 1; }
   grep -E "^(Done|stat::number_of_executed_units|stat::average_exec_per_sec|stat::peak_rss_mb)|INFO: seed corpus" \

@@ -237,6 +237,20 @@ private:
             } else {
                 value_depth_ = open_.back().depth;
             }
+        } else if (c != ',') {
+            bare_value();
+        }
+    }
+
+    // A bare value (a number, a boolean, a date, or junk) runs to the next value
+    // terminator, as toml++ reads it: a quote inside it opens no string, and
+    // toml++ asks of every character whether it is whitespace, so non-ASCII is
+    // refused anywhere in it.
+    void bare_value() {
+        for (char c = in_.peek(); !in_.done(); c = in_.peek()) {
+            if (c == ' ' || c == '\t' || c == '\r' || c == '\n' || c == ']' || c == '}' || c == ',' || c == '#') return;
+            if (!is_ascii(c)) return refuse_non_ascii();
+            in_.next();
         }
     }
 

@@ -70,6 +70,6 @@ foreach(target_and_name "fuzz_lcm_decode;every LCM decoder" "fuzz_bridge_inputs;
   list(GET target_and_name 1 what)
   set(name "embedded: fuzz ${what} (${DETUNE_FUZZ_SECONDS} s)")
   add_test(NAME "${name}"
-           COMMAND bash ${detune_top}/tools/fuzz.sh run ${target} ${DETUNE_FUZZ_SECONDS} ${fuzz_dir})
+           COMMAND ${CMAKE_COMMAND} -E env FUZZ_SEED=1 bash ${detune_top}/tools/fuzz.sh run ${target} ${DETUNE_FUZZ_SECONDS} ${fuzz_dir})
   set_tests_properties("${name}" PROPERTIES FIXTURES_REQUIRED detune_fuzz_build TIMEOUT 300)
 endforeach()

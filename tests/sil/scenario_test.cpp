@@ -291,6 +291,9 @@ TEST_CASE("non-ASCII where toml++ 3.3 would meet undefined behaviour is refused,
     CHECK(error_of("[a.a.a.\xef\xae\x89]\n") == "bad.toml:1:8: " + refused);
     CHECK(error_of("\"\xc2\xa7\" = 1\n") == "bad.toml:1:2: " + refused);       // a quoted key
     CHECK(error_of("x = t\xcc\xaa\n") == "bad.toml:1:6: " + refused);          // a bare value
+    // A quote inside a bare value opens no string: toml++ reads "1se;\"or..." as one token
+    // (fuzz_scenario_load on CI, U+FEF8).
+    CHECK(error_of("b = [1se;\"ors.ru\xef\xbb\xb8te\"]\n") == "bad.toml:1:17: " + refused);
     CHECK(error_of("s = \"\"\"\\\n\xc2\xa7\"\"\"\n") == "bad.toml:2:1: " + refused);  // the #190 example
     CHECK(error_of("s = \"\"\"\\\xc2\xa7\"\"\"\n") == "bad.toml:1:9: " + refused);
     // In string values and comments non-ASCII is text.
