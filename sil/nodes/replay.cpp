@@ -7,6 +7,7 @@
 #include "nodes/bus.hpp"
 #include "nodes/channels.hpp"
 #include "nodes/rejections.hpp"
+#include "nodes/run_config.hpp"
 #include "nodes/transport.hpp"
 #include "scenario/scenario.hpp"
 
@@ -184,6 +185,19 @@ std::string recorded_bridge_config(const RecordedLog& log) {
     return *text;
 }
 
+// A what-if replay's output log carries the configuration its bridge ran, not the
+// recorded one: the bridge's RUN_CONFIG is rewritten from the what-if scenario
+// (the plant's is what the plant ran and stays). Nullopt for any other message.
+std::optional<Message> what_if_run_config(const Scenario& scenario, const LogFrame& e) {
+    if (e.channel != channel::kRunConfig) return std::nullopt;
+    auto m = std::make_unique<detune::run_config_t>();  // 16 KiB
+    if (m->decode(e.data, 0, e.size) != e.size || m->source_id == kPlantSourceId) return std::nullopt;
+    *m = make_run_config(scenario, m->source_id, m->utime, m->seq);
+    Message out{std::string(e.channel), e.utime, std::vector<uint8_t>(static_cast<size_t>(m->getEncodedSize()))};
+    m->encode(out.bytes.data(), 0, static_cast<int>(out.bytes.size()));
+    return out;
+}
+
 // Which part of a damaged log --allow-truncated replays.
 std::string sound_part(const LogVerification& v) {
     std::ostringstream s;
@@ -299,7 +313,11 @@ ReplayResult replay(const ReplayOptions& o) {
             }
             if (o.compare) recorded.push_back(std::move(m));
         } else {
-            if (out) out->write(channel_name, e.utime, e.data, e.size);
+            const auto rewritten = out && what_if ? what_if_run_config(scenario, e) : std::nullopt;
+            if (rewritten)
+                out->write(channel_name, e.utime, rewritten->bytes.data(), static_cast<int32_t>(rewritten->bytes.size()));
+            else if (out)
+                out->write(channel_name, e.utime, e.data, e.size);
             if (bridge_input_index(channel_name) >= 0) {
                 if (realtime) waiting.push_back(std::move(m));
                 else feed(m);

@@ -65,6 +65,27 @@ TEST_CASE("a what-if configuration diverges and names the first differing field"
     CHECK(r.first_divergence.find("field omega_e_desired") != std::string::npos);
 }
 
+TEST_CASE("a what-if replay's output log carries the what-if configuration and replays as it") {
+    const std::string log = out_path("whatif-out");
+    run_in_process(Scenario::load(scenario_path("ch6-s3"), {"run.transport=memq", "run.duration=100"}), log);
+    ReplayOptions what_if;
+    what_if.log_path = log;
+    what_if.overrides = {"bridge.ramp.rate=-2e-4"};
+    what_if.out_path = log + ".what-if";
+    const ReplayResult first = replay(what_if);
+    REQUIRE(first.replayed_outputs == 2 * 1001);  // 10 Hz over 100 s, both ends
+    // Its bridge RUN_CONFIG is the what-if's, so replaying it reproduces the what-if's
+    // outputs bit for bit (with the recorded RUN_CONFIG it diverged at t = 55.1 s).
+    ReplayOptions again;
+    again.log_path = what_if.out_path;
+    again.compare = true;
+    const ReplayResult second = replay(again);
+    CHECK(second.identical);
+    CHECK(second.first_divergence.empty());
+    CHECK(second.compared == first.replayed_outputs);
+    CHECK(second.note.empty());
+}
+
 TEST_CASE("replay refuses a file that is not an event log, naming its first bytes") {
     const std::string path = out_path("not-a-log");
     { std::ofstream(path) << "not an LCM log, just text"; }
