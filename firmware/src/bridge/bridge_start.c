@@ -50,10 +50,13 @@ void dtn_bridge_prime_from_measurements(dtn_bridge_state_t *state, const dtn_bri
         return;
     }
     prime_actuators(state, params, inputs, mon);
-    const dtn_real_t u = starting_speed(params, inputs, mon);
+    /* Active before its first cycle: resumed from a checkpoint (checkpoint.h); the speed
+     * loop goes on from the set-point in force, not from the speed the ship makes. */
+    const bool resumed = state->supervisor.active;
+    const dtn_real_t u = resumed ? state->speed_ctl.u_d_limiter.y : starting_speed(params, inputs, mon);
     dtn_speed_controller_reset(&state->speed_ctl, u, state->last_command.shaft_speed_setpoint);
     /* The thrust that holds u: the speed loops' (and (3.15)'s) starting demand. */
-    state->last_thrust = dtn_speed_controller_steady_thrust(&params->speed, u);
+    state->last_thrust = dtn_ship_model_steady_thrust(&params->ship, u);
     dtn_generalised_force_preload(&state->generalised_force, &params->generalised_force, state->last_thrust);
     if (params->speed_law == DTN_SPEED_LAW_L1) {
         dtn_l1_speed_reset(&state->l1_speed, &params->l1_speed, u, state->last_thrust);
