@@ -16,6 +16,9 @@ debian_packages+=(valgrind)
 # The SIL bus's message authentication and the log's integrity hash (issue 12): libsodium's
 # HMAC-SHA-512-256 and BLAKE2b, a maintained library, instead of hand-written cryptography.
 debian_packages+=(libsodium-dev)
+# One layout for C and C++ (.clang-format, checked in make test by tools/format.sh):
+# Debian's clang-format, the same LLVM 14 as the fuzz build's clang.
+debian_packages+=(clang-format)
 missing=()
 for p in "${debian_packages[@]}"; do
   dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")
