@@ -13,7 +13,6 @@ catch_discover_tests(test_sil TEST_PREFIX "sil: ")
 add_test(NAME "sil: two processes over udpm, alone and two runs at once, give byte-identical logs"
   COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/two_process_determinism.sh $<TARGET_FILE:detune>
           ${PROJECT_SOURCE_DIR}/sil/scenarios/ch6-s2.toml ${CMAKE_BINARY_DIR}/test-out/two-process)
-set_tests_properties("sil: two processes over udpm, alone and two runs at once, give byte-identical logs" PROPERTIES SKIP_RETURN_CODE 77)
 
 # Process faults with real processes: a bridge killed (SIGKILL) and respawned by
 # `detune sim`, a plant process killed, a declared plant outage (docs/faults.md).
@@ -21,8 +20,6 @@ add_test(NAME "sil: process faults over udpm (bridge killed and respawned, plant
   COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/process_faults_two_process.sh $<TARGET_FILE:detune>
           ${CMAKE_BINARY_DIR}/test-out/process-faults
   WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
-set_tests_properties("sil: process faults over udpm (bridge killed and respawned, plant killed)"
-  PROPERTIES SKIP_RETURN_CODE 77)
 
 # The README's table of scenario keys is `detune keys` verbatim.
 add_test(NAME "docs: README scenario keys are the schema"
@@ -54,8 +51,7 @@ add_test(NAME "sil: attack suite over udpm - no rogue publisher changes a run"
   COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/attack/attack_suite.sh $<TARGET_FILE:detune> $<TARGET_FILE:rogue_publisher>
           ${PROJECT_SOURCE_DIR}/sil/scenarios/ch6-s3.toml ${CMAKE_BINARY_DIR}/test-out/attacks
   WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
-set_tests_properties("sil: attack suite over udpm - no rogue publisher changes a run" PROPERTIES SKIP_RETURN_CODE 77
-  RUN_SERIAL TRUE)
+set_tests_properties("sil: attack suite over udpm - no rogue publisher changes a run" PROPERTIES RUN_SERIAL TRUE)
 
 # Outputs complete or saying they are not: write failures (/dev/full, a full tmpfs),
 # colliding paths, SIGINT/SIGTERM, a killed bridge, a killed detune sim.
@@ -63,5 +59,3 @@ add_test(NAME "sil: outputs over udpm - failed writes, colliding paths, interrup
   COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/outputs_two_process.sh $<TARGET_FILE:detune>
           ${CMAKE_BINARY_DIR}/test-out/outputs
   WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
-set_tests_properties("sil: outputs over udpm - failed writes, colliding paths, interrupts and killed nodes"
-  PROPERTIES SKIP_RETURN_CODE 77)

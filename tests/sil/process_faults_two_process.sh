@@ -6,7 +6,7 @@
 #     of wall time and gives up (exit 3) after run.command_timeout;
 #  3. a [[faults]] plant_process outage through `detune sim`: summary.json has the
 #     bridge's detection, under 1 s.
-# Needs a multicast route on loopback; as root it adds one, otherwise it skips (exit 77).
+# Needs a multicast route on loopback; as root it adds one, otherwise it fails.
 set -euo pipefail
 detune=$1 out=$2
 source "$(dirname "${BASH_SOURCE[0]}")/multicast_route.sh"

@@ -3,7 +3,7 @@
 # this host: each `detune sim` gets a transport of its own (run.lcm_url = auto),
 # so the concurrent runs never hear each other, and all three logs are
 # byte-identical (the log is the run's, not the host's). Needs a multicast
-# route on loopback; as root it adds one, otherwise it skips (exit 77).
+# route on loopback; as root it adds one, otherwise it fails.
 set -euo pipefail
 detune=$1 scenario=$2 out=$3
 source "$(dirname "${BASH_SOURCE[0]}")/multicast_route.sh"

@@ -18,6 +18,5 @@ foreach(script ${DETUNE_TOOL_TESTS})
            WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
   set_tests_properties("tools: ${name}" PROPERTIES
     ENVIRONMENT "DETUNE_BIN=$<TARGET_FILE:detune>;DETUNE_NMEA_DRIVER=$<TARGET_FILE:nmea_driver>;DETUNE_BUILD=${CMAKE_BINARY_DIR};DETUNE_TEST_OUT=${CMAKE_BINARY_DIR}/test-out/tools/${name}"
-    SKIP_RETURN_CODE 77
     TIMEOUT 300)
 endforeach()

@@ -108,7 +108,8 @@ class ShortestNumbers(unittest.TestCase):
         git = subprocess.run(["git", "-C", REPO, "show", f"{LOG_WITH_17_DIGITS}:tests/data/golden.lcmlog"],
                              capture_output=True)
         if git.returncode != 0:
-            self.skipTest(f"no git history with commit {LOG_WITH_17_DIGITS} (a clone without history)")
+            self.fail(f"no git history with commit {LOG_WITH_17_DIGITS}, whose golden log this test replays "
+                      "(a shallow clone: git fetch --unshallow)")
         out = os.environ.get("DETUNE_TEST_OUT", tempfile.mkdtemp())
         os.makedirs(out, exist_ok=True)
         old = os.path.join(out, "golden-17-digits.lcmlog")

@@ -111,6 +111,6 @@ class HeadingMapAgreement(unittest.TestCase):
 
 if __name__ == "__main__":
     if not os.access(DETUNE, os.X_OK):
-        print(f"SKIP: no detune binary at {DETUNE}")
-        sys.exit(77)
+        print(f"FAIL: no detune binary at {DETUNE} (build it: make build)")
+        sys.exit(1)
     unittest.main()
