@@ -5,6 +5,7 @@ with that text replays, and so does a log recorded with the former 17-digit text
 
 by hand: DETUNE_BIN=build/bin/detune DETUNE_BUILD=build .venv/bin/python tests/tools/test_cli_edge.py
 """
+import lzma
 import os
 import re
 import subprocess
@@ -16,8 +17,6 @@ REPO = os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__)
 BUILD = os.environ.get("DETUNE_BUILD", os.path.join(REPO, "build"))
 DETUNE = os.environ.get("DETUNE_BIN", os.path.join(BUILD, "bin", "detune"))
 GOLDEN_TOML = os.path.join(REPO, "tests", "data", "golden.toml")
-# The last commit whose golden log carries RUN_CONFIG reals in 17 digits (0.050000000000000003).
-LOG_WITH_17_DIGITS = "bbe68a9"
 
 
 def detune(*args):
@@ -105,21 +104,19 @@ class ShortestNumbers(unittest.TestCase):
         self.assertEqual(log.count(b"0.050000000000000003"), 0)
 
     def test_log_with_17_digit_reals_still_replays(self):
-        git = subprocess.run(["git", "-C", REPO, "show", f"{LOG_WITH_17_DIGITS}:tests/data/golden.lcmlog"],
-                             capture_output=True)
-        if git.returncode != 0:
-            self.fail(f"no git history with commit {LOG_WITH_17_DIGITS}, whose golden log this test replays "
-                      "(a shallow clone: git fetch --unshallow)")
+        # tests/data/golden-17-digits.lcmlog.xz is the golden log of commit bbe68a9, recorded
+        # before numbers were printed as their shortest text (xz: 1.0 MB -> 0.27 MB).
+        with lzma.open(os.path.join(REPO, "tests", "data", "golden-17-digits.lcmlog.xz")) as f:
+            recorded = f.read()
         out = os.environ.get("DETUNE_TEST_OUT", tempfile.mkdtemp())
         os.makedirs(out, exist_ok=True)
         old = os.path.join(out, "golden-17-digits.lcmlog")
         with open(old, "wb") as f:
-            f.write(git.stdout)
-        self.assertIn(b"dt = 0.050000000000000003", git.stdout)
+            f.write(recorded)
+        self.assertIn(b"dt = 0.050000000000000003", recorded)
         p = detune("replay", old, "--compare")
         self.assertEqual(p.returncode, 0, p.stdout + p.stderr)
         self.assertIn("identical: ", p.stdout)
-
 
 if __name__ == "__main__":
     unittest.main()
