@@ -21,10 +21,13 @@ typedef struct {
     bool finite; /* every real read so far was finite */
 } dtn_checkpoint_reader_t;
 
+/* The low `count` bytes of v, least significant first. */
 static void put_u64(dtn_checkpoint_writer_t *w, uint64_t v, size_t count)
 {
+    uint64_t rest = v;
     for (size_t i = 0u; i < count && w->at < w->capacity; ++i) {
-        w->bytes[w->at] = (uint8_t)(v >> (8u * i));
+        w->bytes[w->at] = (uint8_t)(rest & 0xFFu);
+        rest >>= 8u;
         w->at++;
     }
 }
@@ -45,8 +48,11 @@ static void put_real(dtn_checkpoint_writer_t *w, dtn_real_t v)
 static uint64_t get_u64(dtn_checkpoint_reader_t *r, size_t count)
 {
     uint64_t v = 0u;
+    unsigned int shift = 0u;
     for (size_t i = 0u; i < count && r->at < r->size; ++i) {
-        v |= (uint64_t)r->bytes[r->at] << (8u * i);
+        const uint64_t byte = r->bytes[r->at];
+        v |= byte << shift;
+        shift += 8u;
         r->at++;
     }
     return v;
@@ -469,14 +475,20 @@ dtn_checkpoint_outcome_t dtn_checkpoint_restore(dtn_bridge_state_t *bridge, cons
     dtn_checkpoint_reader_t r = {record, size, 8u, true};
     const uint64_t id = get_u64(&r, 8u);
     const int64_t written = get_i64(&r);
-    const dtn_real_t age = (dtn_real_t)((double)(now_utime_us - written) / 1.0e6);
+    /* Written after now: from another timeline (a clock reset, another run). Otherwise the
+     * age by unsigned arithmetic: the difference of two int64 values fits in uint64. */
+    const bool future = written > now_utime_us;
+    const uint64_t age_us = future ? ((uint64_t)written - (uint64_t)now_utime_us)
+                                   : ((uint64_t)now_utime_us - (uint64_t)written);
+    const double age_abs = (double)age_us / 1.0e6;
+    const dtn_real_t age = (dtn_real_t)(future ? -age_abs : age_abs);
     if (age_s != NULL) {
         *age_s = age;
     }
     if (id != config_id) {
         return DTN_CHECKPOINT_OTHER_CONFIGURATION;
     }
-    if (age < DTN_R(0.0) || age > checkpoint->max_age) {
+    if (future || age > checkpoint->max_age) {
         return DTN_CHECKPOINT_STALE;
     }
     return decode_payload(bridge, params, record, size);
