@@ -162,7 +162,7 @@ static void mpc_loop(int steps)
         ++calls_mpc;
         solves_mpc += o.solved ? 1 : 0;
         double n = 0.0;
-        dtn_propeller_shaft_speed_for_thrust(&sc, &sp, o.thrust_setpoint, sh.u(), &n);
+        dtn_ship_model_shaft_speed_for_thrust(&sp.ship, o.thrust_setpoint, sh.u(), &n);
         n = n < 0.0 ? 0.0 : (n > 2.5 ? 2.5 : n);
         for (int i = 0; i < 2; ++i) sh.step(0.05, n, o.rudder_setpoint);
     }

@@ -19,7 +19,7 @@ bridge.nomoto_t and bridge.nomoto_k.
    (scipy least_squares) to the true yaw rate from the true rudder angle over the held part.
 3. With --waves: the speed/shaft table of 1. once more in the 2.5-m, 281-m head sea of the
    Chapter 6/7 6-DOF scenarios (from 0 deg of roll, 600 s, --wave-speeds), the resistance
-   there and its form factor at each speed (the MPC's bridge.mpc.form_factor).
+   there and its form factor at each speed (the MPC's bridge.mpc.resistance_factor is (1 + that k_f) / (1 + the calm-water k_f)).
 
 Prints the table and the fitted values; writes OUT/identified.json.
 """

@@ -44,27 +44,19 @@ dtn_bridge_params_t bridge_params_from(const Scenario& s) {
     p.ramp.eps = s.real("bridge.ramp.rate");
     p.ramp.duration = s.real("bridge.ramp.duration");
     p.speed.u_dot_max = s.real("bridge.max_acceleration");
-    // The bridge's ship model (defaults: Table 7.1): ITTC form factor of (7.1) for the speed
-    // controller (7.41)-(7.42) and, separately, for the MPC's prediction, Nomoto (7.6) for the
-    // MPC and the heading loop, whose PD gains (7.43) are placed on it (the defaults give the
-    // firmware's own gains).
-    p.speed.form_factor = s.real("bridge.form_factor");
-    p.mpc.form_factor = s.real("bridge.mpc.form_factor");
-    p.heading.nomoto_t = s.real("bridge.nomoto_t");  // the MPC's too (dtn_bridge_derive_params)
-    p.heading.nomoto_k = s.real("bridge.nomoto_k");
+    // The bridge's one ship model (defaults: Table 7.1; dtn_bridge_derive_params gives it to the
+    // speed loops, the MPC, the heading loop and the EKF): the ITTC form factor of (7.1) and the
+    // Nomoto model (7.6), on which the PD heading gains (7.43) are placed below. The MPC predicts
+    // in the sea it is in: its resistance is the ship's times bridge.mpc.resistance_factor.
+    p.ship.form_factor = s.real("bridge.form_factor");
+    p.ship.nomoto_t = s.real("bridge.nomoto_t");
+    p.ship.nomoto_k = s.real("bridge.nomoto_k");
+    p.mpc.resistance_factor = s.real("bridge.mpc.resistance_factor");
     p.heading.omega_ref = s.real("bridge.heading.omega_ref");
     p.lces.es.demod_phase = s.radians("bridge.lces.demod_phase_deg");
     p.lces.es.gain = s.real("bridge.lces.gain");
     p.lces.es.theta_rate_max = s.real("bridge.lces.rate_max");
     p.lces.hold_amplitude = s.radians("bridge.lces.hold_roll_deg");
-    if (dtn_heading_controller_place_poles(&p.heading, s.real("bridge.heading.omega_n"), s.real("bridge.heading.zeta")) !=
-        DTN_OK) {
-        throw ScenarioError(s.source() + ": bridge.heading.omega_n = " + std::to_string(s.real("bridge.heading.omega_n")) +
-                            " and bridge.heading.zeta = " + std::to_string(s.real("bridge.heading.zeta")) +
-                            " give no PD heading gains (7.43) on the Nomoto model bridge.nomoto_t = " +
-                            std::to_string(p.heading.nomoto_t) + " s, bridge.nomoto_k = " +
-                            std::to_string(p.heading.nomoto_k) + " 1/s");
-    }
     const std::string& speed_law = s.string("bridge.speed_law");
     p.speed_law = speed_law == "auto" ? dtn_bridge_default_speed_law(p.detuning)
                   : speed_law == "l1" ? DTN_SPEED_LAW_L1
@@ -130,6 +122,15 @@ dtn_bridge_params_t bridge_params_from(const Scenario& s) {
                : assume == "direct"   ? DTN_ARANOVSKII_DIRECT
                                       : DTN_ARANOVSKII_AUTO;
     dtn_bridge_derive_params(&p);
+    // After the derivation: the gains are placed on the heading loop's copy of the ship model.
+    if (dtn_heading_controller_place_poles(&p.heading, s.real("bridge.heading.omega_n"), s.real("bridge.heading.zeta")) !=
+        DTN_OK) {
+        throw ScenarioError(s.source() + ": bridge.heading.omega_n = " + std::to_string(s.real("bridge.heading.omega_n")) +
+                            " and bridge.heading.zeta = " + std::to_string(s.real("bridge.heading.zeta")) +
+                            " give no PD heading gains (7.43) on the Nomoto model bridge.nomoto_t = " +
+                            std::to_string(p.ship.nomoto_t) + " s, bridge.nomoto_k = " +
+                            std::to_string(p.ship.nomoto_k) + " 1/s");
+    }
     return p;
 }
 
@@ -157,8 +158,7 @@ const std::map<dtn_bridge_param_t, std::vector<std::string>>& keys_table() {
         {DTN_BRIDGE_PARAM_AMPLITUDE, {"bridge.rate_hz"}},
         {DTN_BRIDGE_PARAM_SUPERVISOR, {"bridge.activation", "bridge.activate_roll_deg", "bridge.activate_time"}},
         {DTN_BRIDGE_PARAM_RAMP, {"bridge.ramp.rate", "bridge.ramp.duration", "bridge.rate_hz"}},
-        {DTN_BRIDGE_PARAM_SPEED,
-         {"bridge.max_acceleration", "bridge.form_factor", "bridge.detuning", "bridge.rate_hz"}},
+        {DTN_BRIDGE_PARAM_SPEED, {"bridge.max_acceleration", "bridge.detuning", "bridge.rate_hz"}},
         {DTN_BRIDGE_PARAM_HEADING,
          {"bridge.nomoto_t", "bridge.nomoto_k", "bridge.heading.omega_n", "bridge.heading.zeta",
           "bridge.heading.omega_ref", "bridge.rate_hz"}},
@@ -183,7 +183,7 @@ const std::map<dtn_bridge_param_t, std::vector<std::string>>& keys_table() {
          {"bridge.l1_heading.omega_m", "bridge.l1_heading.zeta_m", "bridge.l1_heading.k", "bridge.l1_heading.gamma",
           "bridge.nomoto_t", "bridge.nomoto_k", "bridge.rate_hz"}},
         {DTN_BRIDGE_PARAM_MPC,
-         {"bridge.mpc.heading_band_deg", "bridge.mpc.speed_min", "bridge.mpc.speed_max", "bridge.mpc.form_factor",
+         {"bridge.mpc.heading_band_deg", "bridge.mpc.speed_min", "bridge.mpc.speed_max", "bridge.mpc.resistance_factor",
           "bridge.nomoto_t", "bridge.nomoto_k", "bridge.omega_phi", "bridge.rate_hz"}},
         {DTN_BRIDGE_PARAM_MISSION_RETURN,
          {"bridge.return.enabled", "bridge.return.roll_quiet_deg", "bridge.return.quiet_time",
@@ -199,6 +199,7 @@ const std::map<dtn_bridge_param_t, std::vector<std::string>>& keys_table() {
         {DTN_BRIDGE_PARAM_RAMP_RATE,
          {"bridge.ramp.rate", "bridge.max_acceleration", "waves.length", "waves.direction_deg", "ship.heading_deg"}},
         {DTN_BRIDGE_PARAM_INNER_LOOPS, {"bridge.speed_law", "bridge.heading_law"}},
+        {DTN_BRIDGE_PARAM_SHIP, {"bridge.form_factor", "bridge.nomoto_t", "bridge.nomoto_k"}},
     };
     return table;
 }

@@ -134,13 +134,14 @@ std::vector<KeySpec> make_schema() {
         // The bridge's ship model (defaults: Table 7.1, the reduced plant's ship); docs/chapter7.md
         // "6-DOF" for the DTC hull's, identified by tools/identify_manoeuvring.py.
         real("bridge.form_factor", 0.1, -1.0, 100.0, "-",
-             "k_f of the ITTC resistance (7.1) in the speed controller (7.41)-(7.42)", true),
-        real("bridge.mpc.form_factor", 0.1, -1.0, 100.0, "-",
-             "mpc: k_f of the ITTC resistance (7.1) of its prediction model (the resistance in the sea it is in)", true),
+             "k_f of the ITTC resistance (7.1) of the bridge's ship model (speed loops, MPC, EKF)", true),
+        real("bridge.mpc.resistance_factor", 1.0, 0.0, 100.0, "-",
+             "mpc: the resistance in the sea it predicts in, as a multiple of the ship model's calm-water "
+             "resistance (1 = calm water)", true),
         real("bridge.nomoto_t", -160.15, -1e4, 1e4, "s",
-             "t_n of the Nomoto model (7.6) (nonzero) of the MPC and the heading controller's pole placement"),
+             "t_n of the ship model's Nomoto model (7.6) (nonzero): the MPC's and the heading loops'"),
         real("bridge.nomoto_k", -0.1986, -10.0, 10.0, "1/s",
-             "k_n of the Nomoto model (7.6) (nonzero) of the MPC and the heading controller's pole placement"),
+             "k_n of the ship model's Nomoto model (7.6) (nonzero): the MPC's and the heading loops'"),
         real("bridge.heading.omega_n", 0.04, 0.0, 1.0, "rad/s",
              "closed-loop natural frequency of the PD heading loop (7.43)-(7.44), placed on the Nomoto model", true),
         real("bridge.heading.zeta", 0.9, 0.0, 10.0, "-", "closed-loop damping of the PD heading loop (7.44)", true),

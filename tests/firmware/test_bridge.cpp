@@ -236,7 +236,7 @@ TEST_CASE("bridge: before the first samples it holds the nominal set-points")
     // speed controller's inversion with u' = 0 (2.028 rps by hand, see the
     // speed-controller test).
     CHECK(b.s.nominal_shaft_speed ==
-          dtn_speed_controller_steady_shaft_speed(&b.s.speed_ctl, &b.p.speed, 7.44));
+          dtn_speed_controller_steady_shaft_speed(&b.p.speed, 7.44));
     CHECK(b.s.nominal_shaft_speed == Approx(2.028).epsilon(2e-3));
     CHECK(b.s.time_s == Approx(1.9).margin(1e-9)); // clock starts at the first cycle
 }

@@ -57,14 +57,14 @@ TEST_CASE("heading controller: pole placement gains and the (7.44) stability che
     CHECK(code([](auto &q) { q.omega_ref = 0.05; }) == DTN_ERR_TIME_SCALE);
     CHECK(code([](auto &q) { q.omega_ref = 40.0; }) == DTN_ERR_NYQUIST);
     CHECK(code([](auto &q) { q.delta_max = 2.0; }) == DTN_ERR_RANGE);
-    CHECK(code([](auto &q) { q.nomoto_k = NAN; }) == DTN_ERR_NOT_FINITE);
+    CHECK(code([](auto &q) { q.ship.nomoto_k = NAN; }) == DTN_ERR_NOT_FINITE);
     CHECK(code([](auto &q) { q.dt = -1.0; }) == DTN_ERR_DT);
     CHECK(dtn_heading_controller_init(nullptr, &p) == DTN_ERR_NULL);
 
     // A course-stable ship (t_n, k_n > 0) places its poles with the same formulas.
     dtn_heading_controller_params_t q = p;
-    q.nomoto_t = 50.0;
-    q.nomoto_k = 0.1;
+    q.ship.nomoto_t = 50.0;
+    q.ship.nomoto_k = 0.1;
     REQUIRE(dtn_heading_controller_place_poles(&q, 0.04, 0.9) == DTN_OK);
     CHECK(q.k_p == Approx(50.0 * 0.0016 / 0.1).epsilon(1e-12));
     CHECK(q.k_d == Approx((2.0 * 0.9 * 0.04 * 50.0 - 1.0) / 0.1).epsilon(1e-12));
@@ -73,8 +73,8 @@ TEST_CASE("heading controller: pole placement gains and the (7.44) stability che
     // The 6-DOF DTC hull (docs/chapter7.md "6-DOF"): course-stable, positive rudder turns to port
     // (t_n > 0 > k_n): k_p < 0, and k_d of either sign; init's (7.44) check accepts them.
     dtn_heading_controller_params_t d = p;
-    d.nomoto_t = 6.6;
-    d.nomoto_k = -0.00288;
+    d.ship.nomoto_t = 6.6;
+    d.ship.nomoto_k = -0.00288;
     d.omega_ref = 0.01;
     REQUIRE(dtn_heading_controller_place_poles(&d, 0.03, 2.5) == DTN_OK);
     CHECK(d.k_p == Approx(6.6 * 0.0009 / -0.00288).epsilon(1e-12)); // < 0

@@ -79,8 +79,8 @@ MpcRun run_mpc(double duration, bool verbose)
             R.delta_max = std::max(R.delta_max, std::fabs(o.rudder_setpoint));
             // The bridge's thrust -> shaft inversion (7.51), ahead only.
             double n = 0.0;
-            dtn_propeller_shaft_speed_for_thrust(&sc, &sp, o.thrust_setpoint,
-                                                 sh.u(), &n);
+            dtn_ship_model_shaft_speed_for_thrust(&sp.ship, o.thrust_setpoint,
+                                                  sh.u(), &n);
             n_d = std::clamp(n, 0.0, 2.5);
             delta_d = o.rudder_setpoint;
             if (verbose && k % 200 == 0)

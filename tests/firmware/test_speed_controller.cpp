@@ -58,14 +58,14 @@ TEST_CASE("speed controller: init rejects bad params")
     };
     CHECK(dtn_speed_controller_init(nullptr, &f.p) == DTN_ERR_NULL);
     CHECK(code([](auto &q) { q.dt = 0.0; }) == DTN_ERR_DT);
-    CHECK(code([](auto &q) { q.alpha1 = NAN; }) == DTN_ERR_NOT_FINITE);
-    CHECK(code([](auto &q) { q.added_mass = 1e8; }) == DTN_ERR_RANGE); // m - a11 < 0
-    CHECK(code([](auto &q) { q.alpha2 = 0.5; }) == DTN_ERR_RANGE);
-    CHECK(code([](auto &q) { q.thrust_deduction = 1.0; }) == DTN_ERR_RANGE);
+    CHECK(code([](auto &q) { q.ship.alpha1 = NAN; }) == DTN_ERR_NOT_FINITE);
+    CHECK(code([](auto &q) { q.ship.added_mass = 1e8; }) == DTN_ERR_RANGE); // m - a11 < 0
+    CHECK(code([](auto &q) { q.ship.alpha2 = 0.5; }) == DTN_ERR_RANGE);
+    CHECK(code([](auto &q) { q.ship.thrust_deduction = 1.0; }) == DTN_ERR_RANGE);
     CHECK(code([](auto &q) { q.n_min = -1.0; }) == DTN_ERR_RANGE); // ahead only
     CHECK(code([](auto &q) { q.n_min = 3.0; }) == DTN_ERR_ORDER);
     CHECK(code([](auto &q) { q.u_d_min = 13.0; }) == DTN_ERR_ORDER);
-    CHECK(code([](auto &q) { q.reynolds_min = 10.0; }) == DTN_ERR_RANGE); // log10 Rn - 2 < 0
+    CHECK(code([](auto &q) { q.ship.reynolds_min = 10.0; }) == DTN_ERR_RANGE); // log10 Rn - 2 < 0
     // k_up T = 0.1 * 20 = 2 > 1: loop damping 1/(2 sqrt 2) = 0.35 < 0.5.
     CHECK(code([](auto &q) { q.k_up = 0.1; }) == DTN_ERR_TIME_SCALE);
     CHECK(code([](auto &q) { q.k_up = 0.05; }) == DTN_OK); // k T = 1, damping 0.5
@@ -76,11 +76,11 @@ TEST_CASE("speed controller: ITTC damping and steady-state shaft speed at 7.44 m
     Fixture f;
     Surge plant;
     // x_|u|u(7.44): Rn = 1.376e9, (log10 Rn - 2)^2 = 50.96, 0.5*1025*11800*1.1*0.075/50.96 = 9790.
-    CHECK(dtn_surge_quadratic_damping(&f.p, 7.44) == Approx(plant.xuu(7.44)).epsilon(1e-12));
-    CHECK(dtn_surge_quadratic_damping(&f.p, 7.44) == Approx(-9790.0).epsilon(1e-3));
+    CHECK(dtn_ship_model_quadratic_damping(&f.p.ship, 7.44) == Approx(plant.xuu(7.44)).epsilon(1e-12));
+    CHECK(dtn_ship_model_quadratic_damping(&f.p.ship, 7.44) == Approx(-9790.0).epsilon(1e-3));
     // Rn floor: at u = 0 the value is the one at Rn = 1e6, finite.
-    CHECK(dtn_surge_quadratic_damping(&f.p, 0.0) == Approx(plant.xuu(0.0)).epsilon(1e-12));
-    const double n_ss = dtn_speed_controller_steady_shaft_speed(&f.s, &f.p, 7.44);
+    CHECK(dtn_ship_model_quadratic_damping(&f.p.ship, 0.0) == Approx(plant.xuu(0.0)).epsilon(1e-12));
+    const double n_ss = dtn_speed_controller_steady_shaft_speed(&f.p, 7.44);
     // Thrust at n_ss balances the drag -x_|u|u u^2 = 5.42e5 N to rounding.
     CHECK(plant.thrust(n_ss, 7.44) == Approx(-plant.xuu(7.44) * 7.44 * 7.44).epsilon(1e-10));
     // By hand: n* = 0.9306, tau/((1-t_p) T_nn) = 0.338, n = n* + sqrt(n*^2 + 0.338) = 2.028 rps.
@@ -94,7 +94,7 @@ TEST_CASE("speed controller: thrust inversion round trip")
     for (double u : {0.0, 2.0, 5.14, 7.44, 11.0}) {
         for (double tau : {-1e5, 0.0, 1e5, 5.4e5, 1.5e6, 3e6}) {
             double n = -1.0;
-            const bool below = dtn_propeller_shaft_speed_for_thrust(&f.s, &f.p, tau, u, &n);
+            const bool below = dtn_ship_model_shaft_speed_for_thrust(&f.p.ship, tau, u, &n);
             // Minimum thrust for n >= 0 is at n* = -T_nv v_a / (2 T_nn).
             const double tnn = 1025.0 * 4096.0 * 0.4243, tnv = 1025.0 * 512.0 * -0.9435;
             const double n_star = -tnv * 0.9 * u / (2.0 * tnn);
@@ -109,7 +109,7 @@ TEST_CASE("speed controller: thrust inversion round trip")
                 CHECK(below);
                 CHECK(n == Approx(n_star).margin(1e-12));
             }
-            CHECK(dtn_propeller_effective_thrust(&f.s, &f.p, n, u) ==
+            CHECK(dtn_ship_model_effective_thrust(&f.p.ship, n, u) ==
                   Approx(plant.thrust(n, u)).epsilon(1e-12).margin(1e-6));
         }
     }
@@ -120,7 +120,7 @@ TEST_CASE("speed controller: closed loop with the surge model and a 20 s shaft l
     Fixture f;
     Surge plant;
     const double dt = f.p.dt, u0 = 7.44;
-    const double n0 = dtn_speed_controller_steady_shaft_speed(&f.s, &f.p, u0);
+    const double n0 = dtn_speed_controller_steady_shaft_speed(&f.p, u0);
     dtn_speed_controller_reset(&f.s, u0, n0);
     double x[2] = {u0, n0};
     dtn_speed_controller_output_t out{};
@@ -146,7 +146,7 @@ TEST_CASE("speed controller: closed loop with the surge model and a 20 s shaft l
         // after 1200 s (decay e^(-t/(2 T)) = e^-30) only rounding remains.
         CHECK(x[0] == Approx(5.14).margin(1e-4));
         CHECK(out.shaft_speed_setpoint ==
-              Approx(dtn_speed_controller_steady_shaft_speed(&f.s, &f.p, 5.14)).margin(1e-4));
+              Approx(dtn_speed_controller_steady_shaft_speed(&f.p, 5.14)).margin(1e-4));
         // The set-point falls at 0.02 m/s^2, more than the propeller can brake
         // (the minimum thrust at n* plus the drag give ~0.017 m/s^2 at 7.44 m/s),
         // so the demand is clipped for a while and the ship lags by up to

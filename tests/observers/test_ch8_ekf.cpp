@@ -88,8 +88,12 @@ dtn_ekf_params_t ch8_params(dtn_ekf_phase_model_t model)
     p.gamma1 = ship.gamma1;
     p.alpha = 0.0;
     p.k3 = ship.k3;
-    p.m11 = ship.m11;
-    p.d11 = ship.d11;
+    // The case's linear surge (8.3) as a ship model: m - a11 = m11, and a linear damping
+    // x_u = -d11 with no ITTC line (S = 0), whose secant at any speed is d11 exactly.
+    p.ship.mass = ship.m11;
+    p.ship.added_mass = 0.0;
+    p.ship.x_u = -ship.d11;
+    p.ship.wetted_surface = 0.0;
     return p; // x0 = (8.26), P0, Qc, Rc: the defaults (see ekf.c)
 }
 
@@ -292,7 +296,7 @@ TEST_CASE("ch8: without a surge-force model, tau_1c = d11 x (last speed-log read
         in.speed = m.speed_meas;
         in.roll_fresh = in.roll_rate_fresh = true;
         in.speed_fresh = m.speed_fresh;
-        in.tau_surge = p.d11 * last_speed;
+        in.tau_surge = -p.ship.x_u * last_speed; // d11 u
         dtn_ekf_output_t o;
         REQUIRE(dtn_ekf_step(&s, &p, &in, &o) == DTN_OK);
         if ((m.t >= 500.0 && m.t <= 600.0) || m.t >= 800.0) {

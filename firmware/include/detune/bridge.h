@@ -19,6 +19,7 @@
 #include "detune/rate_limiter.h"
 #include "detune/amplitude_detector.h"
 #include "detune/ramp.h"
+#include "detune/ship_model.h"
 #include "detune/speed_controller.h"
 #include "detune/heading_controller.h"
 #include "detune/supervisor.h"
@@ -161,6 +162,9 @@ typedef struct {
     dtn_real_t wave_direction;     /* beta_w: direction the waves travel towards, rad (NED) */
     dtn_real_t gravity;            /* m/s^2, for k_w = omega_0^2 / g (7.13) */
     dtn_real_t omega_phi;          /* natural roll frequency the bridge assumes, rad/s */
+    /* The bridge's one model of its ship (ship_model.h): dtn_bridge_derive_params assigns it
+     * whole to speed, l1_speed, mpc, heading and ekf; init refuses a module copy that differs. */
+    dtn_ship_model_t ship;
     /* Building blocks. */
     dtn_amplitude_detector_params_t amplitude;
     dtn_supervisor_params_t supervisor;
@@ -235,6 +239,7 @@ typedef enum {
     DTN_BRIDGE_PARAM_RAMP_GEOMETRY,     /* ramp at |cos(wave_direction - nominal_heading)| < ramp.min_abs_cos */
     DTN_BRIDGE_PARAM_RAMP_RATE,         /* ramp.eps needs more than 1.05 x speed.u_dot_max */
     DTN_BRIDGE_PARAM_INNER_LOOPS,       /* speed_law, heading_law not one of their kinds */
+    DTN_BRIDGE_PARAM_SHIP,              /* ship, or a module's copy of it not the bridge's */
     DTN_BRIDGE_PARAM_COUNT
 } dtn_bridge_param_t;
 

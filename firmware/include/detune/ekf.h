@@ -70,6 +70,7 @@
 #ifndef DETUNE_EKF_H
 #define DETUNE_EKF_H
 
+#include "detune/ship_model.h"
 #include "detune/types.h"
 
 #ifdef __cplusplus
@@ -119,9 +120,10 @@ typedef struct {
     dtn_real_t alpha;  /* phase of the parametric excitation at t = 0, rad */
     dtn_real_t k3;     /* cubic restoring, N m/rad^3, >= 0 (0 = (8.2)) */
 
-    /* Surge (8.3). */
-    dtn_real_t m11; /* total surge mass, kg, > 0 */
-    dtn_real_t d11; /* linear surge damping, kg/s, >= 0 */
+    /* Surge (8.3) from the ship model: m11 = m - a11 and d11 the secant of its
+     * calm-water resistance (7.1) at surge_secant_speed (d11 u = R(u) there). */
+    dtn_ship_model_t ship;
+    dtn_real_t surge_secant_speed; /* m/s, > 0 */
 
     dtn_real_t gravity;        /* m/s^2, > 0 */
     dtn_real_t wave_direction; /* beta_w of (7.16), rad (NED, direction the waves travel towards) */
@@ -179,6 +181,7 @@ typedef struct {
     dtn_real_t tau_prev;                 /* tau_1c over [t_k, t_k+1) */
     dtn_real_t c_prev;                   /* -cos(beta_w - psi) at t_k (1 = head seas) */
     dtn_real_t inv_m44, inv_m11, inv_g;
+    dtn_real_t d11; /* linear surge damping of (8.3), kg/s (from the ship model at init) */
     uint32_t rejected;    /* steps with a rejected input since init */
     uint32_t repaired;    /* covariance repairs since init */
     dtn_ekf_output_t out; /* last output */
@@ -189,8 +192,9 @@ typedef struct {
  *   roll model: Table 6.1 / Section 3.2.1 of the project's reduced plant in (4.10) form at
  *     constant speed: m44 = 1.63e10, d44 = 2.48e8, gamma2 = k44 = 1.7533e9,
  *     gamma1 = k_phi_t / k44 = 0.40708, alpha = alpha_phi = 0.2741, k3 = k_phi3 = 2.2627e9;
- *   surge: m11 = m - a11 = 8.44e7 kg, d11 = 5.73e4 kg/s (ITTC resistance of Table 7.1,
- *     secant at 5.66 m/s); g = 9.81; beta_w = pi (head seas at psi = 0);
+ *   surge: the Table 7.1 ship (dtn_ship_model_default), m11 = m - a11 = 8.44e7 kg,
+ *     d11 = 5.7303e4 kg/s (its ITTC resistance's secant at surge_secant_speed = 5.66 m/s);
+ *     g = 9.81; beta_w = pi (head seas at psi = 0);
  *   x0 = (8.26) = [2 pi/90, pi/90, 5, 0.5, 0.62] and phase 0;
  *   p0 = [1e-2, 1e-3, 1, 4e-3, 4e-3, pi^2/3];
  *   q = [1e-10, 1e-7, 1e-6, 1e-10, 1e-8, 1e-6]; r = [(0.02 deg)^2, (0.01 deg/s)^2, (0.05 m/s)^2]

@@ -17,6 +17,7 @@
 #ifndef DETUNE_HEADING_CONTROLLER_H
 #define DETUNE_HEADING_CONTROLLER_H
 
+#include "detune/ship_model.h"
 #include "detune/types.h"
 #include "detune/filters.h"
 
@@ -31,8 +32,7 @@ typedef struct {
     dtn_real_t omega_ref; /* reference-model natural frequency, rad/s, (0, pi/dt) */
     dtn_real_t zeta_ref;  /* reference-model damping, (0, 10] */
     dtn_real_t delta_max; /* rudder limit, rad, (0, pi/2] */
-    dtn_real_t nomoto_t;  /* t_n of (7.6), s, nonzero */
-    dtn_real_t nomoto_k;  /* k_n of (7.6), 1/s, nonzero */
+    dtn_ship_model_t ship; /* its Nomoto model (7.6) t_n, k_n: the gains are placed on it */
     dtn_real_t yaw_rate_max; /* measured yaw rate is clipped to +-yaw_rate_max, rad/s, > 0 */
     dtn_real_t yaw_rate_cutoff; /* first-order low-pass on the measured yaw rate, rad/s,
                                    (0, pi/dt); it keeps MRU rate noise (x k_d = 63 s) off the rudder */

@@ -21,6 +21,7 @@
 #define DETUNE_L1_SPEED_H
 
 #include "detune/l1_adaptive.h"
+#include "detune/ship_model.h"
 
 #ifdef __cplusplus
 extern "C" {
@@ -29,11 +30,10 @@ extern "C" {
 typedef struct {
     dtn_real_t dt;            /* s, > 0 */
     int32_t substeps;         /* predictor/adaptation substeps per dt, [1, 1000] */
-    /* Known model part (7.1), Table 7.1 */
-    dtn_real_t mass, added_mass; /* m, a11 (kg); m - a11 > 0 */
-    dtn_real_t x_u;           /* known linear damping, kg/s, <= 0 */
-    /* Propeller (7.51)-(7.52), for the inversion */
-    dtn_real_t rho, thrust_deduction, wake_fraction, prop_diameter, alpha1, alpha2;
+    /* Known model part: surge mass and linear damping x_u of (7.1), and the
+     * propeller (7.51)-(7.52) for the inversion (the ship's quadratic damping
+     * is what the law adapts to, theta) */
+    dtn_ship_model_t ship;
     dtn_real_t n_min, n_max;  /* shaft set-point limits, rev/s, 0 <= n_min < n_max */
     /* L1 design */
     dtn_real_t a_m;           /* a_m,sp < 0, 1/s */
@@ -52,7 +52,6 @@ typedef struct {
 
 typedef struct {
     dtn_real_t a_sp, b_sp, k_g, tau_m_gain; /* tau_m = tau_m_gain u */
-    dtn_real_t t_nn, t_nv;    /* propeller coefficients (7.52) */
     dtn_real_t gpb;           /* Gamma P b_sp */
     dtn_real_t h;             /* substep, s */
     dtn_l1_filter_t d;
@@ -71,7 +70,7 @@ typedef struct {
     bool estimate_at_bound;          /* thetah or sigmah at a projection bound */
 } dtn_l1_speed_output_t;
 
-/* Defaults: Table 7.1 ship and the Section 7.5.2 propeller; the thesis'
+/* Defaults: the Table 7.1 ship and Section 7.5.2 propeller (dtn_ship_model_default); the thesis'
  * design a_m = -0.05 1/s, omega_0 = 0.0167 rad/s, omega_n = 0.05 rad/s,
  * Gamma = 1e8, k = 3 (tools/l1_norm_check.py checks (7.64) for them);
  * q = 1 (the thesis leaves Q "arbitrary"; only Gamma P enters);

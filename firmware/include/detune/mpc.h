@@ -43,6 +43,7 @@
 
 #include "detune/encounter.h"
 #include "detune/es.h"
+#include "detune/ship_model.h"
 #include "detune/types.h"
 #include "dtn_mpc_dims.h"
 
@@ -60,9 +61,9 @@ typedef struct {
     dtn_real_t rho_delta;     /* per rad^2 of rudder move */
     dtn_real_t rho_r;         /* per (rad/s)^2 of yaw rate */
     /* Prediction model: surge (7.1) with the ITTC line, Nomoto (7.6), lags */
-    dtn_real_t mass, added_mass, rho, wetted_surface, form_factor, lpp, nu;
-    dtn_real_t nomoto_t, nomoto_k; /* t_n (s), k_n (1/s) */
-    dtn_real_t thrust_time_constant; /* T_p,n of (7.53), s, > 0 */
+    dtn_ship_model_t ship;  /* mass, ITTC line, Nomoto, shaft lag T_p,n of (7.53) */
+    dtn_real_t resistance_factor; /* the sea's resistance / the ship model's calm-water
+                                     resistance at the same speed, > 0 (1: calm water) */
     dtn_real_t rudder_time_constant; /* t_delta of (7.54), s, > 0 */
     /* Constraints (7.25)-(7.27) */
     dtn_real_t u_min, u_max;     /* m/s */
@@ -113,7 +114,8 @@ typedef struct {
     bool no_plan;                 /* no plan left: the input in force is held */
 } dtn_mpc_output_t;
 
-/* Defaults: Table 7.1 model, Section 7.5.2 shaft lag (T_p,n = 20 s), rudder
+/* Defaults: the Table 7.1 ship with the Section 7.5.2 shaft lag (T_p,n = 20 s,
+ * dtn_ship_model_default) in calm water (resistance_factor = 1), rudder
  * servo t_delta = 5 s; cost: dtn_detuning_cost_default_params (w1 = w2 = 1,
  * c1 = 1, c2 = 312.5 s^2, c3 = 46 s^2, omega_phi = 0.3012 rad/s), rho_tau =
  * 0.01 per MN^2, rho_delta = 0.1 per rad^2, rho_r = 3000 per (rad/s)^2 (a turn

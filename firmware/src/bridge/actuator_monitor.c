@@ -5,6 +5,7 @@
 
 #include "../math/param_check.h"
 #include "detune/rate_limiter.h"
+#include "detune/ship_model.h"
 
 #define DEG DTN_R(0.017453292519943295)
 
@@ -19,7 +20,9 @@ void dtn_actuator_monitor_default_params(dtn_actuator_monitor_params_t *p)
     p->rudder_angle_max = DTN_R(35.0) * DEG;
     p->rudder_tolerance = DTN_R(3.0) * DEG;
     p->rudder_time = DTN_R(10.0);
-    p->shaft_time_constant = DTN_R(20.0);
+    dtn_ship_model_t ship; /* the shaft lag T_p,n (7.53) of the bridge's ship model */
+    dtn_ship_model_default(&ship);
+    p->shaft_time_constant = ship.shaft_time_constant;
     p->shaft_tolerance = DTN_R(0.15);
     p->shaft_time = DTN_R(30.0);
 }

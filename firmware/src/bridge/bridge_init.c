@@ -92,6 +92,22 @@ static dtn_status_t check_kinds(const dtn_bridge_params_t *p, dtn_bridge_param_t
     return DTN_OK;
 }
 
+/* The ship model, and every module's copy of it the bridge's (dtn_bridge_derive_params). */
+static dtn_status_t check_ship(const dtn_bridge_params_t *p)
+{
+    const dtn_status_t st = dtn_ship_model_check(&p->ship);
+    if (st != DTN_OK) {
+        return st;
+    }
+    const dtn_ship_model_t *s = &p->ship;
+    if (!dtn_ship_model_equal(&p->speed.ship, s) || !dtn_ship_model_equal(&p->l1_speed.ship, s) ||
+        !dtn_ship_model_equal(&p->mpc.ship, s) || !dtn_ship_model_equal(&p->heading.ship, s) ||
+        !dtn_ship_model_equal(&p->ekf.ship, s)) {
+        return DTN_ERR_RANGE;
+    }
+    return DTN_OK;
+}
+
 /* The bridge's own params, before any sub-module sees its own. */
 static dtn_status_t check_params(const dtn_bridge_params_t *p, dtn_bridge_param_t *refused)
 {
@@ -113,6 +129,9 @@ static dtn_status_t check_params(const dtn_bridge_params_t *p, dtn_bridge_param_
     }
     if (st == DTN_OK) {
         st = check_kinds(p, refused);
+    }
+    if (st == DTN_OK) {
+        st = refuse(refused, DTN_BRIDGE_PARAM_SHIP, check_ship(p));
     }
     return st;
 }
@@ -250,7 +269,7 @@ static dtn_status_t check_composition(const dtn_bridge_params_t *p, dtn_bridge_p
     /* Why: the seeker treats the speed loop as static; it must be faster than
      * the seeker's own bandwidth (speed loop with the shaft lag: sqrt(k_up / T_p,n)). */
     if (p->detuning == DTN_DETUNING_ES &&
-        DTN_SQRT(p->speed.k_up / p->speed.shaft_time_constant) < p->es.inner_bandwidth * (DTN_R(1.0) - DTN_R(1e-9))) {
+        DTN_SQRT(p->speed.k_up / p->ship.shaft_time_constant) < p->es.inner_bandwidth * (DTN_R(1.0) - DTN_R(1e-9))) {
         return refuse(refused, DTN_BRIDGE_PARAM_ES_TIME_SCALE, DTN_ERR_TIME_SCALE);
     }
     /* The objectives (7.29) and (7.20) must see the resonance where the bridge believes it is. */
@@ -294,8 +313,8 @@ dtn_status_t dtn_bridge_init(dtn_bridge_state_t *state, const dtn_bridge_params_
     const dtn_real_t u0 = params->nominal_speed;
     const dtn_sea_t sea_at_init = dtn_bridge_known_sea(params);
     state->nominal_shaft_speed =
-        dtn_speed_controller_steady_shaft_speed(&state->speed_ctl, &params->speed, u0);
-    state->nominal_thrust = dtn_speed_controller_steady_thrust(&params->speed, u0);
+        dtn_speed_controller_steady_shaft_speed(&params->speed, u0);
+    state->nominal_thrust = dtn_ship_model_steady_thrust(&params->ship, u0);
     dtn_speed_controller_reset(&state->speed_ctl, u0, state->nominal_shaft_speed);
     state->speed = u0;
     state->heading = dtn_wrap_pi(params->nominal_heading);

@@ -74,6 +74,8 @@ const char *dtn_bridge_param_name(dtn_bridge_param_t param)
         return "ramp.eps against speed.u_dot_max";
     case DTN_BRIDGE_PARAM_INNER_LOOPS:
         return "speed_law/heading_law";
+    case DTN_BRIDGE_PARAM_SHIP:
+        return "ship";
     case DTN_BRIDGE_PARAM_COUNT:
         break;
     }

@@ -27,6 +27,7 @@ void dtn_bridge_default_params(dtn_bridge_params_t *p)
     p->gravity = DTN_R(9.81);
     /* sqrt(k44 / (J11 + MA44)) = sqrt(1.7533e9 / 1.63e10), Table 6.1 ship. */
     p->omega_phi = DTN_SQRT(DTN_R(1.7533e9) / DTN_R(1.63e10));
+    dtn_ship_model_default(&p->ship);
     dtn_amplitude_detector_default_params(&p->amplitude);
     dtn_supervisor_default_params(&p->supervisor);
     dtn_ramp_default_params(&p->ramp);
@@ -115,7 +116,7 @@ void dtn_bridge_derive_params(dtn_bridge_params_t *p)
     }
     /* The seeker treats the speed loop as static: its bandwidth sqrt(k_up / T_p,n)
      * (the shaft lag with damping >= 0.5) must reach the seeker's inner bandwidth. */
-    const dtn_real_t t_pn = p->speed.shaft_time_constant;
+    const dtn_real_t t_pn = p->ship.shaft_time_constant;
     dtn_real_t k_up_min = p->es.inner_bandwidth * p->es.inner_bandwidth * t_pn;
     if (t_pn > DTN_R(0.0) && k_up_min * t_pn > DTN_R(1.0)) {
         /* Not above the speed controller's damping bound k_up T_p,n <= 1 (rounding at
@@ -125,11 +126,14 @@ void dtn_bridge_derive_params(dtn_bridge_params_t *p)
     if (p->detuning == DTN_DETUNING_ES && p->speed.k_up < k_up_min) {
         p->speed.k_up = k_up_min;
     }
-    /* One ship model and one set of actuator limits for every module that has a copy:
-     * the heading loop's Nomoto model and rudder stop, the bridge's rudder rate (the gear's),
-     * the MPC's servo time constant and the speed loop's shaft lag. */
-    p->mpc.nomoto_t = p->heading.nomoto_t;
-    p->mpc.nomoto_k = p->heading.nomoto_k;
+    /* One ship model, assigned whole to every module that needs the ship, and one set of
+     * actuator limits for every module that has a copy: the heading loop's rudder stop, the
+     * bridge's rudder rate (the gear's), the MPC's servo time constant and the ship's shaft lag. */
+    p->speed.ship = p->ship;
+    p->l1_speed.ship = p->ship;
+    p->mpc.ship = p->ship;
+    p->heading.ship = p->ship;
+    p->ekf.ship = p->ship;
     p->l1_heading.delta_max = p->heading.delta_max;
     p->l1_heading.delta_rate_max = p->rudder_rate_max;
     /* The L1 heading law's rudder effect omega = |k_n/t_n| (7.65) (the bridge turns the rudder
@@ -137,7 +141,7 @@ void dtn_bridge_derive_params(dtn_bridge_params_t *p)
      * way from the Nomoto model, and started at its lower bound (the cautious guess: more
      * rudder than needed, not less). Bounded away from 0: at omegah = 0 the filter D(s)
      * integrates with no feedback through the rudder, and noise alone winds it up. */
-    const dtn_real_t rudder_effect = DTN_FABS(p->heading.nomoto_k / p->heading.nomoto_t);
+    const dtn_real_t rudder_effect = DTN_FABS(dtn_ship_model_rudder_effect(&p->ship));
     if (rudder_effect > DTN_R(0.0)) {
         p->l1_heading.omega_min = DTN_R(0.25) * rudder_effect;
         p->l1_heading.omega_max = DTN_R(4.0) * rudder_effect;
@@ -146,5 +150,5 @@ void dtn_bridge_derive_params(dtn_bridge_params_t *p)
     p->actuators.rudder_angle_max = p->heading.delta_max;
     p->actuators.rudder_rate_max = p->rudder_rate_max;
     p->actuators.rudder_time_constant = p->mpc.rudder_time_constant;
-    p->actuators.shaft_time_constant = p->speed.shaft_time_constant;
+    p->actuators.shaft_time_constant = p->ship.shaft_time_constant;
 }

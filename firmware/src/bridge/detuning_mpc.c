@@ -26,7 +26,7 @@ static bool mpc_step(dtn_bridge_state_t *state, const dtn_bridge_params_t *param
     }
     const dtn_real_t u = cycle->u_meas;
     const dtn_real_t delta = cycle->delta_meas;
-    const dtn_real_t thrust = dtn_propeller_effective_thrust(&state->speed_ctl, &params->speed, cycle->n_meas, u);
+    const dtn_real_t thrust = dtn_ship_model_effective_thrust(&params->ship, cycle->n_meas, u);
     if (cycle->sup.just_activated || !state->mpc.primed) {
         /* omega_e,0 of (7.22): the encounter frequency of the cruise the ship
          * was on when the roll set in, at the speed it made (a speed loop that

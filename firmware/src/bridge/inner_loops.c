@@ -60,7 +60,7 @@ static void pd_heading(dtn_bridge_state_t *state, const dtn_bridge_params_t *par
  * DTC hull, docs/chapter7.md) the law steers a rudder turned round. */
 static dtn_real_t rudder_sign(const dtn_bridge_params_t *params)
 {
-    return params->heading.nomoto_k / params->heading.nomoto_t > DTN_R(0.0) ? DTN_R(1.0) : DTN_R(-1.0);
+    return dtn_ship_model_rudder_effect(&params->ship) > DTN_R(0.0) ? DTN_R(1.0) : DTN_R(-1.0);
 }
 
 /* (7.65)-(7.74): the L1 adaptive heading law. */
@@ -112,11 +112,11 @@ static void step_heading_loop(dtn_heading_law_t law, dtn_bridge_state_t *state, 
 
 /* The effective thrust tau asked of the propeller -> shaft set-point, by
  * (7.51) inverted at the measured speed, within the shaft limits. */
-static dtn_real_t shaft_for_thrust(const dtn_bridge_state_t *state, const dtn_bridge_params_t *params,
-                                   dtn_real_t tau, dtn_real_t u, uint32_t *alarms)
+static dtn_real_t shaft_for_thrust(const dtn_bridge_params_t *params, dtn_real_t tau, dtn_real_t u,
+                                   uint32_t *alarms)
 {
     dtn_real_t n = params->speed.n_min;
-    const bool below = dtn_propeller_shaft_speed_for_thrust(&state->speed_ctl, &params->speed, tau, u, &n);
+    const bool below = dtn_ship_model_shaft_speed_for_thrust(&params->ship, tau, u, &n);
     const dtn_real_t n_cl = dtn_saturate(n, params->speed.n_min, params->speed.n_max);
     if (below || n_cl != n) {
         *alarms |= DTN_ALARM_SETPOINT_LIMIT;
@@ -125,11 +125,11 @@ static dtn_real_t shaft_for_thrust(const dtn_bridge_state_t *state, const dtn_br
 }
 
 /* The MPC's thrust and rudder, its predicted speed and heading for the status. */
-static void mpc_actuators(dtn_bridge_state_t *state, const dtn_bridge_params_t *params, dtn_bridge_cycle_t *cycle)
+static void mpc_actuators(const dtn_bridge_params_t *params, dtn_bridge_cycle_t *cycle)
 {
     const dtn_mpc_output_t *out = &cycle->mpc_out;
     cycle->thrust = out->thrust_setpoint;
-    cycle->shaft = shaft_for_thrust(state, params, cycle->thrust, cycle->u_meas, &cycle->alarms);
+    cycle->shaft = shaft_for_thrust(params, cycle->thrust, cycle->u_meas, &cycle->alarms);
     cycle->speed_sp = out->speed_predicted;
     cycle->rudder = out->rudder_setpoint;
     cycle->psi_sp = dtn_wrap_pi(out->heading_predicted);
@@ -146,7 +146,7 @@ void dtn_bridge_inner_loops(dtn_bridge_state_t *state, const dtn_bridge_params_t
     cycle->rudder = DTN_R(0.0);
     cycle->psi_sp = dtn_wrap_pi(cycle->psi_d);
     if (cycle->mpc_ran) {
-        mpc_actuators(state, params, cycle);
+        mpc_actuators(params, cycle);
         return;
     }
     if (cycle->speed_ok && state->have_speed) {

@@ -15,8 +15,8 @@ dtn_status_t dtn_heading_controller_place_poles(dtn_heading_controller_params_t 
         return DTN_ERR_NULL;
     }
     /* (7.44) divided by t_n, matched to s^2 + 2 zeta omega_n s + omega_n^2. */
-    const dtn_real_t kp = p->nomoto_t * omega_n * omega_n / p->nomoto_k;
-    const dtn_real_t kd = (DTN_R(2.0) * zeta * omega_n * p->nomoto_t - DTN_R(1.0)) / p->nomoto_k;
+    const dtn_real_t kp = p->ship.nomoto_t * omega_n * omega_n / p->ship.nomoto_k;
+    const dtn_real_t kd = (DTN_R(2.0) * zeta * omega_n * p->ship.nomoto_t - DTN_R(1.0)) / p->ship.nomoto_k;
     /* Any finite result places the poles: the coefficients of (7.44) become t_n,
      * 2 zeta omega_n t_n and omega_n^2 t_n, of one sign. The signs of the gains
      * follow the model: both > 0 for Table 7.1 (t_n, k_n < 0); k_p < 0 for a
@@ -37,8 +37,7 @@ void dtn_heading_controller_default_params(dtn_heading_controller_params_t *p)
         return;
     }
     p->dt = DTN_R(0.1);
-    p->nomoto_t = DTN_R(-160.15); /* Table 7.1 */
-    p->nomoto_k = DTN_R(-0.1986); /* Table 7.1 */
+    dtn_ship_model_default(&p->ship); /* Table 7.1 Nomoto model */
     p->omega_ref = DTN_R(0.03);
     p->zeta_ref = DTN_R(1.0);
     p->delta_max = DTN_R(0.61086523819801535); /* 35 deg */
@@ -119,8 +118,12 @@ dtn_status_t dtn_heading_controller_init(dtn_heading_controller_state_t *state,
     if (st != DTN_OK) {
         return st;
     }
+    st = dtn_ship_model_check(&p->ship);
+    if (st != DTN_OK) {
+        return st;
+    }
     const dtn_real_t v[] = {p->k_p, p->k_d, p->omega_ref, p->zeta_ref, p->delta_max,
-                            p->nomoto_t, p->nomoto_k, p->yaw_rate_max, p->yaw_rate_cutoff};
+                            p->yaw_rate_max, p->yaw_rate_cutoff};
     st = dtn_check_finite(v, (int)(sizeof v / sizeof v[0]));
     if (st != DTN_OK) {
         return st;
@@ -130,8 +133,7 @@ dtn_status_t dtn_heading_controller_init(dtn_heading_controller_state_t *state,
         return st;
     }
     if (!(p->zeta_ref > DTN_R(0.0)) || p->zeta_ref > DTN_R(10.0) || !(p->delta_max > DTN_R(0.0)) ||
-        p->delta_max > DTN_R(1.5707963267948966) || !(p->yaw_rate_max > DTN_R(0.0)) ||
-        p->nomoto_t == DTN_R(0.0) || p->nomoto_k == DTN_R(0.0)) {
+        p->delta_max > DTN_R(1.5707963267948966) || !(p->yaw_rate_max > DTN_R(0.0))) {
         return DTN_ERR_RANGE;
     }
     const dtn_filter1_params_t rate_filter = {p->dt, p->yaw_rate_cutoff};
@@ -141,9 +143,9 @@ dtn_status_t dtn_heading_controller_init(dtn_heading_controller_state_t *state,
     }
     /* Stability of (7.44): a second-order polynomial is Hurwitz iff its three
      * coefficients are nonzero with one sign; here the sign of t_n. */
-    const dtn_real_t c2 = p->nomoto_t;
-    const dtn_real_t c1 = DTN_R(1.0) + p->nomoto_k * p->k_d;
-    const dtn_real_t c0 = p->nomoto_k * p->k_p;
+    const dtn_real_t c2 = p->ship.nomoto_t;
+    const dtn_real_t c1 = DTN_R(1.0) + p->ship.nomoto_k * p->k_d;
+    const dtn_real_t c0 = p->ship.nomoto_k * p->k_p;
     const bool stable = (c2 > DTN_R(0.0)) ? (c1 > DTN_R(0.0) && c0 > DTN_R(0.0))
                                           : (c1 < DTN_R(0.0) && c0 < DTN_R(0.0));
     if (!stable) {

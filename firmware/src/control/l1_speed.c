@@ -16,15 +16,7 @@ void dtn_l1_speed_default_params(dtn_l1_speed_params_t *p)
     }
     p->dt = DTN_R(0.1);
     p->substeps = 10;
-    p->mass = DTN_R(7.6654e7);     /* Table 7.1 */
-    p->added_mass = DTN_R(-7.746e6);
-    p->x_u = DTN_R(0.0);
-    p->rho = DTN_R(1025.0);        /* Section 7.5.2 */
-    p->thrust_deduction = DTN_R(0.1);
-    p->wake_fraction = DTN_R(0.1);
-    p->prop_diameter = DTN_R(8.0);
-    p->alpha1 = DTN_R(0.4243);
-    p->alpha2 = DTN_R(-0.9435);
+    dtn_ship_model_default(&p->ship);
     p->n_min = DTN_R(0.0);
     p->n_max = DTN_R(2.5);
     p->a_m = DTN_R(-0.05);
@@ -50,21 +42,18 @@ static dtn_status_t speed_check(const dtn_l1_speed_params_t *p)
     if (st != DTN_OK) {
         return st;
     }
-    const dtn_real_t v[] = {p->mass, p->added_mass, p->x_u, p->rho, p->thrust_deduction,
-                            p->wake_fraction, p->prop_diameter, p->alpha1, p->alpha2, p->n_min,
-                            p->n_max, p->a_m, p->gamma, p->q, p->k, p->omega_0, p->omega_n,
+    st = dtn_ship_model_check(&p->ship);
+    if (st != DTN_OK) {
+        return st;
+    }
+    const dtn_real_t v[] = {p->n_min, p->n_max, p->a_m, p->gamma, p->q, p->k, p->omega_0, p->omega_n,
                             p->theta_min, p->theta_max, p->sigma_min, p->sigma_max, p->theta0,
                             p->sigma0, p->proj_eps, p->u_abs_max};
     st = dtn_check_finite(v, (int)(sizeof v / sizeof v[0]));
     if (st != DTN_OK) {
         return st;
     }
-    if (p->substeps < 1 || p->substeps > 1000 || !(p->mass > DTN_R(0.0)) ||
-        !(p->mass - p->added_mass > DTN_R(0.0)) || p->x_u > DTN_R(0.0) || !(p->rho > DTN_R(0.0)) ||
-        p->thrust_deduction < DTN_R(0.0) || !(p->thrust_deduction < DTN_R(1.0)) ||
-        p->wake_fraction < DTN_R(0.0) || !(p->wake_fraction < DTN_R(1.0)) ||
-        !(p->prop_diameter > DTN_R(0.0)) || !(p->alpha1 > DTN_R(0.0)) || p->alpha2 > DTN_R(0.0) ||
-        p->n_min < DTN_R(0.0) || !(p->a_m < DTN_R(0.0)) || !(p->gamma > DTN_R(0.0)) ||
+    if (p->substeps < 1 || p->substeps > 1000 || p->n_min < DTN_R(0.0) || !(p->a_m < DTN_R(0.0)) || !(p->gamma > DTN_R(0.0)) ||
         !(p->q > DTN_R(0.0)) || !(p->k > DTN_R(0.0)) || !(p->omega_0 > DTN_R(0.0)) ||
         !(p->omega_n > DTN_R(0.0)) || !(p->proj_eps > DTN_R(0.0)) || !(p->proj_eps < DTN_R(1.0)) ||
         !(p->u_abs_max > DTN_R(0.0))) {
@@ -89,14 +78,11 @@ dtn_status_t dtn_l1_speed_init(dtn_l1_speed_state_t *s, const dtn_l1_speed_param
     if (st != DTN_OK) {
         return st;
     }
-    const dtn_real_t mt = p->mass - p->added_mass;
-    s->a_sp = p->x_u / mt;
+    const dtn_real_t mt = dtn_ship_model_surge_mass(&p->ship);
+    s->a_sp = p->ship.x_u / mt;
     s->b_sp = DTN_R(1.0) / mt;
     s->k_g = -p->a_m / s->b_sp;                 /* -1/(a_m^-1 b_sp), (7.62) */
     s->tau_m_gain = -(s->a_sp - p->a_m) / s->b_sp; /* tau_m = -(a_sp - a_m)/b_sp u */
-    const dtn_real_t d = p->prop_diameter;
-    s->t_nn = p->rho * d * d * d * d * p->alpha1; /* (7.52) */
-    s->t_nv = p->rho * d * d * d * p->alpha2;
     const dtn_real_t pl = p->q / (DTN_R(-2.0) * p->a_m); /* a_m P + P a_m = -q */
     s->gpb = p->gamma * pl * s->b_sp;
     s->h = p->dt / (dtn_real_t)p->substeps;
@@ -137,26 +123,6 @@ void dtn_l1_speed_reset(dtn_l1_speed_state_t *s, const dtn_l1_speed_params_t *p,
     s->primed = true;
 }
 
-/* Inverse of (7.51) on its increasing branch at speed u; *below when the
- * demand is under the propeller's minimum (then n = n*). */
-static dtn_real_t shaft_for_thrust(const dtn_l1_speed_state_t *s, const dtn_l1_speed_params_t *p,
-                                   dtn_real_t tau, dtn_real_t u, bool *below)
-{
-    const dtn_real_t va = (DTN_R(1.0) - p->wake_fraction) * u;
-    const dtn_real_t n_star = -s->t_nv * va / (DTN_R(2.0) * s->t_nn);
-    const dtn_real_t disc = n_star * n_star + tau / ((DTN_R(1.0) - p->thrust_deduction) * s->t_nn);
-    *below = disc < DTN_R(0.0);
-    return disc > DTN_R(0.0) ? n_star + DTN_SQRT(disc) : n_star;
-}
-
-static dtn_real_t thrust_of(const dtn_l1_speed_state_t *s, const dtn_l1_speed_params_t *p,
-                            dtn_real_t n, dtn_real_t u)
-{
-    const dtn_real_t an = DTN_FABS(n);
-    return (DTN_R(1.0) - p->thrust_deduction) *
-           (s->t_nn * an * n + s->t_nv * an * (DTN_R(1.0) - p->wake_fraction) * u); /* (7.51) */
-}
-
 dtn_status_t dtn_l1_speed_step(dtn_l1_speed_state_t *s, const dtn_l1_speed_params_t *p,
                                dtn_real_t u_d, dtn_real_t u, dtn_real_t n_meas,
                                dtn_l1_speed_output_t *out)
@@ -180,18 +146,19 @@ dtn_status_t dtn_l1_speed_step(dtn_l1_speed_state_t *s, const dtn_l1_speed_param
     const dtn_real_t tau_a_cmd = -p->k * dtn_l1_filter_out(&s->d);
     const dtn_real_t tau_m = s->tau_m_gain * u;
     const dtn_real_t demand = tau_a_cmd + tau_m;
-    bool below = false;
-    const dtn_real_t n_raw = shaft_for_thrust(s, p, demand, u, &below);
+    dtn_real_t n_raw = p->n_min;
+    const bool below = dtn_ship_model_shaft_speed_for_thrust(&p->ship, demand, u, &n_raw);
     const dtn_real_t n_d = dtn_saturate(n_raw, p->n_min, p->n_max);
     s->n_d = n_d;
     const bool limited = below || (n_d != n_raw);
-    const dtn_real_t applied = limited ? thrust_of(s, p, n_d, u) : demand;
+    const dtn_real_t applied = limited ? dtn_ship_model_effective_thrust(&p->ship, n_d, u) : demand;
     /* The thrust that enters eta and the predictor: the one the actuator is
      * asked for, or with shaft feedback the one the measured shaft speed
      * gives through (7.51) (the shaft lag (7.53) is then seen, not guessed). */
     const dtn_real_t used = p->use_shaft_feedback
-                                ? thrust_of(s, p, dtn_saturate(n_meas, DTN_R(-2.0) * p->n_max,
-                                                               DTN_R(2.0) * p->n_max), u)
+                                ? dtn_ship_model_effective_thrust(
+                                      &p->ship, dtn_saturate(n_meas, DTN_R(-2.0) * p->n_max, DTN_R(2.0) * p->n_max),
+                                      u)
                                 : applied;
     const dtn_real_t tau_a = used - tau_m;
     s->tau_a = tau_a;

@@ -30,16 +30,8 @@ void dtn_mpc_default_params(dtn_mpc_params_t *p)
     p->rho_tau = DTN_R(0.01);
     p->rho_delta = DTN_R(0.1);
     p->rho_r = DTN_R(3000.0);
-    p->mass = DTN_R(7.6654e7); /* Table 7.1 */
-    p->added_mass = DTN_R(-7.746e6);
-    p->rho = DTN_R(1025.0);
-    p->wetted_surface = DTN_R(11800.0);
-    p->form_factor = DTN_R(0.1);
-    p->lpp = DTN_R(281.0);
-    p->nu = DTN_R(1.519e-6);
-    p->nomoto_t = DTN_R(-160.15);
-    p->nomoto_k = DTN_R(-0.1986);
-    p->thrust_time_constant = DTN_R(20.0);
+    dtn_ship_model_default(&p->ship);
+    p->resistance_factor = DTN_R(1.0); /* calm water, as Section 7.3's prediction model */
     p->rudder_time_constant = DTN_R(5.0);
     p->u_min = DTN_R(3.0);
     p->u_max = DTN_R(12.0);
@@ -58,10 +50,12 @@ static dtn_status_t check_params(const dtn_mpc_params_t *p)
     if (st != DTN_OK) {
         return st;
     }
-    const dtn_real_t v[] = {p->sample_time, p->rho_tau, p->rho_delta, p->rho_r, p->mass,
-                            p->added_mass, p->rho, p->wetted_surface, p->form_factor, p->lpp, p->nu,
-                            p->nomoto_t, p->nomoto_k, p->thrust_time_constant,
-                            p->rudder_time_constant, p->u_min, p->u_max, p->psi_dev_max,
+    st = dtn_ship_model_check(&p->ship);
+    if (st != DTN_OK) {
+        return st;
+    }
+    const dtn_real_t v[] = {p->sample_time, p->rho_tau, p->rho_delta, p->rho_r,
+                            p->resistance_factor, p->rudder_time_constant, p->u_min, p->u_max, p->psi_dev_max,
                             p->tau_min, p->tau_max, p->delta_max, p->dtau_max, p->ddelta_max,
                             p->feas_tol};
     st = dtn_check_finite(v, (int)(sizeof v / sizeof v[0]));
@@ -83,10 +77,7 @@ static dtn_status_t check_params(const dtn_mpc_params_t *p)
         return DTN_ERR_DT;
     }
     if (p->rho_tau < DTN_R(0.0) || p->rho_delta < DTN_R(0.0) || p->rho_r < DTN_R(0.0) ||
-        !(p->mass > DTN_R(0.0)) || !(p->mass - p->added_mass > DTN_R(0.0)) ||
-        !(p->rho > DTN_R(0.0)) || p->wetted_surface < DTN_R(0.0) || !(p->lpp > DTN_R(0.0)) ||
-        !(p->nu > DTN_R(0.0)) || !(p->form_factor > DTN_R(-1.0)) || p->nomoto_t == DTN_R(0.0) ||
-        p->nomoto_k == DTN_R(0.0) || !(p->thrust_time_constant > DTN_R(0.0)) ||
+        !(p->resistance_factor > DTN_R(0.0)) ||
         !(p->rudder_time_constant > DTN_R(0.0)) || p->u_min < DTN_R(0.0) ||
         !(p->psi_dev_max > DTN_R(0.0)) || !(p->psi_dev_max < DTN_PI) ||
         !(p->delta_max > DTN_R(0.0)) || p->delta_max > DTN_R(1.5707963267948966) ||
@@ -115,16 +106,11 @@ dtn_status_t dtn_mpc_init(dtn_mpc_state_t *s, const dtn_mpc_params_t *p)
     return DTN_OK;
 }
 
-/* ITTC quadratic damping x_|u|u at speed u (thesis Section 7.1). */
+/* The prediction model's x_|u|u at speed u: the ship model's ITTC line (7.1)
+ * times the resistance factor of the sea it predicts in. */
 static double xuu(const dtn_mpc_params_t *p, double u)
 {
-    double rn = (u < 0.0 ? -u : u) * (double)p->lpp / (double)p->nu;
-    if (!(rn > 1.0e6)) {
-        rn = 1.0e6;
-    }
-    const double l = (double)DTN_LOG10((dtn_real_t)rn) - 2.0;
-    return -0.5 * (double)p->rho * (double)p->wetted_surface * (1.0 + (double)p->form_factor) * 0.075 /
-           (l * l);
+    return (double)p->resistance_factor * (double)dtn_ship_model_quadratic_damping(&p->ship, (dtn_real_t)u);
 }
 
 void dtn_mpc_reset(dtn_mpc_state_t *s, const dtn_mpc_params_t *p, dtn_real_t psi_mission,
@@ -248,11 +234,11 @@ static void fill_parameters(const dtn_mpc_state_t *s, const dtn_mpc_params_t *p,
     pp[DTN_MPC_P_RHO_TAU] = (double)p->rho_tau;
     pp[DTN_MPC_P_RHO_DELTA] = (double)p->rho_delta;
     pp[DTN_MPC_P_RHO_R] = (double)p->rho_r;
-    pp[DTN_MPC_P_M_TOT] = (double)(p->mass - p->added_mass);
+    pp[DTN_MPC_P_M_TOT] = (double)dtn_ship_model_surge_mass(&p->ship);
     pp[DTN_MPC_P_X_UU] = xuu(p, x0[0]);
-    pp[DTN_MPC_P_T_N] = (double)p->nomoto_t;
-    pp[DTN_MPC_P_K_N] = (double)p->nomoto_k;
-    pp[DTN_MPC_P_T_PN] = (double)p->thrust_time_constant;
+    pp[DTN_MPC_P_T_N] = (double)p->ship.nomoto_t;
+    pp[DTN_MPC_P_K_N] = (double)p->ship.nomoto_k;
+    pp[DTN_MPC_P_T_PN] = (double)p->ship.shaft_time_constant;
     pp[DTN_MPC_P_T_DELTA] = (double)p->rudder_time_constant;
 }
 

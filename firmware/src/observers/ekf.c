@@ -29,11 +29,10 @@ void dtn_ekf_default_params(dtn_ekf_params_t *params)
     params->gamma1 = DTN_R(0.40707808133234472); /* 7.1373e8 / 1.7533e9 */
     params->alpha = DTN_R(0.2741);
     params->k3 = DTN_R(2.2627e9);
-    /* Table 7.1: m - a11 = 7.6654e7 + 7.746e6. d11: the ITTC resistance of Table 7.1 is
-     * about 1.01e4 u^2 N at 5-6 m/s, i.e. d11 u with d11 = 1.01e4 * 5.66 (secant at the
-     * Chapter 8 speed). */
-    params->m11 = DTN_R(8.44e7);
-    params->d11 = DTN_R(5.73e4);
+    /* The Table 7.1 ship: m11 = m - a11 = 8.44e7 kg; d11 its ITTC resistance's secant at
+     * the Chapter 8 speed 5.66 m/s, about 1.01e4 u^2 N there: d11 = 5.7303e4 kg/s. */
+    dtn_ship_model_default(&params->ship);
+    params->surge_secant_speed = DTN_R(5.66);
     params->gravity = DTN_R(9.81);
     params->wave_direction = DTN_PI;
     /* (8.26); phase 0. */
@@ -108,7 +107,7 @@ static dtn_status_t check_params(const dtn_ekf_params_t *p)
         return st;
     }
     const dtn_real_t scalars[] = {p->m44,       p->d44,           p->gamma2,     p->gamma1,
-                                  p->alpha,     p->k3,            p->m11,        p->d11,
+                                  p->alpha,     p->k3,            p->surge_secant_speed,
                                   p->gravity,   p->wave_direction, p->r_dispersion,
                                   p->roll_max,  p->roll_rate_max, p->speed_max,  p->omega_min,
                                   p->omega_max, p->tau_max,       p->p_floor,    p->p_cap_factor};
@@ -128,12 +127,16 @@ static dtn_status_t check_params(const dtn_ekf_params_t *p)
     if (st != DTN_OK) {
         return st;
     }
+    st = dtn_ship_model_check(&p->ship);
+    if (st != DTN_OK) {
+        return st;
+    }
     if (p->phase_model != DTN_EKF_PHASE_TIME && p->phase_model != DTN_EKF_PHASE_STATE) {
         return DTN_ERR_RANGE;
     }
     const dtn_real_t zero = DTN_R(0.0);
     if (!(p->m44 > zero && p->d44 >= zero && p->gamma2 > zero && p->gamma1 >= zero &&
-          p->k3 >= zero && p->m11 > zero && p->d11 >= zero && p->gravity > zero &&
+          p->k3 >= zero && p->surge_secant_speed > zero && p->gravity > zero &&
           p->r_dispersion > zero && p->roll_max > zero && p->roll_rate_max > zero &&
           p->speed_max > zero && p->omega_min > zero && p->tau_max > zero &&
           p->p_floor > zero && p->p_cap_factor >= DTN_R(1.0))) {
@@ -206,7 +209,7 @@ static void model(const dtn_ekf_state_t *s, const dtn_ekf_params_t *p, const dtn
         p->gamma2 * (DTN_R(1.0) + p->gamma1 * DTN_COS(excitation_phase(s, p, x, t)));
     f[0] = x[1];
     f[1] = -(p->d44 * x[1] + spring * x[0] + p->k3 * x[0] * x[0] * x[0]) * s->inv_m44;
-    f[2] = (s->tau_prev - p->d11 * x[2]) * s->inv_m11;
+    f[2] = (s->tau_prev - s->d11 * x[2]) * s->inv_m11;
     f[3] = DTN_R(0.0);
     const dtn_real_t sgn = dispersion(x, c, s->inv_g) < DTN_R(0.0) ? DTN_R(-1.0) : DTN_R(1.0);
     f[4] = sgn * x[3] * x[3] * s->inv_g * (c * f[2] + cdot * x[2]);
@@ -224,7 +227,7 @@ static void jacobian(const dtn_ekf_state_t *s, const dtn_ekf_params_t *p, const 
         j[i] = DTN_R(0.0);
     }
     const dtn_real_t phase = excitation_phase(s, p, x, t);
-    const dtn_real_t u_dot = (s->tau_prev - p->d11 * x[2]) * s->inv_m11;
+    const dtn_real_t u_dot = (s->tau_prev - s->d11 * x[2]) * s->inv_m11;
     const dtn_real_t sgn = dispersion(x, c, s->inv_g) < DTN_R(0.0) ? DTN_R(-1.0) : DTN_R(1.0);
     /* d/dphase of -gamma2 gamma1 cos(phase) x1 / m44. */
     const dtn_real_t dphase = p->gamma2 * p->gamma1 * DTN_SIN(phase) * x[0] * s->inv_m44;
@@ -232,8 +235,8 @@ static void jacobian(const dtn_ekf_state_t *s, const dtn_ekf_params_t *p, const 
     j[1 * n + 0] = -(p->gamma2 * (DTN_R(1.0) + p->gamma1 * DTN_COS(phase)) +
                      DTN_R(3.0) * p->k3 * x[0] * x[0]) * s->inv_m44;
     j[1 * n + 1] = -p->d44 * s->inv_m44;
-    j[2 * n + 2] = -p->d11 * s->inv_m11;
-    j[4 * n + 2] = sgn * x[3] * x[3] * s->inv_g * (-c * p->d11 * s->inv_m11 + cdot);
+    j[2 * n + 2] = -s->d11 * s->inv_m11;
+    j[4 * n + 2] = sgn * x[3] * x[3] * s->inv_g * (-c * s->d11 * s->inv_m11 + cdot);
     j[4 * n + 3] = sgn * DTN_R(2.0) * x[3] * s->inv_g * (c * u_dot + cdot * x[2]);
     if (n > 5) {
         j[1 * n + 5] = dphase;
@@ -370,10 +373,11 @@ dtn_status_t dtn_ekf_init(dtn_ekf_state_t *state, const dtn_ekf_params_t *params
     }
     (void)clamp_state(state->x, n, params);
     state->k = 0;
-    state->tau_prev = params->d11 * state->x[2]; /* steady surge until told otherwise */
+    state->d11 = dtn_ship_model_surge_damping_secant(&params->ship, params->surge_secant_speed);
+    state->tau_prev = state->d11 * state->x[2]; /* steady surge until told otherwise */
     state->c_prev = DTN_R(1.0);                  /* head seas (8.4) */
     state->inv_m44 = DTN_R(1.0) / params->m44;
-    state->inv_m11 = DTN_R(1.0) / params->m11;
+    state->inv_m11 = DTN_R(1.0) / dtn_ship_model_surge_mass(&params->ship);
     state->inv_g = DTN_R(1.0) / params->gravity;
     make_output(state, params, 0);
     return DTN_OK;
