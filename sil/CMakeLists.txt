@@ -38,7 +38,11 @@ add_library(detune_sil STATIC
   nodes/bridge_params.cpp
   nodes/bridge_node.cpp
   nodes/runner.cpp
-  nodes/replay.cpp)
+  nodes/replay.cpp
+  nmea450/datagram.cpp
+  nmea450/tangent_plane.cpp
+  nmea450/sensor_sentences.cpp
+  nmea450/multicast_socket.cpp)
 target_include_directories(detune_sil PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(detune_sil PUBLIC detune_lcmtypes detune_plant detune_firmware tomlplusplus::tomlplusplus lcm
   CLI11::CLI11 PkgConfig::SODIUM)
