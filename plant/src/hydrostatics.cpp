@@ -121,6 +121,16 @@ double hull_depth(const Mesh& mesh) { return mesh.max_corner().z() - mesh.min_co
 
 namespace {
 
+// A JSON string of plain text (the warnings: printable ASCII; quotes and backslashes escaped).
+std::string json_string(const std::string& text) {
+  std::string q = "\"";
+  for (char ch : text) {
+    if (ch == '"' || ch == '\\') q += '\\';
+    q += ch;
+  }
+  return q + "\"";
+}
+
 std::string number_text(double v) {  // %.10g: what the report prints
   char b[32];
   std::snprintf(b, sizeof b, "%.10g", v);
@@ -274,6 +284,10 @@ std::vector<std::pair<const char*, double>> scalar_fields(const HydrostaticRepor
       {"cob_m[1]", r.cob_m.y()},        {"cob_m[2]", r.cob_m.z()},
       {"waterplane_area_m2", r.waterplane_area_m2}, {"bm_t_m", r.bm_t_m},
       {"bm_l_m", r.bm_l_m},             {"wetted_area_m2", r.wetted_area_m2}};
+  f.insert(f.end(), {{"displacement_t", r.displacement_t}, {"km_t_m", r.km_t_m}, {"lcf_m", r.lcf_m}});
+  for (const auto& g : r.gz_curve) f.push_back({"gz_curve.gz_m", g.gz_m});
+  for (const auto& g : r.gz_curve_wave) f.push_back({"gz_curve_wave.gz_m", g.gz_m});
+  if (r.has_wave) f.insert(f.end(), {{"gm_variation_m.crest", r.gm_crest_m}, {"gm_variation_m.trough", r.gm_trough_m}});
   if (r.has_mass) {
     f.insert(f.end(), {{"draught_m", r.draught_m}, {"trim_deg", r.trim_deg},
                        {"heel_deg", r.heel_deg}, {"gm_t_m", r.gm_t_m}, {"gm_l_m", r.gm_l_m}});
@@ -291,6 +305,26 @@ void require_finite_fields(const HydrostaticReport& r) {
     }
 }
 
+// Displacement, KM_T, LCF, and a warning where the deck is awash: the waterplane is then
+// the deck's, and GM, BM and the LCF are not those of a ship floating at a waterline.
+void add_flotation_figures(const Mesh& mesh, const Pose& pose, const CalmWaterProperties& c, double rho,
+                           HydrostaticReport& r) {
+  r.displacement_t = rho * c.volume / 1000.0;
+  const double keel_z = mesh.max_corner().z();  // body z, down
+  r.km_t_m = keel_z - c.cob.z() + c.bm_t;
+  const double lcf_body = c.centre_of_flotation.x() / std::cos(pose.pitch);  // along the trimmed keel
+  r.lcf_m = mesh.frame.to_file(Eigen::Vector3d(lcf_body, 0.0, 0.0)).x();
+  const double depth = hull_depth(mesh);
+  if (r.draught_m >= depth - 1e-9 * std::max(1.0, depth)) {
+    char b[240];
+    std::snprintf(b, sizeof b,
+                  "draught %.6g m is at or above the hull's depth %.6g m: the deck is awash, and the "
+                  "waterplane figures (BM, GM, LCF) are not those of a floating ship",
+                  r.draught_m, depth);
+    r.warnings.push_back(b);
+  }
+}
+
 }  // namespace
 
 HydrostaticReport hydrostatics(const Mesh& mesh, std::optional<double> draught,
@@ -299,12 +333,14 @@ HydrostaticReport hydrostatics(const Mesh& mesh, std::optional<double> draught,
     throw std::invalid_argument("hydrostatics: give a draught or a mass and CG");
   HydrostaticReport r;
   CalmWaterProperties c;
+  Pose pose;
   if (mass) {
     if (draught) pose_at_draught(mesh, *draught);  // range check only
     const MassProperties body{mass->mass, mesh.frame.to_body(mass->cg)};
     const Equilibrium e = solve_equilibrium(mesh, body, rho, g);
     if (!e.converged) refuse_unconverged(e);
     c = e.props;
+    pose = e.pose;
     r.has_mass = true;
     r.trim_deg = e.pose.pitch / kDegToRad;
     r.heel_deg = e.pose.roll / kDegToRad;
@@ -316,8 +352,11 @@ HydrostaticReport hydrostatics(const Mesh& mesh, std::optional<double> draught,
     const Eigen::Vector3d keel_mid(0.5 * (lo.x() + hi.x()), 0.0, hi.z());
     r.draught_m = (e.pose.rotation() * keel_mid).z() + e.pose.heave;
   } else {
-    c = calm_water(mesh, pose_at_draught(mesh, *draught));
+    pose = pose_at_draught(mesh, *draught);
+    c = calm_water(mesh, pose);
+    r.draught_m = *draught;
   }
+  add_flotation_figures(mesh, pose, c, rho, r);
   r.volume_m3 = c.volume;
   r.cob_m = mesh.frame.to_file(c.cob);
   r.waterplane_area_m2 = c.waterplane_area;
@@ -340,7 +379,22 @@ std::string HydrostaticReport::to_json() const {
          ", \"heel_deg\": " + n(heel_deg) + ", \"gm_t_m\": " + n(gm_t_m) + ", \"gm_l_m\": " +
          n(gm_l_m) + ", \"iterations\": " + std::to_string(iterations) +
          ", \"converged\": " + (converged ? "true" : "false");
-  return j + "}";
+  j += ", \"displacement_t\": " + n(displacement_t) + ", \"km_t_m\": " + n(km_t_m) + ", \"lcf_m\": " + n(lcf_m);
+  auto curve = [&](const std::vector<GzSample>& c) {
+    std::string a = "[";
+    for (std::size_t i = 0; i < c.size(); ++i)
+      a += std::string(i ? ", " : "") + "{\"heel_deg\": " + n(c[i].heel_deg) + ", \"gz_m\": " + n(c[i].gz_m) + "}";
+    return a + "]";
+  };
+  if (!gz_curve.empty()) j += ", \"gz_curve\": " + curve(gz_curve);
+  if (has_wave)
+    j += ", \"wave\": {\"length_m\": " + n(wave_length_m) + ", \"height_m\": " + n(wave_height_m) +
+         ", \"crest_at_m\": " + n(crest_at_m) + "}, \"gz_curve_wave\": " + curve(gz_curve_wave) +
+         ", \"gm_variation_m\": {\"crest_amidships\": " + n(gm_crest_m) + ", \"trough_amidships\": " +
+         n(gm_trough_m) + "}";
+  j += ", \"warnings\": [";
+  for (std::size_t i = 0; i < warnings.size(); ++i) j += std::string(i ? ", " : "") + json_string(warnings[i]);
+  return j + "]}";
 }
 
 }  // namespace detune::plant

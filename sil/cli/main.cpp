@@ -8,6 +8,8 @@
 #include "scenario/scenario.hpp"
 
 #include "detune/plant/hydrostatics.hpp"
+#include "detune/plant/angle.hpp"
+#include "detune/plant/righting_arm.hpp"
 #include "detune/plant/mesh.hpp"
 
 #include <CLI/CLI.hpp>
@@ -54,6 +56,8 @@ struct HydrostaticsOptions {
     std::string mesh;
     std::optional<std::string> draught, mass;
     std::string cg, convention = "z-up";
+    std::string rho = "1025", heel_max = "60", heel_step = "5";
+    std::optional<std::string> wave_length, wave_height, crest_at;
 };
 
 // The finite number the whole of `text` spells (std::strtod; "1e5x", "", "nan" refused).
@@ -80,6 +84,37 @@ Eigen::Vector3d parse_cg(const std::string& text) {
     return c;
 }
 
+// The GZ curves of `detune hydrostatics --mass --cg`: calm water, and on a regular head wave
+// with its crest at --crest-at (mesh file x; default mid-length of the hull).
+void add_gz_curves(const HydrostaticsOptions& o, const detune::plant::Mesh& mesh,
+                   const detune::plant::MassProperties& file_cg, double rho, detune::plant::HydrostaticReport& r) {
+    using namespace detune::plant;
+    const double heel_max = finite_number("--heel-max", o.heel_max, "deg") * kDegToRad;
+    const double heel_step = finite_number("--heel-step", o.heel_step, "deg") * kDegToRad;
+    if (!(heel_max > 0.0 && heel_max < 0.5 * kPi))
+        throw std::invalid_argument("--heel-max '" + o.heel_max + "': must be in (0, 90) deg");
+    if (!(heel_step > 0.0 && heel_step <= heel_max))
+        throw std::invalid_argument("--heel-step '" + o.heel_step + "': must be in (0, --heel-max] deg");
+    std::optional<FrozenWave> wave;
+    if (o.wave_length) {
+        FrozenWave w;
+        w.length = finite_number("--wave-length", *o.wave_length, "m");
+        w.height = finite_number("--wave-height", *o.wave_height, "m");
+        if (!(w.length > 0.0)) throw std::invalid_argument("--wave-length '" + *o.wave_length + "': must be > 0 m");
+        if (!(w.height >= 0.0 && w.height < w.length / 7.0))
+            throw std::invalid_argument("--wave-height '" + *o.wave_height +
+                                        "': must be in [0, wave length / 7) m (a steeper wave breaks)");
+        const double mid = 0.5 * (mesh.min_corner().x() + mesh.max_corner().x());
+        w.crest_x = o.crest_at ? mesh.frame.to_body(Eigen::Vector3d(finite_number("--crest-at", *o.crest_at, "m"), 0, 0)).x()
+                               : mid;
+        wave = w;
+    }
+    RightingArmOptions calm;
+    calm.water_density = rho;
+    add_righting_arms(r, mesh, MassProperties{file_cg.mass, mesh.frame.to_body(file_cg.cg)}, heel_max, heel_step, calm,
+                      wave);
+}
+
 // The figures a naval architect checks first, as JSON. The mesh file is x forward,
 // z up with the keel at z = 0 (--convention body: already x forward, y starboard, z down).
 // Exit 1 with the message for a bad mesh or argument, a draught outside (0, hull depth]
@@ -101,9 +136,19 @@ int cmd_hydrostatics(const HydrostaticsOptions& o) {
         if (!(kg > 0.0)) throw std::invalid_argument("--mass '" + *o.mass + "': must be > 0 kg");
         mass = detune::plant::MassProperties{kg, parse_cg(o.cg)};
     }
+    const double rho = finite_number("--rho", o.rho, "kg/m^3");
+    if (!(rho > 0.0)) throw std::invalid_argument("--rho '" + o.rho + "': must be > 0 kg/m^3");
+    if (o.wave_length.has_value() != o.wave_height.has_value())
+        throw std::invalid_argument("--wave-length and --wave-height go together (a regular head wave, m)");
+    if ((o.wave_length || o.crest_at) && !o.mass)
+        throw std::invalid_argument("a wave needs the loading: --mass KG --cg X,Y,Z (GZ is at constant displacement)");
+    if (o.crest_at && !o.wave_length) throw std::invalid_argument("--crest-at needs --wave-length and --wave-height");
     const MeshFrame frame = o.convention == "body" ? MeshFrame::body() : MeshFrame::z_up();
     const auto mesh = detune::plant::load_mesh(o.mesh, frame);
-    std::cout << detune::plant::hydrostatics(mesh, draught, mass).to_json() << "\n";
+    auto report = detune::plant::hydrostatics(mesh, draught, mass, rho);
+    if (mass) add_gz_curves(o, mesh, *mass, rho, report);
+    for (const std::string& w : report.warnings) std::cerr << "detune: warning: " << w << "\n";
+    std::cout << report.to_json() << "\n";
     return 0;
 }
 
@@ -164,6 +209,12 @@ int main(int argc, char** argv) {
     hydro_cmd->add_option("--cg", hydro.cg, "centre of gravity X,Y,Z in the mesh file's frame, m");
     hydro_cmd->add_option("--convention", hydro.convention, "mesh axes: z-up (x fwd, z up, keel at 0) or body")
         ->check(CLI::IsMember({"z-up", "body"}));
+    hydro_cmd->add_option("--rho", hydro.rho, "water density, kg/m^3 (default 1025)");
+    hydro_cmd->add_option("--heel-max", hydro.heel_max, "GZ curve (with --mass): up to this heel, deg (default 60)");
+    hydro_cmd->add_option("--heel-step", hydro.heel_step, "GZ curve: every this many deg (default 5)");
+    hydro_cmd->add_option("--wave-length", hydro.wave_length, "GZ on a regular head wave of this length, m");
+    hydro_cmd->add_option("--wave-height", hydro.wave_height, "... and this height (crest to trough), m");
+    hydro_cmd->add_option("--crest-at", hydro.crest_at, "x of a crest in the mesh file's frame, m (default mid-length)");
 
     CLI11_PARSE(app, argc, argv);
     try {

@@ -94,5 +94,46 @@ refused "$out/empty.stl: empty file" "$out/empty.stl" --draught 1
 refused "$out/count.stl: binary STL header says 5 facets (84 + 50 x 5 = 334 bytes) but the file has 284 bytes (truncated, or not STL: ASCII STL begins with 'solid')" \
   "$out/count.stl" --draught 1
 
+# Stability (issue 14): GZ curves need the loading and a wave that does not break.
+loading=(--mass 7.7358e7 --cg 140.5,0,12.1)
+refused "--wave-length and --wave-height go together (a regular head wave, m)" "$hull" "${loading[@]}" --wave-length 281
+refused "--wave-height '50': must be in [0, wave length / 7) m (a steeper wave breaks)" \
+  "$hull" "${loading[@]}" --wave-length 281 --wave-height 50
+refused "a wave needs the loading: --mass KG --cg X,Y,Z (GZ is at constant displacement)" \
+  "$hull" --draught 11.8 --wave-length 281 --wave-height 5
+refused "--crest-at needs --wave-length and --wave-height" "$hull" "${loading[@]}" --crest-at 100
+refused "--heel-step '0': must be in (0, --heel-max] deg" "$hull" "${loading[@]}" --heel-step 0
+refused "--heel-max '90': must be in (0, 90) deg" "$hull" "${loading[@]}" --heel-max 90
+refused "--rho '-1': must be > 0 kg/m^3" "$hull" --draught 11.8 --rho -1
+
+# A draught at the hull's depth is answered, with a warning on stderr and in the JSON.
+json=$("$detune" hydrostatics "$hull" --draught 24.00480461 2>"$out/stderr")
+python3 - "$json" "$(cat "$out/stderr")" <<'PY'
+import json, sys
+r, err = json.loads(sys.argv[1]), sys.argv[2]
+want = ("draught 24.0048 m is at or above the hull's depth 24.0048 m: the deck is awash, and the waterplane "
+        "figures (BM, GM, LCF) are not those of a floating ship")
+assert r["warnings"] == [want], r["warnings"]
+assert err == "detune: warning: " + want, err
+PY
+
+# The loaded hull's GZ curve and its variation on a head wave of lambda = Lpp, H = 14 m.
+json=$("$detune" hydrostatics "$hull" "${loading[@]}" --heel-step 10 --wave-length 281 --wave-height 14)
+python3 - "$json" <<'PY'
+import json, sys
+r = json.loads(sys.argv[1])
+assert [p["heel_deg"] for p in r["gz_curve"]] == [0, 10, 20, 30, 40, 50, 60], r["gz_curve"]
+assert [p["heel_deg"] for p in r["gz_curve_wave"]] == [0, 10, 20, 30, 40, 50, 60], r["gz_curve_wave"]
+assert abs(r["displacement_t"] - 77358) < 1e-3, r["displacement_t"]
+# The small-angle GZ is GM sin(phi) (+ O(phi^3)): at 10 deg within 20 % of GM_T sin(10 deg).
+import math
+gz10 = r["gz_curve"][1]["gz_m"]
+assert abs(gz10 / (r["gm_t_m"] * math.sin(math.radians(10))) - 1) < 0.2, (gz10, r["gm_t_m"])
+# On the crest amidships the flared container ship loses GM, in the trough it gains it.
+gm = r["gm_variation_m"]
+assert gm["crest_amidships"] < r["gm_t_m"] - 0.2 < r["gm_t_m"] + 0.2 < gm["trough_amidships"], (gm, r["gm_t_m"])
+assert r["warnings"] == []
+PY
+
 [ "$failures" -eq 0 ] || { echo "$failures case(s) failed"; exit 1; }
 echo "all refusals as expected"

@@ -8,6 +8,7 @@
 #include <Eigen/Geometry>
 #include <optional>
 #include <string>
+#include <vector>
 
 #include "detune/plant/mesh.hpp"
 
@@ -93,6 +94,19 @@ struct HydrostaticReport {
   double gm_l_m = 0.0;
   int iterations = 0;
   bool converged = true;  // always, in a returned report: hydrostatics() refuses otherwise
+  double displacement_t = 0.0;  // rho V / 1000 [t]
+  double km_t_m = 0.0;          // keel (the deepest point) to the transverse metacentre, KB + BM_T [m]
+  double lcf_m = 0.0;           // x of the centre of flotation, mesh file frame [m]
+  // Figures a naval architect must not take at face value, e.g. a deck awash.
+  std::vector<std::string> warnings;
+  // Righting arm curves (righting_arm.hpp; filled by add_righting_arms): heel [deg], GZ [m].
+  struct GzSample {
+    double heel_deg, gz_m;
+  };
+  std::vector<GzSample> gz_curve, gz_curve_wave;
+  bool has_wave = false;  // gz_curve_wave and the GM on a crest and in a trough amidships
+  double wave_length_m = 0.0, wave_height_m = 0.0, crest_at_m = 0.0;
+  double gm_crest_m = 0.0, gm_trough_m = 0.0;
   std::string to_json() const;
 };
 
