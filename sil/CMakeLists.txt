@@ -42,7 +42,10 @@ add_library(detune_sil STATIC
   nmea450/datagram.cpp
   nmea450/tangent_plane.cpp
   nmea450/sensor_sentences.cpp
-  nmea450/multicast_socket.cpp)
+  nmea450/multicast_socket.cpp
+  nmea450/sources.cpp
+  nmea450/sensor_gateway.cpp
+  nmea450/sensor_listener.cpp)
 target_include_directories(detune_sil PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(detune_sil PUBLIC detune_lcmtypes detune_plant detune_firmware tomlplusplus::tomlplusplus lcm
   CLI11::CLI11 PkgConfig::SODIUM)

@@ -71,9 +71,14 @@ BridgeNode::BridgeNode(const Scenario& scenario, Bus& bus)
                             describe_bridge_refusal(scenario, params_, core->refused(), core->init_status()));
     core_ = std::move(core);
     std::memset(&inputs_, 0, sizeof inputs_);
-    for (const char* c : {channel::kMru, channel::kGyro, channel::kSpeedLog, channel::kGnss, channel::kShaft,
-                          channel::kRudder})
-        subscriptions_.push_back(bus_.subscribe(c, &BridgeNode::on_sensor, this));
+    if (scenario.string("sensors.interface") == "nmea450") {  // the sensors as 61162-450 datagrams (docs/nmea.md)
+        if (realtime_) throw ScenarioError(scenario.source() + ": sensors.interface = \"nmea450\" runs in lockstep only");
+        nmea_ = std::make_unique<nmea450::SensorListener>(scenario, true, [this](Rejection r) { bus_.count(r); });
+    } else {
+        for (const char* c : {channel::kMru, channel::kGyro, channel::kSpeedLog, channel::kGnss, channel::kShaft,
+                              channel::kRudder})
+            subscriptions_.push_back(bus_.subscribe(c, &BridgeNode::on_sensor, this));
+    }
     subscriptions_.push_back(bus_.subscribe(channel::kTick, &BridgeNode::on_tick, this));
     subscriptions_.push_back(bus_.subscribe(channel::kRunConfig, &BridgeNode::on_run_config, this));
     announce();
@@ -166,6 +171,7 @@ void BridgeNode::on_tick(const lcm::ReceiveBuffer* rbuf, const std::string&) {
     latest_utime_ = std::max(latest_utime_, m.utime);
     if (first_tick_step_ < 0) first_tick_step_ = m.step;
     if (first_input_utime_ < 0) first_input_utime_ = m.utime;
+    if (nmea_ && (m.bridge_cycle || m.last)) nmea_->take_step(m.step, inputs_, scenario_.real("run.command_timeout"));
     if (!realtime_ && (m.bridge_cycle || m.last) && (ready_to_start() || m.last)) cycle(m.utime, m.step);
     if (m.last) finished_ = true;
 }

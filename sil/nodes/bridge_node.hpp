@@ -7,6 +7,7 @@
 #include "detune/bridge.h"
 #include "nodes/bridge_core.hpp"
 #include "nodes/bridge_params.hpp"
+#include "nmea450/sensor_listener.hpp"
 #include "nodes/bus.hpp"
 #include "nodes/channels.hpp"
 #include "nodes/sequence_gate.hpp"
@@ -83,6 +84,7 @@ private:
     // the longest stale timeout of those channels (params_.inputs; 3 s by default,
     // the speed log's and the GNSS's), by when the firmware calls a missing one stale.
     double start_wait_;  // s of plant time
+    std::unique_ptr<nmea450::SensorListener> nmea_;  // sensors.interface = "nmea450": the sensors' datagrams
     std::unique_ptr<BridgeCore> core_;  // the bridge computer this node adapts
     dtn_bridge_inputs_t inputs_{};
     std::vector<lcm::Subscription*> subscriptions_;

@@ -90,6 +90,12 @@ PlantNode::PlantNode(const Scenario& scenario, Bus& bus, BridgeProcess* bridge_p
         throw ScenarioError(scenario.source() + ": sensors: " + e.what());
     }
     applied_.actuators = sim_->holding_command();
+    if (scenario.string("sensors.interface") == "nmea450") {
+        if (realtime_)
+            throw ScenarioError(scenario.source() + ": sensors.interface = \"nmea450\" runs in lockstep only "
+                                "(run.mode = \"lockstep\"): the bridge reads each step's datagrams on its tick");
+        nmea_ = std::make_unique<nmea450::SensorGateway>(scenario, bus_.log());
+    }
     for (const auto& f : scenario.faults())
         if (f.channel == "bridge_process" && !bridge_process_)
             throw ScenarioError(scenario.source() + ": a bridge_process fault needs `detune sim`, which owns the "
@@ -277,8 +283,11 @@ void PlantNode::publish_step(int64_t step, bool bridge_cycle, bool last) {
             send(kRudderChannel, channel::kRudder, detune::rudder_t{utime, seq_sensor_[kRudderChannel]++, reading.angle});
         }
     });
-    for (const auto& m : faults_.due(time))
-        if (!plant_silent) bus_.publish_raw(m.channel, m.utime, m.bytes);
+    for (const auto& m : faults_.due(time)) {
+        if (plant_silent) continue;
+        if (nmea_) nmea_->send(m.channel, m.utime, m.bytes);  // as 61162-450 datagrams instead
+        else bus_.publish_raw(m.channel, m.utime, m.bytes);
+    }
     // The command the actuators execute over the coming step (actuator faults applied).
     actuators_without_bridge(time);
     faults_.apply(time, k, effective_.actuators);
@@ -309,6 +318,7 @@ void PlantNode::publish_step(int64_t step, bool bridge_cycle, bool last) {
     fault_watch_.on_truth(time, t.eta[3], applied_.actuators);
 
     if (plant_silent) return;
+    if (nmea_ && (bridge_cycle || last)) nmea_->end_step(step, utime);  // the lockstep marker (docs/nmea.md)
     detune::tick_t tick{utime, seq_tick_++, step, bridge_cycle, last};
     bus_.publish(channel::kTick, tick);
 }

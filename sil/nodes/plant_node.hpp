@@ -7,6 +7,7 @@
 #pragma once
 
 #include "detune/plant/sensors.hpp"
+#include "nmea450/sensor_gateway.hpp"
 #include "nodes/bus.hpp"
 #include "nodes/fault_injector.hpp"
 #include "nodes/fault_watcher.hpp"
@@ -117,6 +118,7 @@ private:
     double wall_time_ = 0;
     int64_t consecutive_missed_ = 0;
     FaultInjector faults_;
+    std::unique_ptr<nmea450::SensorGateway> nmea_;  // sensors.interface = "nmea450": the sensors' datagrams
     FaultWatcher fault_watch_;  // what became of each injected fault (summary.json's faults)
     std::string mse_estimate_;  // report.mse_estimate
     PlantTruth last_truth_{};   // of the step just published: the summary's omega_e, a restart's offsets

@@ -215,6 +215,19 @@ std::vector<KeySpec> make_schema() {
         real("sensors.shaft.noise", 0.005, 0.0, 1.0, "rev/s", "shaft-speed noise (1 sigma)"),
         real("sensors.rudder.rate_hz", 10.0, 0.0, 1000.0, "Hz", "rudder indicator rate", true),
         real("sensors.rudder.quantum_deg", 0.1, 0.0, 5.0, "deg", "rudder indicator resolution (0 = none)"),
+        choice("sensors.interface", "lcm", {"lcm", "nmea450"},
+               "lcm: Detune's sensor types on LCM; nmea450: NMEA 0183 sentences as IEC 61162-450 datagrams on "
+               "loopback multicast (TTL 0), parsed by the firmware (docs/nmea.md, SIL gateway)"),
+        real("sensors.nmea450.reference_latitude_deg", 60.0, -85.0, 85.0, "deg",
+             "nmea450: latitude of the north/east origin (GGA positions are projected around it)"),
+        real("sensors.nmea450.reference_longitude_deg", 5.0, -180.0, 180.0, "deg",
+             "nmea450: longitude of the north/east origin"),
+        text("sensors.nmea450.sfi.mru", "SX0001", "nmea450: SFI (s:) of the motion sensor ($PSXN,23/24, group USR1)"),
+        text("sensors.nmea450.sfi.gyro", "HE0001", "nmea450: SFI of the gyrocompass (HDT, group SATD)"),
+        text("sensors.nmea450.sfi.speedlog", "VW0001", "nmea450: SFI of the speed log (VBW, group NAVD)"),
+        text("sensors.nmea450.sfi.gnss", "GP0001", "nmea450: SFI of the GNSS (GGA + VTG, group NAVD)"),
+        text("sensors.nmea450.sfi.shaft", "ER0001", "nmea450: SFI of the shaft tachometer (RPM, group PROP)"),
+        text("sensors.nmea450.sfi.rudder", "RI0001", "nmea450: SFI of the rudder indicator (RSA, group MISC)"),
     };
 }
 
