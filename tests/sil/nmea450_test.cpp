@@ -8,6 +8,7 @@
 #include "nmea450/groups.hpp"
 #include "nmea450/sensor_sentences.hpp"
 #include "nmea450/tangent_plane.hpp"
+#include "sil_test_util.hpp"
 
 #include "detune/nmea_decode.h"
 #include "detune/nmea_tag_block.h"
@@ -18,6 +19,7 @@
 #include <cstring>
 #include <random>
 #include <string>
+#include <tuple>
 #include <vector>
 
 namespace n450 = detune::sil::nmea450;
@@ -181,4 +183,32 @@ TEST_CASE("nmea450 gateway: groups and ports are 61162-450's") {
     CHECK(n450::log_channel(n450::Group::Usr1) == "NMEA450_USR1");
     CHECK(n450::group_of(detune::sil::kGnssChannel) == n450::Group::Navd);
     CHECK(n450::group_of(detune::sil::kMruChannel) == n450::Group::Usr1);
+}
+
+// The Chapter 7 laws' criteria (chapter7_test.cpp's check_chapter7, activation at 3 deg), met
+// with the sensors over 61162-450: the gateway changes only the sensors' resolution (0.1 deg
+// heading, 0.01 kn, 0.001 deg attitude), well inside what the criteria leave. One process
+// (memq) for the lockstep messages; the datagrams on loopback multicast (TTL 0) all the same.
+// Not replayed here: replay of nmea450 logs is not done yet (docs/nmea.md, SIL gateway).
+TEST_CASE("nmea450 gateway: ch7-es and ch7-mpc over 61162-450 meet the criteria of their LCM runs") {
+    for (auto [scenario, band_edge, heading_band_deg] :
+         {std::tuple<const char*, double, double>{"ch7-es", 1.785, 25.0}, {"ch7-mpc", 1.785, 30.0}}) {
+        INFO(scenario << " with sensors.interface = nmea450");
+        const auto on = siltest::run_scenario(scenario, {"sensors.interface=nmea450", "bridge.activate_roll_deg=3"},
+                                              std::string(scenario) + "-nmea450");
+        REQUIRE(on.activation_time_s.has_value());
+        CHECK(*on.activation_time_s < 500.0);
+        REQUIRE(on.roll_below_2deg_after_s.has_value());
+        CHECK(*on.roll_below_2deg_after_s <= 600.0);
+        CHECK(on.max_abs_roll_deg_after_activation.value_or(0.0) >= 3.0);
+        CHECK(on.final_freq_ratio < band_edge);
+        CHECK(on.final_roll_amplitude_deg < 0.05);
+        CHECK(on.missed_commands == 0);
+        CHECK(on.bridge_rejections.total() == 0);  // every genuine line passed the listener's checks
+        const auto log = siltest::read_log(siltest::out_path(std::string(scenario) + "-nmea450"));
+        REQUIRE(log.undecodable == 0);
+        double max_heading = 0;
+        for (const auto& t : log.truth) max_heading = std::max(max_heading, std::fabs(t.eta[5]) * 180.0 / M_PI);
+        CHECK(max_heading <= heading_band_deg + 0.6);
+    }
 }
