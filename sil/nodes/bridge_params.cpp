@@ -44,6 +44,8 @@ dtn_bridge_params_t bridge_params_from(const Scenario& s) {
     p.ramp.eps = s.real("bridge.ramp.rate");
     p.ramp.duration = s.real("bridge.ramp.duration");
     p.speed.u_dot_max = s.real("bridge.max_acceleration");
+    p.speed.k_ui = s.real("bridge.speed.k_ui");
+    p.speed.integral_thrust_max = s.real("bridge.speed.integral_thrust_max");
     // The bridge's one ship model (defaults: Table 7.1; dtn_bridge_derive_params gives it to the
     // speed loops, the MPC, the heading loop and the EKF): the ITTC form factor of (7.1) and the
     // Nomoto model (7.6), on which the PD heading gains (7.43) are placed below. The MPC predicts
@@ -158,7 +160,9 @@ const std::map<dtn_bridge_param_t, std::vector<std::string>>& keys_table() {
         {DTN_BRIDGE_PARAM_AMPLITUDE, {"bridge.rate_hz"}},
         {DTN_BRIDGE_PARAM_SUPERVISOR, {"bridge.activation", "bridge.activate_roll_deg", "bridge.activate_time"}},
         {DTN_BRIDGE_PARAM_RAMP, {"bridge.ramp.rate", "bridge.ramp.duration", "bridge.rate_hz"}},
-        {DTN_BRIDGE_PARAM_SPEED, {"bridge.max_acceleration", "bridge.detuning", "bridge.rate_hz"}},
+        {DTN_BRIDGE_PARAM_SPEED,
+         {"bridge.max_acceleration", "bridge.speed.k_ui", "bridge.speed.integral_thrust_max", "bridge.detuning",
+          "bridge.rate_hz"}},
         {DTN_BRIDGE_PARAM_HEADING,
          {"bridge.nomoto_t", "bridge.nomoto_k", "bridge.heading.omega_n", "bridge.heading.zeta",
           "bridge.heading.omega_ref", "bridge.rate_hz"}},

@@ -131,6 +131,12 @@ std::vector<KeySpec> make_schema() {
         choice("bridge.command", "actuators", {"actuators", "generalised_force"},
                "what BRIDGE_CMD asks: shaft/rudder set-points, or surge force and yaw moment by (3.15) (6dof only)"),
         real("bridge.max_acceleration", 0.02, 0.0, 1.0, "m/s^2", "rate limit of the speed set-point", true),
+        real("bridge.speed.k_ui", 0.0, 0.0, 1.0, "1/s^2",
+             "integral gain of the feedback-linearising speed loop (7.41)-(7.42) on u - u_d, with anti-windup "
+             "(held while the shaft set-point is at a limit or its rate limit); 0 = off, the thesis' law; "
+             "below k_up / T_p,n = 1e-3 (Routh); design value 1e-4: PI zero at k_up / 4 = 0.005 rad/s"),
+        real("bridge.speed.integral_thrust_max", 3.0e6, 0.0, 1e8, "N",
+             "bound of the speed loop integral's thrust (m - a11) k_ui |z|", true),
         // The bridge's ship model (defaults: Table 7.1, the reduced plant's ship); docs/chapter7.md
         // "6-DOF" for the DTC hull's, identified by tools/identify_manoeuvring.py.
         real("bridge.form_factor", 0.1, -1.0, 100.0, "-",

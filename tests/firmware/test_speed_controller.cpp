@@ -208,3 +208,56 @@ TEST_CASE("speed controller: non-finite inputs are rejected and huge ones give f
         CHECK(out.speed_setpoint <= f.p.u_d_max);
     }
 }
+
+TEST_CASE("speed controller: the integral winds up only while the shaft can follow (anti-windup)")
+{
+    Fixture f;
+    f.p.k_ui = 1e-4; // the PI zero at k_ui / k_up = 0.005 rad/s, a sixth of the loop's 0.032 rad/s
+    const double n0 = dtn_speed_controller_steady_shaft_speed(&f.p, 7.44);
+    dtn_speed_controller_output_t out{};
+    SECTION("shaft free: z = integral of (u - u_d) = -0.1 m/s x 100 s")
+    {
+        REQUIRE(dtn_speed_controller_init(&f.s, &f.p) == DTN_OK);
+        dtn_speed_controller_reset(&f.s, 7.44, n0);
+        for (int k = 0; k < 1000; ++k) {
+            REQUIRE(dtn_speed_controller_step(&f.s, &f.p, 7.44, 7.34, &out) == DTN_OK);
+        }
+        // The first steps meet the shaft rate limit (0.005 rev/s per step, the P term asks
+        // 0.05 rev/s more) and hold: at most 20 of the 1000 steps, 0.2 m.
+        CHECK(f.s.integral <= -9.8);
+        CHECK(f.s.integral >= -10.0 - 1e-9);
+        // The step's thrust uses z before its own integration (0.1 m/s x 0.1 s later).
+        CHECK(out.integral_thrust == Approx(8.44e7 * 1e-4 * -(f.s.integral + 0.01)).epsilon(1e-9));
+    }
+    SECTION("shaft at n_max: the integral stays at 0 however long the ship is slow")
+    {
+        f.p.n_max = 1.5; // below the 2.03 rev/s that 7.44 m/s needs
+        REQUIRE(dtn_speed_controller_init(&f.s, &f.p) == DTN_OK);
+        dtn_speed_controller_reset(&f.s, 7.44, 1.5);
+        for (int k = 0; k < 10000; ++k) { // 1000 s
+            REQUIRE(dtn_speed_controller_step(&f.s, &f.p, 7.44, 5.0, &out) == DTN_OK);
+        }
+        CHECK(out.shaft_speed_setpoint == 1.5);
+        CHECK(f.s.integral == 0.0);
+        // Once the ship is faster than the set-point the integral may work again (downwards).
+        REQUIRE(dtn_speed_controller_step(&f.s, &f.p, 7.44, 7.54, &out) == DTN_OK);
+        CHECK(f.s.integral == Approx(0.1 * 0.1).epsilon(1e-12));
+    }
+    SECTION("the integral's thrust is bounded by integral_thrust_max")
+    {
+        f.p.integral_thrust_max = 1e5; // z_max = 1e5 / (8.44e7 * 1e-4) = 11.85 m
+        REQUIRE(dtn_speed_controller_init(&f.s, &f.p) == DTN_OK);
+        dtn_speed_controller_reset(&f.s, 7.44, n0);
+        for (int k = 0; k < 3000; ++k) {
+            REQUIRE(dtn_speed_controller_step(&f.s, &f.p, 7.44, 7.34, &out) == DTN_OK);
+        }
+        CHECK(f.s.integral == Approx(-1e5 / (8.44e7 * 1e-4)).epsilon(1e-12));
+    }
+    SECTION("k_ui T_p,n >= k_up (T s^3 + s^2 + k_up s + k_ui unstable) is refused")
+    {
+        f.p.k_ui = 1e-3; // 1e-3 x 20 s = 0.02 = k_up
+        CHECK(dtn_speed_controller_init(&f.s, &f.p) == DTN_ERR_TIME_SCALE);
+        f.p.k_ui = -1e-4;
+        CHECK(dtn_speed_controller_init(&f.s, &f.p) == DTN_ERR_RANGE);
+    }
+}
