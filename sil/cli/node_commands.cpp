@@ -82,8 +82,9 @@ int exit_status_of(const RunSummary& s, const Scenario& scenario) {
 }
 
 std::vector<std::string> bridge_arguments(const RunOptions& o, const std::string& url) {
-    std::vector<std::string> args{"detune", "bridge", o.scenario_path, "--key-fd", std::to_string(kChildKeyFd),
-                                  "--lcm-url", url, "--summary", o.summary_path};
+    std::vector<std::string> args{"detune",    "bridge", o.scenario_path, "--key-fd", std::to_string(kChildKeyFd),
+                                  "--lcm-url", url,      "--summary",     o.summary_path, "--checkpoint",
+                                  sil::bridge_checkpoint_path(o.log_path)};
     for (const auto& s : o.overrides) {
         args.push_back("--set");
         args.push_back(s);
@@ -209,6 +210,8 @@ void add_output_options(CLI::App* cmd, RunOptions& o) {
 void add_key_options(CLI::App* cmd, RunOptions& o, bool child_options) {
     cmd->add_option("--key-file", o.key_file, "run key shared with the other node (0600, from `detune keygen`)");
     if (!child_options) return;
+    cmd->add_option("--checkpoint", o.checkpoint_path,
+                    "keep the bridge's checkpoint in FILE and resume from it when restarted (docs/faults.md)");
     // Set by `detune sim` for its child; not for people.
     cmd->add_option("--key-fd", o.key_fd, "read the run key from this inherited descriptor")->group("");
     cmd->add_option("--lcm-url", o.lcm_url, "the run's LCM URL (instead of run.lcm_url)")->group("");
@@ -227,6 +230,7 @@ int cmd_sim(RunOptions o) {
         const std::string url = sil::run_lcm_url(scenario.string("run.lcm_url"), true);
         auto lcm = sil::open_lcm(url);
         const RunKey key = sil::generate_run_key();
+        sil::remove_earlier_checkpoint(sil::bridge_checkpoint_path(o.log_path));
         ChildBridge bridge(o, url, key);
         summary = sil::run_plant_node(scenario, *lcm, o.log_path, key, &bridge);
         if (!summary.complete) {
@@ -261,7 +265,7 @@ int cmd_bridge(const RunOptions& o) {
     const std::string url = o.lcm_url.empty() ? sil::run_lcm_url(scenario.string("run.lcm_url"), false) : o.lcm_url;
     auto lcm = sil::open_lcm(url);
     sil::Bus bus(*lcm, nullptr, key);
-    sil::BridgeNode bridge(scenario, bus);
+    sil::BridgeNode bridge(scenario, bus, o.checkpoint_path);
     const int rc = scenario.string("run.mode") == "realtime" ? bridge.run_realtime() : bridge.run_lockstep();
     if (rc == kExitIncomplete && !o.summary_path.empty()) {
         const RunSummary s = orphan_summary(scenario, bridge, o);

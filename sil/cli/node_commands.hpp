@@ -26,6 +26,7 @@ struct RunOptions {
     std::string key_file;  // plant, bridge by hand: the run key (detune keygen)
     int key_fd = -1;       // bridge as a child of `detune sim`: the key on an inherited pipe
     std::string lcm_url;   // bridge as a child: the run's transport (run.lcm_url = "auto" resolved)
+    std::string checkpoint_path;  // bridge: where it keeps its checkpoint (docs/faults.md, "Bridge restart")
 };
 
 void add_scenario_options(CLI::App* cmd, RunOptions& o);

@@ -5,6 +5,8 @@
 #include "nodes/run_config.hpp"
 #include "nodes/status_alarms.hpp"
 #include "nodes/stop_request.hpp"
+#include "log/output_file.hpp"
+#include "scenario/real_text.hpp"
 
 #include <detune/command_t.hpp>
 #include <detune/run_config_t.hpp>
@@ -12,6 +14,9 @@
 
 #include <algorithm>
 #include <chrono>
+#include <fstream>
+#include <iterator>
+#include <sstream>
 #include <cmath>
 #include <cstring>
 #include <iostream>
@@ -55,17 +60,33 @@ double start_wait_of(const dtn_bridge_params_t& p) {
     return wait;
 }
 
+// bridge.checkpoint_period = 0 gives params init refuses: the core then keeps no checkpoint.
+dtn_checkpoint_params_t checkpoint_params_of(const Scenario& s) {
+    dtn_checkpoint_params_t p;
+    dtn_checkpoint_default_params(&p);
+    p.period = s.real("bridge.checkpoint_period");
+    p.max_age = s.real("bridge.checkpoint_max_age");
+    return p;
+}
+
+std::vector<uint8_t> read_whole_file(const std::string& path) {
+    std::ifstream in(path, std::ios::binary);
+    return std::vector<uint8_t>(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>());
+}
+
 }  // namespace
 
-BridgeNode::BridgeNode(const Scenario& scenario, Bus& bus)
+BridgeNode::BridgeNode(const Scenario& scenario, Bus& bus, std::string checkpoint_path)
     : scenario_(scenario),
       bus_(bus),
       params_(bridge_params_from(scenario)),
       start_wait_(start_wait_of(params_)),
       source_id_(static_cast<int32_t>(scenario.integer("bridge.source_id"))),
       realtime_(scenario.string("run.mode") == "realtime"),
-      plant_timeout_(scenario.real("bridge.plant_timeout")) {
-    auto core = std::make_unique<InProcessBridgeCore>(params_);
+      plant_timeout_(scenario.real("bridge.plant_timeout")),
+      checkpoint_path_(scenario.real("bridge.checkpoint_period") > 0.0 ? std::move(checkpoint_path) : std::string()) {
+    auto core = std::make_unique<InProcessBridgeCore>(params_, checkpoint_params_of(scenario),
+                                                      fnv1a64(scenario.effective_toml()));
     if (core->init_status() != DTN_OK)
         throw ScenarioError(scenario.source() + ": " +
                             describe_bridge_refusal(scenario, params_, core->refused(), core->init_status()));
@@ -176,11 +197,52 @@ void BridgeNode::on_tick(const lcm::ReceiveBuffer* rbuf, const std::string&) {
     if (m.last) finished_ = true;
 }
 
+// Before the first cycle: a bridge restarted in the run resumes from its checkpoint
+// (the first bridge of a run finds none: the run removed it). One line says what
+// became of a checkpoint that was there.
+void BridgeNode::resume_from_checkpoint(int64_t utime) {
+    if (checkpoint_path_.empty()) return;
+    double age = 0.0;
+    const auto outcome = core_->resume(read_whole_file(checkpoint_path_), utime, age);
+    checkpoint_outcome_ = outcome;
+    if (outcome == DTN_CHECKPOINT_NONE) return;
+    std::ostringstream line;
+    line << "detune bridge: checkpoint " << checkpoint_path_ << " (written " << age << " s before t = "
+         << static_cast<double>(utime) * 1e-6 << " s): ";
+    if (outcome == DTN_CHECKPOINT_RESTORED)
+        line << "resumed from it";
+    else
+        line << "refused, " << dtn_checkpoint_outcome_name(outcome)
+             << (outcome == DTN_CHECKPOINT_STALE
+                     ? " (bridge.checkpoint_max_age = " + real_text(scenario_.real("bridge.checkpoint_max_age")) + " s)"
+                     : std::string())
+             << "; starting fresh";
+    std::cerr << line.str() << "\n";
+}
+
+// After a cycle: the record, when one is due, written whole or not at all (.partial, then
+// renamed). A failed write is said once; the bridge detunes on without its checkpoint.
+void BridgeNode::keep_checkpoint(int64_t utime) {
+    if (checkpoint_path_.empty()) return;
+    const std::vector<uint8_t> record = core_->checkpoint(utime);
+    if (record.empty()) return;
+    try {
+        OutputFile file(checkpoint_path_);
+        file.write(record.data(), record.size());
+        file.commit();
+    } catch (const std::exception& e) {
+        if (!checkpoint_write_failed_) std::cerr << "detune bridge: checkpoint not written: " << e.what() << "\n";
+        checkpoint_write_failed_ = true;
+    }
+}
+
 void BridgeNode::cycle(int64_t utime, int64_t step) {
     inputs_.utime_us = utime;
+    if (cycles_ == 0) resume_from_checkpoint(utime);
     dtn_bridge_command_t command{};
     dtn_bridge_status_t status{};
     const dtn_status_t rc = core_->step(inputs_, command, status);
+    keep_checkpoint(utime);
     for (dtn_sample_header_t* h : {&inputs_.mru.h, &inputs_.gyro.h, &inputs_.speedlog.h, &inputs_.gnss.h,
                                    &inputs_.shaft.h, &inputs_.rudder.h})
         h->fresh = false;
@@ -192,7 +254,7 @@ void BridgeNode::cycle(int64_t utime, int64_t step) {
     s.step = step;
     s.source_id = source_id_;
     s.mode = static_cast<int8_t>(status.mode);
-    s.alarms = static_cast<int32_t>(status.alarms);
+    s.alarms = static_cast<int32_t>(status.alarms | (checkpoint_refused() ? alarm::kCheckpointRefused : 0u));
     s.firmware_status = static_cast<int32_t>(rc);
     s.roll_amplitude = status.roll_amplitude;
     s.omega_e_estimate = status.omega_e_estimate;

@@ -25,6 +25,7 @@
 #include <cstdint>
 #include <memory>
 #include <optional>
+#include <string>
 #include <vector>
 
 namespace detune::sil {
@@ -33,7 +34,9 @@ namespace detune::sil {
 class BridgeNode {
 public:
     // Throws ScenarioError if the firmware rejects the parameters (names the reason).
-    BridgeNode(const Scenario& scenario, Bus& bus);
+    // checkpoint_path: where the bridge keeps its checkpoint (docs/faults.md, "Bridge
+    // restart"); empty (replay, a test) or bridge.checkpoint_period = 0: none.
+    BridgeNode(const Scenario& scenario, Bus& bus, std::string checkpoint_path = {});
     ~BridgeNode();
     BridgeNode(const BridgeNode&) = delete;
     BridgeNode& operator=(const BridgeNode&) = delete;
@@ -59,6 +62,12 @@ public:
     }
     const RejectionCounts& rejections() const { return bus_.rejections(); }
     int64_t cycles() const { return cycles_; }
+    // What became of the checkpoint at the first cycle (nullopt: none was looked for).
+    std::optional<dtn_checkpoint_outcome_t> checkpoint_outcome() const { return checkpoint_outcome_; }
+    bool checkpoint_refused() const {
+        return checkpoint_outcome_ && *checkpoint_outcome_ != DTN_CHECKPOINT_RESTORED &&
+               *checkpoint_outcome_ != DTN_CHECKPOINT_NONE;
+    }
     int64_t rejected_messages() const { return bus_.rejections().total(); }
 
 private:
@@ -72,6 +81,8 @@ private:
     void report_inputs(detune::status_t& s) const;
     bool ready_to_start() const;
     void heard_from_plant();
+    void resume_from_checkpoint(int64_t utime);
+    void keep_checkpoint(int64_t utime);
 
     const Scenario& scenario_;
     Bus& bus_;
@@ -105,6 +116,11 @@ private:
     detune::status_t last_status_{};   // of the last cycle, repeated by the watchdog
     int64_t first_input_utime_ = -1;  // of the first input taken (a sensor sample or a tick)
     int64_t first_tick_step_ = -1;
+    // The checkpoint: its file (empty: none), the outcome of the look at the first cycle,
+    // and whether a failed write has been reported (once: the bridge runs on without it).
+    std::string checkpoint_path_;
+    std::optional<dtn_checkpoint_outcome_t> checkpoint_outcome_;
+    bool checkpoint_write_failed_ = false;
 };
 
 }  // namespace detune::sil

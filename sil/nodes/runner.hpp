@@ -21,4 +21,11 @@ RunSummary run_plant_node(const Scenario& scenario, lcm::LCM& lcm, const std::st
 // Plant and bridge in this process on one memq:// LCM; lockstep only.
 RunSummary run_in_process(const Scenario& scenario, const std::string& log_path);
 
+// Where the bridge of the run logged to log_path keeps its checkpoint: beside the log, its
+// name with .checkpoint (out/NAME/run.lcmlog -> out/NAME/run.checkpoint).
+std::string bridge_checkpoint_path(const std::string& log_path);
+// At the start of a run: an earlier run's checkpoint (and its .partial) removed, so that only
+// a bridge restarted in this run resumes (from this run's). Throws naming the file if it cannot.
+void remove_earlier_checkpoint(const std::string& checkpoint_path);
+
 }  // namespace detune::sil

@@ -31,8 +31,10 @@ namespace detune::sil::alarm {
     X(kMpcNoFreshPlan, MPC_NO_FRESH_PLAN, 16)              \
     X(kReturning, RETURNING, 18)
 
-// Raised by the bridge node's watchdog: nothing from the plant for bridge.plant_timeout.
-#define DETUNE_SIL_ALARMS(X) X(kPlantSilent, PLANT_SILENT, 17)
+// Raised by the bridge node: PLANT_SILENT by its watchdog, nothing from the plant for
+// bridge.plant_timeout; CHECKPOINT_REFUSED in every status of a restarted bridge that found
+// a checkpoint and refused it (docs/faults.md, "Bridge restart"): it started fresh.
+#define DETUNE_SIL_ALARMS(X) X(kPlantSilent, PLANT_SILENT, 17) X(kCheckpointRefused, CHECKPOINT_REFUSED, 24)
 
 #define DETUNE_ALARM_CONSTANT(constant, token, bit) inline constexpr uint32_t constant = 1u << (bit);
 DETUNE_FIRMWARE_ALARMS(DETUNE_ALARM_CONSTANT)

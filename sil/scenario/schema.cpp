@@ -186,6 +186,12 @@ std::vector<KeySpec> make_schema() {
                 "source id carried by BRIDGE_CMD / BRIDGE_STATUS (1 is the plant's, on its RUN_CONFIG)"),
         real("bridge.plant_timeout", 0.5, 0.0, 60.0, "s (wall)",
              "the bridge raises PLANT_SILENT when nothing has come from the plant for this long", true),
+        real("bridge.checkpoint_period", 1.0, 0.0, 3600.0, "s",
+             "the bridge writes its checkpoint (beside the log, its name with .checkpoint) every this much bridge time and on "
+             "every activation and return to the mission; a restarted bridge of the run resumes from it "
+             "(docs/faults.md); 0 = no checkpoint, a restarted bridge starts fresh"),
+        real("bridge.checkpoint_max_age", 60.0, 0.0, 86400.0, "s",
+             "a restarted bridge refuses a checkpoint older than this (stale) and starts fresh", true),
         // observers
         real("observer.aranovskii.ko", 0.0, 0.0, 1e4, "-", "fixed gain of (9.14) for the whole run; 0 = the switching gain (9.15)"),
         real("observer.aranovskii.ko1", 10.0, 0.0, 1e4, "-", "(9.15) gain while t < t_init", true),

@@ -52,7 +52,10 @@ kind = "kill"
 start = 150.0
 duration = 20.0
 )";
-const std::vector<std::string> kBridgeKillRun{"run.command_timeout=1.0", "run.speed_factor=20.0"};
+// Without its checkpoint: the restart from the measured actuators and speed is what is tested here
+// (the resume from a checkpoint is checkpoint_test.cpp's).
+const std::vector<std::string> kBridgeKillRun{"run.command_timeout=1.0", "run.speed_factor=20.0",
+                                              "bridge.checkpoint_period=0"};
 }  // namespace
 
 TEST_CASE("process faults: a killed bridge - the plant holds, then its safe state, and the restart rejoins without a jump") {
