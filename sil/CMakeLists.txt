@@ -21,6 +21,7 @@ add_library(detune_sil STATIC
   nodes/run_config.cpp
   cli/output_paths.cpp
   cli/node_commands.cpp
+  scenario/keyed_toml.cpp
   scenario/schema.cpp
   scenario/scenario.cpp
   log/output_file.cpp

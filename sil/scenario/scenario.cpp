@@ -1,5 +1,6 @@
 #include "scenario.hpp"
 
+#include "keyed_toml.hpp"
 #include "real_text.hpp"
 #include "text_bounds.hpp"
 
@@ -15,82 +16,18 @@
 namespace detune::sil {
 namespace {
 
-const KeySpec* find_spec(const std::string& key) {
-    for (const auto& spec : scenario_schema())
-        if (spec.key == key) return &spec;
-    return nullptr;
-}
+using keyed_toml::convert;
+using keyed_toml::toml_literal;
+using keyed_toml::where_of;
 
-std::string where_of(const std::string& source, const toml::source_region& region) {
-    std::ostringstream s;
-    s << source;
-    if (region.begin.line > 0) s << ":" << region.begin.line << ":" << region.begin.column;
-    return s.str();
-}
+const KeySpec* find_spec(const std::string& key) { return keyed_toml::find_spec(scenario_schema(), key); }
+std::string known_keys_near(const std::string& key) { return keyed_toml::known_keys_near(scenario_schema(), key); }
 
-std::string type_name(KeyType t) {
-    switch (t) {
-        case KeyType::Real: return "a number";
-        case KeyType::Integer: return "an integer";
-        case KeyType::Boolean: return "true or false";
-        case KeyType::String: return "a string";
-    }
-    return "?";
-}
-
-std::string known_keys_near(const std::string& key) {
-    const auto dot = key.rfind('.');
-    const std::string section = dot == std::string::npos ? "" : key.substr(0, dot + 1);
-    std::string list;
-    for (const auto& spec : scenario_schema())
-        if (!section.empty() && spec.key.rfind(section, 0) == 0) list += (list.empty() ? "" : ", ") + spec.key;
-    if (list.empty()) {
-        std::string sections;
-        for (const auto& spec : scenario_schema()) {
-            std::string s = spec.key.substr(0, spec.key.find('.'));
-            if (sections.find("[" + s + "]") == std::string::npos) sections += (sections.empty() ? "" : " ") + ("[" + s + "]");
-        }
-        return "known sections: " + sections;
-    }
-    return "known keys there: " + list;
-}
-
-// Convert a TOML value to the schema type, or explain why not.
-Value convert(const KeySpec& spec, const toml::node& node, const std::string& where) {
-    auto fail = [&](const std::string& got) {
-        return ScenarioError(where + ": '" + spec.key + "' must be " + type_name(spec.type) + ", got " + got);
-    };
-    const std::string got = node.is_string() ? "a string" : node.is_integer() ? "an integer"
-                            : node.is_floating_point() ? "a number" : node.is_boolean() ? "a boolean"
-                            : node.is_table() ? "a table" : node.is_array() ? "an array" : "another type";
-    switch (spec.type) {
-        case KeyType::Real:
-            if (node.is_floating_point()) return node.as_floating_point()->get();
-            if (node.is_integer()) return static_cast<double>(node.as_integer()->get());
-            throw fail(got);
-        case KeyType::Integer:
-            if (node.is_integer()) return static_cast<int64_t>(node.as_integer()->get());
-            throw fail(got);
-        case KeyType::Boolean:
-            if (node.is_boolean()) return node.as_boolean()->get();
-            throw fail(got);
-        case KeyType::String:
-            if (node.is_string()) return node.as_string()->get();
-            throw fail(got);
-    }
-    throw fail(got);
-}
-
-void flatten(const toml::table& table, const std::string& prefix, const std::string& source,
-             std::vector<std::pair<std::string, const toml::node*>>& out) {
-    for (const auto& [k, node] : table) {
-        const std::string key = prefix.empty() ? std::string(k.str()) : prefix + "." + std::string(k.str());
-        if (node.is_table()) {
-            flatten(*node.as_table(), key, source, out);
-        } else {
-            out.emplace_back(key, &node);
-        }
-    }
+// The scenario text, at most kMaxScenarioBytes of it.
+std::string read_bounded(const std::string& path) {
+    return keyed_toml::read_bounded(path, "scenario", kMaxScenarioBytes,
+                                    " (the effective scenario must fit RUN_CONFIG's " +
+                                        std::to_string(kMaxEffectiveTomlBytes) + ")");
 }
 
 // Every key's default, parsed once (a hundred TOML parses per scenario otherwise).
@@ -120,30 +57,6 @@ void check_plain_name(const std::string& name, const std::string& where) {
       << " is not a plain file name (it names the output folder out/<run.name>): use 1 to 255 of A-Z a-z 0-9 . _ -, "
          "not starting with '.' or '-'";
     throw ScenarioError(s.str());
-}
-
-// The scenario text, at most kMaxScenarioBytes of it (one more byte tells a longer file).
-std::string read_bounded(const std::string& path) {
-    std::ifstream in(path, std::ios::binary);
-    if (!in) throw ScenarioError(path + ": cannot open scenario file");
-    std::string text(kMaxScenarioBytes + 1, '\0');
-    in.read(text.data(), static_cast<std::streamsize>(text.size()));
-    if (in.bad()) throw ScenarioError(path + ": cannot read scenario file");
-    text.resize(static_cast<size_t>(in.gcount()));
-    if (text.size() > kMaxScenarioBytes)
-        throw ScenarioError(path + ": the scenario file is more than " + std::to_string(kMaxScenarioBytes) +
-                            " bytes, the most a scenario may have (the effective scenario must fit RUN_CONFIG's " +
-                            std::to_string(kMaxEffectiveTomlBytes) + ")");
-    return text;
-}
-
-std::string toml_literal(const Value& v) {
-    if (std::holds_alternative<double>(v)) return real_text(std::get<double>(v));
-    if (std::holds_alternative<int64_t>(v)) return std::to_string(std::get<int64_t>(v));
-    if (std::holds_alternative<bool>(v)) return std::get<bool>(v) ? "true" : "false";
-    std::ostringstream s;
-    s << toml::value<std::string>(std::get<std::string>(v));
-    return s.str();
 }
 
 }  // namespace
@@ -250,30 +163,7 @@ uint64_t fnv1a64(const std::string& bytes) {
 }
 
 void Scenario::set_checked(const KeySpec& spec, const Value& v, const std::string& where) {
-    if (spec.type == KeyType::Real || spec.type == KeyType::Integer) {
-        const double x = std::holds_alternative<double>(v) ? std::get<double>(v)
-                                                            : static_cast<double>(std::get<int64_t>(v));
-        const bool below = spec.min_open ? !(x > spec.min) : !(x >= spec.min);
-        if (!std::isfinite(x) || below || !(x <= spec.max)) {
-            std::ostringstream s;
-            // Integer bounds in full (2147483647, not 2.14748e+09).
-            if (spec.type == KeyType::Integer) s << std::setprecision(17);
-            s << where << ": '" << spec.key << "' = " << toml_literal(v) << " is out of range "
-              << (spec.min_open ? "(" : "[") << spec.min << ", " << spec.max << "]"
-              << (spec.unit.empty() || spec.unit == "-" ? "" : " " + spec.unit);
-            throw ScenarioError(s.str());
-        }
-    }
-    if (!spec.choices.empty()) {
-        const auto& s = std::get<std::string>(v);
-        bool ok = false;
-        std::string list;
-        for (const auto& c : spec.choices) {
-            ok = ok || c == s;
-            list += (list.empty() ? "" : ", ") + c;
-        }
-        if (!ok) throw ScenarioError(where + ": '" + spec.key + "' = \"" + s + "\" is not one of: " + list);
-    }
+    keyed_toml::check_value(spec, v, where);
     if (spec.key == "run.name" && !std::get<std::string>(v).empty()) check_plain_name(std::get<std::string>(v), where);
     values_[spec.key] = v;
 }
@@ -308,7 +198,7 @@ Scenario Scenario::from_text(const std::string& text, const std::string& source_
         table.erase("faults");
     }
     std::vector<std::pair<std::string, const toml::node*>> leaves;
-    flatten(table, "", source_name, leaves);
+    keyed_toml::flatten(table, "", leaves);
     for (const auto& [key, node] : leaves) {
         const std::string where = where_of(source_name, node->source());
         const KeySpec* spec = find_spec(key);

@@ -126,7 +126,7 @@ target_link_options(fuzz_mesh_load PRIVATE -fsanitize=fuzzer ${san})
 # in header-only from Debian's libtomlplusplus-dev headers (its .inl files are
 # there), so that the parser is instrumented too; the main build links the .so.
 find_path(tomlplusplus_include toml++/toml.h REQUIRED)
-add_executable(fuzz_scenario_load fuzz_scenario_load.cpp ${top}/sil/scenario/scenario.cpp
+add_executable(fuzz_scenario_load fuzz_scenario_load.cpp ${top}/sil/scenario/scenario.cpp ${top}/sil/scenario/keyed_toml.cpp
                ${top}/sil/scenario/schema.cpp)
 target_include_directories(fuzz_scenario_load PRIVATE ${top}/sil)
 target_include_directories(fuzz_scenario_load SYSTEM PRIVATE ${tomlplusplus_include})
@@ -142,7 +142,8 @@ find_package(PkgConfig REQUIRED)
 pkg_check_modules(SODIUM REQUIRED IMPORTED_TARGET libsodium)
 find_path(tomlplusplus_include toml++/toml.h REQUIRED)
 add_executable(fuzz_log_reader fuzz_log_reader.cpp ${top}/sil/log/log_reader.cpp ${top}/sil/log/log_verifier.cpp
-               ${top}/sil/log/log_hash.cpp ${top}/sil/scenario/scenario.cpp ${top}/sil/scenario/schema.cpp)
+               ${top}/sil/log/log_hash.cpp ${top}/sil/scenario/scenario.cpp ${top}/sil/scenario/keyed_toml.cpp
+               ${top}/sil/scenario/schema.cpp)
 add_dependencies(fuzz_log_reader lcm_gen_fuzz)
 target_include_directories(fuzz_log_reader PRIVATE ${top}/sil ${gen} ${lcm_inc})
 target_include_directories(fuzz_log_reader SYSTEM PRIVATE ${tomlplusplus_include})
