@@ -8,6 +8,7 @@
 #include "nodes/runner.hpp"
 #include "nodes/stop_request.hpp"
 #include "nodes/transport.hpp"
+#include "nmea450/port_base.hpp"
 #include "scenario/scenario.hpp"
 
 #include <spawn.h>
@@ -88,6 +89,10 @@ std::vector<std::string> bridge_arguments(const RunOptions& o, const std::string
     for (const auto& s : o.overrides) {
         args.push_back("--set");
         args.push_back(s);
+    }
+    if (o.nmea450_port_base >= 0) {
+        args.push_back("--nmea450-port-base");
+        args.push_back(std::to_string(o.nmea450_port_base));
     }
     return args;
 }
@@ -215,6 +220,9 @@ void add_key_options(CLI::App* cmd, RunOptions& o, bool child_options) {
     // Set by `detune sim` for its child; not for people.
     cmd->add_option("--key-fd", o.key_fd, "read the run key from this inherited descriptor")->group("");
     cmd->add_option("--lcm-url", o.lcm_url, "the run's LCM URL (instead of run.lcm_url)")->group("");
+    cmd->add_option("--nmea450-port-base", o.nmea450_port_base, "the run's 61162-450 port base")
+        ->check(CLI::Range(0, 65535 - int{sil::nmea450::kGroupTable[sil::nmea450::kGroups - 1].last_octet}))
+        ->group("");
     cmd->add_option("--summary", o.summary_path, "where to leave a summary if the plant dies")->group("");
 }
 
@@ -231,8 +239,10 @@ int cmd_sim(RunOptions o) {
         auto lcm = sil::open_lcm(url);
         const RunKey key = sil::generate_run_key();
         sil::remove_earlier_checkpoint(sil::bridge_checkpoint_path(o.log_path));
+        o.nmea450_port_base = sil::nmea450::run_port_base(scenario.string("sensors.nmea450.ports"), true);
         ChildBridge bridge(o, url, key);
-        summary = sil::run_plant_node(scenario, *lcm, o.log_path, key, &bridge);
+        summary = sil::run_plant_node(scenario, *lcm, o.log_path, key, &bridge,
+                                      static_cast<uint16_t>(o.nmea450_port_base));
         if (!summary.complete) {
             bridge.stop();
         } else if (const int rc = bridge.reap(10.0); rc != 0) {
@@ -265,7 +275,10 @@ int cmd_bridge(const RunOptions& o) {
     const std::string url = o.lcm_url.empty() ? sil::run_lcm_url(scenario.string("run.lcm_url"), false) : o.lcm_url;
     auto lcm = sil::open_lcm(url);
     sil::Bus bus(*lcm, nullptr, key);
-    sil::BridgeNode bridge(scenario, bus, o.checkpoint_path);
+    const uint16_t port_base = o.nmea450_port_base >= 0
+                                   ? static_cast<uint16_t>(o.nmea450_port_base)
+                                   : sil::nmea450::run_port_base(scenario.string("sensors.nmea450.ports"), false);
+    sil::BridgeNode bridge(scenario, bus, o.checkpoint_path, sil::BridgeNode::Datagrams::FromGroups, port_base);
     const int rc = scenario.string("run.mode") == "realtime" ? bridge.run_realtime() : bridge.run_lockstep();
     if (rc == kExitIncomplete && !o.summary_path.empty()) {
         const RunSummary s = orphan_summary(scenario, bridge, o);

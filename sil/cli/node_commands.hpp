@@ -26,6 +26,7 @@ struct RunOptions {
     std::string key_file;  // plant, bridge by hand: the run key (detune keygen)
     int key_fd = -1;       // bridge as a child of `detune sim`: the key on an inherited pipe
     std::string lcm_url;   // bridge as a child: the run's transport (run.lcm_url = "auto" resolved)
+    int nmea450_port_base = -1;  // bridge as a child: the run's 61162-450 ports (sensors.nmea450.ports resolved)
     std::string checkpoint_path;  // bridge: where it keeps its checkpoint (docs/faults.md, "Bridge restart")
 };
 

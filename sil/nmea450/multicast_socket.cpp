@@ -15,11 +15,11 @@ namespace {
 constexpr int kReceiveBuffer = 4 << 20;  // 4 MiB: a whole run's burst of a step never overflows it
 constexpr size_t kMaxDatagram = 65507;   // the largest UDP payload over IPv4
 
-sockaddr_in group_address(Group g) {
+sockaddr_in group_address(Group g, uint16_t port_base) {
     sockaddr_in a{};
     a.sin_family = AF_INET;
     a.sin_addr.s_addr = htonl(address_of(spec(g)));
-    a.sin_port = htons(port_of(spec(g)));
+    a.sin_port = htons(port_of(spec(g), port_base));
     return a;
 }
 
@@ -28,10 +28,10 @@ sockaddr_in group_address(Group g) {
 std::string MulticastSocket::where() const {
     const GroupSpec& g = spec(group_);
     return std::string("61162-450 group ") + g.name + " (239.192.0." + std::to_string(g.last_octet) + ":" +
-           std::to_string(port_of(g)) + ")";
+           std::to_string(port_of(g, port_base_)) + ")";
 }
 
-MulticastSocket::MulticastSocket(Group group, Role role) : group_(group) {
+MulticastSocket::MulticastSocket(Group group, Role role, uint16_t port_base) : group_(group), port_base_(port_base) {
     fd_ = ::socket(AF_INET, SOCK_DGRAM | SOCK_CLOEXEC, 0);
     if (fd_ < 0) throw std::runtime_error(where() + ": socket: " + std::strerror(errno));
     auto fail = [&](const char* call) {
@@ -54,7 +54,7 @@ MulticastSocket::MulticastSocket(Group group, Role role) : group_(group) {
     if (::setsockopt(fd_, SOL_SOCKET, SO_REUSEADDR, &one, sizeof one) != 0) fail("SO_REUSEADDR");
     if (::setsockopt(fd_, SOL_SOCKET, SO_RCVBUF, &kReceiveBuffer, sizeof kReceiveBuffer) != 0) fail("SO_RCVBUF");
     // Bound to the group's address, so this socket hears that group only (not every group on the port).
-    const sockaddr_in a = group_address(group_);
+    const sockaddr_in a = group_address(group_, port_base_);
     if (::bind(fd_, reinterpret_cast<const sockaddr*>(&a), sizeof a) != 0) fail("bind");
     ip_mreq join{};
     join.imr_multiaddr = a.sin_addr;
@@ -67,7 +67,7 @@ MulticastSocket::~MulticastSocket() {
 }
 
 void MulticastSocket::send(const std::string& datagram) {
-    const sockaddr_in a = group_address(group_);
+    const sockaddr_in a = group_address(group_, port_base_);
     const ssize_t n = ::sendto(fd_, datagram.data(), datagram.size(), 0, reinterpret_cast<const sockaddr*>(&a), sizeof a);
     if (n != static_cast<ssize_t>(datagram.size()))
         throw std::runtime_error(where() + ": sendto: " + (n < 0 ? std::strerror(errno) : "sent in part"));

@@ -15,8 +15,9 @@ namespace detune::sil::nmea450 {
 class MulticastSocket {
 public:
     enum class Role { Sender, Listener };
-    // Throws std::runtime_error naming the group, its address:port and the failing call.
-    MulticastSocket(Group group, Role role);
+    // On the group's port of `port_base` (port_base.hpp). Throws std::runtime_error
+    // naming the group, its address:port and the failing call.
+    MulticastSocket(Group group, Role role, uint16_t port_base = kStandardPortBase);
     ~MulticastSocket();
     MulticastSocket(const MulticastSocket&) = delete;
     MulticastSocket& operator=(const MulticastSocket&) = delete;
@@ -32,6 +33,7 @@ public:
 private:
     std::string where() const;
     Group group_;
+    uint16_t port_base_;
     int fd_ = -1;
 };
 

@@ -18,7 +18,7 @@ Message decoded(const std::string& channel, const std::vector<uint8_t>& bytes) {
 
 }  // namespace
 
-SensorGateway::SensorGateway(const Scenario& scenario, EventLog* log)
+SensorGateway::SensorGateway(const Scenario& scenario, EventLog* log, uint16_t port_base)
     : sources_(Sources::from(scenario)),
       plane_(scenario.radians("sensors.nmea450.reference_latitude_deg"),
              scenario.radians("sensors.nmea450.reference_longitude_deg")),
@@ -26,7 +26,7 @@ SensorGateway::SensorGateway(const Scenario& scenario, EventLog* log)
       log_(log) {
     for (int g = 0; g < kSensorGroups; ++g)
         sockets_[static_cast<size_t>(g)] = std::make_unique<MulticastSocket>(static_cast<Group>(g),
-                                                                             MulticastSocket::Role::Sender);
+                                                                             MulticastSocket::Role::Sender, port_base);
 }
 
 void SensorGateway::log(const std::string& channel, int64_t utime, const void* data, size_t size) {

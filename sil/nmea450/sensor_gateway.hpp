@@ -24,8 +24,9 @@ namespace detune::sil::nmea450 {
 
 class SensorGateway {
 public:
-    // log may be null. Throws ScenarioError (bad SFI) or std::runtime_error (a socket).
-    SensorGateway(const Scenario& scenario, EventLog* log);
+    // log may be null; port_base: the run's (port_base.hpp). Throws ScenarioError (bad
+    // SFI) or std::runtime_error (a socket).
+    SensorGateway(const Scenario& scenario, EventLog* log, uint16_t port_base);
 
     // One encoded sensor message of LCM channel `channel` (SENSOR_*); throws
     // std::logic_error on a channel that is not a sensor's or bytes that do not decode.

@@ -40,7 +40,7 @@ Rejection rejection_of(Refusal r) {
     }
 }
 
-SensorListener::SensorListener(const Scenario& scenario, bool live, Count count)
+SensorListener::SensorListener(const Scenario& scenario, bool live, Count count, uint16_t port_base)
     : sources_(Sources::from(scenario)), count_(std::move(count)) {
     dtn_nmea_decode_default_params(&params_);
     params_.reference_latitude = scenario.radians("sensors.nmea450.reference_latitude_deg");
@@ -59,7 +59,7 @@ SensorListener::SensorListener(const Scenario& scenario, bool live, Count count)
     if (live)
         for (int g = 0; g < kSensorGroups; ++g)
             sockets_[static_cast<size_t>(g)] =
-                std::make_unique<MulticastSocket>(static_cast<Group>(g), MulticastSocket::Role::Listener);
+                std::make_unique<MulticastSocket>(static_cast<Group>(g), MulticastSocket::Role::Listener, port_base);
 }
 
 void SensorListener::refuse(Refusal r) {

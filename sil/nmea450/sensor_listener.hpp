@@ -34,9 +34,10 @@ Rejection rejection_of(Refusal r);
 class SensorListener {
 public:
     using Count = std::function<void(Rejection)>;
-    // live: open the sockets (a run); false: datagrams only through push() (replay).
-    // Throws ScenarioError (SFIs) or std::runtime_error (a socket).
-    SensorListener(const Scenario& scenario, bool live, Count count);
+    // live: open the sockets on the groups' ports of port_base (a run, port_base.hpp);
+    // false: datagrams only through push() (replay). Throws ScenarioError (SFIs) or
+    // std::runtime_error (a socket).
+    SensorListener(const Scenario& scenario, bool live, Count count, uint16_t port_base = kStandardPortBase);
 
     // A datagram of `group` from elsewhere than the sockets (replay feeds the logged ones).
     void push(Group group, std::string datagram);

@@ -76,7 +76,8 @@ std::vector<uint8_t> read_whole_file(const std::string& path) {
 
 }  // namespace
 
-BridgeNode::BridgeNode(const Scenario& scenario, Bus& bus, std::string checkpoint_path)
+BridgeNode::BridgeNode(const Scenario& scenario, Bus& bus, std::string checkpoint_path, Datagrams datagrams,
+                       uint16_t nmea450_port_base)
     : scenario_(scenario),
       bus_(bus),
       params_(bridge_params_from(scenario)),
@@ -94,7 +95,8 @@ BridgeNode::BridgeNode(const Scenario& scenario, Bus& bus, std::string checkpoin
     std::memset(&inputs_, 0, sizeof inputs_);
     if (scenario.string("sensors.interface") == "nmea450") {  // the sensors as 61162-450 datagrams (docs/nmea.md)
         if (realtime_) throw ScenarioError(scenario.source() + ": sensors.interface = \"nmea450\" runs in lockstep only");
-        nmea_ = std::make_unique<nmea450::SensorListener>(scenario, true, [this](Rejection r) { bus_.count(r); });
+        nmea_ = std::make_unique<nmea450::SensorListener>(scenario, datagrams == Datagrams::FromGroups,
+                                                          [this](Rejection r) { bus_.count(r); }, nmea450_port_base);
     } else {
         for (const char* c : {channel::kMru, channel::kGyro, channel::kSpeedLog, channel::kGnss, channel::kShaft,
                               channel::kRudder})
@@ -107,6 +109,12 @@ BridgeNode::BridgeNode(const Scenario& scenario, Bus& bus, std::string checkpoin
 
 BridgeNode::~BridgeNode() {
     for (auto* s : subscriptions_) bus_.unsubscribe(s);
+}
+
+bool BridgeNode::push_datagram(nmea450::Group group, std::string datagram) {
+    if (!nmea_) return false;
+    nmea_->push(group, std::move(datagram));
+    return true;
 }
 
 void BridgeNode::announce() {

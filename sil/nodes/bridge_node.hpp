@@ -33,10 +33,17 @@ namespace detune::sil {
 
 class BridgeNode {
 public:
+    // Where a bridge with sensors.interface = "nmea450" hears its sensors' datagrams:
+    // the 61162-450 groups (a run), or only what push_datagram() hands it (replay of a
+    // log, whose NMEA450_* events are those datagrams).
+    enum class Datagrams { FromGroups, Pushed };
+
     // Throws ScenarioError if the firmware rejects the parameters (names the reason).
     // checkpoint_path: where the bridge keeps its checkpoint (docs/faults.md, "Bridge
     // restart"); empty (replay, a test) or bridge.checkpoint_period = 0: none.
-    BridgeNode(const Scenario& scenario, Bus& bus, std::string checkpoint_path = {});
+    // nmea450_port_base: the run's 61162-450 ports (port_base.hpp) for Datagrams::FromGroups.
+    BridgeNode(const Scenario& scenario, Bus& bus, std::string checkpoint_path = {},
+               Datagrams datagrams = Datagrams::FromGroups, uint16_t nmea450_port_base = nmea450::kStandardPortBase);
     ~BridgeNode();
     BridgeNode(const BridgeNode&) = delete;
     BridgeNode& operator=(const BridgeNode&) = delete;
@@ -49,6 +56,11 @@ public:
     // time while it waits). Returns true once the plant has been silent for
     // run.command_timeout.
     bool watchdog();
+
+    // A logged datagram of `group` (replay): read at the next bridge-cycle tick as if it had
+    // come from the group. Returns false if this bridge does not read 61162-450 (a what-if
+    // with sensors.interface = "lcm" reads the logged SENSOR_* samples instead).
+    bool push_datagram(nmea450::Group group, std::string datagram);
 
     // One bridge cycle now, stamped utime and answering `step` (replay of real-time logs).
     void cycle_now(int64_t utime, int64_t step) { cycle(utime, step); }

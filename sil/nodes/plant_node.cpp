@@ -65,7 +65,7 @@ void to_safe_state(PlantCommand& c) {
 
 }  // namespace
 
-PlantNode::PlantNode(const Scenario& scenario, Bus& bus, BridgeProcess* bridge_process)
+PlantNode::PlantNode(const Scenario& scenario, Bus& bus, BridgeProcess* bridge_process, uint16_t nmea450_port_base)
     : scenario_(scenario),
       bus_(bus),
       sim_(make_plant_simulation(scenario)),
@@ -94,7 +94,7 @@ PlantNode::PlantNode(const Scenario& scenario, Bus& bus, BridgeProcess* bridge_p
         if (realtime_)
             throw ScenarioError(scenario.source() + ": sensors.interface = \"nmea450\" runs in lockstep only "
                                 "(run.mode = \"lockstep\"): the bridge reads each step's datagrams on its tick");
-        nmea_ = std::make_unique<nmea450::SensorGateway>(scenario, bus_.log());
+        nmea_ = std::make_unique<nmea450::SensorGateway>(scenario, bus_.log(), nmea450_port_base);
     }
     for (const auto& f : scenario.faults())
         if (f.channel == "bridge_process" && !bridge_process_)

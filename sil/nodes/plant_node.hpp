@@ -41,7 +41,9 @@ public:
 class PlantNode {
 public:
     // bridge_process: needed only by scenarios that kill the bridge (ScenarioError otherwise).
-    PlantNode(const Scenario& scenario, Bus& bus, BridgeProcess* bridge_process = nullptr);
+    // nmea450_port_base: the run's 61162-450 ports (sensors.interface = "nmea450", port_base.hpp).
+    PlantNode(const Scenario& scenario, Bus& bus, BridgeProcess* bridge_process = nullptr,
+              uint16_t nmea450_port_base = nmea450::kStandardPortBase);
     ~PlantNode();
     PlantNode(const PlantNode&) = delete;
     PlantNode& operator=(const PlantNode&) = delete;

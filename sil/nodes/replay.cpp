@@ -9,6 +9,7 @@
 #include "nodes/rejections.hpp"
 #include "nodes/run_config.hpp"
 #include "nodes/transport.hpp"
+#include "nmea450/groups.hpp"
 #include "scenario/scenario.hpp"
 
 #include <detune/command_t.hpp>
@@ -255,7 +256,7 @@ ReplayResult replay(const ReplayOptions& o) {
     Capture capture;
     feeder.subscribe(channel::kStatus, &Capture::on, &capture);
     feeder.subscribe(channel::kCommand, &Capture::on, &capture);
-    BridgeNode bridge(scenario, bus);
+    BridgeNode bridge(scenario, bus, {}, BridgeNode::Datagrams::Pushed);
     const bool realtime = scenario.string("run.mode") == "realtime";
 
     std::deque<Message> recorded;
@@ -318,7 +319,12 @@ ReplayResult replay(const ReplayOptions& o) {
                 out->write(channel_name, e.utime, rewritten->bytes.data(), static_cast<int32_t>(rewritten->bytes.size()));
             else if (out)
                 out->write(channel_name, e.utime, e.data, e.size);
-            if (bridge_input_index(channel_name) >= 0) {
+            if (const int group = nmea450::group_of_log_channel(channel_name); group >= 0) {
+                // sensors.interface = "nmea450": the datagrams the plant sent, read by the
+                // bridge's listener at the tick that follows them in the log, as in the run.
+                if (bridge.push_datagram(static_cast<nmea450::Group>(group), std::string(m.bytes.begin(), m.bytes.end())))
+                    ++result.input_events;
+            } else if (bridge_input_index(channel_name) >= 0) {
                 if (realtime) waiting.push_back(std::move(m));
                 else feed(m);
             }

@@ -234,6 +234,10 @@ std::vector<KeySpec> make_schema() {
              "nmea450: latitude of the north/east origin (GGA positions are projected around it)"),
         real("sensors.nmea450.reference_longitude_deg", 5.0, -180.0, 180.0, "deg",
              "nmea450: longitude of the north/east origin"),
+        choice("sensors.nmea450.ports", "standard", {"standard", "auto"},
+               "nmea450: standard: 61162-450's ports (60000 + the group's last octet), a real ship's; auto: detune "
+               "sim gives the run ports of its own, free on this host, so runs at once never hear each other (tests, "
+               "CI); nodes started by hand use the standard ones"),
         text("sensors.nmea450.sfi.mru", "SX0001", "nmea450: SFI (s:) of the motion sensor ($PSXN,23/24, group USR1)"),
         text("sensors.nmea450.sfi.gyro", "HE0001", "nmea450: SFI of the gyrocompass (HDT, group SATD)"),
         text("sensors.nmea450.sfi.speedlog", "VW0001", "nmea450: SFI of the speed log (VBW, group NAVD)"),

@@ -13,6 +13,9 @@ catch_discover_tests(test_sil TEST_PREFIX "sil: ")
 add_test(NAME "sil: two processes over udpm, alone and two runs at once, give byte-identical logs"
   COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/two_process_determinism.sh $<TARGET_FILE:detune>
           ${PROJECT_SOURCE_DIR}/sil/scenarios/ch6-s2.toml ${CMAKE_BINARY_DIR}/test-out/two-process)
+add_test(NAME "sil: nmea450 over udpm, alone and two runs at once on ports of their own, byte-identical and replayed"
+  COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/nmea450_determinism.sh $<TARGET_FILE:detune>
+          ${PROJECT_SOURCE_DIR}/sil/scenarios/ch6-s3.toml ${CMAKE_BINARY_DIR}/test-out/nmea450-determinism)
 
 # Process faults with real processes: a bridge killed (SIGKILL) and respawned by
 # `detune sim`, a plant process killed, a declared plant outage (docs/faults.md).

@@ -194,7 +194,7 @@ TEST_CASE("nmea450 gateway: ch7-es and ch7-mpc over 61162-450 meet the criteria 
     for (auto [scenario, band_edge, heading_band_deg] :
          {std::tuple<const char*, double, double>{"ch7-es", 1.785, 25.0}, {"ch7-mpc", 1.785, 30.0}}) {
         INFO(scenario << " with sensors.interface = nmea450");
-        const auto on = siltest::run_scenario(scenario, {"sensors.interface=nmea450", "bridge.activate_roll_deg=3"},
+        const auto on = siltest::run_scenario(scenario, {"sensors.interface=nmea450", "sensors.nmea450.ports=auto", "bridge.activate_roll_deg=3"},
                                               std::string(scenario) + "-nmea450");
         REQUIRE(on.activation_time_s.has_value());
         CHECK(*on.activation_time_s < 500.0);
