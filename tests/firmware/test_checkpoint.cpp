@@ -108,12 +108,12 @@ TEST_CASE("checkpoint: CRC-32 and FNV-1a 64 give their published check values") 
     CHECK(dtn_checkpoint_fnv1a64(reinterpret_cast<const uint8_t*>("a"), 1) == 0xAF63DC4C8601EC8Cull);
 }
 
-TEST_CASE("checkpoint: the record's header is little-endian, DTNC, version 1, 428 bytes, its CRC last") {
+TEST_CASE("checkpoint: the record's header is little-endian, DTNC, version 1, 436 bytes, its CRC last") {
     const auto r = mid_ramp_record();
-    REQUIRE(r.size() == 428u);
+    REQUIRE(r.size() == 436u);
     CHECK(std::memcmp(r.data(), "DTNC", 4) == 0);
     CHECK((r[4] | r[5] << 8) == 1);
-    CHECK((r[6] | r[7] << 8) == 428);
+    CHECK((r[6] | r[7] << 8) == 436);
     uint64_t id = 0, written = 0;
     for (int i = 7; i >= 0; --i) id = id << 8 | r[8 + size_t(i)];
     for (int i = 7; i >= 0; --i) written = written << 8 | r[16 + size_t(i)];
@@ -173,7 +173,7 @@ TEST_CASE("checkpoint: a truncated or overlong buffer is refused as truncated") 
 
 TEST_CASE("checkpoint: one flipped bit anywhere is a bad CRC") {
     const auto good = mid_ramp_record();
-    for (size_t at : {size_t(24), size_t(100), size_t(300), size_t(423), kCrcAt, kCrcAt + 3}) {
+    for (size_t at : {size_t(24), size_t(100), size_t(300), kCrcAt - 1, kCrcAt, kCrcAt + 3}) {
         auto r = good;
         r[at] ^= 0x08u;
         INFO("byte " << at);
@@ -222,7 +222,13 @@ TEST_CASE("checkpoint: a sealed record with values no bridge writes is bad conte
     check_refused(r, DTN_CHECKPOINT_BAD_CONTENT);
 
     r = mid_ramp_record();
-    r[399] = 7;  // the return to the mission's phase: 0..2
+    const double one = 1.0;
+    std::memcpy(&r[82], &one, 8);  // the speed integral z: with k_ui = 0 (this bridge) a bridge writes 0
+    reseal(r);
+    check_refused(r, DTN_CHECKPOINT_BAD_CONTENT);
+
+    r = mid_ramp_record();
+    r[407] = 7;  // the return to the mission's phase (offset 407, docs/faults.md): 0..2
     reseal(r);
     check_refused(r, DTN_CHECKPOINT_BAD_CONTENT);
 }
@@ -268,4 +274,53 @@ TEST_CASE("checkpoint: every outcome has its own name") {
     CHECK(std::string(dtn_checkpoint_outcome_name(DTN_CHECKPOINT_OTHER_CONFIGURATION)) == "other configuration");
     CHECK(std::string(dtn_checkpoint_outcome_name(DTN_CHECKPOINT_STALE)) == "stale");
     CHECK(std::string(dtn_checkpoint_outcome_name(DTN_CHECKPOINT_BAD_CONTENT)) == "bad content");
+}
+
+// The speed loop's integral z (speed_controller.h): kept, so that a restarted loop asks for the
+// thrust the ship was getting (on the 6-DOF ship z carries 1.1-1.4 MN of resistance in waves).
+TEST_CASE("checkpoint: the speed loop's integral is kept, at offset 82, and the restarted loop goes on from it") {
+    const double k_ui = 1e-4;  // the design value of the 6-DOF scenarios (bridge.speed.k_ui)
+    auto with_integral = [k_ui](Bridge& b) {
+        b.p.speed.k_ui = k_ui;
+        REQUIRE(dtn_bridge_init(&b.s, &b.p) == DTN_OK);
+    };
+    Bridge original;
+    with_integral(original);
+    original.run(0, kWrittenCycle + 1);
+    // 50 s into the ramp the constant 7.44 m/s measured is above the slowing set-point (7.04 m/s):
+    // z = 9.928 m (the same arithmetic in every build: 1 mm only allows for its rounding).
+    const double z = original.s.speed_ctl.integral;
+    CHECK(z == Approx(9.928).margin(1e-3));
+    const auto record = original.save(kWrittenAt);
+    double z_in_record = 0.0;
+    std::memcpy(&z_in_record, &record[82], 8);  // little-endian on this host, as the record
+    CHECK(z_in_record == z);
+
+    // Restored 5 s later: z back bit for bit, and not cleared by the first cycle's priming.
+    Bridge resumed;
+    with_integral(resumed);
+    REQUIRE(resumed.restore(record, kWrittenAt + 50 * 100000LL) == DTN_CHECKPOINT_RESTORED);
+    CHECK(resumed.s.speed_ctl.integral == z);
+    CHECK(resumed.save(kWrittenAt) == record);
+
+    // The same record with z = 0 (a loop that forgot it): on the first cycle after the gap the two
+    // thrust demands differ by exactly the integral's thrust (m - a11) k_ui z (same u, u_d, u_d'),
+    // here (m - a11) = 8.44e7 kg times 1e-4 1/s^2 times 9.93 m = 83.8 kN; 1 N allows for rounding in a
+    // sum of MN terms.
+    auto forgotten = record;
+    const double zero = 0.0;
+    std::memcpy(&forgotten[82], &zero, 8);
+    reseal(forgotten);
+    Bridge amnesic;
+    with_integral(amnesic);
+    REQUIRE(amnesic.restore(forgotten, kWrittenAt + 50 * 100000LL) == DTN_CHECKPOINT_RESTORED);
+    const int k0 = kWrittenCycle + 1 + 50;
+    resumed.run(k0, k0 + 1);
+    amnesic.run(k0, k0 + 1);
+    const double integral_thrust = dtn_ship_model_surge_mass(&resumed.p.speed.ship) * k_ui * z;
+    CHECK(integral_thrust == Approx(8.38e4).margin(0.01e4));
+    CHECK(amnesic.st.thrust_demand - resumed.st.thrust_demand == Approx(integral_thrust).margin(1.0));
+    // One step on: z + (u - u_d) dt, with u - u_d = 0.40 m/s and dt = 0.1 s (or z, held by the
+    // anti-windup); never back at 0.
+    CHECK(resumed.s.speed_ctl.integral == Approx(z + 0.040).margin(0.041));
 }

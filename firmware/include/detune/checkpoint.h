@@ -20,7 +20,10 @@
  *     (7.29)-(7.31), and the limit-cycle seeker's own amplitude detector; the
  *     allocation's set-points (7.39)-(7.40); the MPC's omega_e,0 of (7.22);
  *   - the set-points in force: u_d the law handed on, the rate-limited u_d the
- *     speed loop follows, psi_d, omega_e,d;
+ *     speed loop follows, psi_d, omega_e,d; and the speed loop's integral z
+ *     (speed_controller.h: the added resistance in waves it has learnt, which
+ *     a fresh integral would take ~100 s to learn again, the ship slowing
+ *     meanwhile);
  *   - what decides the deactivation: the roll-amplitude detector (a fresh one
  *     reads 0 and the return to the mission would count quiet roll at once)
  *     and the return to the mission's phase, quiet count and set-points;
@@ -56,7 +59,7 @@ extern "C" {
 #define DTN_CHECKPOINT_MAGIC 0x434E5444u /* "DTNC" in the record's first four bytes */
 #define DTN_CHECKPOINT_VERSION 1u
 #define DTN_CHECKPOINT_HEADER_SIZE 24u   /* magic, version, size, configuration id, written at */
-#define DTN_CHECKPOINT_SIZE 428u         /* the whole version-1 record, CRC included */
+#define DTN_CHECKPOINT_SIZE 436u         /* the whole version-1 record, CRC included */
 
 typedef enum {
     DTN_CHECKPOINT_RESTORED = 0,            /* the bridge resumes from it */
@@ -92,7 +95,7 @@ typedef struct {
 /* period = 1 s: the detuning's slowest states change over tens of seconds
  * (the ramp's 144 s, the seekers' 50-100 s periods), so a restart loses at
  * most 1 s of them. That is 86,400 writes a day: too many for NOR flash
- * (typically 100,000 erase cycles per sector; 9 records of 428 bytes fill a
+ * (typically 100,000 erase cycles per sector; 9 records of 436 bytes fill a
  * 4 KiB sector, so even 8 sectors in rotation are worn out in 83 days). A
  * target keeps the record in FRAM or MRAM (10^12-10^14 writes: centuries at
  * 1 Hz), or in flash at a period of 60 s or more. max_age = 60 s: a bridge

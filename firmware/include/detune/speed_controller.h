@@ -89,6 +89,10 @@ dtn_status_t dtn_speed_controller_step(dtn_speed_controller_state_t *state,
                                        dtn_real_t u_d, dtn_real_t u,
                                        dtn_speed_controller_output_t *out);
 
+/* The integral's bound z_max, m: |(m - a11) k_ui z| <= integral_thrust_max, so
+ * z_max = integral_thrust_max / ((m - a11) k_ui); 0 when k_ui = 0 (z stays 0). */
+dtn_real_t dtn_speed_controller_integral_bound(const dtn_speed_controller_params_t *params);
+
 /* Steady-state shaft speed at speed u (clipped to +-u_abs_max): the ship
  * model's calm-water shaft speed (dtn_ship_model_steady_shaft_speed) clamped to
  * [n_min, n_max]. */

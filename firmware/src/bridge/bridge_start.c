@@ -54,9 +54,16 @@ void dtn_bridge_prime_from_measurements(dtn_bridge_state_t *state, const dtn_bri
      * loop goes on from the set-point in force, not from the speed the ship makes. */
     const bool resumed = state->supervisor.active;
     const dtn_real_t u = resumed ? state->speed_ctl.u_d_limiter.y : starting_speed(params, inputs, mon);
+    /* The integral is 0 from init, or the checkpoint's (the resistance in waves it has learnt):
+     * kept, so that a restored bridge asks for the thrust the ship was getting. */
+    const dtn_real_t integral = state->speed_ctl.integral;
     dtn_speed_controller_reset(&state->speed_ctl, u, state->last_command.shaft_speed_setpoint);
-    /* The thrust that holds u: the speed loops' (and (3.15)'s) starting demand. */
-    state->last_thrust = dtn_ship_model_steady_thrust(&params->ship, u);
+    state->speed_ctl.integral = integral;
+    /* The thrust that holds u, with the integral's part: the speed loops' (and (3.15)'s)
+     * starting demand. */
+    const dtn_real_t integral_thrust =
+        -dtn_ship_model_surge_mass(&params->speed.ship) * params->speed.k_ui * integral;
+    state->last_thrust = dtn_ship_model_steady_thrust(&params->ship, u) + integral_thrust;
     dtn_generalised_force_preload(&state->generalised_force, &params->generalised_force, state->last_thrust);
     if (params->speed_law == DTN_SPEED_LAW_L1) {
         dtn_l1_speed_reset(&state->l1_speed, &params->l1_speed, u, state->last_thrust);

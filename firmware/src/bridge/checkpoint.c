@@ -162,6 +162,7 @@ typedef struct {
     dtn_real_t law_omega_e_desired;
     dtn_real_t heading_setpoint;   /* psi_d in force */
     dtn_real_t speed_in_force;     /* the rate-limited u_d the speed loop follows */
+    dtn_real_t speed_integral;     /* the speed loop's integral z of u - u_d (speed_controller.h) */
     dtn_real_t omega_0_used;
     dtn_amplitude_detector_state_t amplitude;
     dtn_ramp_state_t ramp;
@@ -184,6 +185,7 @@ static void gather(dtn_checkpoint_kept_t *k, const dtn_bridge_state_t *s, const 
     k->law_omega_e_desired = s->law_omega_e_desired;
     k->heading_setpoint = s->heading_setpoint;
     k->speed_in_force = s->speed_ctl.u_d_limiter.y;
+    k->speed_integral = s->speed_ctl.integral;
     k->omega_0_used = s->omega_0_used;
     k->amplitude = s->amplitude;
     k->ramp = s->ramp;
@@ -196,7 +198,8 @@ static void gather(dtn_checkpoint_kept_t *k, const dtn_bridge_state_t *s, const 
     k->phase = (uint8_t)s->mission_return.phase;
 }
 
-/* The clock, the supervisor, the set-points in force, omega_0 in use, the roll detector. */
+/* The clock, the supervisor, the set-points in force, the speed loop's integral, omega_0 in
+ * use, the roll detector. */
 static void put_bridge(dtn_checkpoint_writer_t *w, const dtn_checkpoint_kept_t *k)
 {
     put_i64(w, k->start_utime_us);
@@ -208,6 +211,7 @@ static void put_bridge(dtn_checkpoint_writer_t *w, const dtn_checkpoint_kept_t *
     put_real(w, k->law_omega_e_desired);
     put_real(w, k->heading_setpoint);
     put_real(w, k->speed_in_force);
+    put_real(w, k->speed_integral);
     put_real(w, k->omega_0_used);
     put_detector(w, &k->amplitude);
 }
@@ -223,6 +227,7 @@ static void get_bridge(dtn_checkpoint_reader_t *r, dtn_checkpoint_kept_t *k)
     k->law_omega_e_desired = get_real(r);
     k->heading_setpoint = get_real(r);
     k->speed_in_force = get_real(r);
+    k->speed_integral = get_real(r);
     k->omega_0_used = get_real(r);
     get_detector(r, &k->amplitude);
 }
@@ -286,7 +291,8 @@ static void get_return(dtn_checkpoint_reader_t *r, dtn_checkpoint_kept_t *k)
 }
 
 /* Back into the bridge: the kept fields; the clock goes on from its old origin, and the
- * speed loop's set-point is the one in force (bridge_start.c primes the loop from it). */
+ * speed loop's set-point and integral are the ones in force (bridge_start.c primes the loop
+ * from the set-point and keeps the integral). */
 static void give_back(dtn_bridge_state_t *s, const dtn_checkpoint_kept_t *k)
 {
     s->started = true;
@@ -299,6 +305,7 @@ static void give_back(dtn_bridge_state_t *s, const dtn_checkpoint_kept_t *k)
     s->speed_ctl.u_d_limiter.y = k->speed_in_force;
     s->speed_ctl.u_d_limiter.rate = DTN_R(0.0);
     s->speed_ctl.u_d_limiter.primed = true;
+    s->speed_ctl.integral = k->speed_integral;
     s->omega_0_used = k->omega_0_used;
     s->amplitude = k->amplitude;
     s->ramp = k->ramp;
@@ -427,9 +434,12 @@ static dtn_checkpoint_outcome_t check_frame(const uint8_t *record, size_t size)
     return DTN_CHECKPOINT_RESTORED;
 }
 
-/* Values no bridge writes: a phase that is none, counters out of their range, a clock before its origin. */
-static bool content_ok(const dtn_checkpoint_kept_t *k, const dtn_bridge_state_t *fresh)
+/* Values no bridge writes: a phase that is none, counters out of their range, a clock before its
+ * origin, a speed integral beyond its anti-windup bound (0 with the integral off). */
+static bool content_ok(const dtn_checkpoint_kept_t *k, const dtn_bridge_state_t *fresh,
+                       const dtn_bridge_params_t *params)
 {
+    const bool integral_ok = DTN_FABS(k->speed_integral) <= dtn_speed_controller_integral_bound(&params->speed);
     const bool es_k_ok = k->es.k >= 0 && (fresh->es.period_steps == 0 || k->es.k < fresh->es.period_steps);
     const bool lces_k_ok =
         k->lces.es.k >= 0 && (fresh->lces.es.period_steps == 0 || k->lces.es.k < fresh->lces.es.period_steps);
@@ -437,7 +447,7 @@ static bool content_ok(const dtn_checkpoint_kept_t *k, const dtn_bridge_state_t 
                          k->ramp.steps <= k->ramp.steps_duration;
     const bool return_ok = k->phase <= (uint8_t)DTN_RETURN_STOPPED && k->mission_return.quiet_cycles >= 0 &&
                            k->mission_return.side >= -1 && k->mission_return.side <= 1;
-    return k->time_s >= DTN_R(0.0) && ramp_ok && return_ok && es_k_ok && lces_k_ok;
+    return k->time_s >= DTN_R(0.0) && ramp_ok && return_ok && es_k_ok && lces_k_ok && integral_ok;
 }
 
 /* Decodes the payload next to the fresh state; the bridge is written only if all is well. */
@@ -453,7 +463,7 @@ static dtn_checkpoint_outcome_t decode_payload(dtn_bridge_state_t *bridge, const
     if (kept.detuning != (uint8_t)params->detuning) {
         return DTN_CHECKPOINT_OTHER_CONFIGURATION;
     }
-    if (!r.finite || !content_ok(&kept, bridge)) {
+    if (!r.finite || !content_ok(&kept, bridge, params)) {
         return DTN_CHECKPOINT_BAD_CONTENT;
     }
     give_back(bridge, &kept);

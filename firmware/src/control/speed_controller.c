@@ -102,9 +102,11 @@ dtn_real_t dtn_speed_controller_steady_shaft_speed(const dtn_speed_controller_pa
     return dtn_saturate(dtn_ship_model_steady_shaft_speed(&p->ship, u), p->n_min, p->n_max);
 }
 
-/* The integral's bound: |(m - a11) k_ui z| <= integral_thrust_max. */
-static dtn_real_t integral_bound(const dtn_speed_controller_params_t *p)
+dtn_real_t dtn_speed_controller_integral_bound(const dtn_speed_controller_params_t *p)
 {
+    if (p == NULL || !(p->k_ui > DTN_R(0.0))) {
+        return DTN_R(0.0); /* off: z stays 0 */
+    }
     return p->integral_thrust_max / (dtn_ship_model_surge_mass(&p->ship) * p->k_ui);
 }
 
@@ -117,7 +119,7 @@ static void integrate(dtn_speed_controller_state_t *state, const dtn_speed_contr
     if (!(p->k_ui > DTN_R(0.0)) || (stopped_up && e < DTN_R(0.0)) || (stopped_down && e > DTN_R(0.0))) {
         return;
     }
-    const dtn_real_t z_max = integral_bound(p);
+    const dtn_real_t z_max = dtn_speed_controller_integral_bound(p);
     state->integral = dtn_saturate(state->integral + e * p->dt, -z_max, z_max);
 }
 
