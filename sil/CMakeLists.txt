@@ -47,13 +47,14 @@ add_library(detune_sil STATIC
   nmea450/sources.cpp
   nmea450/sensor_gateway.cpp
   nmea450/sensor_listener.cpp
-  nmea450/port_base.cpp)
+  nmea450/port_base.cpp
+  nmea450/sentence_report.cpp)
 target_include_directories(detune_sil PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(detune_sil PUBLIC detune_lcmtypes detune_plant detune_firmware tomlplusplus::tomlplusplus lcm
   CLI11::CLI11 PkgConfig::SODIUM)
 target_compile_options(detune_sil PRIVATE ${DETUNE_CXX_WARNINGS})
 
-add_executable(detune cli/main.cpp cli/key_table.cpp cli/export_command.cpp)
+add_executable(detune cli/main.cpp cli/key_table.cpp cli/export_command.cpp cli/nmea_command.cpp)
 # `detune export` runs the tools package (detune_tools.export) with this checkout's venv and
 # decodes with this build's generated LCM Python types.
 target_compile_definitions(detune PRIVATE DETUNE_TOOLS_PYTHON="${PROJECT_SOURCE_DIR}/.venv/bin/python"

@@ -1,6 +1,7 @@
 // detune — the command line: run the SIL (plant + bridge), either node alone,
 // and inspect scenarios.
 #include "cli/export_command.hpp"
+#include "cli/nmea_command.hpp"
 #include "cli/key_table.hpp"
 #include "cli/node_commands.hpp"
 #include "detune_version.hpp"
@@ -216,8 +217,11 @@ int main(int argc, char** argv) {
     hydro_cmd->add_option("--wave-height", hydro.wave_height, "... and this height (crest to trough), m");
     hydro_cmd->add_option("--crest-at", hydro.crest_at, "x of a crest in the mesh file's frame, m (default mid-length)");
 
+    const auto nmea = add_nmea_commands(app);  // detune nmea decode|listen
+
     CLI11_PARSE(app, argc, argv);
     try {
+        if (const int rc = run_nmea_commands(*nmea); rc >= 0) return rc;
         if (*sim_cmd) return cmd_sim(sim);
         if (*plant_cmd) return cmd_plant(plant);
         if (*bridge_cmd) return cmd_bridge(bridge);
