@@ -23,6 +23,7 @@ add_library(detune_sil STATIC
   cli/node_commands.cpp
   scenario/keyed_toml.cpp
   scenario/schema.cpp
+  scenario/ship_file.cpp
   scenario/scenario.cpp
   log/output_file.cpp
   log/log_hash.cpp

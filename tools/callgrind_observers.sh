@@ -16,7 +16,7 @@ out="$(mktemp -d "${TMPDIR:-/tmp}/detune-callgrind.XXXXXX")"
 trap 'rm -rf "$out"' EXIT
 command -v valgrind >/dev/null || { echo "valgrind not found" >&2; exit 1; }
 cc="${CC:-cc}"
-srcs=("$top"/firmware/src/observers/ekf.c "$top"/firmware/src/observers/aranovskii.c
+srcs=("$top"/firmware/src/control/ship_model.c "$top"/firmware/src/observers/ekf.c "$top"/firmware/src/observers/aranovskii.c
       "$top"/firmware/src/math/small_matrix.c "$top"/firmware/src/math/filters.c)
 printf '%-12s %-7s %-22s %14s\n' observer real step-function "instr/step"
 for prec in double float; do

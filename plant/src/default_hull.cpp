@@ -16,17 +16,24 @@ PanelShipParams dtc281_params(const Mesh& hull) {
   return p;
 }
 
-std::string find_default_hull() {
+namespace {
+// `relative` in the working directory or its nearest parent that has it; $env overrides.
+std::string find_data_file(const char* env_name, const char* relative) {
   namespace fs = std::filesystem;
-  if (const char* env = std::getenv("DETUNE_HULL")) return fs::exists(env) ? env : "";
+  if (const char* env = std::getenv(env_name)) return fs::exists(env) ? env : "";
   std::error_code ec;
   for (fs::path d = fs::current_path(ec); !ec && !d.empty(); d = d.parent_path()) {
-    const fs::path f = d / kDefaultHullPath;
+    const fs::path f = d / relative;
     if (fs::exists(f, ec)) return f.string();
     if (d == d.parent_path()) break;
   }
   return "";
 }
+}  // namespace
+
+std::string find_default_hull() { return find_data_file("DETUNE_HULL", kDefaultHullPath); }
+
+std::string find_default_ship() { return find_data_file("DETUNE_SHIP", kDefaultShipPath); }
 
 Mesh load_dtc281(const std::string& path) { return load_mesh(path, dtc281_frame()); }
 

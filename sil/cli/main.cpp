@@ -11,6 +11,9 @@
 #include "detune/plant/hydrostatics.hpp"
 #include "detune/plant/angle.hpp"
 #include "detune/plant/righting_arm.hpp"
+#include "detune/plant/ship_description.hpp"
+#include "scenario/real_text.hpp"
+#include "scenario/ship_file.hpp"
 #include "detune/plant/mesh.hpp"
 
 #include <CLI/CLI.hpp>
@@ -22,6 +25,8 @@
 #include <optional>
 
 namespace {
+
+using detune::sil::real_text;
 
 using detune::sil::Scenario;
 using namespace detune::cli;
@@ -57,6 +62,7 @@ struct HydrostaticsOptions {
     std::string mesh;
     std::optional<std::string> draught, mass;
     std::string cg, convention = "z-up";
+    std::string ship;  // a ship file instead of MESH --mass --cg
     std::string rho = "1025", heel_max = "60", heel_step = "5";
     std::optional<std::string> wave_length, wave_height, crest_at;
 };
@@ -121,8 +127,22 @@ void add_gz_curves(const HydrostaticsOptions& o, const detune::plant::Mesh& mesh
 // Exit 1 with the message for a bad mesh or argument, a draught outside (0, hull depth]
 // and a static equilibrium that did not converge (its residuals named): never a JSON with
 // a NaN, an Inf or an unconverged result.
-int cmd_hydrostatics(const HydrostaticsOptions& o) {
+int cmd_hydrostatics(const HydrostaticsOptions& given) {
     using detune::plant::MeshFrame;
+    HydrostaticsOptions o = given;
+    std::optional<detune::plant::ShipLoading> ship;
+    if (!o.ship.empty()) {
+        if (!o.mesh.empty() || o.mass || !o.cg.empty() || o.draught)
+            throw std::invalid_argument("--ship gives the hull and the loading: no MESH, --draught, --mass or --cg");
+        const detune::plant::ShipDescription d = detune::sil::load_ship_file(o.ship);
+        ship = detune::plant::derive_loading(d);
+        const Eigen::Vector3d cg = ship->hull.frame.to_file(ship->cg);
+        o.mass = real_text(ship->mass);
+        o.cg = real_text(cg.x()) + "," + real_text(cg.y()) + "," + real_text(cg.z());
+        o.rho = real_text(d.water_density);
+    } else if (o.mesh.empty()) {
+        throw std::invalid_argument("give a hull: MESH (with --draught or --mass/--cg) or --ship FILE");
+    }
     if (o.mass.has_value() != !o.cg.empty())
         throw std::invalid_argument("--mass and --cg go together (the CG as X,Y,Z in the mesh file's frame, m)");
     if (!o.draught && !o.mass) throw std::invalid_argument("give --draught T, or --mass KG --cg X,Y,Z (or both)");
@@ -145,11 +165,31 @@ int cmd_hydrostatics(const HydrostaticsOptions& o) {
         throw std::invalid_argument("a wave needs the loading: --mass KG --cg X,Y,Z (GZ is at constant displacement)");
     if (o.crest_at && !o.wave_length) throw std::invalid_argument("--crest-at needs --wave-length and --wave-height");
     const MeshFrame frame = o.convention == "body" ? MeshFrame::body() : MeshFrame::z_up();
-    const auto mesh = detune::plant::load_mesh(o.mesh, frame);
+    const auto mesh = ship ? ship->hull : detune::plant::load_mesh(o.mesh, frame);
     auto report = detune::plant::hydrostatics(mesh, draught, mass, rho);
     if (mass) add_gz_curves(o, mesh, *mass, rho, report);
     for (const std::string& w : report.warnings) std::cerr << "detune: warning: " << w << "\n";
     std::cout << report.to_json() << "\n";
+    return 0;
+}
+
+// `detune ship FILE`: the ship the file describes, as the plant derives it (JSON): the body
+// origin, mass, draught, GM and CG in the mesh file's frame, J_b about the origin (body axes),
+// and whether it has its hydrodynamics. What tools/ship_hydrodynamics.py starts from.
+int cmd_ship(const std::string& path) {
+    const detune::plant::ShipDescription d = detune::sil::load_ship_file(path);
+    const detune::plant::ShipLoading l = detune::plant::derive_loading(d);
+    const Eigen::Vector3d origin = l.hull.frame.to_file(Eigen::Vector3d::Zero()), cg = l.hull.frame.to_file(l.cg);
+    auto vec = [](const Eigen::Vector3d& v) {
+        return "[" + real_text(v.x()) + ", " + real_text(v.y()) + ", " + real_text(v.z()) + "]";
+    };
+    std::cout << "{\"source\": \"" << d.source << "\", \"mesh\": \"" << d.mesh_path << "\", \"origin_m\": " << vec(origin)
+              << ", \"lpp_m\": " << real_text(d.lpp.value_or(l.hull.max_corner().x() - l.hull.min_corner().x()))
+              << ", \"water_density\": " << real_text(d.water_density) << ", \"mass_kg\": " << real_text(l.mass)
+              << ", \"draught_m\": " << real_text(l.draught) << ", \"gm_t_m\": " << real_text(l.gm_t)
+              << ", \"cg_m\": " << vec(cg) << ", \"inertia_kgm2\": [" << vec(l.inertia.row(0).transpose()) << ", "
+              << vec(l.inertia.row(1).transpose()) << ", " << vec(l.inertia.row(2).transpose())
+              << "], \"has_hydrodynamics\": " << (d.added_mass && d.damping ? "true" : "false") << "}\n";
     return 0;
 }
 
@@ -204,7 +244,9 @@ int main(int argc, char** argv) {
     HydrostaticsOptions hydro;
     auto* hydro_cmd = app.add_subcommand("hydrostatics", "calm-water hydrostatics of a hull mesh (JSON)");
     hydro_cmd->add_option("MESH", hydro.mesh, "hull mesh: STL (ASCII or binary) or Wavefront OBJ")
-        ->required()->check(CLI::ExistingFile);
+        ->check(CLI::ExistingFile);
+    hydro_cmd->add_option("--ship", hydro.ship, "a ship file (hull and loading) instead of MESH --mass --cg")
+        ->check(CLI::ExistingFile);
     hydro_cmd->add_option("--draught", hydro.draught, "draught above the mesh's lowest point, m");
     hydro_cmd->add_option("--mass", hydro.mass, "displacement mass, kg (with --cg: static equilibrium and GM)");
     hydro_cmd->add_option("--cg", hydro.cg, "centre of gravity X,Y,Z in the mesh file's frame, m");
@@ -217,6 +259,10 @@ int main(int argc, char** argv) {
     hydro_cmd->add_option("--wave-height", hydro.wave_height, "... and this height (crest to trough), m");
     hydro_cmd->add_option("--crest-at", hydro.crest_at, "x of a crest in the mesh file's frame, m (default mid-length)");
 
+    std::string ship_path;
+    auto* ship_cmd = app.add_subcommand("ship", "the ship a ship file describes, as the plant derives it (JSON)");
+    ship_cmd->add_option("FILE", ship_path, "ship file (docs/ship-file.md)")->required()->check(CLI::ExistingFile);
+
     const auto nmea = add_nmea_commands(app);  // detune nmea decode|listen
 
     CLI11_PARSE(app, argc, argv);
@@ -228,6 +274,7 @@ int main(int argc, char** argv) {
         if (*keygen_cmd) return cmd_keygen(key_path);
         if (*hydro_cmd) return cmd_hydrostatics(hydro);
         if (*export_cmd) return cmd_export(export_options);
+        if (*ship_cmd) return cmd_ship(ship_path);
         if (*replay_cmd) {
             if (!replay_config.empty()) replay.config_path = replay_config;
             return cmd_replay(replay);

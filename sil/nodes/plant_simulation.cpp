@@ -1,9 +1,11 @@
 #include "plant_simulation.hpp"
 
 #include "scenario/scenario.hpp"
+#include "scenario/ship_file.hpp"
 
 #include "detune/plant/default_hull.hpp"
 #include "detune/plant/panel_ship.hpp"
+#include "detune/plant/ship_description.hpp"
 #include "detune/plant/wave_field.hpp"
 
 #include <toml++/toml.h>
@@ -219,6 +221,18 @@ plant::WaveField wave_field_of(const Scenario& s, const plant::RegularWave& regu
     return plant::WaveField::irregular(p);
 }
 
+// The 6-DOF ship: plant.ship (default data/ships/dtc281.toml), its mesh replaced by plant.hull if set.
+plant::ShipDescription ship_description_of(const Scenario& s) {
+    std::string path = s.string("plant.ship");
+    if (path.empty()) path = plant::find_default_ship();
+    if (path.empty())
+        throw ScenarioError(s.source() + ": plant.model = \"6dof\" needs a ship: " + plant::kDefaultShipPath +
+                            " was not found and plant.ship is empty");
+    plant::ShipDescription d = load_ship_file(path);
+    if (!s.string("plant.hull").empty()) d.mesh_path = s.string("plant.hull");
+    return d;
+}
+
 }  // namespace
 
 std::unique_ptr<PlantSimulation> make_plant_simulation(const Scenario& s) {
@@ -238,13 +252,9 @@ std::unique_ptr<PlantSimulation> make_plant_simulation(const Scenario& s) {
         const auto wave = plant::RegularWave::make(s.real("waves.amplitude"), s.real("waves.length"),
                                                    s.radians("waves.direction_deg"), s.radians("waves.phase_deg"));
         if (s.string("plant.model") == "6dof") {
-            std::string path = s.string("plant.hull");
-            if (path.empty()) path = plant::find_default_hull();
-            if (path.empty())
-                throw ScenarioError(s.source() + ": plant.model = \"6dof\" needs a hull: " + plant::kDefaultHullPath +
-                                    " was not found (make setup prepares it) and plant.hull is empty");
-            plant::Mesh hull = plant::load_dtc281(path);
-            const plant::PanelShipParams params = plant::dtc281_params(hull);
+            plant::ShipModel ship = plant::make_ship(ship_description_of(s));
+            plant::Mesh hull = std::move(ship.hull);
+            const plant::PanelShipParams& params = ship.params;
             // Held by surge force and yaw moment (3.15), the ship may start faster than its shaft
             // could drive it (Chapter 5 runs to 10 m/s): initial_state then clamps the shaft.
             const auto mode = s.string("bridge.command") == "generalised_force" ? plant::CommandMode::generalised_force

@@ -240,10 +240,14 @@ ReplayResult replay(const ReplayOptions& o) {
     }
     const std::string recorded_text = recorded_bridge_config(log);
     const bool what_if = o.config_path.has_value() || !o.overrides.empty();
-    const Scenario scenario = o.config_path ? Scenario::load(*o.config_path, o.overrides)
-                                            : Scenario::parse(recorded_text, o.log_path + " (RUN_CONFIG)", o.overrides);
+    std::vector<std::string> retired;
+    const Scenario scenario =
+        o.config_path ? Scenario::load(*o.config_path, o.overrides)
+                      : Scenario::parse_recorded(recorded_text, o.log_path + " (RUN_CONFIG)", o.overrides, retired);
     if (!what_if && keys_of(scenario.effective_toml()) != keys_of(recorded_text))
         result.note = "the scenario schema has keys the recording did not have; they take their defaults";
+    for (const std::string& r : retired)
+        result.note += std::string(result.note.empty() ? "" : "; ") + "the recording's retired key " + r + " is ignored";
 
     auto lcm = open_lcm("memq://");
     std::unique_ptr<EventLog> out;

@@ -177,8 +177,14 @@ Scenario Scenario::parse(const std::string& text, const std::string& source_name
     return from_text(text, source_name, overrides, "");
 }
 
+Scenario Scenario::parse_recorded(const std::string& text, const std::string& source_name,
+                                  const std::vector<std::string>& overrides, std::vector<std::string>& ignored) {
+    return from_text(text, source_name, overrides, "", &ignored);
+}
+
 Scenario Scenario::from_text(const std::string& text, const std::string& source_name,
-                             const std::vector<std::string>& overrides, const std::string& fallback_name) {
+                             const std::vector<std::string>& overrides, const std::string& fallback_name,
+                             std::vector<std::string>* ignored_retired) {
     // Before toml++ sees the text: its recursion has no bound of its own.
     const TextBoundViolation bound = check_text_bounds(text);
     if (bound.line > 0)
@@ -202,6 +208,15 @@ Scenario Scenario::from_text(const std::string& text, const std::string& source_
     for (const auto& [key, node] : leaves) {
         const std::string where = where_of(source_name, node->source());
         const KeySpec* spec = find_spec(key);
+        if (!spec && ignored_retired) {
+            const auto& retired = retired_keys();
+            const std::string& name = key;  // clang refuses a structured binding captured in C++17
+            const auto r = std::find_if(retired.begin(), retired.end(), [&name](const RetiredKey& k) { return k.key == name; });
+            if (r != retired.end()) {
+                ignored_retired->push_back(key + ": " + r->why);
+                continue;
+            }
+        }
         if (!spec) throw ScenarioError(where + ": unknown key '" + key + "' (" + known_keys_near(key) + ")");
         s.set_checked(*spec, convert(*spec, *node, where), where);
     }

@@ -36,6 +36,13 @@ struct KeySpec {
 // The schema: every key a scenario may hold, in the order they are printed.
 const std::vector<KeySpec>& scenario_schema();
 
+// Keys the schema once had: a scenario file holding one is refused like any unknown key, but the
+// configuration recorded in an older log is still replayed, the key ignored and named.
+struct RetiredKey {
+    std::string key, why;
+};
+const std::vector<RetiredKey>& retired_keys();
+
 using Value = std::variant<double, int64_t, bool, std::string>;
 
 // One injected fault, a `[[faults]]` table of the scenario: on `channel`, of
@@ -73,6 +80,10 @@ public:
     // Parse TOML text, e.g. the effective scenario recovered from a log.
     static Scenario parse(const std::string& text, const std::string& source_name,
                           const std::vector<std::string>& overrides = {});
+    // The configuration a log recorded: as parse(), but retired keys are ignored, each named in
+    // `ignored` ("key: why").
+    static Scenario parse_recorded(const std::string& text, const std::string& source_name,
+                                   const std::vector<std::string>& overrides, std::vector<std::string>& ignored);
 
     double real(const std::string& key) const;
     int64_t integer(const std::string& key) const;
@@ -90,7 +101,8 @@ public:
 
 private:
     static Scenario from_text(const std::string& text, const std::string& source_name,
-                              const std::vector<std::string>& overrides, const std::string& fallback_name);
+                              const std::vector<std::string>& overrides, const std::string& fallback_name,
+                              std::vector<std::string>* ignored_retired = nullptr);
     std::string source_;
     std::map<std::string, Value> values_;
     std::vector<FaultSpec> faults_;

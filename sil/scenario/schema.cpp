@@ -53,7 +53,8 @@ std::vector<KeySpec> make_schema() {
         // plant
         choice("plant.model", "reduced", {"reduced", "6dof"},
                "ship model: reduced (Section 7.1 surge-roll-yaw) or 6dof (Chapter 3 panel model)"),
-        text("plant.hull", "", "6dof: hull mesh (STL/OBJ, x fwd, z up, keel at 0); empty = data/hulls/dtc281.stl"),
+        text("plant.ship", "", "6dof: ship file (hull, loading, hydrodynamics: docs/ship-file.md); empty = data/ships/dtc281.toml"),
+        text("plant.hull", "", "6dof: hull mesh replacing the ship file's (STL/OBJ, x fwd, z up, keel at 0); empty = the ship's"),
         choice("plant.roll_law", "timevarying", {"gm", "timevarying", "mathieu", "heading"},
                "roll equation: gm (7.4), timevarying (4.10)/(6.6), mathieu (4.11), heading (5.1) with (5.6)-(5.9)"),
         real("plant.dt", 0.05, 0.0, 1.0, "s", "fixed RK4 step of the plant", true),
@@ -272,6 +273,15 @@ std::string schema_markdown() {
             << " | " << k.help << " |\n";
     }
     return out.str();
+}
+
+const std::vector<RetiredKey>& retired_keys() {
+    static const std::vector<RetiredKey> retired = {
+        {"bridge.mpc.form_factor",
+         "the MPC's copy of the ship's form factor; the MPC now predicts with the bridge's one ship model "
+         "(bridge.form_factor) times bridge.mpc.resistance_factor"},
+    };
+    return retired;
 }
 
 }  // namespace detune::sil

@@ -206,7 +206,8 @@ TEST_CASE("hydrostatics: bad mass and CG are refused saying what was given, and 
   HydrostaticReport r;
   CHECK(r.to_json() ==
         "{\"volume_m3\": 0, \"cob_m\": [0, 0, 0], \"waterplane_area_m2\": 0, \"bm_t_m\": 0, "
-        "\"bm_l_m\": 0, \"wetted_area_m2\": 0}");
+        "\"bm_l_m\": 0, \"wetted_area_m2\": 0, \"displacement_t\": 0, \"km_t_m\": 0, \"lcf_m\": 0, "
+        "\"warnings\": []}");
   r.volume_m3 = std::nan("");
   CHECK_THROWS_WITH(r.to_json(), "hydrostatics: volume_m3 is not finite (nan): no result");
   r.volume_m3 = 1.0;

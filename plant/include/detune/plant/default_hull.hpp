@@ -28,6 +28,10 @@ PanelShipParams dtc281_params(const Mesh& hull);
 // nearest parent directory that has it (tests run in build/tests). Empty if none exists.
 std::string find_default_hull();
 
+inline constexpr const char* kDefaultShipPath = "data/ships/dtc281.toml";
+// The default ship file: $DETUNE_SHIP if set, else kDefaultShipPath searched as the hull is.
+std::string find_default_ship();
+
 // Loads `path` (default kDefaultHullPath relative to the working directory) with dtc281_frame().
 Mesh load_dtc281(const std::string& path = kDefaultHullPath);
 
