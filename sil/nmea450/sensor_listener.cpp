@@ -68,6 +68,7 @@ void SensorListener::refuse(Refusal r) {
 }
 
 void SensorListener::push(Group group, std::string datagram) {
+    if (static_cast<int>(group) >= kSensorGroups) return;  // BAM1: no sensor sends there, the listener hears it not
     pushed_[static_cast<size_t>(group)].push_back(std::move(datagram));
 }
 
@@ -133,6 +134,7 @@ int64_t SensorListener::read_datagram(Group group, const std::string& datagram, 
             continue;
         }
         const std::string sfi(line.source);
+        if (sfi == sources_.bridge) continue;  // the bridge's own commands, heard back on a shared group
         if (!admit(group, sfi, line.has_line_count, line.line_count)) continue;
         const std::string sentence(line.sentence, line.sentence_length);
         if (sfi == kPlantTickSfi) {

@@ -39,7 +39,8 @@ public:
     // std::runtime_error (a socket).
     SensorListener(const Scenario& scenario, bool live, Count count, uint16_t port_base = kStandardPortBase);
 
-    // A datagram of `group` from elsewhere than the sockets (replay feeds the logged ones).
+    // A datagram of `group` from elsewhere than the sockets (replay feeds the logged ones);
+    // one of a group the listener does not hear (BAM1) is dropped, as the sockets would.
     void push(Group group, std::string datagram);
     // Reads every sensor group up to the plant's marker of `step`, applying each
     // accepted line to `inputs`. Throws std::runtime_error naming the group and the

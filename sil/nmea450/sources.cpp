@@ -22,6 +22,14 @@ Sources Sources::from(const Scenario& scenario) {
                 throw ScenarioError(scenario.source() + ": '" + key + "' = \"" + sfi + "\" is also '" + sfi_key(d) +
                                     "': every source needs an SFI of its own");
     }
+    s.bridge = scenario.string("bridge.nmea450.sfi");
+    const auto refuse = [&](const std::string& why) {
+        throw ScenarioError(scenario.source() + ": 'bridge.nmea450.sfi' = \"" + s.bridge + "\": " + why);
+    };
+    if (auto problem = sfi_problem(s.bridge); !problem.empty()) refuse(problem);
+    if (s.bridge == kPlantTickSfi) refuse("is the plant's lockstep source; give the bridge another SFI");
+    if (const int c = s.channel_of(s.bridge); c >= 0)
+        refuse("is also '" + sfi_key(c) + "': every source needs an SFI of its own");
     return s;
 }
 

@@ -17,9 +17,10 @@ inline constexpr const char* kPlantTickSfi = "DT0001";
 
 struct Sources {
     std::array<std::string, kSensorChannels> sensor;  // SFI per sensor channel
+    std::string bridge;  // the bridge's SFI (bridge.nmea450.sfi): its commands and alerts
 
     // From the scenario; throws ScenarioError naming the key if an SFI is malformed
-    // or two sources (the plant's DT0001 included) share one.
+    // or two sources (the plant's DT0001 and the bridge included) share one.
     static Sources from(const Scenario& scenario);
     // The channel `sfi` is configured for, or -1 (not a sensor of this ship).
     int channel_of(const std::string& sfi) const;

@@ -95,8 +95,15 @@ BridgeNode::BridgeNode(const Scenario& scenario, Bus& bus, std::string checkpoin
     std::memset(&inputs_, 0, sizeof inputs_);
     if (scenario.string("sensors.interface") == "nmea450") {  // the sensors as 61162-450 datagrams (docs/nmea.md)
         if (realtime_) throw ScenarioError(scenario.source() + ": sensors.interface = \"nmea450\" runs in lockstep only");
+        if (params_.command_mode != DTN_COMMAND_ACTUATORS)
+            throw ScenarioError(scenario.source() + ": sensors.interface = \"nmea450\" commands set-points (HTC, "
+                                "$PDTN,SSP): bridge.command = \"generalised_force\" needs sensors.interface = \"lcm\"");
         nmea_ = std::make_unique<nmea450::SensorListener>(scenario, datagrams == Datagrams::FromGroups,
                                                           [this](Rejection r) { bus_.count(r); }, nmea450_port_base);
+        // A replayed bridge commands nobody: its commands are compared on BRIDGE_CMD.
+        if (datagrams == Datagrams::FromGroups)
+            nmea_commands_ = std::make_unique<nmea450::CommandGateway>(
+                scenario, nmea450_port_base, static_cast<double>(params_.heading.delta_max));
     } else {
         for (const char* c : {channel::kMru, channel::kGyro, channel::kSpeedLog, channel::kGnss, channel::kShaft,
                               channel::kRudder})
@@ -286,6 +293,8 @@ void BridgeNode::cycle(int64_t utime, int64_t step) {
         s.input_fault_count[i] = static_cast<int32_t>(status.input_fault_count[i]);
     }
     report_inputs(s);
+    // 61162-450: the set-points as the actuators take them, before the lockstep answer on LCM.
+    if (nmea_commands_) nmea_commands_->send(command, status, step, utime);
     bus_.publish(channel::kStatus, s);
     last_status_ = s;
 

@@ -7,6 +7,7 @@
 #include "detune/bridge.h"
 #include "nodes/bridge_core.hpp"
 #include "nodes/bridge_params.hpp"
+#include "nmea450/command_gateway.hpp"
 #include "nmea450/sensor_listener.hpp"
 #include "nodes/bus.hpp"
 #include "nodes/channels.hpp"
@@ -108,6 +109,7 @@ private:
     // the speed log's and the GNSS's), by when the firmware calls a missing one stale.
     double start_wait_;  // s of plant time
     std::unique_ptr<nmea450::SensorListener> nmea_;  // sensors.interface = "nmea450": the sensors' datagrams
+    std::unique_ptr<nmea450::CommandGateway> nmea_commands_;  // ... and the bridge's commands and alerts (a run)
     std::unique_ptr<BridgeCore> core_;  // the bridge computer this node adapts
     dtn_bridge_inputs_t inputs_{};
     std::vector<lcm::Subscription*> subscriptions_;

@@ -95,6 +95,8 @@ PlantNode::PlantNode(const Scenario& scenario, Bus& bus, BridgeProcess* bridge_p
             throw ScenarioError(scenario.source() + ": sensors.interface = \"nmea450\" runs in lockstep only "
                                 "(run.mode = \"lockstep\"): the bridge reads each step's datagrams on its tick");
         nmea_ = std::make_unique<nmea450::SensorGateway>(scenario, bus_.log(), nmea450_port_base);
+        nmea_commands_ = std::make_unique<nmea450::CommandListener>(scenario, nmea450_port_base, bus_.log(),
+                                                                    [this](Rejection r) { bus_.count(r); });
     }
     for (const auto& f : scenario.faults())
         if (f.channel == "bridge_process" && !bridge_process_)
@@ -192,14 +194,33 @@ void PlantNode::on_command(const lcm::ReceiveBuffer* rbuf, const std::string& ch
         return;
     }
     if (previous >= 0 && m.seq > previous + 1) summary_.lost_messages += m.seq - previous - 1;
-    applied_.actuators.shaft_speed_setpoint = m.shaft_speed_setpoint;
-    applied_.actuators.rudder_angle_setpoint = m.rudder_angle_setpoint;
+    if (nmea_commands_) {
+        take_nmea_setpoints(m.step);  // the set-points as the bridge sent them over 61162-450
+    } else {
+        applied_.actuators.shaft_speed_setpoint = m.shaft_speed_setpoint;
+        applied_.actuators.rudder_angle_setpoint = m.rudder_angle_setpoint;
+    }
     applied_.generalised_force = m.command_mode == 1;
     applied_.surge_force = m.surge_force;
     applied_.yaw_moment = m.yaw_moment;
     command_for_step_ = realtime_ || m.step == current_step_;
     last_command_time_ = static_cast<double>(utime_of(std::max<int64_t>(current_step_, 0))) * 1e-6;
     fault_watch_.on_command(m, last_truth_.shaft_speed, last_truth_.rudder_angle);
+}
+
+// sensors.interface = "nmea450": BRIDGE_CMD{step} is the lockstep answer; the actuators take
+// the set-points from the bridge's HTC and $PDTN,SSP of that cycle (each held until the next
+// one accepted from the bridge's SFI). A bridge marker that does not come is said once.
+void PlantNode::take_nmea_setpoints(int64_t step) {
+    if (!nmea_commands_->take_step(step, utime_of(std::max<int64_t>(current_step_, 0)), command_timeout_) &&
+        !nmea_commands_late_) {
+        nmea_commands_late_ = true;
+        std::cerr << "detune plant: step " << step << ": the bridge's 61162-450 commands did not end with its "
+                  << "$PDTN,TCK within run.command_timeout; the set-points hold\n";
+    }
+    const auto& sp = nmea_commands_->setpoints();
+    if (sp.shaft_speed) applied_.actuators.shaft_speed_setpoint = *sp.shaft_speed;
+    if (sp.rudder_angle) applied_.actuators.rudder_angle_setpoint = *sp.rudder_angle;
 }
 
 // Why a decoded command is not applied (nullopt: it may be, if its sequence number is in order).

@@ -7,6 +7,7 @@
 #pragma once
 
 #include "detune/plant/sensors.hpp"
+#include "nmea450/command_listener.hpp"
 #include "nmea450/sensor_gateway.hpp"
 #include "nodes/bus.hpp"
 #include "nodes/fault_injector.hpp"
@@ -72,6 +73,7 @@ private:
     void detect_bridge_loss();
     bool late_but_welcome(int64_t step) const;
     std::optional<Rejection> refusal_of(bool decoded, const detune::command_t& m) const;
+    void take_nmea_setpoints(int64_t step);
     static RejectionCounts rejections_of(const detune::status_t& m);
     void end_early(const std::string& reason);
     void watch_realtime_lag(double lag, double t);
@@ -121,6 +123,8 @@ private:
     int64_t consecutive_missed_ = 0;
     FaultInjector faults_;
     std::unique_ptr<nmea450::SensorGateway> nmea_;  // sensors.interface = "nmea450": the sensors' datagrams
+    std::unique_ptr<nmea450::CommandListener> nmea_commands_;  // ... and the bridge's set-points and alerts
+    bool nmea_commands_late_ = false;  // a bridge marker that did not come has been said
     FaultWatcher fault_watch_;  // what became of each injected fault (summary.json's faults)
     std::string mse_estimate_;  // report.mse_estimate
     PlantTruth last_truth_{};   // of the step just published: the summary's omega_e, a restart's offsets

@@ -193,6 +193,9 @@ std::vector<KeySpec> make_schema() {
              "(docs/faults.md); 0 = no checkpoint, a restarted bridge starts fresh"),
         real("bridge.checkpoint_max_age", 60.0, 0.0, 86400.0, "s",
              "a restarted bridge refuses a checkpoint older than this (stale) and starts fresh", true),
+        text("bridge.nmea450.sfi", "II0001",
+             "nmea450: SFI (s:) of the bridge: its HTC (NAVD), $PDTN,SSP (PROP) and ALF/ALC/HBT (BAM1); the plant "
+             "applies commands from this source only"),
         // observers
         real("observer.aranovskii.ko", 0.0, 0.0, 1e4, "-", "fixed gain of (9.14) for the whole run; 0 = the switching gain (9.15)"),
         real("observer.aranovskii.ko1", 10.0, 0.0, 1e4, "-", "(9.15) gain while t < t_init", true),
