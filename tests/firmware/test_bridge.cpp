@@ -348,14 +348,14 @@ TEST_CASE("bridge: non-finite samples are ignored and flagged with the last valu
     CHECK((b.st.input_faults[DTN_INPUT_SPEEDLOG] & (1u << DTN_FAULT_NOT_FINITE)) != 0u);
     CHECK(b.st.input_fault_count[DTN_INPUT_SPEEDLOG] == 1u);
     CHECK((b.st.alarms & (DTN_ALARM_NO_SPEED | DTN_ALARM_NO_MRU)) == 0u);
-    CHECK(b.s.speed == 7.0); // held
+    CHECK(b.s.measured_speed == 7.0); // held
     in = make_inputs(11 * 100000LL, INFINITY, 0.001, -INFINITY, 7.0);
     CHECK(b.step(in) == DTN_ERR_INPUT);
     CHECK((b.st.input_faults[DTN_INPUT_MRU] & (1u << DTN_FAULT_NOT_FINITE)) != 0u);
     CHECK((b.st.input_faults[DTN_INPUT_GYRO] & (1u << DTN_FAULT_NOT_FINITE)) != 0u);
     CHECK((b.st.alarms & (DTN_ALARM_NO_MRU | DTN_ALARM_NO_HEADING | DTN_ALARM_NO_SPEED)) == 0u);
-    CHECK(b.s.roll == 0.01);
-    CHECK(b.s.heading == 0.1);
+    CHECK(b.s.measured_roll == 0.01);
+    CHECK(b.s.measured_heading == 0.1);
     CHECK(all_finite(b.cmd, b.st));
     // Recovery: the next clean cycle clears the alarms.
     CHECK(b.step(make_inputs(12 * 100000LL, 0.01, 0.001, 0.1, 7.0)) == DTN_OK);

@@ -215,7 +215,7 @@ TEST_CASE("bridge faults: lost speed log -> GNSS speed, lost both -> shaft held"
         if (t > 24.0 && t < 60.0) {
             REQUIRE(b.alarm(DTN_ALARM_SPEED_FROM_GNSS));
             REQUIRE_FALSE(b.alarm(DTN_ALARM_NO_SPEED));
-            REQUIRE(b.s.speed == in.gnss.sog);
+            REQUIRE(b.s.measured_speed == in.gnss.sog);
         }
         if (t >= 63.2 && t < 100.0) { // GNSS stale too (3 s timeout): no speed at all
             REQUIRE(b.alarm(DTN_ALARM_NO_SPEED));
@@ -266,7 +266,7 @@ TEST_CASE("bridge faults: out-of-range and non-finite samples are refused and co
         if (k == 50) {
             CHECK(b.fault(DTN_INPUT_MRU, DTN_FAULT_RANGE));
             CHECK(b.alarm(DTN_ALARM_INPUT_REJECTED));
-            CHECK(b.s.roll != 80.0 * kDeg);
+            CHECK(b.s.measured_roll != 80.0 * kDeg);
         }
         if (k == 60) CHECK(b.fault(DTN_INPUT_SPEEDLOG, DTN_FAULT_NOT_FINITE));
         if (k == 70) CHECK(b.fault(DTN_INPUT_GNSS, DTN_FAULT_RANGE));

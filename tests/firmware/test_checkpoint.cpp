@@ -289,7 +289,7 @@ TEST_CASE("checkpoint: the speed loop's integral is kept, at offset 82, and the 
     original.run(0, kWrittenCycle + 1);
     // 50 s into the ramp the constant 7.44 m/s measured is above the slowing set-point (7.04 m/s):
     // z = 9.928 m (the same arithmetic in every build: 1 mm only allows for its rounding).
-    const double z = original.s.speed_ctl.integral;
+    const double z = original.s.speed.integral;
     CHECK(z == Approx(9.928).margin(1e-3));
     const auto record = original.save(kWrittenAt);
     double z_in_record = 0.0;
@@ -300,7 +300,7 @@ TEST_CASE("checkpoint: the speed loop's integral is kept, at offset 82, and the 
     Bridge resumed;
     with_integral(resumed);
     REQUIRE(resumed.restore(record, kWrittenAt + 50 * 100000LL) == DTN_CHECKPOINT_RESTORED);
-    CHECK(resumed.s.speed_ctl.integral == z);
+    CHECK(resumed.s.speed.integral == z);
     CHECK(resumed.save(kWrittenAt) == record);
 
     // The same record with z = 0 (a loop that forgot it): on the first cycle after the gap the two
@@ -322,5 +322,5 @@ TEST_CASE("checkpoint: the speed loop's integral is kept, at offset 82, and the 
     CHECK(amnesic.st.thrust_demand - resumed.st.thrust_demand == Approx(integral_thrust).margin(1.0));
     // One step on: z + (u - u_d) dt, with u - u_d = 0.40 m/s and dt = 0.1 s (or z, held by the
     // anti-windup); never back at 0.
-    CHECK(resumed.s.speed_ctl.integral == Approx(z + 0.040).margin(0.041));
+    CHECK(resumed.s.speed.integral == Approx(z + 0.040).margin(0.041));
 }

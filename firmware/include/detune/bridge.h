@@ -250,15 +250,15 @@ typedef struct {
     int64_t cycles;
     int64_t start_utime_us;
     bool started;
-    dtn_real_t speed;    /* last accepted speed-log value, m/s */
-    dtn_real_t heading;  /* last accepted heading, rad */
-    dtn_real_t yaw_rate; /* last accepted yaw rate, rad/s */
-    dtn_real_t roll;     /* last accepted roll, rad */
+    dtn_real_t measured_speed;    /* last accepted speed-log value, m/s */
+    dtn_real_t measured_heading;  /* last accepted heading, rad */
+    dtn_real_t measured_yaw_rate; /* last accepted yaw rate, rad/s */
+    dtn_real_t measured_roll;     /* last accepted roll, rad */
     dtn_amplitude_detector_state_t amplitude;
     dtn_supervisor_state_t supervisor;
     dtn_ramp_state_t ramp;
-    dtn_speed_controller_state_t speed_ctl;
-    dtn_heading_controller_state_t heading_ctl;
+    dtn_speed_controller_state_t speed;     /* paired with params->speed */
+    dtn_heading_controller_state_t heading; /* paired with params->heading */
     dtn_bridge_command_t last_command;
     /* Added after the first version of this header (fields above unchanged). */
     dtn_real_t time_s;              /* bridge clock, s since the first cycle (never decreases) */

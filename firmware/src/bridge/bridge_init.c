@@ -149,11 +149,11 @@ static dtn_status_t init_common_modules(dtn_bridge_state_t *state, const dtn_bri
         st = refuse(refused, DTN_BRIDGE_PARAM_RAMP, dtn_ramp_init(&state->ramp, &params->ramp));
     }
     if (st == DTN_OK) {
-        st = refuse(refused, DTN_BRIDGE_PARAM_SPEED, dtn_speed_controller_init(&state->speed_ctl, &params->speed));
+        st = refuse(refused, DTN_BRIDGE_PARAM_SPEED, dtn_speed_controller_init(&state->speed, &params->speed));
     }
     if (st == DTN_OK) {
         st = refuse(refused, DTN_BRIDGE_PARAM_HEADING,
-                    dtn_heading_controller_init(&state->heading_ctl, &params->heading));
+                    dtn_heading_controller_init(&state->heading, &params->heading));
     }
     if (st == DTN_OK) {
         st = refuse(refused, DTN_BRIDGE_PARAM_INPUTS, dtn_input_monitor_init(&state->inputs, &params->inputs));
@@ -315,9 +315,9 @@ dtn_status_t dtn_bridge_init(dtn_bridge_state_t *state, const dtn_bridge_params_
     state->nominal_shaft_speed =
         dtn_speed_controller_steady_shaft_speed(&params->speed, u0);
     state->nominal_thrust = dtn_ship_model_steady_thrust(&params->ship, u0);
-    dtn_speed_controller_reset(&state->speed_ctl, u0, state->nominal_shaft_speed);
-    state->speed = u0;
-    state->heading = dtn_wrap_pi(params->nominal_heading);
+    dtn_speed_controller_reset(&state->speed, u0, state->nominal_shaft_speed);
+    state->measured_speed = u0;
+    state->measured_heading = dtn_wrap_pi(params->nominal_heading);
     state->last_command.shaft_speed_setpoint = state->nominal_shaft_speed;
     state->last_command.rudder_angle_setpoint = DTN_R(0.0);
     state->last_command.mode = DTN_MODE_MONITOR;

@@ -53,12 +53,12 @@ void dtn_bridge_prime_from_measurements(dtn_bridge_state_t *state, const dtn_bri
     /* Active before its first cycle: resumed from a checkpoint (checkpoint.h); the speed
      * loop goes on from the set-point in force, not from the speed the ship makes. */
     const bool resumed = state->supervisor.active;
-    const dtn_real_t u = resumed ? state->speed_ctl.u_d_limiter.y : starting_speed(params, inputs, mon);
+    const dtn_real_t u = resumed ? state->speed.u_d_limiter.y : starting_speed(params, inputs, mon);
     /* The integral is 0 from init, or the checkpoint's (the resistance in waves it has learnt):
      * kept, so that a restored bridge asks for the thrust the ship was getting. */
-    const dtn_real_t integral = state->speed_ctl.integral;
-    dtn_speed_controller_reset(&state->speed_ctl, u, state->last_command.shaft_speed_setpoint);
-    state->speed_ctl.integral = integral;
+    const dtn_real_t integral = state->speed.integral;
+    dtn_speed_controller_reset(&state->speed, u, state->last_command.shaft_speed_setpoint);
+    state->speed.integral = integral;
     /* The thrust that holds u, with the integral's part: the speed loops' (and (3.15)'s)
      * starting demand. */
     const dtn_real_t integral_thrust =

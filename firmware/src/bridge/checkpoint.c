@@ -184,8 +184,8 @@ static void gather(dtn_checkpoint_kept_t *k, const dtn_bridge_state_t *s, const 
     k->law_speed_setpoint = s->law_speed_setpoint;
     k->law_omega_e_desired = s->law_omega_e_desired;
     k->heading_setpoint = s->heading_setpoint;
-    k->speed_in_force = s->speed_ctl.u_d_limiter.y;
-    k->speed_integral = s->speed_ctl.integral;
+    k->speed_in_force = s->speed.u_d_limiter.y;
+    k->speed_integral = s->speed.integral;
     k->omega_0_used = s->omega_0_used;
     k->amplitude = s->amplitude;
     k->ramp = s->ramp;
@@ -302,10 +302,10 @@ static void give_back(dtn_bridge_state_t *s, const dtn_checkpoint_kept_t *k)
     s->law_speed_setpoint = k->law_speed_setpoint;
     s->law_omega_e_desired = k->law_omega_e_desired;
     s->heading_setpoint = k->heading_setpoint;
-    s->speed_ctl.u_d_limiter.y = k->speed_in_force;
-    s->speed_ctl.u_d_limiter.rate = DTN_R(0.0);
-    s->speed_ctl.u_d_limiter.primed = true;
-    s->speed_ctl.integral = k->speed_integral;
+    s->speed.u_d_limiter.y = k->speed_in_force;
+    s->speed.u_d_limiter.rate = DTN_R(0.0);
+    s->speed.u_d_limiter.primed = true;
+    s->speed.integral = k->speed_integral;
     s->omega_0_used = k->omega_0_used;
     s->amplitude = k->amplitude;
     s->ramp = k->ramp;

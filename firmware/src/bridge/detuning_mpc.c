@@ -9,8 +9,8 @@
  * heading loop's reference from the heading the ship is on. */
 void dtn_bridge_hand_over_from_mpc(dtn_bridge_state_t *state, dtn_real_t u_d)
 {
-    dtn_speed_controller_reset(&state->speed_ctl, u_d, state->last_command.shaft_speed_setpoint);
-    dtn_heading_controller_reset(&state->heading_ctl, state->heading);
+    dtn_speed_controller_reset(&state->speed, u_d, state->last_command.shaft_speed_setpoint);
+    dtn_heading_controller_reset(&state->heading, state->measured_heading);
 }
 
 /* Its prediction starts from the measured speed, heading and yaw rate, the
@@ -37,7 +37,7 @@ static bool mpc_step(dtn_bridge_state_t *state, const dtn_bridge_params_t *param
         /* Back after a hold: from the actuators as they are now, same objective. */
         dtn_mpc_reset(&state->mpc, &params->mpc, params->nominal_heading, state->mpc.omega_e0, thrust, delta);
     }
-    return dtn_mpc_step(&state->mpc, &params->mpc, &cycle->sea, u, state->heading, state->yaw_rate, thrust, delta,
+    return dtn_mpc_step(&state->mpc, &params->mpc, &cycle->sea, u, state->measured_heading, state->measured_yaw_rate, thrust, delta,
                         &cycle->mpc_out) == DTN_OK;
 }
 

@@ -6,7 +6,7 @@ void dtn_detuning_ramp(dtn_bridge_state_t *state, const dtn_bridge_params_t *par
 {
     const bool active = cycle->sup.active;
     /* omega_e,0 is taken from the current (rate-limited) speed set-point. */
-    const dtn_real_t u_ref = active ? state->speed_ctl.u_d_limiter.y : cycle->u_mission;
+    const dtn_real_t u_ref = active ? state->speed.u_d_limiter.y : cycle->u_mission;
     dtn_ramp_output_t ramp;
     const dtn_status_t st = dtn_ramp_step(&state->ramp, &params->ramp, &cycle->sea, active, u_ref, cycle->psi_d, &ramp);
     if (st == DTN_ERR_GEOMETRY) {

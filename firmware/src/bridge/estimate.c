@@ -29,8 +29,8 @@ static void run_ekf(dtn_bridge_state_t *state, const dtn_bridge_params_t *params
     dtn_ekf_input_t in;
     in.roll = inputs->mru.roll;
     in.roll_rate = inputs->mru.roll_rate;
-    in.speed = state->speed;
-    in.heading = state->heading;
+    in.speed = state->measured_speed;
+    in.heading = state->measured_heading;
     in.tau_surge = state->last_thrust;
     in.roll_fresh = mon->usable[DTN_INPUT_MRU];
     in.roll_rate_fresh = mon->usable[DTN_INPUT_MRU];
@@ -79,18 +79,18 @@ void dtn_bridge_estimate(dtn_bridge_state_t *state, const dtn_bridge_params_t *p
     const bool roll_fresh = cycle->mon.usable[DTN_INPUT_MRU];
     cycle->amplitude = state->amplitude.amplitude;
     if (roll_fresh) { /* only fresh roll: a held value would fake a steady heel */
-        cycle->amplitude = dtn_amplitude_detector_step(&state->amplitude, &params->amplitude, state->roll, NULL);
+        cycle->amplitude = dtn_amplitude_detector_step(&state->amplitude, &params->amplitude, state->measured_roll, NULL);
     }
     /* (7.16) with the measured speed and heading (nominal ones until measured). */
-    cycle->u_meas = state->have_speed ? state->speed : params->nominal_speed;
-    cycle->psi_meas = state->have_heading ? state->heading : params->nominal_heading;
+    cycle->u_meas = state->have_speed ? state->measured_speed : params->nominal_speed;
+    cycle->psi_meas = state->have_heading ? state->measured_heading : params->nominal_heading;
     const dtn_sea_t known_sea = dtn_bridge_known_sea(params);
     run_ekf(state, params, inputs, cycle);
     /* The signal-based observer runs every cycle, whatever the source (it is
      * cheap and the status carries it). */
     cycle->ara_out = state->aranovskii.out;
     if (roll_fresh) {
-        (void)dtn_aranovskii_step(&state->aranovskii, &params->aranovskii, state->roll, &cycle->ara_out);
+        (void)dtn_aranovskii_step(&state->aranovskii, &params->aranovskii, state->measured_roll, &cycle->ara_out);
     }
     cycle->source = resolve_source(params, &cycle->ekf_out);
     cycle->omega_e = dtn_encounter_frequency(&known_sea, cycle->u_meas, cycle->psi_meas);

@@ -12,7 +12,7 @@ static void feedback_linearising_speed(dtn_bridge_state_t *state, const dtn_brid
                                        dtn_bridge_cycle_t *cycle)
 {
     dtn_speed_controller_output_t so;
-    if (dtn_speed_controller_step(&state->speed_ctl, &params->speed, cycle->u_d, state->speed, &so) != DTN_OK) {
+    if (dtn_speed_controller_step(&state->speed, &params->speed, cycle->u_d, state->measured_speed, &so) != DTN_OK) {
         return;
     }
     cycle->shaft = so.shaft_speed_setpoint;
@@ -28,7 +28,7 @@ static void feedback_linearising_speed(dtn_bridge_state_t *state, const dtn_brid
 static void l1_speed(dtn_bridge_state_t *state, const dtn_bridge_params_t *params, dtn_bridge_cycle_t *cycle)
 {
     dtn_l1_speed_output_t lo;
-    if (dtn_l1_speed_step(&state->l1_speed, &params->l1_speed, cycle->u_d, state->speed, cycle->n_meas, &lo) !=
+    if (dtn_l1_speed_step(&state->l1_speed, &params->l1_speed, cycle->u_d, state->measured_speed, cycle->n_meas, &lo) !=
         DTN_OK) {
         return;
     }
@@ -44,8 +44,8 @@ static void l1_speed(dtn_bridge_state_t *state, const dtn_bridge_params_t *param
 static void pd_heading(dtn_bridge_state_t *state, const dtn_bridge_params_t *params, dtn_bridge_cycle_t *cycle)
 {
     dtn_heading_controller_output_t ho;
-    if (dtn_heading_controller_step(&state->heading_ctl, &params->heading, cycle->psi_d, state->heading,
-                                    state->yaw_rate, &ho) != DTN_OK) {
+    if (dtn_heading_controller_step(&state->heading, &params->heading, cycle->psi_d, state->measured_heading,
+                                    state->measured_yaw_rate, &ho) != DTN_OK) {
         return;
     }
     cycle->rudder = ho.rudder_setpoint;
@@ -68,7 +68,7 @@ static void l1_heading(dtn_bridge_state_t *state, const dtn_bridge_params_t *par
 {
     dtn_l1_heading_output_t ho;
     const dtn_real_t sign = rudder_sign(params);
-    if (dtn_l1_heading_step(&state->l1_heading, &params->l1_heading, cycle->psi_d, state->heading, state->yaw_rate,
+    if (dtn_l1_heading_step(&state->l1_heading, &params->l1_heading, cycle->psi_d, state->measured_heading, state->measured_yaw_rate,
                             sign * cycle->delta_meas, &ho) != DTN_OK) {
         return;
     }
@@ -142,7 +142,7 @@ void dtn_bridge_inner_loops(dtn_bridge_state_t *state, const dtn_bridge_params_t
     cycle->shaft = state->last_command.shaft_speed_setpoint;
     cycle->thrust = state->last_thrust;
     cycle->speed_sp =
-        state->speed_ctl.u_d_limiter.primed ? state->speed_ctl.u_d_limiter.y : params->nominal_speed;
+        state->speed.u_d_limiter.primed ? state->speed.u_d_limiter.y : params->nominal_speed;
     cycle->rudder = DTN_R(0.0);
     cycle->psi_sp = dtn_wrap_pi(cycle->psi_d);
     if (cycle->mpc_ran) {

@@ -67,8 +67,8 @@ static void take_mru(dtn_bridge_state_t *state, const dtn_bridge_params_t *param
     if (!cycle->mon.usable[DTN_INPUT_MRU]) {
         return;
     }
-    state->roll = dtn_saturate(inputs->mru.roll, -params->amplitude.input_max, params->amplitude.input_max);
-    state->yaw_rate =
+    state->measured_roll = dtn_saturate(inputs->mru.roll, -params->amplitude.input_max, params->amplitude.input_max);
+    state->measured_yaw_rate =
         dtn_saturate(inputs->mru.yaw_rate, -params->heading.yaw_rate_max, params->heading.yaw_rate_max);
     state->have_roll = true;
     state->have_yaw_rate = true;
@@ -81,13 +81,13 @@ static void select_heading(dtn_bridge_state_t *state, const dtn_bridge_params_t 
     const bool gyro_ok = cycle->mon.healthy[DTN_INPUT_GYRO];
     cycle->heading_ok = gyro_ok;
     if (cycle->mon.usable[DTN_INPUT_GYRO]) {
-        state->heading = dtn_wrap_pi(inputs->gyro.heading);
+        state->measured_heading = dtn_wrap_pi(inputs->gyro.heading);
         state->have_heading = true;
     } else if (!gyro_ok && cycle->mon.healthy[DTN_INPUT_GNSS] && inputs->gnss.sog > params->gnss_heading_min_sog) {
         cycle->heading_ok = true;
         cycle->alarms |= DTN_ALARM_HEADING_FROM_GNSS;
         if (cycle->mon.usable[DTN_INPUT_GNSS]) {
-            state->heading = dtn_wrap_pi(inputs->gnss.cog);
+            state->measured_heading = dtn_wrap_pi(inputs->gnss.cog);
             state->have_heading = true;
         }
     }
@@ -103,11 +103,11 @@ static void select_yaw_rate(dtn_bridge_state_t *state, const dtn_bridge_params_t
     const int64_t heading_utime = gyro_fresh ? inputs->gyro.h.utime_us : inputs->gnss.h.utime_us;
     if (!cycle->mru_ok && heading_sample && state->have_heading_sample && heading_utime > state->last_heading_utime) {
         const dtn_real_t dts = (dtn_real_t)(heading_utime - state->last_heading_utime) / DTN_R(1.0e6);
-        state->yaw_rate = dtn_saturate(dtn_angle_diff(state->heading, state->last_heading_sample) / dts,
+        state->measured_yaw_rate = dtn_saturate(dtn_angle_diff(state->measured_heading, state->last_heading_sample) / dts,
                                        -params->heading.yaw_rate_max, params->heading.yaw_rate_max);
     }
     if (heading_sample) {
-        state->last_heading_sample = state->heading;
+        state->last_heading_sample = state->measured_heading;
         state->last_heading_utime = heading_utime;
         state->have_heading_sample = true;
     }
@@ -122,13 +122,13 @@ static void select_speed(dtn_bridge_state_t *state, const dtn_bridge_params_t *p
     const dtn_real_t u_abs_max = params->speed.u_abs_max;
     cycle->speed_ok = speedlog_ok;
     if (cycle->mon.usable[DTN_INPUT_SPEEDLOG]) {
-        state->speed = dtn_saturate(inputs->speedlog.speed, -u_abs_max, u_abs_max);
+        state->measured_speed = dtn_saturate(inputs->speedlog.speed, -u_abs_max, u_abs_max);
         state->have_speed = true;
     } else if (!speedlog_ok && cycle->mon.healthy[DTN_INPUT_GNSS]) {
         cycle->speed_ok = true;
         cycle->alarms |= DTN_ALARM_SPEED_FROM_GNSS;
         if (cycle->mon.usable[DTN_INPUT_GNSS]) {
-            state->speed = dtn_saturate(inputs->gnss.sog, -u_abs_max, u_abs_max);
+            state->measured_speed = dtn_saturate(inputs->gnss.sog, -u_abs_max, u_abs_max);
             state->have_speed = true;
         }
     }
