@@ -126,7 +126,7 @@ typedef struct {
 } dtn_es_output_t;
 
 /* Defaults (dt = 0.1 s, Table 7.1 ship; tuned in closed loop with the
- * 3-DOF model, tests/firmware/test_extremum_seeking.cpp):
+ * 3-DOF model, tests/firmware/test_es.cpp):
  *   omega = 0.04 rad/s (period 157 s); inner_bandwidth = 0.05 rad/s, the
  *     speed loop of speed_controller.h with k_up = 0.05 1/s: with the 20 s
  *     shaft lag its poles are at sqrt(k_up / T_p,n) = 0.05 rad/s, damping 0.5

@@ -32,7 +32,7 @@
  * 0.01 deg/s) give an RMS command rate of ~190 deg/s, 80 times the gear's
  * (0.7 deg/s without noise), and with the gear in the loop the ship is lost
  * again; without noise, in the closed limit-cycle ES loop of
- * tests/firmware/test_limit_cycle_es.cpp, a 2.3 deg/s gear inside D(s) also
+ * tests/firmware/test_lces.cpp, a 2.3 deg/s gear inside D(s) also
  * lets the heading run away (max |psi| 13 rad). Lower Gamma (down to 0.1), tighter omega/theta bounds, measurement
  * pre-filters or the rudder indicator in the predictor did not cure it; a
  * C(s) slow enough for the gear (omega k ~ 0.2 rad/s) breaks (7.74) with the

@@ -55,7 +55,7 @@ typedef struct {
 } dtn_lces_output_t;
 
 /* Defaults (dt = 0.1 s; tuned with the 3-DOF model in
- * tests/firmware/test_limit_cycle_es.cpp):
+ * tests/firmware/test_lces.cpp):
  *   detector: dtn_amplitude_detector_default_params (omega_h = 0.02,
  *     omega_l = 0.08 rad/s);
  *   es: dtn_es_default_params with omega = 0.02 rad/s (period 314 s: the
