@@ -87,16 +87,16 @@ TEST_CASE("ch7-mpc: nonlinear MPC on thrust and rudder removes the roll, heading
 // resistance in waves), docs/chapter7.md "6-DOF"; the limit-cycle ES also its seeker's rate and
 // its hold below 2 deg (sil/scenarios/ch7-es-lcm-l1-6dof.toml).
 TEST_CASE("ch7-es-6dof: extremum seeking with allocation on the 6-DOF ship leaves the band") {
-    SIL_SKIP_WITHOUT_HULL("6-DOF Chapter 7 test");
+    SIL_REQUIRE_HULL("6-DOF Chapter 7 test");
     check_chapter7("ch7-es-6dof", "es", 1.90, 25.0, 0.5);
 }
 
 TEST_CASE("ch7-mpc-6dof: the MPC with the identified model of the 6-DOF ship leaves the band") {
-    SIL_SKIP_WITHOUT_HULL("6-DOF Chapter 7 test");
+    SIL_REQUIRE_HULL("6-DOF Chapter 7 test");
     check_chapter7("ch7-mpc-6dof", "mpc", 1.90, 30.0, 0.5);
 }
 
 TEST_CASE("ch7-es-lcm-l1-6dof: limit-cycle ES with the L1 speed loop on the 6-DOF ship leaves the band") {
-    SIL_SKIP_WITHOUT_HULL("6-DOF Chapter 7 test");
+    SIL_REQUIRE_HULL("6-DOF Chapter 7 test");
     check_chapter7("ch7-es-lcm-l1-6dof", "es_lcm", 1.90, 25.0, 0.5);
 }

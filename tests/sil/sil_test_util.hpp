@@ -122,12 +122,10 @@ activation = "roll"
 
 }  // namespace siltest
 
-// The 6-DOF tests need the DTC hull mesh: without it, say so and pass (`what` is
-// a string literal naming the test).
-#define SIL_SKIP_WITHOUT_HULL(what)                                                                      \
+// The 6-DOF tests need the DTC hull mesh: without it they fail, saying what is missing
+// (`what` is a string literal naming the test).
+#define SIL_REQUIRE_HULL(what)                                                                           \
     do {                                                                                                 \
-        if (detune::plant::find_default_hull().empty()) {                                                \
-            WARN("data/hulls/dtc281.stl missing (tools/setup.sh prepares it): " what " not run");          \
-            return;                                                                                      \
-        }                                                                                                \
+        if (detune::plant::find_default_hull().empty())                                                  \
+            FAIL("data/hulls/dtc281.stl missing (tools/setup.sh prepares it): " what " cannot run");      \
     } while (0)

@@ -10,7 +10,7 @@ using namespace detune::sil;
 using namespace siltest;
 
 TEST_CASE("6dof plant: a Chapter 6 run over LCM, k in the truth, replayed bit for bit") {
-    SIL_SKIP_WITHOUT_HULL("6-DOF SIL test");
+    SIL_REQUIRE_HULL("6-DOF SIL test");
     const RunSummary r = run_scenario("ch6-s1", {"plant.model=6dof", "run.duration=120"}, "six-dof");
     CHECK(r.plant_model == "6dof");
     CHECK(r.missed_commands == 0);
@@ -36,7 +36,7 @@ TEST_CASE("6dof plant: a Chapter 6 run over LCM, k in the truth, replayed bit fo
 }
 
 TEST_CASE("6dof plant: the generalised-force command (3.15) holds Table 4.1's speed in parametric roll") {
-    SIL_SKIP_WITHOUT_HULL("6-DOF SIL test");
+    SIL_REQUIRE_HULL("6-DOF SIL test");
     REQUIRE(Scenario::load(scenario_path("ch4-constant-speed")).string("bridge.command") == "generalised_force");
     const RunSummary r = run_scenario("ch4-constant-speed", {"run.duration=600"}, "ch4-gf");
     CHECK(r.missed_commands == 0);
@@ -93,7 +93,7 @@ SpeedTracking speed_tracking(const siltest::Log& log, double t_from, double t_to
 // ch7-es-lcm-l1-6dof +0.179 m/s. ch7-mpc-6dof is not here: once active the MPC commands the thrust
 // itself and its u_d is its plan's, not a set-point a loop tracks.
 TEST_CASE("6dof plant: the Chapter 6 and 7 scenarios make their speed set-points within 0.2 m/s in waves") {
-    SIL_SKIP_WITHOUT_HULL("6-DOF SIL test");
+    SIL_REQUIRE_HULL("6-DOF SIL test");
     struct Case {
         const char* scenario;
         double t_end, setpoint_spread_max;
