@@ -51,7 +51,8 @@ add_library(detune_sil STATIC
   nmea450/port_base.cpp
   nmea450/sentence_report.cpp
   nmea450/command_gateway.cpp
-  nmea450/command_listener.cpp)
+  nmea450/command_listener.cpp
+  nmea450/line_count_gate.cpp)
 target_include_directories(detune_sil PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(detune_sil PUBLIC detune_lcmtypes detune_plant detune_firmware tomlplusplus::tomlplusplus lcm
   CLI11::CLI11 PkgConfig::SODIUM)

@@ -57,6 +57,7 @@ CommandListener::CommandListener(const Scenario& scenario, uint16_t port_base, E
 }
 
 bool CommandListener::take_step(int64_t step, int64_t utime, double timeout_s) {
+    step_utime_ = utime;
     for (int i = 0; i < kCommandGroupCount; ++i) {
         const double deadline = wall_seconds() + timeout_s;
         std::string datagram;
@@ -81,7 +82,7 @@ bool CommandListener::admit(const std::string& source, bool has_line_count, uint
         count_(Rejection::ForeignSource);
         return false;
     }
-    if (!has_line_count || !line_gate_.accept(static_cast<int64_t>(line_count))) {
+    if (!has_line_count || !line_gate_.accept(static_cast<int64_t>(line_count), step_utime_)) {
         count_(Rejection::Sequence);
         return false;
     }

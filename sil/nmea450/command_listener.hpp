@@ -14,7 +14,7 @@
 #include "nmea450/multicast_socket.hpp"
 #include "nmea450/sources.hpp"
 #include "nodes/rejections.hpp"
-#include "nodes/sequence_gate.hpp"
+#include "nmea450/line_count_gate.hpp"
 
 #include "detune/nmea_sentence.h"
 
@@ -57,7 +57,8 @@ private:
     EventLog* log_;
     Count count_;
     std::array<std::unique_ptr<MulticastSocket>, kCommandGroupCount> sockets_;
-    SequenceGate line_gate_;  // n: of the bridge's source
+    LineCountGate line_gate_;  // n: of the bridge's source
+    int64_t step_utime_ = 0;   // of the step being read: the n: gate's clock
     CommandedSetpoints setpoints_;
     int64_t alerts_heard_ = 0;
 };

@@ -83,8 +83,9 @@ bool SensorListener::next_datagram(Group group, std::string& datagram, int timeo
     return socket && socket->receive(datagram, timeout_ms);
 }
 
-void SensorListener::take_step(int64_t step, dtn_bridge_inputs_t& inputs, double timeout_s) {
+void SensorListener::take_step(int64_t step, int64_t utime, dtn_bridge_inputs_t& inputs, double timeout_s) {
     lines_this_cycle_.clear();
+    step_utime_ = utime;
     for (int g = 0; g < kSensorGroups; ++g) {
         const Group group = static_cast<Group>(g);
         const double deadline = wall_seconds() + timeout_s;
@@ -108,7 +109,7 @@ bool SensorListener::admit(Group group, const std::string& sfi, bool has_line_co
         refuse(Refusal::NotWhitelisted);
         return false;
     }
-    if (!has_line_count || !line_gates_[sfi].accept(static_cast<int64_t>(line_count))) {
+    if (!has_line_count || !line_gates_[sfi].accept(static_cast<int64_t>(line_count), step_utime_)) {
         refuse(Refusal::LineCount);
         return false;
     }

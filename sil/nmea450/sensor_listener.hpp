@@ -12,7 +12,7 @@
 #include "nmea450/multicast_socket.hpp"
 #include "nmea450/sources.hpp"
 #include "nodes/rejections.hpp"
-#include "nodes/sequence_gate.hpp"
+#include "nmea450/line_count_gate.hpp"
 
 #include <array>
 #include <cstdint>
@@ -42,10 +42,10 @@ public:
     // A datagram of `group` from elsewhere than the sockets (replay feeds the logged ones);
     // one of a group the listener does not hear (BAM1) is dropped, as the sockets would.
     void push(Group group, std::string datagram);
-    // Reads every sensor group up to the plant's marker of `step`, applying each
-    // accepted line to `inputs`. Throws std::runtime_error naming the group and the
+    // Reads every sensor group up to the plant's marker of `step` (at utime), applying
+    // each accepted line to `inputs`. Throws std::runtime_error naming the group and the
     // step if a marker does not come within timeout_s of wall time.
-    void take_step(int64_t step, dtn_bridge_inputs_t& inputs, double timeout_s);
+    void take_step(int64_t step, int64_t utime, dtn_bridge_inputs_t& inputs, double timeout_s);
 
     const std::array<int64_t, kRefusals>& refusals() const { return refusals_; }
     const dtn_nmea_counters_t& counters() const { return counters_; }
@@ -64,7 +64,8 @@ private:
     Count count_;
     std::array<std::unique_ptr<MulticastSocket>, kSensorGroups> sockets_;
     std::array<std::deque<std::string>, kSensorGroups> pushed_;
-    std::map<std::string, SequenceGate> line_gates_;   // n: per source
+    std::map<std::string, LineCountGate> line_gates_;  // n: per source
+    int64_t step_utime_ = 0;  // of the step being read: the n: gates' clock
     std::map<std::string, int64_t> lines_this_cycle_;  // per source, for the rate limit
     std::map<std::string, int64_t> line_limit_;        // per source, lines per bridge cycle
     std::array<int64_t, kRefusals> refusals_{};

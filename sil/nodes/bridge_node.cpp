@@ -207,7 +207,7 @@ void BridgeNode::on_tick(const lcm::ReceiveBuffer* rbuf, const std::string&) {
     latest_utime_ = std::max(latest_utime_, m.utime);
     if (first_tick_step_ < 0) first_tick_step_ = m.step;
     if (first_input_utime_ < 0) first_input_utime_ = m.utime;
-    if (nmea_ && (m.bridge_cycle || m.last)) nmea_->take_step(m.step, inputs_, scenario_.real("run.command_timeout"));
+    if (nmea_ && (m.bridge_cycle || m.last)) nmea_->take_step(m.step, m.utime, inputs_, scenario_.real("run.command_timeout"));
     if (!realtime_ && (m.bridge_cycle || m.last) && (ready_to_start() || m.last)) cycle(m.utime, m.step);
     if (m.last) finished_ = true;
 }

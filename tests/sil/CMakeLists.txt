@@ -55,6 +55,16 @@ add_test(NAME "sil: attack suite over udpm - no rogue publisher changes a run"
           ${PROJECT_SOURCE_DIR}/sil/scenarios/ch6-s3.toml ${CMAKE_BINARY_DIR}/test-out/attacks
   WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
 set_tests_properties("sil: attack suite over udpm - no rogue publisher changes a run" PROPERTIES RUN_SERIAL TRUE)
+# The same for sensors.interface = nmea450: a rogue sender on the 61162-450 groups
+# (foreign SFIs, replayed n:, bad checksums, a flood), on the standard ports it can find.
+add_executable(nmea_rogue attack/nmea_rogue.cpp)
+target_link_libraries(nmea_rogue PRIVATE detune_sil)
+target_compile_options(nmea_rogue PRIVATE ${DETUNE_CXX_WARNINGS})
+add_test(NAME "sil: nmea450 attack suite - no rogue sender on the groups changes a command"
+  COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/attack/nmea450_attack_suite.sh $<TARGET_FILE:detune> $<TARGET_FILE:nmea_rogue>
+          ${PROJECT_SOURCE_DIR}/sil/scenarios/ch6-s3.toml ${CMAKE_BINARY_DIR}/test-out/nmea450-attacks
+  WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
+set_tests_properties("sil: nmea450 attack suite - no rogue sender on the groups changes a command" PROPERTIES RUN_SERIAL TRUE)
 
 # Outputs complete or saying they are not: write failures (/dev/full, a full tmpfs),
 # colliding paths, SIGINT/SIGTERM, a killed bridge, a killed detune sim.
