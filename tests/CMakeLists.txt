@@ -33,3 +33,9 @@ add_subdirectory(embedded)
 add_subdirectory(observers)
 add_subdirectory(bench)
 add_subdirectory(tools)
+
+# One layout for C and C++: every tracked file as .clang-format (firmware/.clang-format for
+# the C) says; tools/format.sh fix applies it.
+add_test(NAME "docs: every C/C++ file is laid out as .clang-format says"
+         COMMAND bash ${PROJECT_SOURCE_DIR}/tools/format.sh check
+         WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})

@@ -43,11 +43,10 @@
 
 using ship3::kDeg;
 
-static long calls_es = 0, calls_alloc = 0, calls_lces = 0, calls_l1s = 0, calls_l1h = 0, calls_mpc = 0,
-            solves_mpc = 0, calls_fl = 0, calls_pd = 0;
+static long calls_es = 0, calls_alloc = 0, calls_lces = 0, calls_l1s = 0, calls_l1h = 0, calls_mpc = 0, solves_mpc = 0,
+            calls_fl = 0, calls_pd = 0;
 
-static void es_loop(int steps)
-{
+static void es_loop(int steps) {
     ship3::Ship sh;
     sh.x[0] = 7.5;
     sh.x[1] = sh.steady_shaft(7.5);
@@ -74,7 +73,7 @@ static void es_loop(int steps)
     dtn_heading_controller_init(&hc, &hp);
     dtn_es_reset(&es, &ep, sh.omega_e(), sh.omega_e());
     dtn_allocation_reset(&al, 7.5, 0.0, 0.0);
-    sh.x[2] = 10.0 * kDeg; // active from the start, in parametric roll
+    sh.x[2] = 10.0 * kDeg;  // active from the start, in parametric roll
     for (int k = 0; k < steps; ++k) {
         dtn_es_output_t eo;
         dtn_es_step(&es, &ep, sh.omega_e(), &eo);
@@ -92,8 +91,7 @@ static void es_loop(int steps)
     }
 }
 
-static void lces_loop(int steps)
-{
+static void lces_loop(int steps) {
     ship3::Ship sh;
     sh.x[0] = 7.0;
     sh.x[1] = sh.steady_shaft(7.0);
@@ -137,8 +135,7 @@ static void lces_loop(int steps)
     }
 }
 
-static void mpc_loop(int steps)
-{
+static void mpc_loop(int steps) {
     ship3::Ship sh;
     sh.x[0] = 7.5;
     sh.x[1] = sh.steady_shaft(7.5);
@@ -170,8 +167,7 @@ static void mpc_loop(int steps)
 
 // The scenario each law is measured on (closed_loop.hpp): none and es on ch7-es (the
 // Table 7.1 ship in parametric roll), ramp on ch6-s3, es_lcm on ch7-es-lcm, mpc on ch7-mpc.
-static bool law_scenario(const std::string& law, detune::embedded_test::Scenario* sc)
-{
+static bool law_scenario(const std::string& law, detune::embedded_test::Scenario* sc) {
     using namespace detune::embedded_test;
     if (law == "none") {
         *sc = kCh7[0];
@@ -191,8 +187,7 @@ static bool law_scenario(const std::string& law, detune::embedded_test::Scenario
     return false;
 }
 
-static int bridge_loop(const std::string& law, long cycles)
-{
+static int bridge_loop(const std::string& law, long cycles) {
     using namespace detune::embedded_test;
     Scenario sc{};
     if (!law_scenario(law, &sc)) {
@@ -235,9 +230,8 @@ static int bridge_loop(const std::string& law, long cycles)
     return measured > 0 ? 0 : 1;
 }
 
-int main(int argc, char **argv)
-{
-    const char *which = argc > 1 ? argv[1] : "all";
+int main(int argc, char** argv) {
+    const char* which = argc > 1 ? argv[1] : "all";
     if (!std::strcmp(which, "bridge")) {
         if (argc != 4) {
             std::fprintf(stderr, "usage: %s bridge LAW CYCLES\n", argv[0]);
@@ -245,13 +239,14 @@ int main(int argc, char **argv)
         }
         return bridge_loop(argv[2], std::atol(argv[3]));
     }
-    const int scale = argc > 2 ? std::atoi(argv[2]) : 0; // steps of each loop (0: the defaults below)
+    const int scale = argc > 2 ? std::atoi(argv[2]) : 0;  // steps of each loop (0: the defaults below)
     if (!std::strcmp(which, "es") || !std::strcmp(which, "all")) es_loop(scale > 0 ? scale : 6000);
     if (!std::strcmp(which, "lces") || !std::strcmp(which, "all")) lces_loop(scale > 0 ? scale : 6000);
     if (!std::strcmp(which, "mpc") || !std::strcmp(which, "all")) mpc_loop(scale > 0 ? scale : 10000);
-    std::printf("calls dtn_es_step %ld\ncalls dtn_allocation_step %ld\ncalls dtn_lces_step %ld\n"
-                "calls dtn_l1_speed_step %ld\ncalls dtn_l1_heading_step %ld\ncalls dtn_mpc_step %ld\n"
-                "calls dtn_mpc_nlp %ld\ncalls dtn_speed_controller_step %ld\ncalls dtn_heading_controller_step %ld\n",
-                calls_es, calls_alloc, calls_lces, calls_l1s, calls_l1h, calls_mpc, solves_mpc, calls_fl, calls_pd);
+    std::printf(
+        "calls dtn_es_step %ld\ncalls dtn_allocation_step %ld\ncalls dtn_lces_step %ld\n"
+        "calls dtn_l1_speed_step %ld\ncalls dtn_l1_heading_step %ld\ncalls dtn_mpc_step %ld\n"
+        "calls dtn_mpc_nlp %ld\ncalls dtn_speed_controller_step %ld\ncalls dtn_heading_controller_step %ld\n",
+        calls_es, calls_alloc, calls_lces, calls_l1s, calls_l1h, calls_mpc, solves_mpc, calls_fl, calls_pd);
     return 0;
 }

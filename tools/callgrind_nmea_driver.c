@@ -11,7 +11,7 @@
 #include "detune/nmea_tag_block.h"
 
 /* Typical sentences as ships send them (field widths of the gear named in docs/nmea.md). */
-static const char *const SENTENCES[][2] = {
+static const char* const SENTENCES[][2] = {
     {"HDT", "$HEHDT,123.4,T*2B\r\n"},
     {"THS", "$HETHS,123.45,A*17\r\n"},
     {"ROT", "$TIROT,-12.3,A*33\r\n"},
@@ -29,16 +29,14 @@ static const char *const SENTENCES[][2] = {
 #define KINDS ((int)(sizeof SENTENCES / sizeof SENTENCES[0]))
 
 /* A sentence with its checksum recomputed, so the table above can be edited freely. */
-static size_t framed(const char *sentence, char *out, size_t cap)
-{
-    const char *star = strchr(sentence, '*');
+static size_t framed(const char* sentence, char* out, size_t cap) {
+    const char* star = strchr(sentence, '*');
     const size_t body = (size_t)(star - sentence);
     unsigned sum = dtn_nmea_checksum(sentence + 1, body - 1);
     return (size_t)snprintf(out, cap, "%.*s*%02X\r\n", (int)body, sentence, sum);
 }
 
-static int read_sentences(const char *line, size_t n, long count)
-{
+static int read_sentences(const char* line, size_t n, long count) {
     dtn_nmea_decode_params_t p;
     dtn_nmea_decode_state_t s;
     dtn_nmea_counters_t c;
@@ -61,8 +59,7 @@ static int read_sentences(const char *line, size_t n, long count)
     return 0;
 }
 
-static int read_tag_lines(long count)
-{
+static int read_tag_lines(long count) {
     char datagram[160];
     const char tag[] = "s:HE0001,n:123,c:1700000000";
     size_t n = (size_t)snprintf(datagram, sizeof datagram, "UdPbC%c\\%s*%02X\\", '\0', tag,
@@ -81,8 +78,7 @@ static int read_tag_lines(long count)
     return lines == count ? 0 : 1;
 }
 
-int main(int argc, char **argv)
-{
+int main(int argc, char** argv) {
     if (argc != 3) {
         fprintf(stderr, "usage: %s KIND|list|TAG COUNT\n", argv[0]);
         return 2;

@@ -10,8 +10,7 @@
 #include "detune/aranovskii.h"
 #include "detune/ekf.h"
 
-int main(int argc, char **argv)
-{
+int main(int argc, char** argv) {
     if (argc != 3) {
         fprintf(stderr, "usage: %s ekf-state|ekf-time|aranovskii STEPS\n", argv[0]);
         return 2;

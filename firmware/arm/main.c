@@ -29,8 +29,7 @@ typedef struct {
     void (*reset)(void);
 } dtn_arm_vectors_t;
 
-__attribute__((section(".isr_vector"), used)) const dtn_arm_vectors_t dtn_arm_vectors = {
-    &_estack, Reset_Handler};
+__attribute__((section(".isr_vector"), used)) const dtn_arm_vectors_t dtn_arm_vectors = {&_estack, Reset_Handler};
 
 /* "The memory behind p may have been read or written by someone else." */
 static inline void dtn_arm_touch(const void *p)

@@ -14,13 +14,13 @@
 namespace detune::plant::detail {
 
 struct Soup {
-  std::vector<Eigen::Vector3d> points;     // file frame, finite (the parsers refuse others)
-  std::vector<std::array<int, 4>> facets;  // indices into points; [3] = -1 for triangles
-  std::vector<Eigen::Vector3d> normals;    // stored STL facet normals, file frame (else empty)
-  // The file's place of a point and of a facet, e.g. "hull.obj:5: vertex 5" or
-  // "hull.stl:22: facet 3".
-  std::function<std::string(std::size_t point)> point_place;
-  std::function<std::string(std::size_t facet)> facet_place;
+    std::vector<Eigen::Vector3d> points;     // file frame, finite (the parsers refuse others)
+    std::vector<std::array<int, 4>> facets;  // indices into points; [3] = -1 for triangles
+    std::vector<Eigen::Vector3d> normals;    // stored STL facet normals, file frame (else empty)
+    // The file's place of a point and of a facet, e.g. "hull.obj:5: vertex 5" or
+    // "hull.stl:22: facet 3".
+    std::function<std::string(std::size_t point)> point_place;
+    std::function<std::string(std::size_t facet)> facet_place;
 };
 
 // Welds bit-identical points (-0 = +0), maps them with `frame`, merges repeated neighbouring

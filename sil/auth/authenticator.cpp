@@ -99,11 +99,16 @@ void Authenticator::remember(uint64_t boot, uint64_t counter) {
 
 const char* auth_verdict_name(AuthVerdict v) {
     switch (v) {
-        case AuthVerdict::Accepted: return "accepted";
-        case AuthVerdict::OwnMessage: return "own message";
-        case AuthVerdict::Unauthenticated: return "unauthenticated";
-        case AuthVerdict::BadMac: return "bad_mac";
-        case AuthVerdict::Replayed: return "replayed";
+        case AuthVerdict::Accepted:
+            return "accepted";
+        case AuthVerdict::OwnMessage:
+            return "own message";
+        case AuthVerdict::Unauthenticated:
+            return "unauthenticated";
+        case AuthVerdict::BadMac:
+            return "bad_mac";
+        case AuthVerdict::Replayed:
+            return "replayed";
     }
     return "?";
 }

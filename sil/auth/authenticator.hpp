@@ -34,7 +34,7 @@ enum class AuthVerdict {
 };
 
 class Authenticator {
-public:
+  public:
     static constexpr size_t kHeaderBytes = 4 + 8 + 8 + 8;
     static constexpr size_t kTagBytes = 32;  // crypto_auth_BYTES
     static constexpr size_t kOverheadBytes = kHeaderBytes + kTagBytes;
@@ -58,7 +58,7 @@ public:
 
     uint64_t boot_id() const { return boot_id_; }
 
-private:
+  private:
     using Clock = std::chrono::steady_clock;
     struct Peer {
         uint64_t last_counter = 0;

@@ -17,7 +17,9 @@ void need_sodium() {
     if (sodium_init() < 0) throw std::runtime_error("libsodium could not initialise (no entropy source?)");
 }
 
-std::string why() { return std::strerror(errno); }
+std::string why() {
+    return std::strerror(errno);
+}
 
 // Read exactly kRunKeyBytes, then insist on end of file: a longer file is not a key.
 RunKey read_exact_key(int fd, const std::string& what) {
@@ -32,7 +34,8 @@ RunKey read_exact_key(int fd, const std::string& what) {
     }
     uint8_t extra = 0;
     ssize_t more = 0;
-    do more = ::read(fd, &extra, 1); while (more < 0 && errno == EINTR);
+    do more = ::read(fd, &extra, 1);
+    while (more < 0 && errno == EINTR);
     if (got != key.size() || more != 0)
         throw std::runtime_error(what + ": a run key is exactly " + std::to_string(kRunKeyBytes) +
                                  " bytes (make one with `detune keygen FILE`)");

@@ -43,8 +43,8 @@ std::string key_table(const std::string& prefix) {
         }
     }
     if (rows == 0)
-        throw std::invalid_argument("keys '" + prefix + "': no scenario key starts with it (sections: " +
-                                    known_sections() + ")");
+        throw std::invalid_argument("keys '" + prefix +
+                                    "': no scenario key starts with it (sections: " + known_sections() + ")");
     return out;
 }
 

@@ -112,8 +112,9 @@ void add_gz_curves(const HydrostaticsOptions& o, const detune::plant::Mesh& mesh
             throw std::invalid_argument("--wave-height '" + *o.wave_height +
                                         "': must be in [0, wave length / 7) m (a steeper wave breaks)");
         const double mid = 0.5 * (mesh.min_corner().x() + mesh.max_corner().x());
-        w.crest_x = o.crest_at ? mesh.frame.to_body(Eigen::Vector3d(finite_number("--crest-at", *o.crest_at, "m"), 0, 0)).x()
-                               : mid;
+        w.crest_x = o.crest_at
+                        ? mesh.frame.to_body(Eigen::Vector3d(finite_number("--crest-at", *o.crest_at, "m"), 0, 0)).x()
+                        : mid;
         wave = w;
     }
     RightingArmOptions calm;
@@ -183,7 +184,8 @@ int cmd_ship(const std::string& path) {
     auto vec = [](const Eigen::Vector3d& v) {
         return "[" + real_text(v.x()) + ", " + real_text(v.y()) + ", " + real_text(v.z()) + "]";
     };
-    std::cout << "{\"source\": \"" << d.source << "\", \"mesh\": \"" << d.mesh_path << "\", \"origin_m\": " << vec(origin)
+    std::cout << "{\"source\": \"" << d.source << "\", \"mesh\": \"" << d.mesh_path
+              << "\", \"origin_m\": " << vec(origin)
               << ", \"lpp_m\": " << real_text(d.lpp.value_or(l.hull.max_corner().x() - l.hull.min_corner().x()))
               << ", \"water_density\": " << real_text(d.water_density) << ", \"mass_kg\": " << real_text(l.mass)
               << ", \"draught_m\": " << real_text(l.draught) << ", \"gm_t_m\": " << real_text(l.gm_t)
@@ -215,7 +217,8 @@ int main(int argc, char** argv) {
     add_key_options(bridge_cmd, bridge, true);
     auto* keygen_cmd = app.add_subcommand("keygen", "write a new run key (mode 0600) for nodes started by hand");
     keygen_cmd->add_option("FILE", key_path, "key file to create (an existing file is refused)")->required();
-    auto* scenario_cmd = app.add_subcommand("scenario", "print the effective scenario (defaults and overrides applied)");
+    auto* scenario_cmd =
+        app.add_subcommand("scenario", "print the effective scenario (defaults and overrides applied)");
     add_scenario_options(scenario_cmd, show);
     std::string key_prefix;
     auto* keys_cmd = app.add_subcommand("keys", "print the scenario keys as a Markdown table");
@@ -236,9 +239,11 @@ int main(int argc, char** argv) {
     auto* export_cmd = app.add_subcommand(
         "export", "write a log's channels as tables with SI units in the column names (CSV, Parquet or MCAP)");
     export_cmd->add_option("LOG", export_options.log_path, "recorded LCM event log")
-        ->required()->check(CLI::ExistingFile);
+        ->required()
+        ->check(CLI::ExistingFile);
     export_cmd->add_option("--format", export_options.format, "csv, parquet (pyarrow) or mcap (Foxglove, PlotJuggler)")
-        ->required()->check(CLI::IsMember({"csv", "parquet", "mcap"}));
+        ->required()
+        ->check(CLI::IsMember({"csv", "parquet", "mcap"}));
     export_cmd->add_option("--out", export_options.out_dir, "folder for the exported files (created)")->required();
 
     HydrostaticsOptions hydro;
@@ -257,7 +262,8 @@ int main(int argc, char** argv) {
     hydro_cmd->add_option("--heel-step", hydro.heel_step, "GZ curve: every this many deg (default 5)");
     hydro_cmd->add_option("--wave-length", hydro.wave_length, "GZ on a regular head wave of this length, m");
     hydro_cmd->add_option("--wave-height", hydro.wave_height, "... and this height (crest to trough), m");
-    hydro_cmd->add_option("--crest-at", hydro.crest_at, "x of a crest in the mesh file's frame, m (default mid-length)");
+    hydro_cmd->add_option("--crest-at", hydro.crest_at,
+                          "x of a crest in the mesh file's frame, m (default mid-length)");
 
     std::string ship_path;
     auto* ship_cmd = app.add_subcommand("ship", "the ship a ship file describes, as the plant derives it (JSON)");

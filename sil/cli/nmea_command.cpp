@@ -71,11 +71,12 @@ int64_t report_datagram(n450::Group group, const std::string& datagram, n450::Se
 int listen(const NmeaOptions& o) {
     std::vector<std::unique_ptr<n450::MulticastSocket>> sockets;
     if (o.groups.empty())
-        for (const auto& g : n450::kGroupTable) sockets.push_back(std::make_unique<n450::MulticastSocket>(
-            g.group, n450::MulticastSocket::Role::Listener, static_cast<uint16_t>(o.port_base)));
+        for (const auto& g : n450::kGroupTable)
+            sockets.push_back(std::make_unique<n450::MulticastSocket>(g.group, n450::MulticastSocket::Role::Listener,
+                                                                      static_cast<uint16_t>(o.port_base)));
     for (const auto& name : o.groups)
-        sockets.push_back(std::make_unique<n450::MulticastSocket>(group_named(name), n450::MulticastSocket::Role::Listener,
-                                                                  static_cast<uint16_t>(o.port_base)));
+        sockets.push_back(std::make_unique<n450::MulticastSocket>(
+            group_named(name), n450::MulticastSocket::Role::Listener, static_cast<uint16_t>(o.port_base)));
     auto report = report_of(o);
     std::vector<pollfd> fds;
     for (const auto& s : sockets) fds.push_back(pollfd{s->fd(), POLLIN, 0});
@@ -83,7 +84,7 @@ int listen(const NmeaOptions& o) {
     int64_t lines = 0;
     while (o.count == 0 || lines < o.count) {
         const int ready = ::poll(fds.data(), fds.size(), timeout_ms);
-        if (ready == 0) break;  // --timeout without a datagram
+        if (ready == 0) break;    // --timeout without a datagram
         if (ready < 0) continue;  // EINTR
         std::string datagram;
         for (size_t i = 0; i < sockets.size() && (o.count == 0 || lines < o.count); ++i)
@@ -108,8 +109,9 @@ std::unique_ptr<NmeaCommands> add_nmea_commands(CLI::App& app) {
     auto c = std::make_unique<NmeaCommands>();
     auto* nmea = app.add_subcommand("nmea", "NMEA 0183 / IEC 61162-450 sentences through the firmware's parser");
     nmea->require_subcommand(1);
-    c->decode = nmea->add_subcommand("decode", "one JSON object per input line: talker, formatter, valid, error, "
-                                               "the decoded values in SI units");
+    c->decode = nmea->add_subcommand("decode",
+                                     "one JSON object per input line: talker, formatter, valid, error, "
+                                     "the decoded values in SI units");
     c->decode->add_option("FILE", c->options.input, "sentences, one a line (- : standard input)")->required();
     add_reference_options(c->decode, c->options);
     c->listen = nmea->add_subcommand("listen", "print the sentences heard on 61162-450 groups of this host, checked");

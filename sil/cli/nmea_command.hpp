@@ -14,12 +14,12 @@
 namespace detune::cli {
 
 struct NmeaOptions {
-    std::string input = "-";                // decode: a file, or - for standard input
-    std::vector<std::string> groups;        // listen: group names (default: every group)
-    int port_base = 60000;                  // listen: 61162-450's standard ports
-    int count = 0;                          // listen: stop after this many lines (0: never)
-    double timeout_s = 0.0;                 // listen: stop after this long without a datagram (0: never)
-    double reference_latitude_deg = 60.0;   // the north/east origin positions are projected around
+    std::string input = "-";               // decode: a file, or - for standard input
+    std::vector<std::string> groups;       // listen: group names (default: every group)
+    int port_base = 60000;                 // listen: 61162-450's standard ports
+    int count = 0;                         // listen: stop after this many lines (0: never)
+    double timeout_s = 0.0;                // listen: stop after this long without a datagram (0: never)
+    double reference_latitude_deg = 60.0;  // the north/east origin positions are projected around
     double reference_longitude_deg = 5.0;
 };
 

@@ -57,13 +57,15 @@ void print_summary(const RunSummary& s, const std::string& summary_path) {
               << (s.activation_time_s ? std::to_string(*s.activation_time_s) + " s" : std::string("never"))
               << ", freq ratio " << s.initial_freq_ratio << " -> " << s.final_freq_ratio << "\n"
               << "  missed commands " << s.missed_commands << ", lost messages " << s.lost_messages
-              << (s.realtime_lag_s > 0 ? ", real time up to " + std::to_string(s.realtime_lag_s * 1e3) + " ms late" : "")
-              << ", rejected messages: plant "
-              << counts_line(s.plant_rejections) << ", bridge " << counts_line(s.bridge_rejections) << "\n"
+              << (s.realtime_lag_s > 0 ? ", real time up to " + std::to_string(s.realtime_lag_s * 1e3) + " ms late"
+                                       : "")
+              << ", rejected messages: plant " << counts_line(s.plant_rejections) << ", bridge "
+              << counts_line(s.bridge_rejections) << "\n"
               << "  " << s.messages_logged << " messages in " << s.log_file << ", summary " << summary_path << "\n";
     if (s.foreign_messages() > 0)
-        std::cout << "  WARNING: " << s.foreign_messages()
-                  << " messages on the bus were not this run's (unauthenticated, bad MAC or replayed) and were refused\n";
+        std::cout
+            << "  WARNING: " << s.foreign_messages()
+            << " messages on the bus were not this run's (unauthenticated, bad MAC or replayed) and were refused\n";
 }
 
 void write_summary(const RunSummary& summary, const std::string& path) {
@@ -83,8 +85,16 @@ int exit_status_of(const RunSummary& s, const Scenario& scenario) {
 }
 
 std::vector<std::string> bridge_arguments(const RunOptions& o, const std::string& url) {
-    std::vector<std::string> args{"detune",    "bridge", o.scenario_path, "--key-fd", std::to_string(kChildKeyFd),
-                                  "--lcm-url", url,      "--summary",     o.summary_path, "--checkpoint",
+    std::vector<std::string> args{"detune",
+                                  "bridge",
+                                  o.scenario_path,
+                                  "--key-fd",
+                                  std::to_string(kChildKeyFd),
+                                  "--lcm-url",
+                                  url,
+                                  "--summary",
+                                  o.summary_path,
+                                  "--checkpoint",
                                   sil::bridge_checkpoint_path(o.log_path)};
     for (const auto& s : o.overrides) {
         args.push_back("--set");
@@ -119,7 +129,7 @@ pid_t spawn_bridge(const RunOptions& o, const std::string& url, const RunKey& ke
 // The bridge as a child process: `detune sim` starts it, and kills and restarts
 // it for a [[faults]] bridge_process entry.
 class ChildBridge : public sil::BridgeProcess {
-public:
+  public:
     ChildBridge(const RunOptions& o, std::string url, const RunKey& key)
         : options_(o), url_(std::move(url)), key_(key), pid_(spawn_bridge(options_, url_, key_)) {}
     ~ChildBridge() override { stop(); }
@@ -159,7 +169,7 @@ public:
         return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
     }
 
-private:
+  private:
     RunOptions options_;
     std::string url_;
     RunKey key_;
@@ -241,8 +251,8 @@ int cmd_sim(RunOptions o) {
         sil::remove_earlier_checkpoint(sil::bridge_checkpoint_path(o.log_path));
         o.nmea450_port_base = sil::nmea450::run_port_base(scenario.string("sensors.nmea450.ports"), true);
         ChildBridge bridge(o, url, key);
-        summary = sil::run_plant_node(scenario, *lcm, o.log_path, key, &bridge,
-                                      static_cast<uint16_t>(o.nmea450_port_base));
+        summary =
+            sil::run_plant_node(scenario, *lcm, o.log_path, key, &bridge, static_cast<uint16_t>(o.nmea450_port_base));
         if (!summary.complete) {
             bridge.stop();
         } else if (const int rc = bridge.reap(10.0); rc != 0) {

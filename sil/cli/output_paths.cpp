@@ -32,8 +32,8 @@ void refuse_colliding_paths(const std::vector<NamedPath>& outputs, const std::ve
     }
 }
 
-void refuse_colliding_paths(const std::string& log_path, const std::string& summary_path,
-                            const sil::Scenario& scenario, const std::string& scenario_path) {
+void refuse_colliding_paths(const std::string& log_path, const std::string& summary_path, const sil::Scenario& scenario,
+                            const std::string& scenario_path) {
     const bool six_dof = scenario.string("plant.model") == "6dof";
     std::string hull = scenario.string("plant.hull"), ship = scenario.string("plant.ship");
     if (hull.empty() && six_dof) hull = plant::find_default_hull();

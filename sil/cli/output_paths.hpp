@@ -12,8 +12,8 @@ namespace detune::cli {
 // are one file, or either is the scenario file or a file the scenario reads
 // (plant.hull, plant.heading_file). Files are compared by identity where they
 // exist (a hard link or a symlink is the same file), else by their normalised paths.
-void refuse_colliding_paths(const std::string& log_path, const std::string& summary_path,
-                            const sil::Scenario& scenario, const std::string& scenario_path);
+void refuse_colliding_paths(const std::string& log_path, const std::string& summary_path, const sil::Scenario& scenario,
+                            const std::string& scenario_path);
 
 // The same rule for any set of named outputs against named inputs.
 struct NamedPath {

@@ -20,7 +20,7 @@
 namespace detune::sil {
 
 class EventLog {
-public:
+  public:
     explicit EventLog(const std::string& path);  // throws std::runtime_error naming the path
     // One message event. A failed write throws std::runtime_error naming the
     // file; a channel or size the format cannot hold is a std::logic_error.
@@ -35,7 +35,7 @@ public:
     void close();
     bool closed() const { return file_.committed(); }
 
-private:
+  private:
     void write_frame(const std::string& channel, int64_t utime, const void* data, int32_t size);
     void write_integrity_record(bool final);
 

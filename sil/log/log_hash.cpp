@@ -9,7 +9,9 @@ LogHash::LogHash() {
     crypto_generichash_init(&state_, nullptr, 0, log_format::kHashSize);
 }
 
-void LogHash::update(const uint8_t* data, size_t size) { crypto_generichash_update(&state_, data, size); }
+void LogHash::update(const uint8_t* data, size_t size) {
+    crypto_generichash_update(&state_, data, size);
+}
 
 LogDigest LogHash::digest() const {
     // final() consumes the state: finish a copy, the stream goes on.

@@ -17,12 +17,12 @@ namespace detune::sil {
 using LogDigest = std::array<uint8_t, log_format::kHashSize>;
 
 class LogHash {
-public:
+  public:
     LogHash();  // throws std::runtime_error if libsodium cannot initialise
     void update(const uint8_t* data, size_t size);
     LogDigest digest() const;  // of everything updated so far
 
-private:
+  private:
     crypto_generichash_state state_;
 };
 

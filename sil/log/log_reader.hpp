@@ -15,17 +15,17 @@
 namespace detune::sil {
 
 struct LogFrame {
-    int64_t number = 0;     // event number (= its index: checked)
-    int64_t utime = 0;      // timestamp
+    int64_t number = 0;  // event number (= its index: checked)
+    int64_t utime = 0;   // timestamp
     std::string_view channel;
     const uint8_t* data = nullptr;
     int32_t size = 0;
-    uint64_t offset = 0;    // of the frame's sync word
-    uint64_t end = 0;       // offset just past its data
+    uint64_t offset = 0;  // of the frame's sync word
+    uint64_t end = 0;     // offset just past its data
 };
 
 class LogReader {
-public:
+  public:
     LogReader(const uint8_t* data, size_t size) : data_(data), size_(size) {}
     // The next frame, or nothing: at the end of the log (at_end()) or at a
     // frame that is not well formed (error()).
@@ -37,7 +37,7 @@ public:
     int64_t frames_read() const { return frames_; }
     uint64_t offset() const { return offset_; }
 
-private:
+  private:
     std::optional<LogFrame> refuse(std::string what);
 
     const uint8_t* data_;

@@ -29,7 +29,7 @@ std::string hex64(uint64_t v) {
 
 // One pass over the log; the first problem ends it.
 class Verifier {
-public:
+  public:
     Verifier(const uint8_t* data, size_t size) : reader_(data, size), data_(data) {}
 
     LogVerification run() {
@@ -53,7 +53,7 @@ public:
         return result_;
     }
 
-private:
+  private:
     LogPosition here(const LogFrame& f) const { return {f.number, f.offset, last_utime_}; }
 
     void fail(const LogPosition& where, const std::string& what) {
@@ -63,8 +63,10 @@ private:
     }
 
     void check(const LogFrame& f) {
-        if (f.channel == log_format::kIntegrityChannel) check_integrity_record(f);
-        else if (f.channel == "RUN_CONFIG") check_run_config(f);
+        if (f.channel == log_format::kIntegrityChannel)
+            check_integrity_record(f);
+        else if (f.channel == "RUN_CONFIG")
+            check_run_config(f);
     }
 
     void check_integrity_record(const LogFrame& f) {
@@ -79,8 +81,8 @@ private:
             mismatch = "it counts " + std::to_string(r.messages) + " messages before it, the log has " +
                        std::to_string(result_.messages);
         else if (r.bytes != static_cast<int64_t>(f.offset))
-            mismatch = "it counts " + std::to_string(r.bytes) + " bytes before it, the log has " +
-                       std::to_string(f.offset);
+            mismatch =
+                "it counts " + std::to_string(r.bytes) + " bytes before it, the log has " + std::to_string(f.offset);
         else if (std::memcmp(r.hash, digest.data(), digest.size()) != 0)
             mismatch = "the hash of the bytes before it differs from the recorded one";
         if (!mismatch.empty()) return fail_since_sound(f, mismatch);
@@ -133,10 +135,12 @@ private:
 }  // namespace
 
 std::string describe(const LogPosition& p) {
-    return "event #" + std::to_string(p.event) + ", byte offset " + std::to_string(p.offset) + ", t = " +
-           seconds(p.utime);
+    return "event #" + std::to_string(p.event) + ", byte offset " + std::to_string(p.offset) +
+           ", t = " + seconds(p.utime);
 }
 
-LogVerification verify_log(const uint8_t* data, size_t size) { return Verifier(data, size).run(); }
+LogVerification verify_log(const uint8_t* data, size_t size) {
+    return Verifier(data, size).run();
+}
 
 }  // namespace detune::sil

@@ -31,7 +31,7 @@ struct LogVerification {
     int64_t messages = 0;                 // of which messages
     int64_t verified_records = 0;         // integrity records that verified (final included)
     // The prefix proven by the last verified integrity record (the whole log if complete).
-    LogPosition sound_end;                // offset = its size, event = its events, utime = its last message's
+    LogPosition sound_end;  // offset = its size, event = its events, utime = its last message's
     int64_t sound_messages = 0;
 };
 

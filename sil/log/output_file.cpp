@@ -25,7 +25,8 @@ void create_parent_directories(const std::string& path) {
     if (parent.empty()) return;
     std::error_code ec;
     fs::create_directories(parent, ec);
-    if (ec) throw std::runtime_error(path + ": cannot create its directory " + parent.string() + " (" + ec.message() + ")");
+    if (ec)
+        throw std::runtime_error(path + ": cannot create its directory " + parent.string() + " (" + ec.message() + ")");
 }
 
 // The file to rename onto: a symbolic link to a regular file is followed, so

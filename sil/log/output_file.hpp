@@ -23,7 +23,7 @@
 namespace detune::sil {
 
 class OutputFile {
-public:
+  public:
     // Creates the parent directories and opens the temporary file (or the
     // non-regular destination itself).
     explicit OutputFile(const std::string& path);
@@ -49,7 +49,7 @@ public:
     // The name an uncommitted output is left under.
     static std::string partial_path(const std::string& path) { return path + ".partial"; }
 
-private:
+  private:
     [[noreturn]] void fail(const std::string& what, int error_number);
     void write_all(const uint8_t* data, size_t size);
     void close_checked();
@@ -60,7 +60,7 @@ private:
     int fd_ = -1;
     std::vector<uint8_t> buffer_;
     bool committed_ = false;
-    bool failed_ = false;       // a write failed: nothing more is written, commit() refuses
+    bool failed_ = false;  // a write failed: nothing more is written, commit() refuses
     uint64_t bytes_written_ = 0;
 };
 

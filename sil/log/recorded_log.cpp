@@ -19,7 +19,8 @@ std::vector<uint8_t> read_whole_file(const std::string& path) {
     while ((n = std::fread(chunk, 1, sizeof chunk, f)) > 0) bytes.insert(bytes.end(), chunk, chunk + n);
     const bool failed = std::ferror(f) != 0;
     std::fclose(f);
-    if (failed) throw std::runtime_error(path + ": read error in the log after " + std::to_string(bytes.size()) + " bytes");
+    if (failed)
+        throw std::runtime_error(path + ": read error in the log after " + std::to_string(bytes.size()) + " bytes");
     return bytes;
 }
 
@@ -28,7 +29,9 @@ std::vector<uint8_t> read_whole_file(const std::string& path) {
 RecordedLog::RecordedLog(const std::string& path)
     : path_(path), bytes_(read_whole_file(path)), verification_(verify_log(bytes_.data(), bytes_.size())) {}
 
-bool RecordedLog::is_integrity_record(const LogFrame& frame) { return frame.channel == log_format::kIntegrityChannel; }
+bool RecordedLog::is_integrity_record(const LogFrame& frame) {
+    return frame.channel == log_format::kIntegrityChannel;
+}
 
 std::string RecordedLog::problem() const {
     return verification_.complete ? std::string() : path_ + ": " + verification_.problem;

@@ -14,7 +14,7 @@
 namespace detune::sil {
 
 class RecordedLog {
-public:
+  public:
     // Throws std::runtime_error naming the path if it cannot be read.
     explicit RecordedLog(const std::string& path);
 
@@ -34,7 +34,7 @@ public:
     // "event #12, byte offset 3456, t = 1.250 s: ..." with the path in front, or "" if complete.
     std::string problem() const;
 
-private:
+  private:
     static bool is_integrity_record(const LogFrame& frame);
 
     std::string path_;

@@ -15,7 +15,8 @@ std::string written(const char* what, Writer&& writer) {
     char buffer[DTN_NMEA_MAX_LENGTH + 1];
     size_t length = 0;
     const dtn_nmea_error_t e = writer(buffer, sizeof buffer, &length);
-    if (e != DTN_NMEA_OK) throw std::invalid_argument(std::string("nmea450 bridge: ") + what + ": " + dtn_nmea_error_name(e));
+    if (e != DTN_NMEA_OK)
+        throw std::invalid_argument(std::string("nmea450 bridge: ") + what + ": " + dtn_nmea_error_name(e));
     return std::string(buffer, length);
 }
 
@@ -44,9 +45,8 @@ std::vector<std::string> CommandGateway::alert_sentences(const dtn_bridge_status
     const uint32_t changed = dtn_nmea_alerts_update(&alerts_, status.alarms, status.mode, utime);
     for (int i = 0; i < DTN_NMEA_ALERT_COUNT; ++i)
         if ((changed >> i) & 1u)
-            out.push_back(written("ALF", [&](char* b, size_t c, size_t* n) {
-                return dtn_nmea_write_alf(&alerts_, i, "II", b, c, n);
-            }));
+            out.push_back(written(
+                "ALF", [&](char* b, size_t c, size_t* n) { return dtn_nmea_write_alf(&alerts_, i, "II", b, c, n); }));
     if (cycles_ % kHeartbeatCycles == 0) {
         int pages = 1;
         for (int page = 0; page < pages; ++page)
@@ -63,16 +63,19 @@ std::vector<std::string> CommandGateway::alert_sentences(const dtn_bridge_status
 void CommandGateway::send(const dtn_bridge_command_t& command, const dtn_bridge_status_t& status, int64_t step,
                           int64_t utime) {
     const std::string tick = tick_sentence(step);
-    send_lines(Group::Navd, utime, {written("HTC", [&](char* b, size_t c, size_t* n) {
-                                        return dtn_nmea_write_htc_rudder(b, c, n, "II", command.rudder_angle_setpoint,
-                                                                         static_cast<dtn_real_t>(rudder_limit_));
-                                    }),
-                                    tick});
-    send_lines(Group::Prop, utime, {written("$PDTN,SSP", [&](char* b, size_t c, size_t* n) {
-                                        return dtn_nmea_write_shaft_setpoint(b, c, n, 0, command.shaft_speed_setpoint,
-                                                                             true);
-                                    }),
-                                    tick});
+    send_lines(Group::Navd, utime,
+               {written("HTC",
+                        [&](char* b, size_t c, size_t* n) {
+                            return dtn_nmea_write_htc_rudder(b, c, n, "II", command.rudder_angle_setpoint,
+                                                             static_cast<dtn_real_t>(rudder_limit_));
+                        }),
+                tick});
+    send_lines(Group::Prop, utime,
+               {written("$PDTN,SSP",
+                        [&](char* b, size_t c, size_t* n) {
+                            return dtn_nmea_write_shaft_setpoint(b, c, n, 0, command.shaft_speed_setpoint, true);
+                        }),
+                tick});
     std::vector<std::string> bam = alert_sentences(status, utime);
     bam.push_back(tick);
     send_lines(Group::Bam1, utime, bam);

@@ -27,7 +27,7 @@ inline constexpr Group kCommandGroups[] = {Group::Navd, Group::Prop, Group::Bam1
 inline constexpr int kCommandGroupCount = 3;
 
 class CommandGateway {
-public:
+  public:
     // rudder_limit: the HTC's commanded rudder limit (rad, the heading loop's delta_max).
     // Throws ScenarioError (SFIs) or std::runtime_error (a socket).
     CommandGateway(const Scenario& scenario, uint16_t port_base, double rudder_limit);
@@ -39,7 +39,7 @@ public:
     // ALC and HBT go out every this many cycles (the first cycle included): 10 s at 10 Hz.
     static constexpr int64_t kHeartbeatCycles = 100;
 
-private:
+  private:
     std::vector<std::string> alert_sentences(const dtn_bridge_status_t& status, int64_t utime);
     void send_lines(Group group, int64_t utime, const std::vector<std::string>& sentences);
 

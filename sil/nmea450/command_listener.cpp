@@ -69,7 +69,8 @@ bool CommandListener::take_step(int64_t step, int64_t utime, double timeout_s) {
             const int64_t marker = read_datagram(datagram);
             if (marker == -2) continue;  // the plant's own, heard back: not logged twice
             if (log_)
-                log_->write(log_channel(kCommandGroups[i]), utime, datagram.data(), static_cast<int32_t>(datagram.size()));
+                log_->write(log_channel(kCommandGroups[i]), utime, datagram.data(),
+                            static_cast<int32_t>(datagram.size()));
             if (marker == step) break;
         }
     }
@@ -91,11 +92,15 @@ bool CommandListener::admit(const std::string& source, bool has_line_count, uint
 
 void CommandListener::apply(const dtn_nmea_sentence_t& s) {
     if (dtn_nmea_is(&s, "HTC")) {
-        if (const auto rudder = htc_rudder(s)) setpoints_.rudder_angle = rudder;
-        else count_(Rejection::InvalidValue);
+        if (const auto rudder = htc_rudder(s))
+            setpoints_.rudder_angle = rudder;
+        else
+            count_(Rejection::InvalidValue);
     } else if (s.proprietary && std::strcmp(s.formatter, "DTN") == 0 && field_is(s, 0, "SSP")) {
-        if (const auto shaft = shaft_setpoint(s)) setpoints_.shaft_speed = shaft;
-        else count_(Rejection::InvalidValue);
+        if (const auto shaft = shaft_setpoint(s))
+            setpoints_.shaft_speed = shaft;
+        else
+            count_(Rejection::InvalidValue);
     } else if (dtn_nmea_is(&s, "ALF") || dtn_nmea_is(&s, "ALC") || dtn_nmea_is(&s, "HBT")) {
         ++alerts_heard_;  // for the bridge's alert management; the log keeps them
     } else {

@@ -34,7 +34,7 @@ struct CommandedSetpoints {
 };
 
 class CommandListener {
-public:
+  public:
     using Count = std::function<void(Rejection)>;
     // log may be null: every datagram read is logged on NMEA450_<GROUP>. Throws
     // ScenarioError (SFIs) or std::runtime_error (a socket).
@@ -47,7 +47,7 @@ public:
     const CommandedSetpoints& setpoints() const { return setpoints_; }
     int64_t alerts_heard() const { return alerts_heard_; }
 
-private:
+  private:
     // The step of the bridge's marker if the datagram held one, else -1.
     int64_t read_datagram(const std::string& datagram);
     bool admit(const std::string& source, bool has_line_count, uint32_t line_count);

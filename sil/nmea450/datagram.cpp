@@ -6,8 +6,8 @@
 namespace detune::sil::nmea450 {
 
 std::string sfi_problem(std::string_view sfi) {
-    if (sfi.size() != 6) return "an SFI is 6 characters (two for the talker, four digits), not " +
-                                std::to_string(sfi.size());
+    if (sfi.size() != 6)
+        return "an SFI is 6 characters (two for the talker, four digits), not " + std::to_string(sfi.size());
     for (size_t i = 0; i < 2; ++i)
         if (!std::isupper(static_cast<unsigned char>(sfi[i])) && !std::isdigit(static_cast<unsigned char>(sfi[i])))
             return "its first two characters must be upper-case letters or digits";
@@ -23,10 +23,12 @@ std::string checksum_suffix(std::string_view text) {
     return std::string{'*', hex[(sum >> 4) & 0xF], hex[sum & 0xF]};
 }
 
-Datagram::Datagram() : bytes_("UdPbC", 5) { bytes_.push_back('\0'); }
+Datagram::Datagram() : bytes_("UdPbC", 5) {
+    bytes_.push_back('\0');
+}
 
-void Datagram::add_line(std::string_view source, std::string_view destination, uint32_t line_count,
-                        int64_t time_ms, std::string_view sentence) {
+void Datagram::add_line(std::string_view source, std::string_view destination, uint32_t line_count, int64_t time_ms,
+                        std::string_view sentence) {
     if (auto p = sfi_problem(source); !p.empty())
         throw std::invalid_argument("61162-450 source '" + std::string(source) + "': " + p);
     if (!destination.empty())

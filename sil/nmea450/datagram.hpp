@@ -15,7 +15,7 @@ namespace detune::sil::nmea450 {
 std::string sfi_problem(std::string_view sfi);
 
 class Datagram {
-public:
+  public:
     Datagram();  // the header alone
 
     // One line: its TAG block (source, optional destination, line count, time in
@@ -28,7 +28,7 @@ public:
     bool empty() const { return lines_ == 0; }
     int lines() const { return lines_; }
 
-private:
+  private:
     std::string bytes_;
     int lines_ = 0;
 };

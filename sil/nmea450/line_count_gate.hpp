@@ -16,15 +16,15 @@
 namespace detune::sil::nmea450 {
 
 class LineCountGate {
-public:
+  public:
     static constexpr int64_t kModulus = 1000000000;  // n: has up to 9 digits
     static constexpr int64_t kMaxJump = 100;
-    static constexpr int64_t kSilenceUs = 2000000;   // 2 s: above every sensor's period (GNSS 1 Hz)
+    static constexpr int64_t kSilenceUs = 2000000;  // 2 s: above every sensor's period (GNSS 1 Hz)
 
     // `now_us`: the node's time (lockstep: the step's). True: read the line.
     bool accept(int64_t line_count, int64_t now_us);
 
-private:
+  private:
     bool started_ = false;
     int64_t last_ = 0;
     int64_t accepted_us_ = 0;

@@ -68,7 +68,8 @@ MulticastSocket::~MulticastSocket() {
 
 void MulticastSocket::send(const std::string& datagram) {
     const sockaddr_in a = group_address(group_, port_base_);
-    const ssize_t n = ::sendto(fd_, datagram.data(), datagram.size(), 0, reinterpret_cast<const sockaddr*>(&a), sizeof a);
+    const ssize_t n =
+        ::sendto(fd_, datagram.data(), datagram.size(), 0, reinterpret_cast<const sockaddr*>(&a), sizeof a);
     if (n != static_cast<ssize_t>(datagram.size()))
         throw std::runtime_error(where() + ": sendto: " + (n < 0 ? std::strerror(errno) : "sent in part"));
 }

@@ -13,7 +13,7 @@
 namespace detune::sil::nmea450 {
 
 class MulticastSocket {
-public:
+  public:
     enum class Role { Sender, Listener };
     // On the group's port of `port_base` (port_base.hpp). Throws std::runtime_error
     // naming the group, its address:port and the failing call.
@@ -30,7 +30,7 @@ public:
     Group group() const { return group_; }
     int fd() const { return fd_; }
 
-private:
+  private:
     std::string where() const;
     Group group_;
     uint16_t port_base_;

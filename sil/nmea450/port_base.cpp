@@ -18,7 +18,8 @@ constexpr int kAttempts = 64;
 // not let a second one without it in). -1 if the port is taken.
 int hold_port(uint16_t port) {
     const int fd = ::socket(AF_INET, SOCK_DGRAM | SOCK_CLOEXEC, 0);
-    if (fd < 0) throw std::runtime_error(std::string("nmea450 ports: cannot open a UDP socket: ") + std::strerror(errno));
+    if (fd < 0)
+        throw std::runtime_error(std::string("nmea450 ports: cannot open a UDP socket: ") + std::strerror(errno));
     sockaddr_in a{};
     a.sin_family = AF_INET;
     a.sin_addr.s_addr = htonl(INADDR_ANY);
@@ -31,7 +32,8 @@ int hold_port(uint16_t port) {
 // A port the kernel calls free (bind to port 0), released at once.
 uint16_t kernel_free_port() {
     const int fd = ::socket(AF_INET, SOCK_DGRAM | SOCK_CLOEXEC, 0);
-    if (fd < 0) throw std::runtime_error(std::string("nmea450 ports: cannot open a UDP socket: ") + std::strerror(errno));
+    if (fd < 0)
+        throw std::runtime_error(std::string("nmea450 ports: cannot open a UDP socket: ") + std::strerror(errno));
     sockaddr_in a{};
     a.sin_family = AF_INET;
     a.sin_addr.s_addr = htonl(INADDR_ANY);
@@ -40,7 +42,8 @@ uint16_t kernel_free_port() {
                     ::getsockname(fd, reinterpret_cast<sockaddr*>(&a), &length) == 0;
     const int error = errno;
     ::close(fd);
-    if (!ok) throw std::runtime_error(std::string("nmea450 ports: cannot find a free UDP port: ") + std::strerror(error));
+    if (!ok)
+        throw std::runtime_error(std::string("nmea450 ports: cannot find a free UDP port: ") + std::strerror(error));
     return ntohs(a.sin_port);
 }
 
@@ -63,7 +66,8 @@ bool all_free(uint16_t base) {
 uint16_t run_port_base(const std::string& configured, bool own_ports) {
     if (configured == "standard") return kStandardPortBase;
     if (configured != "auto")
-        throw std::invalid_argument("sensors.nmea450.ports = \"" + configured + "\": expected \"standard\" or \"auto\"");
+        throw std::invalid_argument("sensors.nmea450.ports = \"" + configured +
+                                    "\": expected \"standard\" or \"auto\"");
     if (!own_ports) return kStandardPortBase;
     const uint16_t highest_octet = kGroupTable[kGroups - 1].last_octet;
     for (int attempt = 0; attempt < kAttempts; ++attempt) {

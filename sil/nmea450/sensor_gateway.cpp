@@ -25,8 +25,8 @@ SensorGateway::SensorGateway(const Scenario& scenario, EventLog* log, uint16_t p
       compose_(plane_),
       log_(log) {
     for (int g = 0; g < kSensorGroups; ++g)
-        sockets_[static_cast<size_t>(g)] = std::make_unique<MulticastSocket>(static_cast<Group>(g),
-                                                                             MulticastSocket::Role::Sender, port_base);
+        sockets_[static_cast<size_t>(g)] =
+            std::make_unique<MulticastSocket>(static_cast<Group>(g), MulticastSocket::Role::Sender, port_base);
 }
 
 void SensorGateway::log(const std::string& channel, int64_t utime, const void* data, size_t size) {
@@ -47,14 +47,26 @@ void SensorGateway::send(const std::string& channel, int64_t utime, const std::v
     if (c < 0 || c >= kSensorChannels) throw std::logic_error("nmea450 gateway: " + channel + " is not a sensor");
     std::vector<std::string> sentences;
     try {
-    switch (c) {
-        case kMruChannel: sentences = compose_.mru(decoded<detune::mru_t>(channel, bytes)); break;
-        case kGyroChannel: sentences = compose_.gyro(decoded<detune::gyro_t>(channel, bytes)); break;
-        case kSpeedLogChannel: sentences = compose_.speed_log(decoded<detune::speedlog_t>(channel, bytes)); break;
-        case kGnssChannel: sentences = compose_.gnss(decoded<detune::gnss_t>(channel, bytes)); break;
-        case kShaftChannel: sentences = compose_.shaft(decoded<detune::shaft_t>(channel, bytes)); break;
-        default: sentences = compose_.rudder(decoded<detune::rudder_t>(channel, bytes)); break;
-    }
+        switch (c) {
+            case kMruChannel:
+                sentences = compose_.mru(decoded<detune::mru_t>(channel, bytes));
+                break;
+            case kGyroChannel:
+                sentences = compose_.gyro(decoded<detune::gyro_t>(channel, bytes));
+                break;
+            case kSpeedLogChannel:
+                sentences = compose_.speed_log(decoded<detune::speedlog_t>(channel, bytes));
+                break;
+            case kGnssChannel:
+                sentences = compose_.gnss(decoded<detune::gnss_t>(channel, bytes));
+                break;
+            case kShaftChannel:
+                sentences = compose_.shaft(decoded<detune::shaft_t>(channel, bytes));
+                break;
+            default:
+                sentences = compose_.rudder(decoded<detune::rudder_t>(channel, bytes));
+                break;
+        }
     } catch (const std::invalid_argument&) {
         // A value no sentence can carry (an injected NaN, a value beyond its field): a real
         // instrument sends nothing usable either, so the bridge hears nothing and calls the

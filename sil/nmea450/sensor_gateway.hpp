@@ -23,7 +23,7 @@
 namespace detune::sil::nmea450 {
 
 class SensorGateway {
-public:
+  public:
     // log may be null; port_base: the run's (port_base.hpp). Throws ScenarioError (bad
     // SFI) or std::runtime_error (a socket).
     SensorGateway(const Scenario& scenario, EventLog* log, uint16_t port_base);
@@ -34,7 +34,7 @@ public:
     // The lockstep marker of `step` on every sensor group.
     void end_step(int64_t step, int64_t utime);
 
-private:
+  private:
     void send_lines(Group group, const std::string& sfi, int64_t utime, const std::vector<std::string>& sentences);
     void log(const std::string& channel, int64_t utime, const void* data, size_t size);
 

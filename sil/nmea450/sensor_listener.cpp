@@ -14,9 +14,9 @@ namespace {
 
 // Sentences one sample of each sensor is sent as (sensor_sentences.hpp).
 constexpr int kLinesPerSample[kSensorChannels] = {2, 1, 1, 2, 1, 1};  // MRU, gyro, log, GNSS, shaft, rudder
-const char* const kRateKeys[kSensorChannels] = {"sensors.mru.rate_hz", "sensors.gyro.rate_hz",
+const char* const kRateKeys[kSensorChannels] = {"sensors.mru.rate_hz",      "sensors.gyro.rate_hz",
                                                 "sensors.speedlog.rate_hz", "sensors.gnss.rate_hz",
-                                                "sensors.shaft.rate_hz", "sensors.rudder.rate_hz"};
+                                                "sensors.shaft.rate_hz",    "sensors.rudder.rate_hz"};
 
 double wall_seconds() {
     return std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch()).count();
@@ -25,7 +25,7 @@ double wall_seconds() {
 }  // namespace
 
 const char* refusal_name(Refusal r) {
-    static const char* const names[kRefusals] = {"header",    "tag_block",  "not_whitelisted", "wrong_channel",
+    static const char* const names[kRefusals] = {"header",     "tag_block",  "not_whitelisted", "wrong_channel",
                                                  "line_count", "rate_limit", "sentence"};
     return names[static_cast<int>(r)];
 }
@@ -33,10 +33,14 @@ const char* refusal_name(Refusal r) {
 Rejection rejection_of(Refusal r) {
     switch (r) {
         case Refusal::NotWhitelisted:
-        case Refusal::WrongChannel: return Rejection::ForeignSource;
-        case Refusal::LineCount: return Rejection::Sequence;
-        case Refusal::RateLimit: return Rejection::InvalidValue;
-        default: return Rejection::Malformed;
+        case Refusal::WrongChannel:
+            return Rejection::ForeignSource;
+        case Refusal::LineCount:
+            return Rejection::Sequence;
+        case Refusal::RateLimit:
+            return Rejection::InvalidValue;
+        default:
+            return Rejection::Malformed;
     }
 }
 
@@ -46,7 +50,8 @@ SensorListener::SensorListener(const Scenario& scenario, bool live, Count count,
     params_.reference_latitude = scenario.radians("sensors.nmea450.reference_latitude_deg");
     params_.reference_longitude = scenario.radians("sensors.nmea450.reference_longitude_deg");
     if (dtn_nmea_decode_init(&state_, &params_) != DTN_OK)
-        throw ScenarioError(scenario.source() + ": sensors.nmea450.reference_*: the firmware refuses the reference point");
+        throw ScenarioError(scenario.source() +
+                            ": sensors.nmea450.reference_*: the firmware refuses the reference point");
     std::memset(&counters_, 0, sizeof counters_);
     // A source may send twice what its rate puts into one bridge cycle (one cycle's jitter of
     // a real instrument); more is a flood. The plant's marker: one per sensor group.
@@ -140,8 +145,10 @@ int64_t SensorListener::read_datagram(Group group, const std::string& datagram, 
         const std::string sentence(line.sentence, line.sentence_length);
         if (sfi == kPlantTickSfi) {
             const int64_t tick = tick_step(sentence);
-            if (tick < 0) refuse(Refusal::WrongChannel);
-            else marker = tick;
+            if (tick < 0)
+                refuse(Refusal::WrongChannel);
+            else
+                marker = tick;
             continue;
         }
         dtn_nmea_sentence_t parsed{};

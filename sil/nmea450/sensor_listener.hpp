@@ -32,7 +32,7 @@ const char* refusal_name(Refusal r);
 Rejection rejection_of(Refusal r);
 
 class SensorListener {
-public:
+  public:
     using Count = std::function<void(Rejection)>;
     // live: open the sockets on the groups' ports of port_base (a run, port_base.hpp);
     // false: datagrams only through push() (replay). Throws ScenarioError (SFIs) or
@@ -50,7 +50,7 @@ public:
     const std::array<int64_t, kRefusals>& refusals() const { return refusals_; }
     const dtn_nmea_counters_t& counters() const { return counters_; }
 
-private:
+  private:
     bool next_datagram(Group group, std::string& datagram, int timeout_ms);
     // Returns the step of the plant's marker if the datagram held one, else -1.
     int64_t read_datagram(Group group, const std::string& datagram, dtn_bridge_inputs_t& inputs);
@@ -65,7 +65,7 @@ private:
     std::array<std::unique_ptr<MulticastSocket>, kSensorGroups> sockets_;
     std::array<std::deque<std::string>, kSensorGroups> pushed_;
     std::map<std::string, LineCountGate> line_gates_;  // n: per source
-    int64_t step_utime_ = 0;  // of the step being read: the n: gates' clock
+    int64_t step_utime_ = 0;                           // of the step being read: the n: gates' clock
     std::map<std::string, int64_t> lines_this_cycle_;  // per source, for the rate limit
     std::map<std::string, int64_t> line_limit_;        // per source, lines per bridge cycle
     std::array<int64_t, kRefusals> refusals_{};

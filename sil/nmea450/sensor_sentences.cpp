@@ -10,7 +10,7 @@
 namespace detune::sil::nmea450 {
 namespace {
 
-constexpr double kDeg = 180.0 / M_PI;     // deg per rad
+constexpr double kDeg = 180.0 / M_PI;      // deg per rad
 constexpr double kKnot = 3600.0 / 1852.0;  // kn per m/s
 
 // One sentence through the firmware's writer: begin, the fields `body` writes, end.
@@ -21,8 +21,7 @@ std::string write(char start, const char* address, Body&& body) {
     dtn_nmea_write_begin(&w, buffer, sizeof buffer, start, address);
     body(w);
     const dtn_nmea_error_t e = dtn_nmea_write_end(&w);
-    if (e != DTN_NMEA_OK)
-        throw std::invalid_argument(std::string("NMEA ") + address + ": " + dtn_nmea_error_name(e));
+    if (e != DTN_NMEA_OK) throw std::invalid_argument(std::string("NMEA ") + address + ": " + dtn_nmea_error_name(e));
     return std::string(buffer, w.length);
 }
 
@@ -163,7 +162,9 @@ int64_t tick_step(const std::string& sentence) {
     if (sentence.compare(0, head.size(), head) != 0) return -1;
     const auto star = sentence.find('*', head.size());
     if (star == std::string::npos || star == head.size() || star - head.size() > 10) return -1;
-    if (sentence.compare(star, std::string::npos, checksum_suffix(std::string_view(sentence).substr(1, star - 1)) + "\r\n") != 0) return -1;
+    if (sentence.compare(star, std::string::npos,
+                         checksum_suffix(std::string_view(sentence).substr(1, star - 1)) + "\r\n") != 0)
+        return -1;
     int64_t step = 0;
     for (size_t i = head.size(); i < star; ++i) {
         if (sentence[i] < '0' || sentence[i] > '9') return -1;

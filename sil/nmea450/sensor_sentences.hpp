@@ -20,31 +20,31 @@ namespace detune::sil::nmea450 {
 
 // Decimals written per field, and so the resolution of what the bridge reads.
 struct Resolution {
-    static constexpr int kAttitudeDeg = 3;   // PSXN,23 roll, pitch: 0.001 deg
-    static constexpr int kHeaveM = 3;        // 1 mm
-    static constexpr int kRateDegS = 3;      // PSXN,24: 0.001 deg/s
-    static constexpr int kHeadingDeg = 1;    // HDT, VTG COG: 0.1 deg
-    static constexpr int kSpeedKn = 2;       // VBW, VTG SOG: 0.01 kn
-    static constexpr int kMinutes = 5;       // GGA latitude/longitude: 0.00001' (1.9 cm of latitude)
-    static constexpr int kRpm = 1;           // RPM: 0.1 rev/min
-    static constexpr int kRudderDeg = 1;     // RSA: 0.1 deg
+    static constexpr int kAttitudeDeg = 3;  // PSXN,23 roll, pitch: 0.001 deg
+    static constexpr int kHeaveM = 3;       // 1 mm
+    static constexpr int kRateDegS = 3;     // PSXN,24: 0.001 deg/s
+    static constexpr int kHeadingDeg = 1;   // HDT, VTG COG: 0.1 deg
+    static constexpr int kSpeedKn = 2;      // VBW, VTG SOG: 0.01 kn
+    static constexpr int kMinutes = 5;      // GGA latitude/longitude: 0.00001' (1.9 cm of latitude)
+    static constexpr int kRpm = 1;          // RPM: 0.1 rev/min
+    static constexpr int kRudderDeg = 1;    // RSA: 0.1 deg
 };
 
 class SensorSentences {
-public:
+  public:
     explicit SensorSentences(const TangentPlane& plane) : plane_(plane) {}
 
     // Each returns whole sentences (`$` ... `*hh` CR LF). A value a sentence
     // cannot carry (not finite, beyond its field) throws std::invalid_argument
     // naming the sentence and the writer's reason.
-    std::vector<std::string> mru(const detune::mru_t& m) const;            // $PSXN,23 + $PSXN,24
-    std::vector<std::string> gyro(const detune::gyro_t& m) const;          // HEHDT
-    std::vector<std::string> speed_log(const detune::speedlog_t& m) const; // VWVBW
-    std::vector<std::string> gnss(const detune::gnss_t& m) const;          // GPGGA + GPVTG
-    std::vector<std::string> shaft(const detune::shaft_t& m) const;        // ERRPM
-    std::vector<std::string> rudder(const detune::rudder_t& m) const;      // RIRSA
+    std::vector<std::string> mru(const detune::mru_t& m) const;             // $PSXN,23 + $PSXN,24
+    std::vector<std::string> gyro(const detune::gyro_t& m) const;           // HEHDT
+    std::vector<std::string> speed_log(const detune::speedlog_t& m) const;  // VWVBW
+    std::vector<std::string> gnss(const detune::gnss_t& m) const;           // GPGGA + GPVTG
+    std::vector<std::string> shaft(const detune::shaft_t& m) const;         // ERRPM
+    std::vector<std::string> rudder(const detune::rudder_t& m) const;       // RIRSA
 
-private:
+  private:
     const TangentPlane& plane_;
 };
 

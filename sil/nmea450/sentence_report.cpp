@@ -31,7 +31,9 @@ std::string quoted(std::string_view text) {
     return out + "\"";
 }
 
-std::string number(double v) { return std::isfinite(v) ? real_text(v) : "null"; }
+std::string number(double v) {
+    return std::isfinite(v) ? real_text(v) : "null";
+}
 
 // The TAG block's fields, `"source":"HE0001",...` with a trailing comma.
 std::string tag_fields(const dtn_nmea450_line_t& line) {
@@ -92,8 +94,8 @@ std::string SentenceReport::json(std::string_view text) {
     std::string out = "{" + prefix + "\"valid\":true,\"error\":null";
     for (int i = 0; i < DTN_INPUT_MAX_VALUES; ++i)
         if ((reading.present >> i) & 1u)
-            out += std::string(",\"") + value_name(reading.channel, i) + "\":" +
-                   number(static_cast<double>(reading.value[i]));
+            out += std::string(",\"") + value_name(reading.channel, i) +
+                   "\":" + number(static_cast<double>(reading.value[i]));
     return out + "}";
 }
 

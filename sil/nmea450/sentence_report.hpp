@@ -17,7 +17,7 @@
 namespace detune::sil::nmea450 {
 
 class SentenceReport {
-public:
+  public:
     // Positions are projected around this reference point (rad), as the bridge does.
     // Throws std::invalid_argument if the firmware refuses it.
     SentenceReport(double reference_latitude, double reference_longitude);
@@ -26,7 +26,7 @@ public:
     // keeps its state from line to line, as the bridge does (PSXN,20 quality).
     std::string json(std::string_view sentence);
 
-private:
+  private:
     dtn_nmea_decode_params_t params_{};
     dtn_nmea_decode_state_t state_{};
 };

@@ -4,7 +4,9 @@
 
 namespace detune::sil::nmea450 {
 
-std::string sfi_key(int channel) { return std::string("sensors.nmea450.sfi.") + kSensorFaultNames[channel]; }
+std::string sfi_key(int channel) {
+    return std::string("sensors.nmea450.sfi.") + kSensorFaultNames[channel];
+}
 
 Sources Sources::from(const Scenario& scenario) {
     Sources s;

@@ -17,7 +17,7 @@ inline constexpr const char* kPlantTickSfi = "DT0001";
 
 struct Sources {
     std::array<std::string, kSensorChannels> sensor;  // SFI per sensor channel
-    std::string bridge;  // the bridge's SFI (bridge.nmea450.sfi): its commands and alerts
+    std::string bridge;                               // the bridge's SFI (bridge.nmea450.sfi): its commands and alerts
 
     // From the scenario; throws ScenarioError naming the key if an SFI is malformed
     // or two sources (the plant's DT0001 and the bridge included) share one.

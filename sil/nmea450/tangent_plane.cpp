@@ -7,9 +7,9 @@
 namespace detune::sil::nmea450 {
 namespace {
 
-constexpr double kA = 6378137.0;                 // WGS-84 semi-major axis, m
-constexpr double kF = 1.0 / 298.257223563;       // flattening
-constexpr double kE2 = kF * (2.0 - kF);          // first eccentricity squared
+constexpr double kA = 6378137.0;            // WGS-84 semi-major axis, m
+constexpr double kF = 1.0 / 298.257223563;  // flattening
+constexpr double kE2 = kF * (2.0 - kF);     // first eccentricity squared
 
 void ecef(double lat, double lon, double& x, double& y, double& z) {
     const double n = kA / std::sqrt(1.0 - kE2 * std::sin(lat) * std::sin(lat));  // prime-vertical radius
@@ -29,7 +29,8 @@ TangentPlane::TangentPlane(double reference_latitude, double reference_longitude
     : lat0_(reference_latitude), lon0_(reference_longitude) {
     if (!(std::fabs(lat0_) < M_PI / 2) || !(std::fabs(lon0_) <= M_PI))
         throw std::invalid_argument("tangent plane: reference (" + std::to_string(lat0_) + ", " +
-                                    std::to_string(lon0_) + ") rad is not a latitude in (-pi/2, pi/2) and a "
+                                    std::to_string(lon0_) +
+                                    ") rad is not a latitude in (-pi/2, pi/2) and a "
                                     "longitude in [-pi, pi]");
     ecef(lat0_, lon0_, x0_, y0_, z0_);
 }

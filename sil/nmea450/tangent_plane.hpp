@@ -12,7 +12,7 @@ struct Geodetic {
 };
 
 class TangentPlane {
-public:
+  public:
     // Reference latitude in (-pi/2, pi/2), longitude in [-pi, pi]; throws std::invalid_argument otherwise.
     TangentPlane(double reference_latitude, double reference_longitude);
 
@@ -22,7 +22,7 @@ public:
     // longitude wrapped to (-pi, pi]. Throws std::runtime_error if it does not converge.
     Geodetic unproject(double north, double east) const;
 
-private:
+  private:
     double lat0_, lon0_;
     double x0_, y0_, z0_;  // ECEF of the reference, m
 };

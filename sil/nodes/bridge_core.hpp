@@ -15,7 +15,7 @@
 namespace detune::sil {
 
 class BridgeCore {
-public:
+  public:
     virtual ~BridgeCore() = default;
     // One bridge cycle on the inputs as they stand (inputs.utime_us is the cycle's time).
     virtual dtn_status_t step(const dtn_bridge_inputs_t& inputs, dtn_bridge_command_t& command,
@@ -34,7 +34,7 @@ public:
 // config_id names the configuration its checkpoints are made with (the effective
 // scenario's FNV-1a 64); checkpoint params that init refuses give no checkpoints.
 class InProcessBridgeCore final : public BridgeCore {
-public:
+  public:
     InProcessBridgeCore(const dtn_bridge_params_t& params, const dtn_checkpoint_params_t& checkpoint,
                         uint64_t config_id)
         : params_(params), checkpoint_params_(checkpoint), config_id_(config_id) {
@@ -47,8 +47,7 @@ public:
                       dtn_bridge_status_t& status) override {
         return dtn_bridge_step(&state_, &params_, &inputs, &command, &status);
     }
-    dtn_checkpoint_outcome_t resume(const std::vector<uint8_t>& record, int64_t now_utime_us,
-                                    double& age_s) override {
+    dtn_checkpoint_outcome_t resume(const std::vector<uint8_t>& record, int64_t now_utime_us, double& age_s) override {
         dtn_real_t age = 0;
         const auto outcome = dtn_checkpoint_restore(&state_, &params_, &checkpoint_params_, config_id_, now_utime_us,
                                                     record.data(), record.size(), &age);
@@ -62,7 +61,7 @@ public:
         return record;
     }
 
-private:
+  private:
     dtn_bridge_params_t params_;  // the firmware's own copy: const for its whole life
     dtn_bridge_state_t state_{};
     dtn_status_t init_status_;

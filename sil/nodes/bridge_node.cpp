@@ -27,16 +27,21 @@ namespace {
 
 using Clock = std::chrono::steady_clock;
 
-double wall_seconds() { return std::chrono::duration<double>(Clock::now().time_since_epoch()).count(); }
+double wall_seconds() {
+    return std::chrono::duration<double>(Clock::now().time_since_epoch()).count();
+}
 
 // The bus's alarm table is the firmware's, bit for bit (and the SIL's own bits are not the firmware's).
 #define DETUNE_CHECK_FIRMWARE_ALARM(constant, token, bit) \
-    static_assert(alarm::constant == DTN_ALARM_##token, "sil/nodes/status_alarms.hpp: " #token " is not the firmware's");
+    static_assert(alarm::constant == DTN_ALARM_##token,   \
+                  "sil/nodes/status_alarms.hpp: " #token " is not the firmware's");
 DETUNE_FIRMWARE_ALARMS(DETUNE_CHECK_FIRMWARE_ALARM)
 #undef DETUNE_CHECK_FIRMWARE_ALARM
 
 // The channel table's sensor order is the firmware's, and status_t has one entry per input.
-constexpr bool same(int sil, int firmware) { return sil == firmware; }
+constexpr bool same(int sil, int firmware) {
+    return sil == firmware;
+}
 static_assert(same(kSensorChannels, DTN_INPUT_COUNT) && same(kMruChannel, DTN_INPUT_MRU) &&
                   same(kGyroChannel, DTN_INPUT_GYRO) && same(kSpeedLogChannel, DTN_INPUT_SPEEDLOG) &&
                   same(kGnssChannel, DTN_INPUT_GNSS) && same(kShaftChannel, DTN_INPUT_SHAFT) &&
@@ -94,19 +99,21 @@ BridgeNode::BridgeNode(const Scenario& scenario, Bus& bus, std::string checkpoin
     core_ = std::move(core);
     std::memset(&inputs_, 0, sizeof inputs_);
     if (scenario.string("sensors.interface") == "nmea450") {  // the sensors as 61162-450 datagrams (docs/nmea.md)
-        if (realtime_) throw ScenarioError(scenario.source() + ": sensors.interface = \"nmea450\" runs in lockstep only");
+        if (realtime_)
+            throw ScenarioError(scenario.source() + ": sensors.interface = \"nmea450\" runs in lockstep only");
         if (params_.command_mode != DTN_COMMAND_ACTUATORS)
-            throw ScenarioError(scenario.source() + ": sensors.interface = \"nmea450\" commands set-points (HTC, "
+            throw ScenarioError(scenario.source() +
+                                ": sensors.interface = \"nmea450\" commands set-points (HTC, "
                                 "$PDTN,SSP): bridge.command = \"generalised_force\" needs sensors.interface = \"lcm\"");
-        nmea_ = std::make_unique<nmea450::SensorListener>(scenario, datagrams == Datagrams::FromGroups,
-                                                          [this](Rejection r) { bus_.count(r); }, nmea450_port_base);
+        nmea_ = std::make_unique<nmea450::SensorListener>(
+            scenario, datagrams == Datagrams::FromGroups, [this](Rejection r) { bus_.count(r); }, nmea450_port_base);
         // A replayed bridge commands nobody: its commands are compared on BRIDGE_CMD.
         if (datagrams == Datagrams::FromGroups)
-            nmea_commands_ = std::make_unique<nmea450::CommandGateway>(
-                scenario, nmea450_port_base, static_cast<double>(params_.heading.delta_max));
+            nmea_commands_ = std::make_unique<nmea450::CommandGateway>(scenario, nmea450_port_base,
+                                                                       static_cast<double>(params_.heading.delta_max));
     } else {
-        for (const char* c : {channel::kMru, channel::kGyro, channel::kSpeedLog, channel::kGnss, channel::kShaft,
-                              channel::kRudder})
+        for (const char* c :
+             {channel::kMru, channel::kGyro, channel::kSpeedLog, channel::kGnss, channel::kShaft, channel::kRudder})
             subscriptions_.push_back(bus_.subscribe(c, &BridgeNode::on_sensor, this));
     }
     subscriptions_.push_back(bus_.subscribe(channel::kTick, &BridgeNode::on_tick, this));
@@ -207,7 +214,8 @@ void BridgeNode::on_tick(const lcm::ReceiveBuffer* rbuf, const std::string&) {
     latest_utime_ = std::max(latest_utime_, m.utime);
     if (first_tick_step_ < 0) first_tick_step_ = m.step;
     if (first_input_utime_ < 0) first_input_utime_ = m.utime;
-    if (nmea_ && (m.bridge_cycle || m.last)) nmea_->take_step(m.step, m.utime, inputs_, scenario_.real("run.command_timeout"));
+    if (nmea_ && (m.bridge_cycle || m.last))
+        nmea_->take_step(m.step, m.utime, inputs_, scenario_.real("run.command_timeout"));
     if (!realtime_ && (m.bridge_cycle || m.last) && (ready_to_start() || m.last)) cycle(m.utime, m.step);
     if (m.last) finished_ = true;
 }
@@ -222,8 +230,8 @@ void BridgeNode::resume_from_checkpoint(int64_t utime) {
     checkpoint_outcome_ = outcome;
     if (outcome == DTN_CHECKPOINT_NONE) return;
     std::ostringstream line;
-    line << "detune bridge: checkpoint " << checkpoint_path_ << " (written " << age << " s before t = "
-         << static_cast<double>(utime) * 1e-6 << " s): ";
+    line << "detune bridge: checkpoint " << checkpoint_path_ << " (written " << age
+         << " s before t = " << static_cast<double>(utime) * 1e-6 << " s): ";
     if (outcome == DTN_CHECKPOINT_RESTORED)
         line << "resumed from it";
     else
@@ -258,8 +266,8 @@ void BridgeNode::cycle(int64_t utime, int64_t step) {
     dtn_bridge_status_t status{};
     const dtn_status_t rc = core_->step(inputs_, command, status);
     keep_checkpoint(utime);
-    for (dtn_sample_header_t* h : {&inputs_.mru.h, &inputs_.gyro.h, &inputs_.speedlog.h, &inputs_.gnss.h,
-                                   &inputs_.shaft.h, &inputs_.rudder.h})
+    for (dtn_sample_header_t* h :
+         {&inputs_.mru.h, &inputs_.gyro.h, &inputs_.speedlog.h, &inputs_.gnss.h, &inputs_.shaft.h, &inputs_.rudder.h})
         h->fresh = false;
     ++cycles_;
 
@@ -372,7 +380,7 @@ bool BridgeNode::watchdog() {
 int BridgeNode::run_lockstep() {
     while (!finished_) {
         if (const int sig = stop_requested()) return 128 + sig;  // asked to stop: no more cycles
-        bus_.lcm().handleTimeout(20);  // the watchdog's resolution: 20 ms
+        bus_.lcm().handleTimeout(20);                            // the watchdog's resolution: 20 ms
         if (watchdog()) {
             std::cerr << "detune bridge: the plant has been silent for run.command_timeout; giving up\n";
             return 3;

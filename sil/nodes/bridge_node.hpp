@@ -31,9 +31,8 @@
 
 namespace detune::sil {
 
-
 class BridgeNode {
-public:
+  public:
     // Where a bridge with sensors.interface = "nmea450" hears its sensors' datagrams:
     // the 61162-450 groups (a run), or only what push_datagram() hands it (replay of a
     // log, whose NMEA450_* events are those datagrams).
@@ -83,7 +82,7 @@ public:
     }
     int64_t rejected_messages() const { return bus_.rejections().total(); }
 
-private:
+  private:
     void cycle(int64_t utime, int64_t step);
     void on_sensor(const lcm::ReceiveBuffer* rbuf, const std::string& channel);
     template <class Message, class Fill>
@@ -107,10 +106,10 @@ private:
     // after its first input, so that a failed sensor cannot keep it from starting:
     // the longest stale timeout of those channels (params_.inputs; 3 s by default,
     // the speed log's and the GNSS's), by when the firmware calls a missing one stale.
-    double start_wait_;  // s of plant time
-    std::unique_ptr<nmea450::SensorListener> nmea_;  // sensors.interface = "nmea450": the sensors' datagrams
+    double start_wait_;                                       // s of plant time
+    std::unique_ptr<nmea450::SensorListener> nmea_;           // sensors.interface = "nmea450": the sensors' datagrams
     std::unique_ptr<nmea450::CommandGateway> nmea_commands_;  // ... and the bridge's commands and alerts (a run)
-    std::unique_ptr<BridgeCore> core_;  // the bridge computer this node adapts
+    std::unique_ptr<BridgeCore> core_;                        // the bridge computer this node adapts
     dtn_bridge_inputs_t inputs_{};
     std::vector<lcm::Subscription*> subscriptions_;
     int32_t source_id_;
@@ -128,7 +127,7 @@ private:
     bool plant_silent_ = false;
     double last_silent_status_ = 0.0;  // wall clock of the last watchdog status, s
     detune::status_t last_status_{};   // of the last cycle, repeated by the watchdog
-    int64_t first_input_utime_ = -1;  // of the first input taken (a sensor sample or a tick)
+    int64_t first_input_utime_ = -1;   // of the first input taken (a sensor sample or a tick)
     int64_t first_tick_step_ = -1;
     // The checkpoint: its file (empty: none), the outcome of the look at the first cycle,
     // and whether a failed write has been reported (once: the bridge runs on without it).

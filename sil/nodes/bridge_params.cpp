@@ -26,8 +26,8 @@ dtn_bridge_params_t bridge_params_from(const Scenario& s) {
                  : detuning == "mpc"    ? DTN_DETUNING_MPC
                                         : DTN_DETUNING_NONE;
     p.omega_phi = s.real("bridge.omega_phi");
-    p.command_mode = s.string("bridge.command") == "generalised_force" ? DTN_COMMAND_GENERALISED_FORCE
-                                                                       : DTN_COMMAND_ACTUATORS;
+    p.command_mode =
+        s.string("bridge.command") == "generalised_force" ? DTN_COMMAND_GENERALISED_FORCE : DTN_COMMAND_ACTUATORS;
     p.nominal_speed = s.real("ship.speed");
     p.nominal_heading = s.radians("ship.heading_deg");
     p.mission_speed_change = s.real("bridge.mission.speed_change");
@@ -125,13 +125,13 @@ dtn_bridge_params_t bridge_params_from(const Scenario& s) {
                                       : DTN_ARANOVSKII_AUTO;
     dtn_bridge_derive_params(&p);
     // After the derivation: the gains are placed on the heading loop's copy of the ship model.
-    if (dtn_heading_controller_place_poles(&p.heading, s.real("bridge.heading.omega_n"), s.real("bridge.heading.zeta")) !=
-        DTN_OK) {
-        throw ScenarioError(s.source() + ": bridge.heading.omega_n = " + std::to_string(s.real("bridge.heading.omega_n")) +
-                            " and bridge.heading.zeta = " + std::to_string(s.real("bridge.heading.zeta")) +
-                            " give no PD heading gains (7.43) on the Nomoto model bridge.nomoto_t = " +
-                            std::to_string(p.ship.nomoto_t) + " s, bridge.nomoto_k = " +
-                            std::to_string(p.ship.nomoto_k) + " 1/s");
+    if (dtn_heading_controller_place_poles(&p.heading, s.real("bridge.heading.omega_n"),
+                                           s.real("bridge.heading.zeta")) != DTN_OK) {
+        throw ScenarioError(
+            s.source() + ": bridge.heading.omega_n = " + std::to_string(s.real("bridge.heading.omega_n")) +
+            " and bridge.heading.zeta = " + std::to_string(s.real("bridge.heading.zeta")) +
+            " give no PD heading gains (7.43) on the Nomoto model bridge.nomoto_t = " +
+            std::to_string(p.ship.nomoto_t) + " s, bridge.nomoto_k = " + std::to_string(p.ship.nomoto_k) + " 1/s");
     }
     return p;
 }
@@ -178,10 +178,9 @@ const std::map<dtn_bridge_param_t, std::vector<std::string>>& keys_table() {
           "observer.aranovskii.assume", "bridge.rate_hz"}},
         {DTN_BRIDGE_PARAM_ES, with({"bridge.omega_phi", "bridge.rate_hz"}, allocation_reach)},
         {DTN_BRIDGE_PARAM_ALLOCATION, {"bridge.allocation.heading_band_deg", "bridge.rate_hz"}},
-        {DTN_BRIDGE_PARAM_LCES,
-         with({"bridge.lces.demod_phase_deg", "bridge.lces.gain", "bridge.lces.rate_max", "bridge.lces.hold_roll_deg",
-               "bridge.rate_hz"},
-              allocation_reach)},
+        {DTN_BRIDGE_PARAM_LCES, with({"bridge.lces.demod_phase_deg", "bridge.lces.gain", "bridge.lces.rate_max",
+                                      "bridge.lces.hold_roll_deg", "bridge.rate_hz"},
+                                     allocation_reach)},
         {DTN_BRIDGE_PARAM_L1_SPEED, {"bridge.rate_hz"}},
         {DTN_BRIDGE_PARAM_L1_HEADING,
          {"bridge.l1_heading.omega_m", "bridge.l1_heading.zeta_m", "bridge.l1_heading.k", "bridge.l1_heading.gamma",
@@ -238,10 +237,18 @@ std::string key_and_value(const Scenario& s, const std::string& key) {
         std::ostringstream v;
         v << "'" << key << "' = ";
         switch (spec.type) {
-            case KeyType::Real: v << s.real(key); break;
-            case KeyType::Integer: v << s.integer(key); break;
-            case KeyType::Boolean: v << (s.boolean(key) ? "true" : "false"); break;
-            case KeyType::String: v << '"' << s.string(key) << '"'; break;
+            case KeyType::Real:
+                v << s.real(key);
+                break;
+            case KeyType::Integer:
+                v << s.integer(key);
+                break;
+            case KeyType::Boolean:
+                v << (s.boolean(key) ? "true" : "false");
+                break;
+            case KeyType::String:
+                v << '"' << s.string(key) << '"';
+                break;
         }
         if (!spec.unit.empty() && spec.unit != "-") v << " " << spec.unit;
         return v.str();

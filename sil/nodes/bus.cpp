@@ -28,11 +28,19 @@ void Bus::on_raw(const lcm::ReceiveBuffer* rbuf, const std::string& channel, Ent
     const uint8_t* payload = nullptr;
     size_t size = 0;
     switch (bus.auth_.open(channel, static_cast<const uint8_t*>(rbuf->data), rbuf->data_size, payload, size)) {
-        case AuthVerdict::Accepted: break;
-        case AuthVerdict::OwnMessage: return;
-        case AuthVerdict::Unauthenticated: bus.count(Rejection::Unauthenticated); return;
-        case AuthVerdict::BadMac: bus.count(Rejection::BadMac); return;
-        case AuthVerdict::Replayed: bus.count(Rejection::Replayed); return;
+        case AuthVerdict::Accepted:
+            break;
+        case AuthVerdict::OwnMessage:
+            return;
+        case AuthVerdict::Unauthenticated:
+            bus.count(Rejection::Unauthenticated);
+            return;
+        case AuthVerdict::BadMac:
+            bus.count(Rejection::BadMac);
+            return;
+        case AuthVerdict::Replayed:
+            bus.count(Rejection::Replayed);
+            return;
     }
     lcm::ReceiveBuffer inner{};
     inner.data = const_cast<uint8_t*>(payload);  // ReceiveBuffer's field is non-const; handlers only read

@@ -23,7 +23,7 @@
 namespace detune::sil {
 
 class Bus {
-public:
+  public:
     using Handler = std::function<void(const lcm::ReceiveBuffer*, const std::string&)>;
 
     Bus(lcm::LCM& lcm, EventLog* log, const RunKey& key) : lcm_(lcm), log_(log), auth_(key) {}
@@ -65,9 +65,8 @@ public:
     template <class Node>
     lcm::Subscription* subscribe(const std::string& channel,
                                  void (Node::*method)(const lcm::ReceiveBuffer*, const std::string&), Node* node) {
-        return subscribe(channel, [node, method](const lcm::ReceiveBuffer* r, const std::string& c) {
-            (node->*method)(r, c);
-        });
+        return subscribe(channel,
+                         [node, method](const lcm::ReceiveBuffer* r, const std::string& c) { (node->*method)(r, c); });
     }
     void unsubscribe(lcm::Subscription* subscription);
 
@@ -86,7 +85,7 @@ public:
     lcm::LCM& lcm() { return lcm_; }
     EventLog* log() { return log_; }
 
-private:
+  private:
     struct Entry {
         Bus* bus;
         std::string channel;
@@ -100,7 +99,7 @@ private:
     EventLog* log_;
     Authenticator auth_;
     RejectionCounts rejections_;
-    std::list<Entry> entries_;  // stable addresses: LCM holds a pointer to each
+    std::list<Entry> entries_;              // stable addresses: LCM holds a pointer to each
     std::vector<uint8_t> buffer_, sealed_;  // reused: sized once per message size
 };
 

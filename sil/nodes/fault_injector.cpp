@@ -51,16 +51,24 @@ bool FaultInjector::apply_reading(SensorChannel c, double t, Reading& r, double&
     return keep;
 }
 
-bool FaultInjector::apply(double t, plant::MruReading& r) { return apply_reading(kMruChannel, t, r, r.roll); }
-bool FaultInjector::apply(double t, plant::GyroReading& r) { return apply_reading(kGyroChannel, t, r, r.heading); }
+bool FaultInjector::apply(double t, plant::MruReading& r) {
+    return apply_reading(kMruChannel, t, r, r.roll);
+}
+bool FaultInjector::apply(double t, plant::GyroReading& r) {
+    return apply_reading(kGyroChannel, t, r, r.heading);
+}
 bool FaultInjector::apply(double t, plant::SpeedLogReading& r) {
     return apply_reading(kSpeedLogChannel, t, r, r.speed);
 }
-bool FaultInjector::apply(double t, plant::GnssReading& r) { return apply_reading(kGnssChannel, t, r, r.sog); }
+bool FaultInjector::apply(double t, plant::GnssReading& r) {
+    return apply_reading(kGnssChannel, t, r, r.sog);
+}
 bool FaultInjector::apply(double t, plant::ShaftReading& r) {
     return apply_reading(kShaftChannel, t, r, r.shaft_speed);
 }
-bool FaultInjector::apply(double t, plant::RudderReading& r) { return apply_reading(kRudderChannel, t, r, r.angle); }
+bool FaultInjector::apply(double t, plant::RudderReading& r) {
+    return apply_reading(kRudderChannel, t, r, r.angle);
+}
 
 void FaultInjector::submit(SensorChannel c, double t, Outgoing message) {
     for (auto& a : faults_) {

@@ -19,9 +19,8 @@
 
 namespace detune::sil {
 
-
 class FaultInjector {
-public:
+  public:
     FaultInjector(const std::vector<FaultSpec>& faults, uint64_t seed);
 
     // Reading faults; false = the sample is dropped (dropout).
@@ -48,7 +47,7 @@ public:
 
     static SensorChannel channel_of(const std::string& name);
 
-private:
+  private:
     struct Active {
         FaultSpec spec;
         SensorChannel channel;  // kSensorChannels for actuator faults

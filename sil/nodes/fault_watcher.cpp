@@ -16,7 +16,9 @@ double seconds_since(FaultWatcher::Clock::time_point t) {
     return std::chrono::duration<double>(FaultWatcher::Clock::now() - t).count();
 }
 
-bool is_process(const FaultSpec& f) { return f.channel == "bridge_process" || f.channel == "plant_process"; }
+bool is_process(const FaultSpec& f) {
+    return f.channel == "bridge_process" || f.channel == "plant_process";
+}
 
 // What the bridge refused of this run's own traffic (foreign traffic is no sign of a fault).
 int64_t genuine_rejections(const detune::status_t& m) {
@@ -71,7 +73,8 @@ void FaultWatcher::on_bridge_loss() {
 
 void FaultWatcher::on_command(const detune::command_t& m, double true_shaft_speed, double true_rudder_angle) {
     for (auto& w : watches_)
-        if (w.spec.channel == "bridge_process" && w.over) on_restarted_command(w, m, true_shaft_speed, true_rudder_angle);
+        if (w.spec.channel == "bridge_process" && w.over)
+            on_restarted_command(w, m, true_shaft_speed, true_rudder_angle);
 }
 
 // After a bridge restart: when it rejoined, how far its first command was from the
@@ -87,8 +90,8 @@ void FaultWatcher::on_restarted_command(Watch& w, const detune::command_t& m, do
     } else if (m.seq == w.last_restart_seq + 1) {  // consecutive: none lost or ignored in between
         const auto& last = w.last_restart_command;
         r.max_shaft_step = std::max(*r.max_shaft_step, std::fabs(m.shaft_speed_setpoint - last.shaft_speed_setpoint));
-        r.max_rudder_step_deg = std::max(*r.max_rudder_step_deg,
-                                         std::fabs(m.rudder_angle_setpoint - last.rudder_angle_setpoint) * kDeg);
+        r.max_rudder_step_deg =
+            std::max(*r.max_rudder_step_deg, std::fabs(m.rudder_angle_setpoint - last.rudder_angle_setpoint) * kDeg);
     }
     w.last_restart_seq = m.seq;
     w.last_restart_command.shaft_speed_setpoint = m.shaft_speed_setpoint;

@@ -20,7 +20,7 @@
 namespace detune::sil {
 
 class FaultWatcher {
-public:
+  public:
     using Clock = std::chrono::steady_clock;
 
     explicit FaultWatcher(const std::vector<FaultSpec>& faults);
@@ -42,7 +42,7 @@ public:
 
     std::vector<FaultReport> reports() const;
 
-private:
+  private:
     struct Watch {
         FaultSpec spec;
         FaultReport report;

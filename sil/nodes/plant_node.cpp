@@ -14,7 +14,6 @@
 #include <detune/tick_t.hpp>
 #include <detune/truth_t.hpp>
 
-
 #include <chrono>
 #include <cmath>
 #include <cstring>
@@ -92,7 +91,8 @@ PlantNode::PlantNode(const Scenario& scenario, Bus& bus, BridgeProcess* bridge_p
     applied_.actuators = sim_->holding_command();
     if (scenario.string("sensors.interface") == "nmea450") {
         if (realtime_)
-            throw ScenarioError(scenario.source() + ": sensors.interface = \"nmea450\" runs in lockstep only "
+            throw ScenarioError(scenario.source() +
+                                ": sensors.interface = \"nmea450\" runs in lockstep only "
                                 "(run.mode = \"lockstep\"): the bridge reads each step's datagrams on its tick");
         nmea_ = std::make_unique<nmea450::SensorGateway>(scenario, bus_.log(), nmea450_port_base);
         nmea_commands_ = std::make_unique<nmea450::CommandListener>(scenario, nmea450_port_base, bus_.log(),
@@ -100,7 +100,8 @@ PlantNode::PlantNode(const Scenario& scenario, Bus& bus, BridgeProcess* bridge_p
     }
     for (const auto& f : scenario.faults())
         if (f.channel == "bridge_process" && !bridge_process_)
-            throw ScenarioError(scenario.source() + ": a bridge_process fault needs `detune sim`, which owns the "
+            throw ScenarioError(scenario.source() +
+                                ": a bridge_process fault needs `detune sim`, which owns the "
                                 "bridge process (`detune plant` alone cannot kill or restart it)");
     subscriptions_.push_back(bus_.subscribe(channel::kCommand, &PlantNode::on_command, this));
     subscriptions_.push_back(bus_.subscribe(channel::kStatus, &PlantNode::on_status, this));
@@ -118,7 +119,9 @@ PlantNode::~PlantNode() {
     for (auto* s : subscriptions_) bus_.unsubscribe(s);
 }
 
-int64_t PlantNode::utime_of(int64_t step) const { return std::llround(static_cast<double>(step) * dt_ * 1e6); }
+int64_t PlantNode::utime_of(int64_t step) const {
+    return std::llround(static_cast<double>(step) * dt_ * 1e6);
+}
 
 void PlantNode::on_run_config(const lcm::ReceiveBuffer* rbuf, const std::string& channel) {
     detune::run_config_t m{};
@@ -258,8 +261,9 @@ void PlantNode::handshake() {
     auto next_hello = Clock::now() + std::chrono::milliseconds(500);
     while (!bridge_config_seen_) {
         if (Clock::now() > deadline)
-            throw std::runtime_error("no bridge answered on RUN_CONFIG within run.command_timeout = " +
-                                     std::to_string(command_timeout_) + " s (is `detune bridge` running on the same LCM URL?)");
+            throw std::runtime_error(
+                "no bridge answered on RUN_CONFIG within run.command_timeout = " + std::to_string(command_timeout_) +
+                " s (is `detune bridge` running on the same LCM URL?)");
         bus_.lcm().handleTimeout(50);
         if (!bridge_config_seen_ && Clock::now() > next_hello) {
             // Repeat the hello for a bridge that subscribed late, without logging the repeat.
@@ -268,8 +272,8 @@ void PlantNode::handshake() {
         }
     }
     if (bridge_hash_ != scenario_.hash())
-        throw std::runtime_error("the bridge runs a different scenario (RUN_CONFIG hash " + std::to_string(bridge_hash_) +
-                                 ", plant " + std::to_string(scenario_.hash()) +
+        throw std::runtime_error("the bridge runs a different scenario (RUN_CONFIG hash " +
+                                 std::to_string(bridge_hash_) + ", plant " + std::to_string(scenario_.hash()) +
                                  "): start both nodes with the same file and --set overrides");
 }
 
@@ -289,25 +293,31 @@ void PlantNode::publish_step(int64_t step, bool bridge_cycle, bool last) {
         if (!faults_.apply(time, reading)) return;  // dropout: the sensor says nothing
         if constexpr (std::is_same_v<R, plant::MruReading>) {
             send(kMruChannel, channel::kMru,
-                 detune::mru_t{utime, seq_sensor_[kMruChannel]++, reading.roll, reading.pitch, reading.heave, reading.roll_rate,
-                               reading.pitch_rate, reading.yaw_rate});
+                 detune::mru_t{utime, seq_sensor_[kMruChannel]++, reading.roll, reading.pitch, reading.heave,
+                               reading.roll_rate, reading.pitch_rate, reading.yaw_rate});
         } else if constexpr (std::is_same_v<R, plant::GyroReading>) {
             send(kGyroChannel, channel::kGyro, detune::gyro_t{utime, seq_sensor_[kGyroChannel]++, reading.heading});
         } else if constexpr (std::is_same_v<R, plant::SpeedLogReading>) {
-            send(kSpeedLogChannel, channel::kSpeedLog, detune::speedlog_t{utime, seq_sensor_[kSpeedLogChannel]++, reading.speed});
+            send(kSpeedLogChannel, channel::kSpeedLog,
+                 detune::speedlog_t{utime, seq_sensor_[kSpeedLogChannel]++, reading.speed});
         } else if constexpr (std::is_same_v<R, plant::GnssReading>) {
             send(kGnssChannel, channel::kGnss,
-                 detune::gnss_t{utime, seq_sensor_[kGnssChannel]++, reading.north, reading.east, reading.sog, reading.cog});
+                 detune::gnss_t{utime, seq_sensor_[kGnssChannel]++, reading.north, reading.east, reading.sog,
+                                reading.cog});
         } else if constexpr (std::is_same_v<R, plant::ShaftReading>) {
-            send(kShaftChannel, channel::kShaft, detune::shaft_t{utime, seq_sensor_[kShaftChannel]++, reading.shaft_speed});
+            send(kShaftChannel, channel::kShaft,
+                 detune::shaft_t{utime, seq_sensor_[kShaftChannel]++, reading.shaft_speed});
         } else if constexpr (std::is_same_v<R, plant::RudderReading>) {
-            send(kRudderChannel, channel::kRudder, detune::rudder_t{utime, seq_sensor_[kRudderChannel]++, reading.angle});
+            send(kRudderChannel, channel::kRudder,
+                 detune::rudder_t{utime, seq_sensor_[kRudderChannel]++, reading.angle});
         }
     });
     for (const auto& m : faults_.due(time)) {
         if (plant_silent) continue;
-        if (nmea_) nmea_->send(m.channel, m.utime, m.bytes);  // as 61162-450 datagrams instead
-        else bus_.publish_raw(m.channel, m.utime, m.bytes);
+        if (nmea_)
+            nmea_->send(m.channel, m.utime, m.bytes);  // as 61162-450 datagrams instead
+        else
+            bus_.publish_raw(m.channel, m.utime, m.bytes);
     }
     // The command the actuators execute over the coming step (actuator faults applied).
     actuators_without_bridge(time);
@@ -393,8 +403,7 @@ void PlantNode::run() {
             watch_realtime_lag(std::chrono::duration<double>(Clock::now() - due).count(), time);
             publish_step(step, false, last);
             // Real time does not wait for commands; a bridge two cycles late is missing.
-            if (cycle && time - last_command_time_ > 2.0 * static_cast<double>(decimation_) * dt_)
-                detect_bridge_loss();
+            if (cycle && time - last_command_time_ > 2.0 * static_cast<double>(decimation_) * dt_) detect_bridge_loss();
         } else if (process_down("plant_process")) {
             publish_step(step, cycle, last);  // publishes nothing: the plant is down
             pace(false);
@@ -464,7 +473,9 @@ void PlantNode::wait_until(TimePoint due, bool until_command) {
 }
 
 // Is the process of `channel` (bridge_process, plant_process) down by an injected fault?
-bool PlantNode::process_down(const char* channel) const { return fault_watch_.down(channel); }
+bool PlantNode::process_down(const char* channel) const {
+    return fault_watch_.down(channel);
+}
 
 // Real time: how far behind its schedule the plant publishes. A machine that cannot
 // hold run.speed_factor is said once, on the console, and by realtime_lag_s.
@@ -502,7 +513,9 @@ void PlantNode::on_missed(int64_t step) {
 }
 
 // The plant notices that the bridge is gone: an injected bridge kill is detected.
-void PlantNode::detect_bridge_loss() { fault_watch_.on_bridge_loss(); }
+void PlantNode::detect_bridge_loss() {
+    fault_watch_.on_bridge_loss();
+}
 
 // Injected process faults, at plant time t: take the bridge down / bring it back
 // (through the BridgeProcess `detune sim` gave us), or silence this plant.

@@ -32,7 +32,7 @@ namespace detune::sil {
 // sim` owns the bridge (a child process over udpm, a node in this process over
 // memq) and kills it and starts a fresh one when the plant says so.
 class BridgeProcess {
-public:
+  public:
     virtual ~BridgeProcess() = default;
     virtual void kill() = 0;     // gone at once, as after SIGKILL: no goodbye
     virtual void restart() = 0;  // a new bridge, same scenario, fresh firmware state
@@ -40,7 +40,7 @@ public:
 };
 
 class PlantNode {
-public:
+  public:
     // bridge_process: needed only by scenarios that kill the bridge (ScenarioError otherwise).
     // nmea450_port_base: the run's 61162-450 ports (sensors.interface = "nmea450", port_base.hpp).
     PlantNode(const Scenario& scenario, Bus& bus, BridgeProcess* bridge_process = nullptr,
@@ -54,7 +54,7 @@ public:
     void run();
     RunSummary summary() const;
 
-private:
+  private:
     using Clock = std::chrono::steady_clock;
     void handshake();
     void publish_step(int64_t step, bool bridge_cycle, bool last);
@@ -98,12 +98,12 @@ private:
     PlantCommand effective_{};
     // Process faults and the loss of the bridge (docs/faults.md).
     BridgeProcess* bridge_process_;
-    double command_hold_;            // plant.command_hold_s
-    int64_t max_missed_;             // run.max_missed_commands
-    double step_wall_;               // plant.dt / run.speed_factor: the wall pace without a partner, s
-    double last_command_time_ = 0.0; // plant time of the last applied command, s
-    bool safe_state_ = false;        // the actuators are in their safe state
-    bool bridge_lost_ = false;       // lockstep: a command was missed, the plant runs on at wall pace
+    double command_hold_;             // plant.command_hold_s
+    int64_t max_missed_;              // run.max_missed_commands
+    double step_wall_;                // plant.dt / run.speed_factor: the wall pace without a partner, s
+    double last_command_time_ = 0.0;  // plant time of the last applied command, s
+    bool safe_state_ = false;         // the actuators are in their safe state
+    bool bridge_lost_ = false;        // lockstep: a command was missed, the plant runs on at wall pace
     // An injected bridge_process fault has the bridge down: process_down("bridge_process");
     // an injected plant_process fault, the plant says and does nothing: process_down("plant_process").
     Clock::time_point pace_due_{};
@@ -122,9 +122,9 @@ private:
     double wall_time_ = 0;
     int64_t consecutive_missed_ = 0;
     FaultInjector faults_;
-    std::unique_ptr<nmea450::SensorGateway> nmea_;  // sensors.interface = "nmea450": the sensors' datagrams
+    std::unique_ptr<nmea450::SensorGateway> nmea_;             // sensors.interface = "nmea450": the sensors' datagrams
     std::unique_ptr<nmea450::CommandListener> nmea_commands_;  // ... and the bridge's set-points and alerts
-    bool nmea_commands_late_ = false;  // a bridge marker that did not come has been said
+    bool nmea_commands_late_ = false;                          // a bridge marker that did not come has been said
     FaultWatcher fault_watch_;  // what became of each injected fault (summary.json's faults)
     std::string mse_estimate_;  // report.mse_estimate
     PlantTruth last_truth_{};   // of the step just published: the summary's omega_e, a restart's offsets

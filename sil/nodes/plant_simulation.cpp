@@ -93,7 +93,7 @@ plant::HeadingRollParams load_heading_roll(const Scenario& s, const std::string&
 }
 
 class ReducedShipSimulation final : public PlantSimulation {
-public:
+  public:
     ReducedShipSimulation(const plant::ReducedShipParams& params, const plant::RegularWave& wave, double speed,
                           double heading, double roll)
         : ship_(params, wave), x_(ship_.initial_state(speed, heading, roll)) {
@@ -140,7 +140,7 @@ public:
         return out;
     }
 
-private:
+  private:
     plant::ReducedShip ship_;
     plant::Rk4<plant::ReducedShip> rk4_;
     plant::ReducedShip::State x_;
@@ -150,7 +150,7 @@ private:
 
 // The 6-DOF panel model (Chapter 3) on a hull mesh, stepped by the same RK4.
 class PanelShipSimulation final : public PlantSimulation {
-public:
+  public:
     PanelShipSimulation(plant::Mesh hull, const plant::PanelShipParams& params, const plant::WaveField& waves,
                         double speed, double heading, double roll, plant::CommandMode mode)
         : hull_(std::move(hull)), ship_(hull_, params, waves), x_(ship_.initial_state(speed, heading, roll, mode)) {
@@ -196,7 +196,7 @@ public:
         return out;
     }
 
-private:
+  private:
     plant::Mesh hull_;
     plant::PanelShip ship_;
     plant::Rk4<plant::PanelShip> rk4_;
@@ -207,8 +207,8 @@ private:
 
 plant::WaveField wave_field_of(const Scenario& s, const plant::RegularWave& regular) {
     const std::string& kind = s.string("waves.kind");
-    if (kind == "regular") return s.real("waves.amplitude") > 0.0 ? plant::WaveField::regular(regular)
-                                                                   : plant::WaveField::calm();
+    if (kind == "regular")
+        return s.real("waves.amplitude") > 0.0 ? plant::WaveField::regular(regular) : plant::WaveField::calm();
     plant::IrregularSeaParams p;
     p.spectrum = kind == "ittc" ? plant::WaveSpectrum::ittc : plant::WaveSpectrum::jonswap;
     p.significant_height = s.real("waves.hs");
@@ -264,8 +264,8 @@ std::unique_ptr<PlantSimulation> make_plant_simulation(const Scenario& s) {
                                                          s.radians("ship.initial_roll_deg"), mode);
         }
         // (Scenario::check_consistency refuses generalised_force and irregular seas here.)
-        return std::make_unique<ReducedShipSimulation>(params, wave, s.real("ship.speed"), s.radians("ship.heading_deg"),
-                                                       s.radians("ship.initial_roll_deg"));
+        return std::make_unique<ReducedShipSimulation>(
+            params, wave, s.real("ship.speed"), s.radians("ship.heading_deg"), s.radians("ship.initial_roll_deg"));
     } catch (const std::invalid_argument& e) {
         throw ScenarioError(s.source() + ": the plant rejects this scenario: " + e.what());
     } catch (const std::runtime_error& e) {

@@ -31,7 +31,7 @@ struct PlantCommand {
 };
 
 class PlantSimulation {
-public:
+  public:
     virtual ~PlantSimulation() = default;
     // Advance from time() to time() + dt under `command` held constant.
     virtual void step(const PlantCommand& command, double dt) = 0;

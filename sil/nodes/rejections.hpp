@@ -24,9 +24,8 @@ inline constexpr int kRejectionReasons = 8;
 inline constexpr int kForeignReasons = 3;  // Unauthenticated, BadMac, Replayed
 
 inline const char* rejection_name(int reason) {
-    static const char* const names[kRejectionReasons] = {"unauthenticated", "bad_mac",    "replayed",
-                                                         "malformed",       "foreign_source", "sequence",
-                                                         "wrong_step",      "invalid_value"};
+    static const char* const names[kRejectionReasons] = {"unauthenticated", "bad_mac",  "replayed",   "malformed",
+                                                         "foreign_source",  "sequence", "wrong_step", "invalid_value"};
     return reason >= 0 && reason < kRejectionReasons ? names[reason] : "?";
 }
 

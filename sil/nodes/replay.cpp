@@ -35,12 +35,15 @@ struct Message {
     std::vector<uint8_t> bytes;
 };
 
-bool is_bridge_output(const std::string& c) { return c == channel::kStatus || c == channel::kCommand; }
+bool is_bridge_output(const std::string& c) {
+    return c == channel::kStatus || c == channel::kCommand;
+}
 
 // Every input type starts with int64 utime and int64 seq after the 8-byte fingerprint (big-endian).
 int64_t int64_at(const std::vector<uint8_t>& bytes, size_t offset) {
     int64_t v = 0;
-    for (size_t i = 0; i < 8 && offset + i < bytes.size(); ++i) v = static_cast<int64_t>((static_cast<uint64_t>(v) << 8) | bytes[offset + i]);
+    for (size_t i = 0; i < 8 && offset + i < bytes.size(); ++i)
+        v = static_cast<int64_t>((static_cast<uint64_t>(v) << 8) | bytes[offset + i]);
     return v;
 }
 
@@ -65,24 +68,38 @@ std::string join(const T* v, int n) {
     return s + "]";
 }
 
-#define DETUNE_FIELD(M, f) Field<M>{#f, [](const M& m) { return exact(m.f); }}
+#define DETUNE_FIELD(M, f)                        \
+    Field<M> {                                    \
+#f, [](const M& m) { return exact(m.f); } \
+    }
 
 const std::vector<Field<detune::status_t>>& status_fields() {
     using S = detune::status_t;
     static const std::vector<Field<S>> f{
-        DETUNE_FIELD(S, utime),           DETUNE_FIELD(S, seq),
-        DETUNE_FIELD(S, step),            DETUNE_FIELD(S, source_id),
+        DETUNE_FIELD(S, utime),
+        DETUNE_FIELD(S, seq),
+        DETUNE_FIELD(S, step),
+        DETUNE_FIELD(S, source_id),
         Field<S>{"mode", [](const S& m) { return exact(int(m.mode)); }},
-        DETUNE_FIELD(S, alarms),          DETUNE_FIELD(S, firmware_status),
-        DETUNE_FIELD(S, roll_amplitude),  DETUNE_FIELD(S, omega_e_estimate),
-        DETUNE_FIELD(S, omega_e_desired), DETUNE_FIELD(S, omega_0),
-        DETUNE_FIELD(S, freq_ratio_estimate), DETUNE_FIELD(S, speed_setpoint),
-        DETUNE_FIELD(S, heading_setpoint), DETUNE_FIELD(S, thrust_demand),
-        DETUNE_FIELD(S, activation_time), DETUNE_FIELD(S, rejected_messages),
+        DETUNE_FIELD(S, alarms),
+        DETUNE_FIELD(S, firmware_status),
+        DETUNE_FIELD(S, roll_amplitude),
+        DETUNE_FIELD(S, omega_e_estimate),
+        DETUNE_FIELD(S, omega_e_desired),
+        DETUNE_FIELD(S, omega_0),
+        DETUNE_FIELD(S, freq_ratio_estimate),
+        DETUNE_FIELD(S, speed_setpoint),
+        DETUNE_FIELD(S, heading_setpoint),
+        DETUNE_FIELD(S, thrust_demand),
+        DETUNE_FIELD(S, activation_time),
+        DETUNE_FIELD(S, rejected_messages),
         DETUNE_FIELD(S, detuning_cost),
         Field<S>{"estimate_source", [](const S& m) { return exact(int(m.estimate_source)); }},
-        DETUNE_FIELD(S, omega_e_ekf), DETUNE_FIELD(S, omega_e_ekf_bound), DETUNE_FIELD(S, omega_0_ekf),
-        DETUNE_FIELD(S, omega_0_ekf_bound), DETUNE_FIELD(S, omega_e_aranovskii),
+        DETUNE_FIELD(S, omega_e_ekf),
+        DETUNE_FIELD(S, omega_e_ekf_bound),
+        DETUNE_FIELD(S, omega_0_ekf),
+        DETUNE_FIELD(S, omega_0_ekf_bound),
+        DETUNE_FIELD(S, omega_e_aranovskii),
         Field<S>{"aranovskii_parametric", [](const S& m) { return exact(int(m.aranovskii_parametric)); }},
         Field<S>{"input_faults", [](const S& m) { return join(m.input_faults, 6); }},
         Field<S>{"input_fault_count", [](const S& m) { return join(m.input_fault_count, 6); }},
@@ -94,11 +111,16 @@ const std::vector<Field<detune::status_t>>& status_fields() {
 const std::vector<Field<detune::command_t>>& command_fields() {
     using C = detune::command_t;
     static const std::vector<Field<C>> f{
-        DETUNE_FIELD(C, utime), DETUNE_FIELD(C, seq), DETUNE_FIELD(C, step), DETUNE_FIELD(C, source_id),
+        DETUNE_FIELD(C, utime),
+        DETUNE_FIELD(C, seq),
+        DETUNE_FIELD(C, step),
+        DETUNE_FIELD(C, source_id),
         Field<C>{"mode", [](const C& m) { return exact(int(m.mode)); }},
-        DETUNE_FIELD(C, shaft_speed_setpoint), DETUNE_FIELD(C, rudder_angle_setpoint),
+        DETUNE_FIELD(C, shaft_speed_setpoint),
+        DETUNE_FIELD(C, rudder_angle_setpoint),
         Field<C>{"command_mode", [](const C& m) { return exact(int(m.command_mode)); }},
-        DETUNE_FIELD(C, surge_force), DETUNE_FIELD(C, yaw_moment)};
+        DETUNE_FIELD(C, surge_force),
+        DETUNE_FIELD(C, yaw_moment)};
     return f;
 }
 
@@ -182,7 +204,8 @@ std::string recorded_bridge_config(const RecordedLog& log) {
         if (m->source_id != kPlantSourceId)
             text = std::string(reinterpret_cast<const char*>(m->text), static_cast<size_t>(m->text_length));
     });
-    if (!text) throw std::runtime_error(log.path() + ": the log has no RUN_CONFIG from a bridge (is it a Detune run log?)");
+    if (!text)
+        throw std::runtime_error(log.path() + ": the log has no RUN_CONFIG from a bridge (is it a Detune run log?)");
     return *text;
 }
 
@@ -202,8 +225,8 @@ std::optional<Message> what_if_run_config(const Scenario& scenario, const LogFra
 // Which part of a damaged log --allow-truncated replays.
 std::string sound_part(const LogVerification& v) {
     std::ostringstream s;
-    s << "only the verified part was replayed: " << v.sound_messages << " of " << v.messages
-      << " messages read, up to " << describe(v.sound_end);
+    s << "only the verified part was replayed: " << v.sound_messages << " of " << v.messages << " messages read, up to "
+      << describe(v.sound_end);
     return s.str();
 }
 
@@ -225,9 +248,9 @@ struct Capture {
 ReplayResult replay(const ReplayOptions& o) {
     // Before anything runs: --out must destroy neither the log nor the what-if scenario.
     if (!o.out_path.empty())
-        cli::refuse_colliding_paths({{"output log (--out)", o.out_path}},
-                                    {{"log being replayed", o.log_path},
-                                     {"what-if scenario (--config)", o.config_path.value_or("")}});
+        cli::refuse_colliding_paths(
+            {{"output log (--out)", o.out_path}},
+            {{"log being replayed", o.log_path}, {"what-if scenario (--config)", o.config_path.value_or("")}});
     const RecordedLog log(o.log_path);
     ReplayResult result;
     result.log_problem = log.problem();
@@ -247,7 +270,8 @@ ReplayResult replay(const ReplayOptions& o) {
     if (!what_if && keys_of(scenario.effective_toml()) != keys_of(recorded_text))
         result.note = "the scenario schema has keys the recording did not have; they take their defaults";
     for (const std::string& r : retired)
-        result.note += std::string(result.note.empty() ? "" : "; ") + "the recording's retired key " + r + " is ignored";
+        result.note +=
+            std::string(result.note.empty() ? "" : "; ") + "the recording's retired key " + r + " is ignored";
 
     auto lcm = open_lcm("memq://");
     std::unique_ptr<EventLog> out;
@@ -320,17 +344,21 @@ ReplayResult replay(const ReplayOptions& o) {
         } else {
             const auto rewritten = out && what_if ? what_if_run_config(scenario, e) : std::nullopt;
             if (rewritten)
-                out->write(channel_name, e.utime, rewritten->bytes.data(), static_cast<int32_t>(rewritten->bytes.size()));
+                out->write(channel_name, e.utime, rewritten->bytes.data(),
+                           static_cast<int32_t>(rewritten->bytes.size()));
             else if (out)
                 out->write(channel_name, e.utime, e.data, e.size);
             if (const int group = nmea450::group_of_log_channel(channel_name); group >= 0) {
                 // sensors.interface = "nmea450": the datagrams the plant sent, read by the
                 // bridge's listener at the tick that follows them in the log, as in the run.
-                if (bridge.push_datagram(static_cast<nmea450::Group>(group), std::string(m.bytes.begin(), m.bytes.end())))
+                if (bridge.push_datagram(static_cast<nmea450::Group>(group),
+                                         std::string(m.bytes.begin(), m.bytes.end())))
                     ++result.input_events;
             } else if (bridge_input_index(channel_name) >= 0) {
-                if (realtime) waiting.push_back(std::move(m));
-                else feed(m);
+                if (realtime)
+                    waiting.push_back(std::move(m));
+                else
+                    feed(m);
             }
         }
         settle();

@@ -25,23 +25,23 @@ struct ReplayOptions {
     std::vector<std::string> overrides;      // --set on top of the recorded (or given) scenario
     bool compare = false;
     bool allow_truncated = false;  // a damaged log: replay its sound part instead of refusing it
-    std::string out_path;  // write recorded inputs + replayed outputs here (empty: none)
+    std::string out_path;          // write recorded inputs + replayed outputs here (empty: none)
 };
 
 struct ReplayResult {
     int64_t input_events = 0;      // messages fed to the bridge
     int64_t replayed_outputs = 0;  // BRIDGE_STATUS + BRIDGE_CMD produced
     int64_t recorded_outputs = 0;
-    int64_t compared = 0;          // pairs compared
-    int64_t unmatched_replayed = 0; // replayed outputs after the recording ended
+    int64_t compared = 0;            // pairs compared
+    int64_t unmatched_replayed = 0;  // replayed outputs after the recording ended
     bool identical = true;
     std::string first_divergence;  // empty if identical
     std::string note;              // e.g. schema keys added since the recording
     // The log's integrity: empty if it proved it, else what is wrong and where
     // ("<log>: truncated at event #n, byte offset x, t = y s: ...").
     std::string log_problem;
-    bool refused = false;          // damaged and not allow_truncated: nothing was replayed
-    std::string replayed_part;     // allow_truncated on a damaged log: which part was replayed
+    bool refused = false;       // damaged and not allow_truncated: nothing was replayed
+    std::string replayed_part;  // allow_truncated on a damaged log: which part was replayed
 };
 
 // Throws std::invalid_argument (--out is the log or the --config file),

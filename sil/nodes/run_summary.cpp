@@ -14,9 +14,12 @@ std::string quoted(const std::string& s) {
     std::ostringstream o;
     o << '"';
     for (char c : s) {
-        if (c == '"' || c == '\\') o << '\\' << c;
-        else if (static_cast<unsigned char>(c) < 0x20) o << "\\u" << std::hex << std::setw(4) << std::setfill('0') << int(c);
-        else o << c;
+        if (c == '"' || c == '\\')
+            o << '\\' << c;
+        else if (static_cast<unsigned char>(c) < 0x20)
+            o << "\\u" << std::hex << std::setw(4) << std::setfill('0') << int(c);
+        else
+            o << c;
     }
     o << '"';
     return o.str();
@@ -27,11 +30,14 @@ std::string number(double v) {
     o << std::setprecision(10) << v;
     return o.str();
 }
-std::string optional_number(const std::optional<double>& v) { return v ? number(*v) : "null"; }
+std::string optional_number(const std::optional<double>& v) {
+    return v ? number(*v) : "null";
+}
 std::string counts(const RejectionCounts& r) {
     std::ostringstream o;
     o << "{\"total\": " << r.total();
-    for (int i = 0; i < kRejectionReasons; ++i) o << ", " << quoted(rejection_name(i)) << ": " << r.by_reason[static_cast<size_t>(i)];
+    for (int i = 0; i < kRejectionReasons; ++i)
+        o << ", " << quoted(rejection_name(i)) << ": " << r.by_reason[static_cast<size_t>(i)];
     o << "}";
     return o.str();
 }
@@ -65,7 +71,8 @@ void RunSummaryAccumulator::on_estimate(double t, double estimate, double truth)
 }
 
 void RunSummaryAccumulator::finish(RunSummary& out) const {
-    out.estimator_mse = estimates_ ? std::optional<double>(sq_error_sum_ / static_cast<double>(estimates_)) : std::nullopt;
+    out.estimator_mse =
+        estimates_ ? std::optional<double>(sq_error_sum_ / static_cast<double>(estimates_)) : std::nullopt;
     out.estimator_mse_window_s[0] = window_[0];
     out.estimator_mse_window_s[1] = window_[1];
     out.max_abs_roll_deg = max_roll_;

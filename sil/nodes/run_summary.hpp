@@ -21,8 +21,8 @@ struct FaultReport {
     double max_shaft_excursion = 0;           // max |n_d - n_d(start)| afterwards, rev/s
     double max_rudder_excursion_deg = 0;      // max |delta_d - delta_d(start)| afterwards, deg
     // Process faults; detection_delay_s is then wall-clock time (the watchdogs run on it).
-    std::optional<double> safe_state_at_s;    // plant time the actuators went to their safe state
-    std::optional<double> rejoined_after_s;   // bridge restart -> its first command applied, wall s
+    std::optional<double> safe_state_at_s;   // plant time the actuators went to their safe state
+    std::optional<double> rejoined_after_s;  // bridge restart -> its first command applied, wall s
     // The restarted bridge's first command against the actuators it found (true shaft
     // speed, rudder angle), and the largest change between its consecutive commands
     // (seq n and n + 1, both applied).
@@ -69,16 +69,19 @@ struct RunSummary {
 
 // Feeds the summary one plant step at a time.
 class RunSummaryAccumulator {
-public:
+  public:
     RunSummaryAccumulator(double duration, double final_window = 100.0)
         : duration_(duration), final_window_(final_window) {}
     void on_truth(double t, double roll, double freq_ratio, double speed);
     void on_activation(double t);  // first ACTIVE status
-    void set_estimator_window(double start, double end) { window_[0] = start; window_[1] = end; }
+    void set_estimator_window(double start, double end) {
+        window_[0] = start;
+        window_[1] = end;
+    }
     void on_estimate(double t, double estimate, double truth);
     void finish(RunSummary& out) const;
 
-private:
+  private:
     double duration_, final_window_;
     bool have_first_ = false;
     double initial_ratio_ = 0, last_ratio_ = 0, last_speed_ = 0;

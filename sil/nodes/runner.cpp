@@ -40,8 +40,9 @@ RunSummary run_plant_node(const Scenario& scenario, lcm::LCM& lcm, const std::st
 
 RunSummary run_in_process(const Scenario& scenario, const std::string& log_path) {
     if (scenario.string("run.mode") == "realtime")
-        throw ScenarioError(scenario.source() +
-                            ": run.mode = \"realtime\" needs run.transport = \"udpm\" (plant and bridge in two processes)");
+        throw ScenarioError(
+            scenario.source() +
+            ": run.mode = \"realtime\" needs run.transport = \"udpm\" (plant and bridge in two processes)");
     auto lcm = open_lcm("memq://");
     const RunKey key = generate_run_key();
     Bus bridge_bus(*lcm, nullptr, key);  // only the plant logs: it sees every message of the run
@@ -50,7 +51,7 @@ RunSummary run_in_process(const Scenario& scenario, const std::string& log_path)
     remove_earlier_checkpoint(checkpoint);
     const uint16_t port_base = nmea450::run_port_base(scenario.string("sensors.nmea450.ports"), true);
     class InProcessBridge : public BridgeProcess {
-    public:
+      public:
         InProcessBridge(const Scenario& s, Bus& b, std::string checkpoint, uint16_t port_base)
             : scenario_(s), bus_(b), checkpoint_(std::move(checkpoint)), port_base_(port_base) {
             restart();
@@ -66,7 +67,7 @@ RunSummary run_in_process(const Scenario& scenario, const std::string& log_path)
             if (node_) (void)node_->watchdog();  // no loop of its own: it cannot give up and exit
         }
 
-    private:
+      private:
         const Scenario& scenario_;
         Bus& bus_;
         std::string checkpoint_;

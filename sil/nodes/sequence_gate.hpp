@@ -17,7 +17,7 @@
 namespace detune::sil {
 
 class SequenceGate {
-public:
+  public:
     // Defaults: 100 messages is 5 s of the fastest stream (MRU at 20 Hz) lost in a
     // row; 3 consistent messages is 0.15 s of it, and what a reordering fault
     // (pairs swapped) can never produce.
@@ -37,11 +37,11 @@ public:
     bool started() const { return started_; }
     int64_t last() const { return last_; }  // last accepted, -1 before the first
 
-private:
+  private:
     // In unsigned arithmetic: a forged 2^63 - 1 must not overflow the difference.
     bool follows(int64_t previous, int64_t seq) const {
-        return seq > previous && static_cast<uint64_t>(seq) - static_cast<uint64_t>(previous) <=
-                                     static_cast<uint64_t>(max_jump_);
+        return seq > previous &&
+               static_cast<uint64_t>(seq) - static_cast<uint64_t>(previous) <= static_cast<uint64_t>(max_jump_);
     }
 
     int64_t max_jump_;

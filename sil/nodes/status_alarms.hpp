@@ -11,24 +11,24 @@
 namespace detune::sil::alarm {
 
 // X(constant, TOKEN, bit): the name printed is TOKEN; a firmware alarm is DTN_ALARM_##TOKEN.
-#define DETUNE_FIRMWARE_ALARMS(X)                          \
-    X(kParametricRoll, PARAMETRIC_ROLL, 0)                 \
-    X(kNoMru, NO_MRU, 1)                                   \
-    X(kNoSpeed, NO_SPEED, 2)                               \
-    X(kNoHeading, NO_HEADING, 3)                           \
-    X(kInputRejected, INPUT_REJECTED, 4)                   \
-    X(kSetpointLimit, SETPOINT_LIMIT, 5)                   \
-    X(kNoDetuningAuthority, NO_DETUNING_AUTHORITY, 6)      \
-    X(kMruFault, MRU_FAULT, 7)                             \
-    X(kGyroFault, GYRO_FAULT, 8)                           \
-    X(kSpeedLogFault, SPEEDLOG_FAULT, 9)                   \
-    X(kGnssFault, GNSS_FAULT, 10)                          \
-    X(kShaftFault, SHAFT_FAULT, 11)                        \
-    X(kRudderFault, RUDDER_FAULT, 12)                      \
-    X(kSpeedFromGnss, SPEED_FROM_GNSS, 13)                 \
-    X(kHeadingFromGnss, HEADING_FROM_GNSS, 14)             \
-    X(kDetuningHeld, DETUNING_HELD, 15)                    \
-    X(kMpcNoFreshPlan, MPC_NO_FRESH_PLAN, 16)              \
+#define DETUNE_FIRMWARE_ALARMS(X)                     \
+    X(kParametricRoll, PARAMETRIC_ROLL, 0)            \
+    X(kNoMru, NO_MRU, 1)                              \
+    X(kNoSpeed, NO_SPEED, 2)                          \
+    X(kNoHeading, NO_HEADING, 3)                      \
+    X(kInputRejected, INPUT_REJECTED, 4)              \
+    X(kSetpointLimit, SETPOINT_LIMIT, 5)              \
+    X(kNoDetuningAuthority, NO_DETUNING_AUTHORITY, 6) \
+    X(kMruFault, MRU_FAULT, 7)                        \
+    X(kGyroFault, GYRO_FAULT, 8)                      \
+    X(kSpeedLogFault, SPEEDLOG_FAULT, 9)              \
+    X(kGnssFault, GNSS_FAULT, 10)                     \
+    X(kShaftFault, SHAFT_FAULT, 11)                   \
+    X(kRudderFault, RUDDER_FAULT, 12)                 \
+    X(kSpeedFromGnss, SPEED_FROM_GNSS, 13)            \
+    X(kHeadingFromGnss, HEADING_FROM_GNSS, 14)        \
+    X(kDetuningHeld, DETUNING_HELD, 15)               \
+    X(kMpcNoFreshPlan, MPC_NO_FRESH_PLAN, 16)         \
     X(kReturning, RETURNING, 18)
 
 // Raised by the bridge node: PLANT_SILENT by its watchdog, nothing from the plant for
@@ -47,6 +47,8 @@ inline constexpr uint32_t kSilAlarms = 0u DETUNE_SIL_ALARMS(DETUNE_ALARM_BIT);
 #undef DETUNE_ALARM_BIT
 static_assert((kFirmwareAlarms & kSilAlarms) == 0u, "a SIL alarm must not share a bit with the firmware's");
 
-inline bool raised(int32_t alarms, uint32_t bit) { return (static_cast<uint32_t>(alarms) & bit) != 0u; }
+inline bool raised(int32_t alarms, uint32_t bit) {
+    return (static_cast<uint32_t>(alarms) & bit) != 0u;
+}
 
 }  // namespace detune::sil::alarm

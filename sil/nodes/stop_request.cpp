@@ -7,7 +7,9 @@ namespace {
 
 volatile std::sig_atomic_t g_stop_signal = 0;  // the one thing a signal handler may write
 
-extern "C" void note_stop_signal(int signal) { g_stop_signal = signal; }
+extern "C" void note_stop_signal(int signal) {
+    g_stop_signal = signal;
+}
 
 }  // namespace
 
@@ -20,13 +22,18 @@ void install_stop_handlers() {
     sigaction(SIGTERM, &action, nullptr);
 }
 
-int stop_requested() { return static_cast<int>(g_stop_signal); }
+int stop_requested() {
+    return static_cast<int>(g_stop_signal);
+}
 
 const char* signal_name(int signal) {
     switch (signal) {
-        case SIGINT: return "SIGINT";
-        case SIGTERM: return "SIGTERM";
-        default: return "a signal";
+        case SIGINT:
+            return "SIGINT";
+        case SIGTERM:
+            return "SIGTERM";
+        default:
+            return "a signal";
     }
 }
 

@@ -41,15 +41,18 @@ std::unique_ptr<lcm::LCM> open_lcm(const std::string& url) {
     if (!lcm->good()) {
         std::string message = "cannot open LCM on " + url + ".";
         if (url.rfind("udpm", 0) == 0)
-            message += " UDP multicast needs a multicast route; on loopback add one as root with\n"
-                       "    ip route add 224.0.0.0/4 dev lo\n"
-                       "or run both nodes in one process with --set run.transport=memq";
+            message +=
+                " UDP multicast needs a multicast route; on loopback add one as root with\n"
+                "    ip route add 224.0.0.0/4 dev lo\n"
+                "or run both nodes in one process with --set run.transport=memq";
         throw std::runtime_error(message);
     }
     return lcm;
 }
 
-std::string fixed_lcm_url() { return udpm_url(kFixedPort); }
+std::string fixed_lcm_url() {
+    return udpm_url(kFixedPort);
+}
 
 std::string run_lcm_url(const std::string& configured, bool own_port) {
     if (configured != "auto") return configured;

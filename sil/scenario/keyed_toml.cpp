@@ -12,10 +12,14 @@ namespace {
 
 std::string type_name(KeyType t) {
     switch (t) {
-        case KeyType::Real: return "a number";
-        case KeyType::Integer: return "an integer";
-        case KeyType::Boolean: return "true or false";
-        case KeyType::String: return "a string";
+        case KeyType::Real:
+            return "a number";
+        case KeyType::Integer:
+            return "an integer";
+        case KeyType::Boolean:
+            return "true or false";
+        case KeyType::String:
+            return "a string";
     }
     return "?";
 }
@@ -45,7 +49,8 @@ std::string known_keys_near(const std::vector<KeySpec>& schema, const std::strin
         std::string sections;
         for (const auto& spec : schema) {
             std::string s = spec.key.substr(0, spec.key.find('.'));
-            if (sections.find("[" + s + "]") == std::string::npos) sections += (sections.empty() ? "" : " ") + ("[" + s + "]");
+            if (sections.find("[" + s + "]") == std::string::npos)
+                sections += (sections.empty() ? "" : " ") + ("[" + s + "]");
         }
         return "known sections: " + sections;
     }
@@ -57,9 +62,13 @@ Value convert(const KeySpec& spec, const toml::node& node, const std::string& wh
     auto fail = [&](const std::string& got) {
         return ScenarioError(where + ": '" + spec.key + "' must be " + type_name(spec.type) + ", got " + got);
     };
-    const std::string got = node.is_string() ? "a string" : node.is_integer() ? "an integer"
-                            : node.is_floating_point() ? "a number" : node.is_boolean() ? "a boolean"
-                            : node.is_table() ? "a table" : node.is_array() ? "an array" : "another type";
+    const std::string got = node.is_string()           ? "a string"
+                            : node.is_integer()        ? "an integer"
+                            : node.is_floating_point() ? "a number"
+                            : node.is_boolean()        ? "a boolean"
+                            : node.is_table()          ? "a table"
+                            : node.is_array()          ? "an array"
+                                                       : "another type";
     switch (spec.type) {
         case KeyType::Real:
             if (node.is_floating_point()) return node.as_floating_point()->get();
@@ -80,8 +89,8 @@ Value convert(const KeySpec& spec, const toml::node& node, const std::string& wh
 
 void check_value(const KeySpec& spec, const Value& v, const std::string& where) {
     if (spec.type == KeyType::Real || spec.type == KeyType::Integer) {
-        const double x = std::holds_alternative<double>(v) ? std::get<double>(v)
-                                                            : static_cast<double>(std::get<int64_t>(v));
+        const double x =
+            std::holds_alternative<double>(v) ? std::get<double>(v) : static_cast<double>(std::get<int64_t>(v));
         const bool below = spec.min_open ? !(x > spec.min) : !(x >= spec.min);
         if (!std::isfinite(x) || below || !(x <= spec.max)) {
             std::ostringstream s;

@@ -20,14 +20,18 @@ using keyed_toml::convert;
 using keyed_toml::toml_literal;
 using keyed_toml::where_of;
 
-const KeySpec* find_spec(const std::string& key) { return keyed_toml::find_spec(scenario_schema(), key); }
-std::string known_keys_near(const std::string& key) { return keyed_toml::known_keys_near(scenario_schema(), key); }
+const KeySpec* find_spec(const std::string& key) {
+    return keyed_toml::find_spec(scenario_schema(), key);
+}
+std::string known_keys_near(const std::string& key) {
+    return keyed_toml::known_keys_near(scenario_schema(), key);
+}
 
 // The scenario text, at most kMaxScenarioBytes of it.
 std::string read_bounded(const std::string& path) {
-    return keyed_toml::read_bounded(path, "scenario", kMaxScenarioBytes,
-                                    " (the effective scenario must fit RUN_CONFIG's " +
-                                        std::to_string(kMaxEffectiveTomlBytes) + ")");
+    return keyed_toml::read_bounded(
+        path, "scenario", kMaxScenarioBytes,
+        " (the effective scenario must fit RUN_CONFIG's " + std::to_string(kMaxEffectiveTomlBytes) + ")");
 }
 
 // Every key's default, parsed once (a hundred TOML parses per scenario otherwise).
@@ -63,10 +67,16 @@ void check_plain_name(const std::string& name, const std::string& where) {
 
 const std::vector<std::pair<std::string, std::vector<std::string>>>& fault_kinds() {
     static const std::vector<std::string> sensor{"dropout", "freeze", "bias", "noise", "spike", "delay", "reorder"};
-    static const std::vector<std::pair<std::string, std::vector<std::string>>> kinds{
-        {"mru", sensor},    {"gyro", sensor},  {"speedlog", sensor},       {"gnss", sensor},
-        {"shaft", sensor},  {"rudder", sensor}, {"rudder_gear", {"stuck"}}, {"propulsion", {"limit"}},
-        {"bridge_process", {"kill"}}, {"plant_process", {"kill"}}};
+    static const std::vector<std::pair<std::string, std::vector<std::string>>> kinds{{"mru", sensor},
+                                                                                     {"gyro", sensor},
+                                                                                     {"speedlog", sensor},
+                                                                                     {"gnss", sensor},
+                                                                                     {"shaft", sensor},
+                                                                                     {"rudder", sensor},
+                                                                                     {"rudder_gear", {"stuck"}},
+                                                                                     {"propulsion", {"limit"}},
+                                                                                     {"bridge_process", {"kill"}},
+                                                                                     {"plant_process", {"kill"}}};
     return kinds;
 }
 
@@ -74,7 +84,9 @@ static std::vector<FaultSpec> parse_faults(const toml::node& node, const std::st
     std::vector<FaultSpec> faults_;
     std::vector<std::string> where_of_fault;  // each entry's position, for the overlap message
     const auto* array = node.as_array();
-    if (!array) throw ScenarioError(where_of(source_name, node.source()) + ": 'faults' must be an array of tables ([[faults]])");
+    if (!array)
+        throw ScenarioError(where_of(source_name, node.source()) +
+                            ": 'faults' must be an array of tables ([[faults]])");
     for (const auto& item : *array) {
         const std::string where = where_of(source_name, item.source());
         const auto* table = item.as_table();
@@ -89,7 +101,7 @@ static std::vector<FaultSpec> parse_faults(const toml::node& node, const std::st
             auto number = [&](double lo) {
                 const double x = v.is_floating_point() ? v.as_floating_point()->get()
                                  : v.is_integer()      ? static_cast<double>(v.as_integer()->get())
-                                                       : throw ScenarioError(at + ": faults." + key + " must be a number");
+                                                  : throw ScenarioError(at + ": faults." + key + " must be a number");
                 if (!std::isfinite(x) || x < lo)
                     throw ScenarioError(at + ": faults." + key + " = " + real_text(x) + " must be >= " + real_text(lo));
                 return x;
@@ -129,7 +141,8 @@ static std::vector<FaultSpec> parse_faults(const toml::node& node, const std::st
             throw ScenarioError(where + ": a " + f.kind + " fault needs magnitude > 0");
         // The plant writes summary.json: it must come back to finish the run.
         if (f.channel == "plant_process" && !(f.duration > 0.0))
-            throw ScenarioError(where + ": a plant_process kill needs duration > 0 (the plant comes back to end the run)");
+            throw ScenarioError(where +
+                                ": a plant_process kill needs duration > 0 (the plant comes back to end the run)");
         // A process is down once at a time: a second kill while it is down (or in the
         // step it comes back) would kill nothing, or restart a second one.
         if (f.channel == "bridge_process" || f.channel == "plant_process") {
@@ -211,7 +224,8 @@ Scenario Scenario::from_text(const std::string& text, const std::string& source_
         if (!spec && ignored_retired) {
             const auto& retired = retired_keys();
             const std::string& name = key;  // clang refuses a structured binding captured in C++17
-            const auto r = std::find_if(retired.begin(), retired.end(), [&name](const RetiredKey& k) { return k.key == name; });
+            const auto r =
+                std::find_if(retired.begin(), retired.end(), [&name](const RetiredKey& k) { return k.key == name; });
             if (r != retired.end()) {
                 ignored_retired->push_back(key + ": " + r->why);
                 continue;
@@ -256,7 +270,8 @@ void Scenario::check_consistency() const {
     // What only the 6-DOF plant can do.
     if (string("plant.model") != "6dof") {
         if (string("bridge.command") == "generalised_force")
-            throw ScenarioError(source_ + ": bridge.command = \"generalised_force\" needs plant.model = \"6dof\" "
+            throw ScenarioError(source_ +
+                                ": bridge.command = \"generalised_force\" needs plant.model = \"6dof\" "
                                 "(the reduced model is driven by its propeller and rudder)");
         if (string("waves.kind") != "regular")
             throw ScenarioError(source_ + ": waves.kind = \"" + string("waves.kind") +
@@ -342,8 +357,9 @@ void Scenario::check_windows() const {
     const double duration = real("run.duration");
     if (real("report.mse_start") > real("report.mse_end")) {
         std::ostringstream m;
-        m << source_ << ": 'report.mse_start' = " << real("report.mse_start") << " s is after 'report.mse_end' = "
-          << real("report.mse_end") << " s: the estimator window ends before it starts";
+        m << source_ << ": 'report.mse_start' = " << real("report.mse_start")
+          << " s is after 'report.mse_end' = " << real("report.mse_end")
+          << " s: the estimator window ends before it starts";
         throw ScenarioError(m.str());
     }
     for (size_t i = 0; i < faults_.size(); ++i) {
@@ -356,8 +372,9 @@ void Scenario::check_windows() const {
             throw ScenarioError(m.str());
         }
         if (f.channel == "plant_process" && !(f.start + f.duration < duration)) {
-            m << "restarts the plant at " << f.start + f.duration << " s, not before the end of the run ('run.duration' = "
-              << duration << " s): the plant writes summary.json and must be back to end the run";
+            m << "restarts the plant at " << f.start + f.duration
+              << " s, not before the end of the run ('run.duration' = " << duration
+              << " s): the plant writes summary.json and must be back to end the run";
             throw ScenarioError(m.str());
         }
     }
@@ -376,13 +393,21 @@ const Value& Scenario::get(const std::string& key, KeyType type) const {
     if (!spec || spec->type != type) throw std::logic_error("scenario key '" + key + "' read with the wrong type");
     return values_.at(key);
 }
-double Scenario::real(const std::string& key) const { return std::get<double>(get(key, KeyType::Real)); }
-int64_t Scenario::integer(const std::string& key) const { return std::get<int64_t>(get(key, KeyType::Integer)); }
-bool Scenario::boolean(const std::string& key) const { return std::get<bool>(get(key, KeyType::Boolean)); }
+double Scenario::real(const std::string& key) const {
+    return std::get<double>(get(key, KeyType::Real));
+}
+int64_t Scenario::integer(const std::string& key) const {
+    return std::get<int64_t>(get(key, KeyType::Integer));
+}
+bool Scenario::boolean(const std::string& key) const {
+    return std::get<bool>(get(key, KeyType::Boolean));
+}
 const std::string& Scenario::string(const std::string& key) const {
     return std::get<std::string>(get(key, KeyType::String));
 }
-double Scenario::radians(const std::string& key_deg) const { return real(key_deg) * M_PI / 180.0; }
+double Scenario::radians(const std::string& key_deg) const {
+    return real(key_deg) * M_PI / 180.0;
+}
 
 std::string Scenario::effective_toml() const {
     // Group by table in order of first appearance: TOML forbids reopening a table.
@@ -407,6 +432,8 @@ std::string Scenario::effective_toml() const {
     return out.str();
 }
 
-uint64_t Scenario::hash() const { return fnv1a64(effective_toml()); }
+uint64_t Scenario::hash() const {
+    return fnv1a64(effective_toml());
+}
 
 }  // namespace detune::sil

@@ -15,7 +15,7 @@ namespace detune::sil {
 
 // A scenario error: bad file, unknown key, wrong type or out-of-range value.
 class ScenarioError : public std::runtime_error {
-public:
+  public:
     using std::runtime_error::runtime_error;
 };
 
@@ -23,11 +23,11 @@ enum class KeyType { Real, Integer, Boolean, String };
 
 // One entry of the schema. Real keys accept TOML integers too.
 struct KeySpec {
-    std::string key;              // "section.name" or "section.sub.name"
+    std::string key;  // "section.name" or "section.sub.name"
     KeyType type;
-    std::string default_toml;     // default as a TOML literal
-    double min = 0.0, max = 0.0;  // inclusive bounds for Real/Integer
-    bool min_open = false;        // exclude min itself
+    std::string default_toml;          // default as a TOML literal
+    double min = 0.0, max = 0.0;       // inclusive bounds for Real/Integer
+    bool min_open = false;             // exclude min itself
     std::vector<std::string> choices;  // allowed values of a String key
     std::string unit;
     std::string help;
@@ -74,7 +74,7 @@ inline constexpr double kMinPlantDt = 1e-6;
 inline constexpr double kMaxPlantSteps = 2e7;
 
 class Scenario {
-public:
+  public:
     // Parse a file (path is used in messages) and apply "key=value" overrides.
     static Scenario load(const std::string& path, const std::vector<std::string>& overrides = {});
     // Parse TOML text, e.g. the effective scenario recovered from a log.
@@ -99,7 +99,7 @@ public:
     const std::vector<FaultSpec>& faults() const { return faults_; }
     const std::string& name() const { return string("run.name"); }
 
-private:
+  private:
     static Scenario from_text(const std::string& text, const std::string& source_name,
                               const std::vector<std::string>& overrides, const std::string& fallback_name,
                               std::vector<std::string>* ignored_retired = nullptr);

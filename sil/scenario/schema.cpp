@@ -10,7 +10,8 @@ namespace {
 
 KeySpec real(std::string key, double def, double lo, double hi, std::string unit, std::string help,
              bool lo_open = false) {
-    return KeySpec{std::move(key), KeyType::Real, real_text(def), lo, hi, lo_open, {}, std::move(unit), std::move(help)};
+    return KeySpec{std::move(key),  KeyType::Real,  real_text(def), lo, hi, lo_open, {},
+                   std::move(unit), std::move(help)};
 }
 KeySpec integer(std::string key, int64_t def, double lo, double hi, std::string help) {
     return KeySpec{std::move(key), KeyType::Integer, std::to_string(def), lo, hi, false, {}, "", std::move(help)};
@@ -35,7 +36,8 @@ std::vector<KeySpec> make_schema() {
                "lockstep: plant waits for every bridge answer; realtime: plant paces to the wall clock"),
         real("run.speed_factor", 1.0, 0.0, 1000.0, "-", "real time only: simulated seconds per wall second", true),
         integer("run.seed", 1, 0, 9.0e15, "seed of every sensor-noise generator"),
-        real("run.command_timeout", 10.0, 0.0, 600.0, "s (wall)", "lockstep: how long the plant waits for BRIDGE_CMD", true),
+        real("run.command_timeout", 10.0, 0.0, 600.0, "s (wall)", "lockstep: how long the plant waits for BRIDGE_CMD",
+             true),
         integer("run.max_missed_commands", 3, 0, 1e9,
                 "lockstep: the plant gives up after this many bridge cycles in a row without a command (0 = never); "
                 "cycles while an injected bridge_process fault has the bridge down do not count"),
@@ -53,24 +55,33 @@ std::vector<KeySpec> make_schema() {
         // plant
         choice("plant.model", "reduced", {"reduced", "6dof"},
                "ship model: reduced (Section 7.1 surge-roll-yaw) or 6dof (Chapter 3 panel model)"),
-        text("plant.ship", "", "6dof: ship file (hull, loading, hydrodynamics: docs/ship-file.md); empty = data/ships/dtc281.toml"),
-        text("plant.hull", "", "6dof: hull mesh replacing the ship file's (STL/OBJ, x fwd, z up, keel at 0); empty = the ship's"),
+        text("plant.ship", "",
+             "6dof: ship file (hull, loading, hydrodynamics: docs/ship-file.md); empty = data/ships/dtc281.toml"),
+        text("plant.hull", "",
+             "6dof: hull mesh replacing the ship file's (STL/OBJ, x fwd, z up, keel at 0); empty = the ship's"),
         choice("plant.roll_law", "timevarying", {"gm", "timevarying", "mathieu", "heading"},
                "roll equation: gm (7.4), timevarying (4.10)/(6.6), mathieu (4.11), heading (5.1) with (5.6)-(5.9)"),
         real("plant.dt", 0.05, 0.0, 1.0, "s", "fixed RK4 step of the plant", true),
-        real("plant.m44", 1.63e10, 1e8, 1e12, "kg m^2",
-             "timevarying/mathieu roll inertia m44 (J_b11 + M_A44 = 1.63e10; Table 9.1 lists 1.41e10, docs/choices.md)"),
-        real("plant.k44", 1.7533e9, 0.0, 1e12, "N m/rad", "timevarying/mathieu linear restoring k44 (4.10) (Table 6.1)", true),
-        real("plant.k_phi_t", 7.1373e8, 0.0, 1e12, "N m/rad",
-             "timevarying/mathieu amplitude k_phi_t of the parametric term (4.10) at waves.amplitude 2.5 m (Table 6.1)"),
+        real(
+            "plant.m44", 1.63e10, 1e8, 1e12, "kg m^2",
+            "timevarying/mathieu roll inertia m44 (J_b11 + M_A44 = 1.63e10; Table 9.1 lists 1.41e10, docs/choices.md)"),
+        real("plant.k44", 1.7533e9, 0.0, 1e12, "N m/rad", "timevarying/mathieu linear restoring k44 (4.10) (Table 6.1)",
+             true),
+        real(
+            "plant.k_phi_t", 7.1373e8, 0.0, 1e12, "N m/rad",
+            "timevarying/mathieu amplitude k_phi_t of the parametric term (4.10) at waves.amplitude 2.5 m (Table 6.1)"),
         real("plant.alpha_phi", 0.2741, -10.0, 10.0, "rad", "timevarying/mathieu phase alpha_phi (4.10) (Table 6.1)"),
-        real("plant.k_phi3", 2.2627e9, 0.0, 1e12, "N m/rad^3", "timevarying/mathieu cubic restoring k_phi3 (4.10) (Table 6.1)"),
-        real("plant.d44", 2.48e8, 0.0, 1e12, "kg m^2/s", "timevarying/mathieu/heading linear roll damping d44 (D44, Section 3.2.1)"),
+        real("plant.k_phi3", 2.2627e9, 0.0, 1e12, "N m/rad^3",
+             "timevarying/mathieu cubic restoring k_phi3 (4.10) (Table 6.1)"),
+        real("plant.d44", 2.48e8, 0.0, 1e12, "kg m^2/s",
+             "timevarying/mathieu/heading linear roll damping d44 (D44, Section 3.2.1)"),
         text("plant.heading_file", "",
              "heading law: TOML file of (5.6)-(5.9) from tools/identify.py --kappa; empty = the timevarying law's "
              "coefficients (plant.k44, plant.k_phi_t, ...) at every heading"),
-        real("plant.mathieu_filter_time", 50.0, 0.0, 1e4, "s", "mathieu law: time constant of the low-pass on omega_e", true),
-        real("plant.direct_roll_moment", 0.0, 0.0, 1e11, "N m", "k_wphi of the direct wave roll moment (9.27); 0 = off"),
+        real("plant.mathieu_filter_time", 50.0, 0.0, 1e4, "s", "mathieu law: time constant of the low-pass on omega_e",
+             true),
+        real("plant.direct_roll_moment", 0.0, 0.0, 1e11, "N m",
+             "k_wphi of the direct wave roll moment (9.27); 0 = off"),
         real("plant.direct_roll_phase", 0.2741, -10.0, 10.0, "rad", "alpha_wphi of the direct wave roll moment (9.27)"),
         real("plant.command_hold_s", 5.0, 0.0, 1e4, "s",
              "without a command the actuators hold the last one this long, then go to their safe state: "
@@ -81,7 +92,8 @@ std::vector<KeySpec> make_schema() {
         real("ship.initial_roll_deg", 0.5, -60.0, 60.0, "deg", "roll angle at t = 0"),
         // waves
         real("waves.amplitude", 2.5, 0.0, 20.0, "m", "regular-wave amplitude zeta_0"),
-        real("waves.length", 281.0, 10.0, 2000.0, "m", "wave length lambda (deep water: omega_0 = sqrt(2 pi g / lambda))"),
+        real("waves.length", 281.0, 10.0, 2000.0, "m",
+             "wave length lambda (deep water: omega_0 = sqrt(2 pi g / lambda))"),
         real("waves.direction_deg", 180.0, -360.0, 360.0, "deg",
              "direction the waves travel towards, beta_w (180 with heading 0 = head seas)"),
         real("waves.phase_deg", 0.0, -360.0, 360.0, "deg", "wave phase alpha_zeta at the origin"),
@@ -93,7 +105,8 @@ std::vector<KeySpec> make_schema() {
         real("waves.spreading", 0.0, 0.0, 100.0, "-", "cos^2s directional spreading exponent s (0 = long-crested)"),
         integer("waves.components", 50, 1, 1000, "irregular: number of regular components"),
         // bridge
-        real("bridge.rate_hz", 10.0, 0.0, 1000.0, "Hz", "bridge cycle rate; 1/(rate*plant.dt) must be an integer", true),
+        real("bridge.rate_hz", 10.0, 0.0, 1000.0, "Hz", "bridge cycle rate; 1/(rate*plant.dt) must be an integer",
+             true),
         choice("bridge.detuning", "ramp", {"none", "ramp", "es", "es_lcm", "mpc"},
                "detuning law: none (monitor only), ramp (Chapter 6), es (Section 7.4 extremum seeking + allocation), "
                "es_lcm (Section 7.5: limit-cycle ES + allocation; inner loops by bridge.speed_law and "
@@ -110,9 +123,11 @@ std::vector<KeySpec> make_schema() {
         choice("bridge.return.enabled", "off", {"off", "on"},
                "return slowly to the mission speed and heading once the roll has stayed quiet, never closer to "
                "omega_e = 2 omega_phi than the margin (firmware/include/detune/mission_return.h)"),
-        real("bridge.return.roll_quiet_deg", 1.0, 0.0, 45.0, "deg", "return: quiet means an amplitude below this", true),
+        real("bridge.return.roll_quiet_deg", 1.0, 0.0, 45.0, "deg", "return: quiet means an amplitude below this",
+             true),
         real("bridge.return.quiet_time", 300.0, 0.0, 1e5, "s", "return: how long the roll must stay quiet first"),
-        real("bridge.return.roll_abort_deg", 2.0, 0.0, 45.0, "deg", "return: it stops (set-points held) above this", true),
+        real("bridge.return.roll_abort_deg", 2.0, 0.0, 45.0, "deg", "return: it stops (set-points held) above this",
+             true),
         real("bridge.return.speed_rate", 0.005, 0.0, 1.0, "m/s^2", "return: rate of the speed set-point", true),
         real("bridge.return.heading_rate_deg", 0.1, 0.0, 10.0, "deg/s", "return: rate of the heading set-point", true),
         real("bridge.return.ratio_margin", 0.25, 0.0, 0.99, "-",
@@ -144,7 +159,8 @@ std::vector<KeySpec> make_schema() {
              "k_f of the ITTC resistance (7.1) of the bridge's ship model (speed loops, MPC, EKF)", true),
         real("bridge.mpc.resistance_factor", 1.0, 0.0, 100.0, "-",
              "mpc: the resistance in the sea it predicts in, as a multiple of the ship model's calm-water "
-             "resistance (1 = calm water)", true),
+             "resistance (1 = calm water)",
+             true),
         real("bridge.nomoto_t", -160.15, -1e4, 1e4, "s",
              "t_n of the ship model's Nomoto model (7.6) (nonzero): the MPC's and the heading loops'"),
         real("bridge.nomoto_k", -0.1986, -10.0, 10.0, "1/s",
@@ -158,10 +174,12 @@ std::vector<KeySpec> make_schema() {
              "es_lcm: demodulation phase phi_d of the seeker (Figure 7.15), the lag of the roll amplitude "
              "behind the perturbation"),
         real("bridge.lces.gain", 2.0e-4, 0.0, 1.0, "-",
-             "es_lcm: integrator gain k of the seeker (Figure 7.15), whose cost is the detected roll amplitude in deg", true),
+             "es_lcm: integrator gain k of the seeker (Figure 7.15), whose cost is the detected roll amplitude in deg",
+             true),
         real("bridge.lces.rate_max", 2.0e-4, 0.0, 0.1, "rad/s^2",
              "es_lcm: largest rate of the seeker's omega_e,d (the allocation then moves speed and heading at most "
-             "this fast divided by d omega_e / d u)", true),
+             "this fast divided by d omega_e / d u)",
+             true),
         real("bridge.lces.hold_roll_deg", 0.0, 0.0, 45.0, "deg",
              "es_lcm: the seeker holds omega_e,d while the detected roll amplitude is below this (0: never); "
              "below it the amplitude is no longer the limit cycle's"),
@@ -188,7 +206,8 @@ std::vector<KeySpec> make_schema() {
         real("bridge.plant_timeout", 0.5, 0.0, 60.0, "s (wall)",
              "the bridge raises PLANT_SILENT when nothing has come from the plant for this long", true),
         real("bridge.checkpoint_period", 1.0, 0.0, 3600.0, "s",
-             "the bridge writes its checkpoint (beside the log, its name with .checkpoint) every this much bridge time and on "
+             "the bridge writes its checkpoint (beside the log, its name with .checkpoint) every this much bridge time "
+             "and on "
              "every activation and return to the mission; a restarted bridge of the run resumes from it "
              "(docs/faults.md); 0 = no checkpoint, a restarted bridge starts fresh"),
         real("bridge.checkpoint_max_age", 60.0, 0.0, 86400.0, "s",
@@ -197,7 +216,8 @@ std::vector<KeySpec> make_schema() {
              "nmea450: SFI (s:) of the bridge: its HTC (NAVD), $PDTN,SSP (PROP) and ALF/ALC/HBT (BAM1); the plant "
              "applies commands from this source only"),
         // observers
-        real("observer.aranovskii.ko", 0.0, 0.0, 1e4, "-", "fixed gain of (9.14) for the whole run; 0 = the switching gain (9.15)"),
+        real("observer.aranovskii.ko", 0.0, 0.0, 1e4, "-",
+             "fixed gain of (9.14) for the whole run; 0 = the switching gain (9.15)"),
         real("observer.aranovskii.ko1", 10.0, 0.0, 1e4, "-", "(9.15) gain while t < t_init", true),
         real("observer.aranovskii.ko2", 0.5, 0.0, 1e4, "-", "(9.15) gain while the roll amplitude > sigma_r", true),
         real("observer.aranovskii.ko3", 100.0, 0.0, 1e4, "-", "(9.15) gain while the roll amplitude <= sigma_r", true),
@@ -262,8 +282,10 @@ std::string schema_markdown() {
     std::ostringstream out;
     out << "| key | type | default | allowed | unit | meaning |\n|---|---|---|---|---|---|\n";
     for (const auto& k : scenario_schema()) {
-        std::string type = k.type == KeyType::Real ? "real" : k.type == KeyType::Integer ? "integer"
-                           : k.type == KeyType::Boolean ? "bool" : "string";
+        std::string type = k.type == KeyType::Real      ? "real"
+                           : k.type == KeyType::Integer ? "integer"
+                           : k.type == KeyType::Boolean ? "bool"
+                                                        : "string";
         std::string allowed;
         if (!k.choices.empty()) {
             for (size_t i = 0; i < k.choices.size(); ++i) allowed += (i ? " \\| " : "") + k.choices[i];

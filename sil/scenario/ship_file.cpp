@@ -37,8 +37,8 @@ plant::Matrix6d matrix_of(const toml::node& node, const std::string& key, const 
                              : x.is_integer()      ? static_cast<double>(x.as_integer()->get())
                                                    : std::nan("");
             if (!std::isfinite(v))
-                throw ScenarioError(keyed_toml::where_of(path, x.source()) + ": '" + key +
-                                    "' row " + std::to_string(i + 1) + " column " + std::to_string(j + 1) +
+                throw ScenarioError(keyed_toml::where_of(path, x.source()) + ": '" + key + "' row " +
+                                    std::to_string(i + 1) + " column " + std::to_string(j + 1) +
                                     " must be a finite number");
             m(static_cast<int>(i), static_cast<int>(j)) = v;
         }
@@ -56,10 +56,19 @@ std::optional<double> optional_real(const std::map<std::string, Value>& v, const
 
 const std::vector<KeySpec>& ship_file_schema() {
     static const std::vector<KeySpec> schema = {
-        {"hull.mesh", KeyType::String, "\"\"", 0, 0, false, {}, "", "STL/OBJ, x forward, y port, z up, keel at z = 0; relative to the ship file"},
+        {"hull.mesh",
+         KeyType::String,
+         "\"\"",
+         0,
+         0,
+         false,
+         {},
+         "",
+         "STL/OBJ, x forward, y port, z up, keel at z = 0; relative to the ship file"},
         real("hull.lpp_m", 1.0, 1000.0, false, "m", "length between perpendiculars; default: the mesh's length"),
         real("hull.origin_x_m", -kInf, kInf, false, "m", "body origin x in the mesh frame; default: mid-length"),
-        real("hull.origin_z_m", -kInf, kInf, false, "m", "body origin z in the mesh frame; default: the loaded waterline"),
+        real("hull.origin_z_m", -kInf, kInf, false, "m",
+             "body origin z in the mesh frame; default: the loaded waterline"),
         real("loading.draught_m", 0.0, 100.0, true, "m", "mean draught above the keel (or mass_kg)"),
         real("loading.mass_kg", 0.0, 1e10, true, "kg", "displacement mass (or draught_m)"),
         real("loading.gm_t_m", 0.0, 100.0, true, "m", "transverse metacentric height upright (or kg_m)"),
@@ -85,8 +94,8 @@ plant::ShipDescription load_ship_file(const std::string& path) {
     try {
         table = toml::parse(text, std::string_view(path));
     } catch (const toml::parse_error& e) {
-        throw ScenarioError(keyed_toml::where_of(path, e.source()) + ": TOML syntax error: " +
-                            std::string(e.description()));
+        throw ScenarioError(keyed_toml::where_of(path, e.source()) +
+                            ": TOML syntax error: " + std::string(e.description()));
     }
     plant::ShipDescription d;
     d.source = path;
@@ -115,8 +124,9 @@ plant::ShipDescription load_ship_file(const std::string& path) {
     }
     auto required = [&](const char* key) {
         const auto r = optional_real(values, key);
-        if (!r) throw ScenarioError(path + ": '" + std::string(key) + "' is missing (" +
-                                    keyed_toml::find_spec(ship_file_schema(), key)->help + ")");
+        if (!r)
+            throw ScenarioError(path + ": '" + std::string(key) + "' is missing (" +
+                                keyed_toml::find_spec(ship_file_schema(), key)->help + ")");
         return *r;
     };
     const auto mesh = values.find("hull.mesh");

@@ -32,7 +32,7 @@ namespace text_bounds_detail {
 
 // A reader over the text that keeps the line and column of the next byte.
 class Cursor {
-public:
+  public:
     explicit Cursor(const std::string& text) : text_(text) {}
     bool done() const { return pos_ >= text_.size(); }
     char peek(size_t ahead = 0) const { return pos_ + ahead < text_.size() ? text_[pos_ + ahead] : '\0'; }
@@ -50,13 +50,15 @@ public:
     int line() const { return line_; }
     int column() const { return column_; }
 
-private:
+  private:
     const std::string& text_;
     size_t pos_ = 0;
     int line_ = 1, column_ = 1;
 };
 
-inline bool is_ascii(char c) { return static_cast<unsigned char>(c) < 0x80; }
+inline bool is_ascii(char c) {
+    return static_cast<unsigned char>(c) < 0x80;
+}
 
 // toml++ 3.3 (Debian 12) classifies some non-ASCII characters as whitespace or not
 // by a lookup that reaches __builtin_unreachable for most of them (U+00A1-U+0499,
@@ -125,7 +127,7 @@ inline void skip_comment(Cursor& in) {
 // root: `a.b = 1` puts 1 at 2, `[x.y]` then `k = 1` at 3, `[[f]]` then `k = 1`
 // at 3 (f, its entry, k), `a = [[1]]` at 3, `a = {b = {c = 1}}` at 3.
 class DepthScan {
-public:
+  public:
     explicit DepthScan(const std::string& text) : in_(text) {}
 
     TextBoundViolation run() {
@@ -133,7 +135,7 @@ public:
         return violation_;
     }
 
-private:
+  private:
     struct Open {
         char bracket;  // '[' array, '{' inline table
         int depth;     // of its elements (array) or of the table itself (inline table)
@@ -265,8 +267,9 @@ private:
 // The first bound the text breaks (size, then nesting), or line 0.
 inline TextBoundViolation check_text_bounds(const std::string& text) {
     if (text.size() > kMaxScenarioBytes)
-        return {1, 1, "the scenario is " + std::to_string(text.size()) + " bytes, more than the " +
-                          std::to_string(kMaxScenarioBytes) + " allowed"};
+        return {1, 1,
+                "the scenario is " + std::to_string(text.size()) + " bytes, more than the " +
+                    std::to_string(kMaxScenarioBytes) + " allowed"};
     return text_bounds_detail::DepthScan(text).run();
 }
 

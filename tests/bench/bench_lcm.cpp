@@ -62,7 +62,7 @@ constexpr int64_t kHandshake = -1;  // tick/command step of the start handshake
 
 // A role's link to the bus: through the SIL's authenticated Bus, or bare LCM.
 class Link {
-public:
+  public:
     Link(lcm::LCM& lcm, const detune::sil::RunKey& key, bool authenticated)
         : lcm_(lcm), bus_(lcm, nullptr, key), authenticated_(authenticated) {}
     template <class M>
@@ -74,11 +74,13 @@ public:
     template <class Node>
     void subscribe(const char* channel, void (Node::*method)(const lcm::ReceiveBuffer*, const std::string&),
                    Node* node) {
-        if (authenticated_) bus_.subscribe(channel, method, node);
-        else lcm_.subscribe(channel, method, node);
+        if (authenticated_)
+            bus_.subscribe(channel, method, node);
+        else
+            lcm_.subscribe(channel, method, node);
     }
 
-private:
+  private:
     lcm::LCM& lcm_;
     detune::sil::Bus bus_;
     bool authenticated_;
@@ -108,7 +110,7 @@ Rates default_rates() {
 }
 
 class BridgeRole {
-public:
+  public:
     BridgeRole(lcm::LCM& lcm, Link& link, int32_t source_id) : lcm_(lcm), bus_(link), source_id_(source_id) {
         for (const char* c : {ch::kMru, ch::kGyro, ch::kSpeedLog, ch::kGnss, ch::kShaft, ch::kRudder, ch::kTruth})
             link.subscribe(c, &BridgeRole::on_sensor, this);
@@ -121,16 +123,23 @@ public:
         return bad_ == 0 ? 0 : 1;
     }
 
-private:
+  private:
     void on_sensor(const lcm::ReceiveBuffer* rbuf, const std::string& channel) {
         bool ok = true;
-        if (channel == ch::kMru) ok = detune::sil::decode_exact(rbuf, mru_);
-        else if (channel == ch::kGyro) ok = detune::sil::decode_exact(rbuf, gyro_);
-        else if (channel == ch::kSpeedLog) ok = detune::sil::decode_exact(rbuf, speedlog_);
-        else if (channel == ch::kGnss) ok = detune::sil::decode_exact(rbuf, gnss_);
-        else if (channel == ch::kShaft) ok = detune::sil::decode_exact(rbuf, shaft_);
-        else if (channel == ch::kRudder) ok = detune::sil::decode_exact(rbuf, rudder_);
-        else ok = detune::sil::decode_exact(rbuf, truth_);
+        if (channel == ch::kMru)
+            ok = detune::sil::decode_exact(rbuf, mru_);
+        else if (channel == ch::kGyro)
+            ok = detune::sil::decode_exact(rbuf, gyro_);
+        else if (channel == ch::kSpeedLog)
+            ok = detune::sil::decode_exact(rbuf, speedlog_);
+        else if (channel == ch::kGnss)
+            ok = detune::sil::decode_exact(rbuf, gnss_);
+        else if (channel == ch::kShaft)
+            ok = detune::sil::decode_exact(rbuf, shaft_);
+        else if (channel == ch::kRudder)
+            ok = detune::sil::decode_exact(rbuf, rudder_);
+        else
+            ok = detune::sil::decode_exact(rbuf, truth_);
         bad_ += ok ? 0 : 1;
     }
     void on_tick(const lcm::ReceiveBuffer* rbuf, const std::string&) {
@@ -173,7 +182,7 @@ private:
 };
 
 class PlantRole {
-public:
+  public:
     PlantRole(lcm::LCM& lcm, Link& link, const Rates& rates) : lcm_(lcm), bus_(link), rates_(rates) {
         link.subscribe(ch::kCommand, &PlantRole::on_command, this);
     }
@@ -216,7 +225,7 @@ public:
         }
     }
 
-private:
+  private:
     void on_command(const lcm::ReceiveBuffer* rbuf, const std::string&) {
         detune::command_t c{};
         if (detune::sil::decode_exact(rbuf, c)) answered_ = c.step;
@@ -283,10 +292,11 @@ int mac_cost() {
     const size_t truth = static_cast<size_t>(detune::truth_t{}.getEncodedSize());
     const size_t status = static_cast<size_t>(detune::status_t{}.getEncodedSize());
     const size_t config = static_cast<size_t>(detune::run_config_t{}.getEncodedSize());
-    std::printf("{\"mac_ns\": {\"mru_%zu_B\": %.1f, \"command_%zu_B\": %.1f, \"truth_%zu_B\": %.1f, "
-                "\"status_%zu_B\": %.1f, \"run_config_%zu_B\": %.1f}, \"envelope_bytes\": %zu}\n",
-                mru, mac_ns(mru), command, mac_ns(command), truth, mac_ns(truth), status, mac_ns(status), config,
-                mac_ns(config), detune::sil::Authenticator::kOverheadBytes);
+    std::printf(
+        "{\"mac_ns\": {\"mru_%zu_B\": %.1f, \"command_%zu_B\": %.1f, \"truth_%zu_B\": %.1f, "
+        "\"status_%zu_B\": %.1f, \"run_config_%zu_B\": %.1f}, \"envelope_bytes\": %zu}\n",
+        mru, mac_ns(mru), command, mac_ns(command), truth, mac_ns(truth), status, mac_ns(status), config,
+        mac_ns(config), detune::sil::Authenticator::kOverheadBytes);
     return 0;
 }
 
@@ -330,11 +340,12 @@ int main(int argc, char** argv) {
             std::fprintf(stderr, "bench_lcm: the bridge role failed (status %d)\n", status);
             return 1;
         }
-        std::printf("{\"url\": \"%s\", \"mode\": \"%s\", \"steps\": %lld, \"bridge_cycles\": %zu, \"wall_s\": %.6f, "
-                    "\"steps_per_s\": %.1f, \"roundtrip_us_median\": %.2f, \"roundtrip_us_p99\": %.2f, "
-                    "\"roundtrip_us_max\": %.2f}\n",
-                    url.c_str(), mode.c_str(), static_cast<long long>(steps), rtt.size(), wall, static_cast<double>(steps) / wall,
-                    percentile(rtt, 0.5), percentile(rtt, 0.99), percentile(rtt, 1.0));
+        std::printf(
+            "{\"url\": \"%s\", \"mode\": \"%s\", \"steps\": %lld, \"bridge_cycles\": %zu, \"wall_s\": %.6f, "
+            "\"steps_per_s\": %.1f, \"roundtrip_us_median\": %.2f, \"roundtrip_us_p99\": %.2f, "
+            "\"roundtrip_us_max\": %.2f}\n",
+            url.c_str(), mode.c_str(), static_cast<long long>(steps), rtt.size(), wall,
+            static_cast<double>(steps) / wall, percentile(rtt, 0.5), percentile(rtt, 0.99), percentile(rtt, 1.0));
     } catch (const std::exception& e) {
         std::fprintf(stderr, "bench_lcm: %s\n", e.what());
         if (child > 0) {

@@ -3,8 +3,12 @@
  * from inside a static C library, not only from the test's own objects. */
 #include <stdlib.h>
 
-void *dtn_test_alloc_probe(size_t n);
-void dtn_test_free_probe(void *p);
+void* dtn_test_alloc_probe(size_t n);
+void dtn_test_free_probe(void* p);
 
-void *dtn_test_alloc_probe(size_t n) { return malloc(n); }
-void dtn_test_free_probe(void *p) { free(p); }
+void* dtn_test_alloc_probe(size_t n) {
+    return malloc(n);
+}
+void dtn_test_free_probe(void* p) {
+    free(p);
+}

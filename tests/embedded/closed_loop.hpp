@@ -38,27 +38,27 @@ constexpr double kDeg = kPi / 180.0;
 // What a scenario file sets (the keys of sil/scenarios/ch6-s*.toml and ch7-*.toml).
 struct Scenario {
     const char* name;
-    dtn_detuning_kind_t law;          // bridge.detuning
-    double speed;                     // ship.speed, m/s (u_0)
-    double initial_roll_deg;          // ship.initial_roll_deg
-    double wave_length;               // waves.length, m (amplitude 2.5 m, head seas: all of them)
-    plant::RollLaw roll_law;          // plant.roll_law
-    double omega_phi;                 // bridge.omega_phi, rad/s
-    bool activate_on_roll;            // bridge.activation = "roll" (else "time")
-    double activate_roll_deg;         // bridge.activate_roll_deg
-    double activate_time;             // bridge.activate_time, s (t1)
-    double ramp_rate;                 // bridge.ramp.rate, rad/s^2 (epsilon)
-    double ramp_duration;             // bridge.ramp.duration, s (t2 - t1)
-    double max_acceleration;          // bridge.max_acceleration, m/s^2
-    double duration;                  // run.duration, s
+    dtn_detuning_kind_t law;   // bridge.detuning
+    double speed;              // ship.speed, m/s (u_0)
+    double initial_roll_deg;   // ship.initial_roll_deg
+    double wave_length;        // waves.length, m (amplitude 2.5 m, head seas: all of them)
+    plant::RollLaw roll_law;   // plant.roll_law
+    double omega_phi;          // bridge.omega_phi, rad/s
+    bool activate_on_roll;     // bridge.activation = "roll" (else "time")
+    double activate_roll_deg;  // bridge.activate_roll_deg
+    double activate_time;      // bridge.activate_time, s (t1)
+    double ramp_rate;          // bridge.ramp.rate, rad/s^2 (epsilon)
+    double ramp_duration;      // bridge.ramp.duration, s (t2 - t1)
+    double max_acceleration;   // bridge.max_acceleration, m/s^2
+    double duration;           // run.duration, s
 };
 
 // Chapter 6 (Tables 6.1-6.4, with the initial rolls the scenario files chose): the ramp law,
 // activated at t1, on the time-varying roll law of Table 6.1 (lambda 281 m).
 inline Scenario ch6(const char* name, double speed, double roll_deg, double t1, double eps, double t21,
                     double max_acc) {
-    return {name, DTN_DETUNING_RAMP, speed, roll_deg, 281.0, plant::RollLaw::timevarying, 0.32797, false, 3.0,
-            t1, eps, t21, max_acc, 1000.0};
+    return {name, DTN_DETUNING_RAMP, speed, roll_deg, 281.0, plant::RollLaw::timevarying, 0.32797, false, 3.0, t1, eps,
+            t21,  max_acc,           1000.0};
 }
 inline const Scenario kCh6[3] = {
     ch6("ch6-s1", 7.44, 0.5, 300.0, -1.7889e-4, 288.0, 0.02),
@@ -80,12 +80,18 @@ inline const Scenario kCh7[2] = {
 // The laws by the names the scenario files use (bridge.detuning).
 inline const char* law_name(dtn_detuning_kind_t law) {
     switch (law) {
-        case DTN_DETUNING_NONE: return "none";
-        case DTN_DETUNING_RAMP: return "ramp";
-        case DTN_DETUNING_ES: return "es";
-        case DTN_DETUNING_ES_LCM: return "es_lcm";
-        case DTN_DETUNING_MPC: return "mpc";
-        default: return "?";
+        case DTN_DETUNING_NONE:
+            return "none";
+        case DTN_DETUNING_RAMP:
+            return "ramp";
+        case DTN_DETUNING_ES:
+            return "es";
+        case DTN_DETUNING_ES_LCM:
+            return "es_lcm";
+        case DTN_DETUNING_MPC:
+            return "mpc";
+        default:
+            return "?";
     }
 }
 
@@ -100,7 +106,7 @@ inline std::vector<Scenario> all_scenarios() {
 
 // One bridge cycle as the test sees it.
 struct Cycle {
-    double t;                        // s
+    double t;  // s
     const dtn_bridge_command_t* command;
     const dtn_bridge_status_t* status;
     dtn_status_t rc;
@@ -108,13 +114,13 @@ struct Cycle {
 };
 
 class ClosedLoop {
-public:
-    static constexpr double kPlantDt = 0.05;  // plant.dt default
-    static constexpr double kBridgeHz = 10.0; // bridge.rate_hz default
-    static constexpr double kWaveAmplitude = 2.5;                        // Tables 6.1, 7.1
-    static constexpr double kWaveDirection = kPi;                        // head seas
-    static constexpr double kHeadingBandDeg = 25.0;                      // bridge.allocation.heading_band_deg
-    static constexpr std::uint64_t kSeed = 1;                            // run.seed default
+  public:
+    static constexpr double kPlantDt = 0.05;         // plant.dt default
+    static constexpr double kBridgeHz = 10.0;        // bridge.rate_hz default
+    static constexpr double kWaveAmplitude = 2.5;    // Tables 6.1, 7.1
+    static constexpr double kWaveDirection = kPi;    // head seas
+    static constexpr double kHeadingBandDeg = 25.0;  // bridge.allocation.heading_band_deg
+    static constexpr std::uint64_t kSeed = 1;        // run.seed default
 
     // seed: of the sensor noise (run.seed); another seed is another noise realisation.
     explicit ClosedLoop(const Scenario& sc, std::uint64_t seed = kSeed)
@@ -140,14 +146,14 @@ public:
         params_.ramp.duration = r(sc.ramp_duration);
         params_.speed.u_dot_max = r(sc.max_acceleration);
         params_.allocation.psi_dev_max = r(kHeadingBandDeg * kDeg);
-        params_.speed_law = dtn_bridge_default_speed_law(sc.law); // bridge.speed_law = "auto"
-        params_.heading_law = sc.law == DTN_DETUNING_ES_LCM ? DTN_HEADING_LAW_L1
-                                                            : DTN_HEADING_LAW_PD; // ch7-es-lcm-l1.toml: heading_law = "l1"
+        params_.speed_law = dtn_bridge_default_speed_law(sc.law);  // bridge.speed_law = "auto"
+        params_.heading_law = sc.law == DTN_DETUNING_ES_LCM
+                                  ? DTN_HEADING_LAW_L1
+                                  : DTN_HEADING_LAW_PD;  // ch7-es-lcm-l1.toml: heading_law = "l1"
         dtn_bridge_derive_params(&params_);
         inputs_ = dtn_bridge_inputs_t{};
         const dtn_status_t st = dtn_bridge_init(&state_, &params_);
-        if (st != DTN_OK)
-            throw std::runtime_error(std::string(sc.name) + ": dtn_bridge_init: " + dtn_status_name(st));
+        if (st != DTN_OK) throw std::runtime_error(std::string(sc.name) + ": dtn_bridge_init: " + dtn_status_name(st));
     }
 
     // Runs the whole scenario; on_cycle(const Cycle&) after every bridge cycle.
@@ -193,7 +199,7 @@ public:
     // Ends run() after the current cycle (from on_cycle): a benchmark that has what it measures.
     void stop() { stop_ = true; }
 
-private:
+  private:
     static void stamp(dtn_sample_header_t& h, std::int64_t utime) {
         h.utime_us = utime;
         h.valid = true;

@@ -91,8 +91,8 @@ std::vector<Row> read_csv(const std::string& path) {
 }
 
 constexpr double kDeg = 3.14159265358979323846 / 180.0;
-constexpr std::size_t kFinalCycles = 1000;   // the last 100 s at 10 Hz (chapter7_test's final window)
-constexpr std::size_t kSettledCycles = 2000; // the last 200 s
+constexpr std::size_t kFinalCycles = 1000;       // the last 100 s at 10 Hz (chapter7_test's final window)
+constexpr std::size_t kSettledCycles = 2000;     // the last 200 s
 constexpr double kFinalRollBound = 0.05 * kDeg;  // chapter7_test: final roll amplitude < 0.05 deg
 
 // How far run b is from run a (same cycles). Angles in rad.
@@ -104,14 +104,14 @@ struct Drift {
     bool finite = true;
     static constexpr int kFigures = 10;
     double figure(int i) const {
-        const double v[kFigures] = {max_shaft, rms_shaft, max_rudder, rms_rudder, max_roll,
-                                    rms_roll, peak_roll, final_roll, settled_omega_e, activation};
+        const double v[kFigures] = {max_shaft, rms_shaft, max_rudder, rms_rudder,      max_roll,
+                                    rms_roll,  peak_roll, final_roll, settled_omega_e, activation};
         return v[i];
     }
 };
 const char* const kFigureNames[Drift::kFigures] = {
-    "max|dshaft| rev/s", "rms dshaft rev/s", "max|drudder| deg", "rms drudder deg", "max|droll| deg",
-    "rms droll deg", "|dpeak roll| deg", "|dfinal roll| deg", "|dsettled w_e| rad/s", "|dactivation| cycles"};
+    "max|dshaft| rev/s", "rms dshaft rev/s", "max|drudder| deg",  "rms drudder deg",      "max|droll| deg",
+    "rms droll deg",     "|dpeak roll| deg", "|dfinal roll| deg", "|dsettled w_e| rad/s", "|dactivation| cycles"};
 const double kFigureScale[Drift::kFigures] = {1, 1, 1 / kDeg, 1 / kDeg, 1 / kDeg, 1 / kDeg, 1 / kDeg, 1 / kDeg, 1, 1};
 // What the instruments resolve, per figure (in the printed units; see the top).
 const double kFigureResolution[Drift::kFigures] = {0.005, 0.005, 0.1, 0.1, 0.02, 0.02, 0.02, 0.02, 2e-4, 1};
@@ -179,7 +179,8 @@ int main(int argc, char** argv) {
         return 2;
     }
     const std::string dir = argv[3];
-    for (const auto& [exe, tag] : {std::pair{std::string(argv[1]), "double"}, std::pair{std::string(argv[2]), "float"}}) {
+    for (const auto& [exe, tag] :
+         {std::pair{std::string(argv[1]), "double"}, std::pair{std::string(argv[2]), "float"}}) {
         const std::string cmd = "\"" + exe + "\" \"" + dir + "/drift-" + tag + "\"";
         if (std::system(cmd.c_str()) != 0) {
             std::fprintf(stderr, "failed: %s\n", cmd.c_str());
@@ -197,8 +198,8 @@ int main(int argc, char** argv) {
         return 1;
     }
 
-    const double shaft_bound = kFigureResolution[0], shaft_rms_bound = 0.001, rudder_bound = kFigureResolution[2] * kDeg,
-                 roll_bound = kFigureResolution[4] * kDeg;
+    const double shaft_bound = kFigureResolution[0], shaft_rms_bound = 0.001,
+                 rudder_bound = kFigureResolution[2] * kDeg, roll_bound = kFigureResolution[4] * kDeg;
     int failures = 0;
     std::printf("float vs double firmware, closed loop (reduced plant, 10 Hz bridge):\n");
     for (const auto& [name, law] : scenarios) {
@@ -214,12 +215,13 @@ int main(int argc, char** argv) {
         if (law == "ramp") {
             ok = ok && fd.max_shaft < shaft_bound && fd.rms_shaft < shaft_rms_bound && fd.max_rudder < rudder_bound &&
                  fd.max_roll < roll_bound && fd.mode_diffs == 0;
-            std::printf("%-11s %-6s %6zu cycles, peak roll %.2f deg (double): max|dshaft| %.3e rev/s (< %.3g), rms "
-                        "%.3e (< %.3g); max|drudder| %.3e deg (< %.3g); max|droll| %.3e deg (< %.3g); mode diffs %ld "
-                        "(= 0)\n",
-                        name.c_str(), law.c_str(), d.size(), peak_roll(d) / kDeg, fd.max_shaft, shaft_bound,
-                        fd.rms_shaft, shaft_rms_bound, fd.max_rudder / kDeg, rudder_bound / kDeg, fd.max_roll / kDeg,
-                        roll_bound / kDeg, fd.mode_diffs);
+            std::printf(
+                "%-11s %-6s %6zu cycles, peak roll %.2f deg (double): max|dshaft| %.3e rev/s (< %.3g), rms "
+                "%.3e (< %.3g); max|drudder| %.3e deg (< %.3g); max|droll| %.3e deg (< %.3g); mode diffs %ld "
+                "(= 0)\n",
+                name.c_str(), law.c_str(), d.size(), peak_roll(d) / kDeg, fd.max_shaft, shaft_bound, fd.rms_shaft,
+                shaft_rms_bound, fd.max_rudder / kDeg, rudder_bound / kDeg, fd.max_roll / kDeg, roll_bound / kDeg,
+                fd.mode_diffs);
             std::printf("%-11s        largest at t = %.1f s, %.1f s, %.1f s\n", "", fd.t_shaft, fd.t_rudder, fd.t_roll);
         } else {
             Drift bound;
@@ -246,10 +248,11 @@ int main(int argc, char** argv) {
             }
             const double final_float = final_amplitude(f);
             ok = ok && have_reference && final_float < kFinalRollBound;
-            std::printf("%-11s %-6s %6zu cycles, peak roll %.2f deg, final roll amplitude %.4f deg double / %.4f deg "
-                        "float (< %.2f)\n",
-                        name.c_str(), law.c_str(), d.size(), peak_roll(d) / kDeg, final_amplitude(d) / kDeg,
-                        final_float / kDeg, kFinalRollBound / kDeg);
+            std::printf(
+                "%-11s %-6s %6zu cycles, peak roll %.2f deg, final roll amplitude %.4f deg double / %.4f deg "
+                "float (< %.2f)\n",
+                name.c_str(), law.c_str(), d.size(), peak_roll(d) / kDeg, final_amplitude(d) / kDeg, final_float / kDeg,
+                kFinalRollBound / kDeg);
             std::printf("%-11s        %-22s %12s %12s %12s\n", "", "figure", "float", "noise seeds", "resolution");
             for (int i = 0; i < Drift::kFigures; ++i) {
                 const double v = fd.figure(i) * kFigureScale[i], b = bound.figure(i) * kFigureScale[i];

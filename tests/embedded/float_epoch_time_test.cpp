@@ -12,24 +12,23 @@
 
 static_assert(std::is_same<dtn_real_t, float>::value, "this test is built against detune_firmware_float");
 
-TEST_CASE("embedded: float build: the MRU goes stale 0.5 s after its last sample at epoch timestamps")
-{
+TEST_CASE("embedded: float build: the MRU goes stale 0.5 s after its last sample at epoch timestamps") {
     dtn_input_monitor_params_t p;
     dtn_input_monitor_default_params(&p);
     REQUIRE(p.channel[DTN_INPUT_MRU].timeout == 0.5f);
     dtn_input_monitor_state_t s;
     REQUIRE(dtn_input_monitor_init(&s, &p) == DTN_OK);
-    const int64_t t0 = 1765540000LL * 1000000LL; // 2025-12-12, in us
+    const int64_t t0 = 1765540000LL * 1000000LL;  // 2025-12-12, in us
     dtn_bridge_inputs_t in;
     std::memset(&in, 0, sizeof in);
-    double stale_after = -1.0; // s after the last MRU sample
-    for (int k = 0; k < 40; ++k) { // 4 s at 10 Hz; MRU samples for the first 1 s only
+    double stale_after = -1.0;      // s after the last MRU sample
+    for (int k = 0; k < 40; ++k) {  // 4 s at 10 Hz; MRU samples for the first 1 s only
         const int64_t now = t0 + k * 100000LL;
         in.utime_us = now;
         const bool fresh = k <= 10;
         if (fresh) {
             in.mru.h.utime_us = now;
-            in.mru.roll = 0.01f * static_cast<float>(k % 3); // not frozen
+            in.mru.roll = 0.01f * static_cast<float>(k % 3);  // not frozen
         }
         in.mru.h.valid = true;
         in.mru.h.fresh = fresh;

@@ -71,17 +71,25 @@ void* operator new(std::size_t n) {
     if (void* p = __real_malloc(n == 0 ? 1 : n)) return p;
     throw std::bad_alloc();
 }
-void* operator new[](std::size_t n) { return operator new(n); }
+void* operator new[](std::size_t n) {
+    return operator new(n);
+}
 void operator delete(void* p) noexcept {
     if (p != nullptr) g_alloc.hit();
     __real_free(p);
 }
-void operator delete[](void* p) noexcept { operator delete(p); }
-void operator delete(void* p, std::size_t) noexcept { operator delete(p); }
-void operator delete[](void* p, std::size_t) noexcept { operator delete(p); }
+void operator delete[](void* p) noexcept {
+    operator delete(p);
+}
+void operator delete(void* p, std::size_t) noexcept {
+    operator delete(p);
+}
+void operator delete[](void* p, std::size_t) noexcept {
+    operator delete(p);
+}
 
-using detune::embedded_test::ClosedLoop;
 using detune::embedded_test::all_scenarios;
+using detune::embedded_test::ClosedLoop;
 
 TEST_CASE("embedded: the allocation counters see malloc, calloc, realloc, free and new", "[embedded]") {
     g_alloc = Counters{};

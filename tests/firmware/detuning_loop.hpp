@@ -23,24 +23,21 @@ struct Sample {
 struct Record {
     std::vector<Sample> s;
     double t_activation = -1.0;
-    double max_abs(double t0, double t1, double Sample::*f) const
-    {
+    double max_abs(double t0, double t1, double Sample::*f) const {
         double m = 0.0;
-        for (const auto &x : s)
+        for (const auto& x : s)
             if (x.t >= t0 && x.t <= t1) m = std::max(m, std::fabs(x.*f));
         return m;
     }
-    double max_of(double t0, double t1, double Sample::*f) const
-    {
+    double max_of(double t0, double t1, double Sample::*f) const {
         double m = -1e300;
-        for (const auto &x : s)
+        for (const auto& x : s)
             if (x.t >= t0 && x.t <= t1) m = std::max(m, x.*f);
         return m;
     }
-    double min_of(double t0, double t1, double Sample::*f) const
-    {
+    double min_of(double t0, double t1, double Sample::*f) const {
         double m = 1e300;
-        for (const auto &x : s)
+        for (const auto& x : s)
             if (x.t >= t0 && x.t <= t1) m = std::min(m, x.*f);
         return m;
     }
@@ -48,14 +45,11 @@ struct Record {
 
 // The detuning law: called every bridge cycle once active, with the ship's
 // measured signals, returns (u_d, psi_d). `first` is true at activation.
-using Law = std::function<void(bool first, const ship3::Ship &, double amplitude, double &u_d,
-                               double &psi_d)>;
+using Law = std::function<void(bool first, const ship3::Ship&, double amplitude, double& u_d, double& psi_d)>;
 
 // Runs `duration` s at bridge dt = 0.1 s (plant RK4 at 0.05 s), the FL speed
 // controller (k_up as given) and the PD heading controller of Section 7.4.4.
-inline Record run(ship3::Ship &sh, double duration, const Law &law, double k_up = 0.05,
-                  double activate_deg = 3.0)
-{
+inline Record run(ship3::Ship& sh, double duration, const Law& law, double k_up = 0.05, double activate_deg = 3.0) {
     const double dt = 0.1, u0 = sh.u(), psi0 = sh.psi();
     dtn_speed_controller_params_t sp;
     dtn_speed_controller_default_params(&sp);
@@ -88,17 +82,16 @@ inline Record run(ship3::Ship &sh, double duration, const Law &law, double k_up 
         dtn_speed_controller_step(&sc, &sp, u_d, sh.u(), &so);
         dtn_heading_controller_output_t ho;
         dtn_heading_controller_step(&hc, &hp, psi_d, sh.psi(), sh.r(), &ho);
-        rec.s.push_back({sh.t, sh.phi(), A, sh.u(), u_d, sh.psi(), psi_d,
-                         sh.omega_e() / sh.P.omega_phi(), so.shaft_speed_setpoint, ho.rudder_setpoint});
+        rec.s.push_back({sh.t, sh.phi(), A, sh.u(), u_d, sh.psi(), psi_d, sh.omega_e() / sh.P.omega_phi(),
+                         so.shaft_speed_setpoint, ho.rudder_setpoint});
         for (int i = 0; i < 2; ++i) sh.step(0.5 * dt, so.shaft_speed_setpoint, ho.rudder_setpoint);
     }
     return rec;
 }
 
-inline void start(ship3::Ship &sh, double u0)
-{
+inline void start(ship3::Ship& sh, double u0) {
     sh.x[0] = u0;
     sh.x[1] = sh.steady_shaft(u0);
 }
 
-} // namespace loop3
+}  // namespace loop3

@@ -17,11 +17,10 @@ constexpr double kDeg = kPi / 180.0;
 // (then the projection of a pure sinusoid is exact, no leakage).
 struct GainPhase {
     double gain;
-    double phase; // rad
+    double phase;  // rad
 };
 
-inline GainPhase project(const std::vector<double> &y, double w, double dt, std::size_t k0)
-{
+inline GainPhase project(const std::vector<double>& y, double w, double dt, std::size_t k0) {
     double s = 0.0, c = 0.0;
     for (std::size_t i = 0; i < y.size(); ++i) {
         const double t = static_cast<double>(k0 + i) * dt;
@@ -37,9 +36,8 @@ inline GainPhase project(const std::vector<double> &y, double w, double dt, std:
 
 // Runs `step` on sin(w k dt) for `settle` samples, then projects the next
 // `periods` whole periods (w must be 2 pi / (M dt) for an integer M).
-inline GainPhase frequency_response(const std::function<double(double)> &step, double w, double dt,
-                                    std::size_t settle, std::size_t samples)
-{
+inline GainPhase frequency_response(const std::function<double(double)>& step, double w, double dt, std::size_t settle,
+                                    std::size_t samples) {
     for (std::size_t k = 0; k < settle; ++k) {
         step(std::sin(w * static_cast<double>(k) * dt));
     }
@@ -53,8 +51,7 @@ inline GainPhase frequency_response(const std::function<double(double)> &step, d
 
 // One classical RK4 step of x' = f(x) for a small fixed-size state.
 template <std::size_t N, class F>
-void rk4(double (&x)[N], double h, F f)
-{
+void rk4(double (&x)[N], double h, F f) {
     double k1[N], k2[N], k3[N], k4[N], tmp[N];
     f(x, k1);
     for (std::size_t i = 0; i < N; ++i) tmp[i] = x[i] + 0.5 * h * k1[i];
@@ -66,4 +63,4 @@ void rk4(double (&x)[N], double h, F f)
     for (std::size_t i = 0; i < N; ++i) x[i] += h / 6.0 * (k1[i] + 2.0 * k2[i] + 2.0 * k3[i] + k4[i]);
 }
 
-} // namespace fwtest
+}  // namespace fwtest

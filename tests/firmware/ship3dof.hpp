@@ -29,18 +29,17 @@ struct Params {
     // Section 7.5.2 / 7.5.3
     double tp = 0.1, wf = 0.1, D = 8.0, alpha1 = 0.4243, alpha2 = -0.9435, Tpn = 20.0;
     double tdelta = 5.0;
-    double delta_max = 35.0 * kDeg; // rudder stops
-    double n_max = 3.0, n_min = 0.0; // shaft limits, rev/s
+    double delta_max = 35.0 * kDeg;   // rudder stops
+    double n_max = 3.0, n_min = 0.0;  // shaft limits, rev/s
     double omega_phi() const { return std::sqrt(rho * g * vol * GMm / (Ix - a44)); }
     double kw() const { return omega0 * omega0 / g; }
     double omega_e(double u, double psi) const { return omega0 - kw() * u * std::cos(beta - psi); }
-    double xuu(double u) const
-    {
+    double xuu(double u) const {
         const double rn = std::max(std::fabs(u) * lpp / nu, 1e6);
         const double l = std::log10(rn) - 2.0;
         return -0.5 * rho * S * (1.0 + kf) * 0.075 / (l * l);
     }
-    double thrust(double n, double u) const // effective thrust (7.51)
+    double thrust(double n, double u) const  // effective thrust (7.51)
     {
         const double tnn = rho * std::pow(D, 4) * alpha1, tnv = rho * std::pow(D, 3) * alpha2;
         return (1.0 - tp) * (tnn * std::fabs(n) * n + tnv * std::fabs(n) * (1.0 - wf) * u);
@@ -52,20 +51,18 @@ struct Ship {
     Params P;
     double x[8] = {7.5, 0.0, 1.0 * kDeg, 0.0, 0.0, 0.0, 0.0, 0.0};
     double t = 0.0;
-    std::function<double(double)> yaw_disturbance = [](double) { return 0.0; }; // sigma(t), rad/s^2
-    std::function<double(double)> surge_disturbance = [](double) { return 0.0; }; // tau_1e(t), N
+    std::function<double(double)> yaw_disturbance = [](double) { return 0.0; };    // sigma(t), rad/s^2
+    std::function<double(double)> surge_disturbance = [](double) { return 0.0; };  // tau_1e(t), N
 
-    void deriv(const double *s, double tt, double n_d, double delta_d, double *ds) const
-    {
-        const Params &p = P;
+    void deriv(const double* s, double tt, double n_d, double delta_d, double* ds) const {
+        const Params& p = P;
         const double u = s[0], n = s[1], phi = s[2], pr = s[3], psi = s[4], r = s[5], de = s[6];
-        ds[0] = (p.xu * u + p.xuu(u) * std::fabs(u) * u + p.thrust(n, u) + surge_disturbance(tt)) /
-                (p.m - p.a11);
+        ds[0] = (p.xu * u + p.xuu(u) * std::fabs(u) * u + p.thrust(n, u) + surge_disturbance(tt)) / (p.m - p.a11);
         ds[1] = (std::clamp(n_d, p.n_min, p.n_max) - n) / p.Tpn;
         const double rgv = p.rho * p.g * p.vol;
         ds[2] = pr;
-        ds[3] = (p.kp * pr + p.kpp * std::fabs(pr) * pr - rgv * p.GMm * phi -
-                 rgv * p.GMa * std::cos(s[7]) * phi - p.kphi3 * phi * phi * phi) /
+        ds[3] = (p.kp * pr + p.kpp * std::fabs(pr) * pr - rgv * p.GMm * phi - rgv * p.GMa * std::cos(s[7]) * phi -
+                 p.kphi3 * phi * phi * phi) /
                 (p.Ix - p.a44);
         ds[4] = r;
         ds[5] = (p.kn * de - r) / p.tn + yaw_disturbance(tt);
@@ -73,8 +70,7 @@ struct Ship {
         ds[7] = p.omega_e(u, psi);
     }
     // RK4 over h with the commands held.
-    void step(double h, double n_d, double delta_d)
-    {
+    void step(double h, double n_d, double delta_d) {
         double k1[8], k2[8], k3[8], k4[8], tmp[8];
         deriv(x, t, n_d, delta_d, k1);
         for (int i = 0; i < 8; ++i) tmp[i] = x[i] + 0.5 * h * k1[i];
@@ -87,8 +83,7 @@ struct Ship {
         t += h;
     }
     // Shaft speed that holds speed u in calm water.
-    double steady_shaft(double u) const
-    {
+    double steady_shaft(double u) const {
         double lo = 0.0, hi = 5.0;
         for (int i = 0; i < 100; ++i) {
             const double mid = 0.5 * (lo + hi);
@@ -103,4 +98,4 @@ struct Ship {
     double omega_e() const { return P.omega_e(x[0], x[4]); }
 };
 
-} // namespace ship3
+}  // namespace ship3

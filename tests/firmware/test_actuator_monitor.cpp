@@ -9,8 +9,7 @@ namespace {
 constexpr double kDeg = M_PI / 180.0;
 }
 
-TEST_CASE("actuator monitor: a healthy gear and shaft raise nothing, a stuck rudder is found")
-{
+TEST_CASE("actuator monitor: a healthy gear and shaft raise nothing, a stuck rudder is found") {
     dtn_actuator_monitor_params_t p;
     dtn_actuator_monitor_default_params(&p);
     dtn_actuator_monitor_state_t s;

@@ -18,19 +18,17 @@ constexpr double kDeg = kPi / 180.0;
 struct Fixture {
     dtn_allocation_params_t p;
     dtn_allocation_state_t s;
-    dtn_sea_t sea{0.4353, 9.81, kPi}; // Table 7.1 omega_0, waves towards south
-    Fixture()
-    {
+    dtn_sea_t sea{0.4353, 9.81, kPi};  // Table 7.1 omega_0, waves towards south
+    Fixture() {
         dtn_allocation_default_params(&p);
         REQUIRE(dtn_allocation_init(&s, &p) == DTN_OK);
     }
     double kw() const { return sea.omega_0 * sea.omega_0 / sea.gravity; }
 };
 
-} // namespace
+}  // namespace
 
-TEST_CASE("allocation: init checks")
-{
+TEST_CASE("allocation: init checks") {
     Fixture f;
     auto code = [&](auto mutate) {
         dtn_allocation_params_t q = f.p;
@@ -38,34 +36,34 @@ TEST_CASE("allocation: init checks")
         return dtn_allocation_init(&f.s, &q);
     };
     CHECK(dtn_allocation_init(nullptr, &f.p) == DTN_ERR_NULL);
-    CHECK(code([](auto &q) { q.dt = -0.1; }) == DTN_ERR_DT);
-    CHECK(code([](auto &q) { q.w_u = NAN; }) == DTN_ERR_NOT_FINITE);
-    CHECK(code([](auto &q) { q.w_psi = 0.0; }) == DTN_ERR_RANGE);
-    CHECK(code([](auto &q) { q.u_min = 13.0; }) == DTN_ERR_ORDER);
-    CHECK(code([](auto &q) { q.psi_dev_max = 4.0; }) == DTN_ERR_RANGE);
-    CHECK(code([](auto &q) { q.dpsi_max = 2.0; }) == DTN_ERR_RANGE);
-    CHECK(code([](auto &q) { q.max_iter = 0; }) == DTN_ERR_RANGE);
-    CHECK(code([](auto &q) { q.u_rate_max = 0.0; }) == DTN_ERR_RANGE);
-    CHECK(code([](auto &q) { q.du_pref = 2.0; }) == DTN_ERR_RANGE); // outside the trust region
+    CHECK(code([](auto& q) { q.dt = -0.1; }) == DTN_ERR_DT);
+    CHECK(code([](auto& q) { q.w_u = NAN; }) == DTN_ERR_NOT_FINITE);
+    CHECK(code([](auto& q) { q.w_psi = 0.0; }) == DTN_ERR_RANGE);
+    CHECK(code([](auto& q) { q.u_min = 13.0; }) == DTN_ERR_ORDER);
+    CHECK(code([](auto& q) { q.psi_dev_max = 4.0; }) == DTN_ERR_RANGE);
+    CHECK(code([](auto& q) { q.dpsi_max = 2.0; }) == DTN_ERR_RANGE);
+    CHECK(code([](auto& q) { q.max_iter = 0; }) == DTN_ERR_RANGE);
+    CHECK(code([](auto& q) { q.u_rate_max = 0.0; }) == DTN_ERR_RANGE);
+    CHECK(code([](auto& q) { q.du_pref = 2.0; }) == DTN_ERR_RANGE);  // outside the trust region
 }
 
-TEST_CASE("allocation: B_e is the derivative of (7.16)")
-{
+TEST_CASE("allocation: B_e is the derivative of (7.16)") {
     Fixture f;
     // d omega_e = -k_w B_e^T [du, dpsi] (7.32)-(7.33): compare with central
     // differences of (7.16) at several headings (h = 1e-6: error ~ h^2).
     for (double psi : {0.0, 0.3, -0.7, 1.2, 2.5}) {
         const double u = 7.0, h = 1e-6;
         const double c = std::cos(f.sea.wave_direction - psi), s = std::sin(f.sea.wave_direction - psi);
-        const double dwdu = (dtn_encounter_frequency(&f.sea, u + h, psi) - dtn_encounter_frequency(&f.sea, u - h, psi)) / (2 * h);
-        const double dwdp = (dtn_encounter_frequency(&f.sea, u, psi + h) - dtn_encounter_frequency(&f.sea, u, psi - h)) / (2 * h);
+        const double dwdu =
+            (dtn_encounter_frequency(&f.sea, u + h, psi) - dtn_encounter_frequency(&f.sea, u - h, psi)) / (2 * h);
+        const double dwdp =
+            (dtn_encounter_frequency(&f.sea, u, psi + h) - dtn_encounter_frequency(&f.sea, u, psi - h)) / (2 * h);
         CHECK(dwdu == Approx(-f.kw() * c).margin(1e-9));
         CHECK(dwdp == Approx(-f.kw() * u * s).margin(1e-9));
     }
 }
 
-TEST_CASE("allocation: head seas uses speed only and inverts (7.16) exactly")
-{
+TEST_CASE("allocation: head seas uses speed only and inverts (7.16) exactly") {
     Fixture f;
     dtn_allocation_reset(&f.s, 7.5, 0.0, 0.0);
     dtn_allocation_output_t o;
@@ -74,7 +72,7 @@ TEST_CASE("allocation: head seas uses speed only and inverts (7.16) exactly")
     const double w = dtn_encounter_frequency(&f.sea, 7.5, 0.0) - 0.01;
     REQUIRE(dtn_allocation_step(&f.s, &f.p, &f.sea, w, 7.5, 0.0, &o) == DTN_OK);
     CHECK(o.du == Approx(-0.002).margin(1e-15));
-    CHECK(o.dpsi == 0.0); // B_e = [-1, 0]: heading has no first-order effect
+    CHECK(o.dpsi == 0.0);  // B_e = [-1, 0]: heading has no first-order effect
     CHECK(o.speed_limited);
     CHECK(o.infeasible);
     CHECK(o.tau_v == Approx(0.01 / f.kw()).epsilon(1e-12));
@@ -85,18 +83,17 @@ TEST_CASE("allocation: head seas uses speed only and inverts (7.16) exactly")
     }
     CHECK(o.speed_setpoint == Approx(7.5 - 0.01 / f.kw()).margin(1e-12));
     CHECK_FALSE(o.infeasible);
-    CHECK(o.omega_e_planned == Approx(w).margin(1e-14)); // linear in u: exact
+    CHECK(o.omega_e_planned == Approx(w).margin(1e-14));  // linear in u: exact
 }
 
-TEST_CASE("allocation: off head seas the split follows B_e and W_zeta")
-{
+TEST_CASE("allocation: off head seas the split follows B_e and W_zeta") {
     Fixture f;
     dtn_allocation_params_t p = f.p;
-    p.u_rate_max = 10.0; // no rate limit, so the unconstrained split shows
+    p.u_rate_max = 10.0;  // no rate limit, so the unconstrained split shows
     p.psi_rate_max = 10.0;
     REQUIRE(dtn_allocation_init(&f.s, &p) == DTN_OK);
-    const double u = 7.0, psi = 20.0 * kDeg; // 160 deg off the wave direction
-    dtn_allocation_reset(&f.s, u, psi, psi); // heading band centred here: not binding
+    const double u = 7.0, psi = 20.0 * kDeg;  // 160 deg off the wave direction
+    dtn_allocation_reset(&f.s, u, psi, psi);  // heading band centred here: not binding
     const double b0 = std::cos(kPi - psi), b1 = u * std::sin(kPi - psi);
     const double w = dtn_encounter_frequency(&f.sea, u, psi) - 0.005;
     const double tau = 0.005 / f.kw();
@@ -106,14 +103,13 @@ TEST_CASE("allocation: off head seas the split follows B_e and W_zeta")
     CHECK(o.du == Approx(b0 * tau / (b0 * b0 + b1 * b1)).epsilon(1e-12));
     CHECK(o.dpsi == Approx(b1 * tau / (b0 * b0 + b1 * b1)).epsilon(1e-12));
     CHECK(o.tau_achieved == Approx(tau).epsilon(1e-12));
-    CHECK(o.dpsi > 0.0); // turning further away from head seas lowers omega_e
+    CHECK(o.dpsi > 0.0);  // turning further away from head seas lowers omega_e
     // The nonlinear (7.16) at the result is within the second-order term
     // k_w u dpsi^2 / 2 of the target.
     CHECK(o.omega_e_planned == Approx(w).margin(f.kw() * u * o.dpsi * o.dpsi));
 }
 
-TEST_CASE("allocation: heading band, trust region and rate limits always hold")
-{
+TEST_CASE("allocation: heading band, trust region and rate limits always hold") {
     Fixture f;
     std::mt19937_64 rng(42);
     std::uniform_real_distribution<double> U(-1.0, 1.0);
@@ -153,8 +149,7 @@ TEST_CASE("allocation: heading band, trust region and rate limits always hold")
     CHECK(feasible > 0);
 }
 
-TEST_CASE("allocation: reachable encounter frequencies")
-{
+TEST_CASE("allocation: reachable encounter frequencies") {
     Fixture f;
     double lo = 0.0, hi = 0.0;
     REQUIRE(dtn_allocation_reachable(&f.p, &f.sea, 0.0, &lo, &hi) == DTN_OK);
@@ -179,13 +174,12 @@ TEST_CASE("allocation: reachable encounter frequencies")
             }
         CHECK(lo <= blo + 1e-12);
         CHECK(hi >= bhi - 1e-12);
-        CHECK(lo == Approx(blo).margin(1e-4)); // grid resolution of the heading
+        CHECK(lo == Approx(blo).margin(1e-4));  // grid resolution of the heading
         CHECK(hi == Approx(bhi).margin(1e-4));
     }
 }
 
-TEST_CASE("allocation: non-finite input is rejected, the set-points held")
-{
+TEST_CASE("allocation: non-finite input is rejected, the set-points held") {
     Fixture f;
     dtn_allocation_reset(&f.s, 7.0, 0.1, 0.0);
     dtn_allocation_output_t o;

@@ -8,8 +8,7 @@
 
 using fwtest::kDeg;
 
-TEST_CASE("amplitude detector: init checks")
-{
+TEST_CASE("amplitude detector: init checks") {
     dtn_amplitude_detector_params_t p;
     dtn_amplitude_detector_state_t s;
     dtn_amplitude_detector_default_params(&p);
@@ -28,23 +27,22 @@ TEST_CASE("amplitude detector: init checks")
     CHECK(dtn_amplitude_detector_init(&s, &p) == DTN_ERR_DT);
 }
 
-TEST_CASE("amplitude detector: 5 deg roll at 0.33 rad/s is read as 5 deg")
-{
+TEST_CASE("amplitude detector: 5 deg roll at 0.33 rad/s is read as 5 deg") {
     dtn_amplitude_detector_params_t p;
     dtn_amplitude_detector_state_t s;
     dtn_amplitude_detector_default_params(&p);
     REQUIRE(dtn_amplitude_detector_init(&s, &p) == DTN_OK);
     const double a = 5.0 * kDeg, w = 0.33, dt = p.dt;
     double lo = 1e9, hi = -1e9, a_at_100 = 0.0;
-    for (int k = 0; k < 8000; ++k) { // 800 s
-        const double phi = a * std::sin(w * k * dt) + 2.0 * kDeg; // plus a 2 deg constant heel
+    for (int k = 0; k < 8000; ++k) {                               // 800 s
+        const double phi = a * std::sin(w * k * dt) + 2.0 * kDeg;  // plus a 2 deg constant heel
         dtn_status_t st = DTN_ERR_NULL;
         const double A = dtn_amplitude_detector_step(&s, &p, phi, &st);
         REQUIRE(st == DTN_OK);
         if (k == 1000) {
             a_at_100 = A;
         }
-        if (k >= 5000) { // after 500 s: HP heel transient e^(-0.02*500) = 5e-5 of 2 deg
+        if (k >= 5000) {  // after 500 s: HP heel transient e^(-0.02*500) = 5e-5 of 2 deg
             lo = std::fmin(lo, A);
             hi = std::fmax(hi, A);
         }
@@ -63,8 +61,7 @@ TEST_CASE("amplitude detector: 5 deg roll at 0.33 rad/s is read as 5 deg")
     CHECK(a_at_100 == Approx(a).epsilon(0.05));
 }
 
-TEST_CASE("amplitude detector: NaN held and huge inputs finite and never negative")
-{
+TEST_CASE("amplitude detector: NaN held and huge inputs finite and never negative") {
     dtn_amplitude_detector_params_t p;
     dtn_amplitude_detector_state_t s;
     dtn_amplitude_detector_default_params(&p);

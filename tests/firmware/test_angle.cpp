@@ -8,8 +8,7 @@
 
 using fwtest::kPi;
 
-TEST_CASE("angle: wrap to the half-open interval from -pi to pi at the edges")
-{
+TEST_CASE("angle: wrap to the half-open interval from -pi to pi at the edges") {
     // The interval is half-open: +pi stays +pi, -pi maps to +pi.
     CHECK(dtn_wrap_pi(kPi) == kPi);
     CHECK(dtn_wrap_pi(-kPi) == kPi);
@@ -26,8 +25,7 @@ TEST_CASE("angle: wrap to the half-open interval from -pi to pi at the edges")
     CHECK(dtn_wrap_pi(7.0 * 2.0 * kPi + 0.5) == Approx(0.5).margin(1e-14));
 }
 
-TEST_CASE("angle: huge and non-finite angles")
-{
+TEST_CASE("angle: huge and non-finite angles") {
     for (double a : {1e6, -1e6, 1e15, 1e300, -1e300, 1.7976931348623157e308}) {
         const double w = dtn_wrap_pi(a);
         CHECK(w > -kPi);
@@ -44,8 +42,7 @@ TEST_CASE("angle: huge and non-finite angles")
     CHECK(dtn_wrap_pi(INFINITY) == 0.0);
 }
 
-TEST_CASE("angle: difference is the shortest signed rotation")
-{
+TEST_CASE("angle: difference is the shortest signed rotation") {
     const double d = fwtest::kDeg;
     CHECK(dtn_angle_diff(10 * d, 5 * d) == Approx(5 * d).margin(1e-15));
     CHECK(dtn_angle_diff(-179 * d, 179 * d) == Approx(2 * d).margin(1e-14));

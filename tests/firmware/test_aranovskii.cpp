@@ -18,8 +18,7 @@ namespace {
 
 // A fixed-gain estimator (ko everywhere, no t_init) that reports omega_e = sqrt|theta|
 // (DIRECT: the signal's own frequency), for tests on pure sinusoids.
-dtn_aranovskii_params_t fixed(double ko)
-{
+dtn_aranovskii_params_t fixed(double ko) {
     dtn_aranovskii_params_t p;
     dtn_aranovskii_default_params(&p);
     p.ko1 = p.ko2 = p.ko3 = ko;
@@ -28,16 +27,14 @@ dtn_aranovskii_params_t fixed(double ko)
     return p;
 }
 
-bool finite(const dtn_aranovskii_output_t &o)
-{
+bool finite(const dtn_aranovskii_output_t& o) {
     return std::isfinite(o.omega_e) && std::isfinite(o.omega_signal) && std::isfinite(o.theta) &&
            std::isfinite(o.amplitude) && std::isfinite(o.gain);
 }
 
-} // namespace
+}  // namespace
 
-TEST_CASE("aranovskii: defaults are the Section 9.2 switching case, init checks")
-{
+TEST_CASE("aranovskii: defaults are the Section 9.2 switching case, init checks") {
     dtn_aranovskii_params_t p;
     dtn_aranovskii_state_t s;
     dtn_aranovskii_default_params(&p);
@@ -59,31 +56,29 @@ TEST_CASE("aranovskii: defaults are the Section 9.2 switching case, init checks"
 
     CHECK(dtn_aranovskii_init(nullptr, &p) == DTN_ERR_NULL);
     CHECK(dtn_aranovskii_init(&s, nullptr) == DTN_ERR_NULL);
-    auto expect = [&](void (*mutate)(dtn_aranovskii_params_t &), dtn_status_t code) {
+    auto expect = [&](void (*mutate)(dtn_aranovskii_params_t&), dtn_status_t code) {
         dtn_aranovskii_params_t q;
         dtn_aranovskii_default_params(&q);
         mutate(q);
         CHECK(dtn_aranovskii_init(&s, &q) == code);
     };
-    expect([](dtn_aranovskii_params_t &q) { q.dt = -0.1; }, DTN_ERR_DT);
-    expect([](dtn_aranovskii_params_t &q) { q.ko2 = NAN; }, DTN_ERR_NOT_FINITE);
-    expect([](dtn_aranovskii_params_t &q) { q.zeta0[1] = INFINITY; }, DTN_ERR_NOT_FINITE);
-    expect([](dtn_aranovskii_params_t &q) { q.ko3 = 0.0; }, DTN_ERR_RANGE);
-    expect([](dtn_aranovskii_params_t &q) { q.ko1 = 1e7; }, DTN_ERR_RANGE);
-    expect([](dtn_aranovskii_params_t &q) { q.t_init = -1.0; }, DTN_ERR_RANGE);
-    expect([](dtn_aranovskii_params_t &q) { q.sigma_r = 0.0; }, DTN_ERR_RANGE);
-    expect([](dtn_aranovskii_params_t &q) { q.t_lp = 0.01; }, DTN_ERR_RANGE);
-    expect([](dtn_aranovskii_params_t &q) { q.theta0 = 0.1; }, DTN_ERR_RANGE);
-    expect([](dtn_aranovskii_params_t &q) { q.theta0 = -10.0; }, DTN_ERR_RANGE); // < -3^2
-    expect([](dtn_aranovskii_params_t &q) { q.assume = static_cast<dtn_aranovskii_assume_t>(5); },
-           DTN_ERR_RANGE);
-    expect([](dtn_aranovskii_params_t &q) { q.sigma_hysteresis = q.sigma_r; }, DTN_ERR_ORDER);
-    expect([](dtn_aranovskii_params_t &q) { q.omega_max = 32.0; }, DTN_ERR_NYQUIST);
-    expect([](dtn_aranovskii_params_t &q) { q.omega_hp = 40.0; }, DTN_ERR_NYQUIST);
+    expect([](dtn_aranovskii_params_t& q) { q.dt = -0.1; }, DTN_ERR_DT);
+    expect([](dtn_aranovskii_params_t& q) { q.ko2 = NAN; }, DTN_ERR_NOT_FINITE);
+    expect([](dtn_aranovskii_params_t& q) { q.zeta0[1] = INFINITY; }, DTN_ERR_NOT_FINITE);
+    expect([](dtn_aranovskii_params_t& q) { q.ko3 = 0.0; }, DTN_ERR_RANGE);
+    expect([](dtn_aranovskii_params_t& q) { q.ko1 = 1e7; }, DTN_ERR_RANGE);
+    expect([](dtn_aranovskii_params_t& q) { q.t_init = -1.0; }, DTN_ERR_RANGE);
+    expect([](dtn_aranovskii_params_t& q) { q.sigma_r = 0.0; }, DTN_ERR_RANGE);
+    expect([](dtn_aranovskii_params_t& q) { q.t_lp = 0.01; }, DTN_ERR_RANGE);
+    expect([](dtn_aranovskii_params_t& q) { q.theta0 = 0.1; }, DTN_ERR_RANGE);
+    expect([](dtn_aranovskii_params_t& q) { q.theta0 = -10.0; }, DTN_ERR_RANGE);  // < -3^2
+    expect([](dtn_aranovskii_params_t& q) { q.assume = static_cast<dtn_aranovskii_assume_t>(5); }, DTN_ERR_RANGE);
+    expect([](dtn_aranovskii_params_t& q) { q.sigma_hysteresis = q.sigma_r; }, DTN_ERR_ORDER);
+    expect([](dtn_aranovskii_params_t& q) { q.omega_max = 32.0; }, DTN_ERR_NYQUIST);
+    expect([](dtn_aranovskii_params_t& q) { q.omega_hp = 40.0; }, DTN_ERR_NYQUIST);
 }
 
-TEST_CASE("aranovskii: the warp maps are inverse and tend to identity as w dt -> 0")
-{
+TEST_CASE("aranovskii: the warp maps are inverse and tend to identity as w dt -> 0") {
     for (double w : {0.05, 0.335, 0.67, 1.5, 3.0}) {
         const double th = -w * w;
         const double thd = dtn_aranovskii_theta_to_discrete(th, 0.1);
@@ -92,11 +87,10 @@ TEST_CASE("aranovskii: the warp maps are inverse and tend to identity as w dt ->
         CHECK(thd / th - 1.0 == Approx(w * w * 0.01 / 6.0).epsilon(0.02));
     }
     CHECK(dtn_aranovskii_theta_from_discrete(0.0, 0.1) == 0.0);
-    CHECK(dtn_aranovskii_theta_from_discrete(0.5, 0.1) == 0.0); // positive theta_d -> 0
+    CHECK(dtn_aranovskii_theta_from_discrete(0.5, 0.1) == 0.0);  // positive theta_d -> 0
 }
 
-TEST_CASE("aranovskii: the discrete estimator keeps the continuous equilibrium theta = -w^2")
-{
+TEST_CASE("aranovskii: the discrete estimator keeps the continuous equilibrium theta = -w^2") {
     // y = sigma sin(w k h + p). The trapezoidal filter is the Tustin map, under which
     // zm = theta_d zeta1 holds exactly for a sampled sinusoid, so theta_d converges to
     // -((2/h) tan(wh/2))^2 and the reported (unwarped) theta to -w^2 exactly: up to
@@ -129,8 +123,7 @@ TEST_CASE("aranovskii: the discrete estimator keeps the continuous equilibrium t
     }
 }
 
-TEST_CASE("aranovskii: convergence rate is ko sigma_f^2 / 2 (9.25)")
-{
+TEST_CASE("aranovskii: convergence rate is ko sigma_f^2 / 2 (9.25)") {
     // For a sinusoid in steady state the error obeys theta~_dot = -ko zeta_f^2 theta~
     // (9.21), zeta_f = sigma_f sin(.), sigma_f = sigma |1/(1 + jw)^2| = sigma / (1 + w^2):
     // average rate lambda = ko sigma_f^2 / 2. Discretely each step multiplies the error by
@@ -139,7 +132,7 @@ TEST_CASE("aranovskii: convergence rate is ko sigma_f^2 / 2 (9.25)")
     // (9.24) cancels) the rate matches to that and the Tustin gain error (1e-3).
     const double ko = 2.0, sigma = 0.2, w = 0.5, h = 0.1;
     dtn_aranovskii_params_t p = fixed(ko);
-    p.theta0 = -0.30; // error 0.05 from -w^2 = -0.25
+    p.theta0 = -0.30;  // error 0.05 from -w^2 = -0.25
     dtn_aranovskii_state_t s;
     REQUIRE(dtn_aranovskii_init(&s, &p) == DTN_OK);
     // The filter transient decays as t e^-t (3e-12 at 30 s): measure from there. Over
@@ -152,15 +145,14 @@ TEST_CASE("aranovskii: convergence rate is ko sigma_f^2 / 2 (9.25)")
         err.push_back(o.theta + w * w);
     }
     const double sf = sigma / (1.0 + w * w);
-    const double lambda = ko * sf * sf / 2.0; // 0.0256 1/s
-    const int k1 = 300, k2 = 1500;            // t = 30 s .. 150 s
+    const double lambda = ko * sf * sf / 2.0;  // 0.0256 1/s
+    const int k1 = 300, k2 = 1500;             // t = 30 s .. 150 s
     const double rate = std::log(std::fabs(err[k2]) / std::fabs(err[k1])) / ((k2 - k1) * h);
     // Ripple bound 2 * 2.6e-3 / 120 s = 4e-5 1/s of the 0.0256: 0.2 %; allow 1 %.
     CHECK(-rate == Approx(lambda).epsilon(0.01));
 }
 
-TEST_CASE("aranovskii: amplitude estimate over a t_lp window (9.1.2)")
-{
+TEST_CASE("aranovskii: amplitude estimate over a t_lp window (9.1.2)") {
     dtn_aranovskii_params_t p;
     dtn_aranovskii_default_params(&p);
     dtn_aranovskii_state_t s;
@@ -173,13 +165,13 @@ TEST_CASE("aranovskii: amplitude estimate over a t_lp window (9.1.2)")
     for (; k < 4000; ++k) {
         dtn_aranovskii_step(&s, &p, a * std::sin(w * k * h), &o);
         if (k == 7) {
-            CHECK(o.amplitude > 0.0); // first block (8 samples) done: a partial estimate
+            CHECK(o.amplitude > 0.0);  // first block (8 samples) done: a partial estimate
         }
         if (k == 398) {
-            CHECK((o.flags & DTN_ARANOVSKII_AMPLITUDE_VALID) == 0); // window not yet full
+            CHECK((o.flags & DTN_ARANOVSKII_AMPLITUDE_VALID) == 0);  // window not yet full
         }
         if (k == 399) {
-            CHECK((o.flags & DTN_ARANOVSKII_AMPLITUDE_VALID) != 0); // 400 samples
+            CHECK((o.flags & DTN_ARANOVSKII_AMPLITUDE_VALID) != 0);  // 400 samples
         }
         if (k >= 400) {
             lo = std::fmin(lo, o.amplitude);
@@ -204,8 +196,7 @@ TEST_CASE("aranovskii: amplitude estimate over a t_lp window (9.1.2)")
     CHECK(o.amplitude == 0.0);
 }
 
-TEST_CASE("aranovskii: window layout keeps t_lp on the sample grid")
-{
+TEST_CASE("aranovskii: window layout keeps t_lp on the sample grid") {
     dtn_aranovskii_params_t p;
     dtn_aranovskii_default_params(&p);
     dtn_aranovskii_state_t s;
@@ -217,8 +208,7 @@ TEST_CASE("aranovskii: window layout keeps t_lp on the sample grid")
     // 40.1 s: 401 is prime, no divisor in [7, 14] -> 57 blocks of 7 = 399 samples.
     // 1 s: 10 blocks of 1. 6.4 s: 64 blocks of 1. 6.5 s: 65 samples, no divisor in
     // [2, 4] -> 33 blocks of 2 = 66 samples.
-    for (const Case &c : {Case{40.0, 8, 50}, Case{40.1, 7, 57}, Case{1.0, 1, 10}, Case{6.4, 1, 64},
-                          Case{6.5, 2, 33}}) {
+    for (const Case& c : {Case{40.0, 8, 50}, Case{40.1, 7, 57}, Case{1.0, 1, 10}, Case{6.4, 1, 64}, Case{6.5, 2, 33}}) {
         p.t_lp = c.t_lp;
         REQUIRE(dtn_aranovskii_init(&s, &p) == DTN_OK);
         CHECK(s.block_len == c.len);
@@ -228,10 +218,9 @@ TEST_CASE("aranovskii: window layout keeps t_lp on the sample grid")
     }
 }
 
-TEST_CASE("aranovskii: switching gain (9.15) and the omega_e it reports")
-{
+TEST_CASE("aranovskii: switching gain (9.15) and the omega_e it reports") {
     dtn_aranovskii_params_t p;
-    dtn_aranovskii_default_params(&p); // ko 10 / 0.5 / 100, t_init 100 s, sigma_r 8 deg
+    dtn_aranovskii_default_params(&p);  // ko 10 / 0.5 / 100, t_init 100 s, sigma_r 8 deg
     dtn_aranovskii_state_t s;
     REQUIRE(dtn_aranovskii_init(&s, &p) == DTN_OK);
     dtn_aranovskii_output_t o{};
@@ -241,10 +230,10 @@ TEST_CASE("aranovskii: switching gain (9.15) and the omega_e it reports")
     for (; k < 1500; ++k) {
         dtn_aranovskii_step(&s, &p, 15.0 * kDeg * std::sin(w * k * h), &o);
         if (k == 999) {
-            CHECK(o.gain == 10.0); // t < t_init
+            CHECK(o.gain == 10.0);  // t < t_init
         }
     }
-    CHECK(o.gain == 0.5); // sigma > sigma_r
+    CHECK(o.gain == 0.5);  // sigma > sigma_r
     CHECK(o.assumed == DTN_ARANOVSKII_ASSUMED_PARAMETRIC);
     CHECK(o.omega_e == Approx(2.0 * o.omega_signal).epsilon(1e-15));
     CHECK(o.omega_e == Approx(2.0 * w).epsilon(1e-3));
@@ -261,14 +250,13 @@ TEST_CASE("aranovskii: switching gain (9.15) and the omega_e it reports")
     CHECK(o.omega_e == Approx(2.0 * w).epsilon(1e-3));
 }
 
-TEST_CASE("aranovskii: hysteresis and re-seeding at the regime switch (extensions)")
-{
+TEST_CASE("aranovskii: hysteresis and re-seeding at the regime switch (extensions)") {
     dtn_aranovskii_params_t p;
     dtn_aranovskii_default_params(&p);
     p.sigma_hysteresis = 1.0 * kDeg;
     p.reseed_on_switch = true;
     p.t_init = 0.0;
-    p.ko2 = 5.0; // converge within the test's 300 s of parametric roll
+    p.ko2 = 5.0;  // converge within the test's 300 s of parametric roll
     dtn_aranovskii_state_t s;
     REQUIRE(dtn_aranovskii_init(&s, &p) == DTN_OK);
     dtn_aranovskii_output_t o{};
@@ -305,8 +293,7 @@ TEST_CASE("aranovskii: hysteresis and re-seeding at the regime switch (extension
     CHECK(o.omega_e == Approx(2.0 * w).epsilon(1e-3));
 }
 
-TEST_CASE("aranovskii: optional high-pass removes a constant heel")
-{
+TEST_CASE("aranovskii: optional high-pass removes a constant heel") {
     const double w = 0.335, h = 0.1;
     for (double hp : {0.0, 0.02}) {
         dtn_aranovskii_params_t p = fixed(5.0);
@@ -327,11 +314,10 @@ TEST_CASE("aranovskii: optional high-pass removes a constant heel")
     }
 }
 
-TEST_CASE("aranovskii: constant, zero, huge, alternating and non-finite inputs")
-{
+TEST_CASE("aranovskii: constant, zero, huge, alternating and non-finite inputs") {
     dtn_aranovskii_params_t p;
     dtn_aranovskii_default_params(&p);
-    p.omega_hp = 0.02; // exercise the high-pass path too
+    p.omega_hp = 0.02;  // exercise the high-pass path too
     dtn_aranovskii_state_t s;
     REQUIRE(dtn_aranovskii_init(&s, &p) == DTN_OK);
     dtn_aranovskii_output_t o{};

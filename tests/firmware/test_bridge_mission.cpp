@@ -6,8 +6,7 @@
 
 #include "detune/bridge.h"
 
-TEST_CASE("bridge: the mission speed ramps from 9 to 12 m/s over 600-800 s")
-{
+TEST_CASE("bridge: the mission speed ramps from 9 to 12 m/s over 600-800 s") {
     dtn_bridge_params_t p;
     dtn_bridge_default_params(&p);
     p.detuning = DTN_DETUNING_NONE;
@@ -15,7 +14,7 @@ TEST_CASE("bridge: the mission speed ramps from 9 to 12 m/s over 600-800 s")
     p.mission_speed_change = 3.0;
     p.mission_change_start = 600.0;
     p.mission_change_duration = 200.0;
-    for (auto &c : p.inputs.channel) c.freeze_time = 0.0; // constant synthetic inputs
+    for (auto& c : p.inputs.channel) c.freeze_time = 0.0;  // constant synthetic inputs
     dtn_bridge_state_t s;
     REQUIRE(dtn_bridge_init(&s, &p) == DTN_OK);
     dtn_bridge_command_t cmd{};
@@ -24,7 +23,7 @@ TEST_CASE("bridge: the mission speed ramps from 9 to 12 m/s over 600-800 s")
         dtn_bridge_inputs_t in;
         std::memset(&in, 0, sizeof in);
         in.utime_us = k * 100000LL;
-        for (dtn_sample_header_t *h : {&in.mru.h, &in.gyro.h, &in.speedlog.h, &in.gnss.h}) {
+        for (dtn_sample_header_t* h : {&in.mru.h, &in.gyro.h, &in.speedlog.h, &in.gnss.h}) {
             h->utime_us = in.utime_us;
             h->valid = h->fresh = true;
         }
@@ -37,6 +36,6 @@ TEST_CASE("bridge: the mission speed ramps from 9 to 12 m/s over 600-800 s")
         REQUIRE(st.speed_setpoint == Approx(expected).margin(1e-9));
     }
     // An end speed outside the set-point limits is refused at init.
-    p.mission_speed_change = 10.0; // 19 m/s > u_d_max = 12 m/s
+    p.mission_speed_change = 10.0;  // 19 m/s > u_d_max = 12 m/s
     CHECK(dtn_bridge_init(&s, &p) == DTN_ERR_RANGE);
 }

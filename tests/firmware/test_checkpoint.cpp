@@ -55,8 +55,7 @@ struct Bridge {
     }
     std::vector<uint8_t> save(int64_t written_utime_us, uint64_t config = kConfig) const {
         std::vector<uint8_t> out(DTN_CHECKPOINT_SIZE);
-        REQUIRE(dtn_checkpoint_save(&s, &p, config, written_utime_us, out.data(), out.size()) ==
-                DTN_CHECKPOINT_SIZE);
+        REQUIRE(dtn_checkpoint_save(&s, &p, config, written_utime_us, out.data(), out.size()) == DTN_CHECKPOINT_SIZE);
         return out;
     }
     dtn_checkpoint_outcome_t restore(const std::vector<uint8_t>& record, int64_t now_utime_us,
@@ -165,10 +164,10 @@ TEST_CASE("checkpoint: an empty buffer or erased flash is no checkpoint") {
 
 TEST_CASE("checkpoint: a truncated or overlong buffer is refused as truncated") {
     auto r = mid_ramp_record();
-    check_refused(std::vector<uint8_t>(r.begin(), r.begin() + 10), DTN_CHECKPOINT_TRUNCATED);     // inside the header
-    check_refused(std::vector<uint8_t>(r.begin(), r.end() - 1), DTN_CHECKPOINT_TRUNCATED);       // one byte short
+    check_refused(std::vector<uint8_t>(r.begin(), r.begin() + 10), DTN_CHECKPOINT_TRUNCATED);  // inside the header
+    check_refused(std::vector<uint8_t>(r.begin(), r.end() - 1), DTN_CHECKPOINT_TRUNCATED);     // one byte short
     r.push_back(0);
-    check_refused(r, DTN_CHECKPOINT_TRUNCATED);                                                  // one byte long
+    check_refused(r, DTN_CHECKPOINT_TRUNCATED);  // one byte long
 }
 
 TEST_CASE("checkpoint: one flipped bit anywhere is a bad CRC") {

@@ -19,13 +19,12 @@ using fwtest::kPi;
 
 namespace {
 
-dtn_ekf_input_t measure(double roll, double rate, double speed, bool speed_fresh = true)
-{
+dtn_ekf_input_t measure(double roll, double rate, double speed, bool speed_fresh = true) {
     dtn_ekf_input_t in{};
     in.roll = roll;
     in.roll_rate = rate;
     in.speed = speed;
-    in.tau_surge = 5.73e4 * speed; // steady: tau = d11 u
+    in.tau_surge = 5.73e4 * speed;  // steady: tau = d11 u
     in.roll_fresh = true;
     in.roll_rate_fresh = true;
     in.speed_fresh = speed_fresh;
@@ -33,8 +32,7 @@ dtn_ekf_input_t measure(double roll, double rate, double speed, bool speed_fresh
     return in;
 }
 
-bool all_finite(const dtn_ekf_output_t &o)
-{
+bool all_finite(const dtn_ekf_output_t& o) {
     for (int i = 0; i < DTN_EKF_NMAX; ++i) {
         if (!std::isfinite(o.x[i]) || !std::isfinite(o.bound[i])) {
             return false;
@@ -43,8 +41,7 @@ bool all_finite(const dtn_ekf_output_t &o)
     return std::isfinite(o.time);
 }
 
-bool covariance_ok(const dtn_ekf_state_t &s)
-{
+bool covariance_ok(const dtn_ekf_state_t& s) {
     const int n = s.n;
     for (int i = 0; i < n; ++i) {
         for (int j = 0; j < n; ++j) {
@@ -57,51 +54,46 @@ bool covariance_ok(const dtn_ekf_state_t &s)
     return dtn_mat_cholesky(s.p, l, n);
 }
 
-dtn_status_t step(dtn_ekf_state_t &s, const dtn_ekf_params_t &p, const dtn_ekf_input_t &in,
-                  dtn_ekf_output_t &o)
-{
+dtn_status_t step(dtn_ekf_state_t& s, const dtn_ekf_params_t& p, const dtn_ekf_input_t& in, dtn_ekf_output_t& o) {
     return dtn_ekf_step(&s, &p, &in, &o);
 }
 
-} // namespace
+}  // namespace
 
-TEST_CASE("ekf: defaults are valid and init rejects bad params with the right code")
-{
+TEST_CASE("ekf: defaults are valid and init rejects bad params with the right code") {
     dtn_ekf_params_t p;
     dtn_ekf_state_t s;
     dtn_ekf_default_params(&p);
     REQUIRE(dtn_ekf_init(&s, &p) == DTN_OK);
-    CHECK(s.n == 6); // default: the phase-state extension
+    CHECK(s.n == 6);  // default: the phase-state extension
     CHECK(dtn_ekf_init(nullptr, &p) == DTN_ERR_NULL);
     CHECK(dtn_ekf_init(&s, nullptr) == DTN_ERR_NULL);
 
-    auto expect = [&](void (*mutate)(dtn_ekf_params_t &), dtn_status_t code) {
+    auto expect = [&](void (*mutate)(dtn_ekf_params_t&), dtn_status_t code) {
         dtn_ekf_params_t q;
         dtn_ekf_default_params(&q);
         mutate(q);
         CHECK(dtn_ekf_init(&s, &q) == code);
     };
-    expect([](dtn_ekf_params_t &q) { q.dt = 0.0; }, DTN_ERR_DT);
-    expect([](dtn_ekf_params_t &q) { q.dt = NAN; }, DTN_ERR_DT);
-    expect([](dtn_ekf_params_t &q) { q.m44 = NAN; }, DTN_ERR_NOT_FINITE);
-    expect([](dtn_ekf_params_t &q) { q.x0[5] = INFINITY; }, DTN_ERR_NOT_FINITE);
-    expect([](dtn_ekf_params_t &q) { q.q[3] = NAN; }, DTN_ERR_NOT_FINITE);
-    expect([](dtn_ekf_params_t &q) { q.r[1] = NAN; }, DTN_ERR_NOT_FINITE);
-    expect([](dtn_ekf_params_t &q) { q.m44 = 0.0; }, DTN_ERR_RANGE);
-    expect([](dtn_ekf_params_t &q) { q.d44 = -1.0; }, DTN_ERR_RANGE);
-    expect([](dtn_ekf_params_t &q) { q.p0[4] = 0.0; }, DTN_ERR_RANGE);
-    expect([](dtn_ekf_params_t &q) { q.q[2] = -1e-9; }, DTN_ERR_RANGE);
-    expect([](dtn_ekf_params_t &q) { q.r[2] = 0.0; }, DTN_ERR_RANGE);
-    expect([](dtn_ekf_params_t &q) { q.r_dispersion = 0.0; }, DTN_ERR_RANGE);
-    expect([](dtn_ekf_params_t &q) { q.p_cap_factor = 0.5; }, DTN_ERR_RANGE);
-    expect([](dtn_ekf_params_t &q) { q.phase_model = static_cast<dtn_ekf_phase_model_t>(7); },
-           DTN_ERR_RANGE);
-    expect([](dtn_ekf_params_t &q) { q.omega_min = 3.0; }, DTN_ERR_ORDER);
-    expect([](dtn_ekf_params_t &q) { q.omega_max = 40.0; }, DTN_ERR_NYQUIST); // pi/0.1 = 31.4
+    expect([](dtn_ekf_params_t& q) { q.dt = 0.0; }, DTN_ERR_DT);
+    expect([](dtn_ekf_params_t& q) { q.dt = NAN; }, DTN_ERR_DT);
+    expect([](dtn_ekf_params_t& q) { q.m44 = NAN; }, DTN_ERR_NOT_FINITE);
+    expect([](dtn_ekf_params_t& q) { q.x0[5] = INFINITY; }, DTN_ERR_NOT_FINITE);
+    expect([](dtn_ekf_params_t& q) { q.q[3] = NAN; }, DTN_ERR_NOT_FINITE);
+    expect([](dtn_ekf_params_t& q) { q.r[1] = NAN; }, DTN_ERR_NOT_FINITE);
+    expect([](dtn_ekf_params_t& q) { q.m44 = 0.0; }, DTN_ERR_RANGE);
+    expect([](dtn_ekf_params_t& q) { q.d44 = -1.0; }, DTN_ERR_RANGE);
+    expect([](dtn_ekf_params_t& q) { q.p0[4] = 0.0; }, DTN_ERR_RANGE);
+    expect([](dtn_ekf_params_t& q) { q.q[2] = -1e-9; }, DTN_ERR_RANGE);
+    expect([](dtn_ekf_params_t& q) { q.r[2] = 0.0; }, DTN_ERR_RANGE);
+    expect([](dtn_ekf_params_t& q) { q.r_dispersion = 0.0; }, DTN_ERR_RANGE);
+    expect([](dtn_ekf_params_t& q) { q.p_cap_factor = 0.5; }, DTN_ERR_RANGE);
+    expect([](dtn_ekf_params_t& q) { q.phase_model = static_cast<dtn_ekf_phase_model_t>(7); }, DTN_ERR_RANGE);
+    expect([](dtn_ekf_params_t& q) { q.omega_min = 3.0; }, DTN_ERR_ORDER);
+    expect([](dtn_ekf_params_t& q) { q.omega_max = 40.0; }, DTN_ERR_NYQUIST);  // pi/0.1 = 31.4
 }
 
-TEST_CASE("ekf: initial output is x0 with the 3-sigma bounds of P0 (8.14), (8.25)")
-{
+TEST_CASE("ekf: initial output is x0 with the 3-sigma bounds of P0 (8.14), (8.25)") {
     dtn_ekf_params_t p;
     dtn_ekf_state_t s;
     dtn_ekf_default_params(&p);
@@ -120,8 +112,7 @@ TEST_CASE("ekf: initial output is x0 with the 3-sigma bounds of P0 (8.14), (8.25
     CHECK(s.out.x[DTN_EKF_OMEGA_E] == 0.62);
 }
 
-TEST_CASE("ekf: sequential updates touch only the fresh measurements, none fresh = prediction")
-{
+TEST_CASE("ekf: sequential updates touch only the fresh measurements, none fresh = prediction") {
     dtn_ekf_params_t p;
     dtn_ekf_state_t s;
     dtn_ekf_default_params(&p);
@@ -137,7 +128,7 @@ TEST_CASE("ekf: sequential updates touch only the fresh measurements, none fresh
         if (fresh) {
             // A scalar update with variance r shrinks the prior variance v to v r / (v + r)
             // at most (the dispersion pseudo-measurement can only shrink it further).
-            const double v = speed_var_before + p.q[2]; // + Qc of the time update
+            const double v = speed_var_before + p.q[2];  // + Qc of the time update
             CHECK(speed_var_after <= v * p.r[2] / (v + p.r[2]) * (1.0 + 1e-9) + 1e-18);
         }
     }
@@ -153,8 +144,7 @@ TEST_CASE("ekf: sequential updates touch only the fresh measurements, none fresh
     CHECK(covariance_ok(s));
 }
 
-TEST_CASE("ekf: the covariance stays symmetric and positive definite (Joseph form, guard)")
-{
+TEST_CASE("ekf: the covariance stays symmetric and positive definite (Joseph form, guard)") {
     for (auto model : {DTN_EKF_PHASE_TIME, DTN_EKF_PHASE_STATE}) {
         dtn_ekf_params_t p;
         dtn_ekf_state_t s;
@@ -170,20 +160,19 @@ TEST_CASE("ekf: the covariance stays symmetric and positive definite (Joseph for
             ok = ok && covariance_ok(s) && all_finite(o);
         }
         CHECK(ok);
-        CHECK(s.repaired == 0u); // the Joseph form alone kept P definite
+        CHECK(s.repaired == 0u);  // the Joseph form alone kept P definite
     }
 }
 
-TEST_CASE("ekf: dispersion constraint enforces (8.4) in head seas and (7.16) with a heading")
-{
+TEST_CASE("ekf: dispersion constraint enforces (8.4) in head seas and (7.16) with a heading") {
     // No roll (no information on omega_e from the roll): omega_0 and omega_e can only
     // be related through the constraint, with u measured.
     const double g = 9.81, u = 6.0;
-    for (double rel_deg : {180.0, 150.0, 90.0, 30.0}) { // beta_w - psi
+    for (double rel_deg : {180.0, 150.0, 90.0, 30.0}) {  // beta_w - psi
         dtn_ekf_params_t p;
         dtn_ekf_state_t s;
         dtn_ekf_default_params(&p);
-        p.wave_direction = kPi; // waves towards south
+        p.wave_direction = kPi;  // waves towards south
         REQUIRE(dtn_ekf_init(&s, &p) == DTN_OK);
         dtn_ekf_output_t o;
         dtn_ekf_input_t in = measure(0.0, 0.0, u);
@@ -213,8 +202,7 @@ TEST_CASE("ekf: dispersion constraint enforces (8.4) in head seas and (7.16) wit
     CHECK(o.bound[DTN_EKF_OMEGA_0] > 0.1);
 }
 
-TEST_CASE("ekf: head seas by heading equals the head-sea form bit for bit")
-{
+TEST_CASE("ekf: head seas by heading equals the head-sea form bit for bit") {
     // beta_w - psi = pi gives c = -cos(pi) = 1 exactly, the (8.4) form.
     dtn_ekf_params_t p;
     dtn_ekf_state_t a, b;
@@ -227,14 +215,13 @@ TEST_CASE("ekf: head seas by heading equals the head-sea form bit for bit")
         dtn_ekf_input_t in = measure(0.1 * std::sin(0.3 * t), 0.03 * std::cos(0.3 * t), 5.5);
         dtn_ekf_step(&a, &p, &in, &oa);
         in.heading_valid = true;
-        in.heading = 0.0; // wave_direction = pi by default
+        in.heading = 0.0;  // wave_direction = pi by default
         dtn_ekf_step(&b, &p, &in, &ob);
     }
     CHECK(std::memcmp(oa.x, ob.x, sizeof oa.x) == 0);
 }
 
-TEST_CASE("ekf: constant, zero, huge, alternating and non-finite inputs give finite output")
-{
+TEST_CASE("ekf: constant, zero, huge, alternating and non-finite inputs give finite output") {
     const double huge[] = {0.0, 1.0, -1.0, 1e300, -1e300, 1.7e308, -1.7e308};
     for (auto model : {DTN_EKF_PHASE_TIME, DTN_EKF_PHASE_STATE}) {
         dtn_ekf_params_t p;
@@ -264,9 +251,9 @@ TEST_CASE("ekf: constant, zero, huge, alternating and non-finite inputs give fin
             in.heading_valid = (k % 2 == 0);
             dtn_ekf_step(&s, &p, &in, &o);
             finite = finite && all_finite(o) && covariance_ok(s);
-            bounded = bounded && std::fabs(o.x[DTN_EKF_ROLL]) <= p.roll_max &&
-                      o.x[DTN_EKF_OMEGA_E] >= p.omega_min && o.x[DTN_EKF_OMEGA_E] <= p.omega_max &&
-                      o.x[DTN_EKF_OMEGA_0] >= p.omega_min && o.x[DTN_EKF_OMEGA_0] <= p.omega_max;
+            bounded = bounded && std::fabs(o.x[DTN_EKF_ROLL]) <= p.roll_max && o.x[DTN_EKF_OMEGA_E] >= p.omega_min &&
+                      o.x[DTN_EKF_OMEGA_E] <= p.omega_max && o.x[DTN_EKF_OMEGA_0] >= p.omega_min &&
+                      o.x[DTN_EKF_OMEGA_0] <= p.omega_max;
         }
         CHECK(finite);
         CHECK(bounded);
@@ -299,12 +286,11 @@ TEST_CASE("ekf: constant, zero, huge, alternating and non-finite inputs give fin
     REQUIRE(dtn_ekf_init(&s, &p) == DTN_OK);
     CHECK(dtn_ekf_step(&s, &p, nullptr, nullptr) == DTN_ERR_NULL);
     dtn_ekf_input_t in = measure(0.0, 0.0, 5.0);
-    CHECK(dtn_ekf_step(&s, &p, &in, nullptr) == DTN_OK); // out may be NULL
+    CHECK(dtn_ekf_step(&s, &p, &in, nullptr) == DTN_OK);  // out may be NULL
     CHECK(s.out.time == Approx(0.1));
 }
 
-TEST_CASE("ekf: a covariance that lost definiteness is repaired and reported")
-{
+TEST_CASE("ekf: a covariance that lost definiteness is repaired and reported") {
     dtn_ekf_params_t p;
     dtn_ekf_state_t s;
     dtn_ekf_default_params(&p);
@@ -332,8 +318,7 @@ TEST_CASE("ekf: a covariance that lost definiteness is repaired and reported")
     CHECK(all_finite(o));
 }
 
-TEST_CASE("ekf: absurd model params are refused by expm, reported, output still finite")
-{
+TEST_CASE("ekf: absurd model params are refused by expm, reported, output still finite") {
     // gamma2 / m44 = 1e30 1/s^2: ||J dt||_1 = 1e29 needs 2^98 scaling, beyond the 64
     // squarings: F = I for the step, DTN_EKF_EXPM_FAILED, and the clamps keep x finite.
     dtn_ekf_params_t p;
@@ -352,4 +337,3 @@ TEST_CASE("ekf: absurd model params are refused by expm, reported, output still 
     CHECK(all_finite(o));
     CHECK(covariance_ok(s));
 }
-

@@ -15,8 +15,7 @@ namespace {
 
 using Mat = std::vector<double>;
 
-double max_abs_diff(const Mat &a, const Mat &b)
-{
+double max_abs_diff(const Mat& a, const Mat& b) {
     double m = 0.0;
     for (std::size_t i = 0; i < a.size(); ++i) {
         m = std::fmax(m, std::fabs(a[i] - b[i]));
@@ -24,8 +23,7 @@ double max_abs_diff(const Mat &a, const Mat &b)
     return m;
 }
 
-double max_abs(const Mat &a)
-{
+double max_abs(const Mat& a) {
     double m = 0.0;
     for (double v : a) {
         m = std::fmax(m, std::fabs(v));
@@ -33,8 +31,7 @@ double max_abs(const Mat &a)
     return m;
 }
 
-Mat expm(const Mat &a, int n, int *squarings = nullptr, dtn_status_t *st = nullptr)
-{
+Mat expm(const Mat& a, int n, int* squarings = nullptr, dtn_status_t* st = nullptr) {
     Mat out(static_cast<std::size_t>(n * n), -7.0);
     const dtn_status_t s = dtn_mat_expm(a.data(), out.data(), n, squarings);
     if (st != nullptr) {
@@ -43,37 +40,33 @@ Mat expm(const Mat &a, int n, int *squarings = nullptr, dtn_status_t *st = nullp
     return out;
 }
 
-Mat mul(const Mat &a, const Mat &b, int n)
-{
+Mat mul(const Mat& a, const Mat& b, int n) {
     Mat out(static_cast<std::size_t>(n * n));
     dtn_mat_mul(a.data(), b.data(), out.data(), n);
     return out;
 }
 
-Mat identity(int n)
-{
+Mat identity(int n) {
     Mat out(static_cast<std::size_t>(n * n));
     dtn_mat_identity(out.data(), n);
     return out;
 }
 
-} // namespace
+}  // namespace
 
 // The relative truncation error of [6/6] after scaling is 3.4e-16 (header); each of the s
 // squarings can grow a relative error by about the condition of the product, so for the
 // well-conditioned cases below a few 1e-15 relative (1e-14 absolute at norm ~ 1) is the
 // honest tolerance, 1e-13 where 5+ squarings compound.
 
-TEST_CASE("expm: zero matrix gives the identity without squaring")
-{
+TEST_CASE("expm: zero matrix gives the identity without squaring") {
     int s = -1;
     const Mat z(25, 0.0);
     CHECK(max_abs_diff(expm(z, 5, &s), identity(5)) == 0.0);
     CHECK(s == 0);
 }
 
-TEST_CASE("expm: diagonal matrices, small and large norms")
-{
+TEST_CASE("expm: diagonal matrices, small and large norms") {
     const double d[5] = {-20.0, -0.3, 0.0, 0.7, 6.0};
     Mat a(25, 0.0);
     for (int i = 0; i < 5; ++i) {
@@ -81,7 +74,7 @@ TEST_CASE("expm: diagonal matrices, small and large norms")
     }
     int s = 0;
     const Mat e = expm(a, 5, &s);
-    CHECK(s == 6); // ||a||_1 = 20 -> 20 / 2^6 = 0.31 <= 0.5 < 0.625
+    CHECK(s == 6);  // ||a||_1 = 20 -> 20 / 2^6 = 0.31 <= 0.5 < 0.625
     for (int i = 0; i < 5; ++i) {
         // 6 squarings of a scalar e^(d/64): relative error ~ 64 x 1e-16.
         CHECK(e[i * 5 + i] == Approx(std::exp(d[i])).epsilon(1e-13));
@@ -93,8 +86,7 @@ TEST_CASE("expm: diagonal matrices, small and large norms")
     }
 }
 
-TEST_CASE("expm: rotation generator gives the rotation matrix")
-{
+TEST_CASE("expm: rotation generator gives the rotation matrix") {
     for (double wt : {0.1, 1.0, 3.0, 50.0}) {
         const Mat a = {0.0, wt, -wt, 0.0};
         int s = 0;
@@ -105,8 +97,7 @@ TEST_CASE("expm: rotation generator gives the rotation matrix")
     }
 }
 
-TEST_CASE("expm: nilpotent and Jordan blocks match their finite series")
-{
+TEST_CASE("expm: nilpotent and Jordan blocks match their finite series") {
     // Strictly upper triangular N (5 x 5): e^N = I + N + N^2/2 + N^3/6 + N^4/24 exactly.
     Mat n(25, 0.0);
     for (int i = 0; i < 5; ++i) {
@@ -128,14 +119,13 @@ TEST_CASE("expm: nilpotent and Jordan blocks match their finite series")
         j[i * 5 + i] = lambda;
     }
     Mat refj = ref;
-    for (double &v : refj) {
+    for (double& v : refj) {
         v *= std::exp(lambda);
     }
     CHECK(max_abs_diff(expm(j, 5), refj) < 1e-14 * max_abs(refj));
 }
 
-TEST_CASE("expm: similarity V D V^-1 and the inverse e^A e^-A = I")
-{
+TEST_CASE("expm: similarity V D V^-1 and the inverse e^A e^-A = I") {
     // V unit upper triangular (inverse exact in a few operations), D diagonal.
     const int k = 4;
     Mat v = identity(k), vinv(16), d(16, 0.0);
@@ -158,14 +148,13 @@ TEST_CASE("expm: similarity V D V^-1 and the inverse e^A e^-A = I")
     CHECK(max_abs_diff(expm(a, k), ref) < 1e-13 * max_abs(ref));
 
     Mat minus = a;
-    for (double &x : minus) {
+    for (double& x : minus) {
         x = -x;
     }
     CHECK(max_abs_diff(mul(expm(a, k), expm(minus, k), k), identity(k)) < 1e-13);
 }
 
-TEST_CASE("expm: refuses non-finite and absurdly large matrices with the identity")
-{
+TEST_CASE("expm: refuses non-finite and absurdly large matrices with the identity") {
     dtn_status_t st = DTN_OK;
     Mat a(9, 0.1);
     a[4] = NAN;
@@ -190,8 +179,7 @@ TEST_CASE("expm: refuses non-finite and absurdly large matrices with the identit
     CHECK(out[0] == Approx(std::exp(1.0)).epsilon(1e-15));
 }
 
-TEST_CASE("small matrix: LU solve with pivoting, singular refusal, Cholesky")
-{
+TEST_CASE("small matrix: LU solve with pivoting, singular refusal, Cholesky") {
     // A needs a row swap (zero leading pivot).
     const Mat a = {0.0, 2.0, 1.0, 1.0, 1.0, 0.0, 3.0, 0.0, 1.0};
     Mat x(9);
@@ -200,7 +188,7 @@ TEST_CASE("small matrix: LU solve with pivoting, singular refusal, Cholesky")
     const Mat sing = {1.0, 2.0, 2.0, 4.0};
     Mat y(4, 5.0);
     CHECK(dtn_mat_solve(sing.data(), identity(2).data(), y.data(), 2) == DTN_ERR_RANGE);
-    CHECK(y[0] == 5.0); // untouched
+    CHECK(y[0] == 5.0);  // untouched
 
     const Mat spd = {4.0, 2.0, 0.6, 2.0, 5.0, 1.0, 0.6, 1.0, 3.0};
     Mat l(9);
@@ -208,7 +196,7 @@ TEST_CASE("small matrix: LU solve with pivoting, singular refusal, Cholesky")
     Mat llt(9);
     dtn_mat_mul_bt(l.data(), l.data(), llt.data(), 3);
     CHECK(max_abs_diff(llt, spd) < 1e-15);
-    const Mat indef = {1.0, 2.0, 2.0, 1.0}; // eigenvalues 3, -1
+    const Mat indef = {1.0, 2.0, 2.0, 1.0};  // eigenvalues 3, -1
     CHECK_FALSE(dtn_mat_cholesky(indef.data(), l.data(), 2));
     const Mat nanm = {1.0, 0.0, 0.0, NAN};
     CHECK_FALSE(dtn_mat_cholesky(nanm.data(), l.data(), 2));

@@ -8,9 +8,8 @@
 
 using fwtest::kPi;
 
-TEST_CASE("encounter: head-seas number of Table 6.2 scenario 1")
-{
-    const dtn_sea_t sea{0.4684, 9.81, kPi}; // waves towards south, ship heading north
+TEST_CASE("encounter: head-seas number of Table 6.2 scenario 1") {
+    const dtn_sea_t sea{0.4684, 9.81, kPi};  // waves towards south, ship heading north
     CHECK(dtn_wave_number(&sea) == Approx(0.4684 * 0.4684 / 9.81).epsilon(1e-15));
     // omega_e = 0.4684 + 0.4684^2 / 9.81 * 7.44 = 0.634796 rad/s. Table 6.2
     // prints 0.6346 (from rounded inputs): we check our own arithmetic to
@@ -24,8 +23,7 @@ TEST_CASE("encounter: head-seas number of Table 6.2 scenario 1")
     CHECK(dtn_encounter_frequency(&sea, 7.44, kPi / 2.0) == Approx(0.4684).epsilon(1e-14));
 }
 
-TEST_CASE("encounter: inverse round trip and the authority check")
-{
+TEST_CASE("encounter: inverse round trip and the authority check") {
     const dtn_sea_t sea{0.4353, 9.81, kPi};
     for (double psi : {0.0, 0.3, -0.9, 2.5}) {
         for (double u : {0.5, 5.14, 7.44, 11.0}) {

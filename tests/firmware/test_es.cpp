@@ -12,12 +12,11 @@
 
 using ship3::kDeg;
 
-TEST_CASE("extremum seeking: cost (7.29)-(7.31) and its gradient")
-{
+TEST_CASE("extremum seeking: cost (7.29)-(7.31) and its gradient") {
     dtn_detuning_cost_params_t c;
     dtn_detuning_cost_default_params(&c);
     REQUIRE(dtn_detuning_cost_check(&c) == DTN_OK);
-    const double we0 = 0.4353 + 0.4353 * 0.4353 / 9.81 * 7.5; // u0 = 7.5 m/s, head seas
+    const double we0 = 0.4353 + 0.4353 * 0.4353 / 9.81 * 7.5;  // u0 = 7.5 m/s, head seas
     // At 2 omega_phi: J1 = c1 = 1 plus J2.
     const double w2 = 2.0 * 0.3012;
     CHECK(dtn_detuning_cost(&c, w2, we0) == Approx(1.0 + 46.0 * (w2 - we0) * (w2 - we0)).epsilon(1e-14));
@@ -45,8 +44,7 @@ TEST_CASE("extremum seeking: cost (7.29)-(7.31) and its gradient")
     CHECK(dtn_detuning_cost_check(&q) == DTN_ERR_NOT_FINITE);
 }
 
-TEST_CASE("extremum seeking: init checks, time-scale separation")
-{
+TEST_CASE("extremum seeking: init checks, time-scale separation") {
     dtn_es_params_t p;
     dtn_es_default_params(&p);
     dtn_es_state_t s;
@@ -57,25 +55,24 @@ TEST_CASE("extremum seeking: init checks, time-scale separation")
         return dtn_es_init(&s, &q);
     };
     CHECK(dtn_es_init(nullptr, &p) == DTN_ERR_NULL);
-    CHECK(code([](auto &q) { q.dt = 0.0; }) == DTN_ERR_DT);
-    CHECK(code([](auto &q) { q.gain = NAN; }) == DTN_ERR_NOT_FINITE);
-    CHECK(code([](auto &q) { q.gain = 0.0; }) == DTN_ERR_RANGE);
-    CHECK(code([](auto &q) { q.amplitude = -0.01; }) == DTN_ERR_RANGE);
-    CHECK(code([](auto &q) { q.omega = 40.0; }) == DTN_ERR_NYQUIST);
-    CHECK(code([](auto &q) { q.theta_min = 1.0; }) == DTN_ERR_ORDER);
-    CHECK(code([](auto &q) { q.amplitude = 0.5; }) == DTN_ERR_RANGE); // 2a > theta range
+    CHECK(code([](auto& q) { q.dt = 0.0; }) == DTN_ERR_DT);
+    CHECK(code([](auto& q) { q.gain = NAN; }) == DTN_ERR_NOT_FINITE);
+    CHECK(code([](auto& q) { q.gain = 0.0; }) == DTN_ERR_RANGE);
+    CHECK(code([](auto& q) { q.amplitude = -0.01; }) == DTN_ERR_RANGE);
+    CHECK(code([](auto& q) { q.omega = 40.0; }) == DTN_ERR_NYQUIST);
+    CHECK(code([](auto& q) { q.theta_min = 1.0; }) == DTN_ERR_ORDER);
+    CHECK(code([](auto& q) { q.amplitude = 0.5; }) == DTN_ERR_RANGE);  // 2a > theta range
     // Perturbation not slower than the inner loop: 0.04 * 1.25 > 0.045.
-    CHECK(code([](auto &q) { q.inner_bandwidth = 0.045; }) == DTN_ERR_TIME_SCALE);
-    CHECK(code([](auto &q) { q.inner_bandwidth = 0.05; }) == DTN_OK); // exactly at the margin
+    CHECK(code([](auto& q) { q.inner_bandwidth = 0.045; }) == DTN_ERR_TIME_SCALE);
+    CHECK(code([](auto& q) { q.inner_bandwidth = 0.05; }) == DTN_OK);  // exactly at the margin
     // Filters not slower than the perturbation.
-    CHECK(code([](auto &q) { q.omega_h = 0.035; }) == DTN_ERR_TIME_SCALE);
-    CHECK(code([](auto &q) { q.omega_l = 0.04; }) == DTN_ERR_TIME_SCALE);
-    CHECK(code([](auto &q) { q.time_scale_ratio = 0.9; }) == DTN_ERR_RANGE);
-    CHECK(code([](auto &q) { q.time_scale_ratio = 3.0; }) == DTN_ERR_TIME_SCALE);
+    CHECK(code([](auto& q) { q.omega_h = 0.035; }) == DTN_ERR_TIME_SCALE);
+    CHECK(code([](auto& q) { q.omega_l = 0.04; }) == DTN_ERR_TIME_SCALE);
+    CHECK(code([](auto& q) { q.time_scale_ratio = 0.9; }) == DTN_ERR_RANGE);
+    CHECK(code([](auto& q) { q.time_scale_ratio = 3.0; }) == DTN_ERR_TIME_SCALE);
 }
 
-TEST_CASE("extremum seeking: a static quadratic map converges to its minimum")
-{
+TEST_CASE("extremum seeking: a static quadratic map converges to its minimum") {
     // J = 50 (theta_out - theta*)^2 through no dynamics: averaging gives
     // theta' = -k (a/2) J' (theta), J'' = 100, rate k a J''/2 = 0.03*0.008*50 = 0.012 1/s;
     // far away the rate limit 2e-4 rad/s^2 applies.
@@ -88,7 +85,7 @@ TEST_CASE("extremum seeking: a static quadratic map converges to its minimum")
     dtn_es_output_t o{};
     double out = 0.58;
     double lo = 1e9, hi = -1e9;
-    for (int k = 0; k < 20000; ++k) { // 2000 s
+    for (int k = 0; k < 20000; ++k) {  // 2000 s
         REQUIRE(dtn_es_step_cost(&s, &p, 50.0 * (out - target) * (out - target), false, &o) == DTN_OK);
         out = o.omega_e_desired;
         REQUIRE(std::fabs(o.omega_e_desired - o.theta) <= p.amplitude * (1.0 + 1e-12));
@@ -106,13 +103,12 @@ TEST_CASE("extremum seeking: a static quadratic map converges to its minimum")
     // 2 pi / (0.04 * 0.1) = 1570.8 steps is not exact, so the accumulator is used.
     CHECK(s.period_steps == 0);
     dtn_es_params_t q = p;
-    q.omega = 2.0 * 3.14159265358979323846 / (1600 * 0.1); // 1600 steps per period
+    q.omega = 2.0 * 3.14159265358979323846 / (1600 * 0.1);  // 1600 steps per period
     REQUIRE(dtn_es_init(&s, &q) == DTN_OK);
     CHECK(s.period_steps == 1600);
 }
 
-TEST_CASE("extremum seeking: non-finite input is rejected and the output held")
-{
+TEST_CASE("extremum seeking: non-finite input is rejected and the output held") {
     dtn_es_params_t p;
     dtn_es_default_params(&p);
     dtn_es_state_t s;
@@ -146,8 +142,7 @@ struct EsLaw {
     dtn_sea_t sea;
     double omega_e0 = 0.0;
     std::vector<double> theta, omega_e_d;
-    explicit EsLaw(const ship3::Ship &sh)
-    {
+    explicit EsLaw(const ship3::Ship& sh) {
         sea = {sh.P.omega0, sh.P.g, sh.P.beta};
         dtn_es_default_params(&ep);
         dtn_allocation_default_params(&ap);
@@ -157,8 +152,7 @@ struct EsLaw {
         REQUIRE(dtn_es_init(&es, &ep) == DTN_OK);
         omega_e0 = sh.P.omega_e(sh.u(), sh.psi());
     }
-    void operator()(bool first, const ship3::Ship &sh, double, double &u_d, double &psi_d)
-    {
+    void operator()(bool first, const ship3::Ship& sh, double, double& u_d, double& psi_d) {
         if (first) {
             dtn_es_reset(&es, &ep, sh.omega_e(), omega_e0);
             dtn_allocation_reset(&al, u_d, psi_d, 0.0);
@@ -175,10 +169,9 @@ struct EsLaw {
     }
 };
 
-} // namespace
+}  // namespace
 
-TEST_CASE("extremum seeking: closed loop with the 3-DOF ship leaves the resonant band")
-{
+TEST_CASE("extremum seeking: closed loop with the 3-DOF ship leaves the resonant band") {
     // Table 7.1 ship at u0 = 7.5 m/s, psi0 = 0, head seas: ratio 1.926, in the
     // band (1.785, 2.20) of the linearised (7.4) (Floquet, 2 zeta omega_phi =
     // 0.0198 1/s). A small yaw disturbance (2e-5 rad/s^2 at 0.1 rad/s,
@@ -192,15 +185,15 @@ TEST_CASE("extremum seeking: closed loop with the 3-DOF ship leaves the resonant
     };
     ship3::Ship free_ship = make();
     const loop3::Record unc = loop3::run(free_ship, 1000.0, nullptr);
-    CHECK(unc.max_abs(0.0, 1000.0, &loop3::Sample::phi) > 15.0 * kDeg); // parametric roll
+    CHECK(unc.max_abs(0.0, 1000.0, &loop3::Sample::phi) > 15.0 * kDeg);  // parametric roll
 
     ship3::Ship sh = make();
     EsLaw law(sh);
     const loop3::Record rec = loop3::run(
-        sh, 1100.0, [&](bool f, const ship3::Ship &s, double A, double &u, double &p) { law(f, s, A, u, p); });
+        sh, 1100.0, [&](bool f, const ship3::Ship& s, double A, double& u, double& p) { law(f, s, A, u, p); });
     const double ta = rec.t_activation;
     REQUIRE(ta > 0.0);
-    CHECK(ta < 120.0); // 1 deg grows to a 3 deg amplitude in about 75 s
+    CHECK(ta < 120.0);  // 1 deg grows to a 3 deg amplitude in about 75 s
     // Roll back below 2 deg within 600 s of activation and staying there.
     CHECK(rec.max_abs(ta + 600.0, ta + 1000.0, &loop3::Sample::phi) < 2.0 * kDeg);
     // The true frequency ratio leaves the band (lower edge 1.785) and stays

@@ -15,15 +15,13 @@ namespace {
 
 // Frequency of the Tustin-warped continuous response the discrete filter has
 // at w: H_d(e^{jwT}) = H_c(j K tan(wT/2)), K = wc / tan(wc T / 2).
-double warped(double w, double wc, double dt)
-{
+double warped(double w, double wc, double dt) {
     return wc / std::tan(0.5 * wc * dt) * std::tan(0.5 * w * dt);
 }
 
-} // namespace
+}  // namespace
 
-TEST_CASE("filters: init rejects bad params with the right code")
-{
+TEST_CASE("filters: init rejects bad params with the right code") {
     dtn_filter1_state_t s;
     dtn_filter1_params_t p;
     dtn_filter1_default_params(&p);
@@ -39,7 +37,7 @@ TEST_CASE("filters: init rejects bad params with the right code")
     CHECK(dtn_lowpass1_init(&s, &p) == DTN_ERR_NOT_FINITE);
     p.omega_c = 0.0;
     CHECK(dtn_lowpass1_init(&s, &p) == DTN_ERR_RANGE);
-    p.omega_c = kPi / 0.1; // exactly Nyquist
+    p.omega_c = kPi / 0.1;  // exactly Nyquist
     CHECK(dtn_lowpass1_init(&s, &p) == DTN_ERR_NYQUIST);
     p.omega_c = 0.99 * kPi / 0.1;
     CHECK(dtn_highpass1_init(&s, &p) == DTN_OK);
@@ -53,12 +51,11 @@ TEST_CASE("filters: init rejects bad params with the right code")
     p2.zeta = NAN;
     CHECK(dtn_lowpass2_init(&s2, &p2) == DTN_ERR_NOT_FINITE);
     p2.zeta = 0.7;
-    p2.omega_n = 40.0; // > pi / 0.1 = 31.4 rad/s
+    p2.omega_n = 40.0;  // > pi / 0.1 = 31.4 rad/s
     CHECK(dtn_lowpass2_init(&s2, &p2) == DTN_ERR_NYQUIST);
 }
 
-TEST_CASE("filters: first-order low-pass step response and exact DC gain")
-{
+TEST_CASE("filters: first-order low-pass step response and exact DC gain") {
     const double dt = 0.1, wc = 0.1;
     dtn_filter1_params_t p{dt, wc};
     dtn_filter1_state_t s;
@@ -81,23 +78,20 @@ TEST_CASE("filters: first-order low-pass step response and exact DC gain")
     CHECK(y == Approx(1.0).margin(1e-12));
 }
 
-TEST_CASE("filters: first-order low-pass frequency response")
-{
-    const double dt = 0.1, wc = 2.0 * kPi / (200 * dt); // corner with a 200-sample period
+TEST_CASE("filters: first-order low-pass frequency response") {
+    const double dt = 0.1, wc = 2.0 * kPi / (200 * dt);  // corner with a 200-sample period
     dtn_filter1_params_t p{dt, wc};
     dtn_filter1_state_t s;
     REQUIRE(dtn_lowpass1_init(&s, &p) == DTN_OK);
     auto step = [&](double u) { return dtn_filter1_step(&s, u); };
     // Settle 300 s = 94 time constants, so the transient (e^-94) is gone.
-    SECTION("at the corner: exactly -3 dB and -45 deg (prewarp point)")
-    {
+    SECTION("at the corner: exactly -3 dB and -45 deg (prewarp point)") {
         const auto gp = fwtest::frequency_response(step, wc, dt, 3000, 200);
         // Exact by construction; only rounding remains (~1e-13).
         CHECK(gp.gain == Approx(1.0 / std::sqrt(2.0)).margin(1e-9));
         CHECK(gp.phase == Approx(-kPi / 4.0).margin(1e-9));
     }
-    SECTION("at 2 wc and 4 wc: the continuous response within the warping error")
-    {
+    SECTION("at 2 wc and 4 wc: the continuous response within the warping error") {
         for (int m : {100, 50}) {
             REQUIRE(dtn_lowpass1_init(&s, &p) == DTN_OK);
             const double w = 2.0 * kPi / (m * dt);
@@ -118,18 +112,17 @@ TEST_CASE("filters: first-order low-pass frequency response")
     }
 }
 
-TEST_CASE("filters: first-order high-pass corner and phase and zero DC gain")
-{
+TEST_CASE("filters: first-order high-pass corner and phase and zero DC gain") {
     const double dt = 0.1, wc = 2.0 * kPi / (400 * dt);
     dtn_filter1_params_t p{dt, wc};
     dtn_filter1_state_t s;
     REQUIRE(dtn_highpass1_init(&s, &p) == DTN_OK);
     auto step = [&](double u) { return dtn_filter1_step(&s, u); };
     const auto gp = fwtest::frequency_response(step, wc, dt, 4000, 400);
-    CHECK(gp.gain == Approx(1.0 / std::sqrt(2.0)).margin(1e-9)); // -3 dB exactly (prewarp)
-    CHECK(gp.phase == Approx(kPi / 4.0).margin(1e-9));           // +45 deg exactly
+    CHECK(gp.gain == Approx(1.0 / std::sqrt(2.0)).margin(1e-9));  // -3 dB exactly (prewarp)
+    CHECK(gp.phase == Approx(kPi / 4.0).margin(1e-9));            // +45 deg exactly
 
-    const double w = 2.0 * kPi / (40 * dt); // 10 wc
+    const double w = 2.0 * kPi / (40 * dt);  // 10 wc
     REQUIRE(dtn_highpass1_init(&s, &p) == DTN_OK);
     const auto g2 = fwtest::frequency_response(step, w, dt, 4000, 40);
     const cd hc = cd(0.0, w) / (cd(0.0, w) + wc);
@@ -150,10 +143,9 @@ TEST_CASE("filters: first-order high-pass corner and phase and zero DC gain")
     CHECK(dtn_filter1_step(&s, 3.0) == Approx(0.0).margin(1e-15));
 }
 
-TEST_CASE("filters: second-order low-pass at and off its natural frequency and at DC")
-{
+TEST_CASE("filters: second-order low-pass at and off its natural frequency and at DC") {
     const double dt = 0.1, zeta = 0.5;
-    const double wn = 2.0 * kPi / (300 * dt); // 0.209 rad/s, 300-sample period
+    const double wn = 2.0 * kPi / (300 * dt);  // 0.209 rad/s, 300-sample period
     dtn_lowpass2_params_t p{dt, wn, zeta};
     dtn_lowpass2_state_t s;
     REQUIRE(dtn_lowpass2_init(&s, &p) == DTN_OK);
@@ -164,7 +156,7 @@ TEST_CASE("filters: second-order low-pass at and off its natural frequency and a
     CHECK(gp.gain == Approx(1.0 / (2.0 * zeta)).margin(1e-9));
     CHECK(gp.phase == Approx(-kPi / 2.0).margin(1e-9));
 
-    const double w = 2.0 * kPi / (60 * dt); // 5 wn
+    const double w = 2.0 * kPi / (60 * dt);  // 5 wn
     REQUIRE(dtn_lowpass2_init(&s, &p) == DTN_OK);
     const auto g2 = fwtest::frequency_response(step, w, dt, 4000, 60);
     const cd jw(0.0, w);
@@ -182,23 +174,21 @@ TEST_CASE("filters: second-order low-pass at and off its natural frequency and a
     for (int k = 0; k < 6000; ++k) {
         y = dtn_lowpass2_step(&s, 1.0);
         const double t = (k + 0.5) * dt;
-        const double yc = 1.0 - std::exp(-zeta * wn * t) *
-                                    (std::cos(wd * t) + zeta * wn / wd * std::sin(wd * t));
+        const double yc = 1.0 - std::exp(-zeta * wn * t) * (std::cos(wd * t) + zeta * wn / wd * std::sin(wd * t));
         max_err = std::fmax(max_err, std::fabs(y - yc));
     }
-    CHECK(max_err <= (wn * dt) * (wn * dt)); // 4.4e-4
+    CHECK(max_err <= (wn * dt) * (wn * dt));  // 4.4e-4
     CHECK(y == Approx(1.0).margin(1e-12));
     dtn_lowpass2_reset(&s, -2.0);
     CHECK(dtn_lowpass2_step(&s, -2.0) == Approx(-2.0).margin(1e-12));
 }
 
-TEST_CASE("filters: non-finite input is ignored and huge input gives a finite output")
-{
+TEST_CASE("filters: non-finite input is ignored and huge input gives a finite output") {
     dtn_filter1_params_t p{0.1, 0.5};
     dtn_filter1_state_t s;
     REQUIRE(dtn_lowpass1_init(&s, &p) == DTN_OK);
     const double y1 = dtn_filter1_step(&s, 2.0);
-    CHECK(dtn_filter1_step(&s, NAN) == y1); // held exactly
+    CHECK(dtn_filter1_step(&s, NAN) == y1);  // held exactly
     CHECK(dtn_filter1_step(&s, INFINITY) == y1);
     CHECK(std::isfinite(dtn_filter1_step(&s, 1.7e308)));
     dtn_lowpass2_params_t p2{0.1, 0.5, 0.7};

@@ -5,8 +5,7 @@
 
 #include "detune/generalised_force.h"
 
-TEST_CASE("generalised force (3.15): PI surge and P yaw with the Section 3.2.1 gains")
-{
+TEST_CASE("generalised force (3.15): PI surge and P yaw with the Section 3.2.1 gains") {
     dtn_generalised_force_params_t p;
     dtn_generalised_force_default_params(&p);
     dtn_generalised_force_state_t s;
@@ -25,7 +24,7 @@ TEST_CASE("generalised force (3.15): PI surge and P yaw with the Section 3.2.1 g
     // Heading 1 deg to starboard of the set-point: -kappa_p e, wrapped the short way.
     const double e = M_PI / 180.0;
     REQUIRE(dtn_generalised_force_step(&s, &p, 7.9, 7.9, M_PI - e / 2, -M_PI + e / 2, 0.0, 0.0, &out) == DTN_OK);
-    CHECK(out.yaw_moment == Approx(8.18e11 * e).epsilon(1e-9)); // psi - psi_d = -1 deg across +-180
+    CHECK(out.yaw_moment == Approx(8.18e11 * e).epsilon(1e-9));  // psi - psi_d = -1 deg across +-180
     // Limits hold and stop the integral (no wind-up): a huge error saturates, then the force
     // comes back as soon as the error does.
     REQUIRE(dtn_generalised_force_step(&s, &p, 20.0, 7.9, 0.0, 0.0, 0.0, 0.0, &out) == DTN_OK);

@@ -16,20 +16,18 @@ using fwtest::kPi;
 
 namespace {
 
-constexpr double kTn = -160.15, kKn = -0.1986, kTdelta = 5.0; // Table 7.1, rudder servo (7.54)
+constexpr double kTn = -160.15, kKn = -0.1986, kTdelta = 5.0;  // Table 7.1, rudder servo (7.54)
 
 // x = [psi, r, delta]: Nomoto (7.6) and the rudder servo (7.54).
-void ship(const double (&x)[3], double (&dx)[3], double delta_d)
-{
+void ship(const double (&x)[3], double (&dx)[3], double delta_d) {
     dx[0] = x[1];
     dx[1] = (kKn * x[2] - x[1]) / kTn;
     dx[2] = (delta_d - x[2]) / kTdelta;
 }
 
-} // namespace
+}  // namespace
 
-TEST_CASE("heading controller: pole placement gains and the (7.44) stability check")
-{
+TEST_CASE("heading controller: pole placement gains and the (7.44) stability check") {
     dtn_heading_controller_params_t p;
     dtn_heading_controller_default_params(&p);
     // k_p = |t_n| w^2 / |k_n| = 160.15 * 0.0016 / 0.1986 = 1.2903,
@@ -48,17 +46,17 @@ TEST_CASE("heading controller: pole placement gains and the (7.44) stability che
         return dtn_heading_controller_init(&s, &q);
     };
     // 1/|k_n| = 5.035 s is the stability boundary of the course-unstable ship.
-    CHECK(code([](auto &q) { q.k_d = 5.0; }) == DTN_ERR_RANGE);
-    CHECK(code([](auto &q) { q.k_d = 1.0 / 0.1986; }) == DTN_ERR_RANGE); // marginal: c1 = 0
-    CHECK(code([](auto &q) { q.k_d = 5.1; }) == DTN_OK);
-    CHECK(code([](auto &q) { q.k_p = 0.0; }) == DTN_ERR_RANGE);
-    CHECK(code([](auto &q) { q.k_p = -1.0; }) == DTN_ERR_RANGE);
+    CHECK(code([](auto& q) { q.k_d = 5.0; }) == DTN_ERR_RANGE);
+    CHECK(code([](auto& q) { q.k_d = 1.0 / 0.1986; }) == DTN_ERR_RANGE);  // marginal: c1 = 0
+    CHECK(code([](auto& q) { q.k_d = 5.1; }) == DTN_OK);
+    CHECK(code([](auto& q) { q.k_p = 0.0; }) == DTN_ERR_RANGE);
+    CHECK(code([](auto& q) { q.k_p = -1.0; }) == DTN_ERR_RANGE);
     // Reference model faster than the 0.04 rad/s loop.
-    CHECK(code([](auto &q) { q.omega_ref = 0.05; }) == DTN_ERR_TIME_SCALE);
-    CHECK(code([](auto &q) { q.omega_ref = 40.0; }) == DTN_ERR_NYQUIST);
-    CHECK(code([](auto &q) { q.delta_max = 2.0; }) == DTN_ERR_RANGE);
-    CHECK(code([](auto &q) { q.ship.nomoto_k = NAN; }) == DTN_ERR_NOT_FINITE);
-    CHECK(code([](auto &q) { q.dt = -1.0; }) == DTN_ERR_DT);
+    CHECK(code([](auto& q) { q.omega_ref = 0.05; }) == DTN_ERR_TIME_SCALE);
+    CHECK(code([](auto& q) { q.omega_ref = 40.0; }) == DTN_ERR_NYQUIST);
+    CHECK(code([](auto& q) { q.delta_max = 2.0; }) == DTN_ERR_RANGE);
+    CHECK(code([](auto& q) { q.ship.nomoto_k = NAN; }) == DTN_ERR_NOT_FINITE);
+    CHECK(code([](auto& q) { q.dt = -1.0; }) == DTN_ERR_DT);
     CHECK(dtn_heading_controller_init(nullptr, &p) == DTN_ERR_NULL);
 
     // A course-stable ship (t_n, k_n > 0) places its poles with the same formulas.
@@ -77,7 +75,7 @@ TEST_CASE("heading controller: pole placement gains and the (7.44) stability che
     d.ship.nomoto_k = -0.00288;
     d.omega_ref = 0.01;
     REQUIRE(dtn_heading_controller_place_poles(&d, 0.03, 2.5) == DTN_OK);
-    CHECK(d.k_p == Approx(6.6 * 0.0009 / -0.00288).epsilon(1e-12)); // < 0
+    CHECK(d.k_p == Approx(6.6 * 0.0009 / -0.00288).epsilon(1e-12));  // < 0
     CHECK(d.k_d == Approx((2.0 * 2.5 * 0.03 * 6.6 - 1.0) / -0.00288).epsilon(1e-12));
     CHECK(dtn_heading_controller_init(&s, &d) == DTN_OK);
     REQUIRE(dtn_heading_controller_place_poles(&d, 0.04, 0.9) == DTN_OK);  // 2 zeta w t_n < 1: k_d > 0
@@ -87,8 +85,7 @@ TEST_CASE("heading controller: pole placement gains and the (7.44) stability che
     CHECK(dtn_heading_controller_place_poles(&d, 0.04, 0.0) == DTN_ERR_RANGE);
 }
 
-TEST_CASE("heading controller: reference model is the exact ZOH of the third-order model")
-{
+TEST_CASE("heading controller: reference model is the exact ZOH of the third-order model") {
     dtn_heading_controller_params_t p;
     dtn_heading_controller_default_params(&p);
     REQUIRE(p.zeta_ref == 1.0);
@@ -112,8 +109,7 @@ TEST_CASE("heading controller: reference model is the exact ZOH of the third-ord
     CHECK(max_err_rate <= 1e-12);
 }
 
-TEST_CASE("heading controller: 10 deg step with Nomoto ship and 5 s rudder servo")
-{
+TEST_CASE("heading controller: 10 deg step with Nomoto ship and 5 s rudder servo") {
     dtn_heading_controller_params_t p;
     dtn_heading_controller_default_params(&p);
     dtn_heading_controller_state_t s;
@@ -124,10 +120,11 @@ TEST_CASE("heading controller: 10 deg step with Nomoto ship and 5 s rudder servo
     double x[3] = {0.0, 0.0, 0.0};
     dtn_heading_controller_output_t out{};
     double max_psi = 0.0, max_rudder = 0.0, t90 = -1.0;
-    for (int k = 0; k < 12000; ++k) { // 1200 s
+    for (int k = 0; k < 12000; ++k) {  // 1200 s
         REQUIRE(dtn_heading_controller_step(&s, &p, target, x[0], x[1], &out) == DTN_OK);
         for (int i = 0; i < 10; ++i) {
-            fwtest::rk4(x, p.dt / 10.0, [&](const double (&xx)[3], double (&dx)[3]) { ship(xx, dx, out.rudder_setpoint); });
+            fwtest::rk4(x, p.dt / 10.0,
+                        [&](const double(&xx)[3], double(&dx)[3]) { ship(xx, dx, out.rudder_setpoint); });
         }
         max_psi = std::max(max_psi, x[0]);
         max_rudder = std::max(max_rudder, std::fabs(out.rudder_setpoint));
@@ -142,7 +139,7 @@ TEST_CASE("heading controller: 10 deg step with Nomoto ship and 5 s rudder servo
     const double w = p.omega_ref, zr = p.zeta_ref;
     double max_psi_c = 0.0, t90_c = -1.0;
     for (int k = 0; k < 120000; ++k) {
-        fwtest::rk4(z, 0.01, [&](const double (&q)[7], double (&dq)[7]) {
+        fwtest::rk4(z, 0.01, [&](const double(&q)[7], double(&dq)[7]) {
             const double delta_d = -p.k_p * (q[3] - q[1]) - p.k_d * (q[6] - q[2]);
             dq[6] = p.yaw_rate_cutoff * (q[4] - q[6]);
             dq[0] = w * (target - q[0]);
@@ -172,15 +169,14 @@ TEST_CASE("heading controller: 10 deg step with Nomoto ship and 5 s rudder servo
     CHECK(overshoot_c > 0.0);
     CHECK(overshoot_c < 0.005);
     CHECK(overshoot == Approx(overshoot_c).margin(0.001));
-    CHECK(t90 == Approx(t90_c).margin(1.0)); // rise time within a second of the continuous one
-    CHECK(x[0] == Approx(target).margin(1e-6)); // settled after 1200 s
+    CHECK(t90 == Approx(t90_c).margin(1.0));     // rise time within a second of the continuous one
+    CHECK(x[0] == Approx(target).margin(1e-6));  // settled after 1200 s
     // The smooth reference keeps the rudder small (1.8 deg observed; k_p 10 deg
     // = 12.9 deg would be the bound for a raw step): no saturation.
     CHECK(max_rudder < 0.2 * p.delta_max);
 }
 
-TEST_CASE("heading controller: set-point across +-180 deg turns the short way")
-{
+TEST_CASE("heading controller: set-point across +-180 deg turns the short way") {
     dtn_heading_controller_params_t p;
     dtn_heading_controller_default_params(&p);
     dtn_heading_controller_state_t s;
@@ -197,9 +193,10 @@ TEST_CASE("heading controller: set-point across +-180 deg turns the short way")
             min_rate = std::min(min_rate, out.psi_r_dot);
         }
         for (int i = 0; i < 10; ++i) {
-            fwtest::rk4(x, p.dt / 10.0, [&](const double (&xx)[3], double (&dx)[3]) { ship(xx, dx, out.rudder_setpoint); });
+            fwtest::rk4(x, p.dt / 10.0,
+                        [&](const double(&xx)[3], double(&dx)[3]) { ship(xx, dx, out.rudder_setpoint); });
         }
-        x[0] = dtn_wrap_pi(x[0]); // the gyro reports (-pi, pi]
+        x[0] = dtn_wrap_pi(x[0]);  // the gyro reports (-pi, pi]
     }
     // The reference only ever turns to starboard (+2 deg), never -358 deg.
     CHECK(min_rate >= -1e-12);
@@ -207,8 +204,7 @@ TEST_CASE("heading controller: set-point across +-180 deg turns the short way")
     CHECK(dtn_angle_diff(x[0], psi1) == Approx(0.0).margin(1e-5));
 }
 
-TEST_CASE("heading controller: saturation and rejected inputs")
-{
+TEST_CASE("heading controller: saturation and rejected inputs") {
     dtn_heading_controller_params_t p;
     dtn_heading_controller_default_params(&p);
     dtn_heading_controller_state_t s;
@@ -232,8 +228,7 @@ TEST_CASE("heading controller: saturation and rejected inputs")
     }
 }
 
-TEST_CASE("heading controller: the yaw-rate low-pass keeps MRU rate noise off the rudder")
-{
+TEST_CASE("heading controller: the yaw-rate low-pass keeps MRU rate noise off the rudder") {
     dtn_heading_controller_params_t p;
     dtn_heading_controller_default_params(&p);
     dtn_heading_controller_state_t s;

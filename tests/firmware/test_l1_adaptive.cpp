@@ -24,16 +24,15 @@
 
 using ship3::kDeg;
 
-TEST_CASE("L1: projection operator and Lyapunov solution")
-{
+TEST_CASE("L1: projection operator and Lyapunov solution") {
     // Inside the inner set Proj(th, y) = y; in the boundary layer the outward
     // part is scaled by 1 - f; inward motion is never changed.
     CHECK(dtn_l1_proj(0.0, 5.0, -1.0, 1.0, 0.1) == 5.0);
-    CHECK(dtn_l1_proj(0.9, 5.0, -1.0, 1.0, 0.1) == 5.0); // f = 0 at h_in = 0.9
+    CHECK(dtn_l1_proj(0.9, 5.0, -1.0, 1.0, 0.1) == 5.0);  // f = 0 at h_in = 0.9
     // th = 0.95: f = (0.9025 - 0.81) / (1 - 0.81) = 0.48684
     CHECK(dtn_l1_proj(0.95, 5.0, -1.0, 1.0, 0.1) == Approx(5.0 * (1.0 - 0.0925 / 0.19)).epsilon(1e-12));
     CHECK(dtn_l1_proj(0.95, -5.0, -1.0, 1.0, 0.1) == -5.0);
-    CHECK(dtn_l1_proj(1.0, 5.0, -1.0, 1.0, 0.1) == 0.0); // f = 1 on the bound
+    CHECK(dtn_l1_proj(1.0, 5.0, -1.0, 1.0, 0.1) == 0.0);  // f = 1 on the bound
     CHECK(dtn_l1_proj(-1.0, -5.0, -1.0, 1.0, 0.1) == 0.0);
     // A^T P + P A = -q I for the heading's A_m.
     double P[2][2];
@@ -47,11 +46,10 @@ TEST_CASE("L1: projection operator and Lyapunov solution")
             CHECK(v == Approx(i == j ? -q : 0.0).margin(1e-15));
         }
     CHECK(P[0][0] > 0.0);
-    CHECK(P[0][0] * P[1][1] - P[0][1] * P[1][0] > 0.0); // positive definite
+    CHECK(P[0][0] * P[1][1] - P[0][1] * P[1][0] > 0.0);  // positive definite
 }
 
-TEST_CASE("L1: init checks")
-{
+TEST_CASE("L1: init checks") {
     dtn_l1_speed_params_t sp;
     dtn_l1_speed_default_params(&sp);
     dtn_l1_speed_state_t ss;
@@ -62,15 +60,15 @@ TEST_CASE("L1: init checks")
         return dtn_l1_speed_init(&ss, &q);
     };
     CHECK(dtn_l1_speed_init(nullptr, &sp) == DTN_ERR_NULL);
-    CHECK(scode([](auto &q) { q.dt = 0.0; }) == DTN_ERR_DT);
-    CHECK(scode([](auto &q) { q.a_m = 0.05; }) == DTN_ERR_RANGE); // not Hurwitz
-    CHECK(scode([](auto &q) { q.gamma = NAN; }) == DTN_ERR_NOT_FINITE);
-    CHECK(scode([](auto &q) { q.theta0 = 1e6; }) == DTN_ERR_RANGE); // outside its bounds
-    CHECK(scode([](auto &q) { q.sigma_min = 1e7; }) == DTN_ERR_ORDER);
+    CHECK(scode([](auto& q) { q.dt = 0.0; }) == DTN_ERR_DT);
+    CHECK(scode([](auto& q) { q.a_m = 0.05; }) == DTN_ERR_RANGE);  // not Hurwitz
+    CHECK(scode([](auto& q) { q.gamma = NAN; }) == DTN_ERR_NOT_FINITE);
+    CHECK(scode([](auto& q) { q.theta0 = 1e6; }) == DTN_ERR_RANGE);  // outside its bounds
+    CHECK(scode([](auto& q) { q.sigma_min = 1e7; }) == DTN_ERR_ORDER);
     // k dt too large for the discrete filter loop (pole at -(k + omega_n)).
-    CHECK(scode([](auto &q) { q.k = 30.0; }) == DTN_ERR_TIME_SCALE);
+    CHECK(scode([](auto& q) { q.k = 30.0; }) == DTN_ERR_TIME_SCALE);
     // Gamma P so large that the 10 ms substeps cannot integrate the adaptation.
-    CHECK(scode([](auto &q) { q.q = 1e12; }) == DTN_ERR_TIME_SCALE);
+    CHECK(scode([](auto& q) { q.q = 1e12; }) == DTN_ERR_TIME_SCALE);
 
     dtn_l1_heading_params_t hp;
     dtn_l1_heading_default_params(&hp);
@@ -81,24 +79,26 @@ TEST_CASE("L1: init checks")
         mutate(q);
         return dtn_l1_heading_init(&hs, &q);
     };
-    CHECK(hcode([](auto &q) { q.a_m2 = 0.1; }) == DTN_ERR_RANGE);
-    CHECK(hcode([](auto &q) { q.omega_min = 1.0; }) == DTN_ERR_ORDER);
-    CHECK(hcode([](auto &q) { q.omega0 = 1.0; }) == DTN_ERR_RANGE);
-    CHECK(hcode([](auto &q) { q.delta_rate_max = 0.0; }) == DTN_ERR_RANGE);
-    CHECK(hcode([](auto &q) { q.delta_rate_max = INFINITY; }) == DTN_ERR_NOT_FINITE);
+    CHECK(hcode([](auto& q) { q.a_m2 = 0.1; }) == DTN_ERR_RANGE);
+    CHECK(hcode([](auto& q) { q.omega_min = 1.0; }) == DTN_ERR_ORDER);
+    CHECK(hcode([](auto& q) { q.omega0 = 1.0; }) == DTN_ERR_RANGE);
+    CHECK(hcode([](auto& q) { q.delta_rate_max = 0.0; }) == DTN_ERR_RANGE);
+    CHECK(hcode([](auto& q) { q.delta_rate_max = INFINITY; }) == DTN_ERR_NOT_FINITE);
     // omega_max k = 0.1 * 2500: the discrete loop at dt = 0.1 s is unstable.
-    CHECK(hcode([](auto &q) { q.omega_max = 0.1; }) == DTN_ERR_TIME_SCALE);
+    CHECK(hcode([](auto& q) { q.omega_max = 0.1; }) == DTN_ERR_TIME_SCALE);
     // q = 1 (the thesis' "arbitrary" Q = I): adaptation at ~190 rad/s, too fast for 10 ms.
-    CHECK(hcode([](auto &q) { q.q = 1.0; }) == DTN_ERR_TIME_SCALE);
-    CHECK(hcode([](auto &q) { q.q = 1.0; q.substeps = 1000; }) == DTN_OK); // 0.1 ms substeps
+    CHECK(hcode([](auto& q) { q.q = 1.0; }) == DTN_ERR_TIME_SCALE);
+    CHECK(hcode([](auto& q) {
+              q.q = 1.0;
+              q.substeps = 1000;
+          }) == DTN_OK);  // 0.1 ms substeps
 }
 
-TEST_CASE("L1 speed: Figure 7.13 tracking with the surge model and the 20 s shaft lag")
-{
+TEST_CASE("L1 speed: Figure 7.13 tracking with the surge model and the 20 s shaft lag") {
     ship3::Ship sh;
     sh.x[0] = 7.0;
     sh.x[1] = sh.steady_shaft(7.0);
-    sh.x[2] = 0.0; // no roll: surge only
+    sh.x[2] = 0.0;  // no roll: surge only
     dtn_l1_speed_params_t p;
     dtn_l1_speed_default_params(&p);
     dtn_l1_speed_state_t s;
@@ -108,7 +108,7 @@ TEST_CASE("L1 speed: Figure 7.13 tracking with the surge model and the 20 s shaf
     // thesis ("the initial speed decrease is due to the reference offset and
     // the unknown parameters").
     const double dt = p.dt;
-    double u_ref = 7.0; // the ideal closed loop (7.56) with theta, sigma cancelled: u' = a_m (u - u_d)
+    double u_ref = 7.0;  // the ideal closed loop (7.56) with theta, sigma cancelled: u' = a_m (u - u_d)
     double e_ref = 0.0, e_track = 0.0, e_pred = 0.0, e_ref_free = 0.0, n_lo = 1e9, n_hi = -1e9;
     double theta_err = 0.0;
     for (int k = 0; k < 10000; ++k) {
@@ -124,7 +124,7 @@ TEST_CASE("L1 speed: Figure 7.13 tracking with the surge model and the 20 s shaf
             e_pred = std::max(e_pred, std::fabs(o.u_hat - sh.u()));
             if (t < 560.0 || t > 800.0) e_ref_free = std::max(e_ref_free, std::fabs(sh.u() - u_ref));
         }
-        if (t > 900.0) { // thetah estimates x_|u|u |u| once the shaft works off its stop
+        if (t > 900.0) {  // thetah estimates x_|u|u |u| once the shaft works off its stop
             theta_err = std::max(theta_err, std::fabs(o.theta_hat / (sh.P.xuu(sh.u()) * sh.u()) - 1.0));
         }
         u_ref += dt * p.a_m * (u_ref - u_d);
@@ -142,16 +142,15 @@ TEST_CASE("L1 speed: Figure 7.13 tracking with the surge model and the 20 s shaf
     CHECK(e_ref <= 0.4);
     CHECK(e_ref_free <= 0.15);
     CHECK(e_pred <= 0.01);
-    CHECK(theta_err <= 0.25); // thetah within 25 % of the true x_|u|u |u|
+    CHECK(theta_err <= 0.25);  // thetah within 25 % of the true x_|u|u |u|
     CHECK(n_lo >= p.n_min);
     CHECK(n_hi <= p.n_max);
 }
 
-TEST_CASE("L1 heading: Figure 7.14 tracking with the Nomoto model, rudder servo and yaw disturbance")
-{
+TEST_CASE("L1 heading: Figure 7.14 tracking with the Nomoto model, rudder servo and yaw disturbance") {
     ship3::Ship sh;
     sh.x[2] = 0.0;
-    sh.yaw_disturbance = [](double t) { return 0.0005 * std::sin(0.1 * t); }; // sigma(t), rad/s^2
+    sh.yaw_disturbance = [](double t) { return 0.0005 * std::sin(0.1 * t); };  // sigma(t), rad/s^2
     dtn_l1_heading_params_t p;
     dtn_l1_heading_default_params(&p);
     // Figure 7.14 has the servo (7.54) but no steering-gear rate limit (the
@@ -162,7 +161,7 @@ TEST_CASE("L1 heading: Figure 7.14 tracking with the Nomoto model, rudder servo 
     dtn_l1_heading_state_t s;
     REQUIRE(dtn_l1_heading_init(&s, &p) == DTN_OK);
     const double dt = p.dt;
-    double xr[2] = {0.0, 0.0}; // ideal reference system x' = A_m x + B k_g psi_d
+    double xr[2] = {0.0, 0.0};  // ideal reference system x' = A_m x + B k_g psi_d
     double e_ref = 0.0, e_track = 0.0, e_pred = 0.0, w_err = 0.0;
     for (int k = 0; k < 5000; ++k) {
         const double t = k * dt;
@@ -175,7 +174,7 @@ TEST_CASE("L1 heading: Figure 7.14 tracking with the Nomoto model, rudder servo 
             e_pred = std::max(e_pred, std::fabs(o.psi_hat - sh.psi()));
         }
         if (t > 400.0) w_err = std::max(w_err, std::fabs(o.omega_hat / (sh.P.kn / sh.P.tn) - 1.0));
-        for (int j = 0; j < 10; ++j) { // reference system, semi-implicit Euler at 10 ms
+        for (int j = 0; j < 10; ++j) {  // reference system, semi-implicit Euler at 10 ms
             xr[1] += 0.01 * (p.a_m1 * xr[0] + p.a_m2 * xr[1] - p.a_m1 * psi_d);
             xr[0] += 0.01 * xr[1];
         }
@@ -199,12 +198,12 @@ TEST_CASE("L1 heading: Figure 7.14 tracking with the Nomoto model, rudder servo 
 
 namespace {
 struct GearRun {
-    double e_track = 0.0; // max |psi - psi_d| after 100 s, rad
-    double psi_max = 0.0; // max |psi|, rad (the heading is not wrapped: a circle shows as > pi)
-    double r_max = 0.0;   // max |r|, rad/s
-    double d_max = 0.0;   // max |rudder set-point|, rad
-    double rate_max = 0.0; // max |law output step| / dt, rad/s
-    double clamped_share = 0.0; // share of the cycles with the law's filter input clamped (rate or stop)
+    double e_track = 0.0;        // max |psi - psi_d| after 100 s, rad
+    double psi_max = 0.0;        // max |psi|, rad (the heading is not wrapped: a circle shows as > pi)
+    double r_max = 0.0;          // max |r|, rad/s
+    double d_max = 0.0;          // max |rudder set-point|, rad
+    double rate_max = 0.0;       // max |law output step| / dt, rad/s
+    double clamped_share = 0.0;  // share of the cycles with the law's filter input clamped (rate or stop)
 };
 
 // The L1 heading law in the bridge's loop: its set-point through the bridge's
@@ -221,8 +220,7 @@ struct SensorNoise {
     double sigma_psi = 0.0, sigma_r = 0.0, rudder_effect = 1.0;
 };
 
-GearRun run_with_gear(const dtn_l1_heading_params_t &p, int ref, SensorNoise noise = {})
-{
+GearRun run_with_gear(const dtn_l1_heading_params_t& p, int ref, SensorNoise noise = {}) {
     ship3::Ship sh;
     sh.x[2] = 0.0;
     sh.P.kn *= noise.rudder_effect;
@@ -240,7 +238,7 @@ GearRun run_with_gear(const dtn_l1_heading_params_t &p, int ref, SensorNoise noi
     dtn_rate_limiter_reset(&rl, 0.0);
     GearRun g;
     double last = 0.0;
-    for (int k = 0; k < 12000; ++k) { // 1200 s
+    for (int k = 0; k < 12000; ++k) {  // 1200 s
         const double t = k * p.dt;
         const double psi_d = ref == 0 ? kDeg * (5.0 * std::sin(0.05 * t) + std::clamp((t - 200.0) * 0.1, 0.0, 10.0))
                                       : kDeg * std::clamp((t - 100.0) * 0.2, 0.0, 25.0);
@@ -259,13 +257,12 @@ GearRun run_with_gear(const dtn_l1_heading_params_t &p, int ref, SensorNoise noi
     }
     return g;
 }
-} // namespace
+}  // namespace
 
-TEST_CASE("L1 heading: steering-gear rate limit and rudder stops in the loop, course-unstable ship, no circling")
-{
+TEST_CASE("L1 heading: steering-gear rate limit and rudder stops in the loop, course-unstable ship, no circling") {
     dtn_l1_heading_params_t p;
     dtn_l1_heading_default_params(&p);
-    p.delta_rate_max = 2.3 * kDeg; // the gear's, inside D(s)
+    p.delta_rate_max = 2.3 * kDeg;  // the gear's, inside D(s)
     for (int ref = 0; ref < 2; ++ref) {
         const GearRun g = run_with_gear(p, ref);
         INFO("reference " << ref << ": max |psi - psi_d| " << g.e_track / kDeg << " deg, max |psi| " << g.psi_max / kDeg
@@ -278,7 +275,7 @@ TEST_CASE("L1 heading: steering-gear rate limit and rudder stops in the loop, co
         // No circling: the heading never goes more than 1 deg past the
         // reference's extreme (15 or 25 deg; measured 14.95, 25.16).
         CHECK(g.psi_max <= (ref == 0 ? 16.0 : 26.0) * kDeg);
-        CHECK(g.r_max <= 1.0 * kDeg); // the reference's own rate is <= 0.35 deg/s
+        CHECK(g.r_max <= 1.0 * kDeg);  // the reference's own rate is <= 0.35 deg/s
         // The law itself stays within the gear's rate (rounding of the affine
         // clamp: 1e-9 rad/s), so the bridge's limiter after it changes nothing
         // (the law's stops are its output saturation, not tested here).
@@ -299,23 +296,24 @@ TEST_CASE("L1 heading: steering-gear rate limit and rudder stops in the loop, co
 // ship's rudder effect k_n/t_n = 1.24e-3 1/s^2 is small, so the law's disturbance estimate, a
 // filtered second derivative of the heading, asks for rudder far faster than the gear gives;
 // with the filter input clamped nearly all the time the loop is open and the ship circles.
-TEST_CASE("L1 heading: with the SIL's sensor noise the thesis gains circle; with the thesis A_m lower gains are fragile")
-{
+TEST_CASE(
+    "L1 heading: with the SIL's sensor noise the thesis gains circle; with the thesis A_m lower gains are fragile") {
     const SensorNoise sil{0.1 * kDeg, 0.01 * kDeg, 1.0};
     dtn_l1_heading_params_t thesis;
     dtn_l1_heading_default_params(&thesis);
     thesis.delta_rate_max = 2.3 * kDeg;
     const GearRun t = run_with_gear(thesis, 1, sil);
     INFO("thesis gains, SIL noise: max |psi| " << t.psi_max / kDeg << " deg, clamped " << t.clamped_share);
-    CHECK(t.psi_max > 180.0 * kDeg); // measured 3,787 deg within 1200 s
+    CHECK(t.psi_max > 180.0 * kDeg);  // measured 3,787 deg within 1200 s
     // The mechanism, not just the outcome: the filter input clamped at the gear in nearly every
     // cycle (measured 99.9 %; half the cycles is already an open loop most of the time).
     CHECK(t.clamped_share > 0.5);
     // Even 1e-3 deg of heading noise alone does it.
     const GearRun tiny = run_with_gear(thesis, 1, SensorNoise{1e-3 * kDeg, 0.0, 1.0});
-    INFO("thesis gains, 1e-3 deg heading noise: max |psi| " << tiny.psi_max / kDeg << " deg, clamped " << tiny.clamped_share);
+    INFO("thesis gains, 1e-3 deg heading noise: max |psi| " << tiny.psi_max / kDeg << " deg, clamped "
+                                                            << tiny.clamped_share);
     CHECK(tiny.psi_max > 180.0 * kDeg);
-    CHECK(tiny.clamped_share > 0.5); // measured 95.8 %
+    CHECK(tiny.clamped_share > 0.5);  // measured 95.8 %
     // With the thesis' A_m (0.1 rad/s), the quietest gains of a search over k 100-2500, Gamma
     // 0.01-100, Q and a kinematic heading filter: k = 250 (C(s) at 0.31 rad/s), Gamma = 1, the
     // rudder effect bounded away from 0. (The bridge's design also slows A_m: the next test.)
@@ -326,30 +324,29 @@ TEST_CASE("L1 heading: with the SIL's sensor noise the thesis gains circle; with
     quiet.omega0 = 3.0e-4;
     const GearRun q = run_with_gear(quiet, 1, sil);
     INFO("k = 250, Gamma = 1: max |psi - psi_d| " << q.e_track / kDeg << " deg, max |psi| " << q.psi_max / kDeg
-                                                       << " deg, clamped " << q.clamped_share);
-    CHECK(q.psi_max <= 26.0 * kDeg); // follows the 25 deg turn (measured 25.56 deg, tracking 3.2 deg)
-    CHECK(q.clamped_share < 0.1);    // a closed loop: clamped in 3.2 % of the cycles
+                                                  << " deg, clamped " << q.clamped_share);
+    CHECK(q.psi_max <= 26.0 * kDeg);  // follows the 25 deg turn (measured 25.56 deg, tracking 3.2 deg)
+    CHECK(q.clamped_share < 0.1);     // a closed loop: clamped in 3.2 % of the cycles
     // ... but (7.74) fails for it (||G|| L = 7.5 at the Table 7.1 values, tools/l1_norm_check.py
     // --k-hd 250), and half the rudder effect, the kind of error it should adapt to, circles.
     const GearRun weak = run_with_gear(quiet, 1, SensorNoise{sil.sigma_psi, sil.sigma_r, 0.5});
     INFO("k = 250, Gamma = 1, half the rudder effect: max |psi| " << weak.psi_max / kDeg << " deg, clamped "
-                                                                   << weak.clamped_share);
-    CHECK(weak.psi_max > 180.0 * kDeg); // measured 5,604 deg
-    CHECK(weak.clamped_share > 0.5);    // measured 91.2 %
+                                                                  << weak.clamped_share);
+    CHECK(weak.psi_max > 180.0 * kDeg);  // measured 5,604 deg
+    CHECK(weak.clamped_share > 0.5);     // measured 91.2 %
 }
 
 // The bridge's design (dtn_bridge_default_params, its rudder-effect bounds from the Nomoto model
 // by dtn_bridge_derive_params) in the same loop with the SIL's noise: what an adaptive law is for,
 // the rudder effect off by a factor of 2 either way, and 2 x the noise.
-TEST_CASE("L1 heading: the bridge's design holds the course under the SIL's sensor noise")
-{
+TEST_CASE("L1 heading: the bridge's design holds the course under the SIL's sensor noise") {
     dtn_bridge_params_t bp;
     dtn_bridge_default_params(&bp);
     bp.detuning = DTN_DETUNING_ES_LCM;
     dtn_bridge_derive_params(&bp);
-    const dtn_l1_heading_params_t &p = bp.l1_heading;
-    REQUIRE(p.delta_rate_max == Approx(2.3 * kDeg)); // the gear's, from the bridge
-    REQUIRE(p.omega_min == Approx(0.25 * 1.2401e-3).epsilon(1e-3)); // 1/4 of k_n/t_n of Table 7.1
+    const dtn_l1_heading_params_t& p = bp.l1_heading;
+    REQUIRE(p.delta_rate_max == Approx(2.3 * kDeg));                 // the gear's, from the bridge
+    REQUIRE(p.omega_min == Approx(0.25 * 1.2401e-3).epsilon(1e-3));  // 1/4 of k_n/t_n of Table 7.1
     for (const SensorNoise n : {SensorNoise{0.1 * kDeg, 0.01 * kDeg, 1.0}, SensorNoise{0.1 * kDeg, 0.01 * kDeg, 0.5},
                                 SensorNoise{0.1 * kDeg, 0.01 * kDeg, 2.0}, SensorNoise{0.2 * kDeg, 0.02 * kDeg, 1.0}}) {
         const GearRun g = run_with_gear(p, 1, n);
@@ -367,8 +364,7 @@ TEST_CASE("L1 heading: the bridge's design holds the course under the SIL's sens
     }
 }
 
-TEST_CASE("L1: non-finite input rejected, finite input gives finite output")
-{
+TEST_CASE("L1: non-finite input rejected, finite input gives finite output") {
     dtn_l1_speed_params_t sp;
     dtn_l1_speed_default_params(&sp);
     dtn_l1_speed_state_t ss;
@@ -378,7 +374,7 @@ TEST_CASE("L1: non-finite input rejected, finite input gives finite output")
     const double n_last = so.shaft_speed_setpoint;
     CHECK(dtn_l1_speed_step(&ss, &sp, NAN, 7.0, 2.0, &so) == DTN_ERR_INPUT);
     CHECK(dtn_l1_speed_step(&ss, &sp, 7.0, INFINITY, 2.0, &so) == DTN_ERR_INPUT);
-    CHECK(dtn_l1_speed_step(&ss, &sp, 7.0, 7.0, NAN, &so) == DTN_ERR_INPUT); // shaft feedback on
+    CHECK(dtn_l1_speed_step(&ss, &sp, 7.0, 7.0, NAN, &so) == DTN_ERR_INPUT);  // shaft feedback on
     CHECK(so.shaft_speed_setpoint == n_last);
     for (double v : {-1e300, 0.0, 1e300}) {
         REQUIRE(dtn_l1_speed_step(&ss, &sp, v, -v, v, &so) == DTN_OK);

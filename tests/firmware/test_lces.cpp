@@ -13,8 +13,7 @@
 
 using ship3::kDeg;
 
-TEST_CASE("limit-cycle ES: init checks")
-{
+TEST_CASE("limit-cycle ES: init checks") {
     dtn_lces_params_t p;
     dtn_lces_default_params(&p);
     dtn_lces_state_t s;
@@ -25,19 +24,18 @@ TEST_CASE("limit-cycle ES: init checks")
         return dtn_lces_init(&s, &q);
     };
     CHECK(dtn_lces_init(nullptr, &p) == DTN_ERR_NULL);
-    CHECK(code([](auto &q) { q.detector.dt = 0.05; }) == DTN_ERR_DT);
-    CHECK(code([](auto &q) { q.amplitude_scale = 0.0; }) == DTN_ERR_RANGE);
+    CHECK(code([](auto& q) { q.detector.dt = 0.05; }) == DTN_ERR_DT);
+    CHECK(code([](auto& q) { q.amplitude_scale = 0.0; }) == DTN_ERR_RANGE);
     // The perturbation (0.02 rad/s x 1.5) must be slower than the detector's LP.
-    CHECK(code([](auto &q) { q.detector.omega_l = 0.025; }) == DTN_ERR_TIME_SCALE);
+    CHECK(code([](auto& q) { q.detector.omega_l = 0.025; }) == DTN_ERR_TIME_SCALE);
     // Detector corners must sit below the roll frequency.
-    CHECK(code([](auto &q) { q.omega_phi_min = 0.05; }) == DTN_ERR_TIME_SCALE);
+    CHECK(code([](auto& q) { q.omega_phi_min = 0.05; }) == DTN_ERR_TIME_SCALE);
     // The ES's own time-scale checks apply.
-    CHECK(code([](auto &q) { q.es.omega_l = 0.02; }) == DTN_ERR_TIME_SCALE);
-    CHECK(code([](auto &q) { q.es.inner_bandwidth = 0.02; }) == DTN_ERR_TIME_SCALE);
+    CHECK(code([](auto& q) { q.es.omega_l = 0.02; }) == DTN_ERR_TIME_SCALE);
+    CHECK(code([](auto& q) { q.es.inner_bandwidth = 0.02; }) == DTN_ERR_TIME_SCALE);
 }
 
-TEST_CASE("limit-cycle ES: minimises a static amplitude map, stops where it is flat")
-{
+TEST_CASE("limit-cycle ES: minimises a static amplitude map, stops where it is flat") {
     // A synthetic roll: phi = A(theta_out) sin(0.3 t) with a resonance-like
     // amplitude map A = 10 deg * max(0, 1 - ((w - 0.58) / 0.05)^2), i.e. zero
     // below 0.53 rad/s. Started at 0.575 (A = 9.9 deg), the ES must descend
@@ -51,15 +49,18 @@ TEST_CASE("limit-cycle ES: minimises a static amplitude map, stops where it is f
     dtn_lces_reset(&s, &p, 0.575);
     dtn_lces_output_t o{};
     double w = 0.575;
-    auto amp = [](double x) { const double r = (x - 0.58) / 0.05; return 10.0 * kDeg * std::max(0.0, 1.0 - r * r); };
+    auto amp = [](double x) {
+        const double r = (x - 0.58) / 0.05;
+        return 10.0 * kDeg * std::max(0.0, 1.0 - r * r);
+    };
     double a_end = 0.0;
-    for (int k = 0; k < 15000; ++k) { // 1500 s
+    for (int k = 0; k < 15000; ++k) {  // 1500 s
         const double phi = amp(w) * std::sin(0.3 * k * 0.1);
         REQUIRE(dtn_lces_step(&s, &p, phi, &o) == DTN_OK);
         w = o.omega_e_desired;
         if (k > 13000) a_end = std::max(a_end, amp(o.theta));
     }
-    CHECK(o.theta < 0.545); // off the resonant side: A(0.545) = 5.1 deg
+    CHECK(o.theta < 0.545);  // off the resonant side: A(0.545) = 5.1 deg
     // It coasts on into the flat part while the detector, HP and LP still
     // remember the falling amplitude, then stops, not wound up to the bound:
     // within 0.05 rad/s below the edge of the map (0.53).
@@ -67,8 +68,7 @@ TEST_CASE("limit-cycle ES: minimises a static amplitude map, stops where it is f
     CHECK(a_end < 1.0 * kDeg);
 }
 
-TEST_CASE("limit-cycle ES: hold_amplitude holds theta on a decaying roll the perturbation does not cause")
-{
+TEST_CASE("limit-cycle ES: hold_amplitude holds theta on a decaying roll the perturbation does not cause") {
     // Outside the band the roll dies out whatever the perturbation does: a
     // synthetic phi = 1.8 deg e^(-t/150 s) sin(0.3 t), independent of theta.
     // The filters see a falling amplitude, which the demodulation turns into
@@ -85,7 +85,7 @@ TEST_CASE("limit-cycle ES: hold_amplitude holds theta on a decaying roll the per
         dtn_lces_reset(&s, &p, 0.55);
         dtn_lces_output_t o{};
         double max_dev = 0.0, max_setpoint_dev = 0.0;
-        for (int k = 0; k < 6000; ++k) { // 600 s
+        for (int k = 0; k < 6000; ++k) {  // 600 s
             const double t = k * 0.1;
             REQUIRE(dtn_lces_step(&s, &p, 1.8 * kDeg * std::exp(-t / 150.0) * std::sin(0.3 * t), &o) == DTN_OK);
             max_dev = std::max(max_dev, std::fabs(o.theta - 0.55));
@@ -99,7 +99,7 @@ TEST_CASE("limit-cycle ES: hold_amplitude holds theta on a decaying roll the per
     // Measured: 0.0147 rad/s without the hold (0.05 of omega_e / omega_phi at 0.29 rad/s,
     // a third of the way back across the 6-DOF hull's 1.90-2.06 band).
     CHECK(free_run.first > 1.0e-3);
-    CHECK(held.first == 0.0);       // held exactly: no gradient step is taken
+    CHECK(held.first == 0.0);  // held exactly: no gradient step is taken
     // The perturbation goes on around the held theta (a = 0.008 rad/s).
     CHECK(held.second == Approx(0.008).epsilon(1e-3));
     // The hold is a parameter like the others: negative or non-finite is refused.
@@ -112,8 +112,7 @@ TEST_CASE("limit-cycle ES: hold_amplitude holds theta on a decaying roll the per
     CHECK(dtn_lces_init(&s, &p) == DTN_ERR_NOT_FINITE);
 }
 
-TEST_CASE("limit-cycle ES: closed loop with the L1 controllers (Section 7.5.5)")
-{
+TEST_CASE("limit-cycle ES: closed loop with the L1 controllers (Section 7.5.5)") {
     // Section 7.5.5: u0 = 7 m/s, psi0 = 0, head seas, activation at 3 deg;
     // the L1 speed and heading controllers of Sections 7.5.2-7.5.3 with the
     // Figure 7.14 yaw disturbance (0.0005 rad/s^2 at 0.1 rad/s), the
@@ -136,7 +135,7 @@ TEST_CASE("limit-cycle ES: closed loop with the L1 controllers (Section 7.5.5)")
     dtn_l1_speed_default_params(&sp);
     dtn_l1_speed_state_t ss;
     REQUIRE(dtn_l1_speed_init(&ss, &sp) == DTN_OK);
-    dtn_l1_speed_reset(&ss, &sp, 7.0, -sh.P.xuu(7.0) * 49.0); // bumpless at the cruise thrust
+    dtn_l1_speed_reset(&ss, &sp, 7.0, -sh.P.xuu(7.0) * 49.0);  // bumpless at the cruise thrust
     dtn_l1_heading_params_t hp;
     dtn_l1_heading_default_params(&hp);
     dtn_l1_heading_state_t hs;
@@ -147,7 +146,7 @@ TEST_CASE("limit-cycle ES: closed loop with the L1 controllers (Section 7.5.5)")
     double phi_late = 0.0, ratio_late = 0.0, psi_max = 0.0, psid_max = 0.0, n_lo = 1e9, n_hi = -1e9, d_max = 0.0;
     double du_max = 0.0, dpsi_max = 0.0;
     const double dt = 0.1;
-    for (int k = 0; k < 12000; ++k) { // 1200 s
+    for (int k = 0; k < 12000; ++k) {  // 1200 s
         const double t = k * dt;
         if (!active) {
             const double A = dtn_lces_observe(&lc, &lp, sh.phi(), nullptr);
@@ -198,8 +197,7 @@ TEST_CASE("limit-cycle ES: closed loop with the L1 controllers (Section 7.5.5)")
     CHECK(d_max <= hp.delta_max);
 }
 
-TEST_CASE("limit-cycle ES: non-finite roll is rejected")
-{
+TEST_CASE("limit-cycle ES: non-finite roll is rejected") {
     dtn_lces_params_t p;
     dtn_lces_default_params(&p);
     dtn_lces_state_t s;

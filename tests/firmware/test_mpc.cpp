@@ -24,8 +24,7 @@ struct MpcRun {
     int solves = 0, failures = 0, stale = 0;
 };
 
-MpcRun run_mpc(double duration, bool verbose)
-{
+MpcRun run_mpc(double duration, bool verbose) {
     ship3::Ship sh;
     sh.x[0] = 7.5;
     sh.x[1] = sh.steady_shaft(7.5);
@@ -53,7 +52,7 @@ MpcRun run_mpc(double duration, bool verbose)
     for (int k = 0; k < static_cast<int>(duration / dt); ++k) {
         const double t = k * dt;
         const double A = dtn_amplitude_detector_step(&ad, &dp, sh.phi(), nullptr);
-        const double thrust = sh.P.thrust(sh.x[1], sh.u()); // from the shaft "tachometer"
+        const double thrust = sh.P.thrust(sh.x[1], sh.u());  // from the shaft "tachometer"
         if (!active && A > 3.0 * kDeg) {
             active = true;
             R.t_act = t;
@@ -67,7 +66,9 @@ MpcRun run_mpc(double duration, bool verbose)
             if (o.solved) {
                 ++R.solves;
                 R.failures += o.solve_failed ? 1 : 0;
-                if (verbose && o.solve_failed) std::printf("  fail at %g: violation %g at %d (psi %g u %g)\n", t, o.violation, o.violation_index, sh.psi() / kDeg, sh.u());
+                if (verbose && o.solve_failed)
+                    std::printf("  fail at %g: violation %g at %d (psi %g u %g)\n", t, o.violation, o.violation_index,
+                                sh.psi() / kDeg, sh.u());
                 R.stale += o.plan_stale ? 1 : 0;
                 R.dtau_max = std::max(R.dtau_max, std::fabs(o.thrust_setpoint - tau_prev));
                 R.ddelta_max = std::max(R.ddelta_max, std::fabs(o.rudder_setpoint - delta_prev));
@@ -79,14 +80,16 @@ MpcRun run_mpc(double duration, bool verbose)
             R.delta_max = std::max(R.delta_max, std::fabs(o.rudder_setpoint));
             // The bridge's thrust -> shaft inversion (7.51), ahead only.
             double n = 0.0;
-            dtn_ship_model_shaft_speed_for_thrust(&sp.ship, o.thrust_setpoint,
-                                                  sh.u(), &n);
+            dtn_ship_model_shaft_speed_for_thrust(&sp.ship, o.thrust_setpoint, sh.u(), &n);
             n_d = std::clamp(n, 0.0, 2.5);
             delta_d = o.rudder_setpoint;
             if (verbose && k % 200 == 0)
-                std::printf("t=%5.0f phi=%6.2f A=%5.2f u=%5.2f psi=%6.2f r=%7.4f ratio=%5.3f tau=%8.0f n=%4.2f d=%6.2f J=%7.3f age=%d fail=%d\n",
-                            t, sh.phi() / kDeg, A / kDeg, sh.u(), sh.psi() / kDeg, sh.r() / kDeg, sh.omega_e() / sh.P.omega_phi(),
-                            o.thrust_setpoint, n_d, delta_d / kDeg, o.cost, o.plan_age, R.failures);
+                std::printf(
+                    "t=%5.0f phi=%6.2f A=%5.2f u=%5.2f psi=%6.2f r=%7.4f ratio=%5.3f tau=%8.0f n=%4.2f d=%6.2f J=%7.3f "
+                    "age=%d fail=%d\n",
+                    t, sh.phi() / kDeg, A / kDeg, sh.u(), sh.psi() / kDeg, sh.r() / kDeg,
+                    sh.omega_e() / sh.P.omega_phi(), o.thrust_setpoint, n_d, delta_d / kDeg, o.cost, o.plan_age,
+                    R.failures);
         } else {
             dtn_speed_controller_output_t so;
             dtn_speed_controller_step(&sc, &sp, 7.5, sh.u(), &so);
@@ -109,10 +112,9 @@ MpcRun run_mpc(double duration, bool verbose)
     return R;
 }
 
-} // namespace
+}  // namespace
 
-TEST_CASE("MPC: init checks, generation-time horizons")
-{
+TEST_CASE("MPC: init checks, generation-time horizons") {
     dtn_mpc_params_t p;
     dtn_mpc_default_params(&p);
     auto s = std::make_unique<dtn_mpc_state_t>();
@@ -124,19 +126,18 @@ TEST_CASE("MPC: init checks, generation-time horizons")
         return dtn_mpc_init(s.get(), &q);
     };
     CHECK(dtn_mpc_init(nullptr, &p) == DTN_ERR_NULL);
-    CHECK(code([](auto &q) { q.horizon = DTN_MPC_N + 1; }) == DTN_ERR_RANGE); // not the compiled N
-    CHECK(code([](auto &q) { q.control_horizon = DTN_MPC_M + 1; }) == DTN_ERR_RANGE);
-    CHECK(code([](auto &q) { q.sample_time = 2.0 * DTN_MPC_TS; }) == DTN_ERR_RANGE);
-    CHECK(code([](auto &q) { q.dt = 0.07; }) == DTN_ERR_DT); // Ts / dt not an integer
-    CHECK(code([](auto &q) { q.dt = 0.0; }) == DTN_ERR_DT);
-    CHECK(code([](auto &q) { q.tau_min = 4e6; }) == DTN_ERR_ORDER);
-    CHECK(code([](auto &q) { q.rho_r = NAN; }) == DTN_ERR_NOT_FINITE);
-    CHECK(code([](auto &q) { q.cost.c2 = -1.0; }) == DTN_ERR_RANGE);
-    CHECK(code([](auto &q) { q.dtau_max = 0.0; }) == DTN_ERR_RANGE);
+    CHECK(code([](auto& q) { q.horizon = DTN_MPC_N + 1; }) == DTN_ERR_RANGE);  // not the compiled N
+    CHECK(code([](auto& q) { q.control_horizon = DTN_MPC_M + 1; }) == DTN_ERR_RANGE);
+    CHECK(code([](auto& q) { q.sample_time = 2.0 * DTN_MPC_TS; }) == DTN_ERR_RANGE);
+    CHECK(code([](auto& q) { q.dt = 0.07; }) == DTN_ERR_DT);  // Ts / dt not an integer
+    CHECK(code([](auto& q) { q.dt = 0.0; }) == DTN_ERR_DT);
+    CHECK(code([](auto& q) { q.tau_min = 4e6; }) == DTN_ERR_ORDER);
+    CHECK(code([](auto& q) { q.rho_r = NAN; }) == DTN_ERR_NOT_FINITE);
+    CHECK(code([](auto& q) { q.cost.c2 = -1.0; }) == DTN_ERR_RANGE);
+    CHECK(code([](auto& q) { q.dtau_max = 0.0; }) == DTN_ERR_RANGE);
 }
 
-TEST_CASE("MPC: closed loop with the 3-DOF ship moves omega_e away from 2 omega_phi")
-{
+TEST_CASE("MPC: closed loop with the 3-DOF ship moves omega_e away from 2 omega_phi") {
     // Section 7.3.5: u0 = 7.5 m/s, psi0 = 0, head seas, activation at 3 deg;
     // the MPC commands the effective thrust (inverted to the shaft speed by
     // (7.51)) and the rudder; the ship has the 20 s shaft lag and the 5 s
@@ -168,8 +169,7 @@ TEST_CASE("MPC: closed loop with the 3-DOF ship moves omega_e away from 2 omega_
     CHECK(R.failures <= R.solves / 5);
 }
 
-TEST_CASE("MPC: a rejected solve keeps the previous plan, then holds the input")
-{
+TEST_CASE("MPC: a rejected solve keeps the previous plan, then holds the input") {
     ship3::Ship sh;
     sh.x[0] = 7.5;
     sh.x[1] = sh.steady_shaft(7.5);
@@ -210,7 +210,7 @@ TEST_CASE("MPC: a rejected solve keeps the previous plan, then holds the input")
             CHECK(o.thrust_setpoint == Approx(plan[2 * j] * 1e6).epsilon(1e-9));
             CHECK(o.rudder_setpoint == Approx(plan[2 * j + 1]).margin(1e-12));
         } else {
-            CHECK(o.no_plan); // used up: the last input in force is held
+            CHECK(o.no_plan);  // used up: the last input in force is held
         }
     }
     const double held = o.thrust_setpoint;
@@ -224,8 +224,7 @@ TEST_CASE("MPC: a rejected solve keeps the previous plan, then holds the input")
     CHECK_FALSE(o.no_plan);
 }
 
-TEST_CASE("MPC: non-finite input is rejected, extreme finite input gives finite commands")
-{
+TEST_CASE("MPC: non-finite input is rejected, extreme finite input gives finite commands") {
     const dtn_sea_t sea{0.4353, 9.81, 3.14159265358979323846};
     dtn_mpc_params_t p;
     dtn_mpc_default_params(&p);

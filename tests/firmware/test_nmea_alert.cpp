@@ -10,25 +10,22 @@ using nmeatest::framed;
 using nmeatest::parse;
 
 namespace {
-constexpr int64_t kT = (12 * 3600 + 35 * 60 + 19) * 1000000LL + 500000; // 12:35:19.50
+constexpr int64_t kT = (12 * 3600 + 35 * 60 + 19) * 1000000LL + 500000;  // 12:35:19.50
 
-std::string alf(dtn_nmea_alerts_t &a, int i)
-{
+std::string alf(dtn_nmea_alerts_t& a, int i) {
     char b[83];
     size_t n = 0;
     REQUIRE(dtn_nmea_write_alf(&a, i, "II", b, sizeof b, &n) == DTN_NMEA_OK);
     return std::string(b, n);
 }
 
-dtn_nmea_alert_command_t command(uint32_t id, char c)
-{
+dtn_nmea_alert_command_t command(uint32_t id, char c) {
     dtn_nmea_alert_command_t cmd{{'D', 'T', 'N', '\0'}, id, 1u, c};
     return cmd;
 }
-} // namespace
+}  // namespace
 
-TEST_CASE("nmea alerts: parametric roll raised, acknowledged, rectified")
-{
+TEST_CASE("nmea alerts: parametric roll raised, acknowledged, rectified") {
     dtn_nmea_alerts_t a;
     dtn_nmea_alerts_init(&a);
     CHECK(dtn_nmea_alerts_update(&a, DTN_ALARM_PARAMETRIC_ROLL, DTN_MODE_MONITOR, kT) == 0x1u);
@@ -43,18 +40,17 @@ TEST_CASE("nmea alerts: parametric roll raised, acknowledged, rectified")
     CHECK(a.alert[0].state == DTN_ALERT_ACTIVE_ACKNOWLEDGED);
     CHECK(a.alert[0].revision == 3u);
     CHECK(dtn_nmea_alerts_update(&a, 0u, DTN_MODE_ACTIVE, kT + 300000) == 0x1u);
-    CHECK(a.alert[0].state == DTN_ALERT_NORMAL); // acknowledged, then rectified: normal
+    CHECK(a.alert[0].state == DTN_ALERT_NORMAL);  // acknowledged, then rectified: normal
     // detuning active ends before it is acknowledged: rectified-unacknowledged, then acknowledged: normal
     CHECK(dtn_nmea_alerts_update(&a, 0u, DTN_MODE_MONITOR, kT + 400000) == 0x2u);
     CHECK(a.alert[1].state == DTN_ALERT_RECTIFIED_UNACKNOWLEDGED);
     const auto ack2 = command(10002, 'A');
     CHECK(dtn_nmea_alerts_command(&a, &ack2, kT, &changed));
     CHECK(a.alert[1].state == DTN_ALERT_NORMAL);
-    CHECK(dtn_nmea_alerts_update(&a, 0u, DTN_MODE_MONITOR, kT) == 0u); // nothing changes twice
+    CHECK(dtn_nmea_alerts_update(&a, 0u, DTN_MODE_MONITOR, kT) == 0u);  // nothing changes twice
 }
 
-TEST_CASE("nmea alerts: silence, request and the refused commands (ARC)")
-{
+TEST_CASE("nmea alerts: silence, request and the refused commands (ARC)") {
     dtn_nmea_alerts_t a;
     dtn_nmea_alerts_init(&a);
     dtn_nmea_alerts_update(&a, DTN_ALARM_RUDDER_FAULT, DTN_MODE_MONITOR, kT);
@@ -62,14 +58,14 @@ TEST_CASE("nmea alerts: silence, request and the refused commands (ARC)")
     const auto silence = command(10008, 'S');
     CHECK(dtn_nmea_alerts_command(&a, &silence, kT, &changed));
     CHECK(a.alert[7].state == DTN_ALERT_ACTIVE_SILENCED);
-    CHECK_FALSE(dtn_nmea_alerts_command(&a, &silence, kT, &changed)); // already silenced
+    CHECK_FALSE(dtn_nmea_alerts_command(&a, &silence, kT, &changed));  // already silenced
     const auto request = command(10008, 'Q');
     CHECK(dtn_nmea_alerts_command(&a, &request, kT, &changed));
     CHECK(changed == 0u);
     const auto transfer = command(10008, 'O');
     CHECK_FALSE(dtn_nmea_alerts_command(&a, &transfer, kT, &changed));
     const auto normal_ack = command(10003, 'A');
-    CHECK_FALSE(dtn_nmea_alerts_command(&a, &normal_ack, kT, &changed)); // nothing to acknowledge
+    CHECK_FALSE(dtn_nmea_alerts_command(&a, &normal_ack, kT, &changed));  // nothing to acknowledge
     auto other = command(10001, 'A');
     other.maker[0] = 'X';
     CHECK_FALSE(dtn_nmea_alerts_command(&a, &other, kT, &changed));
@@ -94,8 +90,7 @@ TEST_CASE("nmea alerts: silence, request and the refused commands (ARC)")
     CHECK(back.command == 'O');
 }
 
-TEST_CASE("nmea alerts: ACN read, with its reasons")
-{
+TEST_CASE("nmea alerts: ACN read, with its reasons") {
     dtn_nmea_sentence_t s;
     dtn_nmea_alert_command_t c;
     const std::string acn = framed("$CAACN,123519.50,DTN,10001,1,A,C");
@@ -117,7 +112,7 @@ TEST_CASE("nmea alerts: ACN read, with its reasons")
         {"$CAACN,,DTN,10001,1,A", DTN_NMEA_ERR_FIELD_COUNT},
         {"$CAACN,,DTN", DTN_NMEA_ERR_FIELD_COUNT},
     };
-    for (const auto &[body, expected] : table) {
+    for (const auto& [body, expected] : table) {
         INFO(body);
         const std::string line = framed(body);
         REQUIRE(parse(line, s) == DTN_NMEA_OK);
@@ -125,8 +120,7 @@ TEST_CASE("nmea alerts: ACN read, with its reasons")
     }
 }
 
-TEST_CASE("nmea alerts: ALC lists the active alerts four per sentence, HBT, every ALF fits")
-{
+TEST_CASE("nmea alerts: ALC lists the active alerts four per sentence, HBT, every ALF fits") {
     dtn_nmea_alerts_t a;
     dtn_nmea_alerts_init(&a);
     char b[83];
@@ -140,8 +134,7 @@ TEST_CASE("nmea alerts: ALC lists the active alerts four per sentence, HBT, ever
     dtn_nmea_alerts_update(&a, all, DTN_MODE_ACTIVE, kT);
     REQUIRE(dtn_nmea_write_alc(&a, 0, "II", b, sizeof b, &n, &pages) == DTN_NMEA_OK);
     CHECK(pages == 2);
-    CHECK(std::string(b, n) ==
-          framed("$IIALC,02,01,1,4,DTN,10001,1,2,DTN,10002,1,2,DTN,10003,1,2,DTN,10004,1,2"));
+    CHECK(std::string(b, n) == framed("$IIALC,02,01,1,4,DTN,10001,1,2,DTN,10002,1,2,DTN,10003,1,2,DTN,10004,1,2"));
     REQUIRE(dtn_nmea_write_alc(&a, 1, "II", b, sizeof b, &n, &pages) == DTN_NMEA_OK);
     CHECK(std::string(b, n) == framed("$IIALC,02,02,2,2,DTN,10005,1,2,DTN,10006,1,2"));
     CHECK(dtn_nmea_write_alc(&a, 2, "II", b, sizeof b, &n, &pages) == DTN_NMEA_ERR_FIELD_RANGE);
@@ -160,6 +153,6 @@ TEST_CASE("nmea alerts: ALC lists the active alerts four per sentence, HBT, ever
         CHECK(s.find(",235959.99,") != std::string::npos);
     }
     CHECK(dtn_nmea_write_alf(&a, 8, "II", b, sizeof b, &n) == DTN_NMEA_ERR_FIELD_RANGE);
-    CHECK(std::string(dtn_nmea_alert_text(4)) == "SPEED LOG FAULT"); // 15 characters + NUL in 16
+    CHECK(std::string(dtn_nmea_alert_text(4)) == "SPEED LOG FAULT");  // 15 characters + NUL in 16
     CHECK(std::string(dtn_nmea_alert_text(8)).empty());
 }

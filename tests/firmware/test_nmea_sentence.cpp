@@ -11,10 +11,9 @@ using nmeatest::field;
 using nmeatest::framed;
 using nmeatest::parse;
 
-TEST_CASE("nmea sentence: a standard sentence is split into talker, formatter and fields")
-{
+TEST_CASE("nmea sentence: a standard sentence is split into talker, formatter and fields") {
     const std::string line = framed("$HEHDT,123.4,T");
-    REQUIRE(line == "$HEHDT,123.4,T*2B\r\n"); // the checksum of a published HDT example
+    REQUIRE(line == "$HEHDT,123.4,T*2B\r\n");  // the checksum of a published HDT example
     dtn_nmea_sentence_t s;
     REQUIRE(parse(line, s) == DTN_NMEA_OK);
     CHECK(s.start == '$');
@@ -24,15 +23,14 @@ TEST_CASE("nmea sentence: a standard sentence is split into talker, formatter an
     CHECK(s.field_count == 2);
     CHECK(field(s, 0) == "123.4");
     CHECK(field(s, 1) == "T");
-    CHECK(s.field[0].text == line.data() + 7); // a view into the caller's buffer, no copy
+    CHECK(s.field[0].text == line.data() + 7);  // a view into the caller's buffer, no copy
     CHECK(dtn_nmea_is(&s, "HDT"));
     CHECK_FALSE(dtn_nmea_is(&s, "THS"));
 }
 
-TEST_CASE("nmea sentence: proprietary sentences, empty fields and the most fields 82 characters hold")
-{
+TEST_CASE("nmea sentence: proprietary sentences, empty fields and the most fields 82 characters hold") {
     dtn_nmea_sentence_t s;
-    const std::string psxn = framed("$PSXN,23,1.0,-2.0,90.0,0.1"); // the view points into it: kept alive
+    const std::string psxn = framed("$PSXN,23,1.0,-2.0,90.0,0.1");  // the view points into it: kept alive
     REQUIRE(parse(psxn, s) == DTN_NMEA_OK);
     CHECK(s.proprietary);
     CHECK(std::string(s.formatter) == "SXN");
@@ -43,7 +41,7 @@ TEST_CASE("nmea sentence: proprietary sentences, empty fields and the most field
     REQUIRE(parse(vtg, s) == DTN_NMEA_OK);
     CHECK(s.field_count == 9);
     for (int i : {0, 2, 4, 6}) {
-        CHECK(s.field[i].length == 0); // not available, not "0"
+        CHECK(s.field[i].length == 0);  // not available, not "0"
     }
     CHECK_FALSE(dtn_nmea_field_present(&s, 0));
     CHECK(dtn_nmea_field_present(&s, 1));
@@ -56,8 +54,7 @@ TEST_CASE("nmea sentence: proprietary sentences, empty fields and the most field
     CHECK(parse(framed("$PSXN" + std::string(73, ',')), s) == DTN_NMEA_ERR_TOO_LONG);
 }
 
-TEST_CASE("nmea sentence: every framing failure has its reason (including those of other parsers)")
-{
+TEST_CASE("nmea sentence: every framing failure has its reason (including those of other parsers)") {
     const std::string good = framed("$HEHDT,123.4,T");
     std::string control = good, high = good, tilde = good;
     control[8] = '\x01';
@@ -69,7 +66,7 @@ TEST_CASE("nmea sentence: every framing failure has its reason (including those 
         {"$HEHDT,123.4,T*2B", DTN_NMEA_ERR_NO_CRLF},
         {"$HEHDT,123.4,T*2B\n", DTN_NMEA_ERR_NO_CRLF},
         {"$HEHDT,123.4,T*2B\r", DTN_NMEA_ERR_NO_CRLF},
-        {"$HEHDT,123.4,T\r\n", DTN_NMEA_ERR_NO_CHECKSUM},   // OpenCPN accepts these
+        {"$HEHDT,123.4,T\r\n", DTN_NMEA_ERR_NO_CHECKSUM},  // OpenCPN accepts these
         {"$HEHDT,123.4,T*2b\r\n", DTN_NMEA_ERR_CHECKSUM_SYNTAX},
         {"$HEHDT,123.4,T*2\r\n", DTN_NMEA_ERR_CHECKSUM_SYNTAX},
         {"$HEHDT,123.4,T*2B0\r\n", DTN_NMEA_ERR_CHECKSUM_SYNTAX},
@@ -92,56 +89,62 @@ TEST_CASE("nmea sentence: every framing failure has its reason (including those 
         // 83 characters: minmea's 80-character buffer refuses legal 82; gpsd takes 130
         {framed("$GPGGA," + std::string(71, '1')), DTN_NMEA_ERR_TOO_LONG},
     };
-    for (const auto &[line, expected] : table) {
+    for (const auto& [line, expected] : table) {
         INFO(line);
         dtn_nmea_sentence_t s;
         CHECK(parse(line, s) == expected);
     }
     CHECK(framed("$GPGGA," + std::string(71, '1')).size() == 83);
     dtn_nmea_sentence_t s;
-    CHECK(parse(framed("$GPGGA," + std::string(70, '1')), s) == DTN_NMEA_OK); // 82: legal
+    CHECK(parse(framed("$GPGGA," + std::string(70, '1')), s) == DTN_NMEA_OK);  // 82: legal
     CHECK(dtn_nmea_parse(nullptr, 10, &s) == DTN_NMEA_ERR_NO_START);
 }
 
 namespace {
-dtn_nmea_error_t decimal_of(const std::string &text, dtn_nmea_decimal_t &d)
-{
+dtn_nmea_error_t decimal_of(const std::string& text, dtn_nmea_decimal_t& d) {
     dtn_nmea_field_t f{text.data(), static_cast<uint8_t>(text.size())};
     return dtn_nmea_field_decimal(f, &d);
 }
-} // namespace
+}  // namespace
 
-TEST_CASE("nmea fields: decimal numbers, exactly as written")
-{
+TEST_CASE("nmea fields: decimal numbers, exactly as written") {
     struct Row {
         std::string text;
         dtn_nmea_error_t error;
         double value;
     };
     const std::vector<Row> table = {
-        {"123.4", DTN_NMEA_OK, 123.4},       {"-0.5", DTN_NMEA_OK, -0.5},
-        {"+7", DTN_NMEA_OK, 7.0},            {"007", DTN_NMEA_OK, 7.0},
-        {"1.", DTN_NMEA_OK, 1.0},            {".5", DTN_NMEA_OK, 0.5},
-        {"-0", DTN_NMEA_OK, -0.0},           {"999999999999999999", DTN_NMEA_OK, 999999999999999999.0},
-        {"", DTN_NMEA_ERR_FIELD_EMPTY, 0},   {"-", DTN_NMEA_ERR_FIELD_SYNTAX, 0},
-        {".", DTN_NMEA_ERR_FIELD_SYNTAX, 0}, {"1e5", DTN_NMEA_ERR_FIELD_SYNTAX, 0},
-        {"1.2.3", DTN_NMEA_ERR_FIELD_SYNTAX, 0}, {" 1", DTN_NMEA_ERR_FIELD_SYNTAX, 0},
-        {"1 ", DTN_NMEA_ERR_FIELD_SYNTAX, 0}, {"0x10", DTN_NMEA_ERR_FIELD_SYNTAX, 0},
-        {"--1", DTN_NMEA_ERR_FIELD_SYNTAX, 0}, {"nan", DTN_NMEA_ERR_FIELD_SYNTAX, 0},
-        {"1000000000000000000", DTN_NMEA_ERR_FIELD_RANGE, 0}, // 10^18: the integer part does not fit
+        {"123.4", DTN_NMEA_OK, 123.4},
+        {"-0.5", DTN_NMEA_OK, -0.5},
+        {"+7", DTN_NMEA_OK, 7.0},
+        {"007", DTN_NMEA_OK, 7.0},
+        {"1.", DTN_NMEA_OK, 1.0},
+        {".5", DTN_NMEA_OK, 0.5},
+        {"-0", DTN_NMEA_OK, -0.0},
+        {"999999999999999999", DTN_NMEA_OK, 999999999999999999.0},
+        {"", DTN_NMEA_ERR_FIELD_EMPTY, 0},
+        {"-", DTN_NMEA_ERR_FIELD_SYNTAX, 0},
+        {".", DTN_NMEA_ERR_FIELD_SYNTAX, 0},
+        {"1e5", DTN_NMEA_ERR_FIELD_SYNTAX, 0},
+        {"1.2.3", DTN_NMEA_ERR_FIELD_SYNTAX, 0},
+        {" 1", DTN_NMEA_ERR_FIELD_SYNTAX, 0},
+        {"1 ", DTN_NMEA_ERR_FIELD_SYNTAX, 0},
+        {"0x10", DTN_NMEA_ERR_FIELD_SYNTAX, 0},
+        {"--1", DTN_NMEA_ERR_FIELD_SYNTAX, 0},
+        {"nan", DTN_NMEA_ERR_FIELD_SYNTAX, 0},
+        {"1000000000000000000", DTN_NMEA_ERR_FIELD_RANGE, 0},  // 10^18: the integer part does not fit
     };
-    for (const auto &row : table) {
+    for (const auto& row : table) {
         INFO(row.text);
         dtn_nmea_decimal_t d;
         REQUIRE(decimal_of(row.text, d) == row.error);
         if (row.error == DTN_NMEA_OK) {
-            CHECK(dtn_nmea_decimal_value(&d) == row.value); // correctly rounded: digits / 10^scale, both exact
+            CHECK(dtn_nmea_decimal_value(&d) == row.value);  // correctly rounded: digits / 10^scale, both exact
         }
     }
 }
 
-TEST_CASE("nmea fields: a 200-digit field neither overflows nor loses what a double holds (minmea #56)")
-{
+TEST_CASE("nmea fields: a 200-digit field neither overflows nor loses what a double holds (minmea #56)") {
     dtn_nmea_decimal_t d;
     // 0.1234567890... (200 fraction digits): 18 significant digits kept
     std::string fraction = "0.";
@@ -151,7 +154,7 @@ TEST_CASE("nmea fields: a 200-digit field neither overflows nor loses what a dou
     REQUIRE(decimal_of(fraction.substr(0, 202), d) == DTN_NMEA_OK);
     CHECK(d.digits == 123456789012345678);
     CHECK(d.scale == 18);
-    CHECK(dtn_nmea_decimal_value(&d) == 0.12345678901234568); // the double nearest 0.1234567890123456789...
+    CHECK(dtn_nmea_decimal_value(&d) == 0.12345678901234568);  // the double nearest 0.1234567890123456789...
     // 200 leading zeros of the integer part, then 42.5
     REQUIRE(decimal_of(std::string(200, '0') + "42.5", d) == DTN_NMEA_OK);
     CHECK(dtn_nmea_decimal_value(&d) == 42.5);
@@ -164,8 +167,7 @@ TEST_CASE("nmea fields: a 200-digit field neither overflows nor loses what a dou
     CHECK(decimal_of("1." + std::string(200, '5') + "x", d) == DTN_NMEA_ERR_FIELD_SYNTAX);
 }
 
-TEST_CASE("nmea fields: unsigned integers and single letters")
-{
+TEST_CASE("nmea fields: unsigned integers and single letters") {
     dtn_nmea_sentence_t s;
     const std::string line = framed("$PDTN,123,1000,4294967295,4294967296,-1,,AB,A");
     REQUIRE(parse(line, s) == DTN_NMEA_OK);
@@ -188,10 +190,10 @@ TEST_CASE("nmea fields: unsigned integers and single letters")
     dtn_real_t r = 0;
     CHECK(dtn_nmea_field_real(&s, -1, &r) == DTN_NMEA_ERR_FIELD_COUNT);
     CHECK(std::string(dtn_nmea_error_name(DTN_NMEA_ERR_CHECKSUM)) == "checksum");
-    CHECK(std::string(dtn_nmea_error_name(DTN_NMEA_ERR_UNKNOWN_SENTENCE)) == "unknown_sentence"); // the longest
+    CHECK(std::string(dtn_nmea_error_name(DTN_NMEA_ERR_UNKNOWN_SENTENCE)) == "unknown_sentence");  // the longest
     CHECK(std::string(dtn_nmea_error_name(DTN_NMEA_ERR_BUFFER)) == "buffer");
     CHECK(std::string(dtn_nmea_error_name(static_cast<dtn_nmea_error_t>(99))) == "unknown");
-    for (int e = 0; e < DTN_NMEA_ERROR_COUNT; ++e) { // every code has its own name
+    for (int e = 0; e < DTN_NMEA_ERROR_COUNT; ++e) {  // every code has its own name
         INFO(e);
         CHECK(std::string(dtn_nmea_error_name(static_cast<dtn_nmea_error_t>(e))) != "unknown");
     }

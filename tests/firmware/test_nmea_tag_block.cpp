@@ -18,8 +18,7 @@ struct Line {
     dtn_nmea450_line_t line;
 };
 
-std::vector<Line> lines_of(const std::string &datagram)
-{
+std::vector<Line> lines_of(const std::string& datagram) {
     std::vector<Line> out;
     size_t offset = DTN_NMEA450_HEADER_LENGTH;
     Line l{};
@@ -28,10 +27,9 @@ std::vector<Line> lines_of(const std::string &datagram)
     }
     return out;
 }
-} // namespace
+}  // namespace
 
-TEST_CASE("nmea 61162-450: a datagram of two lines with their TAG blocks")
-{
+TEST_CASE("nmea 61162-450: a datagram of two lines with their TAG blocks") {
     const std::string hdt = framed("$HEHDT,123.4,T"), rot = framed("$TIROT,-3.0,A");
     const std::string datagram = kHeader + tag_block("s:HE0001,d:DT0001,n:12,c:1700000000") + hdt +
                                  tag_block("g:1-2-34,s:TI0002,n:999999999") + rot;
@@ -55,15 +53,14 @@ TEST_CASE("nmea 61162-450: a datagram of two lines with their TAG blocks")
     CHECK(std::string(lines[1].line.sentence, lines[1].line.sentence_length) == rot);
 }
 
-TEST_CASE("nmea 61162-450: what a listener must drop, each with its reason")
-{
+TEST_CASE("nmea 61162-450: what a listener must drop, each with its reason") {
     const std::string hdt = framed("$HEHDT,123.4,T");
     std::string bad_sum = tag_block("s:HE0001,n:1");
     bad_sum[bad_sum.size() - 2] = bad_sum[bad_sum.size() - 2] == '0' ? '1' : '0';
     const std::vector<std::pair<std::string, dtn_nmea_error_t>> table = {
-        {bad_sum + hdt, DTN_NMEA_ERR_TAG_CHECKSUM},           // Signal K does not check it
+        {bad_sum + hdt, DTN_NMEA_ERR_TAG_CHECKSUM},  // Signal K does not check it
         {tag_block("n:1,c:17") + hdt, DTN_NMEA_ERR_TAG_NO_SOURCE},
-        {hdt, DTN_NMEA_ERR_TAG_NO_SOURCE},                    // no TAG block at all
+        {hdt, DTN_NMEA_ERR_TAG_NO_SOURCE},  // no TAG block at all
         {tag_block("s:HE01,n:1") + hdt, DTN_NMEA_ERR_TAG_SYNTAX},
         {tag_block("s:he0001") + hdt, DTN_NMEA_ERR_TAG_SYNTAX},
         {tag_block("s:HE0001,d:X") + hdt, DTN_NMEA_ERR_TAG_SYNTAX},
@@ -72,12 +69,12 @@ TEST_CASE("nmea 61162-450: what a listener must drop, each with its reason")
         {tag_block("s:HE0001,c:1234567890123456") + hdt, DTN_NMEA_ERR_TAG_SYNTAX},
         {tag_block("s:HE0001,,n:1") + hdt, DTN_NMEA_ERR_TAG_SYNTAX},
         {tag_block("s:HE0001,x1") + hdt, DTN_NMEA_ERR_TAG_SYNTAX},
-        {"\\s:HE0001" + hdt, DTN_NMEA_ERR_TAG_SYNTAX},        // never closed
-        {"\\s:HE0001\\" + hdt, DTN_NMEA_ERR_TAG_SYNTAX},      // no checksum
+        {"\\s:HE0001" + hdt, DTN_NMEA_ERR_TAG_SYNTAX},    // never closed
+        {"\\s:HE0001\\" + hdt, DTN_NMEA_ERR_TAG_SYNTAX},  // no checksum
         {tag_block("s:HE0001,t:" + std::string(80, 'x')) + hdt, DTN_NMEA_ERR_TOO_LONG},
         {tag_block("s:HE0001") + "$HEHDT,123.4,T*2B\n", DTN_NMEA_ERR_NO_CRLF},
     };
-    for (const auto &[line, expected] : table) {
+    for (const auto& [line, expected] : table) {
         INFO(line);
         const auto lines = lines_of(kHeader + line);
         REQUIRE(lines.size() == 1);
@@ -90,11 +87,10 @@ TEST_CASE("nmea 61162-450: what a listener must drop, each with its reason")
     CHECK(lines[1].error == DTN_NMEA_ERR_NO_CRLF);
 }
 
-TEST_CASE("nmea 61162-450: the header")
-{
+TEST_CASE("nmea 61162-450: the header") {
     const std::string hdt = tag_block("s:HE0001") + framed("$HEHDT,123.4,T");
     CHECK(dtn_nmea450_check_header(("UdPbC" + hdt).data(), 5 + hdt.size()) == DTN_NMEA_ERR_NO_HEADER);
-    const std::string raudp = std::string("RaUdP\0", 6) + hdt; // binary file transfer: not sentences
+    const std::string raudp = std::string("RaUdP\0", 6) + hdt;  // binary file transfer: not sentences
     CHECK(dtn_nmea450_check_header(raudp.data(), raudp.size()) == DTN_NMEA_ERR_NO_HEADER);
     CHECK(dtn_nmea450_check_header(kHeader.data(), 5) == DTN_NMEA_ERR_NO_HEADER);
     CHECK(dtn_nmea450_check_header(nullptr, 6) == DTN_NMEA_ERR_NO_HEADER);

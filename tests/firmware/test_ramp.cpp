@@ -8,8 +8,7 @@
 
 using fwtest::kPi;
 
-TEST_CASE("ramp: init checks")
-{
+TEST_CASE("ramp: init checks") {
     dtn_ramp_params_t p;
     dtn_ramp_state_t s;
     dtn_ramp_default_params(&p);
@@ -32,13 +31,12 @@ TEST_CASE("ramp: init checks")
     CHECK(dtn_ramp_init(&s, &q) == DTN_ERR_ORDER);
 }
 
-TEST_CASE("ramp: scenario 1 of Table 6.2 from 7.44 to 5.14 m/s over 288 s")
-{
+TEST_CASE("ramp: scenario 1 of Table 6.2 from 7.44 to 5.14 m/s over 288 s") {
     dtn_ramp_params_t p;
     dtn_ramp_state_t s;
     dtn_ramp_default_params(&p);
     REQUIRE(dtn_ramp_init(&s, &p) == DTN_OK);
-    const dtn_sea_t sea{0.4684, 9.81, kPi}; // head seas at psi = 0
+    const dtn_sea_t sea{0.4684, 9.81, kPi};  // head seas at psi = 0
     const double kw = 0.4684 * 0.4684 / 9.81;
     dtn_ramp_output_t out{};
 
@@ -47,12 +45,12 @@ TEST_CASE("ramp: scenario 1 of Table 6.2 from 7.44 to 5.14 m/s over 288 s")
     CHECK(out.speed_setpoint == 7.44);
     CHECK_FALSE(out.active);
 
-    const double we0 = 0.4684 + kw * 7.44; // (7.16) at the set-points, = 0.6348 rad/s
+    const double we0 = 0.4684 + kw * 7.44;  // (7.16) at the set-points, = 0.6348 rad/s
     for (int k = 0; k <= 4000; ++k) {
         // u_ref changes after activation: it must be ignored (latched omega_e,0).
         REQUIRE(dtn_ramp_step(&s, &p, &sea, true, 7.44 + 0.01 * k, 0.0, &out) == DTN_OK);
-        const double t = k * p.dt; // t - t1
-        const double we = we0 + p.eps * std::fmin(t, 288.0); // (6.11)
+        const double t = k * p.dt;                            // t - t1
+        const double we = we0 + p.eps * std::fmin(t, 288.0);  // (6.11)
         // The step count k dt is exact up to the rounding of 0.1: 1e-12.
         REQUIRE(out.omega_e_desired == Approx(we).margin(1e-12));
         // (6.12), head seas: u = (omega_e - omega_0) / k_w.
@@ -60,7 +58,7 @@ TEST_CASE("ramp: scenario 1 of Table 6.2 from 7.44 to 5.14 m/s over 288 s")
         if (k == 0) {
             CHECK(out.speed_setpoint == Approx(7.44).margin(1e-12));
         }
-        if (k == 1440) { // half-way: linear in omega_e, hence in u
+        if (k == 1440) {  // half-way: linear in omega_e, hence in u
             CHECK(out.speed_setpoint == Approx(0.5 * (7.44 + 5.1364)).margin(1e-3));
         }
     }
@@ -73,12 +71,11 @@ TEST_CASE("ramp: scenario 1 of Table 6.2 from 7.44 to 5.14 m/s over 288 s")
     CHECK_FALSE(out.limited);
 }
 
-TEST_CASE("ramp: clamps to u_min and has no authority in beam seas and disarms when inactive")
-{
+TEST_CASE("ramp: clamps to u_min and has no authority in beam seas and disarms when inactive") {
     dtn_ramp_params_t p;
     dtn_ramp_state_t s;
     dtn_ramp_default_params(&p);
-    p.duration = 2000.0; // would reach u = 7.44 - 16 m/s
+    p.duration = 2000.0;  // would reach u = 7.44 - 16 m/s
     REQUIRE(dtn_ramp_init(&s, &p) == DTN_OK);
     const dtn_sea_t sea{0.4684, 9.81, kPi};
     dtn_ramp_output_t out{};

@@ -22,15 +22,13 @@ struct Brute {
     double cost2;
 };
 
-double cost2(const dtn_sls_problem_t &p, const double *x)
-{
+double cost2(const dtn_sls_problem_t& p, const double* x) {
     double c = 0.0;
     for (int i = 0; i < p.n; ++i) c += p.w[i] * p.w[i] * (x[i] - p.x_d[i]) * (x[i] - p.x_d[i]);
     return c;
 }
 
-Brute brute2(const dtn_sls_problem_t &p)
-{
+Brute brute2(const dtn_sls_problem_t& p) {
     double vmin = 0.0, vmax = 0.0;
     for (int i = 0; i < 2; ++i) {
         vmin += std::min(p.b[i] * p.lo[i], p.b[i] * p.hi[i]);
@@ -38,19 +36,19 @@ Brute brute2(const dtn_sls_problem_t &p)
     }
     Brute r{};
     r.v_star = std::clamp(p.v, vmin, vmax);
-    const int j = std::fabs(p.b[1]) >= std::fabs(p.b[0]) ? 1 : 0; // solved-for variable
+    const int j = std::fabs(p.b[1]) >= std::fabs(p.b[0]) ? 1 : 0;  // solved-for variable
     const int i = 1 - j;
     double a = p.lo[i], b = p.hi[i];
-    if (p.b[j] != 0.0) { // x_j = (v* - b_i x_i) / b_j must lie in [lo_j, hi_j]
+    if (p.b[j] != 0.0) {  // x_j = (v* - b_i x_i) / b_j must lie in [lo_j, hi_j]
         if (p.b[i] != 0.0) {
             const double e1 = (r.v_star - p.b[j] * p.lo[j]) / p.b[i];
             const double e2 = (r.v_star - p.b[j] * p.hi[j]) / p.b[i];
             a = std::max(a, std::min(e1, e2));
             b = std::min(b, std::max(e1, e2));
         }
-        b = std::max(a, b); // rounding at a corner
+        b = std::max(a, b);  // rounding at a corner
     }
-    auto point = [&](double xi, double *x) {
+    auto point = [&](double xi, double* x) {
         x[i] = xi;
         x[j] = (p.b[j] == 0.0) ? std::clamp(p.x_d[j], p.lo[j], p.hi[j])
                                : std::clamp((r.v_star - p.b[i] * xi) / p.b[j], p.lo[j], p.hi[j]);
@@ -69,7 +67,10 @@ Brute brute2(const dtn_sls_problem_t &p)
     double hi = a + (b - a) * std::min(N - 1, kb + 1) / (N - 1.0);
     for (int it = 0; it < 200; ++it) {
         const double c = hi - 0.618033988749895 * (hi - lo), d = lo + 0.618033988749895 * (hi - lo);
-        if (f(c) < f(d)) hi = d; else lo = c;
+        if (f(c) < f(d))
+            hi = d;
+        else
+            lo = c;
     }
     double best = 0.5 * (lo + hi);
     for (double e : {a, b}) {
@@ -80,8 +81,7 @@ Brute brute2(const dtn_sls_problem_t &p)
     return r;
 }
 
-dtn_sls_problem_t random_problem(std::mt19937_64 &rng, bool feasible)
-{
+dtn_sls_problem_t random_problem(std::mt19937_64& rng, bool feasible) {
     std::uniform_real_distribution<double> U(-1.0, 1.0);
     dtn_sls_problem_t p{};
     p.n = 2;
@@ -92,7 +92,7 @@ dtn_sls_problem_t random_problem(std::mt19937_64 &rng, bool feasible)
             const double a = U(rng) * 2.0, c = U(rng) * 2.0;
             p.lo[i] = std::min(a, c);
             p.hi[i] = std::max(a, c);
-            p.x_d[i] = U(rng) * 3.0; // often outside the box
+            p.x_d[i] = U(rng) * 3.0;  // often outside the box
         }
         double vmin = 0.0, vmax = 0.0;
         for (int i = 0; i < 2; ++i) {
@@ -108,10 +108,9 @@ dtn_sls_problem_t random_problem(std::mt19937_64 &rng, bool feasible)
     }
 }
 
-} // namespace
+}  // namespace
 
-TEST_CASE("sequential LS: argument checks")
-{
+TEST_CASE("sequential LS: argument checks") {
     dtn_sls_problem_t p{};
     p.n = 2;
     p.b[0] = 1.0;
@@ -135,28 +134,27 @@ TEST_CASE("sequential LS: argument checks")
     q.v = NAN;
     q.x_d[0] = 3.0;
     CHECK(dtn_sls_solve(&q, 10, &r) == DTN_ERR_INPUT);
-    CHECK(r.x[0] == 1.0); // projection of x_d on the box
+    CHECK(r.x[0] == 1.0);  // projection of x_d on the box
     CHECK(std::isfinite(r.x[1]));
 }
 
-TEST_CASE("sequential LS: hand-checked cases")
-{
+TEST_CASE("sequential LS: hand-checked cases") {
     dtn_sls_problem_t p{};
     p.n = 2;
-    p.b[0] = -1.0; // head seas: B_e = [-1, 0]
+    p.b[0] = -1.0;  // head seas: B_e = [-1, 0]
     p.b[1] = 0.0;
     p.w[0] = p.w[1] = 1.0;
     p.lo[0] = -0.5;
     p.hi[0] = 0.5;
     p.lo[1] = -0.2;
     p.hi[1] = 0.2;
-    p.v = 0.3; // du = -0.3 exactly
+    p.v = 0.3;  // du = -0.3 exactly
     dtn_sls_result_t r;
     REQUIRE(dtn_sls_solve(&p, 10, &r) == DTN_OK);
     CHECK(r.x[0] == Approx(-0.3).margin(1e-15));
     CHECK(r.x[1] == 0.0);
     CHECK_FALSE(r.max_iter_hit);
-    p.v = 0.8; // out of reach: du at -0.5, dpsi at its preferred 0
+    p.v = 0.8;  // out of reach: du at -0.5, dpsi at its preferred 0
     REQUIRE(dtn_sls_solve(&p, 10, &r) == DTN_OK);
     CHECK(r.x[0] == -0.5);
     CHECK(r.x[1] == 0.0);
@@ -193,8 +191,7 @@ TEST_CASE("sequential LS: hand-checked cases")
     CHECK(r.x[1] >= -1.0);
 }
 
-TEST_CASE("sequential LS: random feasible and infeasible problems match brute force")
-{
+TEST_CASE("sequential LS: random feasible and infeasible problems match brute force") {
     std::mt19937_64 rng(20130101);
     int max_iters = 0;
     for (int k = 0; k < 400; ++k) {
@@ -229,8 +226,7 @@ TEST_CASE("sequential LS: random feasible and infeasible problems match brute fo
     CHECK(max_iters <= 10);
 }
 
-TEST_CASE("sequential LS: n = 4, random, against the KKT conditions")
-{
+TEST_CASE("sequential LS: n = 4, random, against the KKT conditions") {
     // For n > 2, check optimality by the KKT conditions of step 2 instead of
     // a grid: stationarity on the free variables with one multiplier mu, the
     // right sign of the bound multipliers, and b^T x = clamp(v, range).

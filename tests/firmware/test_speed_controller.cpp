@@ -17,20 +17,17 @@ struct Surge {
     double rho = 1025.0, S = 11800.0, kf = 0.1, lpp = 281.0, nu = 1.519e-6;
     double tp = 0.1, wf = 0.1, D = 8.0, a1 = 0.4243, a2 = -0.9435, Tn = 20.0;
 
-    double xuu(double u) const
-    {
+    double xuu(double u) const {
         const double rn = std::max(std::fabs(u) * lpp / nu, 1e6);
         const double l = std::log10(rn) - 2.0;
         return -0.5 * rho * S * (1.0 + kf) * 0.075 / (l * l);
     }
-    double thrust(double n, double u) const
-    {
+    double thrust(double n, double u) const {
         const double tnn = rho * std::pow(D, 4) * a1, tnv = rho * std::pow(D, 3) * a2;
         return (1.0 - tp) * (tnn * std::fabs(n) * n + tnv * std::fabs(n) * (1.0 - wf) * u);
     }
     // x = [u, n]
-    void deriv(const double (&x)[2], double (&dx)[2], double n_d) const
-    {
+    void deriv(const double (&x)[2], double (&dx)[2], double n_d) const {
         dx[0] = (thrust(x[1], x[0]) + xuu(x[0]) * std::fabs(x[0]) * x[0]) / m_tot;
         dx[1] = (n_d - x[1]) / Tn;
     }
@@ -39,17 +36,15 @@ struct Surge {
 struct Fixture {
     dtn_speed_controller_params_t p;
     dtn_speed_controller_state_t s;
-    Fixture()
-    {
+    Fixture() {
         dtn_speed_controller_default_params(&p);
         REQUIRE(dtn_speed_controller_init(&s, &p) == DTN_OK);
     }
 };
 
-} // namespace
+}  // namespace
 
-TEST_CASE("speed controller: init rejects bad params")
-{
+TEST_CASE("speed controller: init rejects bad params") {
     Fixture f;
     auto code = [&](auto mutate) {
         dtn_speed_controller_params_t q = f.p;
@@ -57,22 +52,21 @@ TEST_CASE("speed controller: init rejects bad params")
         return dtn_speed_controller_init(&f.s, &q);
     };
     CHECK(dtn_speed_controller_init(nullptr, &f.p) == DTN_ERR_NULL);
-    CHECK(code([](auto &q) { q.dt = 0.0; }) == DTN_ERR_DT);
-    CHECK(code([](auto &q) { q.ship.alpha1 = NAN; }) == DTN_ERR_NOT_FINITE);
-    CHECK(code([](auto &q) { q.ship.added_mass = 1e8; }) == DTN_ERR_RANGE); // m - a11 < 0
-    CHECK(code([](auto &q) { q.ship.alpha2 = 0.5; }) == DTN_ERR_RANGE);
-    CHECK(code([](auto &q) { q.ship.thrust_deduction = 1.0; }) == DTN_ERR_RANGE);
-    CHECK(code([](auto &q) { q.n_min = -1.0; }) == DTN_ERR_RANGE); // ahead only
-    CHECK(code([](auto &q) { q.n_min = 3.0; }) == DTN_ERR_ORDER);
-    CHECK(code([](auto &q) { q.u_d_min = 13.0; }) == DTN_ERR_ORDER);
-    CHECK(code([](auto &q) { q.ship.reynolds_min = 10.0; }) == DTN_ERR_RANGE); // log10 Rn - 2 < 0
+    CHECK(code([](auto& q) { q.dt = 0.0; }) == DTN_ERR_DT);
+    CHECK(code([](auto& q) { q.ship.alpha1 = NAN; }) == DTN_ERR_NOT_FINITE);
+    CHECK(code([](auto& q) { q.ship.added_mass = 1e8; }) == DTN_ERR_RANGE);  // m - a11 < 0
+    CHECK(code([](auto& q) { q.ship.alpha2 = 0.5; }) == DTN_ERR_RANGE);
+    CHECK(code([](auto& q) { q.ship.thrust_deduction = 1.0; }) == DTN_ERR_RANGE);
+    CHECK(code([](auto& q) { q.n_min = -1.0; }) == DTN_ERR_RANGE);  // ahead only
+    CHECK(code([](auto& q) { q.n_min = 3.0; }) == DTN_ERR_ORDER);
+    CHECK(code([](auto& q) { q.u_d_min = 13.0; }) == DTN_ERR_ORDER);
+    CHECK(code([](auto& q) { q.ship.reynolds_min = 10.0; }) == DTN_ERR_RANGE);  // log10 Rn - 2 < 0
     // k_up T = 0.1 * 20 = 2 > 1: loop damping 1/(2 sqrt 2) = 0.35 < 0.5.
-    CHECK(code([](auto &q) { q.k_up = 0.1; }) == DTN_ERR_TIME_SCALE);
-    CHECK(code([](auto &q) { q.k_up = 0.05; }) == DTN_OK); // k T = 1, damping 0.5
+    CHECK(code([](auto& q) { q.k_up = 0.1; }) == DTN_ERR_TIME_SCALE);
+    CHECK(code([](auto& q) { q.k_up = 0.05; }) == DTN_OK);  // k T = 1, damping 0.5
 }
 
-TEST_CASE("speed controller: ITTC damping and steady-state shaft speed at 7.44 m/s")
-{
+TEST_CASE("speed controller: ITTC damping and steady-state shaft speed at 7.44 m/s") {
     Fixture f;
     Surge plant;
     // x_|u|u(7.44): Rn = 1.376e9, (log10 Rn - 2)^2 = 50.96, 0.5*1025*11800*1.1*0.075/50.96 = 9790.
@@ -87,8 +81,7 @@ TEST_CASE("speed controller: ITTC damping and steady-state shaft speed at 7.44 m
     CHECK(n_ss == Approx(2.028).epsilon(2e-3));
 }
 
-TEST_CASE("speed controller: thrust inversion round trip")
-{
+TEST_CASE("speed controller: thrust inversion round trip") {
     Fixture f;
     Surge plant;
     for (double u : {0.0, 2.0, 5.14, 7.44, 11.0}) {
@@ -115,8 +108,7 @@ TEST_CASE("speed controller: thrust inversion round trip")
     }
 }
 
-TEST_CASE("speed controller: closed loop with the surge model and a 20 s shaft lag")
-{
+TEST_CASE("speed controller: closed loop with the surge model and a 20 s shaft lag") {
     Fixture f;
     Surge plant;
     const double dt = f.p.dt, u0 = 7.44;
@@ -125,28 +117,26 @@ TEST_CASE("speed controller: closed loop with the surge model and a 20 s shaft l
     double x[2] = {u0, n0};
     dtn_speed_controller_output_t out{};
 
-    SECTION("step of the set-point to 5.14 m/s: rate limited, converges")
-    {
+    SECTION("step of the set-point to 5.14 m/s: rate limited, converges") {
         double u_min = u0, max_rate = 0.0, prev_sp = u0;
-        for (int k = 0; k < 12000; ++k) { // 1200 s
+        for (int k = 0; k < 12000; ++k) {  // 1200 s
             REQUIRE(dtn_speed_controller_step(&f.s, &f.p, 5.14, x[0], &out) == DTN_OK);
             max_rate = std::max(max_rate, std::fabs(out.speed_setpoint - prev_sp) / dt);
             prev_sp = out.speed_setpoint;
             REQUIRE(out.shaft_speed_setpoint >= f.p.n_min);
             REQUIRE(out.shaft_speed_setpoint <= f.p.n_max);
-            for (int i = 0; i < 10; ++i) { // plant RK4 at dt/10, n_d held (ZOH)
-                fwtest::rk4(x, dt / 10.0, [&](const double (&xx)[2], double (&dx)[2]) {
+            for (int i = 0; i < 10; ++i) {  // plant RK4 at dt/10, n_d held (ZOH)
+                fwtest::rk4(x, dt / 10.0, [&](const double(&xx)[2], double(&dx)[2]) {
                     plant.deriv(xx, dx, out.shaft_speed_setpoint);
                 });
             }
             u_min = std::min(u_min, x[0]);
         }
-        CHECK(max_rate <= f.p.u_dot_max * (1.0 + 1e-9)); // exact limiter
+        CHECK(max_rate <= f.p.u_dot_max * (1.0 + 1e-9));  // exact limiter
         // With u' = 0 the FL law is exact in steady state, so the error -> 0;
         // after 1200 s (decay e^(-t/(2 T)) = e^-30) only rounding remains.
         CHECK(x[0] == Approx(5.14).margin(1e-4));
-        CHECK(out.shaft_speed_setpoint ==
-              Approx(dtn_speed_controller_steady_shaft_speed(&f.p, 5.14)).margin(1e-4));
+        CHECK(out.shaft_speed_setpoint == Approx(dtn_speed_controller_steady_shaft_speed(&f.p, 5.14)).margin(1e-4));
         // The set-point falls at 0.02 m/s^2, more than the propeller can brake
         // (the minimum thrust at n* plus the drag give ~0.017 m/s^2 at 7.44 m/s),
         // so the demand is clipped for a while and the ship lags by up to
@@ -155,8 +145,7 @@ TEST_CASE("speed controller: closed loop with the surge model and a 20 s shaft l
         CHECK(u_min >= 5.14 - 0.02);
     }
 
-    SECTION("Chapter 6 ramp 0.008 m/s^2: lag matches the linear theory")
-    {
+    SECTION("Chapter 6 ramp 0.008 m/s^2: lag matches the linear theory") {
         // u_d ramps down at a = 0.008 m/s^2 for 288 s. With feed-forward, the
         // shaft lag T = 20 s makes the error e = u - u_d obey
         //   T e'' + e' + k e = -T a'(t)  =>  e(t) = -a T h(t) after the ramp start,
@@ -171,7 +160,7 @@ TEST_CASE("speed controller: closed loop with the surge model and a 20 s shaft l
             ud = (t < 288.0) ? u0 - a * t : u0 - a * 288.0;
             REQUIRE(dtn_speed_controller_step(&f.s, &f.p, ud, x[0], &out) == DTN_OK);
             for (int i = 0; i < 10; ++i) {
-                fwtest::rk4(x, dt / 10.0, [&](const double (&xx)[2], double (&dx)[2]) {
+                fwtest::rk4(x, dt / 10.0, [&](const double(&xx)[2], double(&dx)[2]) {
                     plant.deriv(xx, dx, out.shaft_speed_setpoint);
                 });
             }
@@ -188,8 +177,7 @@ TEST_CASE("speed controller: closed loop with the surge model and a 20 s shaft l
     }
 }
 
-TEST_CASE("speed controller: non-finite inputs are rejected and huge ones give finite set-points")
-{
+TEST_CASE("speed controller: non-finite inputs are rejected and huge ones give finite set-points") {
     Fixture f;
     dtn_speed_controller_reset(&f.s, 7.44, 2.0);
     dtn_speed_controller_output_t out{};
@@ -209,14 +197,12 @@ TEST_CASE("speed controller: non-finite inputs are rejected and huge ones give f
     }
 }
 
-TEST_CASE("speed controller: the integral winds up only while the shaft can follow (anti-windup)")
-{
+TEST_CASE("speed controller: the integral winds up only while the shaft can follow (anti-windup)") {
     Fixture f;
-    f.p.k_ui = 1e-4; // the PI zero at k_ui / k_up = 0.005 rad/s, a sixth of the loop's 0.032 rad/s
+    f.p.k_ui = 1e-4;  // the PI zero at k_ui / k_up = 0.005 rad/s, a sixth of the loop's 0.032 rad/s
     const double n0 = dtn_speed_controller_steady_shaft_speed(&f.p, 7.44);
     dtn_speed_controller_output_t out{};
-    SECTION("shaft free: z = integral of (u - u_d) = -0.1 m/s x 100 s")
-    {
+    SECTION("shaft free: z = integral of (u - u_d) = -0.1 m/s x 100 s") {
         REQUIRE(dtn_speed_controller_init(&f.s, &f.p) == DTN_OK);
         dtn_speed_controller_reset(&f.s, 7.44, n0);
         for (int k = 0; k < 1000; ++k) {
@@ -229,12 +215,11 @@ TEST_CASE("speed controller: the integral winds up only while the shaft can foll
         // The step's thrust uses z before its own integration (0.1 m/s x 0.1 s later).
         CHECK(out.integral_thrust == Approx(8.44e7 * 1e-4 * -(f.s.integral + 0.01)).epsilon(1e-9));
     }
-    SECTION("shaft at n_max: the integral stays at 0 however long the ship is slow")
-    {
-        f.p.n_max = 1.5; // below the 2.03 rev/s that 7.44 m/s needs
+    SECTION("shaft at n_max: the integral stays at 0 however long the ship is slow") {
+        f.p.n_max = 1.5;  // below the 2.03 rev/s that 7.44 m/s needs
         REQUIRE(dtn_speed_controller_init(&f.s, &f.p) == DTN_OK);
         dtn_speed_controller_reset(&f.s, 7.44, 1.5);
-        for (int k = 0; k < 10000; ++k) { // 1000 s
+        for (int k = 0; k < 10000; ++k) {  // 1000 s
             REQUIRE(dtn_speed_controller_step(&f.s, &f.p, 7.44, 5.0, &out) == DTN_OK);
         }
         CHECK(out.shaft_speed_setpoint == 1.5);
@@ -243,9 +228,8 @@ TEST_CASE("speed controller: the integral winds up only while the shaft can foll
         REQUIRE(dtn_speed_controller_step(&f.s, &f.p, 7.44, 7.54, &out) == DTN_OK);
         CHECK(f.s.integral == Approx(0.1 * 0.1).epsilon(1e-12));
     }
-    SECTION("the integral's thrust is bounded by integral_thrust_max")
-    {
-        f.p.integral_thrust_max = 1e5; // z_max = 1e5 / (8.44e7 * 1e-4) = 11.85 m
+    SECTION("the integral's thrust is bounded by integral_thrust_max") {
+        f.p.integral_thrust_max = 1e5;  // z_max = 1e5 / (8.44e7 * 1e-4) = 11.85 m
         REQUIRE(dtn_speed_controller_init(&f.s, &f.p) == DTN_OK);
         dtn_speed_controller_reset(&f.s, 7.44, n0);
         for (int k = 0; k < 3000; ++k) {
@@ -253,9 +237,8 @@ TEST_CASE("speed controller: the integral winds up only while the shaft can foll
         }
         CHECK(f.s.integral == Approx(-1e5 / (8.44e7 * 1e-4)).epsilon(1e-12));
     }
-    SECTION("k_ui T_p,n >= k_up (T s^3 + s^2 + k_up s + k_ui unstable) is refused")
-    {
-        f.p.k_ui = 1e-3; // 1e-3 x 20 s = 0.02 = k_up
+    SECTION("k_ui T_p,n >= k_up (T s^3 + s^2 + k_up s + k_ui unstable) is refused") {
+        f.p.k_ui = 1e-3;  // 1e-3 x 20 s = 0.02 = k_up
         CHECK(dtn_speed_controller_init(&f.s, &f.p) == DTN_ERR_TIME_SCALE);
         f.p.k_ui = -1e-4;
         CHECK(dtn_speed_controller_init(&f.s, &f.p) == DTN_ERR_RANGE);

@@ -8,8 +8,7 @@
 
 using fwtest::kDeg;
 
-TEST_CASE("supervisor: init checks and defaults")
-{
+TEST_CASE("supervisor: init checks and defaults") {
     dtn_supervisor_params_t p;
     dtn_supervisor_state_t s;
     dtn_supervisor_default_params(&p);
@@ -29,8 +28,7 @@ TEST_CASE("supervisor: init checks and defaults")
     CHECK(dtn_supervisor_init(&s, &q) == DTN_ERR_RANGE);
 }
 
-TEST_CASE("supervisor: roll activation is latched and timed")
-{
+TEST_CASE("supervisor: roll activation is latched and timed") {
     dtn_supervisor_params_t p;
     dtn_supervisor_state_t s;
     dtn_supervisor_default_params(&p);
@@ -59,8 +57,7 @@ TEST_CASE("supervisor: roll activation is latched and timed")
     CHECK(out.active);
 }
 
-TEST_CASE("supervisor: time activation and detuning NONE never activates")
-{
+TEST_CASE("supervisor: time activation and detuning NONE never activates") {
     dtn_supervisor_params_t p;
     dtn_supervisor_state_t s;
     dtn_supervisor_default_params(&p);

@@ -38,34 +38,57 @@ std::int64_t utime(std::int64_t t) {
     return t < 0 ? (t == INT64_MIN ? 0 : -t) : t;
 }
 
-constexpr int kMaxCycles = 3000;  // 300 s of bridge time at 10 Hz
-constexpr double kShaftMax = 2.5;                          // rev/s, speed controller default n_max
+constexpr int kMaxCycles = 3000;                                      // 300 s of bridge time at 10 Hz
+constexpr double kShaftMax = 2.5;                                     // rev/s, speed controller default n_max
 constexpr double kRudderMax = 35.0 * 3.14159265358979323846 / 180.0;  // heading controller delta_max
 
 double nasty(FuzzedDataProvider& in) {
-    static const double kValues[] = {
-        std::numeric_limits<double>::quiet_NaN(), -std::numeric_limits<double>::quiet_NaN(),
-        std::numeric_limits<double>::infinity(), -std::numeric_limits<double>::infinity(),
-        DBL_MAX, -DBL_MAX, 1e300, -1e300, 1e38, 4e38, -4e38, DBL_MIN, -DBL_MIN, 5e-324, 0.0, -0.0,
-        1e-30, 1.0, -1.0, 3.14159265358979, -3.14159265358979, 6.3, 100.0, -100.0, 7.44, 25.0, 2.6, -0.7};
+    static const double kValues[] = {std::numeric_limits<double>::quiet_NaN(),
+                                     -std::numeric_limits<double>::quiet_NaN(),
+                                     std::numeric_limits<double>::infinity(),
+                                     -std::numeric_limits<double>::infinity(),
+                                     DBL_MAX,
+                                     -DBL_MAX,
+                                     1e300,
+                                     -1e300,
+                                     1e38,
+                                     4e38,
+                                     -4e38,
+                                     DBL_MIN,
+                                     -DBL_MIN,
+                                     5e-324,
+                                     0.0,
+                                     -0.0,
+                                     1e-30,
+                                     1.0,
+                                     -1.0,
+                                     3.14159265358979,
+                                     -3.14159265358979,
+                                     6.3,
+                                     100.0,
+                                     -100.0,
+                                     7.44,
+                                     25.0,
+                                     2.6,
+                                     -0.7};
     return kValues[in.ConsumeIntegralInRange<std::size_t>(0, sizeof kValues / sizeof kValues[0] - 1)];
 }
 
 // A value for one field: 0 keep, 1 small change of a plausible value, 2 nasty, 3 raw bits.
 dtn_real_t value(FuzzedDataProvider& in, dtn_real_t old, double typical, double scale) {
     switch (in.ConsumeIntegralInRange<int>(0, 3)) {
-    case 0:
-        return old;
-    case 1:
-        return static_cast<dtn_real_t>(typical + scale * (in.ConsumeProbability<double>() - 0.5));
-    case 2:
-        return static_cast<dtn_real_t>(nasty(in));
-    default: {
-        const std::uint64_t bits = in.ConsumeIntegral<std::uint64_t>();
-        double d;
-        std::memcpy(&d, &bits, sizeof d);
-        return static_cast<dtn_real_t>(d);
-    }
+        case 0:
+            return old;
+        case 1:
+            return static_cast<dtn_real_t>(typical + scale * (in.ConsumeProbability<double>() - 0.5));
+        case 2:
+            return static_cast<dtn_real_t>(nasty(in));
+        default: {
+            const std::uint64_t bits = in.ConsumeIntegral<std::uint64_t>();
+            double d;
+            std::memcpy(&d, &bits, sizeof d);
+            return static_cast<dtn_real_t>(d);
+        }
     }
 }
 
@@ -74,17 +97,17 @@ void header(FuzzedDataProvider& in, dtn_sample_header_t& h, std::int64_t now) {
     h.valid = (f & 1) != 0 || (f & 6) == 6;
     h.fresh = (f & 2) != 0;
     switch ((f >> 3) & 3) {
-    case 0:
-        h.utime_us = now;
-        break;
-    case 1:
-        h.utime_us = utime(now - in.ConsumeIntegralInRange<std::int64_t>(0, 5000000));
-        break;
-    case 2:
-        break;  // keep (frozen timestamp)
-    default:
-        h.utime_us = utime(in.ConsumeIntegral<std::int64_t>());
-        break;
+        case 0:
+            h.utime_us = now;
+            break;
+        case 1:
+            h.utime_us = utime(now - in.ConsumeIntegralInRange<std::int64_t>(0, 5000000));
+            break;
+        case 2:
+            break;  // keep (frozen timestamp)
+        default:
+            h.utime_us = utime(in.ConsumeIntegral<std::int64_t>());
+            break;
     }
 }
 
@@ -123,17 +146,17 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
     for (int cycle = 0; cycle < kMaxCycles && in.remaining_bytes() > 0; ++cycle) {
         // Cycle time: mostly +0.1 s, sometimes a jump, a repeat or a step back.
         switch (in.ConsumeIntegralInRange<int>(0, 7)) {
-        case 0:
-            now += in.ConsumeIntegralInRange<std::int64_t>(-10000000, 10000000);
-            break;
-        case 1:
-            break;
-        case 2:
-            now = in.ConsumeIntegral<std::int64_t>() / 4;  // avoid signed overflow in the += below
-            break;
-        default:
-            now += 100000;
-            break;
+            case 0:
+                now += in.ConsumeIntegralInRange<std::int64_t>(-10000000, 10000000);
+                break;
+            case 1:
+                break;
+            case 2:
+                now = in.ConsumeIntegral<std::int64_t>() / 4;  // avoid signed overflow in the += below
+                break;
+            default:
+                now += 100000;
+                break;
         }
         now = utime(now);
         x.utime_us = now;

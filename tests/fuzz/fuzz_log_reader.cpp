@@ -40,7 +40,8 @@ int64_t read_all(const uint8_t* in, size_t size, uint64_t* stopped_at) {
             violated("channel length out of bounds", f->channel.size(), 0);
         ++n;
     }
-    if (!reader.at_end() && !reader.error()) violated("reader stopped with neither end nor error", reader.offset(), size);
+    if (!reader.at_end() && !reader.error())
+        violated("reader stopped with neither end nor error", reader.offset(), size);
     *stopped_at = reader.offset();
     return n;
 }

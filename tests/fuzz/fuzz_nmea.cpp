@@ -27,12 +27,12 @@
 
 namespace {
 
-[[noreturn]] void fail(const char *what, const char *line, size_t n) {
+[[noreturn]] void fail(const char* what, const char* line, size_t n) {
     std::fprintf(stderr, "fuzz_nmea: %s: '%.*s'\n", what, static_cast<int>(n), line);
     std::abort();
 }
 
-void check_written(dtn_nmea_error_t e, const char *b, size_t n, const char *what) {
+void check_written(dtn_nmea_error_t e, const char* b, size_t n, const char* what) {
     if (e != DTN_NMEA_OK) {
         if (n != 0) fail("a refused write reported a length", what, std::strlen(what));
         return;
@@ -42,15 +42,15 @@ void check_written(dtn_nmea_error_t e, const char *b, size_t n, const char *what
     if (dtn_nmea_parse(b, n, &s) != DTN_NMEA_OK) fail("a written sentence does not re-parse", b, n);
 }
 
-void check_value(dtn_input_channel_t ch, int i, double v, const char *line, size_t n) {
+void check_value(dtn_input_channel_t ch, int i, double v, const char* line, size_t n) {
     dtn_real_t lo, hi;
     dtn_nmea_value_range(ch, i, &lo, &hi);
     if (!std::isfinite(v) || v < lo || v > hi) fail("a value outside its range", line, n);
 }
 
-void check_samples(const dtn_bridge_inputs_t &in, const char *line, size_t n) {
-    const double mru[] = {in.mru.roll, in.mru.pitch, in.mru.heave, in.mru.roll_rate, in.mru.pitch_rate,
-                          in.mru.yaw_rate};
+void check_samples(const dtn_bridge_inputs_t& in, const char* line, size_t n) {
+    const double mru[] = {in.mru.roll,      in.mru.pitch,      in.mru.heave,
+                          in.mru.roll_rate, in.mru.pitch_rate, in.mru.yaw_rate};
     for (int i = 0; i < 6; ++i) check_value(DTN_INPUT_MRU, i, mru[i], line, n);
     const double gnss[] = {in.gnss.north, in.gnss.east, in.gnss.sog, in.gnss.cog};
     for (int i = 0; i < 4; ++i) check_value(DTN_INPUT_GNSS, i, gnss[i], line, n);
@@ -70,7 +70,7 @@ struct Path {
 };
 
 // The writes a cycle of the bridge would make with what was decoded.
-void write_all(Path &p, uint32_t alarms) {
+void write_all(Path& p, uint32_t alarms) {
     char b[DTN_NMEA_MAX_LENGTH + 8];
     size_t n = 0;
     check_written(dtn_nmea_write_htc_heading(b, sizeof b, &n, "II", p.inputs.gyro.heading, 0.6), b, n, "HTC H");
@@ -82,7 +82,7 @@ void write_all(Path &p, uint32_t alarms) {
     st.alarms = alarms;
     st.roll_amplitude = p.inputs.mru.roll;
     st.omega_e_estimate = p.inputs.mru.yaw_rate;
-    st.freq_ratio_estimate = p.inputs.gnss.north; // up to 2.1e7: the widest field
+    st.freq_ratio_estimate = p.inputs.gnss.north;  // up to 2.1e7: the widest field
     st.speed_setpoint = p.inputs.speedlog.speed;
     st.heading_setpoint = p.inputs.gnss.cog;
     check_written(dtn_nmea_write_status(b, sizeof b, &n, &st), b, n, "STA");
@@ -98,7 +98,7 @@ void write_all(Path &p, uint32_t alarms) {
 }
 
 // An ACN line: applied to the alerts, ARC written if refused, ALF if changed.
-void command(Path &p, const char *line, size_t n) {
+void command(Path& p, const char* line, size_t n) {
     dtn_nmea_sentence_t s;
     dtn_nmea_alert_command_t c;
     if (dtn_nmea_parse(line, n, &s) != DTN_NMEA_OK || dtn_nmea_read_acn(&s, &c) != DTN_NMEA_OK) return;
@@ -109,11 +109,12 @@ void command(Path &p, const char *line, size_t n) {
         check_written(dtn_nmea_write_arc(&c, p.utime, "II", b, sizeof b, &len), b, len, "ARC");
     }
     for (int i = 0; i < DTN_NMEA_ALERT_COUNT; ++i) {
-        if (changed & (1u << i)) check_written(dtn_nmea_write_alf(&p.alerts, i, "II", b, sizeof b, &len), b, len, "ALF");
+        if (changed & (1u << i))
+            check_written(dtn_nmea_write_alf(&p.alerts, i, "II", b, sizeof b, &len), b, len, "ALF");
     }
 }
 
-void sentence(Path &p, const char *line, size_t n, uint32_t alarms) {
+void sentence(Path& p, const char* line, size_t n, uint32_t alarms) {
     // decoded values straight from the decoder, checked before they reach a sample
     dtn_nmea_sentence_t s;
     if (dtn_nmea_parse(line, n, &s) == DTN_NMEA_OK) {
@@ -138,7 +139,7 @@ void sentence(Path &p, const char *line, size_t n, uint32_t alarms) {
 
 }  // namespace
 
-extern "C" int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size) {
+extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
     if (size < 4) return 0;
     Path p;
     dtn_nmea_decode_default_params(&p.params);
@@ -152,7 +153,7 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size) {
     std::memset(&p.inputs, 0, sizeof p.inputs);
     dtn_nmea_alerts_init(&p.alerts);
     const uint32_t alarms = static_cast<uint32_t>(data[0]) * 0x01010101u;
-    const char *text = reinterpret_cast<const char *>(data + 4);
+    const char* text = reinterpret_cast<const char*>(data + 4);
     const size_t n = size - 4;
     if ((data[0] & 1u) == 0) {
         size_t begin = 0;

@@ -20,12 +20,11 @@ namespace obstest {
 constexpr double kPi = 3.14159265358979323846;
 constexpr double kDeg = kPi / 180.0;
 constexpr double kG = 9.81;
-constexpr double kOmega0 = 0.4684;            // rad/s, Sections 8.2 and 9.2 / Table 9.1
-constexpr double kWaveNumber = kOmega0 * kOmega0 / kG; // k_w = omega_0^2 / g = 0.022365 rad/m
+constexpr double kOmega0 = 0.4684;                      // rad/s, Sections 8.2 and 9.2 / Table 9.1
+constexpr double kWaveNumber = kOmega0 * kOmega0 / kG;  // k_w = omega_0^2 / g = 0.022365 rad/m
 
 template <std::size_t N, class F>
-void rk4(double (&x)[N], double t, double h, F f)
-{
+void rk4(double (&x)[N], double t, double h, F f) {
     double k1[N], k2[N], k3[N], k4[N], tmp[N];
     f(t, x, k1);
     for (std::size_t i = 0; i < N; ++i) tmp[i] = x[i] + 0.5 * h * k1[i];
@@ -49,27 +48,26 @@ void rk4(double (&x)[N], double t, double h, F f)
 // omega_e / omega_phi = 1.975: "about twice the natural roll frequency" (Section 8.2).
 struct Ch8Ship {
     double m44, d44, gamma2, gamma1, k3, m11, d11;
-    Ch8Ship()
-    {
+    Ch8Ship() {
         const detune::plant::ReducedShipParams p;
-        m44 = p.roll_inertia - p.added_inertia_roll;  // 1.6184e10
-        d44 = -p.roll_damping_linear;                 // 3.20e8
-        gamma2 = p.water_density * p.gravity * p.displacement * p.gm_mean; // rho g nabla GM_m
-        gamma1 = p.gm_amplitude / p.gm_mean;          // GM_a / GM_m = 0.4398
-        k3 = p.gm_cubic;                              // 2.974e9
-        m11 = p.mass - p.added_mass_surge;            // 8.44e7
-        d11 = 5.73e4; // linear surge damping of (8.3) (ITTC secant at 5.66 m/s); it cancels
-                      // out of the speed profile (8.24) with the feed-forward (8.23)
+        m44 = p.roll_inertia - p.added_inertia_roll;                        // 1.6184e10
+        d44 = -p.roll_damping_linear;                                       // 3.20e8
+        gamma2 = p.water_density * p.gravity * p.displacement * p.gm_mean;  // rho g nabla GM_m
+        gamma1 = p.gm_amplitude / p.gm_mean;                                // GM_a / GM_m = 0.4398
+        k3 = p.gm_cubic;                                                    // 2.974e9
+        m11 = p.mass - p.added_mass_surge;                                  // 8.44e7
+        d11 = 5.73e4;  // linear surge damping of (8.3) (ITTC secant at 5.66 m/s); it cancels
+                       // out of the speed profile (8.24) with the feed-forward (8.23)
     }
 };
 
 // One sample of the Chapter 8 simulation (at the bridge rate).
 struct Ch8Sample {
     double t;
-    double roll, roll_rate, speed_true, omega_e_true; // truth
-    double roll_meas, rate_meas, speed_meas;          // sensors
+    double roll, roll_rate, speed_true, omega_e_true;  // truth
+    double roll_meas, rate_meas, speed_meas;           // sensors
     bool speed_fresh;
-    double tau_surge; // tau_1c of (8.23), N
+    double tau_surge;  // tau_1c of (8.23), N
 };
 
 // The Section 8.2 case: the ship accelerates from 5 m/s to u_r = 5.66 m/s through the
@@ -80,30 +78,27 @@ struct Ch8Sample {
 // 2 Hz) noise as the project's sensor defaults. Initial roll (8.26): 2 pi/90 rad,
 // pi/90 rad/s. `speed_after` (at t > t_change) lets the ship slow down later (extension).
 class Ch8Case {
-public:
-    explicit Ch8Case(unsigned seed = 1, double u_r = 5.66, double t_change = 1e9,
-                     double u_after = 5.66)
-        : rng_(seed), u_r_(u_r), t_change_(t_change), u_after_(u_after)
-    {
-        x_[0] = 2.0 * kPi / 90.0; // (8.26)
+  public:
+    explicit Ch8Case(unsigned seed = 1, double u_r = 5.66, double t_change = 1e9, double u_after = 5.66)
+        : rng_(seed), u_r_(u_r), t_change_(t_change), u_after_(u_after) {
+        x_[0] = 2.0 * kPi / 90.0;  // (8.26)
         x_[1] = kPi / 90.0;
-        x_[2] = 0.0;              // excitation phase theta
-        x_[3] = 5.0;              // u_d
-        x_[4] = 0.0;              // u_d'
-        x_[5] = 5.0;              // u (follows u_d)
-        x_[6] = 0.0;              // wave filter (8.20) states
+        x_[2] = 0.0;  // excitation phase theta
+        x_[3] = 5.0;  // u_d
+        x_[4] = 0.0;  // u_d'
+        x_[5] = 5.0;  // u (follows u_d)
+        x_[6] = 0.0;  // wave filter (8.20) states
         x_[7] = 0.0;
     }
     const Ch8Ship ship;
-    double relative_heading_cos = -1.0; // cos(beta_w - psi): -1 = head seas (8.4)
+    double relative_heading_cos = -1.0;  // cos(beta_w - psi): -1 = head seas (8.4)
 
     // Advances 0.1 s (two RK4 steps of 0.05 s) and returns the sample at the new time.
-    Ch8Sample next()
-    {
+    Ch8Sample next() {
         for (int i = 0; i < 2; ++i) {
-            white_ = normal_(rng_) / std::sqrt(kH); // unit-PSD white noise, held over the step
+            white_ = normal_(rng_) / std::sqrt(kH);  // unit-PSD white noise, held over the step
             const double t0 = t_;
-            rk4(x_, t0, kH, [this](double t, const double *s, double *d) { derivative(t, s, d); });
+            rk4(x_, t0, kH, [this](double t, const double* s, double* d) { derivative(t, s, d); });
             t_ = t0 + kH;
         }
         ++k_;
@@ -117,31 +112,29 @@ public:
         o.rate_meas = o.roll_rate + normal_(rng_) * 0.01 * kDeg;
         o.speed_fresh = (k_ % 5 == 0);
         o.speed_meas = o.speed_true + normal_(rng_) * 0.05;
-        o.tau_surge = ship.m11 * (x_[4] + ship.d11 / ship.m11 * x_[3]); // (8.23)
+        o.tau_surge = ship.m11 * (x_[4] + ship.d11 / ship.m11 * x_[3]);  // (8.23)
         return o;
     }
 
-private:
+  private:
     static constexpr double kH = 0.05;
     static constexpr double kZetaW = 0.1, kSigmaW = 0.139, kOmegaU = 0.1;
 
-    double speed(const double *s) const { return s[5] + 2.0 * kZetaW * kOmega0 * kSigmaW * s[7]; }
-    double omega_e(double u) const
-    {
-        return std::fabs(kOmega0 - kWaveNumber * u * relative_heading_cos); // (7.16)
+    double speed(const double* s) const { return s[5] + 2.0 * kZetaW * kOmega0 * kSigmaW * s[7]; }
+    double omega_e(double u) const {
+        return std::fabs(kOmega0 - kWaveNumber * u * relative_heading_cos);  // (7.16)
     }
-    void derivative(double t, const double *s, double *d) const
-    {
-        const Ch8Ship &p = ship;
+    void derivative(double t, const double* s, double* d) const {
+        const Ch8Ship& p = ship;
         const double u_r = (t > t_change_) ? u_after_ : u_r_;
         d[0] = s[1];
-        d[1] = -(p.d44 * s[1] + p.gamma2 * (1.0 + p.gamma1 * std::cos(s[2])) * s[0] +
-                 p.k3 * s[0] * s[0] * s[0]) / p.m44;
+        d[1] =
+            -(p.d44 * s[1] + p.gamma2 * (1.0 + p.gamma1 * std::cos(s[2])) * s[0] + p.k3 * s[0] * s[0] * s[0]) / p.m44;
         d[2] = omega_e(speed(s));
-        d[3] = s[4];                                                          // (8.21)
+        d[3] = s[4];  // (8.21)
         d[4] = kOmegaU * kOmegaU * (u_r - s[3]) - 2.0 * kOmegaU * s[4];
-        d[5] = s[4] - p.d11 / p.m11 * (s[5] - s[3]);                          // (8.24)
-        d[6] = s[7];                                                          // (8.20)
+        d[5] = s[4] - p.d11 / p.m11 * (s[5] - s[3]);  // (8.24)
+        d[6] = s[7];                                  // (8.20)
         d[7] = -kOmega0 * kOmega0 * s[6] - 2.0 * kZetaW * kOmega0 * s[7] + white_;
     }
 
@@ -164,8 +157,7 @@ private:
 // 9 m/s gives the thesis' 0.6697 rad/s; with cos(10 deg) it would be 0.6666).
 struct Ch9Ship {
     double m44, d44, k44, k_phi_t, alpha_phi, k3, k_wphi, alpha_wphi;
-    explicit Ch9Ship(double m44_ = 1.41e10)
-    {
+    explicit Ch9Ship(double m44_ = 1.41e10) {
         const detune::plant::ReducedShipParams p;
         m44 = m44_;
         d44 = p.d44;
@@ -177,34 +169,32 @@ struct Ch9Ship {
         alpha_wphi = p.alpha_wphi;
     }
     // phi'' of (9.27) at (phi, phi', theta).
-    double roll_acceleration(double phi, double p, double theta) const
-    {
-        return (k_wphi * std::sin(theta + alpha_wphi) - d44 * p -
-                (k44 + k_phi_t * std::cos(theta + alpha_phi)) * phi - k3 * phi * phi * phi) / m44;
+    double roll_acceleration(double phi, double p, double theta) const {
+        return (k_wphi * std::sin(theta + alpha_wphi) - d44 * p - (k44 + k_phi_t * std::cos(theta + alpha_phi)) * phi -
+                k3 * phi * phi * phi) /
+               m44;
     }
 };
 
 enum class SpeedProfile {
-    constant9,   // 9 m/s (Table 9.2 case)
-    ramp9to12,   // 9 m/s, linear to 12 m/s over 600-800 s (Table 9.3 case)
-    slow9to5     // 9 m/s for 1000 s, then to 5 m/s in 200 s (switching case)
+    constant9,  // 9 m/s (Table 9.2 case)
+    ramp9to12,  // 9 m/s, linear to 12 m/s over 600-800 s (Table 9.3 case)
+    slow9to5    // 9 m/s for 1000 s, then to 5 m/s in 200 s (switching case)
 };
 
-inline double profile_speed(SpeedProfile p, double t)
-{
+inline double profile_speed(SpeedProfile p, double t) {
     switch (p) {
-    case SpeedProfile::constant9:
-        return 9.0;
-    case SpeedProfile::ramp9to12:
-        return t < 600.0 ? 9.0 : (t > 800.0 ? 12.0 : 9.0 + 3.0 * (t - 600.0) / 200.0);
-    case SpeedProfile::slow9to5:
-        return t < 1000.0 ? 9.0 : (t > 1200.0 ? 5.0 : 9.0 - 4.0 * (t - 1000.0) / 200.0);
+        case SpeedProfile::constant9:
+            return 9.0;
+        case SpeedProfile::ramp9to12:
+            return t < 600.0 ? 9.0 : (t > 800.0 ? 12.0 : 9.0 + 3.0 * (t - 600.0) / 200.0);
+        case SpeedProfile::slow9to5:
+            return t < 1000.0 ? 9.0 : (t > 1200.0 ? 5.0 : 9.0 - 4.0 * (t - 1000.0) / 200.0);
     }
     return 9.0;
 }
 
-inline double ch9_omega_e(SpeedProfile p, double t)
-{
+inline double ch9_omega_e(SpeedProfile p, double t) {
     return kOmega0 + kWaveNumber * profile_speed(p, t);
 }
 
@@ -212,14 +202,13 @@ inline double ch9_omega_e(SpeedProfile p, double t)
 // 10 Hz (the thesis' 10 Hz fixed step), integrated by RK4 at 0.05 s; theta = integral of
 // omega_e (9.28). Calls sample(t, phi) at t = 0.1, 0.2, ..., t_end.
 template <class F>
-void simulate_ch9(const Ch9Ship &ship, SpeedProfile prof, double t_end, F sample)
-{
+void simulate_ch9(const Ch9Ship& ship, SpeedProfile prof, double t_end, F sample) {
     double x[3] = {0.0, 0.0, 0.0};
     const double h = 0.05;
     const long n = static_cast<long>(std::lround(t_end / h));
     for (long i = 1; i <= n; ++i) {
         const double t0 = static_cast<double>(i - 1) * h;
-        rk4(x, t0, h, [&](double t, const double *s, double *d) {
+        rk4(x, t0, h, [&](double t, const double* s, double* d) {
             d[0] = s[1];
             d[1] = ship.roll_acceleration(s[0], s[1], s[2]);
             d[2] = ch9_omega_e(prof, t);
@@ -230,4 +219,4 @@ void simulate_ch9(const Ch9Ship &ship, SpeedProfile prof, double t_end, F sample
     }
 }
 
-} // namespace obstest
+}  // namespace obstest

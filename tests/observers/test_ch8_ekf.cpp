@@ -20,8 +20,7 @@ struct Run {
     std::vector<double> t, we, we_bound, w0, w0_bound, we_true, roll;
 
     // Mean of the true omega_e over [t0, t1].
-    double true_mean(double t0, double t1) const
-    {
+    double true_mean(double t0, double t1) const {
         double s = 0.0;
         int n = 0;
         for (std::size_t i = 0; i < t.size(); ++i) {
@@ -32,8 +31,7 @@ struct Run {
         }
         return s / n;
     }
-    double max_rel(const std::vector<double> &v, double ref, double t0, double t1) const
-    {
+    double max_rel(const std::vector<double>& v, double ref, double t0, double t1) const {
         double m = 0.0;
         for (std::size_t i = 0; i < t.size(); ++i) {
             if (t[i] >= t0 && t[i] <= t1) {
@@ -42,7 +40,7 @@ struct Run {
         }
         return m;
     }
-    double max_rel_track(double t0, double t1) const // against the instantaneous truth
+    double max_rel_track(double t0, double t1) const  // against the instantaneous truth
     {
         double m = 0.0;
         for (std::size_t i = 0; i < t.size(); ++i) {
@@ -52,8 +50,7 @@ struct Run {
         }
         return m;
     }
-    double at(const std::vector<double> &v, double tq) const
-    {
+    double at(const std::vector<double>& v, double tq) const {
         for (std::size_t i = 0; i < t.size(); ++i) {
             if (t[i] >= tq - 1e-9) {
                 return v[i];
@@ -61,8 +58,7 @@ struct Run {
         }
         return v.back();
     }
-    double max_roll_deg(double t0, double t1) const
-    {
+    double max_roll_deg(double t0, double t1) const {
         double m = 0.0;
         for (std::size_t i = 0; i < t.size(); ++i) {
             if (t[i] >= t0 && t[i] < t1) {
@@ -76,8 +72,7 @@ struct Run {
 // The EKF with the Section 8.2 ship's model: (8.2) with the Table 7.1 coefficients and
 // the cubic spring of the simulated ship, alpha = 0 (the excitation phase at t = 0, where
 // the simulation starts), the surge model of (8.3) with the case's m11, d11.
-dtn_ekf_params_t ch8_params(dtn_ekf_phase_model_t model)
-{
+dtn_ekf_params_t ch8_params(dtn_ekf_phase_model_t model) {
     const Ch8Ship ship;
     dtn_ekf_params_t p;
     dtn_ekf_default_params(&p);
@@ -94,11 +89,10 @@ dtn_ekf_params_t ch8_params(dtn_ekf_phase_model_t model)
     p.ship.added_mass = 0.0;
     p.ship.x_u = -ship.d11;
     p.ship.wetted_surface = 0.0;
-    return p; // x0 = (8.26), P0, Qc, Rc: the defaults (see ekf.c)
+    return p;  // x0 = (8.26), P0, Qc, Rc: the defaults (see ekf.c)
 }
 
-Run run(const dtn_ekf_params_t &p, Ch8Case &c, double t_end, double heading = NAN)
-{
+Run run(const dtn_ekf_params_t& p, Ch8Case& c, double t_end, double heading = NAN) {
     dtn_ekf_state_t s;
     REQUIRE(dtn_ekf_init(&s, &p) == DTN_OK);
     Run r;
@@ -135,10 +129,9 @@ Run run(const dtn_ekf_params_t &p, Ch8Case &c, double t_end, double heading = NA
     return r;
 }
 
-} // namespace
+}  // namespace
 
-TEST_CASE("ch8: the (8.26) case with the thesis' EKF (phase omega_e t)")
-{
+TEST_CASE("ch8: the (8.26) case with the thesis' EKF (phase omega_e t)") {
     Ch8Case c(1);
     const Run r = run(ch8_params(DTN_EKF_PHASE_TIME), c, 1000.0);
     const double mean = r.true_mean(400.0, 1000.0);
@@ -149,11 +142,12 @@ TEST_CASE("ch8: the (8.26) case with the thesis' EKF (phase omega_e t)")
     CHECK(r.max_roll_deg(900, 1000) > 15.0);
     const double e_we = r.max_rel(r.we, mean, 500.0, 1000.0);
     const double e_w0 = r.max_rel(r.w0, kOmega0, 500.0, 1000.0);
-    std::printf("ch8 (thesis phase model): max |omega_e - mean| / mean over 500-1000 s = %.3f %%, "
-                "max |omega_0 - 0.4684| / 0.4684 = %.3f %%; 3-sigma bound of omega_e %.4f -> %.4f "
-                "(500 s) -> %.4f (1000 s) rad/s, of omega_0 %.4f -> %.4f rad/s\n",
-                100 * e_we, 100 * e_w0, r.at(r.we_bound, 0), r.at(r.we_bound, 500),
-                r.at(r.we_bound, 1000), r.at(r.w0_bound, 0), r.at(r.w0_bound, 1000));
+    std::printf(
+        "ch8 (thesis phase model): max |omega_e - mean| / mean over 500-1000 s = %.3f %%, "
+        "max |omega_0 - 0.4684| / 0.4684 = %.3f %%; 3-sigma bound of omega_e %.4f -> %.4f "
+        "(500 s) -> %.4f (1000 s) rad/s, of omega_0 %.4f -> %.4f rad/s\n",
+        100 * e_we, 100 * e_w0, r.at(r.we_bound, 0), r.at(r.we_bound, 500), r.at(r.we_bound, 1000), r.at(r.w0_bound, 0),
+        r.at(r.w0_bound, 1000));
     // Issue 4: within 2 % of the true mean within 500 s, omega_0 within 5 % while the
     // resonance lasts. (It does better: 0.2 % and 0.1 %.)
     CHECK(e_we < 0.02);
@@ -173,8 +167,7 @@ TEST_CASE("ch8: the (8.26) case with the thesis' EKF (phase omega_e t)")
     CHECK(r.at(r.w0_bound, 1000.0) < 0.01 * r.at(r.w0_bound, 0.0));
 }
 
-TEST_CASE("ch8: the phase-state EKF locks whatever the excitation phase at start")
-{
+TEST_CASE("ch8: the phase-state EKF locks whatever the excitation phase at start") {
     // The filter is told alpha = e while the ship's excitation starts at phase 0: an
     // unknown wave phase. 0.5 % after 500 s for every e (observed: < 0.1 %).
     for (double e : {-3.0, -2.0, -1.0, 0.0, 1.0, 2.0, 3.0}) {
@@ -189,8 +182,7 @@ TEST_CASE("ch8: the phase-state EKF locks whatever the excitation phase at start
     }
 }
 
-TEST_CASE("ch8: the thesis' phase model needs the excitation phase at start")
-{
+TEST_CASE("ch8: the thesis' phase model needs the excitation phase at start") {
     // Same as above with the thesis' omega_e t. The estimate must absorb a phase error e
     // as omega_e + e / t: with |e| = 1 rad it is still within 0.5 % at 500 s, with
     // |e| = 2-3 rad it is 2.7-5 % off (and converges only as 1/t).
@@ -212,8 +204,7 @@ TEST_CASE("ch8: the thesis' phase model needs the excitation phase at start")
     }
 }
 
-TEST_CASE("ch8: without the dispersion constraint omega_0 is not observable at constant speed")
-{
+TEST_CASE("ch8: without the dispersion constraint omega_0 is not observable at constant speed") {
     // (8.5) carries (8.4) only differentiated: after the acceleration the speed is
     // constant and nothing informs omega_0 (Figure 8.2: a wide, slowly converging bound).
     Ch8Case c(1);
@@ -227,8 +218,7 @@ TEST_CASE("ch8: without the dispersion constraint omega_0 is not observable at c
     CHECK(r.at(r.w0_bound, 1000.0) > 0.1);
 }
 
-TEST_CASE("ch8: a linear roll model (8.2) on a ship with a cubic spring goes astray")
-{
+TEST_CASE("ch8: a linear roll model (8.2) on a ship with a cubic spring goes astray") {
     // Why the filter's model carries k3: at 20 deg the cubic term is half the linear
     // spring, and the linear model explains the roll with a wrong omega_e.
     Ch8Case c(1);
@@ -238,8 +228,7 @@ TEST_CASE("ch8: a linear roll model (8.2) on a ship with a cubic spring goes ast
     CHECK(std::fabs(r.at(r.we, 1000.0) - 0.5950) / 0.5950 > 0.10);
 }
 
-TEST_CASE("ch8: omega_e follows a later speed change (dispersion constraint)")
-{
+TEST_CASE("ch8: omega_e follows a later speed change (dispersion constraint)") {
     // At 600 s the ship is ordered to 3.5 m/s (omega_e 0.595 -> 0.547). Both phase models
     // track the instantaneous omega_e within 1 % from 800 s (observed 0.2 % / 0.05 %):
     // omega_0 is known by then, and (8.4) maps the measured speed to omega_e.
@@ -253,8 +242,7 @@ TEST_CASE("ch8: omega_e follows a later speed change (dispersion constraint)")
     }
 }
 
-TEST_CASE("ch8: heading-aware form (7.16) with the heading measured")
-{
+TEST_CASE("ch8: heading-aware form (7.16) with the heading measured") {
     // Bow seas 30 deg off the bow: beta_w - psi = 150 deg, omega_e = omega_0 +
     // k_w u cos(30 deg) = 0.578 rad/s at 5.66 m/s (still parametric: ratio 1.92).
     const double rel = 150.0 * kDeg;
@@ -265,7 +253,7 @@ TEST_CASE("ch8: heading-aware form (7.16) with the heading measured")
     const Run with = run(p, c1, 800.0, psi);
     Ch8Case c2(3);
     c2.relative_heading_cos = std::cos(rel);
-    const Run without = run(p, c2, 800.0); // head-sea form (8.4)
+    const Run without = run(p, c2, 800.0);  // head-sea form (8.4)
     // omega_e comes from the roll either way.
     CHECK(with.max_rel(with.we, with.true_mean(400, 800), 500.0, 800.0) < 0.005);
     CHECK(without.max_rel(without.we, without.true_mean(400, 800), 500.0, 800.0) < 0.005);
@@ -274,8 +262,7 @@ TEST_CASE("ch8: heading-aware form (7.16) with the heading measured")
     CHECK(without.at(without.w0, 800.0) == Approx(0.4580).margin(2e-3));
 }
 
-TEST_CASE("ch8: without a surge-force model, tau_1c = d11 x (last speed-log reading) will do")
-{
+TEST_CASE("ch8: without a surge-force model, tau_1c = d11 x (last speed-log reading) will do") {
     // The bridge may not know tau_1c of (8.23). Feeding the steady-state force of the last
     // measured speed makes the model's u_dot ~ 0 between speed-log readings; omega_e and
     // omega_0 are as good as with the true force (observed 0.1 % / 0.1 %), also through
@@ -296,7 +283,7 @@ TEST_CASE("ch8: without a surge-force model, tau_1c = d11 x (last speed-log read
         in.speed = m.speed_meas;
         in.roll_fresh = in.roll_rate_fresh = true;
         in.speed_fresh = m.speed_fresh;
-        in.tau_surge = -p.ship.x_u * last_speed; // d11 u
+        in.tau_surge = -p.ship.x_u * last_speed;  // d11 u
         dtn_ekf_output_t o;
         REQUIRE(dtn_ekf_step(&s, &p, &in, &o) == DTN_OK);
         if ((m.t >= 500.0 && m.t <= 600.0) || m.t >= 800.0) {
@@ -307,4 +294,3 @@ TEST_CASE("ch8: without a surge-force model, tau_1c = d11 x (last speed-log read
     CHECK(worst_we < 0.01);
     CHECK(worst_w0 < 0.005);
 }
-

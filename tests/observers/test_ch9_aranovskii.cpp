@@ -28,8 +28,7 @@ struct Run {
     std::vector<double> t, we, we_true, roll, amp;
     std::vector<int> assumed;
 
-    double mse(double t0, double t1) const
-    {
+    double mse(double t0, double t1) const {
         double s = 0.0;
         int n = 0;
         for (std::size_t i = 0; i < t.size(); ++i) {
@@ -42,8 +41,7 @@ struct Run {
         return s / n;
     }
     // First time the estimate comes within `rel` of the truth.
-    double first_within(double rel) const
-    {
+    double first_within(double rel) const {
         for (std::size_t i = 0; i < t.size(); ++i) {
             if (std::fabs(we[i] - we_true[i]) < rel * we_true[i]) {
                 return t[i];
@@ -51,8 +49,7 @@ struct Run {
         }
         return 1e9;
     }
-    double max_abs_error(double t0, double t1) const
-    {
+    double max_abs_error(double t0, double t1) const {
         double m = 0.0;
         for (std::size_t i = 0; i < t.size(); ++i) {
             if (t[i] >= t0 && t[i] <= t1) {
@@ -61,8 +58,7 @@ struct Run {
         }
         return m;
     }
-    double max_roll_deg(double t0, double t1) const
-    {
+    double max_roll_deg(double t0, double t1) const {
         double m = 0.0;
         for (std::size_t i = 0; i < t.size(); ++i) {
             if (t[i] >= t0 && t[i] < t1) {
@@ -73,8 +69,7 @@ struct Run {
     }
 };
 
-Run run(const dtn_aranovskii_params_t &p, SpeedProfile prof, double t_end, double m44 = 1.41e10)
-{
+Run run(const dtn_aranovskii_params_t& p, SpeedProfile prof, double t_end, double m44 = 1.41e10) {
     dtn_aranovskii_state_t s;
     REQUIRE(dtn_aranovskii_init(&s, &p) == DTN_OK);
     Run r;
@@ -94,8 +89,7 @@ Run run(const dtn_aranovskii_params_t &p, SpeedProfile prof, double t_end, doubl
 
 // Figures 9.1/9.2: a fixed gain from t = 0, omega_e = 2 sqrt|theta| throughout
 // ("omega_e,0 = 2 sqrt|theta_s,0|").
-dtn_aranovskii_params_t fixed_gain(double ko)
-{
+dtn_aranovskii_params_t fixed_gain(double ko) {
     dtn_aranovskii_params_t p;
     dtn_aranovskii_default_params(&p);
     p.ko1 = p.ko2 = p.ko3 = ko;
@@ -105,8 +99,7 @@ dtn_aranovskii_params_t fixed_gain(double ko)
 }
 
 // Time at which the estimated amplitude first falls to sigma_r after t0.
-double amplitude_crossing(const Run &r, double sigma_r, double t0)
-{
+double amplitude_crossing(const Run& r, double sigma_r, double t0) {
     for (std::size_t i = 0; i < r.t.size(); ++i) {
         if (r.t[i] > t0 && r.amp[i] <= sigma_r) {
             return r.t[i];
@@ -115,22 +108,21 @@ double amplitude_crossing(const Run &r, double sigma_r, double t0)
     return 1e9;
 }
 
-} // namespace
+}  // namespace
 
-TEST_CASE("ch9: the test plant is (9.27) as the project's plant computes it")
-{
+TEST_CASE("ch9: the test plant is (9.27) as the project's plant computes it") {
     // ReducedShip, timevarying law with the direct moment, head seas, zeta0 = 2.5 m (the
     // coefficients' reference amplitude, so no scaling), m44 and k_wphi of Table 9.1.
     detune::plant::ReducedShipParams p;
     p.roll_law = detune::plant::RollLaw::timevarying;
     p.m44 = 1.41e10;
     p.k_wphi = 8.627e7;
-    const double lambda = 2.0 * kPi * kG / (kOmega0 * kOmega0); // omega_0 = 0.4684 rad/s
+    const double lambda = 2.0 * kPi * kG / (kOmega0 * kOmega0);  // omega_0 = 0.4684 rad/s
     const auto wave = detune::plant::RegularWave::make(2.5, lambda, kPi);
     const detune::plant::ReducedShip ship(p, wave);
     CHECK(wave.omega0() == Approx(kOmega0).epsilon(1e-12));
     auto x = ship.initial_state(9.0, 0.0, 0.0);
-    CHECK(ship.encounter_frequency(x) == Approx(0.6697).margin(5e-5)); // Section 9.2
+    CHECK(ship.encounter_frequency(x) == Approx(0.6697).margin(5e-5));  // Section 9.2
     CHECK(ship.encounter_frequency(x) == Approx(ch9_omega_e(SpeedProfile::constant9, 0.0)).epsilon(1e-12));
     const Ch9Ship mine;
     using S = detune::plant::ReducedShip;
@@ -145,8 +137,7 @@ TEST_CASE("ch9: the test plant is (9.27) as the project's plant computes it")
     }
 }
 
-TEST_CASE("ch9: m44 = 1.41e10 of Table 9.1 reproduces the case study, 1.63e10 does not")
-{
+TEST_CASE("ch9: m44 = 1.41e10 of Table 9.1 reproduces the case study, 1.63e10 does not") {
     // Both are parametric at 9 m/s (omega_e / omega_phi = 1.90 and 2.04). Table 9.1's
     // 1.41e10 gives the roll of Figure 9.1 (axis +-20 deg) and the amplitude crossing
     // sigma_r = 8 deg "after about 1100 seconds" (Section 9.2); the project's 1.63e10
@@ -155,10 +146,11 @@ TEST_CASE("ch9: m44 = 1.41e10 of Table 9.1 reproduces the case study, 1.63e10 do
     dtn_aranovskii_default_params(&p);
     const Run a = run(p, SpeedProfile::slow9to5, 1400.0, 1.41e10);
     const Run b = run(p, SpeedProfile::slow9to5, 1400.0, 1.63e10);
-    std::printf("ch9 m44 check: max roll 400-1000 s: %.1f deg (1.41e10), %.1f deg (1.63e10); "
-                "sigma_r crossed at %.0f s / %.0f s\n",
-                a.max_roll_deg(400, 1000), b.max_roll_deg(400, 1000), amplitude_crossing(a, p.sigma_r, 1000),
-                amplitude_crossing(b, p.sigma_r, 1000));
+    std::printf(
+        "ch9 m44 check: max roll 400-1000 s: %.1f deg (1.41e10), %.1f deg (1.63e10); "
+        "sigma_r crossed at %.0f s / %.0f s\n",
+        a.max_roll_deg(400, 1000), b.max_roll_deg(400, 1000), amplitude_crossing(a, p.sigma_r, 1000),
+        amplitude_crossing(b, p.sigma_r, 1000));
     CHECK(a.max_roll_deg(100, 1000) <= 22.0);
     CHECK(a.max_roll_deg(400, 1000) >= 15.0);
     CHECK(b.max_roll_deg(400, 1000) >= 25.0);
@@ -166,8 +158,7 @@ TEST_CASE("ch9: m44 = 1.41e10 of Table 9.1 reproduces the case study, 1.63e10 do
     CHECK(amplitude_crossing(b, p.sigma_r, 1000) > 1150.0);
 }
 
-TEST_CASE("ch9: Table 9.2, constant 9 m/s: ko trades convergence time for steady error")
-{
+TEST_CASE("ch9: Table 9.2, constant 9 m/s: ko trades convergence time for steady error") {
     const double kos[3] = {0.5, 1.0, 5.0};
     double mse[3], t_conv[3];
     for (int i = 0; i < 3; ++i) {
@@ -194,8 +185,7 @@ TEST_CASE("ch9: Table 9.2, constant 9 m/s: ko trades convergence time for steady
     CHECK(mse[2] == Approx(7.207e-4).epsilon(0.01));
 }
 
-TEST_CASE("ch9: Table 9.3, ramp 9 -> 12 m/s over 600-800 s: tracked, same trade-off")
-{
+TEST_CASE("ch9: Table 9.3, ramp 9 -> 12 m/s over 600-800 s: tracked, same trade-off") {
     const double kos[3] = {0.5, 1.0, 5.0};
     double mse[3];
     for (int i = 0; i < 3; ++i) {
@@ -223,8 +213,7 @@ TEST_CASE("ch9: Table 9.3, ramp 9 -> 12 m/s over 600-800 s: tracked, same trade-
     CHECK(mse[2] == Approx(7.579e-4).epsilon(0.01));
 }
 
-TEST_CASE("ch9: switching gain re-converges after the resonance dies, a fixed gain does not")
-{
+TEST_CASE("ch9: switching gain re-converges after the resonance dies, a fixed gain does not") {
     // Figure 9.3: 9 m/s for 1000 s, then 5 m/s in 200 s; ko,1 = 10, ko,2 = 0.5,
     // ko,3 = 100, sigma_r = 8 deg, t_init = 100 s, t_lp = 40 s (the defaults). The "fixed
     // ko" estimator: ko = 10 for 100 s, then 0.5. Both read omega_e as the thesis does:
@@ -236,9 +225,10 @@ TEST_CASE("ch9: switching gain re-converges after the resonance dies, a fixed ga
     const Run a = run(sw, SpeedProfile::slow9to5, 2000.0);
     const Run b = run(fx, SpeedProfile::slow9to5, 2000.0);
     const double mse_a = a.mse(1400.0, 2000.0), mse_b = b.mse(1400.0, 2000.0);
-    std::printf("switching case: MSE 400-1000 s %.3e (switching) %.3e (fixed); "
-                "1400-2000 s %.3e (switching) %.3e (fixed)\n",
-                a.mse(400, 1000), b.mse(400, 1000), mse_a, mse_b);
+    std::printf(
+        "switching case: MSE 400-1000 s %.3e (switching) %.3e (fixed); "
+        "1400-2000 s %.3e (switching) %.3e (fixed)\n",
+        a.mse(400, 1000), b.mse(400, 1000), mse_a, mse_b);
     // "as long as the ship is still in parametric roll resonance the estimators perform
     // equally well": the gains differ only while the amplitude is below sigma_r, i.e.
     // for the few seconds after t_init while the roll is still building up (7.6 deg at
@@ -265,8 +255,7 @@ TEST_CASE("ch9: switching gain re-converges after the resonance dies, a fixed ga
     CHECK(mse_b > 1000.0 * mse_a);
 }
 
-TEST_CASE("ch9: in head seas (no direct roll) the AUTO estimator reads the free roll after the resonance")
-{
+TEST_CASE("ch9: in head seas (no direct roll) the AUTO estimator reads the free roll after the resonance") {
     // A limitation of the signal-based estimator worth knowing at the bridge: with
     // k_wphi = 0 there is no roll at omega_e once the resonance has died, only the free
     // decay near the natural frequency sqrt(k44 / m44) = 0.353 rad/s (damped: 0.3525),
@@ -284,9 +273,9 @@ TEST_CASE("ch9: in head seas (no direct roll) the AUTO estimator reads the free 
     double x[3] = {1.0 * kDeg, 0.0, 0.0};
     const double h = 0.05;
     dtn_aranovskii_output_t o{};
-    for (long i = 1; i <= 36000; ++i) { // 1800 s
+    for (long i = 1; i <= 36000; ++i) {  // 1800 s
         const double t0 = static_cast<double>(i - 1) * h;
-        rk4(x, t0, h, [&](double t, const double *q, double *d) {
+        rk4(x, t0, h, [&](double t, const double* q, double* d) {
             d[0] = q[1];
             d[1] = ship.roll_acceleration(q[0], q[1], q[2]);
             d[2] = ch9_omega_e(SpeedProfile::slow9to5, t);
@@ -300,4 +289,3 @@ TEST_CASE("ch9: in head seas (no direct roll) the AUTO estimator reads the free 
     CHECK(o.omega_e == Approx(w_free).epsilon(0.10));
     CHECK(std::fabs(o.omega_e - 0.5802) > 0.2);
 }
-

@@ -19,16 +19,14 @@ namespace {
 
 using MatX = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>;
 
-MatX firmware_expm(const MatX &a, int *squarings = nullptr)
-{
+MatX firmware_expm(const MatX& a, int* squarings = nullptr) {
     MatX out(a.rows(), a.cols());
     REQUIRE(dtn_mat_expm(a.data(), out.data(), static_cast<int>(a.rows()), squarings) == DTN_OK);
     return out;
 }
 
 // J of the Chapter 8 model (8.5) at x, t (thesis phase form, head seas), times dt.
-MatX jacobian_dt(const double x[5], double t, double dt)
-{
+MatX jacobian_dt(const double x[5], double t, double dt) {
     const double m44 = 1.6184e10, d44 = 3.2e8, g2 = 1.4687e9, g1 = 0.4398, k3 = 2.974e9;
     const double m11 = 8.44e7, d11 = 5.73e4, g = 9.81, tau = 3.3e5;
     const double ph = x[4] * t, udot = (tau - d11 * x[2]) / m11;
@@ -43,10 +41,9 @@ MatX jacobian_dt(const double x[5], double t, double dt)
     return j * dt;
 }
 
-} // namespace
+}  // namespace
 
-TEST_CASE("expm: firmware Pade agrees with Eigen's MatrixFunctions on the EKF's J dt")
-{
+TEST_CASE("expm: firmware Pade agrees with Eigen's MatrixFunctions on the EKF's J dt") {
     // Along a 0.5 rad parametric roll, t up to 4000 s: ||J dt||_1 grows to ~8 through
     // the t sin(x5 t) x1 entry, i.e. up to 4 squarings.
     int max_sq = 0;
@@ -63,11 +60,10 @@ TEST_CASE("expm: firmware Pade agrees with Eigen's MatrixFunctions on the EKF's 
             CHECK((f - ref).cwiseAbs().maxCoeff() <= 1e-13 * ref.cwiseAbs().maxCoeff());
         }
     }
-    CHECK(max_sq >= 4); // the scaling path is exercised (||J dt||_1 up to ~8)
+    CHECK(max_sq >= 4);  // the scaling path is exercised (||J dt||_1 up to ~8)
 }
 
-TEST_CASE("expm: firmware Pade agrees with Eigen on random matrices, n = 1 ... DTN_MAT_MAX")
-{
+TEST_CASE("expm: firmware Pade agrees with Eigen on random matrices, n = 1 ... DTN_MAT_MAX") {
     std::mt19937_64 rng(42);
     std::normal_distribution<double> n01(0.0, 1.0);
     for (int n = 1; n <= DTN_MAT_MAX; ++n) {

@@ -37,9 +37,9 @@ TEST_CASE("authenticator: genuine messages pass once, everything else is refused
     std::vector<uint8_t> got;
     CHECK(open_copy(bridge, "SIM_TICK", sealed, &got) == AuthVerdict::Accepted);
     CHECK(got == payload);
-    CHECK(open_copy(bridge, "SIM_TICK", sealed) == AuthVerdict::Replayed);    // the same again
-    CHECK(open_copy(plant, "SIM_TICK", sealed) == AuthVerdict::OwnMessage);   // looped back to its sender
-    CHECK(open_copy(bridge, "BRIDGE_CMD", sealed) == AuthVerdict::BadMac);    // moved to another channel
+    CHECK(open_copy(bridge, "SIM_TICK", sealed) == AuthVerdict::Replayed);   // the same again
+    CHECK(open_copy(plant, "SIM_TICK", sealed) == AuthVerdict::OwnMessage);  // looped back to its sender
+    CHECK(open_copy(bridge, "BRIDGE_CMD", sealed) == AuthVerdict::BadMac);   // moved to another channel
 
     for (size_t i = 0; i < sealed.size(); ++i) {  // any one bit flipped anywhere
         auto flipped = sealed;

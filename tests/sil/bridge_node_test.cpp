@@ -52,7 +52,7 @@ TEST_CASE("bridge node: answers the tick, refuses bad sensor messages") {
     mru.seq = 5;
     plant.publish(channel::kMru, mru);
     mru.seq = 3;
-    plant.publish(channel::kMru, mru);  // reordered (older than 5)
+    plant.publish(channel::kMru, mru);                                 // reordered (older than 5)
     plant.publish_raw(channel::kMru, 0, std::vector<uint8_t>(10, 0));  // authenticated, but not an mru_t
     const detune::tick_t tick{0, 0, 0, true, false};
     plant.publish(channel::kTick, tick);
@@ -103,8 +103,8 @@ TEST_CASE("bridge params: no PD heading gains on the Nomoto model is an error na
           DTN_SPEED_LAW_L1);
     CHECK(bridge_params_from(Scenario::parse("[bridge]\nspeed_law = \"l1\"\n", "l1.toml")).speed_law ==
           DTN_SPEED_LAW_L1);
-    CHECK(bridge_params_from(Scenario::parse("[bridge]\ndetuning = \"es_lcm\"\nspeed_law = \"feedback_linearising\"\n",
-                                             "fl.toml"))
+    CHECK(bridge_params_from(
+              Scenario::parse("[bridge]\ndetuning = \"es_lcm\"\nspeed_law = \"feedback_linearising\"\n", "fl.toml"))
               .speed_law == DTN_SPEED_LAW_FEEDBACK_LINEARISING);
 }
 

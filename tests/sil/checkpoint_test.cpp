@@ -29,8 +29,9 @@ constexpr double kDeg = 180.0 / M_PI;
 // late is missing, and the plant runs on at 20 times real time without one.
 RunSummary run_restart(const std::string& name, double down, std::vector<std::string> overrides = {}) {
     overrides.insert(overrides.end(), {"run.duration=200.0", "run.command_timeout=1.0", "run.speed_factor=20.0"});
-    const std::string toml = "[[faults]]\nchannel = \"bridge_process\"\nkind = \"kill\"\nstart = 100.0\nduration = " +
-                             std::to_string(down) + "\n";
+    const std::string toml =
+        "[[faults]]\nchannel = \"bridge_process\"\nkind = \"kill\"\nstart = 100.0\nduration = " + std::to_string(down) +
+        "\n";
     std::ifstream base(std::string(DETUNE_SCENARIO_DIR) + "/ch6-s3.toml");
     const std::string text((std::istreambuf_iterator<char>(base)), std::istreambuf_iterator<char>());
     overrides.push_back("run.transport=memq");
@@ -103,8 +104,7 @@ TEST_CASE("checkpoint: a bridge killed mid-detuning resumes the ramp from its ch
     // 0.0128 m/s. Bound: one checkpoint period of the ramp, 1 s x 0.016 m/s^2.
     const double speed_jump = a.after.speed_setpoint - a.before.speed_setpoint;
     INFO("speed set-point " << a.before.speed_setpoint << " -> " << a.after.speed_setpoint << " m/s, heading "
-                            << a.before.heading_setpoint * kDeg << " -> " << a.after.heading_setpoint * kDeg
-                            << " deg");
+                            << a.before.heading_setpoint * kDeg << " -> " << a.after.heading_setpoint * kDeg << " deg");
     CHECK(speed_jump == Approx(0.0128).margin(1e-4));  // 1e-4: the ramp's rate is 0.0160 to 3 digits
     CHECK(std::fabs(speed_jump) <= 1.0 * 0.016);
     // The heading set-point (the reference model, primed at the measured heading; the ramp does not
@@ -114,7 +114,9 @@ TEST_CASE("checkpoint: a bridge killed mid-detuning resumes the ramp from its ch
     CHECK(std::filesystem::file_size(bridge_checkpoint_path(out_path("checkpoint-resume"))) == DTN_CHECKPOINT_SIZE);
 }
 
-TEST_CASE("checkpoint: without it (bridge.checkpoint_period = 0) the restarted bridge drops the detuning and activates again") {
+TEST_CASE(
+    "checkpoint: without it (bridge.checkpoint_period = 0) the restarted bridge drops the detuning and activates "
+    "again") {
     const RunSummary r = run_restart("checkpoint-off", 20.0, {"bridge.checkpoint_period=0"});
     CHECK(r.steps == 4000);
     const auto st = cycles_of(read_log(out_path("checkpoint-off")));
@@ -134,7 +136,9 @@ TEST_CASE("checkpoint: without it (bridge.checkpoint_period = 0) the restarted b
     CHECK_FALSE(std::filesystem::exists(bridge_checkpoint_path(out_path("checkpoint-off"))));
 }
 
-TEST_CASE("checkpoint: one older than bridge.checkpoint_max_age is refused, said in the status, and the bridge starts fresh") {
+TEST_CASE(
+    "checkpoint: one older than bridge.checkpoint_max_age is refused, said in the status, and the bridge starts "
+    "fresh") {
     // Down 70 s: the record of 99.0 s is 71 s old at 170 s, over the 60 s default.
     const RunSummary r = run_restart("checkpoint-stale", 70.0);
     const auto st = cycles_of(read_log(out_path("checkpoint-stale")));

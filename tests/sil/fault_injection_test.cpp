@@ -28,7 +28,8 @@ const FaultReport& report(const RunSummary& s, const std::string& channel) {
 }  // namespace
 
 TEST_CASE("fault specs are validated with the file position") {
-    CHECK(error_of("[[faults]]\nchannel = \"mru\"\nkind = \"melt\"\nstart = 1\n").find("f.toml:11") != std::string::npos);
+    CHECK(error_of("[[faults]]\nchannel = \"mru\"\nkind = \"melt\"\nstart = 1\n").find("f.toml:11") !=
+          std::string::npos);
     CHECK(error_of("[[faults]]\nchannel = \"mru\"\nkind = \"melt\"\nstart = 1\n").find("not a fault of mru") !=
           std::string::npos);
     CHECK(error_of("[[faults]]\nchannel = \"radar\"\nkind = \"dropout\"\nstart = 1\n").find("is not one of") !=
@@ -115,7 +116,7 @@ magnitude = 1.0
     CHECK(*report(r, "propulsion").detection_delay_s <= 40.0);
     for (const auto& f : r.faults) {
         CHECK(f.max_abs_roll_deg_after <= r.max_abs_roll_deg + 1e-9);
-        CHECK(f.max_shaft_excursion <= 2.5);             // never outside the shaft range
+        CHECK(f.max_shaft_excursion <= 2.5);              // never outside the shaft range
         CHECK(f.max_rudder_excursion_deg <= 2.0 * 35.0);  // never outside +-35 deg
     }
     // The faulty run replays bit for bit: the faults are in the log, not in the bridge.

@@ -39,9 +39,12 @@ namespace {
 const std::string kWithoutFinal =
     ": the log ends without its final integrity record (cut short, or its writer was killed or never closed it)";
 const std::string kHashDiffers =
-    ": the integrity record there does not match the log (the hash of the bytes before it differs from the recorded one)";
+    ": the integrity record there does not match the log (the hash of the bytes before it differs from the recorded "
+    "one)";
 
-std::string path_of(const std::string& name) { return siltest::out_path("integrity-" + name); }
+std::string path_of(const std::string& name) {
+    return siltest::out_path("integrity-" + name);
+}
 
 std::string bytes_of(const std::string& path) {
     std::ifstream in(path, std::ios::binary);
@@ -69,7 +72,9 @@ std::vector<Event> events_of(const std::string& bytes) {
     return out;
 }
 
-bool is_record(const Event& e) { return e.channel == log_format::kIntegrityChannel; }
+bool is_record(const Event& e) {
+    return e.channel == log_format::kIntegrityChannel;
+}
 
 // Simulation time of the last message before event k, as the reports print it.
 std::string time_before(const std::vector<Event>& ev, size_t k) {
@@ -256,10 +261,17 @@ TEST_CASE("a log without its final record (its writer killed) is refused") {
         fs::remove(log);
         fs::remove(OutputFile::partial_path(log));
         // 3000 s of the reduced plant take ~7 s of wall time here: killed after 0.5 s, in the middle.
-        std::vector<std::string> args{DETUNE_CLI,          "sim",        siltest::scenario_path("ch6-s3"),
-                                      "--set",             "run.transport=memq", "--set",
-                                      "run.duration=3000", "--log",      log,
-                                      "--summary",         log + ".json"};
+        std::vector<std::string> args{DETUNE_CLI,
+                                      "sim",
+                                      siltest::scenario_path("ch6-s3"),
+                                      "--set",
+                                      "run.transport=memq",
+                                      "--set",
+                                      "run.duration=3000",
+                                      "--log",
+                                      log,
+                                      "--summary",
+                                      log + ".json"};
         std::vector<char*> argv;
         for (auto& a : args) argv.push_back(a.data());
         argv.push_back(nullptr);
@@ -282,9 +294,10 @@ TEST_CASE("a log without its final record (its writer killed) is refused") {
             require_refused(partial, "truncated at " + place(ev, n, bytes.size()) + kWithoutFinal);
         } else {
             const uint64_t left = bytes.size() - ev.back().end;
-            const std::string what = left < log_format::kHeaderSize
-                                         ? "the log ends inside an event header (" + std::to_string(left) + " of 28 bytes)"
-                                         : "the log ends inside the event (" + std::to_string(left) + " of its ";
+            const std::string what =
+                left < log_format::kHeaderSize
+                    ? "the log ends inside an event header (" + std::to_string(left) + " of 28 bytes)"
+                    : "the log ends inside the event (" + std::to_string(left) + " of its ";
             const CliResult r = detune_cli("replay " + partial + " --compare");
             INFO(r.output);
             CHECK(r.status == 5);
@@ -315,7 +328,8 @@ TEST_CASE("a RUN_CONFIG whose hash does not match its text is refused, even with
                 changed = true;
                 m->text[1] ^= 0x20;  // "[run]" -> "[Run]": the hash is the original text's
                 recorded = static_cast<uint64_t>(m->scenario_hash);
-                computed = fnv1a64(std::string(reinterpret_cast<const char*>(m->text), static_cast<size_t>(m->text_length)));
+                computed =
+                    fnv1a64(std::string(reinterpret_cast<const char*>(m->text), static_cast<size_t>(m->text_length)));
                 REQUIRE(m->encode(data.data(), 0, e.size) == e.size);
             }
             out.write(e.channel, e.utime, data.data(), e.size);
@@ -352,8 +366,8 @@ TEST_CASE("replay with --allow-truncated replays the verified part of a truncate
                         "\n  only the verified part was replayed: " + std::to_string(sound) + " of " +
                         std::to_string(messages) + " messages read, up to " + place(ev, p + 1, ev[p].end) + "\n") !=
           std::string::npos);
-    CHECK(r.output.find("identical: " + std::to_string(outputs) + " BRIDGE_STATUS/BRIDGE_CMD messages equal bit for bit") !=
-          std::string::npos);
+    CHECK(r.output.find("identical: " + std::to_string(outputs) +
+                        " BRIDGE_STATUS/BRIDGE_CMD messages equal bit for bit") != std::string::npos);
 }
 
 TEST_CASE("replay --out refuses the log being replayed and the --config file, by file identity") {
@@ -363,8 +377,9 @@ TEST_CASE("replay --out refuses the log being replayed and the --config file, by
     SECTION("the same path") {
         const CliResult r = detune_cli("replay " + log + " --out " + log);
         CHECK(r.status == 1);
-        CHECK(r.output == "detune: error: the output log (--out) (" + log + ") is the same file as the log being replayed (" +
-                              log + "): it would overwrite it; choose another path\n");
+        CHECK(r.output == "detune: error: the output log (--out) (" + log +
+                              ") is the same file as the log being replayed (" + log +
+                              "): it would overwrite it; choose another path\n");
     }
     SECTION("a hard link to it") {
         const std::string link = log + ".link";
@@ -372,8 +387,9 @@ TEST_CASE("replay --out refuses the log being replayed and the --config file, by
         fs::create_hard_link(log, link);
         const CliResult r = detune_cli("replay " + log + " --out " + link);
         CHECK(r.status == 1);
-        CHECK(r.output == "detune: error: the output log (--out) (" + link + ") is the same file as the log being replayed (" +
-                              log + "): it would overwrite it; choose another path\n");
+        CHECK(r.output == "detune: error: the output log (--out) (" + link +
+                              ") is the same file as the log being replayed (" + log +
+                              "): it would overwrite it; choose another path\n");
     }
     SECTION("the what-if scenario") {
         const std::string config = path_of("out-collision-config") + ".toml";
@@ -407,8 +423,8 @@ TEST_CASE("an event log never closed stays .partial, its checkpoints verify") {
     const uint64_t frame = log_format::kHeaderSize + 10 + 10;
     const uint64_t record = log_format::kHeaderSize + 13 + 73;  // LOG_INTEGRITY + log_integrity_t
     CHECK(bytes.size() == 2500 * frame + 2 * record);
-    CHECK(v.problem == "truncated at event #2502, byte offset " + std::to_string(bytes.size()) +
-                           ", t = 124.950 s" + kWithoutFinal);
+    CHECK(v.problem ==
+          "truncated at event #2502, byte offset " + std::to_string(bytes.size()) + ", t = 124.950 s" + kWithoutFinal);
     CHECK(v.sound_end.event == 2002);
     CHECK(v.sound_messages == 2000);
 }

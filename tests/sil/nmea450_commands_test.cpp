@@ -55,17 +55,17 @@ TEST_CASE("nmea450 commands: only the bridge's SFI, in n: order, sets the actuat
     n450::MulticastSocket bam1(n450::Group::Bam1, n450::MulticastSocket::Role::Sender, base);
     const std::string tick = n450::tick_sentence(5);
 
-    navd.send(datagram("II0001", 10, htc(0.1)));             // the bridge: 5.7 deg to port
-    navd.send(datagram("II0002", 1, htc(-0.3)));             // another SFI: foreign_source
-    navd.send(datagram("II0001", 10, htc(-0.3)));            // the bridge's n: again: sequence
+    navd.send(datagram("II0001", 10, htc(0.1)));                                    // the bridge: 5.7 deg to port
+    navd.send(datagram("II0002", 1, htc(-0.3)));                                    // another SFI: foreign_source
+    navd.send(datagram("II0001", 10, htc(-0.3)));                                   // the bridge's n: again: sequence
     navd.send(datagram("GP0001", 3, "$GPVTG,45.0,T,,M,10.00,N,18.52,K,A*33\r\n"));  // a sensor of this plant: skipped
     std::string bad_tag = datagram("II0001", 11, htc(-0.3));
-    bad_tag[6 + 1 + 2] = 'J';                                // s:IJ0001 under the old TAG checksum: malformed
+    bad_tag[6 + 1 + 2] = 'J';  // s:IJ0001 under the old TAG checksum: malformed
     navd.send(bad_tag);
     navd.send("UdPbX" + datagram("II0001", 12, htc(-0.3)).substr(5));  // not UdPbC\0: malformed
     navd.send(datagram("II0001", 13, tick));
-    prop.send(datagram("II0001", 14, ssp(1.42)));            // 85.2 rev/min
-    prop.send(datagram("XX0001", 1, ssp(-1.0)));             // foreign_source
+    prop.send(datagram("II0001", 14, ssp(1.42)));  // 85.2 rev/min
+    prop.send(datagram("XX0001", 1, ssp(-1.0)));   // foreign_source
     prop.send(datagram("II0001", 15, tick));
     bam1.send(datagram("II0001", 16, tick));
 
@@ -122,9 +122,9 @@ TEST_CASE("nmea450 commands: a run's actuators execute the set-points of the bri
 }
 
 TEST_CASE("nmea450 commands: generalised forces cannot go over 61162-450 and are refused naming the keys") {
-    CHECK_THROWS_WITH(siltest::run_scenario("ch4-constant-speed",
-                                            {"sensors.interface=nmea450", "sensors.nmea450.ports=auto"},
-                                            "nmea450-generalised"),
-                      Catch::Contains("sensors.interface = \"nmea450\" commands set-points (HTC, $PDTN,SSP): "
-                                      "bridge.command = \"generalised_force\" needs sensors.interface = \"lcm\""));
+    CHECK_THROWS_WITH(
+        siltest::run_scenario("ch4-constant-speed", {"sensors.interface=nmea450", "sensors.nmea450.ports=auto"},
+                              "nmea450-generalised"),
+        Catch::Contains("sensors.interface = \"nmea450\" commands set-points (HTC, $PDTN,SSP): "
+                        "bridge.command = \"generalised_force\" needs sensors.interface = \"lcm\""));
 }

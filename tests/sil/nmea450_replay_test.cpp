@@ -20,8 +20,9 @@ std::string bytes_of(const std::string& path) {
 
 TEST_CASE("nmea450 replay: an nmea450 run of ch6-s3 replays bit for bit from its logged datagrams") {
     const std::string log = siltest::out_path("nmea450-replay-ch6-s3");
-    const auto summary = siltest::run_scenario("ch6-s3", {"sensors.interface=nmea450", "sensors.nmea450.ports=auto", "run.duration=120"},
-                                               "nmea450-replay-ch6-s3");
+    const auto summary =
+        siltest::run_scenario("ch6-s3", {"sensors.interface=nmea450", "sensors.nmea450.ports=auto", "run.duration=120"},
+                              "nmea450-replay-ch6-s3");
     REQUIRE(summary.complete);
     REQUIRE(summary.missed_commands == 0);
     ReplayOptions o;
@@ -46,7 +47,8 @@ TEST_CASE("nmea450 replay: a what-if with sensors.interface = lcm replays the lo
     // those directly sees them without the sentences' resolution, so it runs all 1201 cycles
     // and differs from the recording by that resolution, not by a missing input.
     const std::string log = siltest::out_path("nmea450-replay-what-if");
-    siltest::run_scenario("ch6-s3", {"sensors.interface=nmea450", "sensors.nmea450.ports=auto", "run.duration=120"}, "nmea450-replay-what-if");
+    siltest::run_scenario("ch6-s3", {"sensors.interface=nmea450", "sensors.nmea450.ports=auto", "run.duration=120"},
+                          "nmea450-replay-what-if");
     ReplayOptions o;
     o.log_path = log;
     o.compare = true;

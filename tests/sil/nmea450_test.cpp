@@ -31,9 +31,13 @@ constexpr double kKnot = 1852.0 / 3600.0;
 constexpr double kLat0 = 60.0 * kDeg, kLon0 = 5.0 * kDeg;
 
 // Half a written digit of `decimals` places, in SI through `scale` (SI per field unit).
-double half_digit(int decimals, double scale) { return 0.5 * std::pow(10.0, -decimals) * scale * (1.0 + 1e-9) + 1e-12; }
+double half_digit(int decimals, double scale) {
+    return 0.5 * std::pow(10.0, -decimals) * scale * (1.0 + 1e-9) + 1e-12;
+}
 
-double angle_difference(double a, double b) { return std::remainder(a - b, 2.0 * M_PI); }
+double angle_difference(double a, double b) {
+    return std::remainder(a - b, 2.0 * M_PI);
+}
 
 // The firmware's input path for every line of one datagram from `sfi`; returns the
 // inputs as the bridge holds them after it.
@@ -65,8 +69,8 @@ struct Bridge {
             CHECK(std::string(line.source) == sfi);
             CHECK(line.line_count == lines + 1);
             CHECK(line.time == utime / 1000);
-            const dtn_nmea_error_t e = dtn_nmea_read_sentence(&state, &params, line.sentence, line.sentence_length,
-                                                              utime, &inputs, &counters);
+            const dtn_nmea_error_t e =
+                dtn_nmea_read_sentence(&state, &params, line.sentence, line.sentence_length, utime, &inputs, &counters);
             INFO(std::string(line.sentence, line.sentence_length));
             REQUIRE(std::string(dtn_nmea_error_name(e)) == dtn_nmea_error_name(DTN_NMEA_OK));
             ++lines;
@@ -82,8 +86,8 @@ TEST_CASE("nmea450 gateway: a datagram's exact bytes, TAG checksum included") {
     d.add_line("HE0001", "", 7, 1234, "$HEHDT,90.0,T*16\r\n");
     // The TAG checksum: XOR of "s:HE0001,n:7,c:1234" = 0x7B (computed by hand in Python).
     const std::string tag = "s:HE0001,n:7,c:1234";
-    const std::string expected = std::string("UdPbC\0", 6) + "\\" + tag + n450::checksum_suffix(tag) + "\\" +
-                                 "$HEHDT,90.0,T*16\r\n";
+    const std::string expected =
+        std::string("UdPbC\0", 6) + "\\" + tag + n450::checksum_suffix(tag) + "\\" + "$HEHDT,90.0,T*16\r\n";
     CHECK(d.bytes() == expected);
     CHECK(n450::checksum_suffix("s:HE0001,n:7,c:1234") == "*7B");
     CHECK(d.lines() == 1);
@@ -137,8 +141,14 @@ TEST_CASE("nmea450 gateway: every sensor's sentences read back in the firmware t
     for (int i = 0; i < 500; ++i) {
         Bridge b;
         const int64_t utime = 50000LL * i;
-        const detune::mru_t mru{utime, i, uniform(-0.8, 0.8), uniform(-0.3, 0.3), uniform(-9, 9),
-                                uniform(-0.5, 0.5), uniform(-0.5, 0.5), uniform(-0.2, 0.2)};
+        const detune::mru_t mru{utime,
+                                i,
+                                uniform(-0.8, 0.8),
+                                uniform(-0.3, 0.3),
+                                uniform(-9, 9),
+                                uniform(-0.5, 0.5),
+                                uniform(-0.5, 0.5),
+                                uniform(-0.2, 0.2)};
         b.read(compose.mru(mru), "SX0001", utime);
         CHECK(std::fabs(b.inputs.mru.roll - mru.roll) <= half_digit(R::kAttitudeDeg, kDeg));
         CHECK(std::fabs(b.inputs.mru.pitch - mru.pitch) <= half_digit(R::kAttitudeDeg, kDeg));
@@ -156,8 +166,8 @@ TEST_CASE("nmea450 gateway: every sensor's sentences read back in the firmware t
         b.read(compose.speed_log(log), "VW0001", utime);
         CHECK(std::fabs(b.inputs.speedlog.speed - log.speed) <= half_digit(R::kSpeedKn, kKnot));
 
-        const detune::gnss_t gnss{utime, i, uniform(-10000, 10000), uniform(-10000, 10000), uniform(0, 12),
-                                  uniform(-M_PI, M_PI)};
+        const detune::gnss_t gnss{
+            utime, i, uniform(-10000, 10000), uniform(-10000, 10000), uniform(0, 12), uniform(-M_PI, M_PI)};
         b.read(compose.gnss(gnss), "GP0001", utime);
         // Half a 1e-5 minute of latitude (M(60 deg) = 6.394e6 m: 0.0093 m) and of longitude
         // (N cos 60 deg: 0.0047 m), the inverse's 0.1 mm, and the firmware's projection, 1 um of the textbook's.
@@ -194,8 +204,9 @@ TEST_CASE("nmea450 gateway: ch7-es and ch7-mpc over 61162-450 meet the criteria 
     for (auto [scenario, band_edge, heading_band_deg] :
          {std::tuple<const char*, double, double>{"ch7-es", 1.785, 25.0}, {"ch7-mpc", 1.785, 30.0}}) {
         INFO(scenario << " with sensors.interface = nmea450");
-        const auto on = siltest::run_scenario(scenario, {"sensors.interface=nmea450", "sensors.nmea450.ports=auto", "bridge.activate_roll_deg=3"},
-                                              std::string(scenario) + "-nmea450");
+        const auto on = siltest::run_scenario(
+            scenario, {"sensors.interface=nmea450", "sensors.nmea450.ports=auto", "bridge.activate_roll_deg=3"},
+            std::string(scenario) + "-nmea450");
         REQUIRE(on.activation_time_s.has_value());
         CHECK(*on.activation_time_s < 500.0);
         REQUIRE(on.roll_below_2deg_after_s.has_value());

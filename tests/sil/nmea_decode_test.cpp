@@ -20,43 +20,50 @@ namespace {
 
 const std::vector<std::pair<std::string, std::string>> kTable = {
     {"$HEHDT,90.0,T*16",
-     "{\"talker\":\"HE\",\"formatter\":\"HDT\",\"channel\":\"gyro\",\"valid\":true,\"error\":null,\"heading_rad\":1.5707963267948966}"},
+     "{\"talker\":\"HE\",\"formatter\":\"HDT\",\"channel\":\"gyro\",\"valid\":true,\"error\":null,\"heading_rad\":1."
+     "5707963267948966}"},
     {"$HEHDT,,T*01",
      "{\"talker\":\"HE\",\"formatter\":\"HDT\",\"channel\":\"gyro\",\"valid\":false,\"error\":\"field_empty\"}"},
     {"$HEHDT,90.0,M*0F",
      "{\"talker\":\"HE\",\"formatter\":\"HDT\",\"channel\":\"gyro\",\"valid\":false,\"error\":\"unit\"}"},
     {"$PSXN,23,1.000,-2.000,,0.100*39",
-     "{\"talker\":\"P\",\"formatter\":\"SXN\",\"channel\":\"mru\",\"valid\":true,\"error\":null,\"roll_rad\":0.017453292519943295,\"pitch_rad\":-0.03490658503988659,\"heave_m\":0.1}"},
+     "{\"talker\":\"P\",\"formatter\":\"SXN\",\"channel\":\"mru\",\"valid\":true,\"error\":null,\"roll_rad\":0."
+     "017453292519943295,\"pitch_rad\":-0.03490658503988659,\"heave_m\":0.1}"},
     {"$PSXN,24,0.500,0.000,-1.000,*38",
-     "{\"talker\":\"P\",\"formatter\":\"SXN\",\"channel\":\"mru\",\"valid\":true,\"error\":null,\"roll_rate_rad_s\":0.008726646259971648,\"pitch_rate_rad_s\":0.0,\"yaw_rate_rad_s\":-0.017453292519943295}"},
+     "{\"talker\":\"P\",\"formatter\":\"SXN\",\"channel\":\"mru\",\"valid\":true,\"error\":null,\"roll_rate_rad_s\":0."
+     "008726646259971648,\"pitch_rate_rad_s\":0.0,\"yaw_rate_rad_s\":-0.017453292519943295}"},
     {"$VWVBW,10.00,,A,,,V*7A",
-     "{\"talker\":\"VW\",\"formatter\":\"VBW\",\"channel\":\"speedlog\",\"valid\":true,\"error\":null,\"speed_mps\":5.144444444444445}"},
+     "{\"talker\":\"VW\",\"formatter\":\"VBW\",\"channel\":\"speedlog\",\"valid\":true,\"error\":null,\"speed_mps\":5."
+     "144444444444445}"},
     {"$VWVBW,10.00,,V,,,V*6D",
      "{\"talker\":\"VW\",\"formatter\":\"VBW\",\"channel\":\"speedlog\",\"valid\":false,\"error\":\"status_invalid\"}"},
     {"$GPGGA,120000.00,6000.00000,N,00500.00000,E,1,08,1.0,0.0,M,0.0,M,,*55",
-     "{\"talker\":\"GP\",\"formatter\":\"GGA\",\"channel\":\"gnss\",\"valid\":true,\"error\":null,\"north_m\":7.916319152754129e-10,\"east_m\":0.0}"},
+     "{\"talker\":\"GP\",\"formatter\":\"GGA\",\"channel\":\"gnss\",\"valid\":true,\"error\":null,\"north_m\":7."
+     "916319152754129e-10,\"east_m\":0.0}"},
     {"$GPGGA,120000.00,6000.00000,N,00500.00000,E,0,08,1.0,0.0,M,0.0,M,,*54",
      "{\"talker\":\"GP\",\"formatter\":\"GGA\",\"channel\":\"gnss\",\"valid\":false,\"error\":\"status_invalid\"}"},
     {"$GPVTG,45.0,T,,M,10.00,N,18.52,K,A*33",
-     "{\"talker\":\"GP\",\"formatter\":\"VTG\",\"channel\":\"gnss\",\"valid\":true,\"error\":null,\"sog_mps\":5.144444444444445,\"cog_rad\":0.7853981633974483}"},
+     "{\"talker\":\"GP\",\"formatter\":\"VTG\",\"channel\":\"gnss\",\"valid\":true,\"error\":null,\"sog_mps\":5."
+     "144444444444445,\"cog_rad\":0.7853981633974483}"},
     {"$ERRPM,S,0,85.2,,A*47",
-     "{\"talker\":\"ER\",\"formatter\":\"RPM\",\"channel\":\"shaft\",\"valid\":true,\"error\":null,\"shaft_speed_revps\":1.42}"},
+     "{\"talker\":\"ER\",\"formatter\":\"RPM\",\"channel\":\"shaft\",\"valid\":true,\"error\":null,\"shaft_speed_"
+     "revps\":1.42}"},
     {"$RIRSA,-5.0,A,,*1C",
-     "{\"talker\":\"RI\",\"formatter\":\"RSA\",\"channel\":\"rudder\",\"valid\":true,\"error\":null,\"rudder_angle_rad\":0.08726646259971647}"},
+     "{\"talker\":\"RI\",\"formatter\":\"RSA\",\"channel\":\"rudder\",\"valid\":true,\"error\":null,\"rudder_angle_"
+     "rad\":0.08726646259971647}"},
     {"$IIHTC,V,5.0,L,R,,,,,,,,,*10",
      "{\"talker\":\"II\",\"formatter\":\"HTC\",\"valid\":false,\"error\":\"unknown_sentence\"}"},
-    {"$HEHDT,90.0,T*17",
-     "{\"talker\":null,\"formatter\":null,\"valid\":false,\"error\":\"checksum\"}"},
-    {"$HEHDT,90.0,T",
-     "{\"talker\":null,\"formatter\":null,\"valid\":false,\"error\":\"no_checksum\"}"},
-    {"HEHDT,90.0,T*16",
-     "{\"talker\":null,\"formatter\":null,\"valid\":false,\"error\":\"no_start\"}"},
+    {"$HEHDT,90.0,T*17", "{\"talker\":null,\"formatter\":null,\"valid\":false,\"error\":\"checksum\"}"},
+    {"$HEHDT,90.0,T", "{\"talker\":null,\"formatter\":null,\"valid\":false,\"error\":\"no_checksum\"}"},
+    {"HEHDT,90.0,T*16", "{\"talker\":null,\"formatter\":null,\"valid\":false,\"error\":\"no_start\"}"},
     {"$HEHDT,90.0000000000000000000000000000000000000000000000000000000001,T*27",
-     "{\"talker\":\"HE\",\"formatter\":\"HDT\",\"channel\":\"gyro\",\"valid\":true,\"error\":null,\"heading_rad\":1.5707963267948966}"},
+     "{\"talker\":\"HE\",\"formatter\":\"HDT\",\"channel\":\"gyro\",\"valid\":true,\"error\":null,\"heading_rad\":1."
+     "5707963267948966}"},
     {"$HEHDT,90.0,T*16$HEHDT,91.0,T*17",
      "{\"talker\":null,\"formatter\":null,\"valid\":false,\"error\":\"checksum_syntax\"}"},
     {"\\s:HE0001,n:7,c:1234*7B\\$HEHDT,90.0,T*16",
-     "{\"source\":\"HE0001\",\"line_count\":7,\"time\":1234,\"talker\":\"HE\",\"formatter\":\"HDT\",\"channel\":\"gyro\",\"valid\":true,\"error\":null,\"heading_rad\":1.5707963267948966}"},
+     "{\"source\":\"HE0001\",\"line_count\":7,\"time\":1234,\"talker\":\"HE\",\"formatter\":\"HDT\",\"channel\":"
+     "\"gyro\",\"valid\":true,\"error\":null,\"heading_rad\":1.5707963267948966}"},
     {"\\s:HE0001,n:7,c:1234*7C\\$HEHDT,90.0,T*16",
      "{\"talker\":null,\"formatter\":null,\"valid\":false,\"error\":\"tag_checksum\"}"},
 };

@@ -35,7 +35,7 @@ std::string contents(const std::string& path) {
 // the tests as root; a machine where mounting is refused fails the test (the
 // full-disk path would otherwise go untested without anyone noticing).
 class SmallTmpfs {
-public:
+  public:
     explicit SmallTmpfs(const std::string& dir) : dir_(dir) {
         if (::mount("tmpfs", dir.c_str(), "tmpfs", 0, "size=64k") != 0) error_ = std::strerror(errno);
     }
@@ -44,7 +44,7 @@ public:
     }
     const std::string& error() const { return error_; }
 
-private:
+  private:
     std::string dir_;
     std::string error_;
 };

@@ -58,7 +58,8 @@ const std::vector<std::string> kBridgeKillRun{"run.command_timeout=1.0", "run.sp
                                               "bridge.checkpoint_period=0"};
 }  // namespace
 
-TEST_CASE("process faults: a killed bridge - the plant holds, then its safe state, and the restart rejoins without a jump") {
+TEST_CASE(
+    "process faults: a killed bridge - the plant holds, then its safe state, and the restart rejoins without a jump") {
     const RunSummary r = run_one_fault(kBridgeKill, "bridge-kill", kBridgeKillRun);
     const FaultReport& f = r.faults[0];
     CHECK(r.steps == 6000);  // the run went on to its end: the plant kept stepping without the bridge
@@ -105,7 +106,7 @@ TEST_CASE("process faults: a killed bridge - the plant holds, then its safe stat
     std::vector<const detune::command_t*> after;
     for (const auto& c : log.commands)
         if (seconds(c.utime) >= 170.0) after.push_back(&c);
-    REQUIRE(after.size() == 1301);  // 170.0 s to 300.0 s at 10 Hz, none missed
+    REQUIRE(after.size() == 1301);   // 170.0 s to 300.0 s at 10 Hz, none missed
     CHECK(after.front()->seq == 0);  // a new bridge numbers from 0, and the plant applied it
     double max_shaft_step = 0.0, max_rudder_step_deg = 0.0;
     for (size_t i = 1; i < after.size(); ++i) {
@@ -166,8 +167,8 @@ duration = 2.0
     for (const auto& st : log.status) {
         if (!alarm::raised(st.alarms, alarm::kPlantSilent)) continue;
         ++silent;
-        CHECK(st.step == -1);                   // answers no tick
-        CHECK(seconds(st.utime) < 50.0);        // the last plant time the bridge knew
+        CHECK(st.step == -1);             // answers no tick
+        CHECK(seconds(st.utime) < 50.0);  // the last plant time the bridge knew
     }
     // One status per 0.1 s bridge period over the 2 s outage after the 0.5 s timeout: 15,
     // +-3 for the wall clock's jitter.
@@ -196,8 +197,9 @@ TEST_CASE("process faults: specs are checked") {
               .find("a bridge_process fault needs `detune sim`") != std::string::npos);
     // One process is down once at a time: overlapping kills on one channel are refused, naming both.
     auto kill = [](const char* channel, double start, double duration) {
-        return "[[faults]]\nchannel = \"" + std::string(channel) + "\"\nkind = \"kill\"\nstart = " +
-               std::to_string(start) + "\nduration = " + std::to_string(duration) + "\n";
+        return "[[faults]]\nchannel = \"" + std::string(channel) +
+               "\"\nkind = \"kill\"\nstart = " + std::to_string(start) + "\nduration = " + std::to_string(duration) +
+               "\n";
     };
     CHECK(error_of(kill("bridge_process", 100, 20) + kill("bridge_process", 110, 20))
               .find("p.toml:6:1: the bridge_process kill at 110.0 s for 20.0 s overlaps (or meets) the "
@@ -310,7 +312,8 @@ TEST_CASE("LCM robustness: the bridge refuses and counts oversized, foreign-type
     plant.publish_raw(channel::kMru, 0, bytes);
     const detune::gyro_t gyro{0, 0, 0.1};
     plant.publish(channel::kMru, gyro);  // a gyro_t where an mru_t belongs: wrong fingerprint
-    plant.publish(channel::kRunConfig, make_run_config(scenario, 42, 0, 0));  // neither the plant (1) nor this bridge (7)
+    plant.publish(channel::kRunConfig,
+                  make_run_config(scenario, 42, 0, 0));  // neither the plant (1) nor this bridge (7)
     drain();
     CHECK(bridge.rejected_messages() == 3);
     CHECK(bridge.rejections()[Rejection::Malformed] == 2);

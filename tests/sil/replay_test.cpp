@@ -14,7 +14,9 @@ using namespace detune::sil;
 using siltest::scenario_path;
 
 namespace {
-std::string out_path(const std::string& name) { return siltest::out_path("replay-" + name); }
+std::string out_path(const std::string& name) {
+    return siltest::out_path("replay-" + name);
+}
 std::string bytes_of(const std::string& path) {
     std::ifstream in(path, std::ios::binary);
     return std::string(std::istreambuf_iterator<char>(in), {});
@@ -22,8 +24,8 @@ std::string bytes_of(const std::string& path) {
 }  // namespace
 
 TEST_CASE("replay of every shipped scenario's log reproduces it bit for bit") {
-    for (const char* name : {"default", "ch6-s1", "ch6-s2", "ch6-s3", "ch8-ekf", "ch9-constant-speed",
-                             "ch9-speed-ramp", "ch9-switching"}) {
+    for (const char* name : {"default", "ch6-s1", "ch6-s2", "ch6-s3", "ch8-ekf", "ch9-constant-speed", "ch9-speed-ramp",
+                             "ch9-switching"}) {
         const bool chapter6 = std::string(name).rfind("ch9", 0) != 0 && std::string(name) != "ch8-ekf";
         for (const char* detuning : {"ramp", "none"}) {
             if (!chapter6 && std::string(detuning) == "ramp") continue;  // observer cases run without detuning
@@ -95,8 +97,9 @@ TEST_CASE("replay refuses a file that is not an event log, naming its first byte
     CHECK(r.refused);
     CHECK(r.input_events == 0);
     // "not " is 0x6e6f7420: not LCM's sync word.
-    CHECK(r.log_problem == path + ": damaged at event #0, byte offset 0, t = 0.000 s: not a well-formed event: sync word "
-                                  "0x6e6f7420, expected 0xeda1da01");
+    CHECK(r.log_problem == path +
+                               ": damaged at event #0, byte offset 0, t = 0.000 s: not a well-formed event: sync word "
+                               "0x6e6f7420, expected 0xeda1da01");
 }
 
 TEST_CASE("replay refuses a sound log without a bridge configuration") {

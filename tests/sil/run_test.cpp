@@ -29,8 +29,8 @@ std::string file_bytes(const std::string& path) {
 
 struct ScenarioCase {
     const char* name;
-    double t1;         // turn-on time, Tables 6.2-6.4
-    double omega_e0;   // omega_e at the initial speed, (7.16) head seas
+    double t1;        // turn-on time, Tables 6.2-6.4
+    double omega_e0;  // omega_e at the initial speed, (7.16) head seas
     double eps, duration;
 };
 
@@ -104,17 +104,18 @@ TEST_CASE("the log holds every message of the run and both nodes' configuration"
         }
     }
     CHECK(events == summary.messages_logged);
-    CHECK(count[detune::sil::log_format::kIntegrityChannel] == events / detune::sil::log_format::kCheckpointInterval + 1);  // + the final one
-    const int64_t steps = 2001;  // 100 s / 0.05 s + the step at t = 100 s
+    CHECK(count[detune::sil::log_format::kIntegrityChannel] ==
+          events / detune::sil::log_format::kCheckpointInterval + 1);  // + the final one
+    const int64_t steps = 2001;                                        // 100 s / 0.05 s + the step at t = 100 s
     CHECK(count[channel::kTruth] == steps);
     CHECK(count[channel::kTick] == steps);
-    CHECK(count[channel::kMru] == steps);           // 20 Hz = every step
+    CHECK(count[channel::kMru] == steps);             // 20 Hz = every step
     CHECK(count[channel::kGyro] == (steps + 1) / 2);  // 10 Hz
-    CHECK(count[channel::kSpeedLog] == 201);         // 2 Hz over 100 s, both ends included
+    CHECK(count[channel::kSpeedLog] == 201);          // 2 Hz over 100 s, both ends included
     CHECK(count[channel::kGnss] == 101);
-    CHECK(count[channel::kCommand] == 1001);             // one answer per 10 Hz bridge cycle
+    CHECK(count[channel::kCommand] == 1001);  // one answer per 10 Hz bridge cycle
     CHECK(count[channel::kStatus] == 1001);
-    CHECK(count[channel::kRunConfig] == 2);                // the plant's and the bridge's, once each
+    CHECK(count[channel::kRunConfig] == 2);  // the plant's and the bridge's, once each
     CHECK(config_text[detune::sil::kPlantSourceId] == s.effective_toml());
     CHECK(config_text[static_cast<int32_t>(s.integer("bridge.source_id"))] == s.effective_toml());
 }

@@ -204,8 +204,8 @@ TEST_CASE("time windows lie inside the run") {
     CHECK(error_of("[[faults]]\nchannel = \"plant_process\"\nkind = \"kill\"\nstart = 990.0\nduration = 10.0\n") ==
           "bad.toml: faults[0] (plant_process kill) restarts the plant at 1000 s, not before the end of the run "
           "('run.duration' = 1000 s): the plant writes summary.json and must be back to end the run");
-    CHECK(error_of("[[faults]]\nchannel = \"plant_process\"\nkind = \"kill\"\nstart = 980.0\nduration = 10.0\n")
-              .empty());
+    CHECK(
+        error_of("[[faults]]\nchannel = \"plant_process\"\nkind = \"kill\"\nstart = 980.0\nduration = 10.0\n").empty());
 }
 
 TEST_CASE("bridge.source_id may not be the plant's") {
@@ -289,8 +289,8 @@ TEST_CASE("non-ASCII where toml++ 3.3 would meet undefined behaviour is refused,
         "a non-ASCII character where toml++ 3.3 has undefined behaviour on it (marzer/tomlplusplus#190): outside a "
         "string value or a comment (scenario keys are ASCII), or after a backslash in a \"\"\" string";
     CHECK(error_of("[a.a.a.\xef\xae\x89]\n") == "bad.toml:1:8: " + refused);
-    CHECK(error_of("\"\xc2\xa7\" = 1\n") == "bad.toml:1:2: " + refused);       // a quoted key
-    CHECK(error_of("x = t\xcc\xaa\n") == "bad.toml:1:6: " + refused);          // a bare value
+    CHECK(error_of("\"\xc2\xa7\" = 1\n") == "bad.toml:1:2: " + refused);  // a quoted key
+    CHECK(error_of("x = t\xcc\xaa\n") == "bad.toml:1:6: " + refused);     // a bare value
     // A quote inside a bare value opens no string: toml++ reads "1se;\"or..." as one token
     // (fuzz_scenario_load on CI, U+FEF8).
     CHECK(error_of("b = [1se;\"ors.ru\xef\xbb\xb8te\"]\n") == "bad.toml:1:17: " + refused);

@@ -18,16 +18,16 @@ TEST_CASE("sequence gate: in order, duplicates and reordering") {
     CHECK_FALSE(g.accept(2));  // the older of a swapped pair
     CHECK(g.accept(4));
     CHECK(g.last() == 4);
-    CHECK(g.accept(104));      // exactly max_jump ahead: still plausible
-    CHECK_FALSE(g.accept(-1)); // never a negative number
+    CHECK(g.accept(104));       // exactly max_jump ahead: still plausible
+    CHECK_FALSE(g.accept(-1));  // never a negative number
 }
 
 TEST_CASE("sequence gate: one huge number cannot poison the stream") {
     SequenceGate g;
     for (int64_t s = 0; s <= 10; ++s) REQUIRE(g.accept(s));
-    CHECK_FALSE(g.accept(1000000000000000));  // 10^15, forged or corrupt: held as suspect
-    CHECK(g.last() == 10);                    // the expectation did not move
-    for (int64_t s = 11; s <= 30; ++s) CHECK(g.accept(s));  // every genuine one after it is taken
+    CHECK_FALSE(g.accept(1000000000000000));                     // 10^15, forged or corrupt: held as suspect
+    CHECK(g.last() == 10);                                       // the expectation did not move
+    for (int64_t s = 11; s <= 30; ++s) CHECK(g.accept(s));       // every genuine one after it is taken
     CHECK_FALSE(g.accept(std::numeric_limits<int64_t>::max()));  // no overflow in the difference
     CHECK(g.accept(31));
 }

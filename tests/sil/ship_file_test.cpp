@@ -92,14 +92,14 @@ TEST_CASE("ship file: data/ships/dtc281.toml is the built-in thesis ship") {
 TEST_CASE("ship file: a ship of its own size is derived from its hull") {
     wigley_obj();
     // Wigley closed forms at T = 6.25 m: V = 4/9 L B T = 2777.8 m^3, KB = 5T/8, BM_T = 3 B^2/(35 T).
-    const std::string path = write("wigley.toml", wigley_ship("draught_m = 6.25\ngm_t_m = 0.8\n") +
-                                                      "[damping]\nroll_zeta = 0.05\n");
+    const std::string path =
+        write("wigley.toml", wigley_ship("draught_m = 6.25\ngm_t_m = 0.8\n") + "[damping]\nroll_zeta = 0.05\n");
     const plant::ShipModel ship = plant::make_ship(sil::load_ship_file(path));
     const plant::PanelShipParams& p = ship.params;
     CHECK(p.mass == Approx(1025.0 * 4.0 / 9.0 * 100 * 10 * 6.25).epsilon(5e-3));  // the mesh's chords: < 0.5 %
     const plant::Equilibrium e = plant::solve_equilibrium(ship.hull, {p.mass, p.cg}, 1025.0, 9.81);
     REQUIRE(e.converged);
-    CHECK(e.gm_t == Approx(0.8).margin(1e-6));   // the GM asked for, upright
+    CHECK(e.gm_t == Approx(0.8).margin(1e-6));        // the GM asked for, upright
     CHECK(e.pose.pitch == Approx(0.0).margin(1e-9));  // LCG = LCB: trim zero
     CHECK(e.pose.heave == Approx(0.0).margin(1e-6));  // the origin is on the loaded waterline
     // J11 = m (kxx^2 + z_g^2) about the origin.
@@ -133,16 +133,18 @@ TEST_CASE("ship file: bad files are refused naming the file, the line and the ke
     CHECK(kg.rfind(p + "kg.toml: loading.kg_m = 6 m gives GM_T = -0.7", 0) == 0);
     CHECK(kg.find("m upright (KM = 5.2") != std::string::npos);
     CHECK(kg.find("KG must be below KM") != std::string::npos);
-    CHECK(refused("sink.toml", wigley_ship("mass_kg = 1e8\ngm_t_m = 0.8\n")).find(
-              "sink.toml: loading.mass_kg = 1e+08 kg displaces 97561 m^3, the hull only") != std::string::npos);
-    CHECK(refused("high.toml", wigley_ship("draught_m = 6.25\ngm_t_m = 90\n")).find(
-              "lies outside the hull (a GM_T of 90 m puts it there)") != std::string::npos);
-    const std::string short_row = "[hull]\nmesh = \"wigley.obj\"\n[loading]\ndraught_m = 6.25\ngm_t_m = 0.8\n"
-                                  "kxx_m = 4\nkyy_m = 25\nkzz_m = 25\n[hydrodynamics]\nadded_mass = [[0,0,0,0,0,0]]\n";
+    CHECK(refused("sink.toml", wigley_ship("mass_kg = 1e8\ngm_t_m = 0.8\n"))
+              .find("sink.toml: loading.mass_kg = 1e+08 kg displaces 97561 m^3, the hull only") != std::string::npos);
+    CHECK(refused("high.toml", wigley_ship("draught_m = 6.25\ngm_t_m = 90\n"))
+              .find("lies outside the hull (a GM_T of 90 m puts it there)") != std::string::npos);
+    const std::string short_row =
+        "[hull]\nmesh = \"wigley.obj\"\n[loading]\ndraught_m = 6.25\ngm_t_m = 0.8\n"
+        "kxx_m = 4\nkyy_m = 25\nkzz_m = 25\n[hydrodynamics]\nadded_mass = [[0,0,0,0,0,0]]\n";
     CHECK(refused("rows.toml", short_row) ==
           p + "rows.toml:10:14: 'hydrodynamics.added_mass' must be 6 rows of 6 numbers (SI, about the body origin)");
-    CHECK(refused("nohydro.toml", "[hull]\nmesh = \"wigley.obj\"\n[loading]\ndraught_m = 6.25\ngm_t_m = 0.8\n"
-                                  "kxx_m = 4\nkyy_m = 25\nkzz_m = 25\n")
+    CHECK(refused("nohydro.toml",
+                  "[hull]\nmesh = \"wigley.obj\"\n[loading]\ndraught_m = 6.25\ngm_t_m = 0.8\n"
+                  "kxx_m = 4\nkyy_m = 25\nkzz_m = 25\n")
               .find("no [hydrodynamics] added_mass and damping") != std::string::npos);
     CHECK(refused("nomesh.toml", "[loading]\ndraught_m = 6.25\n") ==
           p + "nomesh.toml: 'hull.mesh' is missing (the hull's STL/OBJ, relative to this file)");

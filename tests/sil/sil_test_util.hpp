@@ -33,14 +33,15 @@ inline std::string scenario_path(const std::string& name) {
 }
 
 // A test log, test-out/NAME.lcmlog.
-inline std::string out_path(const std::string& name) { return std::string(DETUNE_TEST_OUT) + "/" + name + ".lcmlog"; }
+inline std::string out_path(const std::string& name) {
+    return std::string(DETUNE_TEST_OUT) + "/" + name + ".lcmlog";
+}
 
 // A shipped scenario run in this process (memq), logged to out_path(log_name).
 inline detune::sil::RunSummary run_scenario(const std::string& name, std::vector<std::string> overrides,
                                             const std::string& log_name) {
     overrides.push_back("run.transport=memq");
-    return detune::sil::run_in_process(detune::sil::Scenario::load(scenario_path(name), overrides),
-                                       out_path(log_name));
+    return detune::sil::run_in_process(detune::sil::Scenario::load(scenario_path(name), overrides), out_path(log_name));
 }
 
 // The truth, status and command messages of a run log, decoded. A message on
@@ -76,7 +77,9 @@ inline Log read_log(const std::string& path) {
     return out;
 }
 
-inline double seconds(int64_t utime) { return static_cast<double>(utime) * 1e-6; }
+inline double seconds(int64_t utime) {
+    return static_cast<double>(utime) * 1e-6;
+}
 
 // A bridge node alone on an in-process bus, the test in the plant's place with the run's key.
 struct LoneBridge {
@@ -124,8 +127,8 @@ activation = "roll"
 
 // The 6-DOF tests need the DTC hull mesh: without it they fail, saying what is missing
 // (`what` is a string literal naming the test).
-#define SIL_REQUIRE_HULL(what)                                                                           \
-    do {                                                                                                 \
-        if (detune::plant::find_default_hull().empty())                                                  \
-            FAIL("data/hulls/dtc281.stl missing (tools/setup.sh prepares it): " what " cannot run");      \
+#define SIL_REQUIRE_HULL(what)                                                                       \
+    do {                                                                                             \
+        if (detune::plant::find_default_hull().empty())                                              \
+            FAIL("data/hulls/dtc281.stl missing (tools/setup.sh prepares it): " what " cannot run"); \
     } while (0)

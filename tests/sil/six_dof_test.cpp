@@ -27,8 +27,8 @@ TEST_CASE("6dof plant: a Chapter 6 run over LCM, k in the truth, replayed bit fo
         max_k3 = std::max(max_k3, std::fabs(t.k[2]));
         max_k4_diff = std::max(max_k4_diff, std::fabs(t.k[3] - t.roll_moment));
     }
-    CHECK(max_k3 > 1e6);         // 2.5 m waves on a 281 m hull: MN of heave force
-    CHECK(max_k4_diff == 0.0);   // the same number, logged twice by design
+    CHECK(max_k3 > 1e6);        // 2.5 m waves on a 281 m hull: MN of heave force
+    CHECK(max_k4_diff == 0.0);  // the same number, logged twice by design
     ReplayOptions o;
     o.log_path = out_path("six-dof");
     o.compare = true;
@@ -48,8 +48,9 @@ TEST_CASE("6dof plant: the generalised-force command (3.15) holds Table 4.1's sp
     CHECK(r.final_roll_amplitude_deg < 35.0);
     // The reduced plant refuses the mode (it is driven by propeller and rudder only): refused
     // with the scenario, before anything runs.
-    CHECK_THROWS_WITH(Scenario::load(scenario_path("ch6-s1"), {"bridge.command=generalised_force"}),
-                      Catch::Contains("ch6-s1.toml: bridge.command = \"generalised_force\" needs plant.model = \"6dof\""));
+    CHECK_THROWS_WITH(
+        Scenario::load(scenario_path("ch6-s1"), {"bridge.command=generalised_force"}),
+        Catch::Contains("ch6-s1.toml: bridge.command = \"generalised_force\" needs plant.model = \"6dof\""));
 }
 
 namespace {
@@ -88,10 +89,10 @@ SpeedTracking speed_tracking(const siltest::Log& log, double t_from, double t_to
 // ch7-es-lcm-l1-6dof, the L1 speed law. The stretch is the last 200 s: the ramps' set-point is
 // constant there (t2 = 691, 484, 199 s; 109 s and more after t2, the integral loop's double pole
 // at ~0.01 rad/s); the seekers' set-point sits at the allocation's u_min = 3 m/s with their
-// perturbation on top (ES: within 0.08 m/s of it; LCES, which knows no band, moves it by 0.38 m/s). Measured (mean u - u_d):
-// ch6-s1-6dof +0.121, ch6-s2-6dof +0.013, ch6-s3-6dof -0.041, ch7-es-6dof -0.134,
-// ch7-es-lcm-l1-6dof +0.179 m/s. ch7-mpc-6dof is not here: once active the MPC commands the thrust
-// itself and its u_d is its plan's, not a set-point a loop tracks.
+// perturbation on top (ES: within 0.08 m/s of it; LCES, which knows no band, moves it by 0.38 m/s). Measured (mean u -
+// u_d): ch6-s1-6dof +0.121, ch6-s2-6dof +0.013, ch6-s3-6dof -0.041, ch7-es-6dof -0.134, ch7-es-lcm-l1-6dof +0.179 m/s.
+// ch7-mpc-6dof is not here: once active the MPC commands the thrust itself and its u_d is its plan's, not a set-point a
+// loop tracks.
 TEST_CASE("6dof plant: the Chapter 6 and 7 scenarios make their speed set-points within 0.2 m/s in waves") {
     SIL_REQUIRE_HULL("6-DOF SIL test");
     struct Case {
@@ -100,9 +101,9 @@ TEST_CASE("6dof plant: the Chapter 6 and 7 scenarios make their speed set-points
     };
     // setpoint_spread_max: how far u_d may move over the stretch (0: constant, the ramps; the
     // seekers' measured 0.08 and 0.38 m/s rounded up).
-    for (const Case& c : {Case{"ch6-s1-6dof", 1000.0, 0.0}, Case{"ch6-s2-6dof", 1000.0, 0.0},
-                          Case{"ch6-s3-6dof", 1000.0, 0.0}, Case{"ch7-es-6dof", 1200.0, 0.1},
-                          Case{"ch7-es-lcm-l1-6dof", 1200.0, 0.4}}) {
+    for (const Case& c :
+         {Case{"ch6-s1-6dof", 1000.0, 0.0}, Case{"ch6-s2-6dof", 1000.0, 0.0}, Case{"ch6-s3-6dof", 1000.0, 0.0},
+          Case{"ch7-es-6dof", 1200.0, 0.1}, Case{"ch7-es-lcm-l1-6dof", 1200.0, 0.4}}) {
         INFO(c.scenario);
         const RunSummary r = run_scenario(c.scenario, {}, std::string(c.scenario) + "-speed");
         CHECK(r.missed_commands == 0);

@@ -19,8 +19,7 @@
 #include "detune/nmea_decode.h"
 #include "detune/nmea_encode.h"
 
-static void print_sentence(const char *b, size_t n, dtn_nmea_error_t e)
-{
+static void print_sentence(const char* b, size_t n, dtn_nmea_error_t e) {
     if (e != DTN_NMEA_OK) {
         printf("err %s", dtn_nmea_error_name(e));
     } else if (n < 2 || b[n - 2] != '\r' || b[n - 1] != '\n') {
@@ -30,8 +29,7 @@ static void print_sentence(const char *b, size_t n, dtn_nmea_error_t e)
     }
 }
 
-static void decode(char *args)
-{
+static void decode(char* args) {
     double lat0 = 0, lon0 = 0, scale = 0;
     int used = 0;
     if (sscanf(args, "%lf %lf %lf %n", &lat0, &lon0, &scale, &used) != 3) {
@@ -66,8 +64,7 @@ static void decode(char *args)
     }
 }
 
-static void alerts_update(dtn_nmea_alerts_t *a, const char *args)
-{
+static void alerts_update(dtn_nmea_alerts_t* a, const char* args) {
     unsigned long bits = 0;
     int mode = 0;
     long long utime = 0;
@@ -90,8 +87,7 @@ static void alerts_update(dtn_nmea_alerts_t *a, const char *args)
     }
 }
 
-static void alc(dtn_nmea_alerts_t *a)
-{
+static void alc(dtn_nmea_alerts_t* a) {
     int pages = 1;
     for (int page = 0; page < pages; ++page) {
         char b[90];
@@ -102,16 +98,16 @@ static void alc(dtn_nmea_alerts_t *a)
     }
 }
 
-static void command(dtn_nmea_alerts_t *alerts, char *cmd, char *args)
-{
+static void command(dtn_nmea_alerts_t* alerts, char* cmd, char* args) {
     char b[90];
     size_t n = 0;
     double x = 0, y = 0;
     if (strcmp(cmd, "D") == 0) {
         decode(args);
     } else if ((strcmp(cmd, "HR") == 0 || strcmp(cmd, "HH") == 0) && sscanf(args, "%lf %lf", &x, &y) == 2) {
-        print_sentence(b, n, cmd[1] == 'R' ? dtn_nmea_write_htc_rudder(b, sizeof b, &n, "II", x, y)
-                                           : dtn_nmea_write_htc_heading(b, sizeof b, &n, "II", x, y));
+        print_sentence(b, n,
+                       cmd[1] == 'R' ? dtn_nmea_write_htc_rudder(b, sizeof b, &n, "II", x, y)
+                                     : dtn_nmea_write_htc_heading(b, sizeof b, &n, "II", x, y));
     } else if (strcmp(cmd, "SSP") == 0) {
         unsigned shaft = 0;
         int valid = 0;
@@ -151,15 +147,14 @@ static void command(dtn_nmea_alerts_t *alerts, char *cmd, char *args)
     }
 }
 
-int main(void)
-{
+int main(void) {
     dtn_nmea_alerts_t alerts;
     dtn_nmea_alerts_init(&alerts);
     char line[512];
     while (fgets(line, sizeof line, stdin) != NULL) {
         line[strcspn(line, "\r\n")] = '\0';
-        char *space = strchr(line, ' ');
-        char *args = space ? space + 1 : line + strlen(line);
+        char* space = strchr(line, ' ');
+        char* args = space ? space + 1 : line + strlen(line);
         if (space) {
             *space = '\0';
         }

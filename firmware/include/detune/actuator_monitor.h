@@ -14,20 +14,20 @@ extern "C" {
 #endif
 
 typedef struct {
-    dtn_real_t dt;                  /* s, > 0 */
+    dtn_real_t dt;                   /* s, > 0 */
     dtn_real_t rudder_time_constant; /* t_delta of (7.54), s, > 0 */
-    dtn_real_t rudder_rate_max;     /* rad/s, > 0 */
-    dtn_real_t rudder_angle_max;    /* rad, > 0 */
-    dtn_real_t rudder_tolerance;    /* rad, > 0 */
-    dtn_real_t rudder_time;         /* s, > 0 */
-    dtn_real_t shaft_time_constant; /* T_p,n of (7.53), s, > 0 */
-    dtn_real_t shaft_tolerance;     /* rev/s, > 0 */
-    dtn_real_t shaft_time;          /* s, > 0 */
+    dtn_real_t rudder_rate_max;      /* rad/s, > 0 */
+    dtn_real_t rudder_angle_max;     /* rad, > 0 */
+    dtn_real_t rudder_tolerance;     /* rad, > 0 */
+    dtn_real_t rudder_time;          /* s, > 0 */
+    dtn_real_t shaft_time_constant;  /* T_p,n of (7.53), s, > 0 */
+    dtn_real_t shaft_tolerance;      /* rev/s, > 0 */
+    dtn_real_t shaft_time;           /* s, > 0 */
 } dtn_actuator_monitor_params_t;
 
 typedef struct {
     bool primed;
-    dtn_real_t rudder_model, shaft_model; /* expected rudder angle (rad), shaft speed (rev/s) */
+    dtn_real_t rudder_model, shaft_model;                 /* expected rudder angle (rad), shaft speed (rev/s) */
     dtn_real_t rudder_mismatch_time, shaft_mismatch_time; /* s the residual has been too large */
     bool rudder_fault, shaft_fault;
 } dtn_actuator_monitor_state_t;
@@ -44,10 +44,9 @@ dtn_status_t dtn_actuator_monitor_init(dtn_actuator_monitor_state_t *state,
 
 /* One step: the commands the actuators executed over the last cycle, and the
  * indicator readings with their validity (an invalid reading holds the timer). */
-dtn_status_t dtn_actuator_monitor_step(dtn_actuator_monitor_state_t *state,
-                                       const dtn_actuator_monitor_params_t *params, dtn_real_t rudder_command,
-                                       dtn_real_t shaft_command, dtn_real_t rudder_measured, bool rudder_valid,
-                                       dtn_real_t shaft_measured, bool shaft_valid);
+dtn_status_t dtn_actuator_monitor_step(dtn_actuator_monitor_state_t *state, const dtn_actuator_monitor_params_t *params,
+                                       dtn_real_t rudder_command, dtn_real_t shaft_command, dtn_real_t rudder_measured,
+                                       bool rudder_valid, dtn_real_t shaft_measured, bool shaft_valid);
 
 #ifdef __cplusplus
 }

@@ -47,18 +47,18 @@ extern "C" {
 #endif
 
 typedef struct {
-    dtn_real_t dt;            /* s, > 0 */
-    dtn_real_t w_u;           /* W_zeta weight on du, 1/(m/s), > 0 */
-    dtn_real_t w_psi;         /* W_zeta weight on dpsi, 1/rad, > 0 */
-    dtn_real_t du_pref;       /* zeta_d: preferred du, m/s (thesis: "presumably null") */
-    dtn_real_t dpsi_pref;     /* zeta_d: preferred dpsi, rad */
-    dtn_real_t u_min, u_max;  /* speed set-point limits, m/s, 0 <= u_min < u_max */
-    dtn_real_t psi_dev_max;   /* |psi_d - psi_ref| limit, rad, [0, pi) */
-    dtn_real_t du_max;        /* trust region of (7.32), m/s, > 0 */
-    dtn_real_t dpsi_max;      /* trust region of (7.32), rad, (0, pi/2] */
-    dtn_real_t u_rate_max;    /* |u_d'| limit, m/s^2, > 0 */
-    dtn_real_t psi_rate_max;  /* |psi_d'| limit, rad/s, > 0 */
-    int32_t max_iter;         /* active-set iterations per least-squares step, [1, 100] */
+    dtn_real_t dt;           /* s, > 0 */
+    dtn_real_t w_u;          /* W_zeta weight on du, 1/(m/s), > 0 */
+    dtn_real_t w_psi;        /* W_zeta weight on dpsi, 1/rad, > 0 */
+    dtn_real_t du_pref;      /* zeta_d: preferred du, m/s (thesis: "presumably null") */
+    dtn_real_t dpsi_pref;    /* zeta_d: preferred dpsi, rad */
+    dtn_real_t u_min, u_max; /* speed set-point limits, m/s, 0 <= u_min < u_max */
+    dtn_real_t psi_dev_max;  /* |psi_d - psi_ref| limit, rad, [0, pi) */
+    dtn_real_t du_max;       /* trust region of (7.32), m/s, > 0 */
+    dtn_real_t dpsi_max;     /* trust region of (7.32), rad, (0, pi/2] */
+    dtn_real_t u_rate_max;   /* |u_d'| limit, m/s^2, > 0 */
+    dtn_real_t psi_rate_max; /* |psi_d'| limit, rad/s, > 0 */
+    int32_t max_iter;        /* active-set iterations per least-squares step, [1, 100] */
 } dtn_allocation_params_t;
 
 typedef struct {
@@ -107,8 +107,7 @@ dtn_status_t dtn_allocation_init(dtn_allocation_state_t *state, const dtn_alloca
 /* Sets the previous set-points (the rate limits start from them) and the
  * mission heading psi_ref. Call at activation with the set-points in force
  * then. Non-finite values: nothing changes. */
-void dtn_allocation_reset(dtn_allocation_state_t *state, dtn_real_t u_d, dtn_real_t psi_d,
-                          dtn_real_t psi_ref);
+void dtn_allocation_reset(dtn_allocation_state_t *state, dtn_real_t u_d, dtn_real_t psi_d, dtn_real_t psi_ref);
 
 /* One allocation with the desired encounter frequency omega_e_d, the
  * operating point (u, psi) and the sea state. Before the first reset the
@@ -116,16 +115,15 @@ void dtn_allocation_reset(dtn_allocation_state_t *state, dtn_real_t u_d, dtn_rea
  * state unchanged, *out repeats the last set-points (zeta = 0),
  * DTN_ERR_INPUT. u is clipped to [0, 2 u_max]. */
 dtn_status_t dtn_allocation_step(dtn_allocation_state_t *state, const dtn_allocation_params_t *params,
-                                 const dtn_sea_t *sea, dtn_real_t omega_e_d, dtn_real_t u,
-                                 dtn_real_t psi, dtn_allocation_output_t *out);
+                                 const dtn_sea_t *sea, dtn_real_t omega_e_d, dtn_real_t u, dtn_real_t psi,
+                                 dtn_allocation_output_t *out);
 
 /* The encounter frequencies (7.16) the absolute limits allow: u in
  * [u_min, u_max] and psi within psi_dev_max of psi_ref, exactly (the extreme
  * of cos(beta_w - psi) over the heading band is at an end or at a multiple
  * of pi inside it). For the limits of the extremum seeker's estimate. */
-dtn_status_t dtn_allocation_reachable(const dtn_allocation_params_t *params, const dtn_sea_t *sea,
-                                      dtn_real_t psi_ref, dtn_real_t *omega_e_min,
-                                      dtn_real_t *omega_e_max);
+dtn_status_t dtn_allocation_reachable(const dtn_allocation_params_t *params, const dtn_sea_t *sea, dtn_real_t psi_ref,
+                                      dtn_real_t *omega_e_min, dtn_real_t *omega_e_max);
 
 #ifdef __cplusplus
 }

@@ -52,8 +52,8 @@ dtn_status_t dtn_amplitude_detector_init(dtn_amplitude_detector_state_t *state,
  * Non-finite phi: state unchanged, the last amplitude returned, *status =
  * DTN_ERR_INPUT (status may be NULL). */
 dtn_real_t dtn_amplitude_detector_step(dtn_amplitude_detector_state_t *state,
-                                       const dtn_amplitude_detector_params_t *params,
-                                       dtn_real_t phi, dtn_status_t *status);
+                                       const dtn_amplitude_detector_params_t *params, dtn_real_t phi,
+                                       dtn_status_t *status);
 
 #ifdef __cplusplus
 }

@@ -94,25 +94,25 @@ enum {
 };
 
 typedef struct {
-    dtn_real_t dt;      /* h, s, > 0 (thesis 0.1 s) */
-    dtn_real_t ko1;     /* gain while t < t_init, > 0 */
-    dtn_real_t ko2;     /* gain for sigma > sigma_r (parametric roll), > 0 */
-    dtn_real_t ko3;     /* gain for sigma <= sigma_r (small roll), > 0 */
-    dtn_real_t t_init;  /* s, >= 0 */
-    dtn_real_t sigma_r; /* rad, > 0 */
+    dtn_real_t dt;               /* h, s, > 0 (thesis 0.1 s) */
+    dtn_real_t ko1;              /* gain while t < t_init, > 0 */
+    dtn_real_t ko2;              /* gain for sigma > sigma_r (parametric roll), > 0 */
+    dtn_real_t ko3;              /* gain for sigma <= sigma_r (small roll), > 0 */
+    dtn_real_t t_init;           /* s, >= 0 */
+    dtn_real_t sigma_r;          /* rad, > 0 */
     dtn_real_t sigma_hysteresis; /* rad, in [0, sigma_r): parametric when sigma > sigma_r + this,
                                     direct when sigma <= sigma_r - this (0 = the thesis' single
                                     threshold) */
-    dtn_real_t t_lp;    /* amplitude window, s, >= dt */
-    dtn_real_t theta0;  /* initial theta (9.31), rad^2/s^2, in [-omega_max^2, 0] */
-    dtn_real_t zeta0[2]; /* initial filter states (9.31) */
+    dtn_real_t t_lp;             /* amplitude window, s, >= dt */
+    dtn_real_t theta0;           /* initial theta (9.31), rad^2/s^2, in [-omega_max^2, 0] */
+    dtn_real_t zeta0[2];         /* initial filter states (9.31) */
     dtn_aranovskii_assume_t assume;
     bool reseed_on_switch; /* at an AUTO switch, theta *= 4 (to direct) or /= 4 (to
                               parametric) so the reported omega_e is continuous (extension;
                               the thesis re-converges with ko3 instead) */
-    dtn_real_t omega_hp;  /* optional high-pass on y before everything, rad/s; 0 = off */
-    dtn_real_t omega_max; /* largest signal frequency, rad/s, 0 < omega_max < pi/dt */
-    dtn_real_t input_max; /* |y| clip, rad, > 0 */
+    dtn_real_t omega_hp;   /* optional high-pass on y before everything, rad/s; 0 = off */
+    dtn_real_t omega_max;  /* largest signal frequency, rad/s, 0 < omega_max < pi/dt */
+    dtn_real_t input_max;  /* |y| clip, rad, > 0 */
 } dtn_aranovskii_params_t;
 
 typedef struct {
@@ -122,7 +122,7 @@ typedef struct {
     dtn_real_t amplitude;    /* sigma estimate, rad (0 until the first block) */
     dtn_real_t gain;         /* ko used this step */
     dtn_aranovskii_assumed_t assumed;
-    uint32_t flags;          /* DTN_ARANOVSKII_* */
+    uint32_t flags; /* DTN_ARANOVSKII_* */
 } dtn_aranovskii_output_t;
 
 typedef struct {
@@ -138,12 +138,12 @@ typedef struct {
     uint64_t k;         /* steps since init */
     dtn_filter1_state_t hp;
     dtn_real_t block_sum[DTN_ARANOVSKII_BLOCKS];
-    dtn_real_t acc;     /* sum of y^2 over the current, incomplete block */
-    int acc_n;          /* samples in it */
-    int head;           /* next block slot */
-    int filled;         /* complete blocks in the window */
+    dtn_real_t acc; /* sum of y^2 over the current, incomplete block */
+    int acc_n;      /* samples in it */
+    int head;       /* next block slot */
+    int filled;     /* complete blocks in the window */
     dtn_real_t amplitude;
-    bool parametric;    /* regime currently assumed (AUTO) */
+    bool parametric;             /* regime currently assumed (AUTO) */
     dtn_aranovskii_output_t out; /* last output */
 } dtn_aranovskii_state_t;
 
@@ -156,13 +156,11 @@ void dtn_aranovskii_default_params(dtn_aranovskii_params_t *params);
 /* Checks params (DTN_ERR_NULL, DTN_ERR_DT, DTN_ERR_NOT_FINITE, DTN_ERR_RANGE,
  * DTN_ERR_NYQUIST for omega_max or omega_hp at or above pi/dt, DTN_ERR_ORDER for
  * sigma_hysteresis >= sigma_r) and sets the initial state (9.31). */
-dtn_status_t dtn_aranovskii_init(dtn_aranovskii_state_t *state,
-                                 const dtn_aranovskii_params_t *params);
+dtn_status_t dtn_aranovskii_init(dtn_aranovskii_state_t *state, const dtn_aranovskii_params_t *params);
 
 /* One step with the roll angle y (rad). Writes *out (may be NULL; also in state->out).
  * Returns DTN_OK, DTN_ERR_INPUT (y not finite: state held, last output), DTN_ERR_NULL. */
-dtn_status_t dtn_aranovskii_step(dtn_aranovskii_state_t *state,
-                                 const dtn_aranovskii_params_t *params, dtn_real_t y,
+dtn_status_t dtn_aranovskii_step(dtn_aranovskii_state_t *state, const dtn_aranovskii_params_t *params, dtn_real_t y,
                                  dtn_aranovskii_output_t *out);
 
 /* The maps between the discrete estimator's theta_d and the continuous-equivalent theta

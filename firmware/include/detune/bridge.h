@@ -56,20 +56,20 @@ typedef enum {
 
 /* Alarm bits in dtn_bridge_status_t.alarms. */
 enum {
-    DTN_ALARM_PARAMETRIC_ROLL = 1u << 0, /* roll amplitude above the activation level */
-    DTN_ALARM_NO_MRU = 1u << 1,          /* no valid roll measurement yet / rejected */
-    DTN_ALARM_NO_SPEED = 1u << 2,        /* no valid speed-log sample yet / rejected */
-    DTN_ALARM_NO_HEADING = 1u << 3,      /* no valid gyro sample yet / rejected */
-    DTN_ALARM_INPUT_REJECTED = 1u << 4,  /* a sample this cycle was not finite and was ignored */
-    DTN_ALARM_SETPOINT_LIMIT = 1u << 5,  /* a set-point is held at its limit */
+    DTN_ALARM_PARAMETRIC_ROLL = 1u << 0,       /* roll amplitude above the activation level */
+    DTN_ALARM_NO_MRU = 1u << 1,                /* no valid roll measurement yet / rejected */
+    DTN_ALARM_NO_SPEED = 1u << 2,              /* no valid speed-log sample yet / rejected */
+    DTN_ALARM_NO_HEADING = 1u << 3,            /* no valid gyro sample yet / rejected */
+    DTN_ALARM_INPUT_REJECTED = 1u << 4,        /* a sample this cycle was not finite and was ignored */
+    DTN_ALARM_SETPOINT_LIMIT = 1u << 5,        /* a set-point is held at its limit */
     DTN_ALARM_NO_DETUNING_AUTHORITY = 1u << 6, /* heading makes speed ineffective on omega_e */
     /* Channel faults (stale, frozen, missing; see input_monitor.h). */
     DTN_ALARM_MRU_FAULT = 1u << 7,      /* detuning held, yaw rate from the gyro */
     DTN_ALARM_GYRO_FAULT = 1u << 8,     /* heading from GNSS COG if possible */
     DTN_ALARM_SPEEDLOG_FAULT = 1u << 9, /* speed from GNSS SOG if possible */
     DTN_ALARM_GNSS_FAULT = 1u << 10,
-    DTN_ALARM_SHAFT_FAULT = 1u << 11,   /* tachometer lost, or the shaft not following its command */
-    DTN_ALARM_RUDDER_FAULT = 1u << 12,  /* indicator lost, or the rudder not following its command */
+    DTN_ALARM_SHAFT_FAULT = 1u << 11,       /* tachometer lost, or the shaft not following its command */
+    DTN_ALARM_RUDDER_FAULT = 1u << 12,      /* indicator lost, or the rudder not following its command */
     DTN_ALARM_SPEED_FROM_GNSS = 1u << 13,   /* speed controller runs on SOG */
     DTN_ALARM_HEADING_FROM_GNSS = 1u << 14, /* heading controller runs on COG */
     DTN_ALARM_DETUNING_HELD = 1u << 15,     /* an active detuning law is paused (no roll measurement) */
@@ -77,57 +77,54 @@ enum {
                                                input in force) is used */
     /* 1u << 17 is not the firmware's: the SIL's bridge node raises PLANT_SILENT there when
        nothing comes from the plant (sil/nodes/status_alarms.hpp, docs/faults.md). */
-    DTN_ALARM_RETURNING = 1u << 18          /* information: the set-points are returning to the mission
-                                               (mission_return.h) */
+    DTN_ALARM_RETURNING = 1u << 18 /* information: the set-points are returning to the mission
+                                      (mission_return.h) */
 };
 
 /* What the command asks of the ship: actuator set-points, or (Section 3.2.1,
  * (3.15)) a surge force and a yaw moment directly. */
-typedef enum {
-    DTN_COMMAND_ACTUATORS = 0,
-    DTN_COMMAND_GENERALISED_FORCE = 1
-} dtn_command_mode_t;
+typedef enum { DTN_COMMAND_ACTUATORS = 0, DTN_COMMAND_GENERALISED_FORCE = 1 } dtn_command_mode_t;
 
 typedef struct {
     dtn_real_t shaft_speed_setpoint;  /* rev/s */
     dtn_real_t rudder_angle_setpoint; /* rad */
     dtn_mode_t mode;
     dtn_command_mode_t command_mode;
-    dtn_real_t surge_force;           /* N (generalised-force mode), else 0 */
-    dtn_real_t yaw_moment;            /* N m (generalised-force mode), else 0 */
+    dtn_real_t surge_force; /* N (generalised-force mode), else 0 */
+    dtn_real_t yaw_moment;  /* N m (generalised-force mode), else 0 */
 } dtn_bridge_command_t;
 
 typedef struct {
     dtn_mode_t mode;
     uint32_t alarms;
-    dtn_real_t roll_amplitude;      /* rad, from the limit-cycle amplitude detector */
-    dtn_real_t omega_e_estimate;    /* rad/s, encounter frequency the bridge believes */
-    dtn_real_t omega_e_desired;     /* rad/s, what the detuning law asks for */
-    dtn_real_t omega_0;             /* rad/s, modal wave frequency used */
-    dtn_real_t freq_ratio_estimate; /* omega_e_estimate / omega_phi */
-    dtn_real_t speed_setpoint;      /* u_d, m/s */
-    dtn_real_t heading_setpoint;    /* psi_d, rad (reference-model output) */
-    dtn_real_t thrust_demand;       /* N, effective thrust asked for: the speed loop's, or the surge force
-                                       of (3.15) in generalised-force mode */
-    dtn_real_t activation_time;     /* s since the bridge started; negative if not active */
-    dtn_real_t detuning_cost;       /* the active law's cost: J of (7.29) at the estimated omega_e (es),
-                                       J of (7.20) of the last plan (mpc), the detected roll amplitude
-                                       in rad (es_lcm); 0 otherwise */
-    dtn_estimate_source_t estimate_source; /* the source used this cycle (FUSED resolved) */
-    dtn_real_t omega_e_ekf, omega_e_ekf_bound;   /* EKF estimate and its (8.25) half-width, rad/s */
+    dtn_real_t roll_amplitude;                 /* rad, from the limit-cycle amplitude detector */
+    dtn_real_t omega_e_estimate;               /* rad/s, encounter frequency the bridge believes */
+    dtn_real_t omega_e_desired;                /* rad/s, what the detuning law asks for */
+    dtn_real_t omega_0;                        /* rad/s, modal wave frequency used */
+    dtn_real_t freq_ratio_estimate;            /* omega_e_estimate / omega_phi */
+    dtn_real_t speed_setpoint;                 /* u_d, m/s */
+    dtn_real_t heading_setpoint;               /* psi_d, rad (reference-model output) */
+    dtn_real_t thrust_demand;                  /* N, effective thrust asked for: the speed loop's, or the surge force
+                                                  of (3.15) in generalised-force mode */
+    dtn_real_t activation_time;                /* s since the bridge started; negative if not active */
+    dtn_real_t detuning_cost;                  /* the active law's cost: J of (7.29) at the estimated omega_e (es),
+                                                  J of (7.20) of the last plan (mpc), the detected roll amplitude
+                                                  in rad (es_lcm); 0 otherwise */
+    dtn_estimate_source_t estimate_source;     /* the source used this cycle (FUSED resolved) */
+    dtn_real_t omega_e_ekf, omega_e_ekf_bound; /* EKF estimate and its (8.25) half-width, rad/s */
     dtn_real_t omega_0_ekf, omega_0_ekf_bound;
     dtn_real_t omega_e_aranovskii;               /* signal-based estimate, rad/s */
     bool aranovskii_parametric;                  /* it assumed roll at omega_e / 2 */
-    uint32_t input_faults[DTN_INPUT_COUNT]; /* current fault bits per channel (dtn_fault_kind_t) */
+    uint32_t input_faults[DTN_INPUT_COUNT];      /* current fault bits per channel (dtn_fault_kind_t) */
     uint32_t input_fault_count[DTN_INPUT_COUNT]; /* fault onsets so far per channel */
 } dtn_bridge_status_t;
 
 /* ---- params and state ---------------------------------------------------- */
 
 typedef enum {
-    DTN_DETUNING_NONE = 0, /* monitor only: never change speed or heading */
-    DTN_DETUNING_RAMP = 1, /* Chapter 6 ramp (6.10)-(6.12) */
-    DTN_DETUNING_ES = 2,   /* Section 7.4: extremum seeking on (7.29) + control allocation (7.39)-(7.40) */
+    DTN_DETUNING_NONE = 0,   /* monitor only: never change speed or heading */
+    DTN_DETUNING_RAMP = 1,   /* Chapter 6 ramp (6.10)-(6.12) */
+    DTN_DETUNING_ES = 2,     /* Section 7.4: extremum seeking on (7.29) + control allocation (7.39)-(7.40) */
     DTN_DETUNING_ES_LCM = 3, /* Section 7.5: limit-cycle ES (roll amplitude) + allocation + L1 speed/heading */
     DTN_DETUNING_MPC = 4     /* Section 7.3: nonlinear MPC on thrust and rudder (7.20)-(7.27) */
 } dtn_detuning_kind_t;
@@ -146,22 +143,22 @@ typedef enum {
 } dtn_heading_law_t;
 
 typedef struct {
-    dtn_real_t dt;                 /* bridge cycle period, s (fixed) */
+    dtn_real_t dt; /* bridge cycle period, s (fixed) */
     dtn_detuning_kind_t detuning;
     /* Nominal mission. */
-    dtn_real_t nominal_speed;      /* u_0, m/s */
-    dtn_real_t nominal_heading;    /* psi_0, rad */
+    dtn_real_t nominal_speed;   /* u_0, m/s */
+    dtn_real_t nominal_heading; /* psi_0, rad */
     /* A planned change of the mission speed (Chapter 9's speed cases): from
      * nominal_speed to nominal_speed + mission_speed_change, linearly over
      * [mission_change_start, + mission_change_duration] (s of bridge time). */
-    dtn_real_t mission_speed_change;   /* m/s, 0 = none */
-    dtn_real_t mission_change_start;   /* s, >= 0 */
+    dtn_real_t mission_speed_change;    /* m/s, 0 = none */
+    dtn_real_t mission_change_start;    /* s, >= 0 */
     dtn_real_t mission_change_duration; /* s, >= 0 (0 = a step) */
     /* Known sea state (Chapter 6: omega_0, k_w and the wave direction known). */
-    dtn_real_t omega_0;            /* modal wave frequency, rad/s */
-    dtn_real_t wave_direction;     /* beta_w: direction the waves travel towards, rad (NED) */
-    dtn_real_t gravity;            /* m/s^2, for k_w = omega_0^2 / g (7.13) */
-    dtn_real_t omega_phi;          /* natural roll frequency the bridge assumes, rad/s */
+    dtn_real_t omega_0;        /* modal wave frequency, rad/s */
+    dtn_real_t wave_direction; /* beta_w: direction the waves travel towards, rad (NED) */
+    dtn_real_t gravity;        /* m/s^2, for k_w = omega_0^2 / g (7.13) */
+    dtn_real_t omega_phi;      /* natural roll frequency the bridge assumes, rad/s */
     /* The bridge's one model of its ship (ship_model.h): dtn_bridge_derive_params assigns it
      * whole to speed, l1_speed, mpc, heading and ekf; init refuses a module copy that differs. */
     dtn_ship_model_t ship;
@@ -179,67 +176,67 @@ typedef struct {
     dtn_ekf_params_t ekf;
     dtn_aranovskii_params_t aranovskii;
     dtn_real_t fused_bound_ratio; /* FUSED uses the EKF once its omega_0 bound < this x omega_0 */
-    bool ekf_always; /* step the EKF every cycle, not only when the estimate source uses it (it is
-                        most of a cycle's cost); otherwise the status repeats its last output */
-    dtn_es_params_t es; /* with DTN_DETUNING_ES its cost's omega_phi must be the bridge's omega_phi */
+    bool ekf_always;              /* step the EKF every cycle, not only when the estimate source uses it (it is
+                                     most of a cycle's cost); otherwise the status repeats its last output */
+    dtn_es_params_t es;           /* with DTN_DETUNING_ES its cost's omega_phi must be the bridge's omega_phi */
     dtn_allocation_params_t allocation;
     dtn_lces_params_t lces;
     dtn_l1_speed_params_t l1_speed;
     dtn_l1_heading_params_t l1_heading;
     dtn_mpc_params_t mpc; /* with DTN_DETUNING_MPC its cost's omega_phi must be the bridge's omega_phi */
     dtn_mission_return_params_t mission_return; /* its omega_phi must be the bridge's omega_phi */
-    dtn_speed_law_t speed_law; /* default FEEDBACK_LINEARISING; Section 7.5 pairs es_lcm with L1
-                                  (dtn_bridge_default_speed_law) */
-    dtn_heading_law_t heading_law; /* default PD. The L1 law is off by default: with the SIL's sensor
-                                      noise its rudder demand saturates the 2.3 deg/s gear and the ship
-                                      circles (docs/chapter7.md "Not done yet"); the scenario key
-                                      bridge.heading_law = "l1" turns it on. */
-    dtn_real_t aranovskii_min_amplitude; /* rad: below it the roll carries no frequency worth
-                                            trusting and omega_0 is held (see bridge.c) */
-    dtn_real_t rudder_rate_max;    /* rate limit of the rudder set-point, rad/s (no jumps) */
-    dtn_real_t gnss_heading_min_sog; /* COG replaces a lost heading only above this SOG, m/s */
+    dtn_speed_law_t speed_law;                  /* default FEEDBACK_LINEARISING; Section 7.5 pairs es_lcm with L1
+                                                   (dtn_bridge_default_speed_law) */
+    dtn_heading_law_t heading_law;              /* default PD. The L1 law is off by default: with the SIL's sensor
+                                                   noise its rudder demand saturates the 2.3 deg/s gear and the ship
+                                                   circles (docs/chapter7.md "Not done yet"); the scenario key
+                                                   bridge.heading_law = "l1" turns it on. */
+    dtn_real_t aranovskii_min_amplitude;        /* rad: below it the roll carries no frequency worth
+                                                   trusting and omega_0 is held (see bridge.c) */
+    dtn_real_t rudder_rate_max;                 /* rate limit of the rudder set-point, rad/s (no jumps) */
+    dtn_real_t gnss_heading_min_sog;            /* COG replaces a lost heading only above this SOG, m/s */
 } dtn_bridge_params_t;
 
 /* Which parameter (or group) dtn_bridge_init refused, so that the caller can name
  * what it set it from. A sub-module's own check is reported as its group: the
  * sub-module says only its status. */
 typedef enum {
-    DTN_BRIDGE_PARAM_NONE = 0,          /* init accepted the params */
-    DTN_BRIDGE_PARAM_DT,                /* dt, or a sub-module dt not the bridge's */
-    DTN_BRIDGE_PARAM_MISSION,           /* mission_speed_change, _change_start, _change_duration */
-    DTN_BRIDGE_PARAM_NOMINAL,           /* nominal_speed, nominal_heading not finite */
-    DTN_BRIDGE_PARAM_SEA,               /* omega_0, wave_direction, gravity */
-    DTN_BRIDGE_PARAM_OMEGA_PHI,         /* omega_phi */
-    DTN_BRIDGE_PARAM_ESTIMATE_SOURCE,   /* estimate_source, fused_bound_ratio, aranovskii_min_amplitude */
-    DTN_BRIDGE_PARAM_COMMAND_MODE,      /* command_mode */
-    DTN_BRIDGE_PARAM_DETUNING,          /* detuning kind */
-    DTN_BRIDGE_PARAM_AMPLITUDE,         /* sub-module params: amplitude */
-    DTN_BRIDGE_PARAM_SUPERVISOR,        /* supervisor */
-    DTN_BRIDGE_PARAM_RAMP,              /* ramp */
-    DTN_BRIDGE_PARAM_SPEED,             /* speed (its shaft rate limit included) */
-    DTN_BRIDGE_PARAM_HEADING,           /* heading */
-    DTN_BRIDGE_PARAM_INPUTS,            /* inputs */
-    DTN_BRIDGE_PARAM_EKF,               /* ekf */
-    DTN_BRIDGE_PARAM_GENERALISED_FORCE, /* generalised_force */
-    DTN_BRIDGE_PARAM_ACTUATORS,         /* actuators */
-    DTN_BRIDGE_PARAM_ARANOVSKII,        /* aranovskii */
-    DTN_BRIDGE_PARAM_ES,                /* es */
-    DTN_BRIDGE_PARAM_ALLOCATION,        /* allocation */
-    DTN_BRIDGE_PARAM_LCES,              /* lces */
-    DTN_BRIDGE_PARAM_L1_SPEED,          /* l1_speed */
-    DTN_BRIDGE_PARAM_L1_HEADING,        /* l1_heading */
-    DTN_BRIDGE_PARAM_MPC,               /* mpc */
-    DTN_BRIDGE_PARAM_MISSION_RETURN,    /* mission_return */
-    DTN_BRIDGE_PARAM_RUDDER_RATE,       /* rudder_rate_max */
-    DTN_BRIDGE_PARAM_GNSS_HEADING_SOG,  /* gnss_heading_min_sog */
-    DTN_BRIDGE_PARAM_SPEED_RANGE,       /* nominal_speed (+ mission_speed_change) outside speed.u_d_min..u_d_max */
-    DTN_BRIDGE_PARAM_DETECTOR_CORNERS,  /* amplitude.omega_h, omega_l not below omega_phi */
-    DTN_BRIDGE_PARAM_ES_TIME_SCALE,     /* speed loop slower than es.inner_bandwidth */
+    DTN_BRIDGE_PARAM_NONE = 0,            /* init accepted the params */
+    DTN_BRIDGE_PARAM_DT,                  /* dt, or a sub-module dt not the bridge's */
+    DTN_BRIDGE_PARAM_MISSION,             /* mission_speed_change, _change_start, _change_duration */
+    DTN_BRIDGE_PARAM_NOMINAL,             /* nominal_speed, nominal_heading not finite */
+    DTN_BRIDGE_PARAM_SEA,                 /* omega_0, wave_direction, gravity */
+    DTN_BRIDGE_PARAM_OMEGA_PHI,           /* omega_phi */
+    DTN_BRIDGE_PARAM_ESTIMATE_SOURCE,     /* estimate_source, fused_bound_ratio, aranovskii_min_amplitude */
+    DTN_BRIDGE_PARAM_COMMAND_MODE,        /* command_mode */
+    DTN_BRIDGE_PARAM_DETUNING,            /* detuning kind */
+    DTN_BRIDGE_PARAM_AMPLITUDE,           /* sub-module params: amplitude */
+    DTN_BRIDGE_PARAM_SUPERVISOR,          /* supervisor */
+    DTN_BRIDGE_PARAM_RAMP,                /* ramp */
+    DTN_BRIDGE_PARAM_SPEED,               /* speed (its shaft rate limit included) */
+    DTN_BRIDGE_PARAM_HEADING,             /* heading */
+    DTN_BRIDGE_PARAM_INPUTS,              /* inputs */
+    DTN_BRIDGE_PARAM_EKF,                 /* ekf */
+    DTN_BRIDGE_PARAM_GENERALISED_FORCE,   /* generalised_force */
+    DTN_BRIDGE_PARAM_ACTUATORS,           /* actuators */
+    DTN_BRIDGE_PARAM_ARANOVSKII,          /* aranovskii */
+    DTN_BRIDGE_PARAM_ES,                  /* es */
+    DTN_BRIDGE_PARAM_ALLOCATION,          /* allocation */
+    DTN_BRIDGE_PARAM_LCES,                /* lces */
+    DTN_BRIDGE_PARAM_L1_SPEED,            /* l1_speed */
+    DTN_BRIDGE_PARAM_L1_HEADING,          /* l1_heading */
+    DTN_BRIDGE_PARAM_MPC,                 /* mpc */
+    DTN_BRIDGE_PARAM_MISSION_RETURN,      /* mission_return */
+    DTN_BRIDGE_PARAM_RUDDER_RATE,         /* rudder_rate_max */
+    DTN_BRIDGE_PARAM_GNSS_HEADING_SOG,    /* gnss_heading_min_sog */
+    DTN_BRIDGE_PARAM_SPEED_RANGE,         /* nominal_speed (+ mission_speed_change) outside speed.u_d_min..u_d_max */
+    DTN_BRIDGE_PARAM_DETECTOR_CORNERS,    /* amplitude.omega_h, omega_l not below omega_phi */
+    DTN_BRIDGE_PARAM_ES_TIME_SCALE,       /* speed loop slower than es.inner_bandwidth */
     DTN_BRIDGE_PARAM_OBJECTIVE_OMEGA_PHI, /* es/mpc cost or mission_return omega_phi not the bridge's */
-    DTN_BRIDGE_PARAM_RAMP_GEOMETRY,     /* ramp at |cos(wave_direction - nominal_heading)| < ramp.min_abs_cos */
-    DTN_BRIDGE_PARAM_RAMP_RATE,         /* ramp.eps needs more than 1.05 x speed.u_dot_max */
-    DTN_BRIDGE_PARAM_INNER_LOOPS,       /* speed_law, heading_law not one of their kinds */
-    DTN_BRIDGE_PARAM_SHIP,              /* ship, or a module's copy of it not the bridge's */
+    DTN_BRIDGE_PARAM_RAMP_GEOMETRY,       /* ramp at |cos(wave_direction - nominal_heading)| < ramp.min_abs_cos */
+    DTN_BRIDGE_PARAM_RAMP_RATE,           /* ramp.eps needs more than 1.05 x speed.u_dot_max */
+    DTN_BRIDGE_PARAM_INNER_LOOPS,         /* speed_law, heading_law not one of their kinds */
+    DTN_BRIDGE_PARAM_SHIP,                /* ship, or a module's copy of it not the bridge's */
     DTN_BRIDGE_PARAM_COUNT
 } dtn_bridge_param_t;
 
@@ -261,23 +258,23 @@ typedef struct {
     dtn_heading_controller_state_t heading; /* paired with params->heading */
     dtn_bridge_command_t last_command;
     /* Added after the first version of this header (fields above unchanged). */
-    dtn_real_t time_s;              /* bridge clock, s since the first cycle (never decreases) */
-    bool have_roll;                 /* a finite roll has been accepted */
-    bool have_yaw_rate;             /* a finite yaw rate has been accepted */
-    bool have_heading;              /* a finite heading has been accepted */
-    bool have_speed;                /* a finite speed has been accepted */
-    dtn_real_t nominal_shaft_speed; /* steady-state n at the nominal speed, rev/s */
-    dtn_real_t nominal_thrust;      /* the effective thrust that holds the nominal speed, N */
+    dtn_real_t time_s;                /* bridge clock, s since the first cycle (never decreases) */
+    bool have_roll;                   /* a finite roll has been accepted */
+    bool have_yaw_rate;               /* a finite yaw rate has been accepted */
+    bool have_heading;                /* a finite heading has been accepted */
+    bool have_speed;                  /* a finite speed has been accepted */
+    dtn_real_t nominal_shaft_speed;   /* steady-state n at the nominal speed, rev/s */
+    dtn_real_t nominal_thrust;        /* the effective thrust that holds the nominal speed, N */
     dtn_input_monitor_state_t inputs; /* paired with params->inputs */
     dtn_rate_limiter_state_t rudder_limiter;
     dtn_rate_limiter_state_t shaft_limiter; /* speed.n_dot_max on the shaft set-point, whatever the law */
-    int64_t last_heading_utime;     /* of the heading used for the gyro yaw-rate fallback */
-    dtn_real_t last_heading_sample; /* rad */
+    int64_t last_heading_utime;             /* of the heading used for the gyro yaw-rate fallback */
+    dtn_real_t last_heading_sample;         /* rad */
     bool have_heading_sample;
-    dtn_real_t last_thrust;         /* thrust demand of the last cycle, N */
+    dtn_real_t last_thrust; /* thrust demand of the last cycle, N */
     dtn_ekf_state_t ekf;
     dtn_aranovskii_state_t aranovskii;
-    dtn_real_t omega_0_used;        /* last usable omega_0 of the selected source, rad/s */
+    dtn_real_t omega_0_used; /* last usable omega_0 of the selected source, rad/s */
     dtn_es_state_t es;
     dtn_allocation_state_t allocation;
     dtn_lces_state_t lces;
@@ -291,7 +288,7 @@ typedef struct {
     dtn_mpc_state_t mpc;            /* only with DTN_DETUNING_MPC (solver work memory, ~49 KB) */
     bool mpc_in_control;            /* the MPC drove thrust and rudder last cycle */
     dtn_mission_return_state_t mission_return;
-    dtn_bridge_param_t refused;     /* set by dtn_bridge_init: what it refused, or NONE */
+    dtn_bridge_param_t refused; /* set by dtn_bridge_init: what it refused, or NONE */
 } dtn_bridge_state_t;
 
 /* Defaults: the Table 7.1 ship, head seas, Chapter 6 ramp, 10 Hz.

@@ -56,10 +56,10 @@
 extern "C" {
 #endif
 
-#define DTN_CHECKPOINT_MAGIC 0x434E5444u /* "DTNC" in the record's first four bytes */
-#define DTN_CHECKPOINT_VERSION 1u
-#define DTN_CHECKPOINT_HEADER_SIZE 24u   /* magic, version, size, configuration id, written at */
-#define DTN_CHECKPOINT_SIZE 436u         /* the whole version-1 record, CRC included */
+#define DTN_CHECKPOINT_MAGIC       0x434E5444u /* "DTNC" in the record's first four bytes */
+#define DTN_CHECKPOINT_VERSION     1u
+#define DTN_CHECKPOINT_HEADER_SIZE 24u  /* magic, version, size, configuration id, written at */
+#define DTN_CHECKPOINT_SIZE        436u /* the whole version-1 record, CRC included */
 
 typedef enum {
     DTN_CHECKPOINT_RESTORED = 0,            /* the bridge resumes from it */
@@ -86,9 +86,9 @@ typedef struct {
 
 /* When the next record is due. */
 typedef struct {
-    bool written;                  /* a record has been written */
-    dtn_real_t last_time;          /* bridge time of the last one, s */
-    bool last_active;              /* the supervisor's state in it */
+    bool written;         /* a record has been written */
+    dtn_real_t last_time; /* bridge time of the last one, s */
+    bool last_active;     /* the supervisor's state in it */
     dtn_mission_return_phase_t last_phase;
 } dtn_checkpoint_state_t;
 
@@ -128,8 +128,8 @@ uint64_t dtn_checkpoint_fnv1a64(const uint8_t *bytes, size_t count);
  * stamped with config_id and written_utime_us (the utime of the cycle it
  * follows). Returns the bytes written, DTN_CHECKPOINT_SIZE, or 0 when out is
  * NULL or capacity is smaller. */
-size_t dtn_checkpoint_save(const dtn_bridge_state_t *bridge, const dtn_bridge_params_t *params,
-                           uint64_t config_id, int64_t written_utime_us, uint8_t *out, size_t capacity);
+size_t dtn_checkpoint_save(const dtn_bridge_state_t *bridge, const dtn_bridge_params_t *params, uint64_t config_id,
+                           int64_t written_utime_us, uint8_t *out, size_t capacity);
 
 /* Checks the record (in this order: empty or erased, size, magic, version,
  * size of the version, CRC, configuration, age, content) and, only if every

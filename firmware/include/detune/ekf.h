@@ -77,9 +77,9 @@
 extern "C" {
 #endif
 
-#define DTN_EKF_N 5    /* states (8.1) */
+#define DTN_EKF_N    5 /* states (8.1) */
 #define DTN_EKF_NMAX 6 /* with the optional excitation-phase state */
-#define DTN_EKF_M 3    /* measurements (8.6) */
+#define DTN_EKF_M    3 /* measurements (8.6) */
 
 /* State indices (8.1). */
 enum {
@@ -132,7 +132,7 @@ typedef struct {
     dtn_real_t x0[DTN_EKF_NMAX]; /* x+_0 (8.14) */
     dtn_real_t p0[DTN_EKF_NMAX]; /* diag P+_0 (8.14), each > 0 */
     dtn_real_t q[DTN_EKF_NMAX];  /* diag Qc (8.13), per step, each >= 0 */
-    dtn_real_t r[DTN_EKF_M];  /* diag Rc (8.12): roll rad^2, roll rate rad^2/s^2, speed m^2/s^2, > 0 */
+    dtn_real_t r[DTN_EKF_M];     /* diag Rc (8.12): roll rad^2, roll rate rad^2/s^2, speed m^2/s^2, > 0 */
 
     bool dispersion_constraint; /* apply (8.4)/(7.16) as a pseudo-measurement (see above) */
     dtn_real_t r_dispersion;    /* its variance, rad^2/s^2, > 0 */
@@ -167,21 +167,21 @@ typedef struct {
 typedef struct {
     dtn_real_t x[DTN_EKF_NMAX];     /* a posteriori estimate x+_k (x[5] = 0 without the phase state) */
     dtn_real_t bound[DTN_EKF_NMAX]; /* (8.25) half-widths 3 sqrt(P_ii), same units as x */
-    dtn_real_t time;             /* t_k = k dt, s */
-    uint32_t flags;              /* DTN_EKF_* bits of this step */
+    dtn_real_t time;                /* t_k = k dt, s */
+    uint32_t flags;                 /* DTN_EKF_* bits of this step */
 } dtn_ekf_output_t;
 
 typedef struct {
-    int n;                                     /* active states: 5, or 6 with the phase state */
+    int n; /* active states: 5, or 6 with the phase state */
     dtn_real_t x[DTN_EKF_NMAX];
     dtn_real_t p[DTN_EKF_NMAX * DTN_EKF_NMAX]; /* n x n row-major, symmetric positive definite */
     dtn_real_t q[DTN_EKF_NMAX];                /* copy of the diagonal of Qc */
     dtn_real_t p_cap[DTN_EKF_NMAX];            /* p_cap_factor * max(p0_i, q_i) */
-    uint64_t k;                          /* steps since init: t_k = k dt */
-    dtn_real_t tau_prev;                 /* tau_1c over [t_k, t_k+1) */
-    dtn_real_t c_prev;                   /* -cos(beta_w - psi) at t_k (1 = head seas) */
+    uint64_t k;                                /* steps since init: t_k = k dt */
+    dtn_real_t tau_prev;                       /* tau_1c over [t_k, t_k+1) */
+    dtn_real_t c_prev;                         /* -cos(beta_w - psi) at t_k (1 = head seas) */
     dtn_real_t inv_m44, inv_m11, inv_g;
-    dtn_real_t d11; /* linear surge damping of (8.3), kg/s (from the ship model at init) */
+    dtn_real_t d11;       /* linear surge damping of (8.3), kg/s (from the ship model at init) */
     uint32_t rejected;    /* steps with a rejected input since init */
     uint32_t repaired;    /* covariance repairs since init */
     dtn_ekf_output_t out; /* last output */
@@ -212,8 +212,8 @@ dtn_status_t dtn_ekf_init(dtn_ekf_state_t *state, const dtn_ekf_params_t *params
 /* Step k: time update t_{k-1} -> t_k, then the updates with the fresh measurements of
  * t_k. Writes *out (may be NULL; the output is also in state->out). Returns DTN_OK, or
  * DTN_ERR_INPUT if an input was not finite (see the header comment), or DTN_ERR_NULL. */
-dtn_status_t dtn_ekf_step(dtn_ekf_state_t *state, const dtn_ekf_params_t *params,
-                          const dtn_ekf_input_t *in, dtn_ekf_output_t *out);
+dtn_status_t dtn_ekf_step(dtn_ekf_state_t *state, const dtn_ekf_params_t *params, const dtn_ekf_input_t *in,
+                          dtn_ekf_output_t *out);
 
 #ifdef __cplusplus
 }

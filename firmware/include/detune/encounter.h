@@ -31,9 +31,8 @@ dtn_real_t dtn_encounter_frequency(const dtn_sea_t *sea, dtn_real_t u, dtn_real_
  * Returns DTN_ERR_GEOMETRY (and leaves *u untouched) when
  * |cos(beta_w - psi)| < min_abs_cos: near beam seas speed has no authority on
  * omega_e. DTN_ERR_NULL for NULL pointers, DTN_ERR_INPUT for non-finite input. */
-dtn_status_t dtn_speed_for_encounter_frequency(const dtn_sea_t *sea, dtn_real_t omega_e,
-                                               dtn_real_t psi, dtn_real_t min_abs_cos,
-                                               dtn_real_t *u);
+dtn_status_t dtn_speed_for_encounter_frequency(const dtn_sea_t *sea, dtn_real_t omega_e, dtn_real_t psi,
+                                               dtn_real_t min_abs_cos, dtn_real_t *u);
 
 /* Inverse of (7.16) in omega_0: the modal wave frequency that gives the encounter
  * frequency omega_e at speed u and heading psi, with k_w = omega_0^2 / g (7.13):
@@ -41,8 +40,8 @@ dtn_status_t dtn_speed_for_encounter_frequency(const dtn_sea_t *sea, dtn_real_t 
  * tends to omega_e as a -> 0. sea->omega_0 is not read. Returns DTN_ERR_GEOMETRY
  * (and leaves *omega_0 untouched) if no positive root exists (following seas faster
  * than the waves' group can be ambiguous), DTN_ERR_INPUT for non-finite input. */
-dtn_status_t dtn_wave_frequency_for_encounter(const dtn_sea_t *sea, dtn_real_t omega_e,
-                                              dtn_real_t u, dtn_real_t psi, dtn_real_t *omega_0);
+dtn_status_t dtn_wave_frequency_for_encounter(const dtn_sea_t *sea, dtn_real_t omega_e, dtn_real_t u, dtn_real_t psi,
+                                              dtn_real_t *omega_0);
 
 #ifdef __cplusplus
 }

@@ -50,11 +50,11 @@ extern "C" {
 
 /* The detuning cost (7.29)-(7.31), also (7.20)-(7.22) of the MPC. */
 typedef struct {
-    dtn_real_t w1, w2;      /* weights, >= 0, not both 0 */
-    dtn_real_t c1;          /* > 0, height of the resonance penalty */
-    dtn_real_t c2;          /* > 0, s^2: width 1/sqrt(2 c2) of the penalty (rad/s) */
-    dtn_real_t c3;          /* > 0, s^2: weight of the deviation from omega_e,0 */
-    dtn_real_t omega_phi;   /* natural roll frequency the penalty is centred on (at 2 omega_phi), rad/s, > 0 */
+    dtn_real_t w1, w2;    /* weights, >= 0, not both 0 */
+    dtn_real_t c1;        /* > 0, height of the resonance penalty */
+    dtn_real_t c2;        /* > 0, s^2: width 1/sqrt(2 c2) of the penalty (rad/s) */
+    dtn_real_t c3;        /* > 0, s^2: weight of the deviation from omega_e,0 */
+    dtn_real_t omega_phi; /* natural roll frequency the penalty is centred on (at 2 omega_phi), rad/s, > 0 */
 } dtn_detuning_cost_params_t;
 
 /* Defaults for the Table 7.1 ship (omega_phi = 0.3012 rad/s, u0 = 7.5 m/s
@@ -77,43 +77,42 @@ dtn_status_t dtn_detuning_cost_check(const dtn_detuning_cost_params_t *params);
 
 /* J of (7.29) at omega_e with the nominal omega_e,0 (finite for finite
  * input; |omega_e - omega_e,0| is clipped to 10 rad/s). */
-dtn_real_t dtn_detuning_cost(const dtn_detuning_cost_params_t *params, dtn_real_t omega_e,
-                             dtn_real_t omega_e0);
+dtn_real_t dtn_detuning_cost(const dtn_detuning_cost_params_t *params, dtn_real_t omega_e, dtn_real_t omega_e0);
 
 /* dJ/d omega_e (for tests and the MPC). */
-dtn_real_t dtn_detuning_cost_gradient(const dtn_detuning_cost_params_t *params,
-                                      dtn_real_t omega_e, dtn_real_t omega_e0);
+dtn_real_t dtn_detuning_cost_gradient(const dtn_detuning_cost_params_t *params, dtn_real_t omega_e,
+                                      dtn_real_t omega_e0);
 
 typedef struct {
-    dtn_real_t dt;              /* s, > 0 */
-    dtn_real_t amplitude;       /* a, perturbation amplitude on omega_e,d, rad/s, > 0 */
-    dtn_real_t omega;           /* perturbation frequency, rad/s, (0, pi/dt) */
-    dtn_real_t omega_h;         /* high-pass corner, rad/s, (0, pi/dt) */
-    dtn_real_t omega_l;         /* low-pass corner, rad/s, (0, pi/dt) */
-    dtn_real_t gain;            /* k, > 0: theta' = -k xi (minimisation) */
-    dtn_real_t demod_phase;     /* phi_d of the demodulation sin(omega t - phi_d), rad, [-pi/2, pi/2] */
-    dtn_real_t inner_bandwidth; /* rad/s, > 0: bandwidth of the slowest inner loop */
-    dtn_real_t time_scale_ratio;/* >= 1: required separation factor between the three time scales */
+    dtn_real_t dt;                   /* s, > 0 */
+    dtn_real_t amplitude;            /* a, perturbation amplitude on omega_e,d, rad/s, > 0 */
+    dtn_real_t omega;                /* perturbation frequency, rad/s, (0, pi/dt) */
+    dtn_real_t omega_h;              /* high-pass corner, rad/s, (0, pi/dt) */
+    dtn_real_t omega_l;              /* low-pass corner, rad/s, (0, pi/dt) */
+    dtn_real_t gain;                 /* k, > 0: theta' = -k xi (minimisation) */
+    dtn_real_t demod_phase;          /* phi_d of the demodulation sin(omega t - phi_d), rad, [-pi/2, pi/2] */
+    dtn_real_t inner_bandwidth;      /* rad/s, > 0: bandwidth of the slowest inner loop */
+    dtn_real_t time_scale_ratio;     /* >= 1: required separation factor between the three time scales */
     dtn_real_t theta_min, theta_max; /* bounds of the estimate theta (rad/s), theta_min < theta_max:
                                         set them to the encounter frequencies the allocation can
                                         reach (dtn_allocation_reachable) so theta cannot wind up
                                         where the inner loop cannot follow */
-    dtn_real_t theta_rate_max;  /* |theta'| limit, rad/s^2, > 0: the inner loop's fastest change of omega_e */
-    dtn_real_t cost_max;        /* |J| is clipped to cost_max before the filters, > 0 */
+    dtn_real_t theta_rate_max;       /* |theta'| limit, rad/s^2, > 0: the inner loop's fastest change of omega_e */
+    dtn_real_t cost_max;             /* |J| is clipped to cost_max before the filters, > 0 */
     dtn_detuning_cost_params_t cost; /* the objective of dtn_es_step */
 } dtn_es_params_t;
 
 typedef struct {
     dtn_filter1_state_t hp;
     dtn_filter1_state_t lp;
-    dtn_real_t theta;       /* current estimate of the optimal omega_e,d */
-    dtn_real_t omega_e0;    /* nominal encounter frequency of J2 */
-    dtn_real_t phase;       /* perturbation phase, [0, 2 pi) */
-    dtn_real_t dphase;      /* omega dt */
-    int32_t period_steps;   /* 2 pi / (omega dt) if an integer (>= 4), else 0 */
-    int32_t k;              /* step within the period when period_steps > 0 */
-    dtn_real_t setpoint;    /* last output omega_e,d */
-    bool primed;            /* false until the first step after a reset */
+    dtn_real_t theta;     /* current estimate of the optimal omega_e,d */
+    dtn_real_t omega_e0;  /* nominal encounter frequency of J2 */
+    dtn_real_t phase;     /* perturbation phase, [0, 2 pi) */
+    dtn_real_t dphase;    /* omega dt */
+    int32_t period_steps; /* 2 pi / (omega dt) if an integer (>= 4), else 0 */
+    int32_t k;            /* step within the period when period_steps > 0 */
+    dtn_real_t setpoint;  /* last output omega_e,d */
+    bool primed;          /* false until the first step after a reset */
 } dtn_es_state_t;
 
 typedef struct {
@@ -152,8 +151,7 @@ dtn_status_t dtn_es_init(dtn_es_state_t *state, const dtn_es_params_t *params);
  * the nominal omega_e,0 of J2; the perturbation phase restarts at 0 and the
  * filters start in the steady state of the first cost. Non-finite values
  * are ignored (nothing changes). theta0 is clamped to the bounds. */
-void dtn_es_reset(dtn_es_state_t *state, const dtn_es_params_t *params, dtn_real_t theta0,
-                  dtn_real_t omega_e0);
+void dtn_es_reset(dtn_es_state_t *state, const dtn_es_params_t *params, dtn_real_t theta0, dtn_real_t omega_e0);
 
 /* One step with the observed encounter frequency omega_e (rad/s): J of
  * (7.29) at omega_e, then dtn_es_step_cost. */

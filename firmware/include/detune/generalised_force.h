@@ -16,11 +16,11 @@ extern "C" {
 #endif
 
 typedef struct {
-    dtn_real_t dt;                       /* s, > 0 */
-    dtn_real_t k_p, k_i;                 /* surge, N s/m and N/m, >= 0 */
+    dtn_real_t dt;                        /* s, > 0 */
+    dtn_real_t k_p, k_i;                  /* surge, N s/m and N/m, >= 0 */
     dtn_real_t kappa_p, kappa_d, kappa_i; /* yaw, N m/rad, N m s/rad, N m/(rad s), >= 0 */
-    dtn_real_t surge_force_max;          /* |tau_1| limit, N, > 0 */
-    dtn_real_t yaw_moment_max;           /* |tau_6| limit, N m, > 0 */
+    dtn_real_t surge_force_max;           /* |tau_1| limit, N, > 0 */
+    dtn_real_t yaw_moment_max;            /* |tau_6| limit, N m, > 0 */
 } dtn_generalised_force_params_t;
 
 typedef struct {
@@ -43,16 +43,16 @@ dtn_status_t dtn_generalised_force_init(dtn_generalised_force_state_t *state,
 
 /* Presets the surge integral so that the first output is `surge_force` at u = u_d
  * (bumpless start at a known thrust). */
-void dtn_generalised_force_preload(dtn_generalised_force_state_t *state,
-                                   const dtn_generalised_force_params_t *params, dtn_real_t surge_force);
+void dtn_generalised_force_preload(dtn_generalised_force_state_t *state, const dtn_generalised_force_params_t *params,
+                                   dtn_real_t surge_force);
 
 /* One step with u, u_d (m/s), psi, psi_d (rad), r and psi_d' (rad/s). Non-finite
  * input: the state is held, *out is not written, DTN_ERR_INPUT. The
  * integrals stop while the output is at its limit (no wind-up). */
 dtn_status_t dtn_generalised_force_step(dtn_generalised_force_state_t *state,
-                                        const dtn_generalised_force_params_t *params, dtn_real_t u,
-                                        dtn_real_t u_d, dtn_real_t psi, dtn_real_t psi_d, dtn_real_t r,
-                                        dtn_real_t psi_d_rate, dtn_generalised_force_output_t *out);
+                                        const dtn_generalised_force_params_t *params, dtn_real_t u, dtn_real_t u_d,
+                                        dtn_real_t psi, dtn_real_t psi_d, dtn_real_t r, dtn_real_t psi_d_rate,
+                                        dtn_generalised_force_output_t *out);
 
 #ifdef __cplusplus
 }

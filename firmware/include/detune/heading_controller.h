@@ -26,14 +26,14 @@ extern "C" {
 #endif
 
 typedef struct {
-    dtn_real_t dt;        /* s */
-    dtn_real_t k_p;       /* rad/rad */
-    dtn_real_t k_d;       /* rad/(rad/s) = s */
-    dtn_real_t omega_ref; /* reference-model natural frequency, rad/s, (0, pi/dt) */
-    dtn_real_t zeta_ref;  /* reference-model damping, (0, 10] */
-    dtn_real_t delta_max; /* rudder limit, rad, (0, pi/2] */
-    dtn_ship_model_t ship; /* its Nomoto model (7.6) t_n, k_n: the gains are placed on it */
-    dtn_real_t yaw_rate_max; /* measured yaw rate is clipped to +-yaw_rate_max, rad/s, > 0 */
+    dtn_real_t dt;              /* s */
+    dtn_real_t k_p;             /* rad/rad */
+    dtn_real_t k_d;             /* rad/(rad/s) = s */
+    dtn_real_t omega_ref;       /* reference-model natural frequency, rad/s, (0, pi/dt) */
+    dtn_real_t zeta_ref;        /* reference-model damping, (0, 10] */
+    dtn_real_t delta_max;       /* rudder limit, rad, (0, pi/2] */
+    dtn_ship_model_t ship;      /* its Nomoto model (7.6) t_n, k_n: the gains are placed on it */
+    dtn_real_t yaw_rate_max;    /* measured yaw rate is clipped to +-yaw_rate_max, rad/s, > 0 */
     dtn_real_t yaw_rate_cutoff; /* first-order low-pass on the measured yaw rate, rad/s,
                                    (0, pi/dt); it keeps MRU rate noise (x k_d = 63 s) off the rudder */
 } dtn_heading_controller_params_t;
@@ -41,11 +41,11 @@ typedef struct {
 typedef struct {
     dtn_real_t phi[3][3]; /* exact discretisation of the reference model */
     dtn_real_t gam[3];
-    dtn_real_t x[3];      /* [low-pass state, psi_r, psi_r'] */
+    dtn_real_t x[3];                 /* [low-pass state, psi_r, psi_r'] */
     dtn_filter1_state_t yaw_rate_lp; /* low-pass of the measured yaw rate */
-    dtn_real_t rudder;    /* last rudder set-point, rad */
-    bool saturated;       /* last rudder set-point was at its limit */
-    bool primed;          /* false until the first step (or a reset) */
+    dtn_real_t rudder;               /* last rudder set-point, rad */
+    bool saturated;                  /* last rudder set-point was at its limit */
+    bool primed;                     /* false until the first step (or a reset) */
 } dtn_heading_controller_state_t;
 
 typedef struct {
@@ -65,8 +65,8 @@ typedef struct {
  * the 6-DOF plant) k_p < 0, and k_d < 0 once 2 zeta w t_n > 1.
  * Returns DTN_ERR_RANGE if w or zeta is not > 0 or the result is not finite
  * or k_p = 0. */
-dtn_status_t dtn_heading_controller_place_poles(dtn_heading_controller_params_t *params,
-                                                dtn_real_t omega_n, dtn_real_t zeta);
+dtn_status_t dtn_heading_controller_place_poles(dtn_heading_controller_params_t *params, dtn_real_t omega_n,
+                                                dtn_real_t zeta);
 
 /* Defaults: Table 7.1 Nomoto model, closed loop omega_n = 0.04 rad/s and
  * zeta = 0.9 (k_p = 1.290, k_d = 63.1 s): 0.04 rad/s keeps the loop a factor
@@ -96,9 +96,8 @@ void dtn_heading_controller_reset(dtn_heading_controller_state_t *state, dtn_rea
  * yaw rate r (rad/s). Non-finite input: state unchanged, *out repeats the
  * last rudder set-point and the current reference, returns DTN_ERR_INPUT. */
 dtn_status_t dtn_heading_controller_step(dtn_heading_controller_state_t *state,
-                                         const dtn_heading_controller_params_t *params,
-                                         dtn_real_t psi_d, dtn_real_t psi, dtn_real_t r,
-                                         dtn_heading_controller_output_t *out);
+                                         const dtn_heading_controller_params_t *params, dtn_real_t psi_d,
+                                         dtn_real_t psi, dtn_real_t r, dtn_heading_controller_output_t *out);
 
 #ifdef __cplusplus
 }

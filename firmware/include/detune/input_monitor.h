@@ -57,7 +57,7 @@ typedef struct {
     int64_t last_usable_utime; /* of the last usable sample */
     int64_t same_since_utime;  /* first sample of the current run of identical values */
     dtn_real_t last_values[DTN_INPUT_MAX_VALUES];
-    uint32_t faults;           /* current fault bits */
+    uint32_t faults;                  /* current fault bits */
     uint32_t counts[DTN_FAULT_KINDS]; /* onsets (refused samples, or transitions into a condition) */
 } dtn_input_channel_state_t;
 
@@ -90,8 +90,7 @@ dtn_status_t dtn_input_monitor_init(dtn_input_monitor_state_t *state, const dtn_
 /* One cycle at utime `now` with the latest samples. Returns DTN_ERR_INPUT if a
  * sample was refused this cycle, DTN_OK otherwise. */
 dtn_status_t dtn_input_monitor_step(dtn_input_monitor_state_t *state, const dtn_input_monitor_params_t *params,
-                                    int64_t now, const dtn_bridge_inputs_t *inputs,
-                                    dtn_input_monitor_output_t *out);
+                                    int64_t now, const dtn_bridge_inputs_t *inputs, dtn_input_monitor_output_t *out);
 
 #ifdef __cplusplus
 }

@@ -48,45 +48,45 @@ extern "C" {
 #endif
 
 typedef struct {
-    dtn_real_t dt;            /* s, > 0 */
-    int32_t substeps;         /* [1, 1000] */
-    dtn_real_t a_m1, a_m2;    /* A_m = [0 1; a_m1 a_m2], Hurwitz: a_m1 < 0, a_m2 < 0 */
-    dtn_real_t gamma;         /* Gamma_hd > 0 */
-    dtn_real_t q;             /* Q = q I > 0 */
-    dtn_real_t k;             /* k_hd > 0 */
-    dtn_real_t omega_0;       /* omega_0,hd > 0 */
-    dtn_real_t omega_n;       /* omega_n,hd > 0 */
+    dtn_real_t dt;                         /* s, > 0 */
+    int32_t substeps;                      /* [1, 1000] */
+    dtn_real_t a_m1, a_m2;                 /* A_m = [0 1; a_m1 a_m2], Hurwitz: a_m1 < 0, a_m2 < 0 */
+    dtn_real_t gamma;                      /* Gamma_hd > 0 */
+    dtn_real_t q;                          /* Q = q I > 0 */
+    dtn_real_t k;                          /* k_hd > 0 */
+    dtn_real_t omega_0;                    /* omega_0,hd > 0 */
+    dtn_real_t omega_n;                    /* omega_n,hd > 0 */
     dtn_real_t theta_min[2], theta_max[2]; /* bounds of thetah */
     dtn_real_t sigma_min, sigma_max;       /* bounds of sigmah, rad/s^2 */
     dtn_real_t omega_min, omega_max;       /* bounds of omegah (input gain k_n/t_n), 1/s^2, 0 <= min < max */
     dtn_real_t theta0[2], sigma0, omega0;  /* initial estimates */
-    dtn_real_t proj_eps;      /* (0, 1) */
-    dtn_real_t delta_max;     /* rudder limit, rad, (0, pi/2] */
-    dtn_real_t delta_rate_max; /* rudder set-point rate limit (the steering gear's), rad/s, > 0 */
-    dtn_real_t yaw_rate_max;  /* measured r clipped, rad/s, > 0 */
-    bool use_rudder_feedback; /* the predictor and omegah's regressor use the measured rudder angle */
+    dtn_real_t proj_eps;                   /* (0, 1) */
+    dtn_real_t delta_max;                  /* rudder limit, rad, (0, pi/2] */
+    dtn_real_t delta_rate_max;             /* rudder set-point rate limit (the steering gear's), rad/s, > 0 */
+    dtn_real_t yaw_rate_max;               /* measured r clipped, rad/s, > 0 */
+    bool use_rudder_feedback;              /* the predictor and omegah's regressor use the measured rudder angle */
 } dtn_l1_heading_params_t;
 
 typedef struct {
-    dtn_real_t p[2][2];       /* Lyapunov solution */
-    dtn_real_t pb[2];         /* P B */
+    dtn_real_t p[2][2]; /* Lyapunov solution */
+    dtn_real_t pb[2];   /* P B */
     dtn_real_t k_g;
     dtn_real_t h;
     dtn_l1_filter_t d;
-    dtn_real_t filter_b;      /* -k c^T Gamma: d delta_(k+1) / d e */
+    dtn_real_t filter_b; /* -k c^T Gamma: d delta_(k+1) / d e */
     dtn_real_t x_hat[2];
     dtn_real_t theta_hat[2], sigma_hat, omega_hat;
-    dtn_real_t delta;         /* last applied rudder set-point */
-    dtn_real_t psi_origin;    /* heading of x_1 = 0 */
+    dtn_real_t delta;      /* last applied rudder set-point */
+    dtn_real_t psi_origin; /* heading of x_1 = 0 */
     bool primed;
 } dtn_l1_heading_state_t;
 
 typedef struct {
-    dtn_real_t rudder_setpoint;  /* delta_r,d, rad */
-    dtn_real_t psi_hat;          /* predictor heading, rad, (-pi, pi] */
-    dtn_real_t r_hat;            /* predictor yaw rate, rad/s */
+    dtn_real_t rudder_setpoint; /* delta_r,d, rad */
+    dtn_real_t psi_hat;         /* predictor heading, rad, (-pi, pi] */
+    dtn_real_t r_hat;           /* predictor yaw rate, rad/s */
     dtn_real_t theta_hat[2], sigma_hat, omega_hat;
-    bool saturated;              /* rudder at +-delta_max, or the filter input clamped (rate or stop) */
+    bool saturated; /* rudder at +-delta_max, or the filter input clamped (rate or stop) */
     bool estimate_at_bound;
 } dtn_l1_heading_output_t;
 
@@ -109,17 +109,16 @@ dtn_status_t dtn_l1_heading_init(dtn_l1_heading_state_t *state, const dtn_l1_hea
 
 /* Sets the heading origin (x_1 = psi - psi_origin), puts the predictor at
  * (psi, r = 0), the estimates at their initial values and the filter at rest. */
-void dtn_l1_heading_reset(dtn_l1_heading_state_t *state, const dtn_l1_heading_params_t *params,
-                          dtn_real_t psi_origin, dtn_real_t psi);
+void dtn_l1_heading_reset(dtn_l1_heading_state_t *state, const dtn_l1_heading_params_t *params, dtn_real_t psi_origin,
+                          dtn_real_t psi);
 
 /* One step with the desired heading psi_d, measured heading psi (rad), yaw
  * rate r (rad/s) and rudder angle delta_meas (rad; used when
  * use_rudder_feedback). Without a reset the first step resets with the
  * origin at psi. Non-finite input: nothing changes, out->rudder_setpoint
  * repeats the last set-point, DTN_ERR_INPUT. */
-dtn_status_t dtn_l1_heading_step(dtn_l1_heading_state_t *state, const dtn_l1_heading_params_t *params,
-                                 dtn_real_t psi_d, dtn_real_t psi, dtn_real_t r,
-                                 dtn_real_t delta_meas, dtn_l1_heading_output_t *out);
+dtn_status_t dtn_l1_heading_step(dtn_l1_heading_state_t *state, const dtn_l1_heading_params_t *params, dtn_real_t psi_d,
+                                 dtn_real_t psi, dtn_real_t r, dtn_real_t delta_meas, dtn_l1_heading_output_t *out);
 
 #ifdef __cplusplus
 }

@@ -29,15 +29,15 @@ extern "C" {
 #endif
 
 typedef struct {
-    dtn_real_t dt;            /* bridge step, s */
+    dtn_real_t dt; /* bridge step, s */
     bool enabled;
-    dtn_real_t roll_quiet;    /* rad, > 0: the amplitude counts as quiet below it */
-    dtn_real_t quiet_time;    /* s, >= 0: how long it must stay quiet before the return */
-    dtn_real_t roll_abort;    /* rad, >= roll_quiet: the return stops above it */
-    dtn_real_t speed_rate;    /* m/s^2, > 0 */
-    dtn_real_t heading_rate;  /* rad/s, > 0 */
-    dtn_real_t ratio_margin;  /* [0, 1): distance kept from omega_e / omega_phi = 2 */
-    dtn_real_t omega_phi;     /* rad/s, > 0 */
+    dtn_real_t roll_quiet;   /* rad, > 0: the amplitude counts as quiet below it */
+    dtn_real_t quiet_time;   /* s, >= 0: how long it must stay quiet before the return */
+    dtn_real_t roll_abort;   /* rad, >= roll_quiet: the return stops above it */
+    dtn_real_t speed_rate;   /* m/s^2, > 0 */
+    dtn_real_t heading_rate; /* rad/s, > 0 */
+    dtn_real_t ratio_margin; /* [0, 1): distance kept from omega_e / omega_phi = 2 */
+    dtn_real_t omega_phi;    /* rad/s, > 0 */
 } dtn_mission_return_params_t;
 
 typedef enum {
@@ -48,18 +48,18 @@ typedef enum {
 
 typedef struct {
     dtn_mission_return_phase_t phase;
-    int32_t quiet_cycles;     /* cycles the amplitude has been below roll_quiet */
-    int32_t quiet_needed;     /* cycles of quiet_time (counted, not summed: no rounding) */
+    int32_t quiet_cycles;      /* cycles the amplitude has been below roll_quiet */
+    int32_t quiet_needed;      /* cycles of quiet_time (counted, not summed: no rounding) */
     dtn_real_t speed, heading; /* set-points in force while returning, m/s and rad */
-    int32_t side;             /* -1: detuned below the resonance, +1 above */
+    int32_t side;              /* -1: detuned below the resonance, +1 above */
 } dtn_mission_return_state_t;
 
 typedef struct {
-    bool in_control;          /* the set-points below replace the detuning law's */
+    bool in_control;             /* the set-points below replace the detuning law's */
     dtn_real_t speed_setpoint;   /* m/s */
     dtn_real_t heading_setpoint; /* rad */
-    bool margin_limited;      /* the margin held the return this step */
-    bool home;                /* both set-points at the mission */
+    bool margin_limited;         /* the margin held the return this step */
+    bool home;                   /* both set-points at the mission */
 } dtn_mission_return_output_t;
 
 /* Defaults: disabled; quiet below 1 deg for 300 s, abort above 2 deg; 0.005 m/s^2
@@ -76,9 +76,8 @@ dtn_status_t dtn_mission_return_init(dtn_mission_return_state_t *state, const dt
  * repeats the law's set-points (in_control false); from the start of the
  * return on it gives its own. Non-finite input: no change, DTN_ERR_INPUT. */
 dtn_status_t dtn_mission_return_step(dtn_mission_return_state_t *state, const dtn_mission_return_params_t *params,
-                                     const dtn_sea_t *sea, dtn_real_t amplitude, dtn_real_t u_law,
-                                     dtn_real_t psi_law, dtn_real_t u_mission, dtn_real_t psi_mission,
-                                     dtn_mission_return_output_t *out);
+                                     const dtn_sea_t *sea, dtn_real_t amplitude, dtn_real_t u_law, dtn_real_t psi_law,
+                                     dtn_real_t u_mission, dtn_real_t psi_mission, dtn_mission_return_output_t *out);
 
 #ifdef __cplusplus
 }

@@ -52,18 +52,18 @@ extern "C" {
 #endif
 
 typedef struct {
-    dtn_real_t dt;            /* bridge step, s; sample_time / dt must be an integer */
-    dtn_real_t sample_time;   /* Ts, s: must equal DTN_MPC_TS */
-    int32_t horizon;          /* N: must equal DTN_MPC_N */
-    int32_t control_horizon;  /* M: must equal DTN_MPC_M */
+    dtn_real_t dt;                   /* bridge step, s; sample_time / dt must be an integer */
+    dtn_real_t sample_time;          /* Ts, s: must equal DTN_MPC_TS */
+    int32_t horizon;                 /* N: must equal DTN_MPC_N */
+    int32_t control_horizon;         /* M: must equal DTN_MPC_M */
     dtn_detuning_cost_params_t cost; /* w1, w2, c1, c2, c3, omega_phi of (7.20)-(7.22) */
-    dtn_real_t rho_tau;       /* per MN^2 of thrust move */
-    dtn_real_t rho_delta;     /* per rad^2 of rudder move */
-    dtn_real_t rho_r;         /* per (rad/s)^2 of yaw rate */
+    dtn_real_t rho_tau;              /* per MN^2 of thrust move */
+    dtn_real_t rho_delta;            /* per rad^2 of rudder move */
+    dtn_real_t rho_r;                /* per (rad/s)^2 of yaw rate */
     /* Prediction model: surge (7.1) with the ITTC line, Nomoto (7.6), lags */
-    dtn_ship_model_t ship;  /* mass, ITTC line, Nomoto, shaft lag T_p,n of (7.53) */
-    dtn_real_t resistance_factor; /* the sea's resistance / the ship model's calm-water
-                                     resistance at the same speed, > 0 (1: calm water) */
+    dtn_ship_model_t ship;           /* mass, ITTC line, Nomoto, shaft lag T_p,n of (7.53) */
+    dtn_real_t resistance_factor;    /* the sea's resistance / the ship model's calm-water
+                                        resistance at the same speed, > 0 (1: calm water) */
     dtn_real_t rudder_time_constant; /* t_delta of (7.54), s, > 0 */
     /* Constraints (7.25)-(7.27) */
     dtn_real_t u_min, u_max;     /* m/s */
@@ -78,20 +78,20 @@ typedef struct {
 typedef struct {
     long long iw[DTN_MPC_SZ_IW];
     double w[DTN_MPC_SZ_W];
-    double z[DTN_MPC_NW];       /* last accepted solution [v_0..v_{M-1}, x_1..x_N] (thrust in MN) */
+    double z[DTN_MPC_NW]; /* last accepted solution [v_0..v_{M-1}, x_1..x_N] (thrust in MN) */
     double lam_x[DTN_MPC_NW];
     double lam_g[DTN_MPC_NG];
-    double p[DTN_MPC_NP];       /* parameter vector of the last solve */
-    int32_t decimation;         /* Ts / dt */
-    int32_t counter;            /* bridge steps until the next solve */
-    int32_t plan_age;           /* samples since the accepted plan was computed */
+    double p[DTN_MPC_NP]; /* parameter vector of the last solve */
+    int32_t decimation;   /* Ts / dt */
+    int32_t counter;      /* bridge steps until the next solve */
+    int32_t plan_age;     /* samples since the accepted plan was computed */
     bool have_plan;
-    dtn_real_t psi_mission;     /* rad */
-    dtn_real_t omega_e0;        /* nominal encounter frequency of J2 */
-    dtn_real_t tau_cmd;         /* input in force: thrust (N) and rudder (rad) */
+    dtn_real_t psi_mission; /* rad */
+    dtn_real_t omega_e0;    /* nominal encounter frequency of J2 */
+    dtn_real_t tau_cmd;     /* input in force: thrust (N) and rudder (rad) */
     dtn_real_t delta_cmd;
     dtn_real_t last_cost;
-    dtn_real_t speed_predicted;   /* the last solve's predictions, reported until the next one */
+    dtn_real_t speed_predicted; /* the last solve's predictions, reported until the next one */
     dtn_real_t heading_predicted;
     dtn_real_t omega_e_final;
     int32_t solves, failures;
@@ -133,16 +133,15 @@ dtn_status_t dtn_mpc_init(dtn_mpc_state_t *state, const dtn_mpc_params_t *params
 /* At activation: the mission heading (centre of the heading constraint),
  * the nominal omega_e,0 of (7.22), and the thrust and rudder in force. The
  * next step solves. Non-finite values: nothing changes. */
-void dtn_mpc_reset(dtn_mpc_state_t *state, const dtn_mpc_params_t *params, dtn_real_t psi_mission,
-                   dtn_real_t omega_e0, dtn_real_t thrust, dtn_real_t rudder);
+void dtn_mpc_reset(dtn_mpc_state_t *state, const dtn_mpc_params_t *params, dtn_real_t psi_mission, dtn_real_t omega_e0,
+                   dtn_real_t thrust, dtn_real_t rudder);
 
 /* One bridge step with the measured speed u, heading psi, yaw rate r,
  * actual effective thrust T (N) and rudder angle delta (rad). Solves every
  * Ts (the first step after a reset solves), holds the set-points between.
  * Non-finite input: no solve, the set-points held, DTN_ERR_INPUT. */
-dtn_status_t dtn_mpc_step(dtn_mpc_state_t *state, const dtn_mpc_params_t *params, const dtn_sea_t *sea,
-                          dtn_real_t u, dtn_real_t psi, dtn_real_t r, dtn_real_t thrust,
-                          dtn_real_t rudder, dtn_mpc_output_t *out);
+dtn_status_t dtn_mpc_step(dtn_mpc_state_t *state, const dtn_mpc_params_t *params, const dtn_sea_t *sea, dtn_real_t u,
+                          dtn_real_t psi, dtn_real_t r, dtn_real_t thrust, dtn_real_t rudder, dtn_mpc_output_t *out);
 
 #ifdef __cplusplus
 }

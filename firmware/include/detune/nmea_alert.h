@@ -40,7 +40,7 @@
 extern "C" {
 #endif
 
-#define DTN_NMEA_ALERT_COUNT 8
+#define DTN_NMEA_ALERT_COUNT    8
 #define DTN_NMEA_ALERT_FIRST_ID 10001u
 
 typedef enum {
@@ -53,22 +53,22 @@ typedef enum {
 
 typedef struct {
     dtn_alert_state_t state;
-    uint32_t revision;       /* 1 ... 99 */
-    int64_t changed_utime;   /* us, of the last change of state */
+    uint32_t revision;     /* 1 ... 99 */
+    int64_t changed_utime; /* us, of the last change of state */
 } dtn_nmea_alert_t;
 
 typedef struct {
     dtn_nmea_alert_t alert[DTN_NMEA_ALERT_COUNT];
-    uint32_t sequence;       /* sequential message identifier of ALF/ALC, 0 ... 9 */
-    uint32_t heartbeat;      /* HBT sequence, 0 ... 9 */
+    uint32_t sequence;  /* sequential message identifier of ALF/ALC, 0 ... 9 */
+    uint32_t heartbeat; /* HBT sequence, 0 ... 9 */
 } dtn_nmea_alerts_t;
 
 /* ACN (command) or ARC (refused command), as read. */
 typedef struct {
-    char maker[4];           /* NUL-terminated, e.g. "DTN" */
+    char maker[4]; /* NUL-terminated, e.g. "DTN" */
     uint32_t alert_id;
     uint32_t instance;
-    char command;            /* A acknowledge, Q request, O responsibility transfer, S silence */
+    char command; /* A acknowledge, Q request, O responsibility transfer, S silence */
 } dtn_nmea_alert_command_t;
 
 void dtn_nmea_alerts_init(dtn_nmea_alerts_t *alerts);
@@ -84,26 +84,26 @@ uint32_t dtn_nmea_alerts_update(dtn_nmea_alerts_t *alerts, uint32_t alarm_bits, 
 
 /* Applies an ACN. Returns true if it was accepted (*changed: mask of changed
  * alerts, 0 for a request), false if refused: the caller writes ARC. */
-bool dtn_nmea_alerts_command(dtn_nmea_alerts_t *alerts, const dtn_nmea_alert_command_t *command,
-                             int64_t utime_us, uint32_t *changed);
+bool dtn_nmea_alerts_command(dtn_nmea_alerts_t *alerts, const dtn_nmea_alert_command_t *command, int64_t utime_us,
+                             uint32_t *changed);
 
 /* ACN / ARC sentences into a command (unknown sentence: UNKNOWN_SENTENCE). */
 dtn_nmea_error_t dtn_nmea_read_acn(const dtn_nmea_sentence_t *sentence, dtn_nmea_alert_command_t *command);
 dtn_nmea_error_t dtn_nmea_read_arc(const dtn_nmea_sentence_t *sentence, dtn_nmea_alert_command_t *command);
 
 /* ALF of alert i (takes the next sequential message identifier). */
-dtn_nmea_error_t dtn_nmea_write_alf(dtn_nmea_alerts_t *alerts, int i, const char *talker, char *buffer,
-                                    size_t capacity, size_t *length);
+dtn_nmea_error_t dtn_nmea_write_alf(dtn_nmea_alerts_t *alerts, int i, const char *talker, char *buffer, size_t capacity,
+                                    size_t *length);
 /* ALC sentence `page` (0-based) of the active (not normal) alerts, four per
  * sentence; *pages: how many sentences the list takes (at least 1, an empty list). */
 dtn_nmea_error_t dtn_nmea_write_alc(dtn_nmea_alerts_t *alerts, int page, const char *talker, char *buffer,
                                     size_t capacity, size_t *length, int *pages);
 /* HBT: interval in s (1 ... 999), status A, the next heartbeat sequence. */
-dtn_nmea_error_t dtn_nmea_write_hbt(dtn_nmea_alerts_t *alerts, uint32_t interval_s, const char *talker,
-                                    char *buffer, size_t capacity, size_t *length);
+dtn_nmea_error_t dtn_nmea_write_hbt(dtn_nmea_alerts_t *alerts, uint32_t interval_s, const char *talker, char *buffer,
+                                    size_t capacity, size_t *length);
 /* ARC refusing `command`. */
-dtn_nmea_error_t dtn_nmea_write_arc(const dtn_nmea_alert_command_t *command, int64_t utime_us,
-                                    const char *talker, char *buffer, size_t capacity, size_t *length);
+dtn_nmea_error_t dtn_nmea_write_arc(const dtn_nmea_alert_command_t *command, int64_t utime_us, const char *talker,
+                                    char *buffer, size_t capacity, size_t *length);
 
 #ifdef __cplusplus
 }

@@ -45,9 +45,9 @@ extern "C" {
 
 /* Channels of the failure counters: the six sensors (dtn_input_channel_t), the
  * alert commands (ACN/ARC) and sentences that could not be attributed. */
-#define DTN_NMEA_CHANNEL_ALERT ((int)DTN_INPUT_COUNT)
+#define DTN_NMEA_CHANNEL_ALERT   ((int)DTN_INPUT_COUNT)
 #define DTN_NMEA_CHANNEL_UNKNOWN ((int)DTN_INPUT_COUNT + 1)
-#define DTN_NMEA_CHANNELS ((int)DTN_INPUT_COUNT + 2)
+#define DTN_NMEA_CHANNELS        ((int)DTN_INPUT_COUNT + 2)
 
 /* Owned by the caller; dtn_nmea_read_sentence counts into it. */
 typedef struct {
@@ -63,15 +63,15 @@ typedef struct {
      * rotation about z down (positive: trailing edge to port, a turn to port),
      * so a calibrated indicator has scale -pi/180 ... times its calibration. */
     dtn_real_t rudder_scale;
-    uint32_t shaft_number;          /* RPM shaft to read: 0 single/centre, odd starboard, even port */
+    uint32_t shaft_number; /* RPM shaft to read: 0 single/centre, odd starboard, even port */
 } dtn_nmea_decode_params_t;
 
 typedef struct {
-    int32_t reference_degrees[2];   /* whole degrees of latitude, longitude */
-    dtn_real_t reference_minutes[2];/* and the minutes past them */
-    dtn_real_t reference_latitude;  /* rad */
-    dtn_real_t normal_radius;       /* N(lat0), prime-vertical radius of curvature, m */
-    int seapath_attitude_quality;   /* last PSXN,20 roll/pitch quality; -1: none received */
+    int32_t reference_degrees[2];    /* whole degrees of latitude, longitude */
+    dtn_real_t reference_minutes[2]; /* and the minutes past them */
+    dtn_real_t reference_latitude;   /* rad */
+    dtn_real_t normal_radius;        /* N(lat0), prime-vertical radius of curvature, m */
+    int seapath_attitude_quality;    /* last PSXN,20 roll/pitch quality; -1: none received */
 } dtn_nmea_decode_state_t;
 
 /* What one sentence says about one channel. value[] follows the input
@@ -79,7 +79,7 @@ typedef struct {
  * GNSS: north, east, SOG, COG; the others one value). */
 typedef struct {
     dtn_input_channel_t channel;
-    uint32_t present;                       /* bit i: value[i] was in the sentence */
+    uint32_t present; /* bit i: value[i] was in the sentence */
     dtn_real_t value[DTN_INPUT_MAX_VALUES];
 } dtn_nmea_reading_t;
 
@@ -105,8 +105,8 @@ void dtn_nmea_apply(const dtn_nmea_reading_t *reading, int64_t utime_us, dtn_bri
 /* The whole input path for one line: parse, decode, apply, count (accepted or
  * refused, by channel and reason). Returns the reason, DTN_NMEA_OK if applied. */
 dtn_nmea_error_t dtn_nmea_read_sentence(dtn_nmea_decode_state_t *state, const dtn_nmea_decode_params_t *params,
-                                        const char *line, size_t length, int64_t utime_us,
-                                        dtn_bridge_inputs_t *inputs, dtn_nmea_counters_t *counters);
+                                        const char *line, size_t length, int64_t utime_us, dtn_bridge_inputs_t *inputs,
+                                        dtn_nmea_counters_t *counters);
 
 #ifdef __cplusplus
 }

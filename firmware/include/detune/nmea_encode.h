@@ -24,7 +24,7 @@ extern "C" {
 
 typedef struct {
     char *buffer;
-    size_t capacity;        /* at most DTN_NMEA_MAX_LENGTH is used */
+    size_t capacity; /* at most DTN_NMEA_MAX_LENGTH is used */
     size_t length;
     dtn_nmea_error_t error; /* the first failure, DTN_NMEA_OK while none */
 } dtn_nmea_writer_t;

@@ -29,35 +29,35 @@ extern "C" {
 /* 82 characters hold at most 71 commas after `$` + a 5-character address and
  * before `*hh` CR LF: every legal sentence fits, and a longer one is refused
  * before its fields are counted. */
-#define DTN_NMEA_MAX_FIELDS 72
+#define DTN_NMEA_MAX_FIELDS    72
 #define DTN_NMEA_MAX_FORMATTER 5
 
 /* Why a sentence (or a 61162-450 line, or a field) was refused, or a writer
  * failed. Also the index of the per-reason counters (nmea_decode.h). */
 typedef enum {
     DTN_NMEA_OK = 0,
-    DTN_NMEA_ERR_TOO_LONG = 1,          /* more than 82 characters (or a TAG block over its limit) */
-    DTN_NMEA_ERR_NO_START = 2,          /* does not begin with `$` or `!` */
-    DTN_NMEA_ERR_NO_CRLF = 3,           /* does not end with CR LF */
-    DTN_NMEA_ERR_BAD_CHARACTER = 4,     /* a control, non-ASCII or reserved character (`$ ! \ ~`, a
-                                           second `*`): also two sentences run together */
-    DTN_NMEA_ERR_NO_CHECKSUM = 5,       /* no `*hh` */
-    DTN_NMEA_ERR_CHECKSUM_SYNTAX = 6,   /* `*` not followed by exactly two upper-case hex digits */
-    DTN_NMEA_ERR_CHECKSUM = 7,          /* checksum does not match */
-    DTN_NMEA_ERR_ADDRESS = 8,           /* talker/formatter malformed */
-    DTN_NMEA_ERR_UNKNOWN_SENTENCE = 9,  /* well formed, but not a sentence this reader decodes */
-    DTN_NMEA_ERR_FIELD_COUNT = 10,      /* fewer fields than the sentence needs */
-    DTN_NMEA_ERR_FIELD_EMPTY = 11,      /* a field needed is empty ("not available") */
-    DTN_NMEA_ERR_FIELD_SYNTAX = 12,     /* a field is not what its layout says (number, letter) */
-    DTN_NMEA_ERR_FIELD_RANGE = 13,      /* a value outside its physical range, or not representable */
-    DTN_NMEA_ERR_STATUS_INVALID = 14,   /* the sentence's own status/mode marks its data invalid */
-    DTN_NMEA_ERR_UNIT = 15,             /* a unit or reference letter other than the one expected */
-    DTN_NMEA_ERR_SOURCE = 16,           /* not the configured source (RPM engine or another shaft) */
-    DTN_NMEA_ERR_NO_HEADER = 17,        /* 61162-450 datagram not starting with `UdPbC\0` */
-    DTN_NMEA_ERR_TAG_SYNTAX = 18,       /* TAG block malformed (field, missing `*hh\`) */
-    DTN_NMEA_ERR_TAG_CHECKSUM = 19,     /* TAG block checksum does not match */
-    DTN_NMEA_ERR_TAG_NO_SOURCE = 20,    /* TAG block without a well-formed `s:` source */
-    DTN_NMEA_ERR_BUFFER = 21,           /* a writer's sentence would exceed 82 characters or its buffer */
+    DTN_NMEA_ERR_TOO_LONG = 1,         /* more than 82 characters (or a TAG block over its limit) */
+    DTN_NMEA_ERR_NO_START = 2,         /* does not begin with `$` or `!` */
+    DTN_NMEA_ERR_NO_CRLF = 3,          /* does not end with CR LF */
+    DTN_NMEA_ERR_BAD_CHARACTER = 4,    /* a control, non-ASCII or reserved character (`$ ! \ ~`, a
+                                          second `*`): also two sentences run together */
+    DTN_NMEA_ERR_NO_CHECKSUM = 5,      /* no `*hh` */
+    DTN_NMEA_ERR_CHECKSUM_SYNTAX = 6,  /* `*` not followed by exactly two upper-case hex digits */
+    DTN_NMEA_ERR_CHECKSUM = 7,         /* checksum does not match */
+    DTN_NMEA_ERR_ADDRESS = 8,          /* talker/formatter malformed */
+    DTN_NMEA_ERR_UNKNOWN_SENTENCE = 9, /* well formed, but not a sentence this reader decodes */
+    DTN_NMEA_ERR_FIELD_COUNT = 10,     /* fewer fields than the sentence needs */
+    DTN_NMEA_ERR_FIELD_EMPTY = 11,     /* a field needed is empty ("not available") */
+    DTN_NMEA_ERR_FIELD_SYNTAX = 12,    /* a field is not what its layout says (number, letter) */
+    DTN_NMEA_ERR_FIELD_RANGE = 13,     /* a value outside its physical range, or not representable */
+    DTN_NMEA_ERR_STATUS_INVALID = 14,  /* the sentence's own status/mode marks its data invalid */
+    DTN_NMEA_ERR_UNIT = 15,            /* a unit or reference letter other than the one expected */
+    DTN_NMEA_ERR_SOURCE = 16,          /* not the configured source (RPM engine or another shaft) */
+    DTN_NMEA_ERR_NO_HEADER = 17,       /* 61162-450 datagram not starting with `UdPbC\0` */
+    DTN_NMEA_ERR_TAG_SYNTAX = 18,      /* TAG block malformed (field, missing `*hh\`) */
+    DTN_NMEA_ERR_TAG_CHECKSUM = 19,    /* TAG block checksum does not match */
+    DTN_NMEA_ERR_TAG_NO_SOURCE = 20,   /* TAG block without a well-formed `s:` source */
+    DTN_NMEA_ERR_BUFFER = 21,          /* a writer's sentence would exceed 82 characters or its buffer */
     DTN_NMEA_ERROR_COUNT = 22
 } dtn_nmea_error_t;
 
@@ -70,11 +70,11 @@ typedef struct {
 } dtn_nmea_field_t;
 
 typedef struct {
-    char start;                /* '$' or '!' */
-    bool proprietary;          /* address `P` + maker code */
-    char talker[2];            /* "HE", "GP", ...; "P" and NUL for proprietary */
+    char start;                                 /* '$' or '!' */
+    bool proprietary;                           /* address `P` + maker code */
+    char talker[2];                             /* "HE", "GP", ...; "P" and NUL for proprietary */
     char formatter[DTN_NMEA_MAX_FORMATTER + 1]; /* "HDT", or the maker code "SXN" (NUL-terminated) */
-    int field_count;           /* fields after the address */
+    int field_count;                            /* fields after the address */
     dtn_nmea_field_t field[DTN_NMEA_MAX_FIELDS];
 } dtn_nmea_sentence_t;
 
@@ -110,8 +110,7 @@ dtn_real_t dtn_nmea_decimal_value(const dtn_nmea_decimal_t *decimal);
 /* Field `index` of `sentence` as a number: FIELD_COUNT if the sentence has no such field. */
 dtn_nmea_error_t dtn_nmea_field_real(const dtn_nmea_sentence_t *sentence, int index, dtn_real_t *out);
 /* Field `index` as an unsigned integer (digits only, <= max). */
-dtn_nmea_error_t dtn_nmea_field_uint(const dtn_nmea_sentence_t *sentence, int index, uint32_t max,
-                                     uint32_t *out);
+dtn_nmea_error_t dtn_nmea_field_uint(const dtn_nmea_sentence_t *sentence, int index, uint32_t max, uint32_t *out);
 /* Field `index` as one character (FIELD_EMPTY if empty, FIELD_SYNTAX if longer). */
 dtn_nmea_error_t dtn_nmea_field_char(const dtn_nmea_sentence_t *sentence, int index, char *out);
 /* True if field `index` exists and is not empty. */

@@ -23,19 +23,19 @@
 extern "C" {
 #endif
 
-#define DTN_NMEA450_HEADER_LENGTH 6 /* "UdPbC" and a NUL */
+#define DTN_NMEA450_HEADER_LENGTH 6  /* "UdPbC" and a NUL */
 #define DTN_NMEA450_MAX_TAG_BLOCK 80 /* characters between the two `\` (NMEA 0183 4.10) */
-#define DTN_NMEA450_SFI_LENGTH 6
+#define DTN_NMEA450_SFI_LENGTH    6
 
 typedef struct {
-    char source[DTN_NMEA450_SFI_LENGTH + 1];      /* NUL-terminated */
+    char source[DTN_NMEA450_SFI_LENGTH + 1]; /* NUL-terminated */
     bool has_destination;
     char destination[DTN_NMEA450_SFI_LENGTH + 1];
     bool has_line_count;
-    uint32_t line_count;                          /* 0 ... 999999999 */
+    uint32_t line_count; /* 0 ... 999999999 */
     bool has_time;
-    int64_t time;                                 /* as written, 0 ... 10^15 - 1 */
-    const char *sentence;                         /* into the datagram, CR LF included */
+    int64_t time;         /* as written, 0 ... 10^15 - 1 */
+    const char *sentence; /* into the datagram, CR LF included */
     size_t sentence_length;
 } dtn_nmea450_line_t;
 
@@ -48,8 +48,8 @@ dtn_nmea_error_t dtn_nmea450_check_header(const char *datagram, size_t length);
  * *error = DTN_NMEA_OK and `line` filled, or the reason the line was refused
  * (the next call continues with the next line). The sentence's own framing is
  * not checked here: that is dtn_nmea_parse()'s. */
-bool dtn_nmea450_next_line(const char *datagram, size_t length, size_t *offset,
-                           dtn_nmea450_line_t *line, dtn_nmea_error_t *error);
+bool dtn_nmea450_next_line(const char *datagram, size_t length, size_t *offset, dtn_nmea450_line_t *line,
+                           dtn_nmea_error_t *error);
 
 #ifdef __cplusplus
 }

@@ -21,11 +21,11 @@ extern "C" {
 #endif
 
 typedef struct {
-    dtn_real_t dt;          /* s */
-    dtn_real_t eps;         /* ramp rate of omega_e, rad/s^2 (negative: slow down, the safe way, Section 6.2.2) */
-    dtn_real_t duration;    /* t2 - t1, s, >= 0 */
+    dtn_real_t dt;           /* s */
+    dtn_real_t eps;          /* ramp rate of omega_e, rad/s^2 (negative: slow down, the safe way, Section 6.2.2) */
+    dtn_real_t duration;     /* t2 - t1, s, >= 0 */
     dtn_real_t u_min, u_max; /* speed set-point limits, m/s */
-    dtn_real_t min_abs_cos; /* below this |cos(beta_w - psi)| speed has no authority, (0, 1] */
+    dtn_real_t min_abs_cos;  /* below this |cos(beta_w - psi)| speed has no authority, (0, 1] */
 } dtn_ramp_params_t;
 
 typedef struct {
@@ -59,9 +59,8 @@ dtn_status_t dtn_ramp_init(dtn_ramp_state_t *state, const dtn_ramp_params_t *par
  * then on u_ref is ignored. Returns DTN_ERR_GEOMETRY when the heading gives
  * speed no authority (u_d held), DTN_ERR_INPUT on non-finite input (output
  * held), DTN_OK otherwise. */
-dtn_status_t dtn_ramp_step(dtn_ramp_state_t *state, const dtn_ramp_params_t *params,
-                           const dtn_sea_t *sea, bool active, dtn_real_t u_ref,
-                           dtn_real_t psi_ref, dtn_ramp_output_t *out);
+dtn_status_t dtn_ramp_step(dtn_ramp_state_t *state, const dtn_ramp_params_t *params, const dtn_sea_t *sea, bool active,
+                           dtn_real_t u_ref, dtn_real_t psi_ref, dtn_ramp_output_t *out);
 
 #ifdef __cplusplus
 }

@@ -25,13 +25,12 @@ typedef struct {
     dtn_real_t y;        /* current output */
     dtn_real_t rate;     /* (y[k] - y[k-1]) / dt of the last step, units/s */
     dtn_real_t inv_dt;
-    bool primed;         /* false until the first input (or a reset with value) */
+    bool primed; /* false until the first input (or a reset with value) */
 } dtn_rate_limiter_state_t;
 
 /* dt = 0.1 s, rate_max = 1 unit/s. */
 void dtn_rate_limiter_default_params(dtn_rate_limiter_params_t *params);
-dtn_status_t dtn_rate_limiter_init(dtn_rate_limiter_state_t *state,
-                                   const dtn_rate_limiter_params_t *params);
+dtn_status_t dtn_rate_limiter_init(dtn_rate_limiter_state_t *state, const dtn_rate_limiter_params_t *params);
 /* Sets the output to y (rate 0); the next step is rate limited from y. */
 void dtn_rate_limiter_reset(dtn_rate_limiter_state_t *state, dtn_real_t y);
 dtn_real_t dtn_rate_limiter_step(dtn_rate_limiter_state_t *state, dtn_real_t u);

@@ -35,29 +35,28 @@ extern "C" {
 #define DTN_SLS_MAX_N 4
 
 typedef struct {
-    int32_t n;                        /* number of controls, 1..DTN_SLS_MAX_N */
-    dtn_real_t b[DTN_SLS_MAX_N];      /* control effectiveness b^T */
-    dtn_real_t v;                     /* desired virtual control */
-    dtn_real_t w[DTN_SLS_MAX_N];      /* diagonal of W, > 0 */
-    dtn_real_t x_d[DTN_SLS_MAX_N];    /* preferred controls x_d */
-    dtn_real_t lo[DTN_SLS_MAX_N];     /* box, lo <= hi */
+    int32_t n;                     /* number of controls, 1..DTN_SLS_MAX_N */
+    dtn_real_t b[DTN_SLS_MAX_N];   /* control effectiveness b^T */
+    dtn_real_t v;                  /* desired virtual control */
+    dtn_real_t w[DTN_SLS_MAX_N];   /* diagonal of W, > 0 */
+    dtn_real_t x_d[DTN_SLS_MAX_N]; /* preferred controls x_d */
+    dtn_real_t lo[DTN_SLS_MAX_N];  /* box, lo <= hi */
     dtn_real_t hi[DTN_SLS_MAX_N];
 } dtn_sls_problem_t;
 
 typedef struct {
-    dtn_real_t x[DTN_SLS_MAX_N];      /* solution */
-    dtn_real_t v_achieved;            /* b^T x */
-    int8_t active[DTN_SLS_MAX_N];     /* -1 at lo, +1 at hi, 0 free (final working set) */
-    int32_t iterations;               /* step 1 + step 2 */
-    bool max_iter_hit;                /* a step stopped at max_iter: x feasible, maybe not optimal */
+    dtn_real_t x[DTN_SLS_MAX_N];  /* solution */
+    dtn_real_t v_achieved;        /* b^T x */
+    int8_t active[DTN_SLS_MAX_N]; /* -1 at lo, +1 at hi, 0 free (final working set) */
+    int32_t iterations;           /* step 1 + step 2 */
+    bool max_iter_hit;            /* a step stopped at max_iter: x feasible, maybe not optimal */
 } dtn_sls_result_t;
 
 /* Solves the problem with at most max_iter (>= 1) iterations per step.
  * DTN_ERR_NULL, DTN_ERR_RANGE (n, max_iter or a weight out of range),
  * DTN_ERR_ORDER (lo > hi), DTN_ERR_INPUT (non-finite data; then x = the
  * projection of x_d on the box if that is finite, else lo) or DTN_OK. */
-dtn_status_t dtn_sls_solve(const dtn_sls_problem_t *problem, int32_t max_iter,
-                           dtn_sls_result_t *result);
+dtn_status_t dtn_sls_solve(const dtn_sls_problem_t *problem, int32_t max_iter, dtn_sls_result_t *result);
 
 #ifdef __cplusplus
 }

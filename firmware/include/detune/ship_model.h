@@ -87,8 +87,7 @@ dtn_real_t dtn_ship_model_effective_thrust(const dtn_ship_model_t *ship, dtn_rea
  * n* = -T_nv v_a / (2 T_nn); *n is the root n >= n* that gives tau at speed u
  * (no shaft limits). Returns true if tau is below the parabola's minimum (then
  * *n = n*). */
-bool dtn_ship_model_shaft_speed_for_thrust(const dtn_ship_model_t *ship, dtn_real_t tau, dtn_real_t u,
-                                           dtn_real_t *n);
+bool dtn_ship_model_shaft_speed_for_thrust(const dtn_ship_model_t *ship, dtn_real_t tau, dtn_real_t u, dtn_real_t *n);
 
 /* The shaft speed that holds speed u in calm water: the steady thrust through
  * the inverse of (7.51) (n* if the thrust is below the minimum), rev/s, no

@@ -31,17 +31,17 @@ extern "C" {
 #endif
 
 typedef struct {
-    dtn_real_t dt; /* s */
+    dtn_real_t dt;         /* s */
     dtn_ship_model_t ship; /* (7.1), (7.51)-(7.53); its shaft lag T_p,n bounds k_up */
     /* Control. */
-    dtn_real_t k_up;       /* speed error gain of (7.42), 1/s, 0 < k_up <= 1/T_p,n */
-    dtn_real_t k_ui;       /* integral gain, 1/s^2, 0 (off, the thesis') <= k_ui < k_up / T_p,n */
+    dtn_real_t k_up;                /* speed error gain of (7.42), 1/s, 0 < k_up <= 1/T_p,n */
+    dtn_real_t k_ui;                /* integral gain, 1/s^2, 0 (off, the thesis') <= k_ui < k_up / T_p,n */
     dtn_real_t integral_thrust_max; /* bound of the integral's thrust (m - a11) k_ui |z|, N, > 0 */
-    dtn_real_t u_dot_max;  /* speed set-point rate limit, m/s^2, > 0 */
-    dtn_real_t u_d_min, u_d_max; /* speed set-point limits, m/s */
-    dtn_real_t n_min, n_max;     /* shaft set-point limits, rev/s, 0 <= n_min < n_max */
-    dtn_real_t n_dot_max;  /* shaft set-point rate limit, rev/s^2, > 0 */
-    dtn_real_t u_abs_max;  /* measured speed is clipped to +-u_abs_max, m/s, > 0 */
+    dtn_real_t u_dot_max;           /* speed set-point rate limit, m/s^2, > 0 */
+    dtn_real_t u_d_min, u_d_max;    /* speed set-point limits, m/s */
+    dtn_real_t n_min, n_max;        /* shaft set-point limits, rev/s, 0 <= n_min < n_max */
+    dtn_real_t n_dot_max;           /* shaft set-point rate limit, rev/s^2, > 0 */
+    dtn_real_t u_abs_max;           /* measured speed is clipped to +-u_abs_max, m/s, > 0 */
 } dtn_speed_controller_params_t;
 
 typedef struct {
@@ -84,10 +84,8 @@ void dtn_speed_controller_reset(dtn_speed_controller_state_t *state, dtn_real_t 
 /* One step with the desired speed u_d and the measured speed u (m/s).
  * Non-finite u_d or u: nothing changes, *out repeats the last set-points with
  * zero rate, returns DTN_ERR_INPUT. */
-dtn_status_t dtn_speed_controller_step(dtn_speed_controller_state_t *state,
-                                       const dtn_speed_controller_params_t *params,
-                                       dtn_real_t u_d, dtn_real_t u,
-                                       dtn_speed_controller_output_t *out);
+dtn_status_t dtn_speed_controller_step(dtn_speed_controller_state_t *state, const dtn_speed_controller_params_t *params,
+                                       dtn_real_t u_d, dtn_real_t u, dtn_speed_controller_output_t *out);
 
 /* The integral's bound z_max, m: |(m - a11) k_ui z| <= integral_thrust_max, so
  * z_max = integral_thrust_max / ((m - a11) k_ui); 0 when k_ui = 0 (z stays 0). */

@@ -37,9 +37,9 @@ typedef struct {
 
 typedef struct {
     bool active;
-    bool just_activated;         /* true only in the step of the transition */
-    bool parametric_roll_alarm;  /* amplitude > activate_roll */
-    dtn_real_t activation_time;  /* s; negative while not active */
+    bool just_activated;        /* true only in the step of the transition */
+    bool parametric_roll_alarm; /* amplitude > activate_roll */
+    dtn_real_t activation_time; /* s; negative while not active */
 } dtn_supervisor_output_t;
 
 /* Defaults: kind ROLL, activate_roll = 3 deg = 0.05236 rad, activate_time = 300 s. */

@@ -28,15 +28,15 @@ typedef double dtn_real_t;
  * with the first reason found; DTN_OK is zero so `if (status)` means failure. */
 typedef enum {
     DTN_OK = 0,
-    DTN_ERR_NULL = 1,            /* a required pointer was NULL */
-    DTN_ERR_DT = 2,              /* dt not finite or not > 0 */
-    DTN_ERR_NOT_FINITE = 3,      /* a parameter is NaN or Inf */
-    DTN_ERR_RANGE = 4,           /* a parameter is outside its allowed range */
-    DTN_ERR_NYQUIST = 5,         /* a filter corner is at or above the Nyquist frequency */
-    DTN_ERR_ORDER = 6,           /* a lower bound is above its upper bound */
-    DTN_ERR_TIME_SCALE = 7,      /* time-scale separation between loops is violated */
-    DTN_ERR_GEOMETRY = 8,        /* the requested manoeuvre cannot change omega_e (e.g. beam seas) */
-    DTN_ERR_INPUT = 9            /* a step input was rejected (not finite); output held */
+    DTN_ERR_NULL = 1,       /* a required pointer was NULL */
+    DTN_ERR_DT = 2,         /* dt not finite or not > 0 */
+    DTN_ERR_NOT_FINITE = 3, /* a parameter is NaN or Inf */
+    DTN_ERR_RANGE = 4,      /* a parameter is outside its allowed range */
+    DTN_ERR_NYQUIST = 5,    /* a filter corner is at or above the Nyquist frequency */
+    DTN_ERR_ORDER = 6,      /* a lower bound is above its upper bound */
+    DTN_ERR_TIME_SCALE = 7, /* time-scale separation between loops is violated */
+    DTN_ERR_GEOMETRY = 8,   /* the requested manoeuvre cannot change omega_e (e.g. beam seas) */
+    DTN_ERR_INPUT = 9       /* a step input was rejected (not finite); output held */
 } dtn_status_t;
 
 /* A short, static, human-readable name of a status code (never NULL). */

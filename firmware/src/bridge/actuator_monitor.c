@@ -27,8 +27,7 @@ void dtn_actuator_monitor_default_params(dtn_actuator_monitor_params_t *p)
     p->shaft_time = DTN_R(30.0);
 }
 
-dtn_status_t dtn_actuator_monitor_init(dtn_actuator_monitor_state_t *state,
-                                       const dtn_actuator_monitor_params_t *p)
+dtn_status_t dtn_actuator_monitor_init(dtn_actuator_monitor_state_t *state, const dtn_actuator_monitor_params_t *p)
 {
     if (state == NULL || p == NULL) {
         return DTN_ERR_NULL;
@@ -37,8 +36,8 @@ dtn_status_t dtn_actuator_monitor_init(dtn_actuator_monitor_state_t *state,
     if (st != DTN_OK) {
         return st;
     }
-    const dtn_real_t v[] = {p->rudder_time_constant, p->rudder_rate_max, p->rudder_angle_max, p->rudder_tolerance,
-                            p->rudder_time, p->shaft_time_constant, p->shaft_tolerance, p->shaft_time};
+    const dtn_real_t v[] = {p->rudder_time_constant, p->rudder_rate_max,     p->rudder_angle_max, p->rudder_tolerance,
+                            p->rudder_time,          p->shaft_time_constant, p->shaft_tolerance,  p->shaft_time};
     st = dtn_check_finite(v, (int)(sizeof v / sizeof v[0]));
     if (st != DTN_OK) {
         return st;
@@ -87,14 +86,14 @@ dtn_status_t dtn_actuator_monitor_step(dtn_actuator_monitor_state_t *s, const dt
     }
     /* (7.54) with the gear's limits; (7.53). Forward Euler at the bridge step (dt/t << 1). */
     const dtn_real_t target = dtn_saturate(rudder_command, -p->rudder_angle_max, p->rudder_angle_max);
-    const dtn_real_t rate = dtn_saturate((target - s->rudder_model) / p->rudder_time_constant,
-                                         -p->rudder_rate_max, p->rudder_rate_max);
+    const dtn_real_t rate =
+        dtn_saturate((target - s->rudder_model) / p->rudder_time_constant, -p->rudder_rate_max, p->rudder_rate_max);
     s->rudder_model += rate * p->dt;
     s->shaft_model += (shaft_command - s->shaft_model) / p->shaft_time_constant * p->dt;
     s->rudder_mismatch_time = mismatch_time(s->rudder_mismatch_time, rudder_valid, rudder_measured - s->rudder_model,
                                             p->rudder_tolerance, p->dt);
-    s->shaft_mismatch_time = mismatch_time(s->shaft_mismatch_time, shaft_valid, shaft_measured - s->shaft_model,
-                                           p->shaft_tolerance, p->dt);
+    s->shaft_mismatch_time =
+        mismatch_time(s->shaft_mismatch_time, shaft_valid, shaft_measured - s->shaft_model, p->shaft_tolerance, p->dt);
     s->rudder_fault = s->rudder_mismatch_time > p->rudder_time;
     s->shaft_fault = s->shaft_mismatch_time > p->shaft_time;
     return DTN_OK;

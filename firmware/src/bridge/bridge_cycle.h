@@ -28,30 +28,30 @@ typedef struct {
     dtn_real_t n_meas;              /* shaft speed as it is (tachometer, else the command in force), rev/s */
     dtn_real_t delta_meas;          /* rudder angle as it is (indicator, else the command in force), rad */
     /* estimate.c */
-    dtn_real_t amplitude;           /* roll amplitude, rad */
-    dtn_real_t u_meas;              /* measured speed, nominal until measured, m/s */
-    dtn_real_t psi_meas;            /* measured heading, nominal until measured, rad */
-    dtn_real_t omega_e;             /* encounter frequency the bridge believes, rad/s */
-    dtn_sea_t sea;                  /* the sea with the omega_0 in use */
-    dtn_estimate_source_t source;   /* FUSED resolved */
+    dtn_real_t amplitude;         /* roll amplitude, rad */
+    dtn_real_t u_meas;            /* measured speed, nominal until measured, m/s */
+    dtn_real_t psi_meas;          /* measured heading, nominal until measured, rad */
+    dtn_real_t omega_e;           /* encounter frequency the bridge believes, rad/s */
+    dtn_sea_t sea;                /* the sea with the omega_0 in use */
+    dtn_estimate_source_t source; /* FUSED resolved */
     dtn_ekf_output_t ekf_out;
     dtn_aranovskii_output_t ara_out;
     /* supervise.c */
     dtn_supervisor_output_t sup;
-    dtn_real_t u_mission;           /* the mission speed at t, m/s */
+    dtn_real_t u_mission; /* the mission speed at t, m/s */
     /* detuning.c, then the return to the mission */
-    dtn_real_t u_d;                 /* speed set-point handed to the speed loop, m/s */
-    dtn_real_t psi_d;               /* heading set-point handed to the heading loop, rad */
-    dtn_real_t omega_e_d;           /* encounter frequency asked for, rad/s */
-    dtn_real_t cost;                /* the active law's cost (dtn_bridge_status_t.detuning_cost) */
-    bool mpc_ran;                   /* the MPC commands thrust and rudder this cycle */
+    dtn_real_t u_d;       /* speed set-point handed to the speed loop, m/s */
+    dtn_real_t psi_d;     /* heading set-point handed to the heading loop, rad */
+    dtn_real_t omega_e_d; /* encounter frequency asked for, rad/s */
+    dtn_real_t cost;      /* the active law's cost (dtn_bridge_status_t.detuning_cost) */
+    bool mpc_ran;         /* the MPC commands thrust and rudder this cycle */
     dtn_mpc_output_t mpc_out;
     /* inner_loops.c */
-    dtn_real_t shaft;               /* shaft-speed set-point, rev/s */
-    dtn_real_t rudder;              /* rudder set-point, rad */
-    dtn_real_t thrust;              /* effective thrust demand, N */
-    dtn_real_t speed_sp;            /* speed set-point the status reports, m/s */
-    dtn_real_t psi_sp;              /* heading set-point the status reports, rad */
+    dtn_real_t shaft;    /* shaft-speed set-point, rev/s */
+    dtn_real_t rudder;   /* rudder set-point, rad */
+    dtn_real_t thrust;   /* effective thrust demand, N */
+    dtn_real_t speed_sp; /* speed set-point the status reports, m/s */
+    dtn_real_t psi_sp;   /* heading set-point the status reports, rad */
     /* every stage */
     uint32_t alarms;
 } dtn_bridge_cycle_t;
@@ -79,8 +79,7 @@ void dtn_detuning_allocate(dtn_bridge_state_t *state, const dtn_bridge_params_t 
                            bool seeker_limited);
 void dtn_detuning_ramp(dtn_bridge_state_t *state, const dtn_bridge_params_t *params, dtn_bridge_cycle_t *cycle);
 void dtn_detuning_es(dtn_bridge_state_t *state, const dtn_bridge_params_t *params, dtn_bridge_cycle_t *cycle);
-void dtn_detuning_lces_observe(dtn_bridge_state_t *state, const dtn_bridge_params_t *params,
-                               dtn_bridge_cycle_t *cycle);
+void dtn_detuning_lces_observe(dtn_bridge_state_t *state, const dtn_bridge_params_t *params, dtn_bridge_cycle_t *cycle);
 void dtn_detuning_lces(dtn_bridge_state_t *state, const dtn_bridge_params_t *params, dtn_bridge_cycle_t *cycle);
 void dtn_detuning_mpc(dtn_bridge_state_t *state, const dtn_bridge_params_t *params, dtn_bridge_cycle_t *cycle);
 /* The MPC gives thrust and rudder back to the speed and heading loops (detuning_mpc.c). */

@@ -24,11 +24,11 @@ static dtn_status_t check_dts(const dtn_bridge_params_t *p)
     if (st != DTN_OK) {
         return st;
     }
-    if (p->amplitude.dt != p->dt || p->ramp.dt != p->dt || p->speed.dt != p->dt ||
-        p->heading.dt != p->dt || p->ekf.dt != p->dt || p->aranovskii.dt != p->dt || p->es.dt != p->dt ||
-        p->allocation.dt != p->dt || p->generalised_force.dt != p->dt || p->actuators.dt != p->dt ||
-        p->mpc.dt != p->dt || p->mission_return.dt != p->dt || p->lces.detector.dt != p->dt ||
-        p->lces.es.dt != p->dt || p->l1_speed.dt != p->dt || p->l1_heading.dt != p->dt) {
+    if (p->amplitude.dt != p->dt || p->ramp.dt != p->dt || p->speed.dt != p->dt || p->heading.dt != p->dt ||
+        p->ekf.dt != p->dt || p->aranovskii.dt != p->dt || p->es.dt != p->dt || p->allocation.dt != p->dt ||
+        p->generalised_force.dt != p->dt || p->actuators.dt != p->dt || p->mpc.dt != p->dt ||
+        p->mission_return.dt != p->dt || p->lces.detector.dt != p->dt || p->lces.es.dt != p->dt ||
+        p->l1_speed.dt != p->dt || p->l1_heading.dt != p->dt) {
         return DTN_ERR_DT;
     }
     return DTN_OK;
@@ -86,7 +86,8 @@ static dtn_status_t check_kinds(const dtn_bridge_params_t *p, dtn_bridge_param_t
     if ((unsigned)p->detuning > (unsigned)DTN_DETUNING_MPC) {
         return refuse(refused, DTN_BRIDGE_PARAM_DETUNING, DTN_ERR_RANGE);
     }
-    if ((unsigned)p->speed_law > (unsigned)DTN_SPEED_LAW_L1 || (unsigned)p->heading_law > (unsigned)DTN_HEADING_LAW_L1) {
+    if ((unsigned)p->speed_law > (unsigned)DTN_SPEED_LAW_L1 ||
+        (unsigned)p->heading_law > (unsigned)DTN_HEADING_LAW_L1) {
         return refuse(refused, DTN_BRIDGE_PARAM_INNER_LOOPS, DTN_ERR_RANGE);
     }
     return DTN_OK;
@@ -140,8 +141,8 @@ static dtn_status_t check_params(const dtn_bridge_params_t *p, dtn_bridge_param_
 static dtn_status_t init_common_modules(dtn_bridge_state_t *state, const dtn_bridge_params_t *params)
 {
     dtn_bridge_param_t *refused = &state->refused;
-    dtn_status_t st = refuse(refused, DTN_BRIDGE_PARAM_AMPLITUDE,
-                             dtn_amplitude_detector_init(&state->amplitude, &params->amplitude));
+    dtn_status_t st =
+        refuse(refused, DTN_BRIDGE_PARAM_AMPLITUDE, dtn_amplitude_detector_init(&state->amplitude, &params->amplitude));
     if (st == DTN_OK) {
         st = refuse(refused, DTN_BRIDGE_PARAM_SUPERVISOR, dtn_supervisor_init(&state->supervisor, &params->supervisor));
     }
@@ -152,8 +153,7 @@ static dtn_status_t init_common_modules(dtn_bridge_state_t *state, const dtn_bri
         st = refuse(refused, DTN_BRIDGE_PARAM_SPEED, dtn_speed_controller_init(&state->speed, &params->speed));
     }
     if (st == DTN_OK) {
-        st = refuse(refused, DTN_BRIDGE_PARAM_HEADING,
-                    dtn_heading_controller_init(&state->heading, &params->heading));
+        st = refuse(refused, DTN_BRIDGE_PARAM_HEADING, dtn_heading_controller_init(&state->heading, &params->heading));
     }
     if (st == DTN_OK) {
         st = refuse(refused, DTN_BRIDGE_PARAM_INPUTS, dtn_input_monitor_init(&state->inputs, &params->inputs));
@@ -166,7 +166,8 @@ static dtn_status_t init_common_modules(dtn_bridge_state_t *state, const dtn_bri
                     dtn_generalised_force_init(&state->generalised_force, &params->generalised_force));
     }
     if (st == DTN_OK) {
-        st = refuse(refused, DTN_BRIDGE_PARAM_ACTUATORS, dtn_actuator_monitor_init(&state->actuators, &params->actuators));
+        st = refuse(refused, DTN_BRIDGE_PARAM_ACTUATORS,
+                    dtn_actuator_monitor_init(&state->actuators, &params->actuators));
     }
     if (st == DTN_OK) {
         st = refuse(refused, DTN_BRIDGE_PARAM_ARANOVSKII, dtn_aranovskii_init(&state->aranovskii, &params->aranovskii));
@@ -257,8 +258,8 @@ static dtn_status_t check_ramp_composition(const dtn_bridge_params_t *p, dtn_bri
 static dtn_status_t check_composition(const dtn_bridge_params_t *p, dtn_bridge_param_t *refused)
 {
     const dtn_real_t u_end = p->nominal_speed + p->mission_speed_change;
-    if (p->nominal_speed < p->speed.u_d_min || p->nominal_speed > p->speed.u_d_max ||
-        u_end < p->speed.u_d_min || u_end > p->speed.u_d_max) {
+    if (p->nominal_speed < p->speed.u_d_min || p->nominal_speed > p->speed.u_d_max || u_end < p->speed.u_d_min ||
+        u_end > p->speed.u_d_max) {
         return refuse(refused, DTN_BRIDGE_PARAM_SPEED_RANGE, DTN_ERR_RANGE);
     }
     /* Why: parametric roll is at omega_phi; the detector's filters must sit
@@ -312,8 +313,7 @@ dtn_status_t dtn_bridge_init(dtn_bridge_state_t *state, const dtn_bridge_params_
     }
     const dtn_real_t u0 = params->nominal_speed;
     const dtn_sea_t sea_at_init = dtn_bridge_known_sea(params);
-    state->nominal_shaft_speed =
-        dtn_speed_controller_steady_shaft_speed(&params->speed, u0);
+    state->nominal_shaft_speed = dtn_speed_controller_steady_shaft_speed(&params->speed, u0);
     state->nominal_thrust = dtn_ship_model_steady_thrust(&params->ship, u0);
     dtn_speed_controller_reset(&state->speed, u0, state->nominal_shaft_speed);
     state->measured_speed = u0;
@@ -335,8 +335,7 @@ dtn_status_t dtn_bridge_init(dtn_bridge_state_t *state, const dtn_bridge_params_
         dtn_l1_speed_reset(&state->l1_speed, &params->l1_speed, u0, state->nominal_thrust);
     }
     if (params->heading_law == DTN_HEADING_LAW_L1) {
-        dtn_l1_heading_reset(&state->l1_heading, &params->l1_heading, state->heading_setpoint,
-                             state->heading_setpoint);
+        dtn_l1_heading_reset(&state->l1_heading, &params->l1_heading, state->heading_setpoint, state->heading_setpoint);
     }
     return DTN_OK;
 }

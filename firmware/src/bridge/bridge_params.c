@@ -20,10 +20,10 @@ void dtn_bridge_default_params(dtn_bridge_params_t *p)
     }
     memset(p, 0, sizeof *p);
     p->detuning = DTN_DETUNING_RAMP;
-    p->nominal_speed = DTN_R(7.44);   /* Table 6.2 */
+    p->nominal_speed = DTN_R(7.44); /* Table 6.2 */
     p->nominal_heading = DTN_R(0.0);
-    p->omega_0 = DTN_R(0.4684);       /* Table 6.1 */
-    p->wave_direction = DTN_PI;       /* towards south: head seas at psi = 0 */
+    p->omega_0 = DTN_R(0.4684); /* Table 6.1 */
+    p->wave_direction = DTN_PI; /* towards south: head seas at psi = 0 */
     p->gravity = DTN_R(9.81);
     /* sqrt(k44 / (J11 + MA44)) = sqrt(1.7533e9 / 1.63e10), Table 6.1 ship. */
     p->omega_phi = DTN_SQRT(DTN_R(1.7533e9) / DTN_R(1.63e10));

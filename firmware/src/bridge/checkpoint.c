@@ -32,9 +32,18 @@ static void put_u64(dtn_checkpoint_writer_t *w, uint64_t v, size_t count)
     }
 }
 
-static void put_bool(dtn_checkpoint_writer_t *w, bool v) { put_u64(w, v ? 1u : 0u, 1u); }
-static void put_i32(dtn_checkpoint_writer_t *w, int32_t v) { put_u64(w, (uint64_t)(uint32_t)v, 4u); }
-static void put_i64(dtn_checkpoint_writer_t *w, int64_t v) { put_u64(w, (uint64_t)v, 8u); }
+static void put_bool(dtn_checkpoint_writer_t *w, bool v)
+{
+    put_u64(w, v ? 1u : 0u, 1u);
+}
+static void put_i32(dtn_checkpoint_writer_t *w, int32_t v)
+{
+    put_u64(w, (uint64_t)(uint32_t)v, 4u);
+}
+static void put_i64(dtn_checkpoint_writer_t *w, int64_t v)
+{
+    put_u64(w, (uint64_t)v, 8u);
+}
 
 /* Every real as an IEEE-754 double, whatever dtn_real_t is: one layout for both builds. */
 static void put_real(dtn_checkpoint_writer_t *w, dtn_real_t v)
@@ -58,10 +67,22 @@ static uint64_t get_u64(dtn_checkpoint_reader_t *r, size_t count)
     return v;
 }
 
-static uint8_t get_u8(dtn_checkpoint_reader_t *r) { return (uint8_t)get_u64(r, 1u); }
-static bool get_bool(dtn_checkpoint_reader_t *r) { return get_u8(r) != 0u; }
-static int32_t get_i32(dtn_checkpoint_reader_t *r) { return (int32_t)(uint32_t)get_u64(r, 4u); }
-static int64_t get_i64(dtn_checkpoint_reader_t *r) { return (int64_t)get_u64(r, 8u); }
+static uint8_t get_u8(dtn_checkpoint_reader_t *r)
+{
+    return (uint8_t)get_u64(r, 1u);
+}
+static bool get_bool(dtn_checkpoint_reader_t *r)
+{
+    return get_u8(r) != 0u;
+}
+static int32_t get_i32(dtn_checkpoint_reader_t *r)
+{
+    return (int32_t)(uint32_t)get_u64(r, 4u);
+}
+static int64_t get_i64(dtn_checkpoint_reader_t *r)
+{
+    return (int64_t)get_u64(r, 8u);
+}
 
 static dtn_real_t get_real(dtn_checkpoint_reader_t *r)
 {
@@ -154,15 +175,15 @@ static void get_es(dtn_checkpoint_reader_t *r, dtn_es_state_t *es)
  * Whole sub-states, so that what follows from the params (filter coefficients,
  * step sizes) comes from the fresh bridge and only the kept fields from the record. */
 typedef struct {
-    int64_t start_utime_us;        /* the clock's origin */
-    dtn_real_t time_s;             /* bridge time when written */
-    uint8_t detuning;              /* the law it was made under */
+    int64_t start_utime_us; /* the clock's origin */
+    dtn_real_t time_s;      /* bridge time when written */
+    uint8_t detuning;       /* the law it was made under */
     dtn_supervisor_state_t supervisor;
     dtn_real_t law_speed_setpoint; /* u_d the law handed on */
     dtn_real_t law_omega_e_desired;
-    dtn_real_t heading_setpoint;   /* psi_d in force */
-    dtn_real_t speed_in_force;     /* the rate-limited u_d the speed loop follows */
-    dtn_real_t speed_integral;     /* the speed loop's integral z of u - u_d (speed_controller.h) */
+    dtn_real_t heading_setpoint; /* psi_d in force */
+    dtn_real_t speed_in_force;   /* the rate-limited u_d the speed loop follows */
+    dtn_real_t speed_integral;   /* the speed loop's integral z of u - u_d (speed_controller.h) */
     dtn_real_t omega_0_used;
     dtn_amplitude_detector_state_t amplitude;
     dtn_ramp_state_t ramp;
@@ -172,7 +193,7 @@ typedef struct {
     dtn_real_t mpc_omega_e0;
     bool mpc_primed;
     dtn_mission_return_state_t mission_return;
-    uint8_t phase;                 /* mission_return.phase as read, checked before use */
+    uint8_t phase; /* mission_return.phase as read, checked before use */
 } dtn_checkpoint_kept_t;
 
 static void gather(dtn_checkpoint_kept_t *k, const dtn_bridge_state_t *s, const dtn_bridge_params_t *p)
@@ -369,8 +390,8 @@ bool dtn_checkpoint_due(dtn_checkpoint_state_t *state, const dtn_checkpoint_para
 
 /* ---- save ------------------------------------------------------------------ */
 
-size_t dtn_checkpoint_save(const dtn_bridge_state_t *bridge, const dtn_bridge_params_t *params,
-                           uint64_t config_id, int64_t written_utime_us, uint8_t *out, size_t capacity)
+size_t dtn_checkpoint_save(const dtn_bridge_state_t *bridge, const dtn_bridge_params_t *params, uint64_t config_id,
+                           int64_t written_utime_us, uint8_t *out, size_t capacity)
 {
     if (bridge == NULL || params == NULL || out == NULL || capacity < (size_t)DTN_CHECKPOINT_SIZE) {
         return 0u;
@@ -488,8 +509,8 @@ dtn_checkpoint_outcome_t dtn_checkpoint_restore(dtn_bridge_state_t *bridge, cons
     /* Written after now: from another timeline (a clock reset, another run). Otherwise the
      * age by unsigned arithmetic: the difference of two int64 values fits in uint64. */
     const bool future = written > now_utime_us;
-    const uint64_t age_us = future ? ((uint64_t)written - (uint64_t)now_utime_us)
-                                   : ((uint64_t)now_utime_us - (uint64_t)written);
+    const uint64_t age_us =
+        future ? ((uint64_t)written - (uint64_t)now_utime_us) : ((uint64_t)now_utime_us - (uint64_t)written);
     const double age_abs = (double)age_us / 1.0e6;
     const dtn_real_t age = (dtn_real_t)(future ? -age_abs : age_abs);
     if (age_s != NULL) {

@@ -36,10 +36,8 @@ typedef struct {
 static const dtn_detuning_law_t *law_of(dtn_detuning_kind_t kind)
 {
     static const dtn_detuning_law_t detuning_laws[(size_t)DTN_DETUNING_MPC + 1u] = {
-        [DTN_DETUNING_NONE] = {false, false, false},
-        [DTN_DETUNING_RAMP] = {true, false, false},
-        [DTN_DETUNING_ES] = {false, false, false},
-        [DTN_DETUNING_ES_LCM] = {true, false, false},
+        [DTN_DETUNING_NONE] = {false, false, false}, [DTN_DETUNING_RAMP] = {true, false, false},
+        [DTN_DETUNING_ES] = {false, false, false},   [DTN_DETUNING_ES_LCM] = {true, false, false},
         [DTN_DETUNING_MPC] = {false, true, true},
     };
     const size_t count = sizeof detuning_laws / sizeof detuning_laws[0];

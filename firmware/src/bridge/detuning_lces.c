@@ -6,8 +6,7 @@
 #include <stddef.h>
 
 /* Before activation: the seeker's amplitude detector runs on every fresh roll sample. */
-void dtn_detuning_lces_observe(dtn_bridge_state_t *state, const dtn_bridge_params_t *params,
-                               dtn_bridge_cycle_t *cycle)
+void dtn_detuning_lces_observe(dtn_bridge_state_t *state, const dtn_bridge_params_t *params, dtn_bridge_cycle_t *cycle)
 {
     if (cycle->mon.usable[DTN_INPUT_MRU]) {
         (void)dtn_lces_observe(&state->lces, &params->lces, state->measured_roll, NULL);
@@ -25,7 +24,8 @@ void dtn_detuning_lces(dtn_bridge_state_t *state, const dtn_bridge_params_t *par
                              params->nominal_heading);
     }
     dtn_lces_output_t lc;
-    if (cycle->mon.usable[DTN_INPUT_MRU] && dtn_lces_step(&state->lces, &params->lces, state->measured_roll, &lc) == DTN_OK) {
+    if (cycle->mon.usable[DTN_INPUT_MRU] &&
+        dtn_lces_step(&state->lces, &params->lces, state->measured_roll, &lc) == DTN_OK) {
         cycle->omega_e_d = lc.omega_e_desired;
         cycle->cost = lc.amplitude;
         dtn_detuning_allocate(state, params, cycle, lc.limited);

@@ -37,8 +37,8 @@ static bool mpc_step(dtn_bridge_state_t *state, const dtn_bridge_params_t *param
         /* Back after a hold: from the actuators as they are now, same objective. */
         dtn_mpc_reset(&state->mpc, &params->mpc, params->nominal_heading, state->mpc.omega_e0, thrust, delta);
     }
-    return dtn_mpc_step(&state->mpc, &params->mpc, &cycle->sea, u, state->measured_heading, state->measured_yaw_rate, thrust, delta,
-                        &cycle->mpc_out) == DTN_OK;
+    return dtn_mpc_step(&state->mpc, &params->mpc, &cycle->sea, u, state->measured_heading, state->measured_yaw_rate,
+                        thrust, delta, &cycle->mpc_out) == DTN_OK;
 }
 
 /* u_d, psi_d and omega_e,d are what the plan predicts for the end of this

@@ -34,8 +34,8 @@ static void run_ekf(dtn_bridge_state_t *state, const dtn_bridge_params_t *params
     in.tau_surge = state->last_thrust;
     in.roll_fresh = mon->usable[DTN_INPUT_MRU];
     in.roll_rate_fresh = mon->usable[DTN_INPUT_MRU];
-    in.speed_fresh = cycle->speed_ok && state->have_speed &&
-                     (mon->usable[DTN_INPUT_SPEEDLOG] || mon->usable[DTN_INPUT_GNSS]);
+    in.speed_fresh =
+        cycle->speed_ok && state->have_speed && (mon->usable[DTN_INPUT_SPEEDLOG] || mon->usable[DTN_INPUT_GNSS]);
     in.heading_valid = cycle->heading_ok && state->have_heading;
     (void)dtn_ekf_step(&state->ekf, &params->ekf, &in, &cycle->ekf_out);
 }
@@ -48,7 +48,7 @@ static dtn_estimate_source_t resolve_source(const dtn_bridge_params_t *params, c
     }
     const dtn_real_t w0 = ekf_out->x[DTN_EKF_OMEGA_0];
     return (ekf_out->bound[DTN_EKF_OMEGA_0] < params->fused_bound_ratio * w0) ? DTN_ESTIMATE_EKF
-                                                                             : DTN_ESTIMATE_ARANOVSKII;
+                                                                              : DTN_ESTIMATE_ARANOVSKII;
 }
 
 /* The roll carries omega_e only while it rolls: once detuning has damped it
@@ -79,7 +79,8 @@ void dtn_bridge_estimate(dtn_bridge_state_t *state, const dtn_bridge_params_t *p
     const bool roll_fresh = cycle->mon.usable[DTN_INPUT_MRU];
     cycle->amplitude = state->amplitude.amplitude;
     if (roll_fresh) { /* only fresh roll: a held value would fake a steady heel */
-        cycle->amplitude = dtn_amplitude_detector_step(&state->amplitude, &params->amplitude, state->measured_roll, NULL);
+        cycle->amplitude =
+            dtn_amplitude_detector_step(&state->amplitude, &params->amplitude, state->measured_roll, NULL);
     }
     /* (7.16) with the measured speed and heading (nominal ones until measured). */
     cycle->u_meas = state->have_speed ? state->measured_speed : params->nominal_speed;

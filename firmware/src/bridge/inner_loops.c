@@ -68,8 +68,8 @@ static void l1_heading(dtn_bridge_state_t *state, const dtn_bridge_params_t *par
 {
     dtn_l1_heading_output_t ho;
     const dtn_real_t sign = rudder_sign(params);
-    if (dtn_l1_heading_step(&state->l1_heading, &params->l1_heading, cycle->psi_d, state->measured_heading, state->measured_yaw_rate,
-                            sign * cycle->delta_meas, &ho) != DTN_OK) {
+    if (dtn_l1_heading_step(&state->l1_heading, &params->l1_heading, cycle->psi_d, state->measured_heading,
+                            state->measured_yaw_rate, sign * cycle->delta_meas, &ho) != DTN_OK) {
         return;
     }
     cycle->rudder = sign * ho.rudder_setpoint;
@@ -112,8 +112,7 @@ static void step_heading_loop(dtn_heading_law_t law, dtn_bridge_state_t *state, 
 
 /* The effective thrust tau asked of the propeller -> shaft set-point, by
  * (7.51) inverted at the measured speed, within the shaft limits. */
-static dtn_real_t shaft_for_thrust(const dtn_bridge_params_t *params, dtn_real_t tau, dtn_real_t u,
-                                   uint32_t *alarms)
+static dtn_real_t shaft_for_thrust(const dtn_bridge_params_t *params, dtn_real_t tau, dtn_real_t u, uint32_t *alarms)
 {
     dtn_real_t n = params->speed.n_min;
     const bool below = dtn_ship_model_shaft_speed_for_thrust(&params->ship, tau, u, &n);
@@ -141,8 +140,7 @@ void dtn_bridge_inner_loops(dtn_bridge_state_t *state, const dtn_bridge_params_t
      * without heading or yaw rate the rudder goes midships (through the rate limit). */
     cycle->shaft = state->last_command.shaft_speed_setpoint;
     cycle->thrust = state->last_thrust;
-    cycle->speed_sp =
-        state->speed.u_d_limiter.primed ? state->speed.u_d_limiter.y : params->nominal_speed;
+    cycle->speed_sp = state->speed.u_d_limiter.primed ? state->speed.u_d_limiter.y : params->nominal_speed;
     cycle->rudder = DTN_R(0.0);
     cycle->psi_sp = dtn_wrap_pi(cycle->psi_d);
     if (cycle->mpc_ran) {

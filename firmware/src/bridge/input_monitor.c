@@ -159,8 +159,8 @@ static void hold_condition(dtn_input_channel_state_t *s, dtn_fault_kind_t kind, 
     s->faults = on ? (s->faults | bit) : (s->faults & ~bit);
 }
 
-dtn_status_t dtn_input_monitor_step(dtn_input_monitor_state_t *state, const dtn_input_monitor_params_t *p,
-                                    int64_t now, const dtn_bridge_inputs_t *in, dtn_input_monitor_output_t *out)
+dtn_status_t dtn_input_monitor_step(dtn_input_monitor_state_t *state, const dtn_input_monitor_params_t *p, int64_t now,
+                                    const dtn_bridge_inputs_t *in, dtn_input_monitor_output_t *out)
 {
     if (state == NULL || p == NULL || in == NULL || out == NULL) {
         return DTN_ERR_NULL;

@@ -30,9 +30,9 @@ dtn_real_t dtn_bridge_clock(dtn_bridge_state_t *state, int64_t utime_us)
 /* A channel in fault raises its alarm; missing before its first timeout is start-up, not a fault. */
 static void channel_alarms(const dtn_input_monitor_output_t *mon, uint32_t *alarms)
 {
-    static const uint32_t channel_alarm[DTN_INPUT_COUNT] = {
-        DTN_ALARM_MRU_FAULT,  DTN_ALARM_GYRO_FAULT,  DTN_ALARM_SPEEDLOG_FAULT,
-        DTN_ALARM_GNSS_FAULT, DTN_ALARM_SHAFT_FAULT, DTN_ALARM_RUDDER_FAULT};
+    static const uint32_t channel_alarm[DTN_INPUT_COUNT] = {DTN_ALARM_MRU_FAULT,      DTN_ALARM_GYRO_FAULT,
+                                                            DTN_ALARM_SPEEDLOG_FAULT, DTN_ALARM_GNSS_FAULT,
+                                                            DTN_ALARM_SHAFT_FAULT,    DTN_ALARM_RUDDER_FAULT};
     for (int ch = 0; ch < DTN_INPUT_COUNT; ++ch) {
         if (!mon->healthy[ch] && mon->faults[ch] != 0u) {
             *alarms |= channel_alarm[ch];
@@ -103,8 +103,9 @@ static void select_yaw_rate(dtn_bridge_state_t *state, const dtn_bridge_params_t
     const int64_t heading_utime = gyro_fresh ? inputs->gyro.h.utime_us : inputs->gnss.h.utime_us;
     if (!cycle->mru_ok && heading_sample && state->have_heading_sample && heading_utime > state->last_heading_utime) {
         const dtn_real_t dts = (dtn_real_t)(heading_utime - state->last_heading_utime) / DTN_R(1.0e6);
-        state->measured_yaw_rate = dtn_saturate(dtn_angle_diff(state->measured_heading, state->last_heading_sample) / dts,
-                                       -params->heading.yaw_rate_max, params->heading.yaw_rate_max);
+        state->measured_yaw_rate =
+            dtn_saturate(dtn_angle_diff(state->measured_heading, state->last_heading_sample) / dts,
+                         -params->heading.yaw_rate_max, params->heading.yaw_rate_max);
     }
     if (heading_sample) {
         state->last_heading_sample = state->measured_heading;
@@ -152,8 +153,8 @@ void dtn_bridge_measure_inputs(dtn_bridge_state_t *state, const dtn_bridge_param
                                const dtn_bridge_inputs_t *inputs, dtn_bridge_cycle_t *cycle)
 {
     cycle->t = dtn_bridge_clock(state, inputs->utime_us);
-    cycle->rejected = dtn_input_monitor_step(&state->inputs, &params->inputs, inputs->utime_us, inputs,
-                                             &cycle->mon) == DTN_ERR_INPUT;
+    cycle->rejected =
+        dtn_input_monitor_step(&state->inputs, &params->inputs, inputs->utime_us, inputs, &cycle->mon) == DTN_ERR_INPUT;
     if (cycle->rejected) {
         cycle->alarms |= DTN_ALARM_INPUT_REJECTED;
     }
@@ -167,8 +168,8 @@ void dtn_bridge_measure_inputs(dtn_bridge_state_t *state, const dtn_bridge_param
     select_speed(state, params, inputs, cycle);
     missing_alarms(state, cycle);
     /* Actuators as they are (the command in force when an indicator is lost). */
-    cycle->n_meas = cycle->mon.usable[DTN_INPUT_SHAFT] ? inputs->shaft.shaft_speed
-                                                       : state->last_command.shaft_speed_setpoint;
-    cycle->delta_meas = cycle->mon.usable[DTN_INPUT_RUDDER] ? inputs->rudder.angle
-                                                            : state->last_command.rudder_angle_setpoint;
+    cycle->n_meas =
+        cycle->mon.usable[DTN_INPUT_SHAFT] ? inputs->shaft.shaft_speed : state->last_command.shaft_speed_setpoint;
+    cycle->delta_meas =
+        cycle->mon.usable[DTN_INPUT_RUDDER] ? inputs->rudder.angle : state->last_command.rudder_angle_setpoint;
 }

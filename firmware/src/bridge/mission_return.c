@@ -16,7 +16,7 @@ void dtn_mission_return_default_params(dtn_mission_return_params_t *p)
     p->enabled = false;
     p->roll_quiet = DTN_R(0.017453292519943295); /* 1 deg */
     p->quiet_time = DTN_R(300.0);
-    p->roll_abort = DTN_R(0.03490658503988659);  /* 2 deg */
+    p->roll_abort = DTN_R(0.03490658503988659); /* 2 deg */
     p->speed_rate = DTN_R(0.005);
     p->heading_rate = DTN_R(0.0017453292519943295); /* 0.1 deg/s */
     p->ratio_margin = DTN_R(0.25);
@@ -32,7 +32,7 @@ dtn_status_t dtn_mission_return_init(dtn_mission_return_state_t *s, const dtn_mi
     if (st != DTN_OK) {
         return st;
     }
-    const dtn_real_t v[] = {p->roll_quiet, p->quiet_time, p->roll_abort, p->speed_rate,
+    const dtn_real_t v[] = {p->roll_quiet,   p->quiet_time,   p->roll_abort, p->speed_rate,
                             p->heading_rate, p->ratio_margin, p->omega_phi};
     if (dtn_check_finite(v, (int)(sizeof v / sizeof v[0])) != DTN_OK) {
         return DTN_ERR_NOT_FINITE;
@@ -74,9 +74,8 @@ static bool clear_of_band(const dtn_mission_return_state_t *s, const dtn_mission
 }
 
 dtn_status_t dtn_mission_return_step(dtn_mission_return_state_t *s, const dtn_mission_return_params_t *p,
-                                     const dtn_sea_t *sea, dtn_real_t amplitude, dtn_real_t u_law,
-                                     dtn_real_t psi_law, dtn_real_t u_mission, dtn_real_t psi_mission,
-                                     dtn_mission_return_output_t *out)
+                                     const dtn_sea_t *sea, dtn_real_t amplitude, dtn_real_t u_law, dtn_real_t psi_law,
+                                     dtn_real_t u_mission, dtn_real_t psi_mission, dtn_mission_return_output_t *out)
 {
     if (s == NULL || p == NULL || sea == NULL || out == NULL) {
         return DTN_ERR_NULL;
@@ -87,8 +86,8 @@ dtn_status_t dtn_mission_return_step(dtn_mission_return_state_t *s, const dtn_mi
     out->heading_setpoint = returning ? s->heading : psi_law;
     out->margin_limited = false;
     out->home = false;
-    if (!DTN_ISFINITE(amplitude) || !DTN_ISFINITE(u_law) || !DTN_ISFINITE(psi_law) ||
-        !DTN_ISFINITE(u_mission) || !DTN_ISFINITE(psi_mission) || !DTN_ISFINITE(sea->omega_0)) {
+    if (!DTN_ISFINITE(amplitude) || !DTN_ISFINITE(u_law) || !DTN_ISFINITE(psi_law) || !DTN_ISFINITE(u_mission) ||
+        !DTN_ISFINITE(psi_mission) || !DTN_ISFINITE(sea->omega_0)) {
         return DTN_ERR_INPUT;
     }
     if (!p->enabled || s->phase == DTN_RETURN_STOPPED) {

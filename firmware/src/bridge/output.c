@@ -20,13 +20,14 @@ static void limit_setpoints(dtn_bridge_state_t *state, dtn_bridge_cycle_t *cycle
 }
 
 /* (3.15) on the same set-points; without speed or heading the last forces are held. */
-static void generalised_force(dtn_bridge_state_t *state, const dtn_bridge_params_t *params,
-                              dtn_bridge_cycle_t *cycle, dtn_bridge_command_t *command)
+static void generalised_force(dtn_bridge_state_t *state, const dtn_bridge_params_t *params, dtn_bridge_cycle_t *cycle,
+                              dtn_bridge_command_t *command)
 {
     dtn_generalised_force_output_t gf = {state->last_command.surge_force, state->last_command.yaw_moment};
     if (cycle->speed_ok && cycle->heading_ok && state->have_speed && state->have_heading && state->have_yaw_rate) {
         (void)dtn_generalised_force_step(&state->generalised_force, &params->generalised_force, state->measured_speed,
-                                         cycle->u_d, state->measured_heading, cycle->psi_d, state->measured_yaw_rate, DTN_R(0.0), &gf);
+                                         cycle->u_d, state->measured_heading, cycle->psi_d, state->measured_yaw_rate,
+                                         DTN_R(0.0), &gf);
     }
     command->surge_force = gf.surge_force;
     command->yaw_moment = gf.yaw_moment;

@@ -41,8 +41,7 @@ void dtn_bridge_return_to_mission(dtn_bridge_state_t *state, const dtn_bridge_pa
     }
     dtn_mission_return_output_t ret;
     if (dtn_mission_return_step(&state->mission_return, &params->mission_return, &cycle->sea, cycle->amplitude,
-                                cycle->u_d, cycle->psi_d, cycle->u_mission, params->nominal_heading,
-                                &ret) != DTN_OK ||
+                                cycle->u_d, cycle->psi_d, cycle->u_mission, params->nominal_heading, &ret) != DTN_OK ||
         !ret.in_control) {
         return;
     }

@@ -23,8 +23,8 @@ dtn_status_t dtn_supervisor_init(dtn_supervisor_state_t *state, const dtn_superv
     if (!DTN_ISFINITE(p->activate_roll) || !DTN_ISFINITE(p->activate_time)) {
         return DTN_ERR_NOT_FINITE;
     }
-    if ((p->kind != DTN_ACTIVATION_ROLL && p->kind != DTN_ACTIVATION_TIME) ||
-        !(p->activate_roll > DTN_R(0.0)) || p->activate_time < DTN_R(0.0)) {
+    if ((p->kind != DTN_ACTIVATION_ROLL && p->kind != DTN_ACTIVATION_TIME) || !(p->activate_roll > DTN_R(0.0)) ||
+        p->activate_time < DTN_R(0.0)) {
         return DTN_ERR_RANGE;
     }
     state->active = false;
@@ -32,9 +32,8 @@ dtn_status_t dtn_supervisor_init(dtn_supervisor_state_t *state, const dtn_superv
     return DTN_OK;
 }
 
-dtn_status_t dtn_supervisor_step(dtn_supervisor_state_t *state, const dtn_supervisor_params_t *p,
-                                 bool detuning_enabled, dtn_real_t t, dtn_real_t amplitude,
-                                 dtn_supervisor_output_t *out)
+dtn_status_t dtn_supervisor_step(dtn_supervisor_state_t *state, const dtn_supervisor_params_t *p, bool detuning_enabled,
+                                 dtn_real_t t, dtn_real_t amplitude, dtn_supervisor_output_t *out)
 {
     if (state == NULL || p == NULL || out == NULL) {
         return DTN_ERR_NULL;

@@ -44,19 +44,17 @@ dtn_status_t dtn_allocation_init(dtn_allocation_state_t *state, const dtn_alloca
     if (st != DTN_OK) {
         return st;
     }
-    const dtn_real_t v[] = {p->w_u,    p->w_psi,    p->du_pref,  p->dpsi_pref,  p->u_min,
-                            p->u_max,  p->psi_dev_max, p->du_max, p->dpsi_max, p->u_rate_max,
-                            p->psi_rate_max};
+    const dtn_real_t v[] = {p->w_u,         p->w_psi,  p->du_pref,  p->dpsi_pref,  p->u_min,       p->u_max,
+                            p->psi_dev_max, p->du_max, p->dpsi_max, p->u_rate_max, p->psi_rate_max};
     st = dtn_check_finite(v, (int)(sizeof v / sizeof v[0]));
     if (st != DTN_OK) {
         return st;
     }
-    if (!(p->w_u > DTN_R(0.0)) || !(p->w_psi > DTN_R(0.0)) || p->u_min < DTN_R(0.0) ||
-        p->u_max > DTN_R(100.0) || p->psi_dev_max < DTN_R(0.0) || !(p->psi_dev_max < DTN_PI) ||
-        !(p->du_max > DTN_R(0.0)) || !(p->dpsi_max > DTN_R(0.0)) ||
-        p->dpsi_max > DTN_R(0.5) * DTN_PI || !(p->u_rate_max > DTN_R(0.0)) ||
-        !(p->psi_rate_max > DTN_R(0.0)) || p->max_iter < 1 || p->max_iter > 100 ||
-        DTN_FABS(p->du_pref) > p->du_max || DTN_FABS(p->dpsi_pref) > p->dpsi_max) {
+    if (!(p->w_u > DTN_R(0.0)) || !(p->w_psi > DTN_R(0.0)) || p->u_min < DTN_R(0.0) || p->u_max > DTN_R(100.0) ||
+        p->psi_dev_max < DTN_R(0.0) || !(p->psi_dev_max < DTN_PI) || !(p->du_max > DTN_R(0.0)) ||
+        !(p->dpsi_max > DTN_R(0.0)) || p->dpsi_max > DTN_R(0.5) * DTN_PI || !(p->u_rate_max > DTN_R(0.0)) ||
+        !(p->psi_rate_max > DTN_R(0.0)) || p->max_iter < 1 || p->max_iter > 100 || DTN_FABS(p->du_pref) > p->du_max ||
+        DTN_FABS(p->dpsi_pref) > p->dpsi_max) {
         return DTN_ERR_RANGE;
     }
     if (!(p->u_min < p->u_max)) {
@@ -71,8 +69,7 @@ dtn_status_t dtn_allocation_init(dtn_allocation_state_t *state, const dtn_alloca
     return DTN_OK;
 }
 
-void dtn_allocation_reset(dtn_allocation_state_t *state, dtn_real_t u_d, dtn_real_t psi_d,
-                          dtn_real_t psi_ref)
+void dtn_allocation_reset(dtn_allocation_state_t *state, dtn_real_t u_d, dtn_real_t psi_d, dtn_real_t psi_ref)
 {
     if (state == NULL || !DTN_ISFINITE(u_d) || !DTN_ISFINITE(psi_d) || !DTN_ISFINITE(psi_ref)) {
         return;
@@ -86,8 +83,8 @@ void dtn_allocation_reset(dtn_allocation_state_t *state, dtn_real_t u_d, dtn_rea
 /* The box of one variable: [a, b] = absolute limits clipped into the trust
  * region +-t, then intersected with the rate interval [r - s, r + s]; when
  * they do not meet, the point of the rate interval closest to [a, b]. */
-static void box(dtn_real_t abs_lo, dtn_real_t abs_hi, dtn_real_t t, dtn_real_t r, dtn_real_t s,
-                dtn_real_t *lo, dtn_real_t *hi)
+static void box(dtn_real_t abs_lo, dtn_real_t abs_hi, dtn_real_t t, dtn_real_t r, dtn_real_t s, dtn_real_t *lo,
+                dtn_real_t *hi)
 {
     const dtn_real_t a = dtn_saturate(abs_lo, -t, t);
     const dtn_real_t b = dtn_saturate(abs_hi, -t, t);
@@ -102,16 +99,14 @@ static void box(dtn_real_t abs_lo, dtn_real_t abs_hi, dtn_real_t t, dtn_real_t r
     *hi = h;
 }
 
-dtn_status_t dtn_allocation_step(dtn_allocation_state_t *state, const dtn_allocation_params_t *p,
-                                 const dtn_sea_t *sea, dtn_real_t omega_e_d, dtn_real_t u,
-                                 dtn_real_t psi, dtn_allocation_output_t *out)
+dtn_status_t dtn_allocation_step(dtn_allocation_state_t *state, const dtn_allocation_params_t *p, const dtn_sea_t *sea,
+                                 dtn_real_t omega_e_d, dtn_real_t u, dtn_real_t psi, dtn_allocation_output_t *out)
 {
     if (state == NULL || p == NULL || sea == NULL || out == NULL) {
         return DTN_ERR_NULL;
     }
-    if (!DTN_ISFINITE(omega_e_d) || !DTN_ISFINITE(u) || !DTN_ISFINITE(psi) ||
-        !DTN_ISFINITE(sea->omega_0) || !DTN_ISFINITE(sea->gravity) ||
-        !DTN_ISFINITE(sea->wave_direction) || !(sea->omega_0 > DTN_R(0.0)) ||
+    if (!DTN_ISFINITE(omega_e_d) || !DTN_ISFINITE(u) || !DTN_ISFINITE(psi) || !DTN_ISFINITE(sea->omega_0) ||
+        !DTN_ISFINITE(sea->gravity) || !DTN_ISFINITE(sea->wave_direction) || !(sea->omega_0 > DTN_R(0.0)) ||
         !(sea->gravity > DTN_R(0.0))) {
         out->speed_setpoint = state->u_d;
         out->heading_setpoint = state->psi_d;
@@ -133,7 +128,7 @@ dtn_status_t dtn_allocation_step(dtn_allocation_state_t *state, const dtn_alloca
 
     dtn_sls_problem_t pr;
     pr.n = 2;
-    pr.b[0] = c;     /* (7.36) */
+    pr.b[0] = c; /* (7.36) */
     pr.b[1] = s * u;
     /* cos and sin at an exact multiple of pi/2 (head, following, beam seas)
      * are 1e-16 (1e-7 in float) instead of 0; step 1 would act on that rounding noise (e.g.
@@ -151,8 +146,8 @@ dtn_status_t dtn_allocation_step(dtn_allocation_state_t *state, const dtn_alloca
     pr.x_d[1] = p->dpsi_pref;
     box(p->u_min - u, p->u_max - u, p->du_max, state->u_d - u, state->du_step, &pr.lo[0], &pr.hi[0]);
     const dtn_real_t dev = dtn_angle_diff(psi, state->psi_ref); /* psi - psi_ref */
-    box(-p->psi_dev_max - dev, p->psi_dev_max - dev, p->dpsi_max, dtn_angle_diff(state->psi_d, psi),
-        state->dpsi_step, &pr.lo[1], &pr.hi[1]);
+    box(-p->psi_dev_max - dev, p->psi_dev_max - dev, p->dpsi_max, dtn_angle_diff(state->psi_d, psi), state->dpsi_step,
+        &pr.lo[1], &pr.hi[1]);
     for (int i = 2; i < DTN_SLS_MAX_N; ++i) {
         pr.b[i] = pr.w[i] = pr.x_d[i] = pr.lo[i] = pr.hi[i] = DTN_R(0.0);
     }
@@ -166,8 +161,8 @@ dtn_status_t dtn_allocation_step(dtn_allocation_state_t *state, const dtn_alloca
         out->dpsi = DTN_R(0.0);
         return DTN_ERR_INPUT;
     }
-    state->u_d = u + r.x[0];                   /* (7.37) */
-    state->psi_d = dtn_wrap_pi(psi + r.x[1]);  /* (7.38) */
+    state->u_d = u + r.x[0];                  /* (7.37) */
+    state->psi_d = dtn_wrap_pi(psi + r.x[1]); /* (7.38) */
 
     out->speed_setpoint = state->u_d;
     out->heading_setpoint = state->psi_d;
@@ -184,9 +179,8 @@ dtn_status_t dtn_allocation_step(dtn_allocation_state_t *state, const dtn_alloca
     return DTN_OK;
 }
 
-dtn_status_t dtn_allocation_reachable(const dtn_allocation_params_t *p, const dtn_sea_t *sea,
-                                      dtn_real_t psi_ref, dtn_real_t *omega_e_min,
-                                      dtn_real_t *omega_e_max)
+dtn_status_t dtn_allocation_reachable(const dtn_allocation_params_t *p, const dtn_sea_t *sea, dtn_real_t psi_ref,
+                                      dtn_real_t *omega_e_min, dtn_real_t *omega_e_max)
 {
     if (p == NULL || sea == NULL || omega_e_min == NULL || omega_e_max == NULL) {
         return DTN_ERR_NULL;

@@ -31,10 +31,9 @@ dtn_status_t dtn_detuning_cost_check(const dtn_detuning_cost_params_t *p)
     }
     /* Thesis: c_i > 0; weights >= 0 and not both zero; c2, c3 bounded so
      * that J stays finite for |omega_e - .| <= 10 rad/s. */
-    if (p->w1 < DTN_R(0.0) || p->w2 < DTN_R(0.0) || !(p->w1 + p->w2 > DTN_R(0.0)) ||
-        !(p->c1 > DTN_R(0.0)) || !(p->c2 > DTN_R(0.0)) || !(p->c3 > DTN_R(0.0)) ||
-        !(p->omega_phi > DTN_R(0.0)) || p->w1 * p->c1 > DTN_R(1.0e6) ||
-        p->w2 * p->c3 > DTN_R(1.0e6) || p->c2 > DTN_R(1.0e6)) {
+    if (p->w1 < DTN_R(0.0) || p->w2 < DTN_R(0.0) || !(p->w1 + p->w2 > DTN_R(0.0)) || !(p->c1 > DTN_R(0.0)) ||
+        !(p->c2 > DTN_R(0.0)) || !(p->c3 > DTN_R(0.0)) || !(p->omega_phi > DTN_R(0.0)) ||
+        p->w1 * p->c1 > DTN_R(1.0e6) || p->w2 * p->c3 > DTN_R(1.0e6) || p->c2 > DTN_R(1.0e6)) {
         return DTN_ERR_RANGE;
     }
     return DTN_OK;
@@ -45,8 +44,7 @@ static dtn_real_t clip10(dtn_real_t x)
     return dtn_saturate(x, DTN_R(-10.0), DTN_R(10.0));
 }
 
-dtn_real_t dtn_detuning_cost(const dtn_detuning_cost_params_t *p, dtn_real_t omega_e,
-                             dtn_real_t omega_e0)
+dtn_real_t dtn_detuning_cost(const dtn_detuning_cost_params_t *p, dtn_real_t omega_e, dtn_real_t omega_e0)
 {
     const dtn_real_t d = clip10(omega_e - DTN_R(2.0) * p->omega_phi);
     const dtn_real_t e = clip10(omega_e - omega_e0);
@@ -54,13 +52,11 @@ dtn_real_t dtn_detuning_cost(const dtn_detuning_cost_params_t *p, dtn_real_t ome
     return p->w1 * p->c1 * DTN_EXP(-p->c2 * d * d) + p->w2 * p->c3 * e * e;
 }
 
-dtn_real_t dtn_detuning_cost_gradient(const dtn_detuning_cost_params_t *p, dtn_real_t omega_e,
-                                      dtn_real_t omega_e0)
+dtn_real_t dtn_detuning_cost_gradient(const dtn_detuning_cost_params_t *p, dtn_real_t omega_e, dtn_real_t omega_e0)
 {
     const dtn_real_t d = clip10(omega_e - DTN_R(2.0) * p->omega_phi);
     const dtn_real_t e = clip10(omega_e - omega_e0);
-    return -DTN_R(2.0) * p->c2 * d * p->w1 * p->c1 * DTN_EXP(-p->c2 * d * d) +
-           DTN_R(2.0) * p->w2 * p->c3 * e;
+    return -DTN_R(2.0) * p->c2 * d * p->w1 * p->c1 * DTN_EXP(-p->c2 * d * d) + DTN_R(2.0) * p->w2 * p->c3 * e;
 }
 
 void dtn_es_default_params(dtn_es_params_t *p)
@@ -90,9 +86,9 @@ static dtn_status_t check_params(const dtn_es_params_t *p)
     if (st != DTN_OK) {
         return st;
     }
-    const dtn_real_t v[] = {p->amplitude, p->omega,  p->omega_h,         p->omega_l,
+    const dtn_real_t v[] = {p->amplitude, p->omega,       p->omega_h,         p->omega_l,
                             p->gain,      p->demod_phase, p->inner_bandwidth, p->time_scale_ratio,
-                            p->theta_min, p->theta_max,   p->cost_max, p->theta_rate_max};
+                            p->theta_min, p->theta_max,   p->cost_max,        p->theta_rate_max};
     st = dtn_check_finite(v, (int)(sizeof v / sizeof v[0]));
     if (st != DTN_OK) {
         return st;
@@ -107,10 +103,9 @@ static dtn_status_t check_params(const dtn_es_params_t *p)
     if (st != DTN_OK) {
         return st;
     }
-    if (!(p->amplitude > DTN_R(0.0)) || !(p->gain > DTN_R(0.0)) ||
-        !(p->inner_bandwidth > DTN_R(0.0)) || !(p->time_scale_ratio >= DTN_R(1.0)) ||
-        !(p->cost_max > DTN_R(0.0)) || !(p->theta_rate_max > DTN_R(0.0)) || DTN_FABS(p->demod_phase) > DTN_R(0.5) * DTN_PI ||
-        p->theta_min < DTN_R(0.0) || p->theta_max > DTN_R(100.0)) {
+    if (!(p->amplitude > DTN_R(0.0)) || !(p->gain > DTN_R(0.0)) || !(p->inner_bandwidth > DTN_R(0.0)) ||
+        !(p->time_scale_ratio >= DTN_R(1.0)) || !(p->cost_max > DTN_R(0.0)) || !(p->theta_rate_max > DTN_R(0.0)) ||
+        DTN_FABS(p->demod_phase) > DTN_R(0.5) * DTN_PI || p->theta_min < DTN_R(0.0) || p->theta_max > DTN_R(100.0)) {
         return DTN_ERR_RANGE;
     }
     if (!(p->theta_min < p->theta_max)) {
@@ -126,8 +121,7 @@ static dtn_status_t check_params(const dtn_es_params_t *p)
     }
     /* Section 7.4.1: three time scales. */
     const dtn_real_t r = p->time_scale_ratio;
-    if (p->omega * r > p->inner_bandwidth || p->omega_h * r > p->omega ||
-        p->omega_l * r > p->omega) {
+    if (p->omega * r > p->inner_bandwidth || p->omega_h * r > p->omega || p->omega_l * r > p->omega) {
         return DTN_ERR_TIME_SCALE;
     }
     return DTN_OK;
@@ -169,8 +163,7 @@ dtn_status_t dtn_es_init(dtn_es_state_t *state, const dtn_es_params_t *params)
     return DTN_OK;
 }
 
-void dtn_es_reset(dtn_es_state_t *state, const dtn_es_params_t *params, dtn_real_t theta0,
-                  dtn_real_t omega_e0)
+void dtn_es_reset(dtn_es_state_t *state, const dtn_es_params_t *params, dtn_real_t theta0, dtn_real_t omega_e0)
 {
     if (state == NULL || params == NULL || !DTN_ISFINITE(theta0) || !DTN_ISFINITE(omega_e0)) {
         return;
@@ -183,8 +176,7 @@ void dtn_es_reset(dtn_es_state_t *state, const dtn_es_params_t *params, dtn_real
     state->primed = false;
 }
 
-dtn_status_t dtn_es_step(dtn_es_state_t *state, const dtn_es_params_t *params, dtn_real_t omega_e,
-                         dtn_es_output_t *out)
+dtn_status_t dtn_es_step(dtn_es_state_t *state, const dtn_es_params_t *params, dtn_real_t omega_e, dtn_es_output_t *out)
 {
     if (state == NULL || params == NULL || out == NULL) {
         return DTN_ERR_NULL;
@@ -192,8 +184,7 @@ dtn_status_t dtn_es_step(dtn_es_state_t *state, const dtn_es_params_t *params, d
     if (!DTN_ISFINITE(omega_e)) {
         return dtn_es_step_cost(state, params, omega_e, false, out); /* rejects it */
     }
-    return dtn_es_step_cost(state, params, dtn_detuning_cost(&params->cost, omega_e, state->omega_e0), false,
-                            out);
+    return dtn_es_step_cost(state, params, dtn_detuning_cost(&params->cost, omega_e, state->omega_e0), false, out);
 }
 
 dtn_status_t dtn_es_step_cost(dtn_es_state_t *state, const dtn_es_params_t *params, dtn_real_t cost, bool hold,
@@ -215,9 +206,8 @@ dtn_status_t dtn_es_step_cost(dtn_es_state_t *state, const dtn_es_params_t *para
         state->primed = true;
     }
     /* Phase of this step's perturbation, t = k dt since the reset. */
-    const dtn_real_t ph = (state->period_steps > 0)
-                              ? DTN_TWO_PI * (dtn_real_t)state->k / (dtn_real_t)state->period_steps
-                              : state->phase;
+    const dtn_real_t ph =
+        (state->period_steps > 0) ? DTN_TWO_PI * (dtn_real_t)state->k / (dtn_real_t)state->period_steps : state->phase;
     const dtn_real_t hp = dtn_filter1_step(&state->hp, j);
     const dtn_real_t xi = dtn_filter1_step(&state->lp, hp * DTN_SIN(ph - params->demod_phase));
     /* Gradient step (minimisation; none while held), projected on [theta_min, theta_max]. */
@@ -235,9 +225,8 @@ dtn_status_t dtn_es_step_cost(dtn_es_state_t *state, const dtn_es_params_t *para
             state->phase -= DTN_TWO_PI;
         }
     }
-    const dtn_real_t ph1 = (state->period_steps > 0)
-                               ? DTN_TWO_PI * (dtn_real_t)state->k / (dtn_real_t)state->period_steps
-                               : state->phase;
+    const dtn_real_t ph1 =
+        (state->period_steps > 0) ? DTN_TWO_PI * (dtn_real_t)state->k / (dtn_real_t)state->period_steps : state->phase;
     state->setpoint = state->theta + params->amplitude * DTN_SIN(ph1);
 
     out->omega_e_desired = state->setpoint;

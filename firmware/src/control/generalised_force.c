@@ -22,8 +22,7 @@ void dtn_generalised_force_default_params(dtn_generalised_force_params_t *p)
     p->yaw_moment_max = DTN_R(1.0e11);
 }
 
-dtn_status_t dtn_generalised_force_init(dtn_generalised_force_state_t *state,
-                                        const dtn_generalised_force_params_t *p)
+dtn_status_t dtn_generalised_force_init(dtn_generalised_force_state_t *state, const dtn_generalised_force_params_t *p)
 {
     if (state == NULL || p == NULL) {
         return DTN_ERR_NULL;
@@ -32,8 +31,7 @@ dtn_status_t dtn_generalised_force_init(dtn_generalised_force_state_t *state,
     if (st != DTN_OK) {
         return st;
     }
-    const dtn_real_t v[] = {p->k_p, p->k_i, p->kappa_p, p->kappa_d, p->kappa_i, p->surge_force_max,
-                            p->yaw_moment_max};
+    const dtn_real_t v[] = {p->k_p, p->k_i, p->kappa_p, p->kappa_d, p->kappa_i, p->surge_force_max, p->yaw_moment_max};
     st = dtn_check_finite(v, (int)(sizeof v / sizeof v[0]));
     if (st != DTN_OK) {
         return st;
@@ -47,8 +45,8 @@ dtn_status_t dtn_generalised_force_init(dtn_generalised_force_state_t *state,
     return DTN_OK;
 }
 
-void dtn_generalised_force_preload(dtn_generalised_force_state_t *state,
-                                   const dtn_generalised_force_params_t *p, dtn_real_t surge_force)
+void dtn_generalised_force_preload(dtn_generalised_force_state_t *state, const dtn_generalised_force_params_t *p,
+                                   dtn_real_t surge_force)
 {
     if (state == NULL || p == NULL || !DTN_ISFINITE(surge_force) || !(p->k_i > DTN_R(0.0))) {
         return;
@@ -56,16 +54,15 @@ void dtn_generalised_force_preload(dtn_generalised_force_state_t *state,
     state->int_u = -surge_force / p->k_i; /* tau_1 = -k_i int at u = u_d */
 }
 
-dtn_status_t dtn_generalised_force_step(dtn_generalised_force_state_t *state,
-                                        const dtn_generalised_force_params_t *p, dtn_real_t u,
-                                        dtn_real_t u_d, dtn_real_t psi, dtn_real_t psi_d, dtn_real_t r,
+dtn_status_t dtn_generalised_force_step(dtn_generalised_force_state_t *state, const dtn_generalised_force_params_t *p,
+                                        dtn_real_t u, dtn_real_t u_d, dtn_real_t psi, dtn_real_t psi_d, dtn_real_t r,
                                         dtn_real_t psi_d_rate, dtn_generalised_force_output_t *out)
 {
     if (state == NULL || p == NULL || out == NULL) {
         return DTN_ERR_NULL;
     }
-    if (!DTN_ISFINITE(u) || !DTN_ISFINITE(u_d) || !DTN_ISFINITE(psi) || !DTN_ISFINITE(psi_d) ||
-        !DTN_ISFINITE(r) || !DTN_ISFINITE(psi_d_rate)) {
+    if (!DTN_ISFINITE(u) || !DTN_ISFINITE(u_d) || !DTN_ISFINITE(psi) || !DTN_ISFINITE(psi_d) || !DTN_ISFINITE(r) ||
+        !DTN_ISFINITE(psi_d_rate)) {
         return DTN_ERR_INPUT;
     }
     const dtn_real_t e_u = u - u_d;

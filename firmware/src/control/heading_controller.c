@@ -8,8 +8,7 @@
 #include "detune/angle.h"
 #include "detune/rate_limiter.h"
 
-dtn_status_t dtn_heading_controller_place_poles(dtn_heading_controller_params_t *p,
-                                                dtn_real_t omega_n, dtn_real_t zeta)
+dtn_status_t dtn_heading_controller_place_poles(dtn_heading_controller_params_t *p, dtn_real_t omega_n, dtn_real_t zeta)
 {
     if (p == NULL) {
         return DTN_ERR_NULL;
@@ -22,8 +21,7 @@ dtn_status_t dtn_heading_controller_place_poles(dtn_heading_controller_params_t 
      * follow the model: both > 0 for Table 7.1 (t_n, k_n < 0); k_p < 0 for a
      * course-stable ship whose positive rudder turns to port (t_n > 0 > k_n, the
      * 6-DOF plant's rudder), with k_d < 0 too once 2 zeta omega_n t_n > 1. */
-    if (!(omega_n > DTN_R(0.0)) || !(zeta > DTN_R(0.0)) || !DTN_ISFINITE(kp) || !DTN_ISFINITE(kd) ||
-        kp == DTN_R(0.0)) {
+    if (!(omega_n > DTN_R(0.0)) || !(zeta > DTN_R(0.0)) || !DTN_ISFINITE(kp) || !DTN_ISFINITE(kd) || kp == DTN_R(0.0)) {
         return DTN_ERR_RANGE;
     }
     p->k_p = kp;
@@ -122,8 +120,8 @@ dtn_status_t dtn_heading_controller_init(dtn_heading_controller_state_t *state,
     if (st != DTN_OK) {
         return st;
     }
-    const dtn_real_t v[] = {p->k_p, p->k_d, p->omega_ref, p->zeta_ref, p->delta_max,
-                            p->yaw_rate_max, p->yaw_rate_cutoff};
+    const dtn_real_t v[] = {p->k_p,       p->k_d,          p->omega_ref,      p->zeta_ref,
+                            p->delta_max, p->yaw_rate_max, p->yaw_rate_cutoff};
     st = dtn_check_finite(v, (int)(sizeof v / sizeof v[0]));
     if (st != DTN_OK) {
         return st;
@@ -146,8 +144,7 @@ dtn_status_t dtn_heading_controller_init(dtn_heading_controller_state_t *state,
     const dtn_real_t c2 = p->ship.nomoto_t;
     const dtn_real_t c1 = DTN_R(1.0) + p->ship.nomoto_k * p->k_d;
     const dtn_real_t c0 = p->ship.nomoto_k * p->k_p;
-    const bool stable = (c2 > DTN_R(0.0)) ? (c1 > DTN_R(0.0) && c0 > DTN_R(0.0))
-                                          : (c1 < DTN_R(0.0) && c0 < DTN_R(0.0));
+    const bool stable = (c2 > DTN_R(0.0)) ? (c1 > DTN_R(0.0) && c0 > DTN_R(0.0)) : (c1 < DTN_R(0.0) && c0 < DTN_R(0.0));
     if (!stable) {
         return DTN_ERR_RANGE;
     }
@@ -195,8 +192,7 @@ void dtn_heading_controller_reset(dtn_heading_controller_state_t *state, dtn_rea
     state->primed = true;
 }
 
-static void fill_reference(const dtn_heading_controller_state_t *s,
-                           const dtn_heading_controller_params_t *p,
+static void fill_reference(const dtn_heading_controller_state_t *s, const dtn_heading_controller_params_t *p,
                            dtn_heading_controller_output_t *out)
 {
     const dtn_real_t w = p->omega_ref;
@@ -206,9 +202,8 @@ static void fill_reference(const dtn_heading_controller_state_t *s,
 }
 
 dtn_status_t dtn_heading_controller_step(dtn_heading_controller_state_t *state,
-                                         const dtn_heading_controller_params_t *p,
-                                         dtn_real_t psi_d, dtn_real_t psi, dtn_real_t r,
-                                         dtn_heading_controller_output_t *out)
+                                         const dtn_heading_controller_params_t *p, dtn_real_t psi_d, dtn_real_t psi,
+                                         dtn_real_t r, dtn_heading_controller_output_t *out)
 {
     if (state == NULL || p == NULL || out == NULL) {
         return DTN_ERR_NULL;
@@ -245,8 +240,8 @@ dtn_status_t dtn_heading_controller_step(dtn_heading_controller_state_t *state,
     const dtn_real_t target = state->x[0] + dtn_angle_diff(psi_d, state->x[0]);
     dtn_real_t xn[3];
     for (int i = 0; i < 3; ++i) {
-        xn[i] = state->phi[i][0] * state->x[0] + state->phi[i][1] * state->x[1] +
-                state->phi[i][2] * state->x[2] + state->gam[i] * target;
+        xn[i] = state->phi[i][0] * state->x[0] + state->phi[i][1] * state->x[1] + state->phi[i][2] * state->x[2] +
+                state->gam[i] * target;
     }
     const dtn_real_t shift = dtn_wrap_pi(xn[1]) - xn[1];
     state->x[0] = xn[0] + shift;

@@ -37,7 +37,7 @@ void dtn_l1_heading_default_params(dtn_l1_heading_params_t *p)
     p->omega0 = DTN_R(0.0);
     p->proj_eps = DTN_R(0.1);
     p->delta_max = DTN_R(0.61086523819801535); /* 35 deg */
-    p->delta_rate_max = DTN_R(1.0); /* rad/s: no gear limit, the loop of Section 7.5.3 (see the header) */
+    p->delta_rate_max = DTN_R(1.0);            /* rad/s: no gear limit, the loop of Section 7.5.3 (see the header) */
     p->yaw_rate_max = DTN_R(1.0);
     p->use_rudder_feedback = false;
 }
@@ -48,20 +48,37 @@ static dtn_status_t heading_check(const dtn_l1_heading_params_t *p)
     if (st != DTN_OK) {
         return st;
     }
-    const dtn_real_t v[] = {p->a_m1, p->a_m2, p->gamma, p->q, p->k, p->omega_0, p->omega_n,
-                            p->theta_min[0], p->theta_max[0], p->theta_min[1], p->theta_max[1],
-                            p->sigma_min, p->sigma_max, p->omega_min, p->omega_max,
-                            p->theta0[0], p->theta0[1], p->sigma0, p->omega0, p->proj_eps,
-                            p->delta_max, p->delta_rate_max, p->yaw_rate_max};
+    const dtn_real_t v[] = {p->a_m1,
+                            p->a_m2,
+                            p->gamma,
+                            p->q,
+                            p->k,
+                            p->omega_0,
+                            p->omega_n,
+                            p->theta_min[0],
+                            p->theta_max[0],
+                            p->theta_min[1],
+                            p->theta_max[1],
+                            p->sigma_min,
+                            p->sigma_max,
+                            p->omega_min,
+                            p->omega_max,
+                            p->theta0[0],
+                            p->theta0[1],
+                            p->sigma0,
+                            p->omega0,
+                            p->proj_eps,
+                            p->delta_max,
+                            p->delta_rate_max,
+                            p->yaw_rate_max};
     st = dtn_check_finite(v, (int)(sizeof v / sizeof v[0]));
     if (st != DTN_OK) {
         return st;
     }
-    if (p->substeps < 1 || p->substeps > 1000 || !(p->a_m1 < DTN_R(0.0)) ||
-        !(p->a_m2 < DTN_R(0.0)) || !(p->gamma > DTN_R(0.0)) || !(p->q > DTN_R(0.0)) ||
-        !(p->k > DTN_R(0.0)) || !(p->omega_0 > DTN_R(0.0)) || !(p->omega_n > DTN_R(0.0)) ||
-        !(p->proj_eps > DTN_R(0.0)) || !(p->proj_eps < DTN_R(1.0)) || p->omega_min < DTN_R(0.0) ||
-        !(p->delta_max > DTN_R(0.0)) || p->delta_max > DTN_R(1.5707963267948966) ||
+    if (p->substeps < 1 || p->substeps > 1000 || !(p->a_m1 < DTN_R(0.0)) || !(p->a_m2 < DTN_R(0.0)) ||
+        !(p->gamma > DTN_R(0.0)) || !(p->q > DTN_R(0.0)) || !(p->k > DTN_R(0.0)) || !(p->omega_0 > DTN_R(0.0)) ||
+        !(p->omega_n > DTN_R(0.0)) || !(p->proj_eps > DTN_R(0.0)) || !(p->proj_eps < DTN_R(1.0)) ||
+        p->omega_min < DTN_R(0.0) || !(p->delta_max > DTN_R(0.0)) || p->delta_max > DTN_R(1.5707963267948966) ||
         !(p->delta_rate_max > DTN_R(0.0)) || !(p->yaw_rate_max > DTN_R(0.0))) {
         return DTN_ERR_RANGE;
     }
@@ -74,8 +91,7 @@ static dtn_status_t heading_check(const dtn_l1_heading_params_t *p)
             return DTN_ERR_RANGE;
         }
     }
-    if (p->sigma0 < p->sigma_min || p->sigma0 > p->sigma_max || p->omega0 < p->omega_min ||
-        p->omega0 > p->omega_max) {
+    if (p->sigma0 < p->sigma_min || p->sigma0 > p->sigma_max || p->omega0 < p->omega_min || p->omega0 > p->omega_max) {
         return DTN_ERR_RANGE;
     }
     return DTN_OK;
@@ -105,8 +121,8 @@ dtn_status_t dtn_l1_heading_init(dtn_l1_heading_state_t *s, const dtn_l1_heading
     }
     /* Adaptation frequency ~ sqrt(Gamma |PB| |reg|^2), reg = [1, psi, r, delta]
      * with |psi| <= pi. */
-    const dtn_real_t reg2 = DTN_R(1.0) + DTN_PI * DTN_PI + p->yaw_rate_max * p->yaw_rate_max +
-                            p->delta_max * p->delta_max;
+    const dtn_real_t reg2 =
+        DTN_R(1.0) + DTN_PI * DTN_PI + p->yaw_rate_max * p->yaw_rate_max + p->delta_max * p->delta_max;
     const dtn_real_t pbn = DTN_FABS(s->pb[0]) + DTN_FABS(s->pb[1]);
     if (p->gamma * pbn * reg2 * s->h * s->h > DTN_R(1.0)) {
         return DTN_ERR_TIME_SCALE;
@@ -122,8 +138,8 @@ dtn_status_t dtn_l1_heading_init(dtn_l1_heading_state_t *s, const dtn_l1_heading
     return DTN_OK;
 }
 
-void dtn_l1_heading_reset(dtn_l1_heading_state_t *s, const dtn_l1_heading_params_t *p,
-                          dtn_real_t psi_origin, dtn_real_t psi)
+void dtn_l1_heading_reset(dtn_l1_heading_state_t *s, const dtn_l1_heading_params_t *p, dtn_real_t psi_origin,
+                          dtn_real_t psi)
 {
     if (s == NULL || p == NULL || !DTN_ISFINITE(psi_origin) || !DTN_ISFINITE(psi)) {
         return;
@@ -140,9 +156,8 @@ void dtn_l1_heading_reset(dtn_l1_heading_state_t *s, const dtn_l1_heading_params
     s->primed = true;
 }
 
-dtn_status_t dtn_l1_heading_step(dtn_l1_heading_state_t *s, const dtn_l1_heading_params_t *p,
-                                 dtn_real_t psi_d, dtn_real_t psi, dtn_real_t r,
-                                 dtn_real_t delta_meas, dtn_l1_heading_output_t *out)
+dtn_status_t dtn_l1_heading_step(dtn_l1_heading_state_t *s, const dtn_l1_heading_params_t *p, dtn_real_t psi_d,
+                                 dtn_real_t psi, dtn_real_t r, dtn_real_t delta_meas, dtn_l1_heading_output_t *out)
 {
     if (s == NULL || p == NULL || out == NULL) {
         return DTN_ERR_NULL;
@@ -155,8 +170,7 @@ dtn_status_t dtn_l1_heading_step(dtn_l1_heading_state_t *s, const dtn_l1_heading
     if (!s->primed) {
         dtn_l1_heading_reset(s, p, psi, psi);
     }
-    const dtn_real_t x[2] = {dtn_angle_diff(psi, s->psi_origin),
-                             dtn_saturate(r, -p->yaw_rate_max, p->yaw_rate_max)};
+    const dtn_real_t x[2] = {dtn_angle_diff(psi, s->psi_origin), dtn_saturate(r, -p->yaw_rate_max, p->yaw_rate_max)};
     const dtn_real_t xd = dtn_angle_diff(psi_d, s->psi_origin);
 
     /* Control law (7.72) with the steering gear inside D(s): the filter
@@ -172,12 +186,12 @@ dtn_status_t dtn_l1_heading_step(dtn_l1_heading_state_t *s, const dtn_l1_heading
      * commanded one, or with rudder feedback the rudder indicator (servo lag
      * (7.54) and the gear's own rate limit then enter the predictor as they
      * are, not as an error the estimates must absorb). */
-    const dtn_real_t delta =
-        p->use_rudder_feedback ? dtn_saturate(delta_meas, -DTN_R(2.0) * p->delta_max, DTN_R(2.0) * p->delta_max)
-                               : delta_cmd;
+    const dtn_real_t delta = p->use_rudder_feedback
+                                 ? dtn_saturate(delta_meas, -DTN_R(2.0) * p->delta_max, DTN_R(2.0) * p->delta_max)
+                                 : delta_cmd;
     s->delta = delta_cmd;
-    const dtn_real_t e = s->omega_hat * delta_cmd + s->theta_hat[0] * x[0] + s->theta_hat[1] * x[1] +
-                         s->sigma_hat - s->k_g * xd;
+    const dtn_real_t e =
+        s->omega_hat * delta_cmd + s->theta_hat[0] * x[0] + s->theta_hat[1] * x[1] + s->sigma_hat - s->k_g * xd;
     /* delta_(k+1) = a + b e is affine in the filter input (b = -k c^T Gamma
      * < 0): e is clamped to the interval that keeps delta_(k+1) inside the
      * rudder limit and the rate window around delta_k. This is the
@@ -198,16 +212,15 @@ dtn_status_t dtn_l1_heading_step(dtn_l1_heading_state_t *s, const dtn_l1_heading
         const dtn_real_t sx = s->pb[0] * (s->x_hat[0] - x[0]) + s->pb[1] * (s->x_hat[1] - x[1]);
         for (int i = 0; i < 2; ++i) {
             s->theta_hat[i] = dtn_l1_clamp_estimate(
-                s->theta_hat[i] + s->h * g * dtn_l1_proj(s->theta_hat[i], -sx * x[i], p->theta_min[i],
-                                                         p->theta_max[i], p->proj_eps),
+                s->theta_hat[i] +
+                    s->h * g * dtn_l1_proj(s->theta_hat[i], -sx * x[i], p->theta_min[i], p->theta_max[i], p->proj_eps),
                 p->theta_min[i], p->theta_max[i], &at);
         }
         s->sigma_hat = dtn_l1_clamp_estimate(
             s->sigma_hat + s->h * g * dtn_l1_proj(s->sigma_hat, -sx, p->sigma_min, p->sigma_max, p->proj_eps),
             p->sigma_min, p->sigma_max, &at);
         s->omega_hat = dtn_l1_clamp_estimate(
-            s->omega_hat + s->h * g * dtn_l1_proj(s->omega_hat, -sx * delta, p->omega_min, p->omega_max,
-                                                  p->proj_eps),
+            s->omega_hat + s->h * g * dtn_l1_proj(s->omega_hat, -sx * delta, p->omega_min, p->omega_max, p->proj_eps),
             p->omega_min, p->omega_max, &at);
         const dtn_real_t acc = p->a_m1 * s->x_hat[0] + p->a_m2 * s->x_hat[1] + s->omega_hat * delta +
                                s->theta_hat[0] * x[0] + s->theta_hat[1] * x[1] + s->sigma_hat;

@@ -46,15 +46,15 @@ static dtn_status_t speed_check(const dtn_l1_speed_params_t *p)
     if (st != DTN_OK) {
         return st;
     }
-    const dtn_real_t v[] = {p->n_min, p->n_max, p->a_m, p->gamma, p->q, p->k, p->omega_0, p->omega_n,
-                            p->theta_min, p->theta_max, p->sigma_min, p->sigma_max, p->theta0,
-                            p->sigma0, p->proj_eps, p->u_abs_max};
+    const dtn_real_t v[] = {p->n_min,   p->n_max,   p->a_m,       p->gamma,     p->q,         p->k,
+                            p->omega_0, p->omega_n, p->theta_min, p->theta_max, p->sigma_min, p->sigma_max,
+                            p->theta0,  p->sigma0,  p->proj_eps,  p->u_abs_max};
     st = dtn_check_finite(v, (int)(sizeof v / sizeof v[0]));
     if (st != DTN_OK) {
         return st;
     }
-    if (p->substeps < 1 || p->substeps > 1000 || p->n_min < DTN_R(0.0) || !(p->a_m < DTN_R(0.0)) || !(p->gamma > DTN_R(0.0)) ||
-        !(p->q > DTN_R(0.0)) || !(p->k > DTN_R(0.0)) || !(p->omega_0 > DTN_R(0.0)) ||
+    if (p->substeps < 1 || p->substeps > 1000 || p->n_min < DTN_R(0.0) || !(p->a_m < DTN_R(0.0)) ||
+        !(p->gamma > DTN_R(0.0)) || !(p->q > DTN_R(0.0)) || !(p->k > DTN_R(0.0)) || !(p->omega_0 > DTN_R(0.0)) ||
         !(p->omega_n > DTN_R(0.0)) || !(p->proj_eps > DTN_R(0.0)) || !(p->proj_eps < DTN_R(1.0)) ||
         !(p->u_abs_max > DTN_R(0.0))) {
         return DTN_ERR_RANGE;
@@ -62,8 +62,7 @@ static dtn_status_t speed_check(const dtn_l1_speed_params_t *p)
     if (!(p->n_min < p->n_max) || !(p->theta_min < p->theta_max) || !(p->sigma_min < p->sigma_max)) {
         return DTN_ERR_ORDER;
     }
-    if (p->theta0 < p->theta_min || p->theta0 > p->theta_max || p->sigma0 < p->sigma_min ||
-        p->sigma0 > p->sigma_max) {
+    if (p->theta0 < p->theta_min || p->theta0 > p->theta_max || p->sigma0 < p->sigma_min || p->sigma0 > p->sigma_max) {
         return DTN_ERR_RANGE;
     }
     return DTN_OK;
@@ -81,8 +80,8 @@ dtn_status_t dtn_l1_speed_init(dtn_l1_speed_state_t *s, const dtn_l1_speed_param
     const dtn_real_t mt = dtn_ship_model_surge_mass(&p->ship);
     s->a_sp = p->ship.x_u / mt;
     s->b_sp = DTN_R(1.0) / mt;
-    s->k_g = -p->a_m / s->b_sp;                 /* -1/(a_m^-1 b_sp), (7.62) */
-    s->tau_m_gain = -(s->a_sp - p->a_m) / s->b_sp; /* tau_m = -(a_sp - a_m)/b_sp u */
+    s->k_g = -p->a_m / s->b_sp;                          /* -1/(a_m^-1 b_sp), (7.62) */
+    s->tau_m_gain = -(s->a_sp - p->a_m) / s->b_sp;       /* tau_m = -(a_sp - a_m)/b_sp u */
     const dtn_real_t pl = p->q / (DTN_R(-2.0) * p->a_m); /* a_m P + P a_m = -q */
     s->gpb = p->gamma * pl * s->b_sp;
     s->h = p->dt / (dtn_real_t)p->substeps;
@@ -106,8 +105,7 @@ dtn_status_t dtn_l1_speed_init(dtn_l1_speed_state_t *s, const dtn_l1_speed_param
     return DTN_OK;
 }
 
-void dtn_l1_speed_reset(dtn_l1_speed_state_t *s, const dtn_l1_speed_params_t *p, dtn_real_t u,
-                        dtn_real_t thrust)
+void dtn_l1_speed_reset(dtn_l1_speed_state_t *s, const dtn_l1_speed_params_t *p, dtn_real_t u, dtn_real_t thrust)
 {
     if (s == NULL || p == NULL || !DTN_ISFINITE(u) || !DTN_ISFINITE(thrust)) {
         return;
@@ -123,9 +121,8 @@ void dtn_l1_speed_reset(dtn_l1_speed_state_t *s, const dtn_l1_speed_params_t *p,
     s->primed = true;
 }
 
-dtn_status_t dtn_l1_speed_step(dtn_l1_speed_state_t *s, const dtn_l1_speed_params_t *p,
-                               dtn_real_t u_d, dtn_real_t u, dtn_real_t n_meas,
-                               dtn_l1_speed_output_t *out)
+dtn_status_t dtn_l1_speed_step(dtn_l1_speed_state_t *s, const dtn_l1_speed_params_t *p, dtn_real_t u_d, dtn_real_t u,
+                               dtn_real_t n_meas, dtn_l1_speed_output_t *out)
 {
     if (s == NULL || p == NULL || out == NULL) {
         return DTN_ERR_NULL;
@@ -157,8 +154,7 @@ dtn_status_t dtn_l1_speed_step(dtn_l1_speed_state_t *s, const dtn_l1_speed_param
      * gives through (7.51) (the shaft lag (7.53) is then seen, not guessed). */
     const dtn_real_t used = p->use_shaft_feedback
                                 ? dtn_ship_model_effective_thrust(
-                                      &p->ship, dtn_saturate(n_meas, DTN_R(-2.0) * p->n_max, DTN_R(2.0) * p->n_max),
-                                      u)
+                                      &p->ship, dtn_saturate(n_meas, DTN_R(-2.0) * p->n_max, DTN_R(2.0) * p->n_max), u)
                                 : applied;
     const dtn_real_t tau_a = used - tau_m;
     s->tau_a = tau_a;
@@ -166,8 +162,7 @@ dtn_status_t dtn_l1_speed_step(dtn_l1_speed_state_t *s, const dtn_l1_speed_param
     /* eta = tau_a + thetah |u| + sigmah; the filter integrates eta - k_g u_d,
      * except in the direction that pushes further into the shaft limit. */
     const dtn_real_t e = tau_a + s->theta_hat * au + s->sigma_hat - s->k_g * u_d;
-    const bool hold = limited && ((applied < demand && e < DTN_R(0.0)) ||
-                                  (applied > demand && e > DTN_R(0.0)));
+    const bool hold = limited && ((applied < demand && e < DTN_R(0.0)) || (applied > demand && e > DTN_R(0.0)));
     if (!hold) {
         dtn_l1_filter_step(&s->d, e);
     }
@@ -179,13 +174,12 @@ dtn_status_t dtn_l1_speed_step(dtn_l1_speed_state_t *s, const dtn_l1_speed_param
         const dtn_real_t yt = -ut * s->gpb * au;
         const dtn_real_t ys = -ut * s->gpb;
         s->theta_hat = dtn_l1_clamp_estimate(
-            s->theta_hat + s->h * dtn_l1_proj(s->theta_hat, yt, p->theta_min, p->theta_max, p->proj_eps),
-            p->theta_min, p->theta_max, &at);
+            s->theta_hat + s->h * dtn_l1_proj(s->theta_hat, yt, p->theta_min, p->theta_max, p->proj_eps), p->theta_min,
+            p->theta_max, &at);
         s->sigma_hat = dtn_l1_clamp_estimate(
-            s->sigma_hat + s->h * dtn_l1_proj(s->sigma_hat, ys, p->sigma_min, p->sigma_max, p->proj_eps),
-            p->sigma_min, p->sigma_max, &at);
-        s->u_hat += s->h * (p->a_m * s->u_hat +
-                            s->b_sp * (tau_a + s->theta_hat * au + s->sigma_hat));
+            s->sigma_hat + s->h * dtn_l1_proj(s->sigma_hat, ys, p->sigma_min, p->sigma_max, p->proj_eps), p->sigma_min,
+            p->sigma_max, &at);
+        s->u_hat += s->h * (p->a_m * s->u_hat + s->b_sp * (tau_a + s->theta_hat * au + s->sigma_hat));
         s->u_hat = dtn_saturate(s->u_hat, DTN_R(-2.0) * p->u_abs_max, DTN_R(2.0) * p->u_abs_max);
     }
 

@@ -45,14 +45,13 @@ dtn_status_t dtn_lces_init(dtn_lces_state_t *state, const dtn_lces_params_t *p)
     if (st != DTN_OK) {
         return st;
     }
-    if (!(p->amplitude_scale > DTN_R(0.0)) || !(p->omega_phi_min > DTN_R(0.0)) ||
-        p->hold_amplitude < DTN_R(0.0)) {
+    if (!(p->amplitude_scale > DTN_R(0.0)) || !(p->omega_phi_min > DTN_R(0.0)) || p->hold_amplitude < DTN_R(0.0)) {
         return DTN_ERR_RANGE;
     }
     /* The detector is part of the ES loop's plant: it must follow the
      * perturbation, and it must sit below the roll frequency. */
-    if (p->es.omega * p->es.time_scale_ratio > p->detector.omega_l ||
-        !(p->detector.omega_h < p->omega_phi_min) || !(p->detector.omega_l < p->omega_phi_min)) {
+    if (p->es.omega * p->es.time_scale_ratio > p->detector.omega_l || !(p->detector.omega_h < p->omega_phi_min) ||
+        !(p->detector.omega_l < p->omega_phi_min)) {
         return DTN_ERR_TIME_SCALE;
     }
     return DTN_OK;
@@ -66,14 +65,12 @@ void dtn_lces_reset(dtn_lces_state_t *state, const dtn_lces_params_t *p, dtn_rea
     dtn_es_reset(&state->es, &p->es, theta0, DTN_R(0.0));
 }
 
-dtn_real_t dtn_lces_observe(dtn_lces_state_t *state, const dtn_lces_params_t *p, dtn_real_t phi,
-                            dtn_status_t *status)
+dtn_real_t dtn_lces_observe(dtn_lces_state_t *state, const dtn_lces_params_t *p, dtn_real_t phi, dtn_status_t *status)
 {
     return dtn_amplitude_detector_step(&state->detector, &p->detector, phi, status);
 }
 
-dtn_status_t dtn_lces_step(dtn_lces_state_t *state, const dtn_lces_params_t *p, dtn_real_t phi,
-                           dtn_lces_output_t *out)
+dtn_status_t dtn_lces_step(dtn_lces_state_t *state, const dtn_lces_params_t *p, dtn_real_t phi, dtn_lces_output_t *out)
 {
     if (state == NULL || p == NULL || out == NULL) {
         return DTN_ERR_NULL;

@@ -38,9 +38,9 @@ void dtn_mpc_default_params(dtn_mpc_params_t *p)
     p->psi_dev_max = DTN_R(0.52359877559829887); /* 30 deg */
     p->tau_min = DTN_R(-1.5e6);
     p->tau_max = DTN_R(3.0e6);
-    p->delta_max = DTN_R(0.61086523819801535);   /* 35 deg */
+    p->delta_max = DTN_R(0.61086523819801535); /* 35 deg */
     p->dtau_max = DTN_R(4.0e5);
-    p->ddelta_max = DTN_R(0.17453292519943295);  /* 10 deg */
+    p->ddelta_max = DTN_R(0.17453292519943295); /* 10 deg */
     p->feas_tol = DTN_R(1.0e-3);
 }
 
@@ -54,10 +54,10 @@ static dtn_status_t check_params(const dtn_mpc_params_t *p)
     if (st != DTN_OK) {
         return st;
     }
-    const dtn_real_t v[] = {p->sample_time, p->rho_tau, p->rho_delta, p->rho_r,
-                            p->resistance_factor, p->rudder_time_constant, p->u_min, p->u_max, p->psi_dev_max,
-                            p->tau_min, p->tau_max, p->delta_max, p->dtau_max, p->ddelta_max,
-                            p->feas_tol};
+    const dtn_real_t v[] = {
+        p->sample_time, p->rho_tau,    p->rho_delta,   p->rho_r,   p->resistance_factor, p->rudder_time_constant,
+        p->u_min,       p->u_max,      p->psi_dev_max, p->tau_min, p->tau_max,           p->delta_max,
+        p->dtau_max,    p->ddelta_max, p->feas_tol};
     st = dtn_check_finite(v, (int)(sizeof v / sizeof v[0]));
     if (st != DTN_OK) {
         return st;
@@ -77,11 +77,10 @@ static dtn_status_t check_params(const dtn_mpc_params_t *p)
         return DTN_ERR_DT;
     }
     if (p->rho_tau < DTN_R(0.0) || p->rho_delta < DTN_R(0.0) || p->rho_r < DTN_R(0.0) ||
-        !(p->resistance_factor > DTN_R(0.0)) ||
-        !(p->rudder_time_constant > DTN_R(0.0)) || p->u_min < DTN_R(0.0) ||
-        !(p->psi_dev_max > DTN_R(0.0)) || !(p->psi_dev_max < DTN_PI) ||
-        !(p->delta_max > DTN_R(0.0)) || p->delta_max > DTN_R(1.5707963267948966) ||
-        !(p->dtau_max > DTN_R(0.0)) || !(p->ddelta_max > DTN_R(0.0)) || !(p->feas_tol > DTN_R(0.0))) {
+        !(p->resistance_factor > DTN_R(0.0)) || !(p->rudder_time_constant > DTN_R(0.0)) || p->u_min < DTN_R(0.0) ||
+        !(p->psi_dev_max > DTN_R(0.0)) || !(p->psi_dev_max < DTN_PI) || !(p->delta_max > DTN_R(0.0)) ||
+        p->delta_max > DTN_R(1.5707963267948966) || !(p->dtau_max > DTN_R(0.0)) || !(p->ddelta_max > DTN_R(0.0)) ||
+        !(p->feas_tol > DTN_R(0.0))) {
         return DTN_ERR_RANGE;
     }
     if (!(p->u_min < p->u_max) || !(p->tau_min < p->tau_max)) {
@@ -113,11 +112,11 @@ static double xuu(const dtn_mpc_params_t *p, double u)
     return (double)p->resistance_factor * (double)dtn_ship_model_quadratic_damping(&p->ship, (dtn_real_t)u);
 }
 
-void dtn_mpc_reset(dtn_mpc_state_t *s, const dtn_mpc_params_t *p, dtn_real_t psi_mission,
-                   dtn_real_t omega_e0, dtn_real_t thrust, dtn_real_t rudder)
+void dtn_mpc_reset(dtn_mpc_state_t *s, const dtn_mpc_params_t *p, dtn_real_t psi_mission, dtn_real_t omega_e0,
+                   dtn_real_t thrust, dtn_real_t rudder)
 {
-    if (s == NULL || p == NULL || !DTN_ISFINITE(psi_mission) || !DTN_ISFINITE(omega_e0) ||
-        !DTN_ISFINITE(thrust) || !DTN_ISFINITE(rudder)) {
+    if (s == NULL || p == NULL || !DTN_ISFINITE(psi_mission) || !DTN_ISFINITE(omega_e0) || !DTN_ISFINITE(thrust) ||
+        !DTN_ISFINITE(rudder)) {
         return;
     }
     s->psi_mission = dtn_wrap_pi(psi_mission);
@@ -170,12 +169,15 @@ static void model_sample(const double *pp, const double *x, const double *v, dou
     }
 }
 
-static double fmax2(double a, double b) { return a > b ? a : b; }
+static double fmax2(double a, double b)
+{
+    return a > b ? a : b;
+}
 
 /* Largest violation of the bounds and of the constraints, scaled; *where
  * is its index (variables first, then constraints), -1 if none. */
-static double violation(const double *z, const double *g, const double *lbx, const double *ubx,
-                        const double *lbg, const double *ubg, int32_t *where)
+static double violation(const double *z, const double *g, const double *lbx, const double *ubx, const double *lbg,
+                        const double *ubg, int32_t *where)
 {
     double v = 0.0;
     *where = -1;
@@ -292,10 +294,11 @@ static void initial_guess(const dtn_mpc_state_t *s, const mpc_bounds_t *b, doubl
     for (int k = 0; k < MM; ++k) {
         const int src = (k + sh < MM) ? k + sh : MM - 1;
         for (int j = 0; j < NU; ++j) {
-            zg[NU * k + j] = s->have_plan ? s->z[NU * src + j]
-                                          : (j == 0 ? (double)s->tau_cmd / MN : (double)s->delta_cmd);
-            zg[NU * k + j] = zg[NU * k + j] < lbx[NU * k + j] ? lbx[NU * k + j]
-                             : (zg[NU * k + j] > ubx[NU * k + j] ? ubx[NU * k + j] : zg[NU * k + j]);
+            zg[NU * k + j] =
+                s->have_plan ? s->z[NU * src + j] : (j == 0 ? (double)s->tau_cmd / MN : (double)s->delta_cmd);
+            zg[NU * k + j] = zg[NU * k + j] < lbx[NU * k + j]
+                                 ? lbx[NU * k + j]
+                                 : (zg[NU * k + j] > ubx[NU * k + j] ? ubx[NU * k + j] : zg[NU * k + j]);
             lxg[NU * k + j] = s->have_plan ? s->lam_x[NU * src + j] : 0.0;
             lgg[2 * NN + NU * k + j] = s->have_plan ? s->lam_g[2 * NN + NU * src + j] : 0.0;
         }
@@ -309,8 +312,8 @@ static void initial_guess(const dtn_mpc_state_t *s, const mpc_bounds_t *b, doubl
 
 /* A solve within the feasibility tolerance becomes the plan; otherwise the
  * plan in force ages by a sample and is dropped once its moves are used up. */
-static void accept_or_age(dtn_mpc_state_t *s, bool accepted, const double zr[NW],
-                          const double lxr[NW], const double lgr[NG], double fr, dtn_mpc_output_t *out)
+static void accept_or_age(dtn_mpc_state_t *s, bool accepted, const double zr[NW], const double lxr[NW],
+                          const double lgr[NG], double fr, dtn_mpc_output_t *out)
 {
     if (accepted) {
         (void)memcpy(s->z, zr, sizeof s->z);
@@ -356,9 +359,9 @@ static void predict(dtn_mpc_state_t *s, const dtn_mpc_params_t *p, const dtn_sea
                 out->heading_predicted = dtn_wrap_pi((dtn_real_t)xs[1] + s->psi_mission);
             }
         }
-        out->omega_e_final = (dtn_real_t)(pp[DTN_MPC_P_OMEGA_0] -
-                                          pp[DTN_MPC_P_K_W] * xs[0] *
-                                              (double)DTN_COS((dtn_real_t)(pp[DTN_MPC_P_BETA_REL] - xs[1])));
+        out->omega_e_final =
+            (dtn_real_t)(pp[DTN_MPC_P_OMEGA_0] -
+                         pp[DTN_MPC_P_K_W] * xs[0] * (double)DTN_COS((dtn_real_t)(pp[DTN_MPC_P_BETA_REL] - xs[1])));
     } else {
         out->speed_predicted = u;
         out->heading_predicted = dtn_wrap_pi(psi);
@@ -366,9 +369,8 @@ static void predict(dtn_mpc_state_t *s, const dtn_mpc_params_t *p, const dtn_sea
     }
 }
 
-dtn_status_t dtn_mpc_step(dtn_mpc_state_t *s, const dtn_mpc_params_t *p, const dtn_sea_t *sea,
-                          dtn_real_t u, dtn_real_t psi, dtn_real_t r, dtn_real_t thrust,
-                          dtn_real_t rudder, dtn_mpc_output_t *out)
+dtn_status_t dtn_mpc_step(dtn_mpc_state_t *s, const dtn_mpc_params_t *p, const dtn_sea_t *sea, dtn_real_t u,
+                          dtn_real_t psi, dtn_real_t r, dtn_real_t thrust, dtn_real_t rudder, dtn_mpc_output_t *out)
 {
     if (s == NULL || p == NULL || sea == NULL || out == NULL) {
         return DTN_ERR_NULL;
@@ -386,9 +388,9 @@ dtn_status_t dtn_mpc_step(dtn_mpc_state_t *s, const dtn_mpc_params_t *p, const d
     out->omega_e_final = s->omega_e_final;
     out->plan_stale = s->have_plan && s->plan_age > 0;
     out->no_plan = !s->have_plan;
-    if (!DTN_ISFINITE(u) || !DTN_ISFINITE(psi) || !DTN_ISFINITE(r) || !DTN_ISFINITE(thrust) ||
-        !DTN_ISFINITE(rudder) || !DTN_ISFINITE(sea->omega_0) || !DTN_ISFINITE(sea->gravity) ||
-        !DTN_ISFINITE(sea->wave_direction) || !(sea->gravity > DTN_R(0.0))) {
+    if (!DTN_ISFINITE(u) || !DTN_ISFINITE(psi) || !DTN_ISFINITE(r) || !DTN_ISFINITE(thrust) || !DTN_ISFINITE(rudder) ||
+        !DTN_ISFINITE(sea->omega_0) || !DTN_ISFINITE(sea->gravity) || !DTN_ISFINITE(sea->wave_direction) ||
+        !(sea->gravity > DTN_R(0.0))) {
         return DTN_ERR_INPUT;
     }
     if (!s->primed) {
@@ -402,12 +404,11 @@ dtn_status_t dtn_mpc_step(dtn_mpc_state_t *s, const dtn_mpc_params_t *p, const d
 
     /* Parameters of this solve. */
     double *pp = s->p;
-    const double x0[NX] = {(double)dtn_saturate(u, DTN_R(0.0), DTN_R(2.0) * p->u_max),
-                           (double)dtn_angle_diff(psi, s->psi_mission),
-                           (double)dtn_saturate(r, DTN_R(-1.0), DTN_R(1.0)),
-                           (double)dtn_saturate(thrust, DTN_R(-2.0) * DTN_FABS(p->tau_min) - DTN_R(1.0e6),
-                                                DTN_R(2.0) * p->tau_max) / MN,
-                           (double)dtn_saturate(rudder, DTN_R(-1.6), DTN_R(1.6))};
+    const double x0[NX] = {
+        (double)dtn_saturate(u, DTN_R(0.0), DTN_R(2.0) * p->u_max), (double)dtn_angle_diff(psi, s->psi_mission),
+        (double)dtn_saturate(r, DTN_R(-1.0), DTN_R(1.0)),
+        (double)dtn_saturate(thrust, DTN_R(-2.0) * DTN_FABS(p->tau_min) - DTN_R(1.0e6), DTN_R(2.0) * p->tau_max) / MN,
+        (double)dtn_saturate(rudder, DTN_R(-1.6), DTN_R(1.6))};
     fill_parameters(s, p, sea, x0, pp);
     mpc_bounds_t bounds;
     (void)memset(&bounds, 0, sizeof bounds); /* every entry is set by fill_bounds; cppcheck cannot see it */

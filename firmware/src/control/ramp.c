@@ -34,8 +34,8 @@ dtn_status_t dtn_ramp_init(dtn_ramp_state_t *state, const dtn_ramp_params_t *p)
         return st;
     }
     /* duration / dt must fit the step counter comfortably. */
-    if (p->duration < DTN_R(0.0) || p->duration / p->dt > DTN_R(1.0e15) ||
-        !(p->min_abs_cos > DTN_R(0.0)) || p->min_abs_cos > DTN_R(1.0)) {
+    if (p->duration < DTN_R(0.0) || p->duration / p->dt > DTN_R(1.0e15) || !(p->min_abs_cos > DTN_R(0.0)) ||
+        p->min_abs_cos > DTN_R(1.0)) {
         return DTN_ERR_RANGE;
     }
     if (p->u_min > p->u_max) {
@@ -50,9 +50,8 @@ dtn_status_t dtn_ramp_init(dtn_ramp_state_t *state, const dtn_ramp_params_t *p)
     return DTN_OK;
 }
 
-dtn_status_t dtn_ramp_step(dtn_ramp_state_t *state, const dtn_ramp_params_t *p,
-                           const dtn_sea_t *sea, bool active, dtn_real_t u_ref,
-                           dtn_real_t psi_ref, dtn_ramp_output_t *out)
+dtn_status_t dtn_ramp_step(dtn_ramp_state_t *state, const dtn_ramp_params_t *p, const dtn_sea_t *sea, bool active,
+                           dtn_real_t u_ref, dtn_real_t psi_ref, dtn_ramp_output_t *out)
 {
     if (state == NULL || p == NULL || sea == NULL || out == NULL) {
         return DTN_ERR_NULL;
@@ -90,8 +89,7 @@ dtn_status_t dtn_ramp_step(dtn_ramp_state_t *state, const dtn_ramp_params_t *p,
 
     /* (6.12), generalised by (7.16) to any heading with speed authority. */
     dtn_real_t u = state->u_d;
-    const dtn_status_t st =
-        dtn_speed_for_encounter_frequency(sea, state->omega_e_d, psi_ref, p->min_abs_cos, &u);
+    const dtn_status_t st = dtn_speed_for_encounter_frequency(sea, state->omega_e_d, psi_ref, p->min_abs_cos, &u);
     if (st != DTN_OK) {
         out->speed_setpoint = state->u_d; /* hold: no authority */
         return st;

@@ -42,10 +42,9 @@ static bool surge_in_range(const dtn_ship_model_t *s)
 
 static bool propeller_in_range(const dtn_ship_model_t *s)
 {
-    return s->thrust_deduction >= DTN_R(0.0) && s->thrust_deduction < DTN_R(1.0) &&
-           s->wake_fraction >= DTN_R(0.0) && s->wake_fraction < DTN_R(1.0) &&
-           s->prop_diameter > DTN_R(0.0) && s->alpha1 > DTN_R(0.0) && s->alpha2 <= DTN_R(0.0) &&
-           s->shaft_time_constant > DTN_R(0.0);
+    return s->thrust_deduction >= DTN_R(0.0) && s->thrust_deduction < DTN_R(1.0) && s->wake_fraction >= DTN_R(0.0) &&
+           s->wake_fraction < DTN_R(1.0) && s->prop_diameter > DTN_R(0.0) && s->alpha1 > DTN_R(0.0) &&
+           s->alpha2 <= DTN_R(0.0) && s->shaft_time_constant > DTN_R(0.0);
 }
 
 dtn_status_t dtn_ship_model_check(const dtn_ship_model_t *s)
@@ -53,18 +52,15 @@ dtn_status_t dtn_ship_model_check(const dtn_ship_model_t *s)
     if (s == NULL) {
         return DTN_ERR_NULL;
     }
-    const dtn_real_t v[] = {s->mass,          s->added_mass,       s->x_u,
-                            s->rho,           s->wetted_surface,   s->form_factor,
-                            s->lpp,           s->nu,               s->reynolds_min,
-                            s->thrust_deduction, s->wake_fraction, s->prop_diameter,
-                            s->alpha1,        s->alpha2,           s->shaft_time_constant,
+    const dtn_real_t v[] = {s->mass,          s->added_mass,    s->x_u,    s->rho,          s->wetted_surface,
+                            s->form_factor,   s->lpp,           s->nu,     s->reynolds_min, s->thrust_deduction,
+                            s->wake_fraction, s->prop_diameter, s->alpha1, s->alpha2,       s->shaft_time_constant,
                             s->nomoto_t,      s->nomoto_k};
     const dtn_status_t st = dtn_check_finite(v, (int)(sizeof v / sizeof v[0]));
     if (st != DTN_OK) {
         return st;
     }
-    if (!surge_in_range(s) || !propeller_in_range(s) || s->nomoto_t == DTN_R(0.0) ||
-        s->nomoto_k == DTN_R(0.0)) {
+    if (!surge_in_range(s) || !propeller_in_range(s) || s->nomoto_t == DTN_R(0.0) || s->nomoto_k == DTN_R(0.0)) {
         return DTN_ERR_RANGE;
     }
     return DTN_OK;
@@ -72,13 +68,11 @@ dtn_status_t dtn_ship_model_check(const dtn_ship_model_t *s)
 
 bool dtn_ship_model_equal(const dtn_ship_model_t *a, const dtn_ship_model_t *b)
 {
-    return a->mass == b->mass && a->added_mass == b->added_mass && a->x_u == b->x_u &&
-           a->rho == b->rho && a->wetted_surface == b->wetted_surface &&
-           a->form_factor == b->form_factor && a->lpp == b->lpp && a->nu == b->nu &&
-           a->reynolds_min == b->reynolds_min && a->thrust_deduction == b->thrust_deduction &&
-           a->wake_fraction == b->wake_fraction && a->prop_diameter == b->prop_diameter &&
-           a->alpha1 == b->alpha1 && a->alpha2 == b->alpha2 &&
-           a->shaft_time_constant == b->shaft_time_constant && a->nomoto_t == b->nomoto_t &&
+    return a->mass == b->mass && a->added_mass == b->added_mass && a->x_u == b->x_u && a->rho == b->rho &&
+           a->wetted_surface == b->wetted_surface && a->form_factor == b->form_factor && a->lpp == b->lpp &&
+           a->nu == b->nu && a->reynolds_min == b->reynolds_min && a->thrust_deduction == b->thrust_deduction &&
+           a->wake_fraction == b->wake_fraction && a->prop_diameter == b->prop_diameter && a->alpha1 == b->alpha1 &&
+           a->alpha2 == b->alpha2 && a->shaft_time_constant == b->shaft_time_constant && a->nomoto_t == b->nomoto_t &&
            a->nomoto_k == b->nomoto_k;
 }
 
@@ -95,8 +89,7 @@ dtn_real_t dtn_ship_model_quadratic_damping(const dtn_ship_model_t *s, dtn_real_
     }
     const dtn_real_t l = DTN_LOG10(rn) - DTN_R(2.0);
     /* ITTC 1957 friction line, thesis Section 7.1 (below (7.1)). */
-    return -DTN_R(0.5) * s->rho * s->wetted_surface * (DTN_R(1.0) + s->form_factor) * DTN_R(0.075) /
-           (l * l);
+    return -DTN_R(0.5) * s->rho * s->wetted_surface * (DTN_R(1.0) + s->form_factor) * DTN_R(0.075) / (l * l);
 }
 
 dtn_real_t dtn_ship_model_surge_damping_secant(const dtn_ship_model_t *s, dtn_real_t u)
@@ -130,8 +123,7 @@ dtn_real_t dtn_ship_model_effective_thrust(const dtn_ship_model_t *s, dtn_real_t
            (dtn_ship_model_thrust_coefficient_nn(s) * an * n + dtn_ship_model_thrust_coefficient_nv(s) * an * va);
 }
 
-bool dtn_ship_model_shaft_speed_for_thrust(const dtn_ship_model_t *s, dtn_real_t tau, dtn_real_t u,
-                                           dtn_real_t *n)
+bool dtn_ship_model_shaft_speed_for_thrust(const dtn_ship_model_t *s, dtn_real_t tau, dtn_real_t u, dtn_real_t *n)
 {
     const dtn_real_t t_nn = dtn_ship_model_thrust_coefficient_nn(s);
     const dtn_real_t va = (DTN_R(1.0) - s->wake_fraction) * u;

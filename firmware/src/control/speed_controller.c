@@ -36,15 +36,15 @@ static dtn_status_t check_params(const dtn_speed_controller_params_t *p)
     if (st != DTN_OK) {
         return st;
     }
-    const dtn_real_t v[] = {p->k_up, p->k_ui, p->integral_thrust_max, p->u_dot_max, p->u_d_min, p->u_d_max, p->n_min, p->n_max,
-                            p->n_dot_max, p->u_abs_max};
+    const dtn_real_t v[] = {p->k_up,  p->k_ui,  p->integral_thrust_max, p->u_dot_max, p->u_d_min, p->u_d_max,
+                            p->n_min, p->n_max, p->n_dot_max,           p->u_abs_max};
     st = dtn_check_finite(v, (int)(sizeof v / sizeof v[0]));
     if (st != DTN_OK) {
         return st;
     }
     if (!(p->k_up > DTN_R(0.0)) || p->k_ui < DTN_R(0.0) || !(p->integral_thrust_max > DTN_R(0.0)) ||
-        !(p->u_dot_max > DTN_R(0.0)) ||
-        !(p->n_dot_max > DTN_R(0.0)) || !(p->u_abs_max > DTN_R(0.0)) || p->n_min < DTN_R(0.0)) {
+        !(p->u_dot_max > DTN_R(0.0)) || !(p->n_dot_max > DTN_R(0.0)) || !(p->u_abs_max > DTN_R(0.0)) ||
+        p->n_min < DTN_R(0.0)) {
         return DTN_ERR_RANGE;
     }
     if (p->u_d_min > p->u_d_max || !(p->n_min < p->n_max)) {
@@ -67,8 +67,7 @@ static dtn_status_t check_params(const dtn_speed_controller_params_t *p)
     return DTN_OK;
 }
 
-dtn_status_t dtn_speed_controller_init(dtn_speed_controller_state_t *state,
-                                       const dtn_speed_controller_params_t *params)
+dtn_status_t dtn_speed_controller_init(dtn_speed_controller_state_t *state, const dtn_speed_controller_params_t *params)
 {
     if (state == NULL || params == NULL) {
         return DTN_ERR_NULL;
@@ -113,8 +112,8 @@ dtn_real_t dtn_speed_controller_integral_bound(const dtn_speed_controller_params
 /* Conditional integration of e = u - u_d: held while the shaft set-point is
  * stopped (limit, minimum thrust, rate limit) in the direction the integral
  * would push it; a negative e (too slow) asks for more thrust. */
-static void integrate(dtn_speed_controller_state_t *state, const dtn_speed_controller_params_t *p,
-                      dtn_real_t e, bool stopped_up, bool stopped_down)
+static void integrate(dtn_speed_controller_state_t *state, const dtn_speed_controller_params_t *p, dtn_real_t e,
+                      bool stopped_up, bool stopped_down)
 {
     if (!(p->k_ui > DTN_R(0.0)) || (stopped_up && e < DTN_R(0.0)) || (stopped_down && e > DTN_R(0.0))) {
         return;
@@ -123,10 +122,8 @@ static void integrate(dtn_speed_controller_state_t *state, const dtn_speed_contr
     state->integral = dtn_saturate(state->integral + e * p->dt, -z_max, z_max);
 }
 
-dtn_status_t dtn_speed_controller_step(dtn_speed_controller_state_t *state,
-                                       const dtn_speed_controller_params_t *params,
-                                       dtn_real_t u_d, dtn_real_t u,
-                                       dtn_speed_controller_output_t *out)
+dtn_status_t dtn_speed_controller_step(dtn_speed_controller_state_t *state, const dtn_speed_controller_params_t *params,
+                                       dtn_real_t u_d, dtn_real_t u, dtn_speed_controller_output_t *out)
 {
     if (state == NULL || params == NULL || out == NULL) {
         return DTN_ERR_NULL;
@@ -149,8 +146,8 @@ dtn_status_t dtn_speed_controller_step(dtn_speed_controller_state_t *state,
      * the added mass taken positive, Table 7.1 lists a11 < 0: m - a11 > m. */
     const dtn_real_t mass = dtn_ship_model_surge_mass(&params->ship);
     const dtn_real_t tau_i = -mass * params->k_ui * state->integral;
-    const dtn_real_t tau = mass * (ud_dot - params->k_up * (u - ud)) + dtn_ship_model_steady_thrust(&params->ship, u) +
-                           tau_i;
+    const dtn_real_t tau =
+        mass * (ud_dot - params->k_up * (u - ud)) + dtn_ship_model_steady_thrust(&params->ship, u) + tau_i;
 
     dtn_real_t n_raw = params->n_min;
     const bool below_minimum = dtn_ship_model_shaft_speed_for_thrust(&params->ship, tau, u, &n_raw);

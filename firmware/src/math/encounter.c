@@ -17,9 +17,8 @@ dtn_real_t dtn_encounter_frequency(const dtn_sea_t *sea, dtn_real_t u, dtn_real_
     return sea->omega_0 - dtn_wave_number(sea) * u * DTN_COS(sea->wave_direction - psi);
 }
 
-dtn_status_t dtn_speed_for_encounter_frequency(const dtn_sea_t *sea, dtn_real_t omega_e,
-                                               dtn_real_t psi, dtn_real_t min_abs_cos,
-                                               dtn_real_t *u)
+dtn_status_t dtn_speed_for_encounter_frequency(const dtn_sea_t *sea, dtn_real_t omega_e, dtn_real_t psi,
+                                               dtn_real_t min_abs_cos, dtn_real_t *u)
 {
     if (sea == NULL || u == NULL) {
         return DTN_ERR_NULL;
@@ -38,8 +37,8 @@ dtn_status_t dtn_speed_for_encounter_frequency(const dtn_sea_t *sea, dtn_real_t 
     return DTN_OK;
 }
 
-dtn_status_t dtn_wave_frequency_for_encounter(const dtn_sea_t *sea, dtn_real_t omega_e,
-                                              dtn_real_t u, dtn_real_t psi, dtn_real_t *omega_0)
+dtn_status_t dtn_wave_frequency_for_encounter(const dtn_sea_t *sea, dtn_real_t omega_e, dtn_real_t u, dtn_real_t psi,
+                                              dtn_real_t *omega_0)
 {
     if (sea == NULL || omega_0 == NULL) {
         return DTN_ERR_NULL;

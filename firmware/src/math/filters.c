@@ -21,8 +21,7 @@ static dtn_real_t prewarp(dtn_real_t omega, dtn_real_t dt)
     return omega / DTN_TAN(DTN_R(0.5) * omega * dt);
 }
 
-static dtn_status_t filter1_check(const dtn_filter1_state_t *state,
-                                  const dtn_filter1_params_t *params)
+static dtn_status_t filter1_check(const dtn_filter1_state_t *state, const dtn_filter1_params_t *params)
 {
     if (state == NULL || params == NULL) {
         return DTN_ERR_NULL;

@@ -14,8 +14,7 @@ void dtn_rate_limiter_default_params(dtn_rate_limiter_params_t *params)
     params->rate_max = DTN_R(1.0);
 }
 
-dtn_status_t dtn_rate_limiter_init(dtn_rate_limiter_state_t *state,
-                                   const dtn_rate_limiter_params_t *params)
+dtn_status_t dtn_rate_limiter_init(dtn_rate_limiter_state_t *state, const dtn_rate_limiter_params_t *params)
 {
     if (state == NULL || params == NULL) {
         return DTN_ERR_NULL;

@@ -16,32 +16,32 @@
 #define DTN_R(x) ((dtn_real_t)(x))
 
 #ifdef DTN_REAL_IS_FLOAT
-#define DTN_SQRT sqrtf
-#define DTN_EXP expf
-#define DTN_SIN sinf
-#define DTN_COS cosf
-#define DTN_TAN tanf
+#define DTN_SQRT  sqrtf
+#define DTN_EXP   expf
+#define DTN_SIN   sinf
+#define DTN_COS   cosf
+#define DTN_TAN   tanf
 #define DTN_ATAN2 atan2f
-#define DTN_FABS fabsf
+#define DTN_FABS  fabsf
 #define DTN_FLOOR floorf
-#define DTN_FMOD fmodf
+#define DTN_FMOD  fmodf
 #define DTN_LOG10 log10f
 #else
-#define DTN_SQRT sqrt
-#define DTN_EXP exp
-#define DTN_SIN sin
-#define DTN_COS cos
-#define DTN_TAN tan
+#define DTN_SQRT  sqrt
+#define DTN_EXP   exp
+#define DTN_SIN   sin
+#define DTN_COS   cos
+#define DTN_TAN   tan
 #define DTN_ATAN2 atan2
-#define DTN_FABS fabs
+#define DTN_FABS  fabs
 #define DTN_FLOOR floor
-#define DTN_FMOD fmod
+#define DTN_FMOD  fmod
 #define DTN_LOG10 log10
 #endif
 
 #define DTN_ISFINITE(x) (isfinite(x))
 
-#define DTN_PI DTN_R(3.14159265358979323846)
+#define DTN_PI     DTN_R(3.14159265358979323846)
 #define DTN_TWO_PI DTN_R(6.28318530717958647692)
 
 /* Magnitude to which the math primitives clip their inputs so that any

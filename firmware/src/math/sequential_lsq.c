@@ -147,8 +147,7 @@ static int32_t step2(sls_ctx_t *c, const dtn_sls_problem_t *pr, int32_t max_iter
 {
     dtn_real_t scale = DTN_R(0.0);
     for (int32_t i = 0; i < c->n; ++i) {
-        const dtn_real_t s = pr->w[i] * pr->w[i] *
-                             (DTN_FABS(c->lo[i]) + DTN_FABS(c->hi[i]) + DTN_FABS(pr->x_d[i]));
+        const dtn_real_t s = pr->w[i] * pr->w[i] * (DTN_FABS(c->lo[i]) + DTN_FABS(c->hi[i]) + DTN_FABS(pr->x_d[i]));
         scale = s > scale ? s : scale;
     }
     const dtn_real_t tol = SLS_EPS * (scale + DTN_R(1e-30));
@@ -205,8 +204,8 @@ dtn_status_t dtn_sls_solve(const dtn_sls_problem_t *pr, int32_t max_iter, dtn_sl
     const int32_t n = pr->n;
     bool finite = DTN_ISFINITE(pr->v);
     for (int32_t i = 0; i < n; ++i) {
-        finite = finite && DTN_ISFINITE(pr->b[i]) && DTN_ISFINITE(pr->w[i]) &&
-                 DTN_ISFINITE(pr->x_d[i]) && DTN_ISFINITE(pr->lo[i]) && DTN_ISFINITE(pr->hi[i]);
+        finite = finite && DTN_ISFINITE(pr->b[i]) && DTN_ISFINITE(pr->w[i]) && DTN_ISFINITE(pr->x_d[i]) &&
+                 DTN_ISFINITE(pr->lo[i]) && DTN_ISFINITE(pr->hi[i]);
     }
     for (int32_t i = 0; i < n; ++i) {
         if (DTN_ISFINITE(pr->lo[i]) && DTN_ISFINITE(pr->hi[i]) && pr->lo[i] > pr->hi[i]) {
@@ -236,8 +235,7 @@ dtn_status_t dtn_sls_solve(const dtn_sls_problem_t *pr, int32_t max_iter, dtn_sl
     sls_ctx_t c = {n, pr->lo, pr->hi, res->x, res->active};
     for (int32_t i = 0; i < n; ++i) {
         res->x[i] = dtn_saturate(pr->x_d[i], pr->lo[i], pr->hi[i]);
-        res->active[i] = (pr->x_d[i] <= pr->lo[i]) ? (int8_t)-1
-                         : (pr->x_d[i] >= pr->hi[i]) ? (int8_t)1 : (int8_t)0;
+        res->active[i] = (pr->x_d[i] <= pr->lo[i]) ? (int8_t)-1 : (pr->x_d[i] >= pr->hi[i]) ? (int8_t)1 : (int8_t)0;
         if (pr->lo[i] == pr->hi[i]) {
             res->active[i] = -1; /* a fixed variable stays fixed */
         }

@@ -12,17 +12,19 @@ typedef struct {
     char text[16]; /* characters, not a pointer: the table stays read-only data */
 } alert_info_t;
 
-static const alert_info_t ALERTS[DTN_NMEA_ALERT_COUNT] = {
-    {DTN_ALARM_PARAMETRIC_ROLL, 'A', 'B', "PARAMETRIC ROLL"},
-    {0u, 'W', 'B', "DETUNING ACTIVE"},
-    {DTN_ALARM_MRU_FAULT, 'W', 'B', "MRU FAULT"},
-    {DTN_ALARM_GYRO_FAULT, 'W', 'B', "GYRO FAULT"},
-    {DTN_ALARM_SPEEDLOG_FAULT, 'W', 'B', "SPEED LOG FAULT"},
-    {DTN_ALARM_GNSS_FAULT, 'W', 'B', "GNSS FAULT"},
-    {DTN_ALARM_SHAFT_FAULT, 'A', 'B', "SHAFT FAULT"},
-    {DTN_ALARM_RUDDER_FAULT, 'A', 'B', "RUDDER FAULT"}};
+static const alert_info_t ALERTS[DTN_NMEA_ALERT_COUNT] = {{DTN_ALARM_PARAMETRIC_ROLL, 'A', 'B', "PARAMETRIC ROLL"},
+                                                          {0u, 'W', 'B', "DETUNING ACTIVE"},
+                                                          {DTN_ALARM_MRU_FAULT, 'W', 'B', "MRU FAULT"},
+                                                          {DTN_ALARM_GYRO_FAULT, 'W', 'B', "GYRO FAULT"},
+                                                          {DTN_ALARM_SPEEDLOG_FAULT, 'W', 'B', "SPEED LOG FAULT"},
+                                                          {DTN_ALARM_GNSS_FAULT, 'W', 'B', "GNSS FAULT"},
+                                                          {DTN_ALARM_SHAFT_FAULT, 'A', 'B', "SHAFT FAULT"},
+                                                          {DTN_ALARM_RUDDER_FAULT, 'A', 'B', "RUDDER FAULT"}};
 
-static bool in_range(int i) { return i >= 0 && i < DTN_NMEA_ALERT_COUNT; }
+static bool in_range(int i)
+{
+    return i >= 0 && i < DTN_NMEA_ALERT_COUNT;
+}
 
 char dtn_nmea_alert_priority(int i)
 {
@@ -41,7 +43,10 @@ char dtn_nmea_alert_category(int i)
     }
     return category;
 }
-const char *dtn_nmea_alert_text(int i) { return in_range(i) ? &ALERTS[i].text[0] : ""; }
+const char *dtn_nmea_alert_text(int i)
+{
+    return in_range(i) ? &ALERTS[i].text[0] : "";
+}
 
 void dtn_nmea_alerts_init(dtn_nmea_alerts_t *alerts)
 {
@@ -114,8 +119,8 @@ static dtn_alert_state_t on_command(dtn_alert_state_t s, char command, bool *ok)
     return s;
 }
 
-bool dtn_nmea_alerts_command(dtn_nmea_alerts_t *alerts, const dtn_nmea_alert_command_t *command,
-                             int64_t utime_us, uint32_t *changed)
+bool dtn_nmea_alerts_command(dtn_nmea_alerts_t *alerts, const dtn_nmea_alert_command_t *command, int64_t utime_us,
+                             uint32_t *changed)
 {
     *changed = 0u;
     const uint32_t id = command->alert_id;

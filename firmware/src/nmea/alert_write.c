@@ -30,8 +30,8 @@ static uint32_t next_sequence(uint32_t *sequence)
     return s;
 }
 
-dtn_nmea_error_t dtn_nmea_write_alf(dtn_nmea_alerts_t *alerts, int i, const char *talker, char *buffer,
-                                    size_t capacity, size_t *length)
+dtn_nmea_error_t dtn_nmea_write_alf(dtn_nmea_alerts_t *alerts, int i, const char *talker, char *buffer, size_t capacity,
+                                    size_t *length)
 {
     dtn_nmea_writer_t w;
     dtn_nmea_begin_talker(&w, buffer, capacity, talker, "ALF");
@@ -40,18 +40,18 @@ dtn_nmea_error_t dtn_nmea_write_alf(dtn_nmea_alerts_t *alerts, int i, const char
         return dtn_nmea_finish(&w, length);
     }
     const dtn_nmea_alert_t *a = &alerts->alert[i];
-    dtn_nmea_write_uint(&w, 1u, 1);                                 /* total sentences */
-    dtn_nmea_write_uint(&w, 1u, 1);                                 /* sentence number */
-    dtn_nmea_write_uint(&w, next_sequence(&alerts->sequence), 1);   /* sequential message id */
-    write_time(&w, a->changed_utime);                               /* time of last change */
+    dtn_nmea_write_uint(&w, 1u, 1);                               /* total sentences */
+    dtn_nmea_write_uint(&w, 1u, 1);                               /* sentence number */
+    dtn_nmea_write_uint(&w, next_sequence(&alerts->sequence), 1); /* sequential message id */
+    write_time(&w, a->changed_utime);                             /* time of last change */
     dtn_nmea_write_char(&w, dtn_nmea_alert_category(i));
     dtn_nmea_write_char(&w, dtn_nmea_alert_priority(i));
     dtn_nmea_write_char(&w, (char)a->state);
-    dtn_nmea_write_text(&w, "DTN");                                 /* manufacturer mnemonic */
+    dtn_nmea_write_text(&w, "DTN");                                    /* manufacturer mnemonic */
     dtn_nmea_write_uint(&w, DTN_NMEA_ALERT_FIRST_ID + (uint32_t)i, 1); /* alert identifier */
-    dtn_nmea_write_uint(&w, 1u, 1);                                 /* instance */
-    dtn_nmea_write_uint(&w, a->revision, 1);                        /* revision counter */
-    dtn_nmea_write_uint(&w, 0u, 1);                                 /* escalation counter: none */
+    dtn_nmea_write_uint(&w, 1u, 1);                                    /* instance */
+    dtn_nmea_write_uint(&w, a->revision, 1);                           /* revision counter */
+    dtn_nmea_write_uint(&w, 0u, 1);                                    /* escalation counter: none */
     dtn_nmea_write_text(&w, dtn_nmea_alert_text(i));
     return dtn_nmea_finish(&w, length);
 }
@@ -89,8 +89,8 @@ dtn_nmea_error_t dtn_nmea_write_alc(dtn_nmea_alerts_t *alerts, int page, const c
     return dtn_nmea_finish(&w, length);
 }
 
-dtn_nmea_error_t dtn_nmea_write_hbt(dtn_nmea_alerts_t *alerts, uint32_t interval_s, const char *talker,
-                                    char *buffer, size_t capacity, size_t *length)
+dtn_nmea_error_t dtn_nmea_write_hbt(dtn_nmea_alerts_t *alerts, uint32_t interval_s, const char *talker, char *buffer,
+                                    size_t capacity, size_t *length)
 {
     dtn_nmea_writer_t w;
     dtn_nmea_begin_talker(&w, buffer, capacity, talker, "HBT");
@@ -103,8 +103,8 @@ dtn_nmea_error_t dtn_nmea_write_hbt(dtn_nmea_alerts_t *alerts, uint32_t interval
     return dtn_nmea_finish(&w, length);
 }
 
-dtn_nmea_error_t dtn_nmea_write_arc(const dtn_nmea_alert_command_t *command, int64_t utime_us,
-                                    const char *talker, char *buffer, size_t capacity, size_t *length)
+dtn_nmea_error_t dtn_nmea_write_arc(const dtn_nmea_alert_command_t *command, int64_t utime_us, const char *talker,
+                                    char *buffer, size_t capacity, size_t *length)
 {
     dtn_nmea_writer_t w;
     dtn_nmea_begin_talker(&w, buffer, capacity, talker, "ARC");

@@ -9,26 +9,40 @@
 #include "nmea_private.h"
 
 typedef enum {
-    S_HDT, S_THS, S_ROT, S_VBW, S_VHW, S_GGA, S_RMC, S_VTG, S_VTG_LEGACY, S_RSA, S_RPM, S_HRM,
-    S_PSXN20, S_PSXN23, S_PSXN24, S_UNKNOWN
+    S_HDT,
+    S_THS,
+    S_ROT,
+    S_VBW,
+    S_VHW,
+    S_GGA,
+    S_RMC,
+    S_VTG,
+    S_VTG_LEGACY,
+    S_RSA,
+    S_RPM,
+    S_HRM,
+    S_PSXN20,
+    S_PSXN23,
+    S_PSXN24,
+    S_UNKNOWN
 } sentence_kind_t;
 
 /* value indices of the MRU and GNSS readings (nmea_decode.h) */
-#define MRU_ROLL 0
+#define MRU_ROLL  0
 #define MRU_PITCH 1
 #define MRU_HEAVE 2
-#define MRU_P 3
-#define MRU_Q 4
-#define MRU_R 5
-#define GNSS_SOG 2
-#define GNSS_COG 3
+#define MRU_P     3
+#define MRU_Q     4
+#define MRU_R     5
+#define GNSS_SOG  2
+#define GNSS_COG  3
 
-#define DEG DTN_R(0.017453292519943295)            /* rad per degree */
-#define DEG_PER_MIN DTN_R(2.908882086657216e-4)    /* rad/s per deg/min */
-#define KNOT DTN_R(0.5144444444444445)             /* m/s per knot (1852 m / 3600 s) */
-#define RPM DTN_R(0.016666666666666666)            /* rev/s per rev/min */
-#define METRE DTN_R(1.0)
-#define RUDDER_FROM_PARAMS DTN_R(0.0)              /* scale taken from params.rudder_scale */
+#define DEG                DTN_R(0.017453292519943295) /* rad per degree */
+#define DEG_PER_MIN        DTN_R(2.908882086657216e-4) /* rad/s per deg/min */
+#define KNOT               DTN_R(0.5144444444444445)   /* m/s per knot (1852 m / 3600 s) */
+#define RPM                DTN_R(0.016666666666666666) /* rev/s per rev/min */
+#define METRE              DTN_R(1.0)
+#define RUDDER_FROM_PARAMS DTN_R(0.0) /* scale taken from params.rudder_scale */
 
 /* Every unit and sign convention of the sentences read is converted once, in
  * the table CONVERSIONS of convert_all() below:
@@ -55,7 +69,6 @@ typedef struct {
     bool required;
     bool wraps; /* an angle put into (-pi, pi] */
 } conversion_t;
-
 
 static sentence_kind_t standard_kind(const dtn_nmea_sentence_t *s)
 {
@@ -118,10 +131,11 @@ static sentence_kind_t kind_of(const dtn_nmea_sentence_t *s)
 
 static int channel_of_kind(sentence_kind_t kind)
 {
-    static const int channels[] = { /* in the order of sentence_kind_t */
-        DTN_INPUT_GYRO, DTN_INPUT_GYRO, DTN_INPUT_MRU, DTN_INPUT_SPEEDLOG, DTN_INPUT_SPEEDLOG,
-        DTN_INPUT_GNSS, DTN_INPUT_GNSS, DTN_INPUT_GNSS, DTN_INPUT_GNSS, DTN_INPUT_RUDDER, DTN_INPUT_SHAFT,
-        DTN_INPUT_MRU, DTN_INPUT_MRU, DTN_INPUT_MRU, DTN_INPUT_MRU, DTN_NMEA_CHANNEL_UNKNOWN};
+    static const int channels[] = {/* in the order of sentence_kind_t */
+                                   DTN_INPUT_GYRO,     DTN_INPUT_GYRO,   DTN_INPUT_MRU,   DTN_INPUT_SPEEDLOG,
+                                   DTN_INPUT_SPEEDLOG, DTN_INPUT_GNSS,   DTN_INPUT_GNSS,  DTN_INPUT_GNSS,
+                                   DTN_INPUT_GNSS,     DTN_INPUT_RUDDER, DTN_INPUT_SHAFT, DTN_INPUT_MRU,
+                                   DTN_INPUT_MRU,      DTN_INPUT_MRU,    DTN_INPUT_MRU,   DTN_NMEA_CHANNEL_UNKNOWN};
     return channels[kind];
 }
 
@@ -142,8 +156,8 @@ void dtn_nmea_value_range(dtn_input_channel_t channel, int value, dtn_real_t *mi
         {DTN_R(9999.0) * RPM, DTN_R(0.0), DTN_R(0.0), DTN_R(0.0), DTN_R(0.0), DTN_R(0.0)},
         {DTN_R(1.5707963267948966), DTN_R(0.0), DTN_R(0.0), DTN_R(0.0), DTN_R(0.0), DTN_R(0.0)}};
     /* One unsigned comparison: an enum may be unsigned (arm-none-eabi's short enums). */
-    const bool valid = (unsigned)channel < (unsigned)DTN_INPUT_COUNT && value >= 0 &&
-                       value < dtn_input_value_count(channel);
+    const bool valid =
+        (unsigned)channel < (unsigned)DTN_INPUT_COUNT && value >= 0 && value < dtn_input_value_count(channel);
     *max = valid ? bound[channel][value] : DTN_R(0.0);
     *min = (valid && !(channel == DTN_INPUT_GNSS && value == GNSS_SOG)) ? -*max : DTN_R(0.0);
 }
@@ -259,20 +273,47 @@ static dtn_nmea_error_t check_validity(const dtn_nmea_decode_state_t *state, con
 {
     dtn_nmea_error_t e = DTN_NMEA_OK; /* legacy VTG has no status; PSXN,20 is read apart */
     switch (kind) {
-    case S_HDT: e = unit_field(s, 1, 'T'); break;
-    case S_THS: e = ths_valid(s); break;
-    case S_ROT: e = status_field(s, 1); break;
-    case S_VBW: e = status_field(s, 2); break;
-    case S_VHW: e = unit_field(s, 5, 'N'); break;
-    case S_GGA: e = gga_valid(s); break;
-    case S_RMC: e = rmc_valid(s); break;
-    case S_VTG: e = vtg_valid(s); break;
-    case S_RSA: e = status_field(s, 1); break;
-    case S_RPM: e = rpm_valid(s, p); break;
-    case S_HRM: e = status_field(s, 4); break;
-    case S_PSXN23: e = seapath_valid(state); break;
-    case S_PSXN24: e = seapath_valid(state); break;
-    default: break;
+    case S_HDT:
+        e = unit_field(s, 1, 'T');
+        break;
+    case S_THS:
+        e = ths_valid(s);
+        break;
+    case S_ROT:
+        e = status_field(s, 1);
+        break;
+    case S_VBW:
+        e = status_field(s, 2);
+        break;
+    case S_VHW:
+        e = unit_field(s, 5, 'N');
+        break;
+    case S_GGA:
+        e = gga_valid(s);
+        break;
+    case S_RMC:
+        e = rmc_valid(s);
+        break;
+    case S_VTG:
+        e = vtg_valid(s);
+        break;
+    case S_RSA:
+        e = status_field(s, 1);
+        break;
+    case S_RPM:
+        e = rpm_valid(s, p);
+        break;
+    case S_HRM:
+        e = status_field(s, 4);
+        break;
+    case S_PSXN23:
+        e = seapath_valid(state);
+        break;
+    case S_PSXN24:
+        e = seapath_valid(state);
+        break;
+    default:
+        break;
     }
     return e;
 }

@@ -6,14 +6,17 @@
 
 #define MAX_DIGITS 18 /* 10^18 - 1 < INT64_MAX: 18 decimal digits never overflow */
 
-static bool is_digit(char c) { return c >= '0' && c <= '9'; }
+static bool is_digit(char c)
+{
+    return c >= '0' && c <= '9';
+}
 
 /* Reads the digits of text[*i ..) into `out`, every one of them checked.
  * Integer part: all significant digits must fit in MAX_DIGITS (else the value
  * is >= 10^18: FIELD_RANGE). Fraction: digits past MAX_DIGITS significant ones,
  * or past 10^-18, are dropped: they are beyond what any dtn_real_t holds. */
-static dtn_nmea_error_t read_digits(const char *text, size_t n, size_t *i, bool fraction,
-                                    int *kept, dtn_nmea_decimal_t *out)
+static dtn_nmea_error_t read_digits(const char *text, size_t n, size_t *i, bool fraction, int *kept,
+                                    dtn_nmea_decimal_t *out)
 {
     for (; *i < n && is_digit(text[*i]); ++*i) {
         const int64_t digit = (int64_t)text[*i] - (int64_t)'0';
@@ -87,8 +90,7 @@ dtn_nmea_error_t dtn_nmea_field_real(const dtn_nmea_sentence_t *sentence, int in
     return e;
 }
 
-dtn_nmea_error_t dtn_nmea_field_uint(const dtn_nmea_sentence_t *sentence, int index, uint32_t max,
-                                     uint32_t *out)
+dtn_nmea_error_t dtn_nmea_field_uint(const dtn_nmea_sentence_t *sentence, int index, uint32_t max, uint32_t *out)
 {
     if (index < 0 || index >= sentence->field_count) {
         return DTN_NMEA_ERR_FIELD_COUNT;

@@ -55,11 +55,11 @@ static dtn_sample_header_t *header_of(dtn_bridge_inputs_t *in, dtn_input_channel
 
 static dtn_real_t *value_of(dtn_bridge_inputs_t *in, dtn_input_channel_t channel, int i)
 {
-    dtn_real_t *const mru[] = {&in->mru.roll, &in->mru.pitch, &in->mru.heave,
+    dtn_real_t *const mru[] = {&in->mru.roll,      &in->mru.pitch,      &in->mru.heave,
                                &in->mru.roll_rate, &in->mru.pitch_rate, &in->mru.yaw_rate};
     dtn_real_t *const gnss[] = {&in->gnss.north, &in->gnss.east, &in->gnss.sog, &in->gnss.cog};
-    dtn_real_t *const single[] = {NULL, &in->gyro.heading, &in->speedlog.speed, NULL,
-                                                 &in->shaft.shaft_speed, &in->rudder.angle};
+    dtn_real_t *const single[] = {NULL, &in->gyro.heading,      &in->speedlog.speed,
+                                  NULL, &in->shaft.shaft_speed, &in->rudder.angle};
     if (channel == DTN_INPUT_MRU) {
         return mru[i];
     }
@@ -95,8 +95,8 @@ static void count(dtn_nmea_counters_t *counters, int channel, dtn_nmea_error_t e
 }
 
 dtn_nmea_error_t dtn_nmea_read_sentence(dtn_nmea_decode_state_t *state, const dtn_nmea_decode_params_t *params,
-                                        const char *line, size_t length, int64_t utime_us,
-                                        dtn_bridge_inputs_t *inputs, dtn_nmea_counters_t *counters)
+                                        const char *line, size_t length, int64_t utime_us, dtn_bridge_inputs_t *inputs,
+                                        dtn_nmea_counters_t *counters)
 {
     dtn_nmea_sentence_t s;
     dtn_nmea_error_t e = dtn_nmea_parse(line, length, &s);

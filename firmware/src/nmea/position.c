@@ -6,10 +6,10 @@
 #include "../math/real_math.h"
 #include "nmea_private.h"
 
-#define WGS84_A DTN_R(6378137.0)               /* m, semi-major axis */
-#define WGS84_E2 DTN_R(6.69437999014e-3)       /* first eccentricity squared, f (2 - f) */
-#define RAD_PER_MINUTE DTN_R(2.908882086657216e-4) /* pi / 10800 */
-#define MINUTES_HALF_TURN 10800                /* 180 deg */
+#define WGS84_A           DTN_R(6378137.0)            /* m, semi-major axis */
+#define WGS84_E2          DTN_R(6.69437999014e-3)     /* first eccentricity squared, f (2 - f) */
+#define RAD_PER_MINUTE    DTN_R(2.908882086657216e-4) /* pi / 10800 */
+#define MINUTES_HALF_TURN 10800                       /* 180 deg */
 
 void dtn_nmea_position_init(dtn_nmea_decode_state_t *state, const dtn_nmea_decode_params_t *params)
 {
@@ -27,13 +27,28 @@ void dtn_nmea_position_init(dtn_nmea_decode_state_t *state, const dtn_nmea_decod
 
 /* An angle field and its hemisphere letter, as whole degrees and minutes with
  * the hemisphere's sign. `degree_digits_max`: 90 or 180. */
-static dtn_nmea_error_t read_angle(const dtn_nmea_sentence_t *s, int index, int32_t max_degrees,
-                                   char positive, char negative, int32_t *degrees, dtn_real_t *minutes)
+static dtn_nmea_error_t read_angle(const dtn_nmea_sentence_t *s, int index, int32_t max_degrees, char positive,
+                                   char negative, int32_t *degrees, dtn_real_t *minutes)
 {
-    static const int64_t POWER_OF_TEN[19] = {
-        1, 10, 100, 1000, 10000, 100000, 1000000, 10000000, 100000000, 1000000000, 10000000000,
-        100000000000, 1000000000000, 10000000000000, 100000000000000, 1000000000000000,
-        10000000000000000, 100000000000000000, 1000000000000000000};
+    static const int64_t POWER_OF_TEN[19] = {1,
+                                             10,
+                                             100,
+                                             1000,
+                                             10000,
+                                             100000,
+                                             1000000,
+                                             10000000,
+                                             100000000,
+                                             1000000000,
+                                             10000000000,
+                                             100000000000,
+                                             1000000000000,
+                                             10000000000000,
+                                             100000000000000,
+                                             1000000000000000,
+                                             10000000000000000,
+                                             100000000000000000,
+                                             1000000000000000000};
     if (index + 1 >= s->field_count) {
         return DTN_NMEA_ERR_FIELD_COUNT;
     }
@@ -94,11 +109,11 @@ static void tangent_plane(const dtn_nmea_decode_state_t *st, dtn_real_t dlat, dt
 {
     const dtn_real_t lat0 = st->reference_latitude, lat = lat0 + dlat;
     const dtn_real_t mid = lat0 + DTN_R(0.5) * dlat, half = DTN_SIN(DTN_R(0.5) * dlat);
-    const dtn_real_t dsin = DTN_R(2.0) * DTN_COS(mid) * half;   /* sin lat - sin lat0 */
-    const dtn_real_t dcos = -DTN_R(2.0) * DTN_SIN(mid) * half;  /* cos lat - cos lat0 */
+    const dtn_real_t dsin = DTN_R(2.0) * DTN_COS(mid) * half;  /* sin lat - sin lat0 */
+    const dtn_real_t dcos = -DTN_R(2.0) * DTN_SIN(mid) * half; /* cos lat - cos lat0 */
     const dtn_real_t s = DTN_SIN(lat), s0 = DTN_SIN(lat0), c = DTN_COS(lat), c0 = DTN_COS(lat0);
     const dtn_real_t w = DTN_R(1.0) - WGS84_E2 * s * s;
-    const dtn_real_t x = WGS84_E2 * dsin * (s + s0) / w;        /* w0 / w - 1 */
+    const dtn_real_t x = WGS84_E2 * dsin * (s + s0) / w; /* w0 / w - 1 */
     const dtn_real_t n = WGS84_A / DTN_SQRT(w), n0 = st->normal_radius;
     const dtn_real_t dn = n0 * x / (DTN_SQRT(DTN_R(1.0) + x) + DTN_R(1.0)); /* N - N0 */
     const dtn_real_t h = DTN_SIN(DTN_R(0.5) * dlon);

@@ -14,8 +14,14 @@ static bool is_sentence_char(char c)
     return c >= ' ' && c <= '}' && c != '$' && c != '!' && c != '*' && c != '\\';
 }
 
-static bool is_upper(char c) { return c >= 'A' && c <= 'Z'; }
-static bool is_digit(char c) { return c >= '0' && c <= '9'; }
+static bool is_upper(char c)
+{
+    return c >= 'A' && c <= 'Z';
+}
+static bool is_digit(char c)
+{
+    return c >= '0' && c <= '9';
+}
 
 static int hex_value(char c)
 {
@@ -167,29 +173,75 @@ const char *dtn_nmea_error_name(dtn_nmea_error_t error)
      * tests/firmware/test_nmea_sentence.cpp checks that every code has a name */
     const char *name = "unknown";
     switch (error) {
-    case DTN_NMEA_OK: name = "ok"; break;
-    case DTN_NMEA_ERR_TOO_LONG: name = "too_long"; break;
-    case DTN_NMEA_ERR_NO_START: name = "no_start"; break;
-    case DTN_NMEA_ERR_NO_CRLF: name = "no_crlf"; break;
-    case DTN_NMEA_ERR_BAD_CHARACTER: name = "bad_character"; break;
-    case DTN_NMEA_ERR_NO_CHECKSUM: name = "no_checksum"; break;
-    case DTN_NMEA_ERR_CHECKSUM_SYNTAX: name = "checksum_syntax"; break;
-    case DTN_NMEA_ERR_CHECKSUM: name = "checksum"; break;
-    case DTN_NMEA_ERR_ADDRESS: name = "address"; break;
-    case DTN_NMEA_ERR_UNKNOWN_SENTENCE: name = "unknown_sentence"; break;
-    case DTN_NMEA_ERR_FIELD_COUNT: name = "field_count"; break;
-    case DTN_NMEA_ERR_FIELD_EMPTY: name = "field_empty"; break;
-    case DTN_NMEA_ERR_FIELD_SYNTAX: name = "field_syntax"; break;
-    case DTN_NMEA_ERR_FIELD_RANGE: name = "field_range"; break;
-    case DTN_NMEA_ERR_STATUS_INVALID: name = "status_invalid"; break;
-    case DTN_NMEA_ERR_UNIT: name = "unit"; break;
-    case DTN_NMEA_ERR_SOURCE: name = "source"; break;
-    case DTN_NMEA_ERR_NO_HEADER: name = "no_header"; break;
-    case DTN_NMEA_ERR_TAG_SYNTAX: name = "tag_syntax"; break;
-    case DTN_NMEA_ERR_TAG_CHECKSUM: name = "tag_checksum"; break;
-    case DTN_NMEA_ERR_TAG_NO_SOURCE: name = "tag_no_source"; break;
-    case DTN_NMEA_ERR_BUFFER: name = "buffer"; break;
-    default: name = "unknown"; break;
+    case DTN_NMEA_OK:
+        name = "ok";
+        break;
+    case DTN_NMEA_ERR_TOO_LONG:
+        name = "too_long";
+        break;
+    case DTN_NMEA_ERR_NO_START:
+        name = "no_start";
+        break;
+    case DTN_NMEA_ERR_NO_CRLF:
+        name = "no_crlf";
+        break;
+    case DTN_NMEA_ERR_BAD_CHARACTER:
+        name = "bad_character";
+        break;
+    case DTN_NMEA_ERR_NO_CHECKSUM:
+        name = "no_checksum";
+        break;
+    case DTN_NMEA_ERR_CHECKSUM_SYNTAX:
+        name = "checksum_syntax";
+        break;
+    case DTN_NMEA_ERR_CHECKSUM:
+        name = "checksum";
+        break;
+    case DTN_NMEA_ERR_ADDRESS:
+        name = "address";
+        break;
+    case DTN_NMEA_ERR_UNKNOWN_SENTENCE:
+        name = "unknown_sentence";
+        break;
+    case DTN_NMEA_ERR_FIELD_COUNT:
+        name = "field_count";
+        break;
+    case DTN_NMEA_ERR_FIELD_EMPTY:
+        name = "field_empty";
+        break;
+    case DTN_NMEA_ERR_FIELD_SYNTAX:
+        name = "field_syntax";
+        break;
+    case DTN_NMEA_ERR_FIELD_RANGE:
+        name = "field_range";
+        break;
+    case DTN_NMEA_ERR_STATUS_INVALID:
+        name = "status_invalid";
+        break;
+    case DTN_NMEA_ERR_UNIT:
+        name = "unit";
+        break;
+    case DTN_NMEA_ERR_SOURCE:
+        name = "source";
+        break;
+    case DTN_NMEA_ERR_NO_HEADER:
+        name = "no_header";
+        break;
+    case DTN_NMEA_ERR_TAG_SYNTAX:
+        name = "tag_syntax";
+        break;
+    case DTN_NMEA_ERR_TAG_CHECKSUM:
+        name = "tag_checksum";
+        break;
+    case DTN_NMEA_ERR_TAG_NO_SOURCE:
+        name = "tag_no_source";
+        break;
+    case DTN_NMEA_ERR_BUFFER:
+        name = "buffer";
+        break;
+    default:
+        name = "unknown";
+        break;
     }
     return name;
 }

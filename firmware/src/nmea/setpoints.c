@@ -5,25 +5,25 @@
 #include "../math/real_math.h"
 #include "nmea_private.h"
 
-#define DEG_PER_RAD DTN_R(57.29577951308232)
+#define DEG_PER_RAD   DTN_R(57.29577951308232)
 #define RPM_PER_REV_S DTN_R(60.0)
 
 /* Fields 5 (turn mode) to 14 (status) of HTC after the rudder limit. */
 static void htc_tail(dtn_nmea_writer_t *w, dtn_real_t rudder_limit, bool has_heading, dtn_real_t heading)
 {
     dtn_nmea_write_fixed(w, DTN_FABS(rudder_limit) * DEG_PER_RAD, 1); /* 6 commanded rudder limit */
-    dtn_nmea_write_empty(w);                                           /* 7 off-heading limit */
-    dtn_nmea_write_empty(w);                                           /* 8 radius of turn */
-    dtn_nmea_write_empty(w);                                           /* 9 rate of turn */
+    dtn_nmea_write_empty(w);                                          /* 7 off-heading limit */
+    dtn_nmea_write_empty(w);                                          /* 8 radius of turn */
+    dtn_nmea_write_empty(w);                                          /* 9 rate of turn */
     if (has_heading) {
         dtn_nmea_write_fixed(w, heading, 1); /* 10 heading to steer, deg */
     } else {
         dtn_nmea_write_empty(w);
     }
-    dtn_nmea_write_empty(w);                                           /* 11 off-track limit */
-    dtn_nmea_write_empty(w);                                           /* 12 track */
-    dtn_nmea_write_char(w, 'T');                                       /* 13 heading reference true */
-    dtn_nmea_write_char(w, 'A');                                       /* 14 sentence status valid */
+    dtn_nmea_write_empty(w);     /* 11 off-track limit */
+    dtn_nmea_write_empty(w);     /* 12 track */
+    dtn_nmea_write_char(w, 'T'); /* 13 heading reference true */
+    dtn_nmea_write_char(w, 'A'); /* 14 sentence status valid */
 }
 
 dtn_nmea_error_t dtn_nmea_write_htc_rudder(char *buffer, size_t capacity, size_t *length, const char *talker,
@@ -31,11 +31,11 @@ dtn_nmea_error_t dtn_nmea_write_htc_rudder(char *buffer, size_t capacity, size_t
 {
     dtn_nmea_writer_t w;
     dtn_nmea_begin_talker(&w, buffer, capacity, talker, "HTC");
-    dtn_nmea_write_char(&w, 'V');                                    /* 1 no override */
+    dtn_nmea_write_char(&w, 'V');                                      /* 1 no override */
     dtn_nmea_write_fixed(&w, DTN_FABS(rudder_angle) * DEG_PER_RAD, 1); /* 2 rudder angle, deg */
-    dtn_nmea_write_char(&w, (rudder_angle > DTN_R(0.0)) ? 'L' : 'R'); /* 3 positive = to port */
-    dtn_nmea_write_char(&w, 'R');                                    /* 4 steering mode: rudder control */
-    dtn_nmea_write_empty(&w);                                        /* 5 turn mode */
+    dtn_nmea_write_char(&w, (rudder_angle > DTN_R(0.0)) ? 'L' : 'R');  /* 3 positive = to port */
+    dtn_nmea_write_char(&w, 'R');                                      /* 4 steering mode: rudder control */
+    dtn_nmea_write_empty(&w);                                          /* 5 turn mode */
     htc_tail(&w, rudder_limit, false, DTN_R(0.0));
     return dtn_nmea_finish(&w, length);
 }
@@ -72,8 +72,7 @@ dtn_nmea_error_t dtn_nmea_write_shaft_setpoint(char *buffer, size_t capacity, si
     return dtn_nmea_finish(&w, length);
 }
 
-dtn_nmea_error_t dtn_nmea_write_status(char *buffer, size_t capacity, size_t *length,
-                                       const dtn_bridge_status_t *status)
+dtn_nmea_error_t dtn_nmea_write_status(char *buffer, size_t capacity, size_t *length, const dtn_bridge_status_t *status)
 {
     static const char HEX[16] = {'0', '1', '2', '3', '4', '5', '6', '7', '8', '9', 'A', 'B', 'C', 'D', 'E', 'F'};
     char alarms[9];

@@ -3,8 +3,14 @@
 
 #include <string.h>
 
-static bool is_digit(char c) { return c >= '0' && c <= '9'; }
-static bool is_upper_or_digit(char c) { return (c >= 'A' && c <= 'Z') || is_digit(c); }
+static bool is_digit(char c)
+{
+    return c >= '0' && c <= '9';
+}
+static bool is_upper_or_digit(char c)
+{
+    return (c >= 'A' && c <= 'Z') || is_digit(c);
+}
 
 static int hex_value(char c)
 {
@@ -140,8 +146,8 @@ static dtn_nmea_error_t read_line(const char *text, size_t n, dtn_nmea450_line_t
     return e;
 }
 
-bool dtn_nmea450_next_line(const char *datagram, size_t length, size_t *offset,
-                           dtn_nmea450_line_t *line, dtn_nmea_error_t *error)
+bool dtn_nmea450_next_line(const char *datagram, size_t length, size_t *offset, dtn_nmea450_line_t *line,
+                           dtn_nmea_error_t *error)
 {
     if (datagram == NULL || *offset >= length) {
         return false;

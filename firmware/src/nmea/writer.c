@@ -6,7 +6,6 @@
 
 #define MAX_FIXED DTN_R(1.0e15) /* |value| * 10^decimals below this: digits exact in an int64 */
 
-
 /* Room for `n` more characters plus the `*hh` CR LF every sentence ends with. */
 static bool room_for(dtn_nmea_writer_t *w, size_t n)
 {
@@ -59,7 +58,10 @@ void dtn_nmea_write_char(dtn_nmea_writer_t *w, char c)
     dtn_nmea_write_text(w, text);
 }
 
-void dtn_nmea_write_empty(dtn_nmea_writer_t *w) { put(w, ','); }
+void dtn_nmea_write_empty(dtn_nmea_writer_t *w)
+{
+    put(w, ',');
+}
 
 /* The digits of `v`, at least `min_digits` of them, with a `.` before the last `decimals`. */
 static void put_digits(dtn_nmea_writer_t *w, uint64_t v, int min_digits, int decimals)
@@ -81,7 +83,7 @@ static void put_digits(dtn_nmea_writer_t *w, uint64_t v, int min_digits, int dec
 
 void dtn_nmea_write_fixed(dtn_nmea_writer_t *w, dtn_real_t value, int decimals)
 {
-    static const dtn_real_t SCALE[7] = {DTN_R(1.0), DTN_R(10.0), DTN_R(100.0), DTN_R(1000.0),
+    static const dtn_real_t SCALE[7] = {DTN_R(1.0),     DTN_R(10.0),     DTN_R(100.0),    DTN_R(1000.0),
                                         DTN_R(10000.0), DTN_R(100000.0), DTN_R(1000000.0)};
     put(w, ',');
     const bool decimals_ok = decimals >= 0 && decimals <= 6;
@@ -133,11 +135,11 @@ dtn_nmea_error_t dtn_nmea_write_end(dtn_nmea_writer_t *w)
 }
 
 void dtn_nmea_begin_talker(dtn_nmea_writer_t *w, char *buffer, size_t capacity, const char *talker,
-                         const char *formatter)
+                           const char *formatter)
 {
     const bool ok = talker != NULL && talker[0] != '\0' && talker[1] != '\0' && talker[2] == '\0';
-    const char address[6] = {ok ? talker[0] : '?', ok ? talker[1] : '?', formatter[0], formatter[1],
-                             formatter[2], '\0'};
+    const char address[6] = {ok ? talker[0] : '?', ok ? talker[1] : '?', formatter[0],
+                             formatter[1],         formatter[2],         '\0'};
     dtn_nmea_write_begin(w, buffer, capacity, '$', address);
     if (!ok) {
         w->error = DTN_NMEA_ERR_ADDRESS;

@@ -51,8 +51,8 @@ dtn_status_t dtn_amplitude_detector_init(dtn_amplitude_detector_state_t *state,
 }
 
 dtn_real_t dtn_amplitude_detector_step(dtn_amplitude_detector_state_t *state,
-                                       const dtn_amplitude_detector_params_t *params,
-                                       dtn_real_t phi, dtn_status_t *status)
+                                       const dtn_amplitude_detector_params_t *params, dtn_real_t phi,
+                                       dtn_status_t *status)
 {
     if (!DTN_ISFINITE(phi)) {
         if (status != NULL) {

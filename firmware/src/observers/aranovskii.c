@@ -91,8 +91,7 @@ static void window_layout(dtn_real_t t_lp, dtn_real_t dt, int *len, int *blocks)
     *blocks = (int)b;
 }
 
-dtn_status_t dtn_aranovskii_init(dtn_aranovskii_state_t *state,
-                                 const dtn_aranovskii_params_t *params)
+dtn_status_t dtn_aranovskii_init(dtn_aranovskii_state_t *state, const dtn_aranovskii_params_t *params)
 {
     if (state == NULL || params == NULL) {
         return DTN_ERR_NULL;
@@ -102,9 +101,8 @@ dtn_status_t dtn_aranovskii_init(dtn_aranovskii_state_t *state,
     if (st != DTN_OK) {
         return st;
     }
-    const dtn_real_t v[] = {p->ko1,      p->ko2,          p->ko3,    p->t_init,
-                            p->sigma_r,  p->sigma_hysteresis, p->t_lp, p->theta0,
-                            p->zeta0[0], p->zeta0[1],     p->omega_hp, p->omega_max,
+    const dtn_real_t v[] = {p->ko1,      p->ko2,    p->ko3,      p->t_init,   p->sigma_r,  p->sigma_hysteresis,
+                            p->t_lp,     p->theta0, p->zeta0[0], p->zeta0[1], p->omega_hp, p->omega_max,
                             p->input_max};
     st = dtn_check_finite(v, (int)(sizeof v / sizeof v[0]));
     if (st != DTN_OK) {
@@ -116,8 +114,7 @@ dtn_status_t dtn_aranovskii_init(dtn_aranovskii_state_t *state,
     /* t_lp up to a day; t_init up to 1e7 s. */
     if (!(p->t_init >= DTN_R(0.0) && p->t_init <= DTN_R(1e7) && p->sigma_r > DTN_R(0.0) &&
           p->sigma_hysteresis >= DTN_R(0.0) && p->t_lp >= p->dt && p->t_lp <= DTN_R(86400.0) &&
-          p->input_max > DTN_R(0.0) && p->omega_hp >= DTN_R(0.0) &&
-          p->omega_max > DTN_R(0.0))) {
+          p->input_max > DTN_R(0.0) && p->omega_hp >= DTN_R(0.0) && p->omega_max > DTN_R(0.0))) {
         return DTN_ERR_RANGE;
     }
     if (p->assume != DTN_ARANOVSKII_AUTO && p->assume != DTN_ARANOVSKII_PARAMETRIC &&
@@ -171,8 +168,7 @@ dtn_status_t dtn_aranovskii_init(dtn_aranovskii_state_t *state,
     dtn_aranovskii_output_t *o = &state->out;
     o->theta = dtn_aranovskii_theta_from_discrete(state->theta_d, h);
     o->omega_signal = DTN_SQRT(-o->theta);
-    o->assumed = state->parametric ? DTN_ARANOVSKII_ASSUMED_PARAMETRIC
-                                   : DTN_ARANOVSKII_ASSUMED_DIRECT;
+    o->assumed = state->parametric ? DTN_ARANOVSKII_ASSUMED_PARAMETRIC : DTN_ARANOVSKII_ASSUMED_DIRECT;
     o->omega_e = state->parametric ? DTN_R(2.0) * o->omega_signal : o->omega_signal;
     o->amplitude = DTN_R(0.0);
     o->gain = p->ko1;
@@ -205,8 +201,7 @@ static void amplitude_step(dtn_aranovskii_state_t *s, dtn_real_t y)
     s->amplitude = DTN_SQRT(DTN_R(2.0) * sum / n);
 }
 
-dtn_status_t dtn_aranovskii_step(dtn_aranovskii_state_t *state,
-                                 const dtn_aranovskii_params_t *params, dtn_real_t y,
+dtn_status_t dtn_aranovskii_step(dtn_aranovskii_state_t *state, const dtn_aranovskii_params_t *params, dtn_real_t y,
                                  dtn_aranovskii_output_t *out)
 {
     if (state == NULL || params == NULL) {
@@ -299,8 +294,7 @@ dtn_status_t dtn_aranovskii_step(dtn_aranovskii_state_t *state,
     dtn_aranovskii_output_t *o = &s->out;
     o->theta = dtn_aranovskii_theta_from_discrete(th, p->dt);
     o->omega_signal = DTN_SQRT(-o->theta);
-    o->assumed = s->parametric ? DTN_ARANOVSKII_ASSUMED_PARAMETRIC
-                               : DTN_ARANOVSKII_ASSUMED_DIRECT;
+    o->assumed = s->parametric ? DTN_ARANOVSKII_ASSUMED_PARAMETRIC : DTN_ARANOVSKII_ASSUMED_DIRECT;
     o->omega_e = s->parametric ? DTN_R(2.0) * o->omega_signal : o->omega_signal;
     o->amplitude = s->amplitude;
     o->gain = ko;

@@ -106,11 +106,24 @@ static dtn_status_t check_params(const dtn_ekf_params_t *p)
     if (st != DTN_OK) {
         return st;
     }
-    const dtn_real_t scalars[] = {p->m44,       p->d44,           p->gamma2,     p->gamma1,
-                                  p->alpha,     p->k3,            p->surge_secant_speed,
-                                  p->gravity,   p->wave_direction, p->r_dispersion,
-                                  p->roll_max,  p->roll_rate_max, p->speed_max,  p->omega_min,
-                                  p->omega_max, p->tau_max,       p->p_floor,    p->p_cap_factor};
+    const dtn_real_t scalars[] = {p->m44,
+                                  p->d44,
+                                  p->gamma2,
+                                  p->gamma1,
+                                  p->alpha,
+                                  p->k3,
+                                  p->surge_secant_speed,
+                                  p->gravity,
+                                  p->wave_direction,
+                                  p->r_dispersion,
+                                  p->roll_max,
+                                  p->roll_rate_max,
+                                  p->speed_max,
+                                  p->omega_min,
+                                  p->omega_max,
+                                  p->tau_max,
+                                  p->p_floor,
+                                  p->p_cap_factor};
     st = dtn_check_finite(scalars, (int)(sizeof scalars / sizeof scalars[0]));
     if (st == DTN_OK) {
         st = dtn_check_finite(p->x0, NX);
@@ -135,10 +148,9 @@ static dtn_status_t check_params(const dtn_ekf_params_t *p)
         return DTN_ERR_RANGE;
     }
     const dtn_real_t zero = DTN_R(0.0);
-    if (!(p->m44 > zero && p->d44 >= zero && p->gamma2 > zero && p->gamma1 >= zero &&
-          p->k3 >= zero && p->surge_secant_speed > zero && p->gravity > zero &&
-          p->r_dispersion > zero && p->roll_max > zero && p->roll_rate_max > zero &&
-          p->speed_max > zero && p->omega_min > zero && p->tau_max > zero &&
+    if (!(p->m44 > zero && p->d44 >= zero && p->gamma2 > zero && p->gamma1 >= zero && p->k3 >= zero &&
+          p->surge_secant_speed > zero && p->gravity > zero && p->r_dispersion > zero && p->roll_max > zero &&
+          p->roll_rate_max > zero && p->speed_max > zero && p->omega_min > zero && p->tau_max > zero &&
           p->p_floor > zero && p->p_cap_factor >= DTN_R(1.0))) {
         return DTN_ERR_RANGE;
     }
@@ -195,18 +207,17 @@ static dtn_real_t dispersion(const dtn_real_t *x, dtn_real_t c, dtn_real_t inv_g
 }
 
 /* Phase of the parametric excitation: x5 t + alpha (thesis) or x6 + alpha. */
-static dtn_real_t excitation_phase(const dtn_ekf_state_t *s, const dtn_ekf_params_t *p,
-                                   const dtn_real_t *x, dtn_real_t t)
+static dtn_real_t excitation_phase(const dtn_ekf_state_t *s, const dtn_ekf_params_t *p, const dtn_real_t *x,
+                                   dtn_real_t t)
 {
     return (s->n > 5) ? x[5] + p->alpha : x[4] * t + p->alpha;
 }
 
 /* Continuous model f(x, t) with tau, c and c_dot held over the step. */
-static void model(const dtn_ekf_state_t *s, const dtn_ekf_params_t *p, const dtn_real_t *x,
-                  dtn_real_t t, dtn_real_t c, dtn_real_t cdot, dtn_real_t *f)
+static void model(const dtn_ekf_state_t *s, const dtn_ekf_params_t *p, const dtn_real_t *x, dtn_real_t t, dtn_real_t c,
+                  dtn_real_t cdot, dtn_real_t *f)
 {
-    const dtn_real_t spring =
-        p->gamma2 * (DTN_R(1.0) + p->gamma1 * DTN_COS(excitation_phase(s, p, x, t)));
+    const dtn_real_t spring = p->gamma2 * (DTN_R(1.0) + p->gamma1 * DTN_COS(excitation_phase(s, p, x, t)));
     f[0] = x[1];
     f[1] = -(p->d44 * x[1] + spring * x[0] + p->k3 * x[0] * x[0] * x[0]) * s->inv_m44;
     f[2] = (s->tau_prev - s->d11 * x[2]) * s->inv_m11;
@@ -219,8 +230,8 @@ static void model(const dtn_ekf_state_t *s, const dtn_ekf_params_t *p, const dtn
 }
 
 /* Jacobian df/dx at (x, t), n x n row-major. */
-static void jacobian(const dtn_ekf_state_t *s, const dtn_ekf_params_t *p, const dtn_real_t *x,
-                     dtn_real_t t, dtn_real_t c, dtn_real_t cdot, dtn_real_t *j)
+static void jacobian(const dtn_ekf_state_t *s, const dtn_ekf_params_t *p, const dtn_real_t *x, dtn_real_t t,
+                     dtn_real_t c, dtn_real_t cdot, dtn_real_t *j)
 {
     const int n = s->n;
     for (int i = 0; i < n * n; ++i) {
@@ -232,8 +243,8 @@ static void jacobian(const dtn_ekf_state_t *s, const dtn_ekf_params_t *p, const 
     /* d/dphase of -gamma2 gamma1 cos(phase) x1 / m44. */
     const dtn_real_t dphase = p->gamma2 * p->gamma1 * DTN_SIN(phase) * x[0] * s->inv_m44;
     j[0 * n + 1] = DTN_R(1.0);
-    j[1 * n + 0] = -(p->gamma2 * (DTN_R(1.0) + p->gamma1 * DTN_COS(phase)) +
-                     DTN_R(3.0) * p->k3 * x[0] * x[0]) * s->inv_m44;
+    j[1 * n + 0] =
+        -(p->gamma2 * (DTN_R(1.0) + p->gamma1 * DTN_COS(phase)) + DTN_R(3.0) * p->k3 * x[0] * x[0]) * s->inv_m44;
     j[1 * n + 1] = -p->d44 * s->inv_m44;
     j[2 * n + 2] = -s->d11 * s->inv_m11;
     j[4 * n + 2] = sgn * x[3] * x[3] * s->inv_g * (-c * s->d11 * s->inv_m11 + cdot);
@@ -250,8 +261,7 @@ static void jacobian(const dtn_ekf_state_t *s, const dtn_ekf_params_t *p, const 
 /* Scalar measurement update with row h, innovation nu, variance r, Joseph form (8.19):
  *   P+ = (I - K h) P (I - K h)^T + r K K^T
  *      = M - K (h M) + r K K^T  with M = P - (P h^T) K^T, K = P h^T / (h P h^T + r). */
-static void scalar_update(dtn_real_t *x, dtn_real_t *pm, int n, const dtn_real_t *h,
-                          dtn_real_t nu, dtn_real_t r)
+static void scalar_update(dtn_real_t *x, dtn_real_t *pm, int n, const dtn_real_t *h, dtn_real_t nu, dtn_real_t r)
 {
     dtn_real_t ph[NX], k[NX], g[NX], m[NX * NX];
     dtn_real_t sv = r;
@@ -375,7 +385,7 @@ dtn_status_t dtn_ekf_init(dtn_ekf_state_t *state, const dtn_ekf_params_t *params
     state->k = 0;
     state->d11 = dtn_ship_model_surge_damping_secant(&params->ship, params->surge_secant_speed);
     state->tau_prev = state->d11 * state->x[2]; /* steady surge until told otherwise */
-    state->c_prev = DTN_R(1.0);                  /* head seas (8.4) */
+    state->c_prev = DTN_R(1.0);                 /* head seas (8.4) */
     state->inv_m44 = DTN_R(1.0) / params->m44;
     state->inv_m11 = DTN_R(1.0) / dtn_ship_model_surge_mass(&params->ship);
     state->inv_g = DTN_R(1.0) / params->gravity;
@@ -384,8 +394,8 @@ dtn_status_t dtn_ekf_init(dtn_ekf_state_t *state, const dtn_ekf_params_t *params
 }
 
 /* One classical RK4 step of the model from (x, t) over dt, in place. */
-static void predict_state(const dtn_ekf_state_t *s, const dtn_ekf_params_t *p, dtn_real_t *x,
-                          dtn_real_t t, dtn_real_t c, dtn_real_t cdot)
+static void predict_state(const dtn_ekf_state_t *s, const dtn_ekf_params_t *p, dtn_real_t *x, dtn_real_t t,
+                          dtn_real_t c, dtn_real_t cdot)
 {
     const int n = s->n;
     const dtn_real_t h = p->dt;
@@ -409,8 +419,8 @@ static void predict_state(const dtn_ekf_state_t *s, const dtn_ekf_params_t *p, d
     }
 }
 
-dtn_status_t dtn_ekf_step(dtn_ekf_state_t *state, const dtn_ekf_params_t *params,
-                          const dtn_ekf_input_t *in, dtn_ekf_output_t *out)
+dtn_status_t dtn_ekf_step(dtn_ekf_state_t *state, const dtn_ekf_params_t *params, const dtn_ekf_input_t *in,
+                          dtn_ekf_output_t *out)
 {
     if (state == NULL || params == NULL || in == NULL) {
         return DTN_ERR_NULL;
@@ -422,8 +432,7 @@ dtn_status_t dtn_ekf_step(dtn_ekf_state_t *state, const dtn_ekf_params_t *params
     /* ---- inputs: reject non-finite values, clip the rest to the bounds ---- */
     bool use[DTN_EKF_M] = {in->roll_fresh, in->roll_rate_fresh, in->speed_fresh};
     const dtn_real_t raw[DTN_EKF_M] = {in->roll, in->roll_rate, in->speed};
-    const dtn_real_t lim[DTN_EKF_M] = {params->roll_max, params->roll_rate_max,
-                                       params->speed_max};
+    const dtn_real_t lim[DTN_EKF_M] = {params->roll_max, params->roll_rate_max, params->speed_max};
     dtn_real_t y[DTN_EKF_M];
     for (int i = 0; i < DTN_EKF_M; ++i) {
         y[i] = DTN_R(0.0);

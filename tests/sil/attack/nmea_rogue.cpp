@@ -64,7 +64,8 @@ struct Rogue {
         std::string htc = datagram("II0001", n++, "$IIHTC,V,35.0,L,R,,35.0,,,,,,,T,A*02\r\n");
         htc[htc.find('*') + 1] ^= 1;
         send(n450::Group::Navd, htc);
-        send(n450::Group::Navd, "UdPbX" + datagram("GP0001", n++, "$GPVTG,45.0,T,,M,10.00,N,18.52,K,A*33\r\n").substr(5));
+        send(n450::Group::Navd,
+             "UdPbX" + datagram("GP0001", n++, "$GPVTG,45.0,T,,M,10.00,N,18.52,K,A*33\r\n").substr(5));
         send(n450::Group::Prop, datagram("ER0002", n++, "$ERRPM,S,0,85.2,,A*48\r\n"));  // sentence checksum wrong (47)
     }
 
@@ -90,8 +91,8 @@ int main(int argc, char** argv) {
     const auto base = static_cast<uint16_t>(argc > 3 ? std::stoi(argv[3]) : n450::kStandardPortBase);
     Rogue rogue(base);
     if (mode == "replay")
-        for (n450::Group g : {n450::Group::Misc, n450::Group::Satd, n450::Group::Navd, n450::Group::Prop,
-                              n450::Group::Usr1})
+        for (n450::Group g :
+             {n450::Group::Misc, n450::Group::Satd, n450::Group::Navd, n450::Group::Prop, n450::Group::Usr1})
             rogue.listeners.push_back(
                 std::make_unique<n450::MulticastSocket>(g, n450::MulticastSocket::Role::Listener, base));
     const auto end = Clock::now() + std::chrono::duration<double>(seconds);

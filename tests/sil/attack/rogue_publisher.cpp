@@ -33,7 +33,7 @@ namespace {
 using namespace detune::sil;
 using Clock = std::chrono::steady_clock;
 
-constexpr int32_t kBridgeId = 7;            // the scenarios' bridge.source_id
+constexpr int32_t kBridgeId = 7;                // the scenarios' bridge.source_id
 constexpr int64_t kHugeSeq = 1000000000000000;  // 10^15
 
 struct Rogue {
@@ -151,8 +151,8 @@ struct Rogue {
             m.source_id = kPlantSourceId;
             send(channel::kRunConfig, m);
         } else if (mode == "flood" && due(0.005)) {
-            static const char* const channels[] = {channel::kMru, channel::kGyro, channel::kTick, channel::kCommand,
-                                                   channel::kStatus, channel::kRunConfig};
+            static const char* const channels[] = {channel::kMru,     channel::kGyro,   channel::kTick,
+                                                   channel::kCommand, channel::kStatus, channel::kRunConfig};
             std::vector<uint8_t> junk(64 + static_cast<size_t>(sent % 200), static_cast<uint8_t>(sent));
             for (const char* c : channels) lcm.publish(c, junk.data(), static_cast<unsigned>(junk.size()));
             sent += 6;
@@ -189,8 +189,8 @@ int main(int argc, char** argv) {
         std::cerr << "rogue_publisher: unknown mode " << rogue.mode << "\n";
         return 2;
     }
-    lcm.subscribeFunction(".*", +[](const lcm::ReceiveBuffer* r, const std::string& c, Rogue* self) { self->on_any(r, c); },
-                          &rogue);
+    lcm.subscribeFunction(
+        ".*", +[](const lcm::ReceiveBuffer* r, const std::string& c, Rogue* self) { self->on_any(r, c); }, &rogue);
     const auto end = Clock::now() + std::chrono::duration<double>(std::stod(argv[3]));
     while (Clock::now() < end) {
         lcm.handleTimeout(2);

@@ -4,16 +4,15 @@
 // damping of Section 3.2.1 and the CG placed for GM_T = 1.84 m (Table 3.1). See docs/hull.md.
 #include <string>
 
-
 #include "detune/plant/mesh.hpp"
 #include "detune/plant/panel_ship.hpp"
 
 namespace detune::plant {
 
 inline constexpr const char* kDefaultHullPath = "data/hulls/dtc281.stl";
-inline constexpr double kDefaultHullLpp = 281.0;          // [m] (Table 3.1)
-inline constexpr double kDefaultHullDesignDraught = 11.8; // [m] (Table 3.1)
-inline constexpr double kDefaultHullGmT = 1.84;           // [m] (Table 3.1)
+inline constexpr double kDefaultHullLpp = 281.0;           // [m] (Table 3.1)
+inline constexpr double kDefaultHullDesignDraught = 11.8;  // [m] (Table 3.1)
+inline constexpr double kDefaultHullGmT = 1.84;            // [m] (Table 3.1)
 
 // File convention of dtc281.stl: x forward from the AP, y port, z up, keel at z = 0. The body
 // origin is midships (Lpp/2 forward of the AP), on the centreline, at the design waterline.

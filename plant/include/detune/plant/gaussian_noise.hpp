@@ -9,16 +9,16 @@ namespace detune::plant {
 // uniform mapping and Box-Muller transform, so the sample sequence does not depend on the
 // library's std::normal_distribution.
 class GaussianNoise {
- public:
-  explicit GaussianNoise(std::uint64_t seed) : gen_(seed) {}
-  // One N(0, 1) sample.
-  double standard();
-  // One N(0, sigma^2) sample; sigma = 0 returns exactly 0 and still consumes one draw, so the
-  // sequence of the other channels does not depend on which noises are switched off.
-  double sample(double sigma) { return sigma * standard(); }
+  public:
+    explicit GaussianNoise(std::uint64_t seed) : gen_(seed) {}
+    // One N(0, 1) sample.
+    double standard();
+    // One N(0, sigma^2) sample; sigma = 0 returns exactly 0 and still consumes one draw, so the
+    // sequence of the other channels does not depend on which noises are switched off.
+    double sample(double sigma) { return sigma * standard(); }
 
- private:
-  std::mt19937_64 gen_;
+  private:
+    std::mt19937_64 gen_;
 };
 
 // SplitMix64 finaliser: derives well-separated per-sensor seeds from one scenario seed.

@@ -19,22 +19,22 @@ namespace detune::plant {
 // A regular head wave frozen with a crest at body x = crest_x (the wave the ship meets in
 // head seas at lambda ~ Lpp, the parametric-roll case).
 struct FrozenWave {
-  double length = 0.0;   // lambda [m], > 0
-  double height = 0.0;   // H = 2 zeta0 [m], >= 0, H / lambda < 1 / 7 (the steepest a wave can be)
-  double crest_x = 0.0;  // body x of a crest [m]
-  void validate() const;  // throws std::invalid_argument naming the field
+    double length = 0.0;    // lambda [m], > 0
+    double height = 0.0;    // H = 2 zeta0 [m], >= 0, H / lambda < 1 / 7 (the steepest a wave can be)
+    double crest_x = 0.0;   // body x of a crest [m]
+    void validate() const;  // throws std::invalid_argument naming the field
 };
 
 struct RightingArmPoint {
-  double heel = 0.0;  // phi [rad], positive starboard down
-  double gz = 0.0;    // [m]
-  Pose pose;          // heave and trim that balance it
+    double heel = 0.0;  // phi [rad], positive starboard down
+    double gz = 0.0;    // [m]
+    Pose pose;          // heave and trim that balance it
 };
 
 struct RightingArmOptions {
-  double water_density = 1025.0;  // [kg/m^3]
-  double gravity = 9.81;          // [m/s^2]
-  std::optional<FrozenWave> wave;  // none: calm water
+    double water_density = 1025.0;   // [kg/m^3]
+    double gravity = 9.81;           // [m/s^2]
+    std::optional<FrozenWave> wave;  // none: calm water
 };
 
 // GZ at `heel`, starting the heave/trim Newton iteration from `guess` (the upright equilibrium
@@ -45,22 +45,19 @@ RightingArmPoint righting_arm(const Mesh& mesh, const MassProperties& body_cg, d
 
 // GZ at 0, step, 2 step, ... up to heel_max (inclusive when it falls on the grid), each
 // solution starting from the previous one. heel_step in (0, heel_max], heel_max in (0, 90 deg).
-std::vector<RightingArmPoint> righting_arm_curve(const Mesh& mesh, const MassProperties& body_cg,
-                                                 double heel_max, double heel_step,
-                                                 const RightingArmOptions& options);
+std::vector<RightingArmPoint> righting_arm_curve(const Mesh& mesh, const MassProperties& body_cg, double heel_max,
+                                                 double heel_step, const RightingArmOptions& options);
 
 // GM as the slope of GZ at the upright, (GZ(d) - GZ(-d)) / (2 d) with d = 0.25 deg: on a wave
 // the GM the ship has there, in calm water the equilibrium's GM_T plus d^2 (BM/2 - GM/6) for
 // a wall-sided hull (2e-5 relative, 0.1 mm for the default hull).
-double metacentric_height_from_gz(const Mesh& mesh, const MassProperties& body_cg,
-                                  const RightingArmOptions& options);
+double metacentric_height_from_gz(const Mesh& mesh, const MassProperties& body_cg, const RightingArmOptions& options);
 
 // What `detune hydrostatics --mass --cg` adds to its report: the calm-water GZ curve over
 // [0, heel_max] every heel_step, and with `wave` (crest_x in the body frame) the curve on it
 // and the GM with a crest and with a trough at mid-length of the hull (the extremes of the
 // GM variation that pumps parametric roll).
-void add_righting_arms(HydrostaticReport& report, const Mesh& mesh, const MassProperties& body_cg,
-                       double heel_max, double heel_step, const RightingArmOptions& calm,
-                       const std::optional<FrozenWave>& wave);
+void add_righting_arms(HydrostaticReport& report, const Mesh& mesh, const MassProperties& body_cg, double heel_max,
+                       double heel_step, const RightingArmOptions& calm, const std::optional<FrozenWave>& wave);
 
 }  // namespace detune::plant

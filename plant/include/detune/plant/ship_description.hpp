@@ -18,42 +18,42 @@
 namespace detune::plant {
 
 struct ShipDescription {
-  std::string source;     // the file, for messages
-  std::string mesh_path;  // STL/OBJ in the z-up convention (x forward, y port, z up, keel at 0)
-  // Body origin in the mesh file frame [m]; default: mid-length of the mesh, centreline, on the
-  // upright loaded waterline.
-  std::optional<Eigen::Vector3d> origin;
-  std::optional<double> lpp;  // [m]; default: the mesh's length
-  // Exactly one of each pair.
-  std::optional<double> draught, mass;  // mean draught above the keel [m] / mass [kg]
-  std::optional<double> gm_t, kg;       // transverse metacentric height / CG above the keel [m]
-  double kxx = 0.0, kyy = 0.0, kzz = 0.0;  // radii of gyration about the CG [m]
-  // Roll damping: at most one; with neither, the [hydrodynamics] damping's D44 stands.
-  std::optional<double> roll_zeta;  // fraction of critical at the natural roll frequency [-]
-  std::optional<double> d44;        // linear roll damping [N m s]
-  std::optional<Matrix6d> added_mass, damping;  // about the body origin, SI, required
-  std::string hydrodynamics_source;  // where they came from (for the report)
-  double water_density = 1025.0;
+    std::string source;     // the file, for messages
+    std::string mesh_path;  // STL/OBJ in the z-up convention (x forward, y port, z up, keel at 0)
+    // Body origin in the mesh file frame [m]; default: mid-length of the mesh, centreline, on the
+    // upright loaded waterline.
+    std::optional<Eigen::Vector3d> origin;
+    std::optional<double> lpp;  // [m]; default: the mesh's length
+    // Exactly one of each pair.
+    std::optional<double> draught, mass;     // mean draught above the keel [m] / mass [kg]
+    std::optional<double> gm_t, kg;          // transverse metacentric height / CG above the keel [m]
+    double kxx = 0.0, kyy = 0.0, kzz = 0.0;  // radii of gyration about the CG [m]
+    // Roll damping: at most one; with neither, the [hydrodynamics] damping's D44 stands.
+    std::optional<double> roll_zeta;              // fraction of critical at the natural roll frequency [-]
+    std::optional<double> d44;                    // linear roll damping [N m s]
+    std::optional<Matrix6d> added_mass, damping;  // about the body origin, SI, required
+    std::string hydrodynamics_source;             // where they came from (for the report)
+    double water_density = 1025.0;
 };
 
 // What was derived, in words and numbers, for the commissioning report and `detune ship`.
 struct ShipDerivation {
-  std::vector<std::string> lines;
+    std::vector<std::string> lines;
 };
 
 struct ShipModel {
-  Mesh hull;
-  PanelShipParams params;
-  ShipDerivation derivation;
+    Mesh hull;
+    PanelShipParams params;
+    ShipDerivation derivation;
 };
 
 // The hull at its body origin and the rigid body the loading gives (no hydrodynamics needed:
 // what tools/ship_hydrodynamics.py starts from).
 struct ShipLoading {
-  Mesh hull;
-  double mass = 0.0, draught = 0.0, gm_t = 0.0;   // [kg], upright keel draught [m], [m]
-  Eigen::Vector3d cg = Eigen::Vector3d::Zero();   // body frame [m]
-  Eigen::Matrix3d inertia = Eigen::Matrix3d::Zero();  // J_b about the body origin [kg m^2]
+    Mesh hull;
+    double mass = 0.0, draught = 0.0, gm_t = 0.0;       // [kg], upright keel draught [m], [m]
+    Eigen::Vector3d cg = Eigen::Vector3d::Zero();       // body frame [m]
+    Eigen::Matrix3d inertia = Eigen::Matrix3d::Zero();  // J_b about the body origin [kg m^2]
 };
 
 // Throws std::invalid_argument as make_ship does for the hull and the loading.
