@@ -72,3 +72,9 @@ add_test(NAME "sil: outputs over udpm - failed writes, colliding paths, interrup
   COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/outputs_two_process.sh $<TARGET_FILE:detune>
           ${CMAKE_BINARY_DIR}/test-out/outputs
   WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
+
+# detune nmea listen hears a live nmea450 run on the standard ports (serial: they are the host's).
+add_test(NAME "sil: detune nmea listen hears a live nmea450 run's heading sentences, checked"
+  COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/nmea_listen.sh $<TARGET_FILE:detune> ${CMAKE_BINARY_DIR}/test-out/nmea-listen
+  WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
+set_tests_properties("sil: detune nmea listen hears a live nmea450 run's heading sentences, checked" PROPERTIES RUN_SERIAL TRUE)
