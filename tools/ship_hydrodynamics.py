@@ -151,6 +151,8 @@ def main(argv=None):
         partial = out + ".partial"
         with open(partial, "w") as f:
             f.write(with_hydrodynamics(text, source, added_mass, damping))
+            f.flush()
+            os.fsync(f.fileno())  # on the disk before it replaces the ship file
         os.replace(partial, out)
         print(f"{out}: [hydrodynamics] written")
         return 0

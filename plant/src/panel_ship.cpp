@@ -35,15 +35,16 @@ Eigen::Matrix3d skew(const Eigen::Vector3d& v) {
     s << 0, -v.z(), v.y(), v.z(), 0, -v.x(), -v.y(), v.x(), 0;
     return s;
 }
-Matrix6d rigid_body_mass(const PanelShipParams& p) {
+}  // namespace
+
+Matrix6d PanelShipParams::rigid_body_mass() const {
     Matrix6d m = Matrix6d::Zero();
-    m.topLeftCorner<3, 3>() = p.mass * Eigen::Matrix3d::Identity();
-    m.topRightCorner<3, 3>() = -p.mass * skew(p.cg);
-    m.bottomLeftCorner<3, 3>() = p.mass * skew(p.cg);
-    m.bottomRightCorner<3, 3>() = p.inertia;
+    m.topLeftCorner<3, 3>() = mass * Eigen::Matrix3d::Identity();
+    m.topRightCorner<3, 3>() = -mass * skew(cg);
+    m.bottomLeftCorner<3, 3>() = mass * skew(cg);
+    m.bottomRightCorner<3, 3>() = inertia;
     return m;
 }
-}  // namespace
 
 void PanelShipParams::validate() const {
     const std::string o = "PanelShipParams";
@@ -58,7 +59,7 @@ void PanelShipParams::validate() const {
     require(added_mass.allFinite() && (added_mass - added_mass.transpose()).cwiseAbs().maxCoeff() <=
                                           1e-9 * std::max(1.0, added_mass.cwiseAbs().maxCoeff()),
             "PanelShipParams.added_mass", "must be finite and symmetric", 0.0);
-    const Matrix6d m = rigid_body_mass(*this) + added_mass;
+    const Matrix6d m = rigid_body_mass() + added_mass;
     require(m.llt().info() == Eigen::Success, "PanelShipParams.added_mass", "M_RB + M_A must be positive definite",
             0.0);
     require(damping.allFinite(), "PanelShipParams.damping", "must be finite", 0.0);
@@ -92,7 +93,7 @@ PanelShip::PanelShip(const Mesh& hull, const PanelShipParams& params, const Wave
     require(std::abs(waves.gravity() - p_.gravity) <= 1e-12 * p_.gravity, "PanelShip.waves.gravity",
             "must equal PanelShipParams.gravity", waves.gravity());
     p_.panels.water_density = p_.water_density;
-    M_ = rigid_body_mass(p_) + p_.added_mass;
+    M_ = p_.rigid_body_mass() + p_.added_mass;
     Minv_ = M_.inverse();
     eq_ = solve_equilibrium(hull, MassProperties{p_.mass, p_.cg}, p_.water_density, p_.gravity,
                             p_.equilibrium_max_iterations);

@@ -129,8 +129,10 @@ std::vector<RightingArmPoint> righting_arm_curve(const Mesh& mesh, const MassPro
     std::vector<RightingArmPoint> curve;
     Pose pose = upright_start(mesh, body_cg, options);
     const int n = static_cast<int>(std::floor(heel_max / heel_step + 1e-9));
-    for (int i = 0; i <= n; ++i) {
-        const double heel = i * heel_step;
+    std::vector<double> heels;
+    for (int i = 0; i <= n; ++i) heels.push_back(i * heel_step);
+    if (heel_max - heels.back() > 1e-9 * heel_max) heels.push_back(heel_max);  // the curve ends where asked
+    for (const double heel : heels) {
         pose = balance_at(b, heel, pose);
         curve.push_back({heel, b.gz(pose), pose});
     }

@@ -108,6 +108,22 @@ void apply_roll_damping(const ShipDescription& d, double mass, double gm_t, Pane
     }
 }
 
+// M_A symmetric (to 1e-9 of its largest entry) and M_RB + M_A positive definite, refused
+// naming the ship file's key: the plant's C(nu) of Section 3.1.2 needs M = M^T > 0.
+void check_added_mass(const ShipDescription& d, const PanelShipParams& p) {
+    const Matrix6d& a = p.added_mass;
+    Eigen::Index i = 0, j = 0;
+    const double asym = (a - a.transpose()).cwiseAbs().maxCoeff(&i, &j);
+    if (asym > 1e-9 * std::max(1.0, a.cwiseAbs().maxCoeff()))
+        refuse(d, "hydrodynamics.added_mass is not symmetric: row " + std::to_string(i + 1) + " column " +
+                      std::to_string(j + 1) + " is " + number(a(i, j)) + ", its mirror " + number(a(j, i)) +
+                      " (give (A + A^T) / 2)");
+    if ((p.rigid_body_mass() + a).llt().info() != Eigen::Success)
+        refuse(d,
+               "hydrodynamics.added_mass makes M_RB + M_A not positive definite (a negative added inertia larger "
+               "than the ship's own?)");
+}
+
 }  // namespace
 
 void scale_thesis_propulsion(double lpp, PanelShipParams& p, ShipDerivation& out) {
@@ -172,6 +188,7 @@ ShipModel make_ship(const ShipDescription& d) {
          "J_b about the body origin: diag " + number(p.inertia(0, 0)) + ", " + number(p.inertia(1, 1)) + ", " +
              number(p.inertia(2, 2)) + " kg m^2, J13 " + number(p.inertia(0, 2)) + " kg m^2",
          "added mass and damping: " + (d.hydrodynamics_source.empty() ? "given" : d.hydrodynamics_source)});
+    check_added_mass(d, p);
     p.validate();
     return s;
 }

@@ -13,6 +13,7 @@
 #include "detune/plant/righting_arm.hpp"
 #include "detune/plant/ship_description.hpp"
 #include "scenario/real_text.hpp"
+#include "nodes/json_string.hpp"
 #include "scenario/ship_file.hpp"
 #include "detune/plant/mesh.hpp"
 
@@ -26,6 +27,7 @@
 
 namespace {
 
+using detune::sil::json_string;
 using detune::sil::real_text;
 
 using detune::sil::Scenario;
@@ -62,8 +64,9 @@ struct HydrostaticsOptions {
     std::string mesh;
     std::optional<std::string> draught, mass;
     std::string cg, convention = "z-up";
-    std::string ship;  // a ship file instead of MESH --mass --cg
-    std::string rho = "1025", heel_max = "60", heel_step = "5";
+    std::string ship;                // a ship file instead of MESH --mass --cg
+    std::optional<std::string> rho;  // default 1025 kg/m^3
+    std::string heel_max = "60", heel_step = "5";
     std::optional<std::string> wave_length, wave_height, crest_at;
 };
 
@@ -133,14 +136,16 @@ int cmd_hydrostatics(const HydrostaticsOptions& given) {
     HydrostaticsOptions o = given;
     std::optional<detune::plant::ShipLoading> ship;
     if (!o.ship.empty()) {
-        if (!o.mesh.empty() || o.mass || !o.cg.empty() || o.draught)
-            throw std::invalid_argument("--ship gives the hull and the loading: no MESH, --draught, --mass or --cg");
+        if (!o.mesh.empty() || o.mass || !o.cg.empty() || o.draught || o.rho || o.convention != "z-up")
+            throw std::invalid_argument(
+                "--ship gives the hull, its convention, the loading and the water: no MESH, --draught, --mass, --cg, "
+                "--rho or --convention");
         const detune::plant::ShipDescription d = detune::sil::load_ship_file(o.ship);
         ship = detune::plant::derive_loading(d);
         const Eigen::Vector3d cg = ship->hull.frame.to_file(ship->cg);
         o.mass = real_text(ship->mass);
         o.cg = real_text(cg.x()) + "," + real_text(cg.y()) + "," + real_text(cg.z());
-        o.rho = real_text(d.water_density);
+        o.rho = real_text(d.water_density);  // the ship file's water
     } else if (o.mesh.empty()) {
         throw std::invalid_argument("give a hull: MESH (with --draught or --mass/--cg) or --ship FILE");
     }
@@ -158,8 +163,9 @@ int cmd_hydrostatics(const HydrostaticsOptions& given) {
         if (!(kg > 0.0)) throw std::invalid_argument("--mass '" + *o.mass + "': must be > 0 kg");
         mass = detune::plant::MassProperties{kg, parse_cg(o.cg)};
     }
-    const double rho = finite_number("--rho", o.rho, "kg/m^3");
-    if (!(rho > 0.0)) throw std::invalid_argument("--rho '" + o.rho + "': must be > 0 kg/m^3");
+    const std::string rho_text = o.rho.value_or("1025");
+    const double rho = finite_number("--rho", rho_text, "kg/m^3");
+    if (!(rho > 0.0)) throw std::invalid_argument("--rho '" + rho_text + "': must be > 0 kg/m^3");
     if (o.wave_length.has_value() != o.wave_height.has_value())
         throw std::invalid_argument("--wave-length and --wave-height go together (a regular head wave, m)");
     if ((o.wave_length || o.crest_at) && !o.mass)
@@ -184,8 +190,8 @@ int cmd_ship(const std::string& path) {
     auto vec = [](const Eigen::Vector3d& v) {
         return "[" + real_text(v.x()) + ", " + real_text(v.y()) + ", " + real_text(v.z()) + "]";
     };
-    std::cout << "{\"source\": \"" << d.source << "\", \"mesh\": \"" << d.mesh_path
-              << "\", \"origin_m\": " << vec(origin)
+    std::cout << "{\"source\": " << json_string(d.source) << ", \"mesh\": " << json_string(d.mesh_path)
+              << ", \"origin_m\": " << vec(origin)
               << ", \"lpp_m\": " << real_text(d.lpp.value_or(l.hull.max_corner().x() - l.hull.min_corner().x()))
               << ", \"water_density\": " << real_text(d.water_density) << ", \"mass_kg\": " << real_text(l.mass)
               << ", \"draught_m\": " << real_text(l.draught) << ", \"gm_t_m\": " << real_text(l.gm_t)

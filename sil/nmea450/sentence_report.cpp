@@ -3,6 +3,7 @@
 #include "detune/nmea_sentence.h"
 #include "detune/nmea_tag_block.h"
 #include "nodes/channels.hpp"
+#include "nodes/json_string.hpp"
 #include "scenario/real_text.hpp"
 
 #include <cmath>
@@ -21,14 +22,8 @@ constexpr const char* kValueNames[DTN_INPUT_COUNT][DTN_INPUT_MAX_VALUES] = {
     {"rudder_angle_rad", nullptr, nullptr, nullptr, nullptr, nullptr},
 };
 
-// A JSON string of what the firmware's parser let through (printable ASCII), escaped anyway.
 std::string quoted(std::string_view text) {
-    std::string out = "\"";
-    for (const char c : text) {
-        if (c == '"' || c == '\\') out += '\\';
-        out += c;
-    }
-    return out + "\"";
+    return json_string(text);
 }
 
 std::string number(double v) {

@@ -2,6 +2,8 @@
 
 #include <algorithm>
 #include <cmath>
+#include "nodes/json_string.hpp"
+
 #include <iomanip>
 #include <sstream>
 
@@ -11,18 +13,7 @@ constexpr double kRadToDeg = 180.0 / M_PI;
 constexpr double kSettledRollDeg = 2.0;  // issue 5: "final roll amplitude < 2 deg within 600 s of activation"
 
 std::string quoted(const std::string& s) {
-    std::ostringstream o;
-    o << '"';
-    for (char c : s) {
-        if (c == '"' || c == '\\')
-            o << '\\' << c;
-        else if (static_cast<unsigned char>(c) < 0x20)
-            o << "\\u" << std::hex << std::setw(4) << std::setfill('0') << int(c);
-        else
-            o << c;
-    }
-    o << '"';
-    return o.str();
+    return json_string(s);
 }
 std::string number(double v) {
     if (!std::isfinite(v)) return "null";

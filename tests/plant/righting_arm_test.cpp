@@ -43,6 +43,11 @@ TEST_CASE("righting arm: box barge equals the wall-sided formula up to deck imme
         // stays.
         CHECK(p.pose.heave == Approx(curve.front().pose.heave).margin(1e-7));
     }
+    // A step that does not divide the range still ends the curve at heel_max: 0, 7, ..., 28, 30 deg.
+    const auto uneven = righting_arm_curve(box.mesh, box.mass(), 30 * kDegToRad, 7 * kDegToRad, {});
+    REQUIRE(uneven.size() == 6);
+    CHECK(uneven.back().heel == Approx(30 * kDegToRad).epsilon(1e-15));
+    CHECK(uneven.back().gz == Approx(curve.back().gz).margin(1e-9));  // the same 30 deg point
     // Past deck immersion the formula overestimates GZ: at 40 deg the deck edge is under.
     const RightingArmPoint deep = righting_arm(box.mesh, box.mass(), 40 * kDegToRad, {});
     const double t40 = std::tan(40 * kDegToRad);

@@ -105,6 +105,8 @@ refused "--crest-at needs --wave-length and --wave-height" "$hull" "${loading[@]
 refused "--heel-step '0': must be in (0, --heel-max] deg" "$hull" "${loading[@]}" --heel-step 0
 refused "--heel-max '90': must be in (0, 90) deg" "$hull" "${loading[@]}" --heel-max 90
 refused "--rho '-1': must be > 0 kg/m^3" "$hull" --draught 11.8 --rho -1
+refused "--ship gives the hull, its convention, the loading and the water: no MESH, --draught, --mass, --cg, --rho or --convention" \
+  --ship data/ships/dtc281.toml --rho 1000
 
 # A draught at the hull's depth is answered, with a warning on stderr and in the JSON.
 json=$("$detune" hydrostatics "$hull" --draught 24.00480461 2>"$out/stderr")

@@ -146,6 +146,16 @@ TEST_CASE("ship file: bad files are refused naming the file, the line and the ke
                   "[hull]\nmesh = \"wigley.obj\"\n[loading]\ndraught_m = 6.25\ngm_t_m = 0.8\n"
                   "kxx_m = 4\nkyy_m = 25\nkzz_m = 25\n")
               .find("no [hydrodynamics] added_mass and damping") != std::string::npos);
+    const std::string lopsided =
+        std::string(
+            "[hull]\nmesh = \"wigley.obj\"\n[loading]\ndraught_m = 6.25\ngm_t_m = 0.8\n"
+            "kxx_m = 4\nkyy_m = 25\nkzz_m = 25\n[hydrodynamics]\n") +
+        "added_mass = [[0,0,0,0,0,0],[0,0,0,0,0,0],[0,0,0,0,1e6,0],[0,0,0,0,0,0],"
+        "[0,0,0,0,0,0],[0,0,0,0,0,0]]\ndamping = " +
+        "[[0,0,0,0,0,0],[0,0,0,0,0,0],[0,0,0,0,0,0],[0,0,0,0,0,0],[0,0,0,0,0,0],[0,0,0,0,0,0]]\n";
+    CHECK(refused("lopsided.toml", lopsided) ==
+          p + "lopsided.toml: hydrodynamics.added_mass is not symmetric: row 5 column 3 is 0, its mirror 1e+06 "
+              "(give (A + A^T) / 2)");
     CHECK(refused("nomesh.toml", "[loading]\ndraught_m = 6.25\n") ==
           p + "nomesh.toml: 'hull.mesh' is missing (the hull's STL/OBJ, relative to this file)");
 }

@@ -55,6 +55,8 @@ struct PanelShipParams : PropulsionParams, SteeringGearParams {
     // replaced by their mean -7.815e8 (C(nu) of Section 3.1.2 needs M = M^T).
     static Matrix6d section_3_2_1_added_mass();
     static Matrix6d section_3_2_1_damping();
+    // M_RB about the body origin (Section 3.1.2): m and m S(r_bg) off the diagonal, J_b.
+    Matrix6d rigid_body_mass() const;
     // Throws std::invalid_argument naming the first non-physical field.
     void validate() const;
 };

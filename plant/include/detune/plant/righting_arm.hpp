@@ -43,8 +43,9 @@ struct RightingArmOptions {
 RightingArmPoint righting_arm(const Mesh& mesh, const MassProperties& body_cg, double heel,
                               const RightingArmOptions& options, const std::optional<Pose>& guess = {});
 
-// GZ at 0, step, 2 step, ... up to heel_max (inclusive when it falls on the grid), each
-// solution starting from the previous one. heel_step in (0, heel_max], heel_max in (0, 90 deg).
+// GZ at 0, step, 2 step, ... and at heel_max itself (the last interval shorter if the step
+// does not divide it), each solution starting from the previous one. heel_step in (0, heel_max], heel_max in (0, 90
+// deg).
 std::vector<RightingArmPoint> righting_arm_curve(const Mesh& mesh, const MassProperties& body_cg, double heel_max,
                                                  double heel_step, const RightingArmOptions& options);
 
