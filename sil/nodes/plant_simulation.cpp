@@ -11,6 +11,7 @@
 #include <toml++/toml.h>
 
 #include <cmath>
+#include <iostream>
 #include <filesystem>
 #include <sstream>
 #include <stdexcept>
@@ -229,7 +230,13 @@ plant::ShipDescription ship_description_of(const Scenario& s) {
         throw ScenarioError(s.source() + ": plant.model = \"6dof\" needs a ship: " + plant::kDefaultShipPath +
                             " was not found and plant.ship is empty");
     plant::ShipDescription d = load_ship_file(path);
-    if (!s.string("plant.hull").empty()) d.mesh_path = s.string("plant.hull");
+    if (!s.string("plant.hull").empty()) {
+        // Said, not silent: the loading is re-derived on the new hull, but the radii, the roll
+        // damping and the [hydrodynamics] matrices are the ship file's, made for its own hull.
+        std::cerr << "plant: plant.hull = " << s.string("plant.hull") << " replaces the mesh of " << path
+                  << "; its radii of gyration, roll damping and hydrodynamics are kept (give a ship file of its own)\n";
+        d.mesh_path = s.string("plant.hull");
+    }
     return d;
 }
 
