@@ -239,7 +239,11 @@ void add_key_options(CLI::App* cmd, RunOptions& o, bool child_options) {
 int cmd_sim(RunOptions o) {
     const Scenario scenario = Scenario::load(o.scenario_path, o.overrides);
     resolve_outputs(o, scenario);
-    refuse_colliding_paths(o.log_path, o.summary_path, scenario, o.scenario_path);
+    // The bridge child keeps its checkpoint beside the log (removed at start, rewritten during the run).
+    refuse_colliding_paths({{"log", o.log_path},
+                            {"summary", o.summary_path},
+                            {"bridge checkpoint", sil::bridge_checkpoint_path(o.log_path)}},
+                           scenario_inputs(scenario, o.scenario_path));
     sil::install_stop_handlers();
     RunSummary summary;
     if (scenario.string("run.transport") == "memq") {
@@ -280,6 +284,11 @@ int cmd_plant(RunOptions o) {
 
 int cmd_bridge(const RunOptions& o) {
     const Scenario scenario = Scenario::load(o.scenario_path, o.overrides);
+    if (!o.checkpoint_path.empty()) {
+        auto inputs = scenario_inputs(scenario, o.scenario_path);
+        inputs.push_back({"key file (--key-file)", o.key_file});
+        refuse_colliding_paths({{"checkpoint (--checkpoint)", o.checkpoint_path}}, inputs);
+    }
     const RunKey key = key_of(o, "bridge");
     sil::install_stop_handlers();
     const std::string url = o.lcm_url.empty() ? sil::run_lcm_url(scenario.string("run.lcm_url"), false) : o.lcm_url;

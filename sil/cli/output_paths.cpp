@@ -32,17 +32,20 @@ void refuse_colliding_paths(const std::vector<NamedPath>& outputs, const std::ve
     }
 }
 
-void refuse_colliding_paths(const std::string& log_path, const std::string& summary_path, const sil::Scenario& scenario,
-                            const std::string& scenario_path) {
+std::vector<NamedPath> scenario_inputs(const sil::Scenario& scenario, const std::string& scenario_path) {
     const bool six_dof = scenario.string("plant.model") == "6dof";
     std::string hull = scenario.string("plant.hull"), ship = scenario.string("plant.ship");
     if (hull.empty() && six_dof) hull = plant::find_default_hull();
     if (ship.empty() && six_dof) ship = plant::find_default_ship();
-    refuse_colliding_paths({{"log", log_path}, {"summary", summary_path}},
-                           {{"scenario file", scenario_path},
-                            {"ship file (plant.ship)", ship},
-                            {"hull (plant.hull)", hull},
-                            {"heading file (plant.heading_file)", scenario.string("plant.heading_file")}});
+    return {{"scenario file", scenario_path},
+            {"ship file (plant.ship)", ship},
+            {"hull (plant.hull)", hull},
+            {"heading file (plant.heading_file)", scenario.string("plant.heading_file")}};
+}
+
+void refuse_colliding_paths(const std::string& log_path, const std::string& summary_path, const sil::Scenario& scenario,
+                            const std::string& scenario_path) {
+    refuse_colliding_paths({{"log", log_path}, {"summary", summary_path}}, scenario_inputs(scenario, scenario_path));
 }
 
 }  // namespace detune::cli

@@ -21,4 +21,8 @@ struct NamedPath {
 };
 void refuse_colliding_paths(const std::vector<NamedPath>& outputs, const std::vector<NamedPath>& inputs);
 
+// The files a run reads: the scenario file and the files it names (plant.ship,
+// plant.hull, with the 6-DOF defaults when empty, plant.heading_file); empty paths are none.
+std::vector<NamedPath> scenario_inputs(const sil::Scenario& scenario, const std::string& scenario_path);
+
 }  // namespace detune::cli

@@ -66,7 +66,7 @@ bool CommandListener::take_step(int64_t step, int64_t utime, double timeout_s) {
             if (left <= 0.0 ||
                 !sockets_[static_cast<size_t>(i)]->receive(datagram, static_cast<int>(std::ceil(left * 1000.0))))
                 return false;
-            const int64_t marker = read_datagram(datagram);
+            const int64_t marker = read_datagram(kCommandGroups[i], datagram);
             if (marker == -2) continue;  // the plant's own, heard back: not logged twice
             if (log_)
                 log_->write(log_channel(kCommandGroups[i]), utime, datagram.data(),
@@ -109,7 +109,7 @@ void CommandListener::apply(const dtn_nmea_sentence_t& s) {
 }
 
 // -2: a datagram of the plant's own sources only; else the step of the bridge's marker in it, or -1.
-int64_t CommandListener::read_datagram(const std::string& datagram) {
+int64_t CommandListener::read_datagram(Group group, const std::string& datagram) {
     if (dtn_nmea450_check_header(datagram.data(), datagram.size()) != DTN_NMEA_OK) {
         count_(Rejection::Malformed);
         return -1;
@@ -126,8 +126,17 @@ int64_t CommandListener::read_datagram(const std::string& datagram) {
             continue;
         }
         const std::string source(line.source);
-        if (source == kPlantTickSfi || sources_.channel_of(source) >= 0) continue;
+        // The plant's own, heard back: its markers, and its sensors' lines on their own group
+        // (the speed log and the GNSS on NAVD, the shaft on PROP). A sensor's SFI on another
+        // group (none sends on BAM1) is not the plant's: refused as a foreign source.
+        const int channel = sources_.channel_of(source);
+        if (source == kPlantTickSfi || (channel >= 0 && group_of(static_cast<SensorChannel>(channel)) == group))
+            continue;
         own_only = false;
+        if (channel >= 0) {
+            count_(Rejection::ForeignSource);
+            continue;
+        }
         if (!admit(source, line.has_line_count, line.line_count)) continue;
         const std::string text(line.sentence, line.sentence_length);
         if (const int64_t tick = tick_step(text); tick >= 0) {

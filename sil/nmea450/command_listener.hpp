@@ -49,7 +49,7 @@ class CommandListener {
 
   private:
     // The step of the bridge's marker if the datagram held one, else -1.
-    int64_t read_datagram(const std::string& datagram);
+    int64_t read_datagram(Group group, const std::string& datagram);
     bool admit(const std::string& source, bool has_line_count, uint32_t line_count);
     void apply(const dtn_nmea_sentence_t& sentence);
 

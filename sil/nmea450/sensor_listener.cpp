@@ -146,7 +146,7 @@ int64_t SensorListener::read_datagram(Group group, const std::string& datagram, 
         if (sfi == kPlantTickSfi) {
             const int64_t tick = tick_step(sentence);
             if (tick < 0)
-                refuse(Refusal::WrongChannel);
+                refuse(Refusal::Sentence);  // not a $PDTN,TCK marker: a malformed sentence (Rejection::Malformed)
             else
                 marker = tick;
             continue;

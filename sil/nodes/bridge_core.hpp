@@ -22,9 +22,10 @@ class BridgeCore {
                               dtn_bridge_status_t& status) = 0;
     // Its non-volatile memory (firmware/include/detune/checkpoint.h). Before the first step:
     // resume from a record, now_utime_us being the first cycle's time; the age of the record
-    // (s, 0 if its header is unreadable) goes to age_s. A refusal leaves the core fresh.
-    virtual dtn_checkpoint_outcome_t resume(const std::vector<uint8_t>& record, int64_t now_utime_us,
-                                            double& age_s) = 0;
+    // (s, 0 if its header is unreadable) goes to age_s, the first failing value of a record
+    // refused as bad content to bad_field (else nullptr). A refusal leaves the core fresh.
+    virtual dtn_checkpoint_outcome_t resume(const std::vector<uint8_t>& record, int64_t now_utime_us, double& age_s,
+                                            const char*& bad_field) = 0;
     // After a step stamped utime_us: the record to keep, if one is due (else empty).
     virtual std::vector<uint8_t> checkpoint(int64_t utime_us) = 0;
 };
@@ -47,10 +48,11 @@ class InProcessBridgeCore final : public BridgeCore {
                       dtn_bridge_status_t& status) override {
         return dtn_bridge_step(&state_, &params_, &inputs, &command, &status);
     }
-    dtn_checkpoint_outcome_t resume(const std::vector<uint8_t>& record, int64_t now_utime_us, double& age_s) override {
+    dtn_checkpoint_outcome_t resume(const std::vector<uint8_t>& record, int64_t now_utime_us, double& age_s,
+                                    const char*& bad_field) override {
         dtn_real_t age = 0;
         const auto outcome = dtn_checkpoint_restore(&state_, &params_, &checkpoint_params_, config_id_, now_utime_us,
-                                                    record.data(), record.size(), &age);
+                                                    record.data(), record.size(), &age, &bad_field);
         age_s = static_cast<double>(age);
         return outcome;
     }

@@ -226,7 +226,8 @@ void BridgeNode::on_tick(const lcm::ReceiveBuffer* rbuf, const std::string&) {
 void BridgeNode::resume_from_checkpoint(int64_t utime) {
     if (checkpoint_path_.empty()) return;
     double age = 0.0;
-    const auto outcome = core_->resume(read_whole_file(checkpoint_path_), utime, age);
+    const char* bad_field = nullptr;
+    const auto outcome = core_->resume(read_whole_file(checkpoint_path_), utime, age, bad_field);
     checkpoint_outcome_ = outcome;
     if (outcome == DTN_CHECKPOINT_NONE) return;
     std::ostringstream line;
@@ -239,6 +240,8 @@ void BridgeNode::resume_from_checkpoint(int64_t utime) {
              << (outcome == DTN_CHECKPOINT_STALE
                      ? " (bridge.checkpoint_max_age = " + real_text(scenario_.real("bridge.checkpoint_max_age")) + " s)"
                      : std::string())
+             << (outcome == DTN_CHECKPOINT_BAD_CONTENT && bad_field != nullptr ? " (" + std::string(bad_field) + ")"
+                                                                               : std::string())
              << "; starting fresh";
     std::cerr << line.str() << "\n";
 }

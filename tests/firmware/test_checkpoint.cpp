@@ -59,10 +59,11 @@ struct Bridge {
         return out;
     }
     dtn_checkpoint_outcome_t restore(const std::vector<uint8_t>& record, int64_t now_utime_us,
-                                     uint64_t config = kConfig) {
+                                     uint64_t config = kConfig, const char** bad_field = nullptr) {
         dtn_checkpoint_params_t cp;
         dtn_checkpoint_default_params(&cp);
-        return dtn_checkpoint_restore(&s, &p, &cp, config, now_utime_us, record.data(), record.size(), nullptr);
+        return dtn_checkpoint_restore(&s, &p, &cp, config, now_utime_us, record.data(), record.size(), nullptr,
+                                      bad_field);
     }
 };
 
@@ -209,7 +210,7 @@ TEST_CASE("checkpoint: older than max_age, or written after now, is stale") {
     dtn_checkpoint_default_params(&cp);
     dtn_real_t age = -1.0;
     CHECK(dtn_checkpoint_restore(&at_limit.s, &at_limit.p, &cp, kConfig, kWrittenAt + 60000000LL, r.data(), r.size(),
-                                 &age) == DTN_CHECKPOINT_RESTORED);  // exactly 60 s: still accepted
+                                 &age, nullptr) == DTN_CHECKPOINT_RESTORED);  // exactly 60 s: still accepted
     CHECK(age == 60.0);
 }
 
@@ -230,6 +231,56 @@ TEST_CASE("checkpoint: a sealed record with values no bridge writes is bad conte
     r[407] = 7;  // the return to the mission's phase (offset 407, docs/faults.md): 0..2
     reseal(r);
     check_refused(r, DTN_CHECKPOINT_BAD_CONTENT);
+}
+
+// A refusal for bad content names the first value that failed (docs/faults.md, "bad content").
+TEST_CASE("checkpoint: a record refused as bad content names its first failing value") {
+    auto with_integral = [](Bridge& b) {
+        b.p.speed.k_ui = 1e-4;  // the 6-DOF scenarios' bridge.speed.k_ui: z_max = 3 MN / ((m - a11) k_ui)
+        REQUIRE(dtn_bridge_init(&b.s, &b.p) == DTN_OK);
+    };
+    Bridge original;
+    with_integral(original);
+    original.run(0, kWrittenCycle + 1);
+    const double z_max = dtn_speed_controller_integral_bound(&original.p.speed);
+    REQUIRE(z_max > 0.0);
+    auto r = original.save(kWrittenAt);
+    const double beyond = std::nextafter(z_max, 2.0 * z_max);  // the first double beyond the bound
+    std::memcpy(&r[82], &beyond, 8);                           // the speed integral z (offset 82)
+    reseal(r);
+    Bridge fresh;
+    with_integral(fresh);
+    const char* field = "not written";
+    CHECK(fresh.restore(r, kWrittenAt, kConfig, &field) == DTN_CHECKPOINT_BAD_CONTENT);
+    REQUIRE(field != nullptr);
+    CHECK(std::string(field) == "speed_integral");
+    CHECK(fresh.s.speed.integral == 0.0);  // refused: the bridge is not touched
+
+    // At the bound it is a value a bridge writes: restored, and no field named.
+    std::memcpy(&r[82], &z_max, 8);
+    reseal(r);
+    Bridge at_bound;
+    with_integral(at_bound);
+    field = "not written";
+    CHECK(at_bound.restore(r, kWrittenAt, kConfig, &field) == DTN_CHECKPOINT_RESTORED);
+    CHECK(field == nullptr);
+
+    // The other refusals of the bad-content case above, each with its field.
+    r = mid_ramp_record();
+    r[407] = 7;
+    reseal(r);
+    Bridge phase;
+    CHECK(phase.restore(r, kWrittenAt, kConfig, &field) == DTN_CHECKPOINT_BAD_CONTENT);
+    REQUIRE(field != nullptr);
+    CHECK(std::string(field) == "mission_return.phase");
+    r = mid_ramp_record();
+    const double nan = std::numeric_limits<double>::quiet_NaN();
+    std::memcpy(&r[32], &nan, 8);
+    reseal(r);
+    Bridge not_finite;
+    CHECK(not_finite.restore(r, kWrittenAt, kConfig, &field) == DTN_CHECKPOINT_BAD_CONTENT);
+    REQUIRE(field != nullptr);
+    CHECK(std::string(field) == "a value that is not finite");
 }
 
 TEST_CASE("checkpoint: written on the first cycle, every period, and on the activation") {
@@ -314,12 +365,18 @@ TEST_CASE("checkpoint: the speed loop's integral is kept, at offset 82, and the 
     with_integral(amnesic);
     REQUIRE(amnesic.restore(forgotten, kWrittenAt + 50 * 100000LL) == DTN_CHECKPOINT_RESTORED);
     const int k0 = kWrittenCycle + 1 + 50;
+    const double n_before = resumed.s.speed.n_limiter.y;
     resumed.run(k0, k0 + 1);
     amnesic.run(k0, k0 + 1);
     const double integral_thrust = dtn_ship_model_surge_mass(&resumed.p.speed.ship) * k_ui * z;
     CHECK(integral_thrust == Approx(8.38e4).margin(0.01e4));
     CHECK(amnesic.st.thrust_demand - resumed.st.thrust_demand == Approx(integral_thrust).margin(1.0));
-    // One step on: z + (u - u_d) dt, with u - u_d = 0.40 m/s and dt = 0.1 s (or z, held by the
-    // anti-windup); never back at 0.
-    CHECK(resumed.s.speed.integral == Approx(z + 0.040).margin(0.041));
+    // One step on, z is held exactly (this run is deterministic; it is not z + (u - u_d) dt =
+    // z + 0.040): u - u_d = +0.40 m/s asks for less thrust, and the shaft set-point is already
+    // going down at its rate limit n_dot_max (the demand n_cl below the limited n_d: stopped
+    // downwards), so the conditional integration holds z (speed_controller.c, integrate). Not
+    // the shaft limits or the propeller's minimum: those would raise the set-point-limit alarm.
+    CHECK(n_before - resumed.s.speed.n_limiter.y == Approx(resumed.p.speed.n_dot_max * 0.1).margin(1e-9));
+    CHECK((resumed.st.alarms & DTN_ALARM_SETPOINT_LIMIT) == 0u);
+    CHECK(resumed.s.speed.integral == z);
 }

@@ -47,7 +47,21 @@ expect_exit 1 "is the same file as the scenario file" -- "$detune" sim "$out/min
   --log "$out/hardlink.lcmlog" --summary "$out/s.json"
 [ "$(sha256sum < "$out/mine.toml")" = "$before" ] || fail "the scenario file was changed"
 [ ! -e "$out/x.json" ] && [ ! -e "$out/s.json" ] || fail "a refused run wrote an output"
-echo "2. log = summary, log = scenario (also through a hard link): refused, the scenario untouched"
+# The bridge's checkpoint (the log's name with .checkpoint) is an output too.
+mkdir -p "$out/y"
+expect_exit 1 "the bridge checkpoint ($out/y/run.checkpoint) is the same file as the summary ($out/y/run.checkpoint): it would replace it; choose another path" \
+  -- "$detune" sim "$out/mine.toml" "${short[@]}" --log "$out/y/run.lcmlog" --summary "$out/y/run.checkpoint"
+[ ! -e "$out/y/run.lcmlog" ] || fail "a run refused for its checkpoint path wrote its log"
+"$detune" keygen "$out/run.key" > /dev/null
+expect_exit 1 "the checkpoint (--checkpoint) ($out/mine.toml) is the same file as the scenario file ($out/mine.toml): it would overwrite it; choose another path" \
+  -- "$detune" bridge "$out/mine.toml" --key-file "$out/run.key" --checkpoint "$out/mine.toml"
+keybefore=$(sha256sum < "$out/run.key")
+expect_exit 1 "the checkpoint (--checkpoint) ($out/run.key) is the same file as the key file (--key-file) ($out/run.key): it would overwrite it; choose another path" \
+  -- "$detune" bridge "$out/mine.toml" --key-file "$out/run.key" --checkpoint "$out/run.key"
+[ "$(sha256sum < "$out/run.key")" = "$keybefore" ] || fail "the key file was changed"
+[ "$(sha256sum < "$out/mine.toml")" = "$before" ] || fail "the scenario file was changed by detune bridge"
+echo "2. log = summary, log = scenario (also through a hard link), summary = the bridge's checkpoint," \
+     "bridge --checkpoint = scenario or key file: refused, the inputs untouched"
 
 # 3. Interrupted: the run ends in order.
 long=(--set run.duration=20000 --set run.command_timeout=2.0)

@@ -137,11 +137,13 @@ size_t dtn_checkpoint_save(const dtn_bridge_state_t *bridge, const dtn_bridge_pa
  * dtn_bridge_init with the same params. now_utime_us is the clock's time now
  * (the first cycle's utime): the age is now - written. On any refusal bridge
  * is not touched. *age_s (may be NULL) gets the record's age when its header
- * could be read, else 0. */
+ * could be read, else 0. *bad_field (may be NULL) gets, for DTN_CHECKPOINT_BAD_CONTENT,
+ * the name of the first value that failed (a static string, e.g. "speed_integral"),
+ * else NULL. */
 dtn_checkpoint_outcome_t dtn_checkpoint_restore(dtn_bridge_state_t *bridge, const dtn_bridge_params_t *params,
                                                 const dtn_checkpoint_params_t *checkpoint, uint64_t config_id,
                                                 int64_t now_utime_us, const uint8_t *record, size_t size,
-                                                dtn_real_t *age_s);
+                                                dtn_real_t *age_s, const char **bad_field);
 
 #ifdef __cplusplus
 }

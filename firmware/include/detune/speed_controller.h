@@ -91,6 +91,12 @@ dtn_status_t dtn_speed_controller_step(dtn_speed_controller_state_t *state, cons
  * z_max = integral_thrust_max / ((m - a11) k_ui); 0 when k_ui = 0 (z stays 0). */
 dtn_real_t dtn_speed_controller_integral_bound(const dtn_speed_controller_params_t *params);
 
+/* The integral's part of the thrust demand, -(m - a11) k_ui z, N, for the state's z:
+ * the term of (7.41) the step adds, and the bridge's starting demand's (bridge_start.c);
+ * 0 for a NULL argument. */
+dtn_real_t dtn_speed_controller_integral_thrust(const dtn_speed_controller_params_t *params,
+                                                const dtn_speed_controller_state_t *state);
+
 /* Steady-state shaft speed at speed u (clipped to +-u_abs_max): the ship
  * model's calm-water shaft speed (dtn_ship_model_steady_shaft_speed) clamped to
  * [n_min, n_max]. */

@@ -61,7 +61,7 @@ void dtn_bridge_prime_from_measurements(dtn_bridge_state_t *state, const dtn_bri
     state->speed.integral = integral;
     /* The thrust that holds u, with the integral's part: the speed loops' (and (3.15)'s)
      * starting demand. */
-    const dtn_real_t integral_thrust = -dtn_ship_model_surge_mass(&params->speed.ship) * params->speed.k_ui * integral;
+    const dtn_real_t integral_thrust = dtn_speed_controller_integral_thrust(&params->speed, &state->speed);
     state->last_thrust = dtn_ship_model_steady_thrust(&params->ship, u) + integral_thrust;
     dtn_generalised_force_preload(&state->generalised_force, &params->generalised_force, state->last_thrust);
     if (params->speed_law == DTN_SPEED_LAW_L1) {

@@ -456,24 +456,39 @@ static dtn_checkpoint_outcome_t check_frame(const uint8_t *record, size_t size)
 }
 
 /* Values no bridge writes: a phase that is none, counters out of their range, a clock before its
- * origin, a speed integral beyond its anti-windup bound (0 with the integral off). */
-static bool content_ok(const dtn_checkpoint_kept_t *k, const dtn_bridge_state_t *fresh,
-                       const dtn_bridge_params_t *params)
+ * origin, a speed integral beyond its anti-windup bound (0 with the integral off). Returns the
+ * first failing field's name (a static string), or NULL when all are well. */
+static const char *content_fault(const dtn_checkpoint_kept_t *k, const dtn_bridge_state_t *fresh,
+                                 const dtn_bridge_params_t *params)
 {
-    const bool integral_ok = DTN_FABS(k->speed_integral) <= dtn_speed_controller_integral_bound(&params->speed);
-    const bool es_k_ok = k->es.k >= 0 && (fresh->es.period_steps == 0 || k->es.k < fresh->es.period_steps);
-    const bool lces_k_ok =
-        k->lces.es.k >= 0 && (fresh->lces.es.period_steps == 0 || k->lces.es.k < fresh->lces.es.period_steps);
-    const bool ramp_ok = k->ramp.steps >= 0 && k->ramp.steps_duration == fresh->ramp.steps_duration &&
-                         k->ramp.steps <= k->ramp.steps_duration;
-    const bool return_ok = k->phase <= (uint8_t)DTN_RETURN_STOPPED && k->mission_return.quiet_cycles >= 0 &&
-                           k->mission_return.side >= -1 && k->mission_return.side <= 1;
-    return k->time_s >= DTN_R(0.0) && ramp_ok && return_ok && es_k_ok && lces_k_ok && integral_ok;
+    const char *fault = NULL;
+    if (!(k->time_s >= DTN_R(0.0))) {
+        fault = "time_s";
+    } else if (k->ramp.steps < 0 || k->ramp.steps > k->ramp.steps_duration) {
+        fault = "ramp.steps";
+    } else if (k->ramp.steps_duration != fresh->ramp.steps_duration) {
+        fault = "ramp.steps_duration";
+    } else if (k->phase > (uint8_t)DTN_RETURN_STOPPED) {
+        fault = "mission_return.phase";
+    } else if (k->mission_return.quiet_cycles < 0) {
+        fault = "mission_return.quiet_cycles";
+    } else if (k->mission_return.side < -1 || k->mission_return.side > 1) {
+        fault = "mission_return.side";
+    } else if (k->es.k < 0 || (fresh->es.period_steps != 0 && k->es.k >= fresh->es.period_steps)) {
+        fault = "es.k";
+    } else if (k->lces.es.k < 0 || (fresh->lces.es.period_steps != 0 && k->lces.es.k >= fresh->lces.es.period_steps)) {
+        fault = "lces.es.k";
+    } else if (!(DTN_FABS(k->speed_integral) <= dtn_speed_controller_integral_bound(&params->speed))) {
+        fault = "speed_integral";
+    } else {
+        fault = NULL;
+    }
+    return fault;
 }
 
 /* Decodes the payload next to the fresh state; the bridge is written only if all is well. */
 static dtn_checkpoint_outcome_t decode_payload(dtn_bridge_state_t *bridge, const dtn_bridge_params_t *params,
-                                               const uint8_t *record, size_t size)
+                                               const uint8_t *record, size_t size, const char **bad_field)
 {
     dtn_checkpoint_kept_t kept;
     gather(&kept, bridge, params);
@@ -484,7 +499,11 @@ static dtn_checkpoint_outcome_t decode_payload(dtn_bridge_state_t *bridge, const
     if (kept.detuning != (uint8_t)params->detuning) {
         return DTN_CHECKPOINT_OTHER_CONFIGURATION;
     }
-    if (!r.finite || !content_ok(&kept, bridge, params)) {
+    const char *fault = r.finite ? content_fault(&kept, bridge, params) : "a value that is not finite";
+    if (fault != NULL) {
+        if (bad_field != NULL) {
+            *bad_field = fault;
+        }
         return DTN_CHECKPOINT_BAD_CONTENT;
     }
     give_back(bridge, &kept);
@@ -494,10 +513,13 @@ static dtn_checkpoint_outcome_t decode_payload(dtn_bridge_state_t *bridge, const
 dtn_checkpoint_outcome_t dtn_checkpoint_restore(dtn_bridge_state_t *bridge, const dtn_bridge_params_t *params,
                                                 const dtn_checkpoint_params_t *checkpoint, uint64_t config_id,
                                                 int64_t now_utime_us, const uint8_t *record, size_t size,
-                                                dtn_real_t *age_s)
+                                                dtn_real_t *age_s, const char **bad_field)
 {
     if (age_s != NULL) {
         *age_s = DTN_R(0.0);
+    }
+    if (bad_field != NULL) {
+        *bad_field = NULL;
     }
     const dtn_checkpoint_outcome_t frame = check_frame(record, size);
     if (frame != DTN_CHECKPOINT_RESTORED || bridge == NULL || params == NULL || checkpoint == NULL) {
@@ -522,7 +544,7 @@ dtn_checkpoint_outcome_t dtn_checkpoint_restore(dtn_bridge_state_t *bridge, cons
     if (future || age > checkpoint->max_age) {
         return DTN_CHECKPOINT_STALE;
     }
-    return decode_payload(bridge, params, record, size);
+    return decode_payload(bridge, params, record, size, bad_field);
 }
 
 const char *dtn_checkpoint_outcome_name(dtn_checkpoint_outcome_t outcome)

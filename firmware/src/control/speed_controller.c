@@ -109,6 +109,15 @@ dtn_real_t dtn_speed_controller_integral_bound(const dtn_speed_controller_params
     return p->integral_thrust_max / (dtn_ship_model_surge_mass(&p->ship) * p->k_ui);
 }
 
+dtn_real_t dtn_speed_controller_integral_thrust(const dtn_speed_controller_params_t *params,
+                                                const dtn_speed_controller_state_t *state)
+{
+    if (params == NULL || state == NULL) {
+        return DTN_R(0.0);
+    }
+    return -dtn_ship_model_surge_mass(&params->ship) * params->k_ui * state->integral;
+}
+
 /* Conditional integration of e = u - u_d: held while the shaft set-point is
  * stopped (limit, minimum thrust, rate limit) in the direction the integral
  * would push it; a negative e (too slow) asks for more thrust. */
@@ -145,7 +154,7 @@ dtn_status_t dtn_speed_controller_step(dtn_speed_controller_state_t *state, cons
     /* (7.41)-(7.42) with feed-forward; the thesis writes (m + a11) with a11
      * the added mass taken positive, Table 7.1 lists a11 < 0: m - a11 > m. */
     const dtn_real_t mass = dtn_ship_model_surge_mass(&params->ship);
-    const dtn_real_t tau_i = -mass * params->k_ui * state->integral;
+    const dtn_real_t tau_i = dtn_speed_controller_integral_thrust(params, state);
     const dtn_real_t tau =
         mass * (ud_dot - params->k_up * (u - ud)) + dtn_ship_model_steady_thrust(&params->ship, u) + tau_i;
 
