@@ -19,7 +19,10 @@ immersed panels, in infinite depth, about the body origin. Its axes are x forwar
 the plant's are x forward, y starboard, z down: a rotation of pi about x, applied to both
 matrices as S M S, S = diag(1, -1, -1, 1, -1, -1).
 
-The radiation damping of roll is small beside its viscous damping (the bilge keels, the hull's
+Radiation damping is not manoeuvring damping: surge, sway and yaw at the ship's speed are damped
+by lift and viscous resistance (the thesis' D22 = 3.31e7 N s/m), which a BEM at zero speed does
+not give. A file completed by this tool alone cannot hold the default hull at 6 m/s; those terms
+must still be given (docs/ship-file.md). The radiation damping of roll is small beside its viscous damping (the bilge keels, the hull's
 eddies: for the default hull 4.8e5 against the thesis' 2.48e8 N m s); the ship file's
 `damping.roll_zeta` or `damping.d44_nms` sets that, as it says.
 """
