@@ -245,6 +245,22 @@ struct Capture {
 
 }  // namespace
 
+// The scenario the replayed bridge runs: the what-if's, or the recorded one (its retired keys
+// ignored); `note` says how it differs from the recording's.
+static Scenario replayed_scenario(const ReplayOptions& o, const RecordedLog& log, std::string& note) {
+    const std::string recorded_text = recorded_bridge_config(log);
+    const bool what_if = o.config_path.has_value() || !o.overrides.empty();
+    std::vector<std::string> retired;
+    Scenario scenario =
+        o.config_path ? Scenario::load(*o.config_path, o.overrides)
+                      : Scenario::parse_recorded(recorded_text, o.log_path + " (RUN_CONFIG)", o.overrides, retired);
+    if (!what_if && keys_of(scenario.effective_toml()) != keys_of(recorded_text))
+        note = "the scenario schema has keys the recording did not have; they take their defaults";
+    for (const std::string& r : retired)
+        note += std::string(note.empty() ? "" : "; ") + "the recording's retired key " + r + " is ignored";
+    return scenario;
+}
+
 ReplayResult replay(const ReplayOptions& o) {
     // Before anything runs: --out must destroy neither the log nor the what-if scenario.
     if (!o.out_path.empty())
@@ -261,17 +277,8 @@ ReplayResult replay(const ReplayOptions& o) {
         }
         result.replayed_part = sound_part(log.verification());
     }
-    const std::string recorded_text = recorded_bridge_config(log);
     const bool what_if = o.config_path.has_value() || !o.overrides.empty();
-    std::vector<std::string> retired;
-    const Scenario scenario =
-        o.config_path ? Scenario::load(*o.config_path, o.overrides)
-                      : Scenario::parse_recorded(recorded_text, o.log_path + " (RUN_CONFIG)", o.overrides, retired);
-    if (!what_if && keys_of(scenario.effective_toml()) != keys_of(recorded_text))
-        result.note = "the scenario schema has keys the recording did not have; they take their defaults";
-    for (const std::string& r : retired)
-        result.note +=
-            std::string(result.note.empty() ? "" : "; ") + "the recording's retired key " + r + " is ignored";
+    const Scenario scenario = replayed_scenario(o, log, result.note);
 
     auto lcm = open_lcm("memq://");
     std::unique_ptr<EventLog> out;
