@@ -83,3 +83,15 @@ foreach(target_and_name "fuzz_lcm_decode;every LCM decoder" "fuzz_bridge_inputs;
            COMMAND ${CMAKE_COMMAND} -E env FUZZ_SEED=1 bash ${detune_top}/tools/fuzz.sh run ${target} ${DETUNE_FUZZ_SECONDS} ${fuzz_dir})
   set_tests_properties("${name}" PROPERTIES FIXTURES_REQUIRED detune_fuzz_build TIMEOUT 300)
 endforeach()
+
+# The serial link's configuration block carries every parameter (docs/pil.md): its field table
+# (firmware/src/link/config_fields.h) against clang's record layout of dtn_link_config_t.
+find_program(DETUNE_CLANG NAMES clang clang-14)
+if(NOT DETUNE_CLANG)
+  set(DETUNE_CLANG clang) # the test then fails, naming it
+endif()
+add_executable(link_config_table link_config_table.c)
+target_link_libraries(link_config_table PRIVATE detune_firmware)
+add_test(NAME "firmware: link config table covers every field of dtn_link_config_t"
+         COMMAND ${DETUNE_CODEGEN_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/link_config_table_check.py ${DETUNE_CLANG}
+                 $<TARGET_FILE:link_config_table> ${detune_top}/firmware/include ${CMAKE_BINARY_DIR}/generated/mpc)
