@@ -52,7 +52,15 @@ add_library(detune_sil STATIC
   nmea450/sentence_report.cpp
   nmea450/command_gateway.cpp
   nmea450/command_listener.cpp
-  nmea450/line_count_gate.cpp)
+  nmea450/line_count_gate.cpp
+  pil/qemu_process.cpp
+  pil/qemu_transport.cpp
+  pil/host_link_transport.cpp
+  pil/serial_line.cpp
+  pil/sample_lines.cpp
+  pil/config_lines.cpp
+  pil/serial_target_core.cpp
+  pil/target_core.cpp)
 target_include_directories(detune_sil PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 # The bridge's parameters are built from its configuration alone (issue 14): these two files
 # are compiled with the firmware's headers and sil/'s, never the plant's, so that neither can

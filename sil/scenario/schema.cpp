@@ -277,6 +277,16 @@ std::vector<KeySpec> make_schema() {
         text("bridge.nmea450.sfi", "II0001",
              "nmea450: SFI (s:) of the bridge: its HTC (NAVD), $PDTN,SSP (PROP) and ALF/ALC/HBT (BAM1); the plant "
              "applies commands from this source only"),
+        // Where the bridge computer runs (docs/pil.md): these are the node's, not the firmware's parameters.
+        choice("bridge.target", "host", {"host", "host_link", "qemu"},
+               "host: the firmware in the bridge node; host_link: its serial-line application (dtn_link) in the "
+               "node, fed the lines a target would be (the host twin of a PIL run); qemu: the PIL image on "
+               "qemu-system-arm -M mps2-an500, NMEA over its UART (processor in the loop; lockstep only)"),
+        integer("bridge.qemu.icount_shift", 0, 0, 10,
+                "qemu: one target instruction is 2^shift ns of the target's virtual time (-icount shift=)"),
+        text("bridge.qemu.image", "",
+             "qemu: the PIL image (ELF); empty = <directory of detune>/../firmware-arm/detune_pil_mps2_an500.elf "
+             "(built by make pil)"),
         // observers
         real("observer.aranovskii.ko", 0.0, 0.0, 1e4, "-",
              "fixed gain of (9.14) for the whole run; 0 = the switching gain (9.15)"),

@@ -1,0 +1,159 @@
+#include "pil/qemu_process.hpp"
+
+#include <cerrno>
+#include <chrono>
+#include <csignal>
+#include <cstdlib>
+#include <cstring>
+#include <fcntl.h>
+#include <fstream>
+#include <iterator>
+#include <spawn.h>
+#include <stdexcept>
+#include <sys/socket.h>
+#include <sys/stat.h>
+#include <sys/un.h>
+#include <sys/wait.h>
+#include <thread>
+#include <unistd.h>
+#include <vector>
+
+extern char** environ;
+
+namespace detune::sil::pil {
+namespace {
+
+std::string private_directory() {
+    const char* tmp = std::getenv("TMPDIR");
+    std::string pattern = std::string(tmp != nullptr && *tmp != '\0' ? tmp : "/tmp") + "/detune-pil-XXXXXX";
+    std::vector<char> buffer(pattern.begin(), pattern.end());
+    buffer.push_back('\0');
+    if (mkdtemp(buffer.data()) == nullptr)
+        throw std::runtime_error("bridge.target = \"qemu\": cannot make a private directory " + pattern + ": " +
+                                 std::strerror(errno));
+    return std::string(buffer.data());
+}
+
+std::string describe_wait_status(int status) {
+    if (WIFEXITED(status)) return "exited with status " + std::to_string(WEXITSTATUS(status));
+    if (WIFSIGNALED(status)) return std::string("killed by signal ") + strsignal(WTERMSIG(status));
+    return "stopped";
+}
+
+}  // namespace
+
+QemuProcess::QemuProcess(const QemuOptions& options) {
+    struct stat st {};
+    if (stat(options.image.c_str(), &st) != 0 || !S_ISREG(st.st_mode))
+        throw std::runtime_error("bridge.target = \"qemu\": the PIL image " + options.image +
+                                 " is missing (build it with `make pil`, or set bridge.qemu.image)");
+    dir_ = private_directory();
+    socket_path_ = dir_ + "/uart0.sock";
+    stderr_path_ = dir_ + "/qemu.stderr";
+    try {
+        spawn(options);
+        connect_serial(options.timeout_s);
+    } catch (...) {
+        stop();
+        throw;
+    }
+}
+
+QemuProcess::~QemuProcess() {
+    stop();
+}
+
+void QemuProcess::spawn(const QemuOptions& options) {
+    const std::vector<std::string> args = {"qemu-system-arm",
+                                           "-M",
+                                           "mps2-an500",
+                                           "-nographic",
+                                           "-monitor",
+                                           "none",
+                                           "-semihosting",
+                                           "-icount",
+                                           "shift=" + std::to_string(options.icount_shift),
+                                           "-kernel",
+                                           options.image,
+                                           "-chardev",
+                                           "socket,id=uart,path=" + socket_path_ + ",server=on,wait=on",
+                                           "-serial",
+                                           "chardev:uart"};
+    std::vector<char*> argv;
+    for (const auto& a : args) argv.push_back(const_cast<char*>(a.c_str()));
+    argv.push_back(nullptr);
+    posix_spawn_file_actions_t actions;
+    posix_spawn_file_actions_init(&actions);
+    posix_spawn_file_actions_addopen(&actions, 0, "/dev/null", O_RDONLY, 0);
+    posix_spawn_file_actions_addopen(&actions, 1, "/dev/null", O_WRONLY, 0);
+    posix_spawn_file_actions_addopen(&actions, 2, stderr_path_.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0600);
+    const int rc = posix_spawnp(&pid_, argv[0], &actions, nullptr, argv.data(), environ);
+    posix_spawn_file_actions_destroy(&actions);
+    if (rc != 0) {
+        pid_ = -1;
+        throw std::runtime_error("bridge.target = \"qemu\": cannot start qemu-system-arm (" +
+                                 std::string(std::strerror(rc)) + "; tools/setup.sh installs it)");
+    }
+}
+
+// qemu makes the socket when it is ready; we connect as soon as it is there.
+void QemuProcess::connect_serial(double timeout_s) {
+    const auto deadline = std::chrono::steady_clock::now() + std::chrono::duration<double>(timeout_s);
+    sockaddr_un address{};
+    address.sun_family = AF_UNIX;
+    if (socket_path_.size() >= sizeof address.sun_path)
+        throw std::runtime_error("bridge.target = \"qemu\": socket path too long: " + socket_path_);
+    std::memcpy(address.sun_path, socket_path_.c_str(), socket_path_.size() + 1);
+    while (true) {
+        if (!running())
+            throw std::runtime_error("bridge.target = \"qemu\": qemu-system-arm " + exit_ +
+                                     " before its serial socket opened; its stderr: " + stderr_text());
+        fd_ = ::socket(AF_UNIX, SOCK_STREAM | SOCK_CLOEXEC, 0);
+        if (fd_ < 0) throw std::runtime_error(std::string("bridge.target = \"qemu\": socket: ") + std::strerror(errno));
+        if (::connect(fd_, reinterpret_cast<const sockaddr*>(&address), sizeof address) == 0) return;
+        ::close(fd_);
+        fd_ = -1;
+        if (std::chrono::steady_clock::now() > deadline)
+            throw std::runtime_error("bridge.target = \"qemu\": qemu's serial socket " + socket_path_ +
+                                     " did not open within run.command_timeout (" + std::to_string(timeout_s) +
+                                     " s); qemu's stderr: " + stderr_text());
+        std::this_thread::sleep_for(std::chrono::milliseconds(5));
+    }
+}
+
+bool QemuProcess::running() {
+    if (pid_ < 0) return false;
+    int status = 0;
+    const pid_t r = waitpid(pid_, &status, WNOHANG);
+    if (r == 0) return true;
+    exit_ = r == pid_ ? describe_wait_status(status) : "vanished";
+    pid_ = -1;
+    return false;
+}
+
+std::string QemuProcess::stderr_text() const {
+    std::ifstream in(stderr_path_);
+    std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+    while (!text.empty() && (text.back() == '\n' || text.back() == '\r')) text.pop_back();
+    return text.empty() ? "(nothing)" : text;
+}
+
+// Kill, reap, and leave nothing behind in the temporary directory.
+void QemuProcess::stop() {
+    if (fd_ >= 0) ::close(fd_);
+    fd_ = -1;
+    if (pid_ > 0) {
+        ::kill(pid_, SIGKILL);
+        int status = 0;
+        while (waitpid(pid_, &status, 0) < 0 && errno == EINTR) {
+        }
+        pid_ = -1;
+    }
+    if (!dir_.empty()) {
+        ::unlink(socket_path_.c_str());
+        ::unlink(stderr_path_.c_str());
+        ::rmdir(dir_.c_str());
+    }
+}
+
+}  // namespace detune::sil::pil

@@ -1,0 +1,48 @@
+// The emulated bridge computer as a child process: qemu-system-arm -M mps2-an500
+// running the PIL image, its UART0 on a Unix socket in a private temporary
+// directory. qemu holds the guest until we have connected (wait=on), so the
+// target's first line ($PDTN,HEL) is never lost. Spawned without a shell
+// (posix_spawn); its stderr is kept in that directory and quoted in every
+// error. The destructor kills and reaps it and removes the directory.
+#pragma once
+
+#include <string>
+#include <sys/types.h>
+
+namespace detune::sil::pil {
+
+struct QemuOptions {
+    std::string image;        // the ELF
+    int icount_shift = 0;     // -icount shift=: an instruction is 2^shift ns of the target's time
+    double timeout_s = 10.0;  // how long to wait for the socket (wall)
+};
+
+class QemuProcess {
+  public:
+    // Throws std::runtime_error naming the image (missing: with `make pil`), qemu's stderr,
+    // or what was awaited when a wait timed out.
+    explicit QemuProcess(const QemuOptions& options);
+    ~QemuProcess();
+    QemuProcess(const QemuProcess&) = delete;
+    QemuProcess& operator=(const QemuProcess&) = delete;
+
+    // The connected serial socket (a stream: bytes to and from UART0).
+    int serial_fd() const { return fd_; }
+    // Is qemu still running? (reaps it if not; exit_description() then says how it ended)
+    bool running();
+    std::string exit_description() const { return exit_; }
+    // What qemu wrote on stderr so far (empty if nothing).
+    std::string stderr_text() const;
+
+  private:
+    void spawn(const QemuOptions& options);
+    void connect_serial(double timeout_s);
+    void stop();
+
+    std::string dir_, socket_path_, stderr_path_;
+    pid_t pid_ = -1;
+    int fd_ = -1;
+    std::string exit_;
+};
+
+}  // namespace detune::sil::pil

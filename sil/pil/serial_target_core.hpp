@@ -1,0 +1,67 @@
+// A bridge computer on the other end of a serial line (docs/pil.md): the
+// BridgeCore the node drives when bridge.target is "qemu" (the PIL image) or
+// "host_link" (the same serial-line application in this process).
+//
+// At construction it waits for the target's $PDTN,HEL (its block version and
+// layout id must be this build's), sends the configuration block and requires
+// $PDTN,CFA,A. Each step sends the fresh samples' sentences behind their TAG
+// blocks, then $PDTN,CYC,<n>,<utime>, and reads the target's lines up to its
+// $PDTN,END,<n>,...: the output record ($PDTN,OUT) is the step's command,
+// status and return; the other sentences (HTC, SSP, STA, ALF, ALC, HBT) are
+// kept with the traffic. Any violation (a bad checksum, another n, a record
+// that does not decode) throws naming the cycle. The target keeps no
+// checkpoint: resume() finds NONE, checkpoint() gives nothing.
+#pragma once
+
+#include "nodes/bridge_core.hpp"
+#include "pil/line_transport.hpp"
+#include "pil/sample_lines.hpp"
+#include "pil/serial_traffic.hpp"
+
+#include "detune/link.h"
+
+#include <functional>
+#include <memory>
+#include <string>
+#include <vector>
+
+namespace detune::sil::pil {
+
+class SerialTargetCore final : public BridgeCore {
+  public:
+    // What the target is called in messages ("qemu", "host_link").
+    // tamper: a test's hook on the encoded block before it is sent (null: none).
+    // Throws ScenarioError on a refused block (quoting the target's reason), std::runtime_error
+    // on a target that does not speak the link.
+    SerialTargetCore(std::unique_ptr<LineTransport> transport, std::string target_name, const dtn_link_config_t& config,
+                     const Scenario& scenario, const std::function<void(std::vector<uint8_t>&)>& tamper = nullptr);
+
+    dtn_status_t step(const dtn_bridge_inputs_t& inputs, dtn_bridge_command_t& command,
+                      dtn_bridge_status_t& status) override;
+    dtn_checkpoint_outcome_t resume(const std::vector<uint8_t>&, int64_t, double& age_s,
+                                    const char*& bad_field) override {
+        age_s = 0.0;
+        bad_field = nullptr;
+        return DTN_CHECKPOINT_NONE;
+    }
+    std::vector<uint8_t> checkpoint(int64_t) override { return {}; }
+
+    // The last exchange: the start-up one until the first step, then the last cycle's.
+    const SerialTraffic& traffic() const { return traffic_; }
+
+  private:
+    void handshake(const dtn_link_config_t& config, const std::function<void(std::vector<uint8_t>&)>& tamper);
+    void send(const std::string& line);
+    std::string receive(const std::string& awaited);
+    [[noreturn]] void fail(const std::string& what) const;
+
+    std::unique_ptr<LineTransport> transport_;
+    std::string name_;
+    std::string source_;
+    double timeout_s_;
+    SampleLines sample_lines_;
+    int64_t cycles_ = 0;
+    SerialTraffic traffic_;
+};
+
+}  // namespace detune::sil::pil
