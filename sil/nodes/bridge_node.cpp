@@ -2,6 +2,7 @@
 
 #include "nodes/bridge_params.hpp"
 #include "nodes/channels.hpp"
+#include "pil/target_core.hpp"
 #include "nodes/run_config.hpp"
 #include "nodes/status_alarms.hpp"
 #include "nodes/stop_request.hpp"
@@ -9,6 +10,7 @@
 #include "scenario/real_text.hpp"
 
 #include <detune/command_t.hpp>
+#include <detune/pil_serial_t.hpp>
 #include <detune/run_config_t.hpp>
 #include <detune/status_t.hpp>
 
@@ -98,6 +100,14 @@ BridgeNode::BridgeNode(const Scenario& scenario, Bus& bus, std::string checkpoin
         throw ScenarioError(scenario.source() + ": " +
                             describe_bridge_refusal(configuration_, params_, core->refused(), core->init_status()));
     core_ = std::move(core);
+    // The host core above has checked the parameters (its refusal names them best); a serial
+    // target is told the same ones.
+    pil::refuse_unsupported(scenario, params_);
+    if (scenario.string("bridge.target") != "host") {
+        auto serial = pil::make_serial_target(scenario, params_);
+        serial_ = serial.get();
+        core_ = std::move(serial);
+    }
     std::memset(&inputs_, 0, sizeof inputs_);
     if (scenario.string("sensors.interface") == "nmea450") {  // the sensors as 61162-450 datagrams (docs/nmea.md)
         if (realtime_)
@@ -268,7 +278,9 @@ void BridgeNode::cycle(int64_t utime, int64_t step) {
     if (cycles_ == 0) resume_from_checkpoint(utime);
     dtn_bridge_command_t command{};
     dtn_bridge_status_t status{};
+    if (serial_ != nullptr && cycles_ == 0) publish_serial_traffic(0, -1);  // the start-up exchange
     const dtn_status_t rc = core_->step(inputs_, command, status);
+    if (serial_ != nullptr) publish_serial_traffic(utime, step);
     keep_checkpoint(utime);
     for (dtn_sample_header_t* h :
          {&inputs_.mru.h, &inputs_.gyro.h, &inputs_.speedlog.h, &inputs_.gnss.h, &inputs_.shaft.h, &inputs_.rudder.h})
@@ -322,6 +334,25 @@ void BridgeNode::cycle(int64_t utime, int64_t step) {
     c.surge_force = command.surge_force;
     c.yaw_moment = command.yaw_moment;
     bus_.publish(channel::kCommand, c);
+}
+
+// The serial line's traffic of the last exchange (PIL_SERIAL), before the cycle's status, so
+// that the log shows what the target read and wrote for it.
+void BridgeNode::publish_serial_traffic(int64_t utime, int64_t step) {
+    const pil::SerialTraffic& t = serial_->traffic();
+    detune::pil_serial_t m{};
+    m.utime = utime;
+    m.seq = seq_serial_++;
+    m.step = step;
+    m.source_id = source_id_;
+    m.cycle = t.cycle;
+    m.to_target = t.to_target;
+    m.to_target_count = static_cast<int32_t>(t.to_target.size());
+    m.from_target = t.from_target;
+    m.from_target_count = static_cast<int32_t>(t.from_target.size());
+    m.step_instructions = t.step_instructions;
+    m.cycle_instructions = t.cycle_instructions;
+    bus_.publish(channel::kPilSerial, m);
 }
 
 // What the status says of the inputs: the last sequence number taken per channel

@@ -10,6 +10,7 @@
 #include "nodes/bridge_params.hpp"
 #include "nmea450/command_gateway.hpp"
 #include "nmea450/sensor_listener.hpp"
+#include "pil/serial_target_core.hpp"
 #include "nodes/bus.hpp"
 #include "nodes/channels.hpp"
 #include "nodes/sequence_gate.hpp"
@@ -96,6 +97,7 @@ class BridgeNode {
     void heard_from_plant();
     void resume_from_checkpoint(int64_t utime);
     void keep_checkpoint(int64_t utime);
+    void publish_serial_traffic(int64_t utime, int64_t step);
 
     // The scenario, for what the node itself needs (run.*, the sensor interface and its
     // addresses, RUN_CONFIG); the firmware's parameters come from configuration_ alone.
@@ -114,6 +116,8 @@ class BridgeNode {
     std::unique_ptr<nmea450::SensorListener> nmea_;           // sensors.interface = "nmea450": the sensors' datagrams
     std::unique_ptr<nmea450::CommandGateway> nmea_commands_;  // ... and the bridge's commands and alerts (a run)
     std::unique_ptr<BridgeCore> core_;                        // the bridge computer this node adapts
+    pil::SerialTargetCore* serial_ = nullptr;                 // core_, if on a serial line (bridge.target != host)
+    int64_t seq_serial_ = 0;
     dtn_bridge_inputs_t inputs_{};
     std::vector<lcm::Subscription*> subscriptions_;
     int32_t source_id_;

@@ -19,6 +19,7 @@ inline constexpr const char* kCommand = "BRIDGE_CMD";
 inline constexpr const char* kStatus = "BRIDGE_STATUS";
 inline constexpr const char* kTruth = "PLANT_TRUTH";
 inline constexpr const char* kRunConfig = "RUN_CONFIG";
+inline constexpr const char* kPilSerial = "PIL_SERIAL";  // bridge.target != host: the serial line's traffic
 }  // namespace detune::sil::channel
 
 namespace detune::sil {

@@ -5,6 +5,7 @@
 #include "nodes/status_alarms.hpp"
 #include "nodes/stop_request.hpp"
 
+#include <detune/pil_serial_t.hpp>
 #include <detune/gnss_t.hpp>
 #include <detune/gyro_t.hpp>
 #include <detune/mru_t.hpp>
@@ -106,6 +107,8 @@ PlantNode::PlantNode(const Scenario& scenario, Bus& bus, BridgeProcess* bridge_p
     subscriptions_.push_back(bus_.subscribe(channel::kCommand, &PlantNode::on_command, this));
     subscriptions_.push_back(bus_.subscribe(channel::kStatus, &PlantNode::on_status, this));
     subscriptions_.push_back(bus_.subscribe(channel::kRunConfig, &PlantNode::on_run_config, this));
+    // A bridge on a serial line says what went over it (docs/pil.md, "Logging"): logged as heard.
+    subscriptions_.push_back(bus_.subscribe(channel::kPilSerial, &PlantNode::on_serial_traffic, this));
     summary_.scenario = scenario.name();
     summary_.plant_model = scenario.string("plant.model");
     summary_.roll_law = scenario.string("plant.roll_law");
@@ -151,6 +154,14 @@ void PlantNode::on_run_config(const lcm::ReceiveBuffer* rbuf, const std::string&
     bridge_config_seen_ = true;
     bridge_hash_ = static_cast<uint64_t>(m.scenario_hash);
     bus_.record(channel, utime_of(0), rbuf);
+}
+
+void PlantNode::on_serial_traffic(const lcm::ReceiveBuffer* rbuf, const std::string& channel) {
+    detune::pil_serial_t m{};
+    const bool decoded = decode_exact(rbuf, m);
+    bus_.record(channel, decoded ? m.utime : utime_of(std::max<int64_t>(current_step_, 0)), rbuf);
+    if (!decoded || m.source_id != bridge_source_id_)
+        bus_.count(decoded ? Rejection::ForeignSource : Rejection::Malformed);
 }
 
 void PlantNode::on_status(const lcm::ReceiveBuffer* rbuf, const std::string& channel) {

@@ -61,6 +61,7 @@ class PlantNode {
     bool wait_for_command(int64_t step);
     void on_command(const lcm::ReceiveBuffer* rbuf, const std::string& channel);
     void on_status(const lcm::ReceiveBuffer* rbuf, const std::string& channel);
+    void on_serial_traffic(const lcm::ReceiveBuffer* rbuf, const std::string& channel);
     void on_run_config(const lcm::ReceiveBuffer* rbuf, const std::string& channel);
     int64_t utime_of(int64_t step) const;
     void process_faults(double t);

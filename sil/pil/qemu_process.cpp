@@ -8,7 +8,7 @@
 #include <fcntl.h>
 #include <fstream>
 #include <iterator>
-#include <spawn.h>
+#include <sys/prctl.h>
 #include <stdexcept>
 #include <sys/socket.h>
 #include <sys/stat.h>
@@ -17,8 +17,6 @@
 #include <thread>
 #include <unistd.h>
 #include <vector>
-
-extern char** environ;
 
 namespace detune::sil::pil {
 namespace {
@@ -63,6 +61,9 @@ QemuProcess::~QemuProcess() {
     stop();
 }
 
+// fork + exec rather than posix_spawn: the child asks to be killed when its parent dies
+// (PR_SET_PDEATHSIG), so a bridge killed by SIGKILL (a bridge_process fault) leaves no qemu
+// behind. An exec that fails reports its errno through a close-on-exec pipe.
 void QemuProcess::spawn(const QemuOptions& options) {
     const std::vector<std::string> args = {"qemu-system-arm",
                                            "-M",
@@ -82,18 +83,35 @@ void QemuProcess::spawn(const QemuOptions& options) {
     std::vector<char*> argv;
     for (const auto& a : args) argv.push_back(const_cast<char*>(a.c_str()));
     argv.push_back(nullptr);
-    posix_spawn_file_actions_t actions;
-    posix_spawn_file_actions_init(&actions);
-    posix_spawn_file_actions_addopen(&actions, 0, "/dev/null", O_RDONLY, 0);
-    posix_spawn_file_actions_addopen(&actions, 1, "/dev/null", O_WRONLY, 0);
-    posix_spawn_file_actions_addopen(&actions, 2, stderr_path_.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0600);
-    const int rc = posix_spawnp(&pid_, argv[0], &actions, nullptr, argv.data(), environ);
-    posix_spawn_file_actions_destroy(&actions);
-    if (rc != 0) {
-        pid_ = -1;
-        throw std::runtime_error("bridge.target = \"qemu\": cannot start qemu-system-arm (" +
-                                 std::string(std::strerror(rc)) + "; tools/setup.sh installs it)");
+    int report[2];
+    if (pipe2(report, O_CLOEXEC) != 0)
+        throw std::runtime_error(std::string("bridge.target = \"qemu\": pipe: ") + std::strerror(errno));
+    const pid_t parent = getpid();
+    const int err_fd = ::open(stderr_path_.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0600);
+    const int null_fd = ::open("/dev/null", O_RDWR | O_CLOEXEC);
+    pid_ = fork();
+    if (pid_ == 0) {
+        prctl(PR_SET_PDEATHSIG, SIGKILL);
+        if (getppid() != parent) _exit(127);  // the parent died before prctl
+        dup2(null_fd, 0);
+        dup2(null_fd, 1);
+        dup2(err_fd, 2);
+        execvp(argv[0], argv.data());
+        const int e = errno;
+        (void)!write(report[1], &e, sizeof e);
+        _exit(127);
     }
+    const int fork_errno = errno;
+    ::close(report[1]);
+    ::close(err_fd);
+    ::close(null_fd);
+    int exec_errno = 0;
+    const bool exec_failed = pid_ > 0 && ::read(report[0], &exec_errno, sizeof exec_errno) == sizeof exec_errno;
+    ::close(report[0]);
+    if (pid_ < 0 || exec_failed)
+        throw std::runtime_error("bridge.target = \"qemu\": cannot start qemu-system-arm (" +
+                                 std::string(std::strerror(pid_ < 0 ? fork_errno : exec_errno)) +
+                                 "; tools/setup.sh installs it)");
 }
 
 // qemu makes the socket when it is ready; we connect as soon as it is there.

@@ -1,9 +1,10 @@
 // The emulated bridge computer as a child process: qemu-system-arm -M mps2-an500
 // running the PIL image, its UART0 on a Unix socket in a private temporary
 // directory. qemu holds the guest until we have connected (wait=on), so the
-// target's first line ($PDTN,HEL) is never lost. Spawned without a shell
-// (posix_spawn); its stderr is kept in that directory and quoted in every
-// error. The destructor kills and reaps it and removes the directory.
+// target's first line ($PDTN,HEL) is never lost. Started without a shell
+// (fork + execvp, killed with its parent); its stderr is kept in that
+// directory and quoted in every error. The destructor kills and reaps it and
+// removes the directory.
 #pragma once
 
 #include <string>
