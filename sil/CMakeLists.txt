@@ -41,6 +41,7 @@ add_library(detune_sil STATIC
   nodes/bridge_node.cpp
   nodes/runner.cpp
   nodes/replay.cpp
+  nodes/tolerance_compare.cpp
   nmea450/datagram.cpp
   nmea450/tangent_plane.cpp
   nmea450/sensor_sentences.cpp

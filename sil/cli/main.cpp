@@ -50,6 +50,19 @@ int cmd_replay(const detune::sil::ReplayOptions& o) {
     if (!r.note.empty()) std::cout << "  note: " << r.note << "\n";
     if (!r.log_problem.empty()) std::cout << "  DAMAGED LOG: " << r.log_problem << "\n  " << r.replayed_part << "\n";
     if (!o.compare) return 0;
+    if (r.serial_exchanges_compared > 0 || !r.serial_difference.empty())
+        std::cout << "  serial line: " << r.serial_exchanges_compared << " exchanges to the target "
+                  << (r.serial_difference.empty() ? "equal byte for byte" : "DIFFER: " + r.serial_difference) << "\n";
+    if (r.tolerance_mode) {
+        std::cout
+            << "  tolerance mode (a PIL log replayed on bridge.target = host_link): largest difference per field\n";
+        for (const auto& [field, difference] : r.largest_differences)
+            std::cout << "    " << field << " " << difference << "\n";
+    }
+    if (r.identical && r.tolerance_mode) {
+        std::cout << "  within tolerance: " << r.compared << " BRIDGE_STATUS/BRIDGE_CMD messages\n";
+        return 0;
+    }
     if (r.identical) {
         std::cout << "  identical: " << r.compared << " BRIDGE_STATUS/BRIDGE_CMD messages equal bit for bit";
         if (r.unmatched_replayed) std::cout << " (+" << r.unmatched_replayed << " replayed after the recording ended)";

@@ -8,11 +8,13 @@
 #include "nodes/channels.hpp"
 #include "nodes/rejections.hpp"
 #include "nodes/run_config.hpp"
+#include "nodes/tolerance_compare.hpp"
 #include "nodes/transport.hpp"
 #include "nmea450/groups.hpp"
 #include "scenario/scenario.hpp"
 
 #include <detune/command_t.hpp>
+#include <detune/pil_serial_t.hpp>
 #include <detune/run_config_t.hpp>
 #include <detune/status_t.hpp>
 
@@ -243,17 +245,61 @@ struct Capture {
     }
 };
 
+// The lines a replayed serial target was sent against the recorded ones (PIL_SERIAL, cycle
+// by cycle): byte for byte, the first difference kept.
+struct SerialLineCheck {
+    std::deque<std::vector<std::string>> recorded, replayed;
+    int64_t cycles_compared = 0;
+    std::string first_difference;
+
+    static std::vector<std::string> lines_of(const std::vector<uint8_t>& bytes, int64_t& cycle) {
+        detune::pil_serial_t m{};
+        const int n = static_cast<int>(bytes.size());
+        if (m.decode(bytes.data(), 0, n) != n) return {"(a PIL_SERIAL message that does not decode)"};
+        cycle = m.cycle;
+        return m.to_target;
+    }
+    void settle() {
+        while (!recorded.empty() && !replayed.empty()) {
+            const auto& a = recorded.front();
+            const auto& b = replayed.front();
+            for (size_t i = 0; first_difference.empty() && i < std::max(a.size(), b.size()); ++i) {
+                const std::string x = i < a.size() ? a[i] : "(none)", y = i < b.size() ? b[i] : "(none)";
+                if (x != y)
+                    first_difference = "exchange #" + std::to_string(cycles_compared) + ", line " + std::to_string(i) +
+                                       ": recorded '" + printable(x) + "', replayed '" + printable(y) + "'";
+            }
+            ++cycles_compared;
+            recorded.pop_front();
+            replayed.pop_front();
+        }
+    }
+    static std::string printable(std::string s) {
+        while (!s.empty() && (s.back() == '\n' || s.back() == '\r')) s.pop_back();
+        return s;
+    }
+};
+
 }  // namespace
 
 // The scenario the replayed bridge runs: the what-if's, or the recorded one (its retired keys
 // ignored); `note` says how it differs from the recording's.
-static Scenario replayed_scenario(const ReplayOptions& o, const RecordedLog& log, std::string& note) {
+// pil_log: the recording's bridge was bridge.target = "qemu" (then replayed on "host_link").
+static Scenario replayed_scenario(const ReplayOptions& o, const RecordedLog& log, std::string& note, bool& pil_log) {
     const std::string recorded_text = recorded_bridge_config(log);
     const bool what_if = o.config_path.has_value() || !o.overrides.empty();
     std::vector<std::string> retired;
     Scenario scenario =
         o.config_path ? Scenario::load(*o.config_path, o.overrides)
                       : Scenario::parse_recorded(recorded_text, o.log_path + " (RUN_CONFIG)", o.overrides, retired);
+    // A PIL log's bridge ran on the emulated processor: its host twin replays it (docs/pil.md).
+    if (!what_if && scenario.string("bridge.target") == "qemu") {
+        std::vector<std::string> host_twin = o.overrides;
+        host_twin.push_back("bridge.target=host_link");
+        retired.clear();
+        scenario = Scenario::parse_recorded(recorded_text, o.log_path + " (RUN_CONFIG)", host_twin, retired);
+        pil_log = true;
+    }
     if (!what_if && keys_of(scenario.effective_toml()) != keys_of(recorded_text))
         note = "the scenario schema has keys the recording did not have; they take their defaults";
     for (const std::string& r : retired)
@@ -278,7 +324,11 @@ ReplayResult replay(const ReplayOptions& o) {
         result.replayed_part = sound_part(log.verification());
     }
     const bool what_if = o.config_path.has_value() || !o.overrides.empty();
-    const Scenario scenario = replayed_scenario(o, log, result.note);
+    bool pil_log = false;
+    const Scenario scenario = replayed_scenario(o, log, result.note, pil_log);
+    result.tolerance_mode = pil_log;
+    ToleranceComparison tolerance;
+    SerialLineCheck lines;
 
     auto lcm = open_lcm("memq://");
     std::unique_ptr<EventLog> out;
@@ -291,6 +341,8 @@ ReplayResult replay(const ReplayOptions& o) {
     Capture capture;
     feeder.subscribe(channel::kStatus, &Capture::on, &capture);
     feeder.subscribe(channel::kCommand, &Capture::on, &capture);
+    Capture serial_capture;
+    feeder.subscribe(channel::kPilSerial, &Capture::on, &serial_capture);
     BridgeNode bridge(scenario, bus, {}, BridgeNode::Datagrams::Pushed);
     const bool realtime = scenario.string("run.mode") == "realtime";
 
@@ -307,9 +359,22 @@ ReplayResult replay(const ReplayOptions& o) {
             if (o.compare) pending.push_back(std::move(mine));
         }
         capture.outputs.clear();
+        for (auto& mine : serial_capture.outputs) {
+            if (out) out->write(mine.channel, mine.utime, mine.bytes.data(), static_cast<int32_t>(mine.bytes.size()));
+            int64_t cycle = 0;
+            if (o.compare) lines.replayed.push_back(SerialLineCheck::lines_of(mine.bytes, cycle));
+        }
+        serial_capture.outputs.clear();
+        lines.settle();
         // Pair recorded and replayed outputs in order.
         while (!pending.empty() && !recorded.empty()) {
-            if (result.identical && !same_output(recorded.front(), pending.front())) {
+            if (pil_log) {
+                if (!tolerance.compare(recorded.front().channel, recorded.front().bytes, pending.front().bytes) &&
+                    result.identical) {
+                    result.identical = false;
+                    result.first_divergence = tolerance.first_failure();
+                }
+            } else if (result.identical && !same_output(recorded.front(), pending.front())) {
                 result.identical = false;
                 result.first_divergence = describe_divergence(recorded.front(), pending.front(), result.compared);
             }
@@ -348,6 +413,10 @@ ReplayResult replay(const ReplayOptions& o) {
                 drain();
             }
             if (o.compare) recorded.push_back(std::move(m));
+        } else if (channel_name == channel::kPilSerial) {
+            // The replayed target's own traffic goes to --out; the recorded one is compared.
+            int64_t cycle = 0;
+            if (o.compare) lines.recorded.push_back(SerialLineCheck::lines_of(m.bytes, cycle));
         } else {
             const auto rewritten = out && what_if ? what_if_run_config(scenario, e) : std::nullopt;
             if (rewritten)
@@ -375,6 +444,16 @@ ReplayResult replay(const ReplayOptions& o) {
     // listening before the bridge's last answer) are reported, not a divergence;
     // a recorded output the replay did not produce is one.
     result.unmatched_replayed = static_cast<int64_t>(pending.size());
+    result.serial_exchanges_compared = lines.cycles_compared;
+    result.serial_difference = lines.first_difference;
+    if (o.compare && lines.first_difference.empty() && !lines.recorded.empty())
+        result.serial_difference =
+            std::to_string(lines.recorded.size()) + " recorded serial exchanges have no replayed counterpart";
+    if (!result.serial_difference.empty()) {
+        if (result.identical) result.first_divergence = "the lines to the target differ: " + result.serial_difference;
+        result.identical = false;
+    }
+    if (pil_log) result.largest_differences = tolerance.largest();
     if (o.compare && result.identical && !recorded.empty()) {
         result.identical = false;
         std::ostringstream s;

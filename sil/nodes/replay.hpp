@@ -3,7 +3,9 @@
 // (its RUN_CONFIG included), so feeding the recorded inputs, in the recorded
 // order, to a fresh BridgeNode over an in-process memq LCM reproduces every
 // cycle. With --compare each replayed BRIDGE_STATUS and BRIDGE_CMD must equal
-// the recorded one byte for byte (ArduPilot's check_replay rule).
+// the recorded one byte for byte (ArduPilot's check_replay rule) -- but for a
+// PIL log (bridge.target = "qemu"), which replays on the host twin
+// ("host_link") and compares in tolerance mode (docs/pil.md, "Replay").
 //
 // The log is verified first (log/log_verifier.hpp): a truncated or altered
 // log is refused, nothing replayed -- a replay of it would compare against
@@ -13,6 +15,7 @@
 #pragma once
 
 #include <cstdint>
+#include <map>
 #include <optional>
 #include <string>
 #include <vector>
@@ -42,6 +45,14 @@ struct ReplayResult {
     std::string log_problem;
     bool refused = false;       // damaged and not allow_truncated: nothing was replayed
     std::string replayed_part;  // allow_truncated on a damaged log: which part was replayed
+    // A serial target's log (PIL_SERIAL): the lines the replayed target was sent against the
+    // recorded ones, byte for byte.
+    int64_t serial_exchanges_compared = 0;
+    std::string serial_difference;  // the first, empty if none
+    // A PIL log (bridge.target = "qemu", replayed on "host_link"): outputs compared in
+    // tolerance mode (nodes/tolerance_compare.hpp), and the largest difference per field.
+    bool tolerance_mode = false;
+    std::map<std::string, double> largest_differences;
 };
 
 // Throws std::invalid_argument (--out is the log or the --config file),
