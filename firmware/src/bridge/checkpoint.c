@@ -2,36 +2,18 @@
  * little-endian, CRC-32 over everything before the CRC (checkpoint.h). */
 #include "detune/checkpoint.h"
 
-#include <string.h>
-
+#include "../math/byte_stream.h"
 #include "../math/real_math.h"
 
-/* ---- the byte stream: one writer and one reader, both bounds-checked --- */
+/* ---- the byte stream: the firmware's one writer and reader (math/byte_stream.h) --- */
 
-typedef struct {
-    uint8_t *bytes;
-    size_t capacity;
-    size_t at;
-} dtn_checkpoint_writer_t;
+typedef dtn_byte_writer_t dtn_checkpoint_writer_t;
+typedef dtn_byte_reader_t dtn_checkpoint_reader_t;
 
-typedef struct {
-    const uint8_t *bytes;
-    size_t size;
-    size_t at;
-    bool finite; /* every real read so far was finite */
-} dtn_checkpoint_reader_t;
-
-/* The low `count` bytes of v, least significant first. */
 static void put_u64(dtn_checkpoint_writer_t *w, uint64_t v, size_t count)
 {
-    uint64_t rest = v;
-    for (size_t i = 0u; i < count && w->at < w->capacity; ++i) {
-        w->bytes[w->at] = (uint8_t)(rest & 0xFFu);
-        rest >>= 8u;
-        w->at++;
-    }
+    dtn_byte_put(w, v, count);
 }
-
 static void put_bool(dtn_checkpoint_writer_t *w, bool v)
 {
     put_u64(w, v ? 1u : 0u, 1u);
@@ -44,29 +26,15 @@ static void put_i64(dtn_checkpoint_writer_t *w, int64_t v)
 {
     put_u64(w, (uint64_t)v, 8u);
 }
-
-/* Every real as an IEEE-754 double, whatever dtn_real_t is: one layout for both builds. */
 static void put_real(dtn_checkpoint_writer_t *w, dtn_real_t v)
 {
-    const double d = (double)v;
-    uint64_t bits = 0u;
-    (void)memcpy(&bits, &d, sizeof bits);
-    put_u64(w, bits, 8u);
+    dtn_byte_put_real(w, v);
 }
 
 static uint64_t get_u64(dtn_checkpoint_reader_t *r, size_t count)
 {
-    uint64_t v = 0u;
-    unsigned int shift = 0u;
-    for (size_t i = 0u; i < count && r->at < r->size; ++i) {
-        const uint64_t byte = r->bytes[r->at];
-        v |= byte << shift;
-        shift += 8u;
-        r->at++;
-    }
-    return v;
+    return dtn_byte_get(r, count);
 }
-
 static uint8_t get_u8(dtn_checkpoint_reader_t *r)
 {
     return (uint8_t)get_u64(r, 1u);
@@ -83,16 +51,11 @@ static int64_t get_i64(dtn_checkpoint_reader_t *r)
 {
     return (int64_t)get_u64(r, 8u);
 }
-
+/* r->finite turns false at the first real that is not finite (in the float build also
+ * a double too large for a float) */
 static dtn_real_t get_real(dtn_checkpoint_reader_t *r)
 {
-    const uint64_t bits = get_u64(r, 8u);
-    double d = 0.0;
-    (void)memcpy(&d, &bits, sizeof d);
-    if (!DTN_ISFINITE((dtn_real_t)d)) {
-        r->finite = false;
-    }
-    return (dtn_real_t)d;
+    return dtn_byte_get_real(r);
 }
 
 /* ---- the checksums -------------------------------------------------------- */
@@ -438,7 +401,7 @@ static dtn_checkpoint_outcome_t check_frame(const uint8_t *record, size_t size)
     if (size < (size_t)DTN_CHECKPOINT_HEADER_SIZE) {
         return DTN_CHECKPOINT_TRUNCATED;
     }
-    dtn_checkpoint_reader_t r = {record, size, 0u, true};
+    dtn_checkpoint_reader_t r = {record, size, 0u, true, true};
     if (get_u64(&r, 4u) != DTN_CHECKPOINT_MAGIC) {
         return DTN_CHECKPOINT_NOT_A_CHECKPOINT;
     }
@@ -448,7 +411,7 @@ static dtn_checkpoint_outcome_t check_frame(const uint8_t *record, size_t size)
     if (get_u64(&r, 2u) != DTN_CHECKPOINT_SIZE || size != (size_t)DTN_CHECKPOINT_SIZE) {
         return DTN_CHECKPOINT_TRUNCATED;
     }
-    dtn_checkpoint_reader_t crc = {record, size, size - 4u, true};
+    dtn_checkpoint_reader_t crc = {record, size, size - 4u, true, true};
     if (get_u64(&crc, 4u) != dtn_checkpoint_crc32(record, size - 4u)) {
         return DTN_CHECKPOINT_BAD_CRC;
     }
@@ -492,7 +455,7 @@ static dtn_checkpoint_outcome_t decode_payload(dtn_bridge_state_t *bridge, const
 {
     dtn_checkpoint_kept_t kept;
     gather(&kept, bridge, params);
-    dtn_checkpoint_reader_t r = {record, size, (size_t)DTN_CHECKPOINT_HEADER_SIZE, true};
+    dtn_checkpoint_reader_t r = {record, size, (size_t)DTN_CHECKPOINT_HEADER_SIZE, true, true};
     get_bridge(&r, &kept);
     get_laws(&r, &kept);
     get_return(&r, &kept);
@@ -525,7 +488,7 @@ dtn_checkpoint_outcome_t dtn_checkpoint_restore(dtn_bridge_state_t *bridge, cons
     if (frame != DTN_CHECKPOINT_RESTORED || bridge == NULL || params == NULL || checkpoint == NULL) {
         return (frame != DTN_CHECKPOINT_RESTORED) ? frame : DTN_CHECKPOINT_NONE;
     }
-    dtn_checkpoint_reader_t r = {record, size, 8u, true};
+    dtn_checkpoint_reader_t r = {record, size, 8u, true, true};
     const uint64_t id = get_u64(&r, 8u);
     const int64_t written = get_i64(&r);
     /* Written after now: from another timeline (a clock reset, another run). Otherwise the

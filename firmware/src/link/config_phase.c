@@ -1,0 +1,119 @@
+/* Detune firmware — the serial link's configuration phase: the block in
+ * $PDTN,CFG fragments, $PDTN,CFE, then the checks (link_config.h), the
+ * bridge's init, and the answer $PDTN,CFA. */
+#include "link_private.h"
+
+#include "detune/nmea_alert.h"
+#include "detune/nmea_decode.h"
+
+#include <string.h>
+
+static int hex_digit(char c)
+{
+    if (c >= '0' && c <= '9') {
+        return c - '0';
+    }
+    if (c >= 'A' && c <= 'F') {
+        return c - 'A' + 10;
+    }
+    return -1;
+}
+
+/* The hex field into block[at ...]; false if it is not whole bytes of upper-case hex, too
+ * many for a line, or beyond the block's bound. */
+static bool read_hex(dtn_link_t *link, dtn_nmea_field_t field)
+{
+    const size_t count = (size_t)field.length / 2u;
+    if (field.length % 2u != 0u || count == 0u || count > DTN_LINK_HEX_BYTES_PER_LINE ||
+        link->block_length + count > DTN_LINK_CONFIG_MAX) {
+        return false;
+    }
+    for (size_t i = 0u; i < count; ++i) {
+        const int high = hex_digit(field.text[2u * i]);
+        const int low = hex_digit(field.text[2u * i + 1u]);
+        if (high < 0 || low < 0) {
+            return false;
+        }
+        link->block[link->block_length + i] = (uint8_t)((high << 4) | low);
+    }
+    link->block_length += count;
+    return true;
+}
+
+void dtn_link_config_fragment(dtn_link_t *link, const dtn_link_io_t *io, const dtn_nmea_sentence_t *sentence)
+{
+    if (link->phase != DTN_LINK_AWAITING_CONFIG) {
+        link->counters.unexpected++;
+        return;
+    }
+    uint32_t offset = 0u;
+    if (sentence->field_count != 3 || dtn_nmea_field_uint(sentence, 1, DTN_LINK_CONFIG_MAX, &offset) != DTN_NMEA_OK ||
+        (size_t)offset != link->block_length) {
+        link->block_length = 0u; /* out of order: the host starts over */
+        dtn_link_refuse_config(io, "offset", NULL);
+        return;
+    }
+    if (!read_hex(link, sentence->field[2])) {
+        link->block_length = 0u;
+        dtn_link_refuse_config(io, "hex", NULL);
+    }
+}
+
+/* The decoded configuration into a fresh bridge, decoder and alerts; the name of what was
+ * refused, NULL if all were accepted. */
+static const char *start_bridge(dtn_link_t *link)
+{
+    if (dtn_bridge_init(&link->bridge, &link->config.bridge) != DTN_OK) {
+        return dtn_bridge_param_name(link->bridge.refused);
+    }
+    if (dtn_nmea_decode_init(&link->decode, &link->config.decode) != DTN_OK) {
+        return "decode";
+    }
+    if (link->config.heartbeat_cycles == 0u) {
+        return "heartbeat_cycles";
+    }
+    dtn_nmea_alerts_init(&link->alerts);
+    (void)memset(&link->inputs, 0, sizeof link->inputs);
+    (void)memset(&link->nmea, 0, sizeof link->nmea);
+    link->cycles = 0u;
+    return NULL;
+}
+
+static void accept_config(const dtn_link_io_t *io)
+{
+    char buffer[DTN_NMEA_MAX_LENGTH + 1];
+    dtn_nmea_writer_t w;
+    dtn_link_begin(&w, buffer, sizeof buffer, "CFA");
+    dtn_nmea_write_text(&w, "A");
+    dtn_link_send(io, &w);
+}
+
+void dtn_link_config_end(dtn_link_t *link, const dtn_link_io_t *io, const dtn_nmea_sentence_t *sentence)
+{
+    if (link->phase != DTN_LINK_AWAITING_CONFIG) {
+        link->counters.unexpected++;
+        return;
+    }
+    uint32_t length = 0u;
+    const size_t received = link->block_length;
+    link->block_length = 0u; /* whatever the outcome, a next block starts at offset 0 */
+    if (sentence->field_count != 2 || dtn_nmea_field_uint(sentence, 1, DTN_LINK_CONFIG_MAX, &length) != DTN_NMEA_OK ||
+        (size_t)length != received) {
+        dtn_link_refuse_config(io, "length", NULL);
+        return;
+    }
+    const char *bad_field = NULL;
+    const dtn_link_config_outcome_t outcome = dtn_link_config_decode(link->block, received, &link->config, &bad_field);
+    if (outcome != DTN_LINK_CONFIG_OK) {
+        dtn_link_refuse_config(io, dtn_link_config_outcome_name(outcome), bad_field);
+        return;
+    }
+    const char *refused = start_bridge(link);
+    if (refused != NULL) {
+        dtn_link_refuse_config(io, "init", refused);
+        return;
+    }
+    link->phase = DTN_LINK_RUNNING;
+    accept_config(io);
+    link->cycle_start_ns = DTN_LINK_NO_CYCLE_START;
+}

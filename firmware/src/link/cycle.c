@@ -1,0 +1,118 @@
+/* Detune firmware — the serial link's cycle: dtn_bridge_step on the inputs
+ * received, then, in the order the host's command gateway sends them
+ * (sil/nmea450/command_gateway.cpp): the rudder order (HTC), the shaft
+ * set-point ($PDTN,SSP), the status ($PDTN,STA), ALF for each alert whose
+ * state changed, ALC and HBT on heartbeat cycles; then the output record
+ * ($PDTN,OUT) and $PDTN,END with the step's and the cycle's cost. */
+#include "link_private.h"
+
+#include "detune/nmea_alert.h"
+
+#define DTN_LINK_TALKER "II" /* integrated instrumentation: the bridge's sentences */
+
+static void write_setpoints(const dtn_link_t *link, const dtn_link_io_t *io, const dtn_link_output_t *out)
+{
+    char buffer[DTN_NMEA_MAX_LENGTH + 1];
+    size_t length = 0u;
+    dtn_nmea_error_t e = dtn_nmea_write_htc_rudder(buffer, sizeof buffer, &length, DTN_LINK_TALKER,
+                                                   out->command.rudder_angle_setpoint, link->config.rudder_limit);
+    dtn_link_send_written(io, buffer, length, e);
+    e = dtn_nmea_write_shaft_setpoint(buffer, sizeof buffer, &length, 0u, out->command.shaft_speed_setpoint, true);
+    dtn_link_send_written(io, buffer, length, e);
+    e = dtn_nmea_write_status(buffer, sizeof buffer, &length, &out->status);
+    dtn_link_send_written(io, buffer, length, e);
+}
+
+/* HBT's interval: heartbeat_cycles x dt, to the nearest second, at least 1. */
+static uint32_t heartbeat_interval_s(const dtn_link_t *link)
+{
+    const double interval = (double)link->config.heartbeat_cycles * (double)link->config.bridge.dt + 0.5;
+    return interval < 1.0 ? 1u : (interval > 999.0 ? 999u : (uint32_t)interval);
+}
+
+static void write_alerts(dtn_link_t *link, const dtn_link_io_t *io, const dtn_link_output_t *out, int64_t utime_us)
+{
+    char buffer[DTN_NMEA_MAX_LENGTH + 1];
+    size_t length = 0u;
+    const uint32_t changed = dtn_nmea_alerts_update(&link->alerts, out->status.alarms, out->status.mode, utime_us);
+    for (int i = 0; i < DTN_NMEA_ALERT_COUNT; ++i) {
+        if (((changed >> (unsigned int)i) & 1u) != 0u) {
+            const dtn_nmea_error_t e =
+                dtn_nmea_write_alf(&link->alerts, i, DTN_LINK_TALKER, buffer, sizeof buffer, &length);
+            dtn_link_send_written(io, buffer, length, e);
+        }
+    }
+    if (link->cycles % link->config.heartbeat_cycles != 0u) {
+        return;
+    }
+    int pages = 1;
+    for (int page = 0; page < pages && page < DTN_NMEA_ALERT_COUNT; ++page) {
+        const dtn_nmea_error_t e =
+            dtn_nmea_write_alc(&link->alerts, page, DTN_LINK_TALKER, buffer, sizeof buffer, &length, &pages);
+        dtn_link_send_written(io, buffer, length, e);
+    }
+    const dtn_nmea_error_t e =
+        dtn_nmea_write_hbt(&link->alerts, heartbeat_interval_s(link), DTN_LINK_TALKER, buffer, sizeof buffer, &length);
+    dtn_link_send_written(io, buffer, length, e);
+}
+
+static void write_record(const dtn_link_io_t *io, const dtn_link_output_t *out)
+{
+    uint8_t record[DTN_LINK_OUTPUT_MAX];
+    const size_t size = dtn_link_output_encode(out, record, sizeof record);
+    for (size_t at = 0u; at < size; at += DTN_LINK_HEX_BYTES_PER_LINE) {
+        const size_t rest = size - at;
+        char buffer[DTN_NMEA_MAX_LENGTH + 1];
+        dtn_nmea_writer_t w;
+        dtn_link_begin(&w, buffer, sizeof buffer, "OUT");
+        dtn_nmea_write_uint(&w, (uint32_t)at, 0);
+        dtn_link_write_hex(&w, &record[at], rest < DTN_LINK_HEX_BYTES_PER_LINE ? rest : DTN_LINK_HEX_BYTES_PER_LINE);
+        dtn_link_send(io, &w);
+    }
+}
+
+static uint32_t clamp_ns(uint64_t ns)
+{
+    return ns > UINT32_MAX ? UINT32_MAX : (uint32_t)ns;
+}
+
+static void write_end(const dtn_link_io_t *io, uint32_t n, uint64_t step_ns, uint64_t cycle_ns)
+{
+    char buffer[DTN_NMEA_MAX_LENGTH + 1];
+    dtn_nmea_writer_t w;
+    dtn_link_begin(&w, buffer, sizeof buffer, "END");
+    dtn_nmea_write_uint(&w, n, 0);
+    dtn_nmea_write_uint(&w, clamp_ns(step_ns), 0);
+    dtn_nmea_write_uint(&w, clamp_ns(cycle_ns), 0);
+    dtn_link_send(io, &w);
+}
+
+/* After the step: a sample counts as fresh for one cycle only (as the SIL's bridge node). */
+static void clear_fresh(dtn_bridge_inputs_t *inputs)
+{
+    inputs->mru.h.fresh = false;
+    inputs->gyro.h.fresh = false;
+    inputs->speedlog.h.fresh = false;
+    inputs->gnss.h.fresh = false;
+    inputs->shaft.h.fresh = false;
+    inputs->rudder.h.fresh = false;
+}
+
+void dtn_link_run_cycle(dtn_link_t *link, const dtn_link_io_t *io, uint32_t n, int64_t utime_us)
+{
+    dtn_link_output_t out = {0};
+    out.cycle = n;
+    link->inputs.utime_us = utime_us;
+    const uint64_t step_start = dtn_link_now_ns(io);
+    out.step_status = dtn_bridge_step(&link->bridge, &link->config.bridge, &link->inputs, &out.command, &out.status);
+    const uint64_t step_ns = dtn_link_now_ns(io) - step_start;
+    clear_fresh(&link->inputs);
+    write_setpoints(link, io, &out);
+    write_alerts(link, io, &out, utime_us);
+    out.counters = link->counters;
+    write_record(io, &out);
+    link->cycles++;
+    const uint64_t cycle_start = link->cycle_start_ns == DTN_LINK_NO_CYCLE_START ? step_start : link->cycle_start_ns;
+    write_end(io, n, step_ns, dtn_link_now_ns(io) - cycle_start);
+    link->cycle_start_ns = DTN_LINK_NO_CYCLE_START;
+}
