@@ -32,8 +32,10 @@ CHANNEL_TYPES = {
     "BRIDGE_STATUS": "status_t",
     "PLANT_TRUTH": "truth_t",
     "RUN_CONFIG": "run_config_t",
+    "PIL_SERIAL": "pil_serial_t",  # a bridge on a serial line: its lines and END's instruction counts
 }
 INTEGRITY_CHANNEL = "LOG_INTEGRITY"
+TEXT_FIELDS = ("to_target", "from_target")  # pil_serial_t's lines, kept as lists of str
 
 
 def load_types(build_dir: str | None = None):
@@ -123,7 +125,8 @@ def read_log(path: str, build_dir: str | None = None, require_integrity: bool = 
         fields = msgs[0].__slots__
         columns = {}
         for f in fields:
-            columns[f] = np.array([getattr(m, f) for m in msgs], dtype=float)
+            values = [getattr(m, f) for m in msgs]
+            columns[f] = values if f in TEXT_FIELDS else np.array(values, dtype=float)
         run.tables[channel] = columns
     run.integrity_problem = final_record_problem(path, last_record, events, run.events)
     if run.integrity_problem and require_integrity:

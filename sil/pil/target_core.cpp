@@ -1,6 +1,7 @@
 #include "pil/target_core.hpp"
 
 #include "pil/config_lines.hpp"
+#include "pil/host_link_transport.hpp"
 #include "pil/qemu_transport.hpp"
 
 #include <climits>
@@ -50,7 +51,7 @@ std::unique_ptr<SerialTargetCore> make_serial_target(const Scenario& scenario, c
         options.timeout_s = scenario.real("run.command_timeout");
         transport = std::make_unique<QemuTransport>(options);
     } else {
-        throw ScenarioError(scenario.source() + ": bridge.target = \"host_link\": the link is not in this build yet");
+        transport = std::make_unique<HostLinkTransport>();
     }
     return std::make_unique<SerialTargetCore>(std::move(transport), target, link_config_of(params, scenario), scenario);
 }
