@@ -38,7 +38,7 @@ void refuse_unsupported(const Scenario& scenario, const dtn_bridge_params_t& par
 std::string qemu_image_of(const Scenario& scenario) {
     const std::string& image = scenario.string("bridge.qemu.image");
     if (!image.empty()) return image;
-    return directory_of_this_executable() + "/../firmware-arm/detune_pil_mps2_an500.elf";
+    return directory_of_this_executable() + "/../firmware-arm/detune_pil_link_mps2_an500.elf";
 }
 
 std::unique_ptr<SerialTargetCore> make_serial_target(const Scenario& scenario, const dtn_bridge_params_t& params) {

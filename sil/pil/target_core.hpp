@@ -17,7 +17,8 @@ namespace detune::sil::pil {
 // generalised-force command), naming the keys.
 void refuse_unsupported(const Scenario& scenario, const dtn_bridge_params_t& params);
 
-// The image bridge.qemu.image names, or by default <directory of detune>/../firmware-arm/detune_pil_mps2_an500.elf.
+// The image bridge.qemu.image names, or by default <directory of
+// detune>/../firmware-arm/detune_pil_link_mps2_an500.elf.
 std::string qemu_image_of(const Scenario& scenario);
 
 // bridge.target is "host_link" or "qemu": its core, configured (throws as SerialTargetCore does).

@@ -285,7 +285,7 @@ std::vector<KeySpec> make_schema() {
         integer("bridge.qemu.icount_shift", 0, 0, 10,
                 "qemu: one target instruction is 2^shift ns of the target's virtual time (-icount shift=)"),
         text("bridge.qemu.image", "",
-             "qemu: the PIL image (ELF); empty = <directory of detune>/../firmware-arm/detune_pil_mps2_an500.elf "
+             "qemu: the PIL image (ELF); empty = <directory of detune>/../firmware-arm/detune_pil_link_mps2_an500.elf "
              "(built by make pil)"),
         // observers
         real("observer.aranovskii.ko", 0.0, 0.0, 1e4, "-",

@@ -89,3 +89,14 @@ add_test(NAME "sil: the bridge's parameters cannot include a plant header"
   COMMAND ${CMAKE_COMMAND} --build ${CMAKE_BINARY_DIR} --target bridge_params_plant_probe)
 set_tests_properties("sil: the bridge's parameters cannot include a plant header" PROPERTIES
   PASS_REGULAR_EXPRESSION "detune/plant/reduced_ship_params.hpp: No such file or directory")
+
+# Processor in the loop (docs/pil.md): ch6-s3 for 250 s with the bridge on the emulated
+# Cortex-M7 (the arm build's link image on qemu-system-arm), checked against its host twin,
+# replayed in tolerance mode; a non-link image refused. Needs the arm build (its fixture).
+add_test(NAME "sil: PIL run on qemu mps2-an500 (ch6-s3 250 s), its host twin, replay in tolerance mode"
+  COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/pil_run.sh $<TARGET_FILE:detune> ${PROJECT_SOURCE_DIR}/sil/scenarios
+          ${CMAKE_BINARY_DIR}/firmware-arm ${CMAKE_BINARY_DIR}/test-out/pil-run ${PROJECT_SOURCE_DIR}/.venv/bin/python
+          ${CMAKE_BINARY_DIR}
+  WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
+set_tests_properties("sil: PIL run on qemu mps2-an500 (ch6-s3 250 s), its host twin, replay in tolerance mode"
+  PROPERTIES FIXTURES_REQUIRED detune_firmware_arm_build TIMEOUT 600)
