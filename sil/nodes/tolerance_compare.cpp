@@ -10,28 +10,35 @@
 
 namespace detune::sil {
 
-// Why each is what it is: docs/pil.md, "Replay tolerances" (the differences measured on
-// ch6-s3, ch7-es and ch7-mpc, 300 s each, PIL run replayed on host_link).
+// Why each is what it is: docs/pil.md, "Replay tolerances". Measured (a PIL run of ch6-s3,
+// ch7-es and ch7-mpc, 300 s each, replayed on host_link): every field equal but the
+// Aranovskii estimate (2.2e-16 rad/s: an ulp of newlib's libm against glibc's) and the
+// NMPC's (ch7-mpc: its SQP carries that ulp into the speed, heading and omega_e it asks).
+// A tolerance is about ten times the largest measured difference, and far below the
+// resolution of what the field acts on (the sensors' sentences).
+constexpr double kUlps = 1e-12;  // fields measured equal, or a few ulps apart: room for libm, nothing more
+
 const std::vector<RealTolerance>& real_tolerances() {
-    static const std::vector<RealTolerance> t{{channel::kStatus, "roll_amplitude", 1e-9},          // rad
-                                              {channel::kStatus, "omega_e_estimate", 1e-9},        // rad/s
-                                              {channel::kStatus, "omega_e_desired", 1e-9},         // rad/s
-                                              {channel::kStatus, "omega_0", 1e-9},                 // rad/s
-                                              {channel::kStatus, "freq_ratio_estimate", 1e-9},     // -
-                                              {channel::kStatus, "speed_setpoint", 1e-9},          // m/s
-                                              {channel::kStatus, "heading_setpoint", 1e-9},        // rad
-                                              {channel::kStatus, "thrust_demand", 1e-3},           // N
-                                              {channel::kStatus, "activation_time", 1e-9},         // s
-                                              {channel::kStatus, "detuning_cost", 1e-9},           // -
-                                              {channel::kStatus, "omega_e_ekf", 1e-9},             // rad/s
-                                              {channel::kStatus, "omega_e_ekf_bound", 1e-9},       // rad/s
-                                              {channel::kStatus, "omega_0_ekf", 1e-9},             // rad/s
-                                              {channel::kStatus, "omega_0_ekf_bound", 1e-9},       // rad/s
-                                              {channel::kStatus, "omega_e_aranovskii", 1e-9},      // rad/s
-                                              {channel::kCommand, "shaft_speed_setpoint", 1e-9},   // rev/s
-                                              {channel::kCommand, "rudder_angle_setpoint", 1e-9},  // rad
-                                              {channel::kCommand, "surge_force", 1e-3},            // N
-                                              {channel::kCommand, "yaw_moment", 1e-3}};            // N m
+    static const std::vector<RealTolerance> t{
+        {channel::kStatus, "roll_amplitude", kUlps},          // rad
+        {channel::kStatus, "omega_e_estimate", kUlps},        // rad/s
+        {channel::kStatus, "omega_e_desired", 5e-6},          // rad/s; measured 3.9e-7 (ch7-mpc)
+        {channel::kStatus, "omega_0", kUlps},                 // rad/s
+        {channel::kStatus, "freq_ratio_estimate", kUlps},     // -
+        {channel::kStatus, "speed_setpoint", 5e-4},           // m/s; measured 5.0e-5 (ch7-mpc)
+        {channel::kStatus, "heading_setpoint", 1e-5},         // rad; measured 7.1e-7 (ch7-mpc)
+        {channel::kStatus, "thrust_demand", 1e4},             // N; measured 1434 (ch7-mpc, of 814 kN)
+        {channel::kStatus, "activation_time", kUlps},         // s
+        {channel::kStatus, "detuning_cost", 1e-6},            // -; measured 5.1e-8 (ch7-mpc)
+        {channel::kStatus, "omega_e_ekf", kUlps},             // rad/s
+        {channel::kStatus, "omega_e_ekf_bound", kUlps},       // rad/s
+        {channel::kStatus, "omega_0_ekf", kUlps},             // rad/s
+        {channel::kStatus, "omega_0_ekf_bound", kUlps},       // rad/s
+        {channel::kStatus, "omega_e_aranovskii", kUlps},      // rad/s; measured 2.2e-16
+        {channel::kCommand, "shaft_speed_setpoint", 1e-4},    // rev/s; measured 0; the speed's 5e-4 m/s through the law
+        {channel::kCommand, "rudder_angle_setpoint", kUlps},  // rad; measured 1.4e-17
+        {channel::kCommand, "surge_force", kUlps},            // N (actuator commands only on a serial target)
+        {channel::kCommand, "yaw_moment", kUlps}};            // N m
     return t;
 }
 

@@ -36,8 +36,9 @@ if not q["complete"] or q["missed_commands"] != 0 or q["steps"] != 5000:
 # The ramp detunes: 1.88 -> 1.73 on the host at 250 s; more than 0.1 is the ramp at work.
 if not q["initial_freq_ratio"] - q["final_freq_ratio"] > 0.1:
     problems.append(f"freq ratio {q['initial_freq_ratio']} -> {q['final_freq_ratio']}: the ramp did not detune")
-# The target's libm (newlib) is not glibc: the bounds are docs/pil.md's, from the measured differences.
-for key, bound in (("final_roll_amplitude_deg", 1e-3), ("final_speed_mps", 1e-4), ("max_abs_roll_deg", 1e-3)):
+# Measured: equal to every printed digit (the commands are equal: docs/pil.md); 1e-6 leaves room for a
+# last-bit command difference carried by the plant, not for a different run.
+for key, bound in (("final_roll_amplitude_deg", 1e-6), ("final_speed_mps", 1e-6), ("max_abs_roll_deg", 1e-6)):
     d = abs(q[key] - h[key])
     print(f"pil_run: {key}: qemu {q[key]}, host_link {h[key]}, difference {d:.3g} (bound {bound})")
     if not d <= bound:
