@@ -6,8 +6,6 @@
 #include <cstdlib>
 #include <cstring>
 #include <fcntl.h>
-#include <fstream>
-#include <iterator>
 #include <sys/prctl.h>
 #include <stdexcept>
 #include <sys/socket.h>
@@ -51,6 +49,7 @@ QemuProcess::QemuProcess(const QemuOptions& options) {
     try {
         spawn(options);
         connect_serial(options.timeout_s);
+        remove_directory();  // connected: nothing is left behind, whatever becomes of us
     } catch (...) {
         stop();
         throw;
@@ -88,6 +87,7 @@ void QemuProcess::spawn(const QemuOptions& options) {
         throw std::runtime_error(std::string("bridge.target = \"qemu\": pipe: ") + std::strerror(errno));
     const pid_t parent = getpid();
     const int err_fd = ::open(stderr_path_.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0600);
+    stderr_fd_ = ::open(stderr_path_.c_str(), O_RDONLY | O_CLOEXEC);  // read through it once the file is unlinked
     const int null_fd = ::open("/dev/null", O_RDWR | O_CLOEXEC);
     pid_ = fork();
     if (pid_ == 0) {
@@ -150,10 +150,24 @@ bool QemuProcess::running() {
 }
 
 std::string QemuProcess::stderr_text() const {
-    std::ifstream in(stderr_path_);
-    std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+    std::string text;
+    char buffer[4096];
+    for (off_t offset = 0; stderr_fd_ >= 0 && text.size() < 65536;) {
+        const ssize_t n = ::pread(stderr_fd_, buffer, sizeof buffer, offset);
+        if (n <= 0) break;
+        text.append(buffer, static_cast<size_t>(n));
+        offset += n;
+    }
     while (!text.empty() && (text.back() == '\n' || text.back() == '\r')) text.pop_back();
     return text.empty() ? "(nothing)" : text;
+}
+
+void QemuProcess::remove_directory() {
+    if (dir_.empty()) return;
+    ::unlink(socket_path_.c_str());
+    ::unlink(stderr_path_.c_str());
+    ::rmdir(dir_.c_str());
+    dir_.clear();
 }
 
 // Kill, reap, and leave nothing behind in the temporary directory.
@@ -167,11 +181,9 @@ void QemuProcess::stop() {
         }
         pid_ = -1;
     }
-    if (!dir_.empty()) {
-        ::unlink(socket_path_.c_str());
-        ::unlink(stderr_path_.c_str());
-        ::rmdir(dir_.c_str());
-    }
+    remove_directory();
+    if (stderr_fd_ >= 0) ::close(stderr_fd_);
+    stderr_fd_ = -1;
 }
 
 }  // namespace detune::sil::pil

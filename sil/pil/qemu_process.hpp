@@ -2,9 +2,10 @@
 // running the PIL image, its UART0 on a Unix socket in a private temporary
 // directory. qemu holds the guest until we have connected (wait=on), so the
 // target's first line ($PDTN,HEL) is never lost. Started without a shell
-// (fork + execvp, killed with its parent); its stderr is kept in that
-// directory and quoted in every error. The destructor kills and reaps it and
-// removes the directory.
+// (fork + execvp, killed with its parent); its stderr is quoted in every
+// error. Once connected the directory is removed (the socket and the stderr
+// file stay open), so even a killed bridge leaves nothing behind; the
+// destructor kills and reaps qemu.
 #pragma once
 
 #include <string>
@@ -39,10 +40,12 @@ class QemuProcess {
     void spawn(const QemuOptions& options);
     void connect_serial(double timeout_s);
     void stop();
+    void remove_directory();
 
     std::string dir_, socket_path_, stderr_path_;
     pid_t pid_ = -1;
     int fd_ = -1;
+    int stderr_fd_ = -1;  // qemu's stderr, kept open after its file is removed
     std::string exit_;
 };
 

@@ -8,6 +8,7 @@
 #include <poll.h>
 #include <stdexcept>
 #include <sys/socket.h>
+#include <thread>
 #include <unistd.h>
 
 namespace detune::sil::pil {
@@ -18,7 +19,12 @@ constexpr size_t kLongestLine = 1024;  // far above the link's 168: a target tha
 }  // namespace
 
 void QemuTransport::fail(const std::string& what, const std::string& awaited) {
-    const bool alive = qemu_.running();
+    // A closed socket is usually qemu ending: give it a moment, so the error can say how.
+    bool alive = qemu_.running();
+    for (int i = 0; alive && i < 20; ++i) {
+        std::this_thread::sleep_for(std::chrono::milliseconds(10));
+        alive = qemu_.running();
+    }
     throw std::runtime_error("bridge.target = \"qemu\": " + what + " while " + awaited + " was awaited" +
                              (alive ? std::string() : "; qemu-system-arm " + qemu_.exit_description()) +
                              "; qemu's stderr: " + qemu_.stderr_text());
