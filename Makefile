@@ -49,12 +49,18 @@ clean:
 firmware-arm: setup
 	bash firmware/arm/build.sh $(BUILD)/firmware-arm
 
-# The PIL image (firmware/arm/mps2_an500/) built with firmware-arm, run on the emulated Cortex-M7:
-# the boot check's report on the terminal, the emulation's exit status its result.
+# The PIL images (firmware/arm/mps2_an500/) built with firmware-arm, run on the emulated
+# Cortex-M7: the boot check's report on the terminal (the emulation's exit status its result),
+# then the serial-link image against the host's link over its UART, 600 cycles of a rolling ship
+# (tests/embedded/pil_link_test.cpp: differences, step instruction counts; docs/pil.md).
 .PHONY: pil
-pil: firmware-arm
+pil: firmware-arm $(BUILD)/build.ninja
 	qemu-system-arm -M mps2-an500 -nographic -monitor none -semihosting -icount shift=0 \
 	  -kernel $(BUILD)/firmware-arm/detune_pil_mps2_an500.elf
+	cmake --build $(BUILD) --target pil_link_test -j $(JOBS)
+	mkdir -p $(BUILD)/tests/embedded/pil_link
+	$(BUILD)/bin/pil_link_test qemu-system-arm $(BUILD)/firmware-arm/detune_pil_link_mps2_an500.elf \
+	  $(BUILD)/tests/embedded/pil_link 600
 
 # Full-resolution stability maps (Figures 4.2, 5.5-5.7) and Theorem 6.1 into out/maps/ (README:
 # "Sweeps and stability maps", with the run time). Re-running resumes: finished runs are kept.

@@ -70,7 +70,11 @@ set(warnings
   -Wstack-usage=${DTN_ARM_MAX_FRAME})
 set(codegen
   -ffreestanding -fno-exceptions -fno-unwind-tables -fno-asynchronous-unwind-tables
-  -ffunction-sections -fdata-sections -fstack-usage -fcallgraph-info=su)
+  -ffunction-sections -fdata-sections -fstack-usage -fcallgraph-info=su
+  # No a*b+c contracted into one FMA: the host build (x86-64, -std=c11) rounds every product,
+  # and so must the Cortex-M7 for the PIL target to compute the host's numbers. GCC's ISO C
+  # mode (-std=c11) already means off; said here so that no flag change turns it on.
+  -ffp-contract=off)
 
 add_library(detune_firmware_arm STATIC ${fw_sources} ${fw_generated})
 target_include_directories(detune_firmware_arm PUBLIC ${fw}/include)
@@ -131,15 +135,31 @@ add_custom_command(TARGET detune_image_all POST_BUILD
   COMMENT "Cortex-M7 image with every module: map check, stack of every dtn_*_step"
   VERBATIM)
 
-# The PIL image on ARM's MPS2 AN500 (qemu-system-arm -M mps2-an500): the board code of
-# mps2_an500/ and the boot check it runs (issue 16's first step; tests/embedded: "PIL boot").
+# The PIL images on ARM's MPS2 AN500 (qemu-system-arm -M mps2-an500), board code of mps2_an500/:
+#   detune_pil_mps2_an500.elf       the boot check (tests/embedded: "PIL boot", issue 16's first step)
+#   detune_pil_link_mps2_an500.elf  the serial link (pil_main.c, detune/link.h): THE PIL target
+# Both map-checked (check_map.py: no heap, printf, exceptions; the entry's only .bss its statics).
 set(pil_dir ${CMAKE_CURRENT_SOURCE_DIR}/mps2_an500)
-add_executable(detune_pil_mps2 ${pil_dir}/startup.c ${pil_dir}/cmsdk_uart.c ${pil_dir}/semihosting.c
-                               ${pil_dir}/boot_check.c)
-set_target_properties(detune_pil_mps2 PROPERTIES OUTPUT_NAME detune_pil_mps2_an500.elf SUFFIX "")
-target_compile_options(detune_pil_mps2 PRIVATE ${warnings} ${codegen})
-target_link_libraries(detune_pil_mps2 PRIVATE detune_firmware_arm m)
-target_link_options(detune_pil_mps2 PRIVATE
-  -nostartfiles -T ${pil_dir}/mps2_an500.ld -Wl,--gc-sections
-  -Wl,-Map=${CMAKE_CURRENT_BINARY_DIR}/detune_pil_mps2_an500.map -Wl,--no-warn-rwx-segments)
-set_property(TARGET detune_pil_mps2 APPEND PROPERTY LINK_DEPENDS ${pil_dir}/mps2_an500.ld)
+set(pil_board ${pil_dir}/startup.c ${pil_dir}/cmsdk_uart.c ${pil_dir}/semihosting.c)
+foreach(pil boot link)
+  if(pil STREQUAL "boot")
+    set(pil_name detune_pil_mps2_an500)
+    set(pil_sources ${pil_dir}/boot_main.c ${pil_dir}/boot_check.c)
+  else()
+    set(pil_name detune_pil_link_mps2_an500)
+    set(pil_sources ${pil_dir}/pil_main.c ${pil_dir}/cmsdk_timer.c ${pil_dir}/systick.c)
+  endif()
+  add_executable(detune_pil_${pil} ${pil_board} ${pil_sources})
+  set_target_properties(detune_pil_${pil} PROPERTIES OUTPUT_NAME ${pil_name}.elf SUFFIX "")
+  target_compile_options(detune_pil_${pil} PRIVATE ${warnings} ${codegen})
+  target_link_libraries(detune_pil_${pil} PRIVATE detune_firmware_arm m)
+  target_link_options(detune_pil_${pil} PRIVATE
+    -nostartfiles -T ${pil_dir}/mps2_an500.ld -Wl,--gc-sections
+    -Wl,-Map=${CMAKE_CURRENT_BINARY_DIR}/${pil_name}.map -Wl,--no-warn-rwx-segments)
+  set_property(TARGET detune_pil_${pil} APPEND PROPERTY LINK_DEPENDS ${pil_dir}/mps2_an500.ld)
+  add_custom_command(TARGET detune_pil_${pil} POST_BUILD
+    COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/check_map.py
+            --map ${CMAKE_CURRENT_BINARY_DIR}/${pil_name}.map --elf $<TARGET_FILE:detune_pil_${pil}> --nm ${CMAKE_NM}
+    COMMENT "PIL image ${pil_name}.elf: map check"
+    VERBATIM)
+endforeach()

@@ -28,8 +28,9 @@ FORBIDDEN = re.compile(
 
 
 # The entry's function-local statics, one input section each (-fdata-sections): the bridge
-# instance of main.c. Any other .bss from the entry is a global that should not be there.
-ENTRY_BSS = re.compile(r"^\.bss\.(params|state|inputs|command|status)\.\d+$")
+# instance of main.c, or the link and the board's clock of the PIL image's pil_main.c.
+# Any other .bss from the entry is a global that should not be there.
+ENTRY_BSS = re.compile(r"^\.bss\.(params|state|inputs|command|status|link|board)\.\d+$")
 
 
 def main():
@@ -62,7 +63,7 @@ def main():
             entry = obj.endswith("main.c.obj")
             if entry and sec == "bss" and not ENTRY_BSS.match(im.group(1)):
                 print(f"check_map: {obj} puts {size} bytes in {im.group(1)}: the entry's only .bss is its "
-                      "one bridge instance (params, state, inputs, command, status)")
+                      "one bridge instance (params, state, inputs, command, status; the PIL link's link, board)")
                 ok = False
             elif "libdetune_firmware_arm.a" in obj or (entry and sec == "data"):
                 print(f"check_map: {obj} puts {size} bytes in .{sec}: the firmware may have no "

@@ -95,3 +95,20 @@ target_link_libraries(link_config_table PRIVATE detune_firmware)
 add_test(NAME "firmware: link config table covers every field of dtn_link_config_t"
          COMMAND ${DETUNE_CODEGEN_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/link_config_table_check.py ${DETUNE_CLANG}
                  $<TARGET_FILE:link_config_table> ${detune_top}/firmware/include ${CMAKE_BINARY_DIR}/generated/mpc)
+
+# The PIL test (docs/pil.md): the serial-link image on qemu against the same link on the host,
+# 600 cycles of a rolling ship (pil_link_test.cpp).
+find_program(DETUNE_QEMU_ARM qemu-system-arm)
+if(NOT DETUNE_QEMU_ARM)
+  set(DETUNE_QEMU_ARM qemu-system-arm) # the test then fails, naming it
+endif()
+add_executable(pil_link_test pil_link_test.cpp)
+target_compile_options(pil_link_test PRIVATE ${DETUNE_CXX_WARNINGS})
+target_link_libraries(pil_link_test PRIVATE detune_firmware)
+set(pil_link_work ${CMAKE_CURRENT_BINARY_DIR}/pil_link)
+file(MAKE_DIRECTORY ${pil_link_work})
+add_test(NAME "embedded: PIL link: the serial-link image on qemu mps2-an500 answers 600 cycles as the host link"
+         COMMAND pil_link_test ${DETUNE_QEMU_ARM} ${CMAKE_BINARY_DIR}/firmware-arm/detune_pil_link_mps2_an500.elf
+                 ${pil_link_work} 600)
+set_tests_properties("embedded: PIL link: the serial-link image on qemu mps2-an500 answers 600 cycles as the host link"
+                     PROPERTIES TIMEOUT 900 FIXTURES_REQUIRED detune_firmware_arm_build)

@@ -210,22 +210,20 @@ TEST_CASE("link: a cycle's lines, in the gateway's order, and its record is dtn_
     }
 }
 
-TEST_CASE("link: END's step and cycle times are the board clock's, around the step and since the line after END") {
+TEST_CASE("link: END's step time is the clock's around the step, its cycle time the lines' handling since END") {
     auto host = linktest::configured_host();
     host->take();
-    host->send(linktest::sensor_lines(linktest::Ship{}, 0.0, kT0));
+    host->send(linktest::sensor_lines(linktest::Ship{}, 0.0, kT0));  // 6 lines, each timed LF to end
     const uint64_t before = host->now_ns;
     host->send(linktest::cycle_line(0, kT0));
     const auto lines = host->take();
     unsigned long n = 0, step = 0, cycle = 0;
     REQUIRE(std::sscanf(lines.back().c_str(), "$PDTN,END,%lu,%lu,%lu", &n, &step, &cycle) == 3);
-    // the host clock advances 1000 ns a reading: one reading after the step's start
+    // the host clock advances 1000 ns a reading; the CYC line reads it 4 times: at its LF, around
+    // the step, before END
+    CHECK(host->now_ns - before == 4000u);
     CHECK(step == 1000u);
-    // the first reading was at the first byte of the first sensor line (the clock then read `before`
-    // minus the readings since), the last one just before END: more than the step, at most all readings
-    CHECK(cycle > step);
-    CHECK(cycle <= host->now_ns);
-    CHECK(host->now_ns - before == 3000u);  // step start, step end, before END
+    CHECK(cycle == 6u * 1000u + 3000u);  // each sensor line 1000 ns, the CYC line 3000 ns up to END
 }
 
 TEST_CASE("link: framing refusals and the counters") {

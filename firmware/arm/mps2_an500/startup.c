@@ -1,11 +1,12 @@
 /* Reset and fault entries of the PIL image on the MPS2 AN500 (board code, not firmware/): the
  * vector table at address 0, .data copied and .bss zeroed from the linker script's symbols, the
  * FPU enabled (CPACR: full access to CP10/CP11; the image is built -mfloat-abi=hard, so the first
- * FPU instruction would fault without it), then the boot check, whose result ends the emulation
- * through semihosting. A fault says so on the UART and ends it with status 1. */
+ * FPU instruction would fault without it), UART0 on, then the image's main (board_main.h), whose
+ * status ends the emulation through semihosting. A fault says so on the UART and ends it with
+ * status 1. */
 #include <stdint.h>
 
-#include "boot_check.h"
+#include "board_main.h"
 #include "cmsdk_uart.h"
 #include "semihosting.h"
 
@@ -32,11 +33,6 @@ __attribute__((section(".isr_vector"), used)) const dtn_mps2_vectors_t dtn_mps2_
      Fault_Handler, Fault_Handler, Fault_Handler, Fault_Handler, Fault_Handler, Fault_Handler, Fault_Handler,
      Fault_Handler}};
 
-static void report_line(const char *line)
-{
-    dtn_cmsdk_uart_write(line);
-}
-
 void Fault_Handler(void)
 {
     dtn_cmsdk_uart_write("fault: an exception other than reset was taken\n");
@@ -55,5 +51,5 @@ __attribute__((noreturn)) void Reset_Handler(void)
     SCB_CPACR |= CPACR_CP10_CP11_FULL;
     __asm__ volatile("dsb\n\tisb" : : : "memory");
     dtn_cmsdk_uart_init();
-    dtn_semihosting_exit(dtn_boot_check(report_line));
+    dtn_semihosting_exit(dtn_board_main());
 }

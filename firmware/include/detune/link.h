@@ -74,7 +74,8 @@ typedef struct {
     dtn_nmea_alerts_t alerts;
     dtn_link_counters_t counters;
     uint32_t cycles;
-    uint64_t cycle_start_ns; /* clock at the first line after the previous END */
+    uint64_t cycle_busy_ns; /* clock time spent on the lines since the previous END (or CFA): END's cycle cost */
+    uint64_t line_start_ns; /* clock when the line being handled was complete; NO_LINE once a cycle counted it */
     char line[DTN_LINK_LINE_MAX];
     size_t line_length;
     bool line_overflow;

@@ -12,9 +12,6 @@
     (0u DTN_LINK_CONFIG_FIELDS(DTN_FIELD_SIZE_REAL, DTN_FIELD_SIZE_ENUM, DTN_FIELD_SIZE_WORD, DTN_FIELD_SIZE_WORD, \
                                DTN_FIELD_SIZE_BOOL))
 
-static const dtn_field_name_t config_rows[] = {DTN_LINK_CONFIG_FIELDS(
-    DTN_FIELD_NAME_REAL, DTN_FIELD_NAME_ENUM, DTN_FIELD_NAME_I32, DTN_FIELD_NAME_U32, DTN_FIELD_NAME_BOOL)};
-
 const char *dtn_link_config_outcome_name(dtn_link_config_outcome_t outcome)
 {
     switch (outcome) {
@@ -39,6 +36,8 @@ const char *dtn_link_config_outcome_name(dtn_link_config_outcome_t outcome)
 
 uint32_t dtn_link_config_layout_id(void)
 {
+    static const dtn_field_name_t config_rows[] = {DTN_LINK_CONFIG_FIELDS(
+        DTN_FIELD_NAME_REAL, DTN_FIELD_NAME_ENUM, DTN_FIELD_NAME_I32, DTN_FIELD_NAME_U32, DTN_FIELD_NAME_BOOL)};
     return dtn_field_layout_id(config_rows, sizeof config_rows / sizeof config_rows[0]);
 }
 

@@ -8,15 +8,17 @@
 
 #include <string.h>
 
-static int hex_digit(char c)
+/* An upper-case hex digit's value into *value; false if c is not one. */
+static bool hex_digit(char c, uint8_t *value)
 {
-    if (c >= '0' && c <= '9') {
-        return c - '0';
+    static const char DIGITS[16] = {'0', '1', '2', '3', '4', '5', '6', '7', '8', '9', 'A', 'B', 'C', 'D', 'E', 'F'};
+    for (uint8_t i = 0u; i < 16u; ++i) {
+        if (DIGITS[i] == c) {
+            *value = i;
+            return true;
+        }
     }
-    if (c >= 'A' && c <= 'F') {
-        return c - 'A' + 10;
-    }
-    return -1;
+    return false;
 }
 
 /* The hex field into block[at ...]; false if it is not whole bytes of upper-case hex, too
@@ -29,12 +31,12 @@ static bool read_hex(dtn_link_t *link, dtn_nmea_field_t field)
         return false;
     }
     for (size_t i = 0u; i < count; ++i) {
-        const int high = hex_digit(field.text[2u * i]);
-        const int low = hex_digit(field.text[2u * i + 1u]);
-        if (high < 0 || low < 0) {
+        uint8_t high = 0u;
+        uint8_t low = 0u;
+        if (!hex_digit(field.text[2u * i], &high) || !hex_digit(field.text[2u * i + 1u], &low)) {
             return false;
         }
-        link->block[link->block_length + i] = (uint8_t)((high << 4) | low);
+        link->block[link->block_length + i] = (uint8_t)(((uint32_t)high << 4u) | (uint32_t)low);
     }
     link->block_length += count;
     return true;
@@ -115,5 +117,6 @@ void dtn_link_config_end(dtn_link_t *link, const dtn_link_io_t *io, const dtn_nm
     }
     link->phase = DTN_LINK_RUNNING;
     accept_config(io);
-    link->cycle_start_ns = DTN_LINK_NO_CYCLE_START;
+    link->cycle_busy_ns = 0u;               /* the first cycle's cost starts after CFA: */
+    link->line_start_ns = DTN_LINK_NO_LINE; /* not with this line */
 }

@@ -3,7 +3,10 @@
  * (sil/nmea450/command_gateway.cpp): the rudder order (HTC), the shaft
  * set-point ($PDTN,SSP), the status ($PDTN,STA), ALF for each alert whose
  * state changed, ALC and HBT on heartbeat cycles; then the output record
- * ($PDTN,OUT) and $PDTN,END with the step's and the cycle's cost. */
+ * ($PDTN,OUT) and $PDTN,END with the step's and the cycle's cost. The cycle's cost is the
+ * clock's time spent handling the lines since the previous END (each timed from its LF to
+ * its end), the step and the writing: not the time between bytes, which is the host's (under
+ * qemu -icount the guest's polling between two bytes depends on the host's scheduling). */
 #include "link_private.h"
 
 #include "detune/nmea_alert.h"
@@ -112,7 +115,9 @@ void dtn_link_run_cycle(dtn_link_t *link, const dtn_link_io_t *io, uint32_t n, i
     out.counters = link->counters;
     write_record(io, &out);
     link->cycles++;
-    const uint64_t cycle_start = link->cycle_start_ns == DTN_LINK_NO_CYCLE_START ? step_start : link->cycle_start_ns;
-    write_end(io, n, step_ns, dtn_link_now_ns(io) - cycle_start);
-    link->cycle_start_ns = DTN_LINK_NO_CYCLE_START;
+    /* the lines since the last END, and this one (CYC, or the tick) up to END */
+    const uint64_t cycle_ns = link->cycle_busy_ns + (dtn_link_now_ns(io) - link->line_start_ns);
+    write_end(io, n, step_ns, cycle_ns);
+    link->cycle_busy_ns = 0u;
+    link->line_start_ns = DTN_LINK_NO_LINE;
 }

@@ -14,8 +14,9 @@ uint32_t dtn_field_layout_id(const dtn_field_name_t *rows, size_t count)
 {
     uint32_t h = DTN_FNV32_OFFSET;
     for (size_t i = 0u; i < count; ++i) {
-        for (size_t c = 0u; c < DTN_FIELD_NAME_MAX && rows[i].name[c] != '\0'; ++c) {
-            h = fnv1a32_byte(h, (uint8_t)rows[i].name[c]);
+        const char *name = rows[i].name;
+        for (size_t c = 0u; c < DTN_FIELD_NAME_MAX && name[c] != '\0'; ++c) {
+            h = fnv1a32_byte(h, (uint8_t)name[c]);
         }
         h = fnv1a32_byte(h, (uint8_t)rows[i].kind);
         for (unsigned int b = 0u; b < 4u; ++b) {

@@ -3,13 +3,23 @@
  * lockstep cycle). */
 #include "link_private.h"
 
+#include "../nmea/nmea_private.h"
+
+#define DTN_LINK_KIND_LENGTH 3u /* CFG, CFE, CYC */
+
+/* $PDTN,<kind>,...: proprietary, maker code DTN, its first field `kind`. */
 static bool is_link_sentence(const dtn_nmea_sentence_t *s, const char *kind)
 {
-    if (!s->proprietary || s->formatter[0] != 'D' || s->formatter[1] != 'T' || s->formatter[2] != 'N' ||
-        s->formatter[3] != '\0' || s->field_count < 1 || s->field[0].length != 3u) {
+    if (!s->proprietary || !dtn_nmea_text_equal(s->formatter, "DTN") || s->field_count < 1 ||
+        s->field[0].length != DTN_LINK_KIND_LENGTH) {
         return false;
     }
-    return s->field[0].text[0] == kind[0] && s->field[0].text[1] == kind[1] && s->field[0].text[2] == kind[2];
+    const char *text = s->field[0].text;
+    bool same = true;
+    for (size_t i = 0u; i < DTN_LINK_KIND_LENGTH; ++i) {
+        same = same && text[i] == kind[i];
+    }
+    return same;
 }
 
 /* $PDTN,CYC,<n>,<utime us>: lockstep only, once configured. */

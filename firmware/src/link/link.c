@@ -26,17 +26,24 @@ void dtn_link_init(dtn_link_t *link, const dtn_link_io_t *io)
     }
     (void)memset(link, 0, sizeof *link);
     link->phase = DTN_LINK_AWAITING_CONFIG;
-    link->cycle_start_ns = DTN_LINK_NO_CYCLE_START;
+    link->line_start_ns = DTN_LINK_NO_LINE;
     write_hello(io);
+}
+
+/* A whole line, timed: its cost counts into the cycle's (unless it ran the cycle, which counted it). */
+static void handle_timed(dtn_link_t *link, const dtn_link_io_t *io, size_t length)
+{
+    link->line_start_ns = dtn_link_now_ns(io);
+    dtn_link_handle_line(link, io, link->line, length);
+    if (link->line_start_ns != DTN_LINK_NO_LINE) {
+        link->cycle_busy_ns += dtn_link_now_ns(io) - link->line_start_ns;
+    }
 }
 
 /* One byte into the line being assembled; a whole line is handled at its LF. A line longer
  * than DTN_LINK_LINE_MAX is dropped whole, up to and with its LF, and counted once. */
 static void receive_byte(dtn_link_t *link, const dtn_link_io_t *io, char c)
 {
-    if (link->line_length == 0u && !link->line_overflow && link->cycle_start_ns == DTN_LINK_NO_CYCLE_START) {
-        link->cycle_start_ns = dtn_link_now_ns(io);
-    }
     if (link->line_overflow) {
         link->line_overflow = c != '\n';
         return;
@@ -52,7 +59,7 @@ static void receive_byte(dtn_link_t *link, const dtn_link_io_t *io, char c)
     if (c == '\n') {
         const size_t length = link->line_length;
         link->line_length = 0u;
-        dtn_link_handle_line(link, io, link->line, length);
+        handle_timed(link, io, length);
     }
 }
 
@@ -71,8 +78,6 @@ void dtn_link_tick(dtn_link_t *link, const dtn_link_io_t *io, int64_t now_us)
     if (link == NULL || link->phase != DTN_LINK_RUNNING || link->config.timing != DTN_LINK_REALTIME) {
         return;
     }
-    if (link->cycle_start_ns == DTN_LINK_NO_CYCLE_START) {
-        link->cycle_start_ns = dtn_link_now_ns(io); /* no line since the last cycle: the cycle is the tick's */
-    }
+    link->line_start_ns = dtn_link_now_ns(io); /* the tick's own work counts from here */
     dtn_link_run_cycle(link, io, link->cycles, now_us);
 }

@@ -13,8 +13,8 @@
 #include "detune/nmea_encode.h"
 #include "detune/nmea_sentence.h"
 
-/* cycle_start_ns while no line has begun since the last END (or CFA). */
-#define DTN_LINK_NO_CYCLE_START UINT64_MAX
+/* line_start_ns once the line's time has been counted (by the cycle it ran). */
+#define DTN_LINK_NO_LINE UINT64_MAX
 /* Bytes of a record a CFG or OUT line carries (docs/pil.md). */
 #define DTN_LINK_HEX_BYTES_PER_LINE 28u
 

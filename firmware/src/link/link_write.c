@@ -2,8 +2,6 @@
  * firmware's NMEA writer (nmea_encode.h), CR LF and checksum included. */
 #include "link_private.h"
 
-static const char HEX_DIGITS[16] = {'0', '1', '2', '3', '4', '5', '6', '7', '8', '9', 'A', 'B', 'C', 'D', 'E', 'F'};
-
 uint64_t dtn_link_now_ns(const dtn_link_io_t *io)
 {
     return (io != NULL && io->clock_ns != NULL) ? io->clock_ns(io->context) : 0u;
@@ -17,6 +15,7 @@ void dtn_link_begin(dtn_nmea_writer_t *w, char *buffer, size_t capacity, const c
 
 void dtn_link_write_hex(dtn_nmea_writer_t *w, const uint8_t *bytes, size_t count)
 {
+    static const char HEX_DIGITS[16] = {'0', '1', '2', '3', '4', '5', '6', '7', '8', '9', 'A', 'B', 'C', 'D', 'E', 'F'};
     char text[2u * DTN_LINK_HEX_BYTES_PER_LINE + 1u];
     size_t n = 0u;
     for (size_t i = 0u; i < count && i < DTN_LINK_HEX_BYTES_PER_LINE; ++i) {

@@ -25,7 +25,11 @@ void dtn_link_sensor_line(dtn_link_t *link, const dtn_link_io_t *io, const char 
         return;
     }
     /* real time: stamped on arrival with the target's clock, the one its ticks are on */
-    const int64_t utime_us = lockstep ? tagged.time : (int64_t)(dtn_link_now_ns(io) / DTN_LINK_NS_PER_US);
+    int64_t utime_us = tagged.time;
+    if (!lockstep) {
+        const uint64_t arrival_us = dtn_link_now_ns(io) / DTN_LINK_NS_PER_US;
+        utime_us = (int64_t)arrival_us;
+    }
     const dtn_nmea_error_t e = dtn_nmea_read_sentence(&link->decode, &link->config.decode, tagged.sentence,
                                                       tagged.sentence_length, utime_us, &link->inputs, &link->nmea);
     if (e == DTN_NMEA_OK) {

@@ -45,7 +45,7 @@ dtn_real_t dtn_byte_get_real(dtn_byte_reader_t *r)
     if (!DTN_ISFINITE(v)) {
         r->finite = false;
         /* a finite double too large for a float: the float build cannot hold it */
-        if (isfinite(d)) {
+        if (DTN_ISFINITE(d)) {
             r->representable = false;
         }
     }
