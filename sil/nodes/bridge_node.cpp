@@ -102,7 +102,7 @@ BridgeNode::BridgeNode(const Scenario& scenario, Bus& bus, std::string checkpoin
     core_ = std::move(core);
     // The host core above has checked the parameters (its refusal names them best); a serial
     // target is told the same ones.
-    pil::refuse_unsupported(scenario, params_);
+    pil::refuse_unsupported(scenario);
     if (scenario.string("bridge.target") != "host") {
         auto serial = pil::make_serial_target(scenario, params_);
         serial_ = serial.get();
@@ -334,6 +334,9 @@ void BridgeNode::cycle(int64_t utime, int64_t step) {
     c.surge_force = command.surge_force;
     c.yaw_moment = command.yaw_moment;
     bus_.publish(channel::kCommand, c);
+    // The plant's silence counts from our answer: in lockstep it waits for it, however long the
+    // cycle took (a target on a serial line under load can take more than bridge.plant_timeout).
+    last_activity_ = wall_seconds();
 }
 
 // The serial line's traffic of the last exchange (PIL_SERIAL), before the cycle's status, so

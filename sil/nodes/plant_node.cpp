@@ -1,5 +1,6 @@
 #include "plant_node.hpp"
 
+#include "pil/target_core.hpp"
 #include "nodes/channels.hpp"
 #include "nodes/run_config.hpp"
 #include "nodes/status_alarms.hpp"
@@ -90,6 +91,7 @@ PlantNode::PlantNode(const Scenario& scenario, Bus& bus, BridgeProcess* bridge_p
         throw ScenarioError(scenario.source() + ": sensors: " + e.what());
     }
     applied_.actuators = sim_->holding_command();
+    pil::refuse_unsupported(scenario);  // a bridge on a serial line: lockstep, set-points
     if (scenario.string("sensors.interface") == "nmea450") {
         if (realtime_)
             throw ScenarioError(scenario.source() +

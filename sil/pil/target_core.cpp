@@ -21,7 +21,7 @@ std::string directory_of_this_executable() {
 
 }  // namespace
 
-void refuse_unsupported(const Scenario& scenario, const dtn_bridge_params_t& params) {
+void refuse_unsupported(const Scenario& scenario) {
     const std::string target = scenario.string("bridge.target");
     if (target == "host") return;
     const std::string prefix = scenario.source() + ": bridge.target = \"" + target + "\"";
@@ -29,7 +29,7 @@ void refuse_unsupported(const Scenario& scenario, const dtn_bridge_params_t& par
         throw ScenarioError(prefix +
                             " runs in lockstep only (run.mode = \"lockstep\"): the target's cycles are "
                             "paced by $PDTN,CYC");
-    if (params.command_mode != DTN_COMMAND_ACTUATORS)
+    if (scenario.string("bridge.command") != "actuators")
         throw ScenarioError(prefix +
                             " commands set-points over its serial line (HTC, $PDTN,SSP): "
                             "bridge.command = \"generalised_force\" needs bridge.target = \"host\"");

@@ -14,8 +14,9 @@
 namespace detune::sil::pil {
 
 // Throws ScenarioError for a combination a serial target cannot run (real time; the
-// generalised-force command), naming the keys.
-void refuse_unsupported(const Scenario& scenario, const dtn_bridge_params_t& params);
+// generalised-force command), naming the keys. The bridge node and the plant node both ask,
+// so that `detune sim` refuses at once rather than after the plant's wait for a bridge.
+void refuse_unsupported(const Scenario& scenario);
 
 // The image bridge.qemu.image names, or by default <directory of
 // detune>/../firmware-arm/detune_pil_link_mps2_an500.elf.

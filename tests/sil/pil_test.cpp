@@ -125,7 +125,7 @@ TEST_CASE("bridge.target = qemu: a missing image is an error naming its path and
 TEST_CASE("a serial target refuses what it cannot run, naming the keys") {
     auto refusal = [](std::vector<std::string> overrides) {
         const Scenario s = Scenario::load(scenario_path("ch6-s3"), overrides);
-        return error_of([&] { pil::refuse_unsupported(s, bridge_params_from(BridgeConfiguration(s))); });
+        return error_of([&] { pil::refuse_unsupported(s); });
     };
     CHECK(refusal({"bridge.target=qemu", "run.mode=realtime"}).find("runs in lockstep only") != std::string::npos);
     CHECK(refusal({"bridge.target=host_link", "bridge.command=generalised_force", "plant.model=6dof"})
