@@ -36,9 +36,10 @@ const char *dtn_link_config_outcome_name(dtn_link_config_outcome_t outcome)
 
 uint32_t dtn_link_config_layout_id(void)
 {
-    static const dtn_field_name_t config_rows[] = {DTN_LINK_CONFIG_FIELDS(
-        DTN_FIELD_NAME_REAL, DTN_FIELD_NAME_ENUM, DTN_FIELD_NAME_I32, DTN_FIELD_NAME_U32, DTN_FIELD_NAME_BOOL)};
-    return dtn_field_layout_id(config_rows, sizeof config_rows / sizeof config_rows[0]);
+    uint32_t h = DTN_FIELD_HASH_START;
+    DTN_LINK_CONFIG_FIELDS(DTN_FIELD_HASH_REAL, DTN_FIELD_HASH_ENUM, DTN_FIELD_HASH_I32, DTN_FIELD_HASH_U32,
+                           DTN_FIELD_HASH_BOOL)
+    return h;
 }
 
 size_t dtn_link_config_size(void)

@@ -92,20 +92,18 @@
         (&rec->path)[i_] = dtn_byte_get(r, DTN_FIELD_BOOL_BYTES) != 0u; \
     }
 
-/* ---- the layout id's input: one {name, kind, count} a row ---------------- */
-typedef struct {
-    const char *name;
-    char kind; /* 'R' real, 'E' enum, 'I' int32, 'U' uint32, 'B' bool */
-    uint32_t count;
-} dtn_field_name_t;
+/* ---- the layout id: `h = dtn_field_hash_row(h, ...)` a row (no table of pointers: no data) --- */
+#define DTN_FIELD_HASH_REAL(path, count)             h = dtn_field_hash_row(h, #path, 'R', (uint32_t)(count));
+#define DTN_FIELD_HASH_ENUM(path, count, type, last) h = dtn_field_hash_row(h, #path, 'E', (uint32_t)(count));
+#define DTN_FIELD_HASH_I32(path, count)              h = dtn_field_hash_row(h, #path, 'I', (uint32_t)(count));
+#define DTN_FIELD_HASH_U32(path, count)              h = dtn_field_hash_row(h, #path, 'U', (uint32_t)(count));
+#define DTN_FIELD_HASH_BOOL(path, count)             h = dtn_field_hash_row(h, #path, 'B', (uint32_t)(count));
 
-#define DTN_FIELD_NAME_REAL(path, count)             {#path, 'R', (uint32_t)(count)},
-#define DTN_FIELD_NAME_ENUM(path, count, type, last) {#path, 'E', (uint32_t)(count)},
-#define DTN_FIELD_NAME_I32(path, count)              {#path, 'I', (uint32_t)(count)},
-#define DTN_FIELD_NAME_U32(path, count)              {#path, 'U', (uint32_t)(count)},
-#define DTN_FIELD_NAME_BOOL(path, count)             {#path, 'B', (uint32_t)(count)},
+/* FNV-1a 32's offset basis: the hash of no row. */
+#define DTN_FIELD_HASH_START 2166136261u
 
-/* FNV-1a 32 over every row's name, kind and count (4 bytes, little-endian). */
-uint32_t dtn_field_layout_id(const dtn_field_name_t *rows, size_t count);
+/* FNV-1a 32 of h continued over a row's name, kind letter ('R' real, 'E' enum, 'I' int32,
+ * 'U' uint32, 'B' bool) and count (4 bytes, little-endian). */
+uint32_t dtn_field_hash_row(uint32_t h, const char *name, char kind, uint32_t count);
 
 #endif
