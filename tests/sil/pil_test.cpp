@@ -6,6 +6,7 @@
 #include "nodes/bridge_params.hpp"
 #include "nodes/bridge_configuration.hpp"
 #include "nodes/replay.hpp"
+#include "nodes/tolerance_compare.hpp"
 #include "pil/config_lines.hpp"
 #include "pil/host_link_transport.hpp"
 #include "pil/serial_line.hpp"
@@ -131,4 +132,41 @@ TEST_CASE("a serial target refuses what it cannot run, naming the keys") {
     CHECK(refusal({"bridge.target=host_link", "bridge.command=generalised_force", "plant.model=6dof"})
               .find("bridge.command = \"generalised_force\" needs bridge.target = \"host\"") != std::string::npos);
     CHECK(refusal({"bridge.target=host", "bridge.command=generalised_force", "plant.model=6dof"}).empty());
+}
+
+// The lines to the target are compared byte for byte: a what-if that moves the reference
+// point changes the configuration block (the decoder's reference is in it) before any
+// sentence, and the report names that first differing line.
+TEST_CASE("replay of a serial target's log names the first line to the target that differs") {
+    siltest::run_scenario("ch6-s3", {"run.duration=10", "bridge.target=host_link"}, "pil-lines-what-if");
+    ReplayOptions o;
+    o.log_path = out_path("pil-lines-what-if");
+    o.compare = true;
+    o.overrides = {"sensors.nmea450.reference_latitude_deg=61"};
+    const ReplayResult r = replay(o);
+    CHECK_FALSE(r.identical);
+    CHECK(r.serial_difference.find("exchange #0, line ") != std::string::npos);  // the start-up exchange
+    CHECK(r.serial_difference.find("recorded '$PDTN,CFG,") != std::string::npos);
+}
+
+TEST_CASE("tolerance mode: discrete fields exact, reals within their tolerance, the largest kept") {
+    detune::status_t a{};
+    a.utime = 1000000;
+    a.mode = 1;
+    a.speed_setpoint = 5.0;
+    detune::status_t b = a;
+    b.speed_setpoint = 5.0 + 4e-4;  // within speed_setpoint's 5e-4 m/s
+    ToleranceComparison within;
+    CHECK(within.compare(channel::kStatus, bytes_of(a), bytes_of(b)));
+    CHECK(within.passed());
+    CHECK(within.largest().at("BRIDGE_STATUS.speed_setpoint") == Approx(4e-4).margin(1e-12));
+    b.speed_setpoint = 5.0 + 6e-4;
+    ToleranceComparison beyond;
+    CHECK_FALSE(beyond.compare(channel::kStatus, bytes_of(a), bytes_of(b)));
+    CHECK(beyond.first_failure().find("BRIDGE_STATUS.speed_setpoint") != std::string::npos);
+    b = a;
+    b.mode = 2;  // a mode is never "near"
+    ToleranceComparison discrete;
+    CHECK_FALSE(discrete.compare(channel::kStatus, bytes_of(a), bytes_of(b)));
+    CHECK(discrete.first_failure().find("BRIDGE_STATUS.mode: recorded 1, replayed 2 (exact)") != std::string::npos);
 }
