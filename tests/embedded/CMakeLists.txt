@@ -107,8 +107,8 @@ target_compile_options(pil_link_test PRIVATE ${DETUNE_CXX_WARNINGS})
 target_link_libraries(pil_link_test PRIVATE detune_firmware)
 set(pil_link_work ${CMAKE_CURRENT_BINARY_DIR}/pil_link)
 file(MAKE_DIRECTORY ${pil_link_work})
-add_test(NAME "embedded: PIL link: the serial-link image on qemu mps2-an500 answers 600 cycles as the host link"
+add_test(NAME "embedded: PIL link: the serial-link image on qemu mps2-an500 answers 600 cycles as the host link, and cycles by itself in real time"
          COMMAND pil_link_test ${DETUNE_QEMU_ARM} ${CMAKE_BINARY_DIR}/firmware-arm/detune_pil_link_mps2_an500.elf
                  ${pil_link_work} 600)
-set_tests_properties("embedded: PIL link: the serial-link image on qemu mps2-an500 answers 600 cycles as the host link"
+set_tests_properties("embedded: PIL link: the serial-link image on qemu mps2-an500 answers 600 cycles as the host link, and cycles by itself in real time"
                      PROPERTIES TIMEOUT 900 FIXTURES_REQUIRED detune_firmware_arm_build)

@@ -237,6 +237,44 @@ void save(const std::string& path, const std::string& text) {
     std::ofstream(path, std::ios::binary) << text;
 }
 
+// Real time on the target: a REALTIME block, then a CYC (unexpected in real time) and one set of
+// sensor lines; the target must run its own cycles (SysTick), numbered 0, 1, ... by itself.
+bool realtime_check(const std::string& qemu, const std::string& elf, const std::string& work) {
+    constexpr uint32_t kCycles = 5;
+    dtn_link_config_t config = linktest::default_config();
+    config.timing = DTN_LINK_REALTIME;
+    const std::string stream = linktest::config_lines(linktest::encoded(config)) + linktest::cycle_line(0, 1000000) +
+                               linktest::sensor_lines(linktest::Ship{}, 0.0, 1000000);
+    Qemu q;
+    if (!start_qemu(q, qemu, elf, work + "/uart_rt.sock")) return false;
+    double wall_s = 0.0;
+    const std::vector<std::string> lines = split_lines(run_target(q, stream, kCycles, wall_s));
+    save(work + "/target_realtime.txt", [&] {
+        std::string t;
+        for (const auto& l : lines) t += l;
+        return t;
+    }());
+    std::vector<std::string> cycle;
+    uint32_t next = 0;
+    dtn_link_output_t last{};
+    bool ok = lines.size() > 1 && lines[1] == linktest::framed("$PDTN,CFA,A");
+    for (size_t i = 2; i < lines.size(); ++i) {
+        cycle.push_back(lines[i]);
+        if (!linktest::starts_with(lines[i], "$PDTN,END,")) continue;
+        ok = ok && linktest::starts_with(lines[i], "$PDTN,END," + std::to_string(next) + ",");
+        last = linktest::output_of(cycle);
+        ok = ok && last.cycle == next;
+        cycle.clear();
+        ++next;
+    }
+    ok = ok && next == kCycles && last.counters.unexpected == 1u && last.counters.sensor_accepted == 6u;
+    std::printf(
+        "pil_link_test: real time: %u cycles run by the target's SysTick in %.1f s wall, CYC counted "
+        "unexpected (%u), 6 sensor lines stamped on arrival (%u accepted): %s\n",
+        next, wall_s, last.counters.unexpected, last.counters.sensor_accepted, ok ? "ok" : "FAILED");
+    return ok;
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -299,5 +337,6 @@ int main(int argc, char** argv) {
         percentile(c.step_ns, 0.5) / per_instruction, percentile(c.step_ns, 1.0) / per_instruction,
         percentile(c.cycle_ns, 0.5) / per_instruction, percentile(c.cycle_ns, 1.0) / per_instruction);
     std::printf("pil_link_test: %s\n", ok ? "the target answered as the host" : "FAILED: the target's lines differ");
-    return ok ? 0 : 1;
+    const bool realtime_ok = realtime_check(qemu, elf, work);
+    return ok && realtime_ok ? 0 : 1;
 }
