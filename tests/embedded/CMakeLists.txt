@@ -112,3 +112,9 @@ add_test(NAME "embedded: PIL link: the serial-link image on qemu mps2-an500 answ
                  ${pil_link_work} 600)
 set_tests_properties("embedded: PIL link: the serial-link image on qemu mps2-an500 answers 600 cycles as the host link, and cycles by itself in real time"
                      PROPERTIES TIMEOUT 900 FIXTURES_REQUIRED detune_firmware_arm_build)
+
+# The serial link in the float firmware: the block's doubles read and refused as a float build must.
+add_executable(test_link_float link_float_test.cpp)
+target_link_libraries(test_link_float PRIVATE detune_test_main detune_firmware_float)
+target_compile_options(test_link_float PRIVATE ${DETUNE_CXX_WARNINGS})
+catch_discover_tests(test_link_float)
