@@ -33,11 +33,12 @@
 namespace {
 
 // The largest difference allowed between a real of the target's output record and the host's,
-// relative to max(1, |host value|). Measured: 0 (every real bit-identical) over 600 cycles of this
-// stream; newlib's sin/cos/exp/log (which contract to FMA) and glibc's are both correctly rounded
-// in all but rare cases, so one ulp of the few values that go through them (2.2e-16 relative) may
-// differ on another stream; a difference in the cycle's arithmetic would grow past 1e-12 within a
-// few cycles of the bridge's filters.
+// relative to max(1, |host value|). Measured over the 600 cycles of this stream: 11398 of 11400
+// reals bit-identical, status.omega_e_aranovskii one ulp off in 2 records (5.6e-17): newlib's libm
+// (the target's, whose sin/cos/exp/log/atan contract to FMA) and glibc's differ in the last bit of
+// rare results. 1e-12 leaves room for such ulps in any field (B's replays saw 2.2e-16), while a
+// difference in the cycle's own arithmetic (a flag, an FMA) would pass it within a few cycles of
+// the bridge's filters.
 constexpr double kRealTolerance = 1e-12;
 constexpr int kIcountShift = 0;
 constexpr double kTimeoutS = 600.0;
