@@ -32,7 +32,8 @@ typedef struct {
     void *context;
     /* Writes one whole line (CR LF included). */
     void (*write_line)(void *context, const char *line, size_t length);
-    /* The processor's time, ns (under qemu -icount shift=S: 2^S ns an instruction); NULL: counts are 0. */
+    /* The processor's time, ns (under qemu -icount shift=S: 2^S ns an instruction): END's costs, and in
+     * real time the arrival stamp of a sensor line (clock_ns / 1000 us). NULL: costs and stamps are 0. */
     uint64_t (*clock_ns)(void *context);
 } dtn_link_io_t;
 
@@ -85,9 +86,11 @@ typedef struct {
 
 /* The link before its configuration; writes $PDTN,HEL. */
 void dtn_link_init(dtn_link_t *link, const dtn_link_io_t *io);
-/* Feeds received bytes; each complete line is handled at once (lines out through io). */
+/* Feeds received bytes; each complete line is handled at once (lines out through io). A sensor line
+ * is stamped with its TAG block's c: (lockstep) or with io->clock_ns on arrival (real time). */
 void dtn_link_receive(dtn_link_t *link, const dtn_link_io_t *io, const char *bytes, size_t count);
-/* Real time: one cycle now, stamped now_us of the target's clock (ignored in lockstep or unconfigured). */
+/* Real time: one cycle now, stamped now_us = io->clock_ns / 1000 (the clock the sensor lines are
+ * stamped on), numbered by the link's own count (ignored in lockstep or unconfigured). */
 void dtn_link_tick(dtn_link_t *link, const dtn_link_io_t *io, int64_t now_us);
 
 #ifdef __cplusplus
