@@ -43,11 +43,12 @@ std::string hex8(uint32_t value) {
 
 SerialTargetCore::SerialTargetCore(std::unique_ptr<LineTransport> transport, std::string target_name,
                                    const dtn_link_config_t& config, const Scenario& scenario,
-                                   const std::function<void(std::vector<uint8_t>&)>& tamper)
+                                   const std::function<void(std::vector<uint8_t>&)>& tamper, int64_t ns_per_instruction)
     : transport_(std::move(transport)),
       name_(std::move(target_name)),
       source_(scenario.source()),
       timeout_s_(scenario.real("run.command_timeout")),
+      ns_per_instruction_(ns_per_instruction),
       sample_lines_(scenario) {
     handshake(config, tamper);
 }
@@ -116,8 +117,10 @@ dtn_status_t SerialTargetCore::step(const dtn_bridge_inputs_t& inputs, dtn_bridg
             if (fields.size() != 5 || decimal(fields[2]) != n)
                 fail("the target ended another cycle than " + std::to_string(n) + where + ": '" + printable(line) +
                      "'");
-            traffic_.step_instructions = decimal(fields[3]);
-            traffic_.cycle_instructions = decimal(fields[4]);
+            // END says the target clock's ns (its timer's 40 ns ticks); under -icount an instruction is
+            // 2^shift ns of it.
+            traffic_.step_instructions = decimal(fields[3]) / ns_per_instruction_;
+            traffic_.cycle_instructions = decimal(fields[4]) / ns_per_instruction_;
             break;
         }
     }

@@ -33,8 +33,11 @@ class SerialTargetCore final : public BridgeCore {
     // tamper: a test's hook on the encoded block before it is sent (null: none).
     // Throws ScenarioError on a refused block (quoting the target's reason), std::runtime_error
     // on a target that does not speak the link.
+    // ns_per_instruction: what END's virtual ns are turned into instructions with (qemu
+    // -icount shift=S: 2^S; the host twin has no clock, its counts are 0 whatever it is).
     SerialTargetCore(std::unique_ptr<LineTransport> transport, std::string target_name, const dtn_link_config_t& config,
-                     const Scenario& scenario, const std::function<void(std::vector<uint8_t>&)>& tamper = nullptr);
+                     const Scenario& scenario, const std::function<void(std::vector<uint8_t>&)>& tamper = nullptr,
+                     int64_t ns_per_instruction = 1);
 
     dtn_status_t step(const dtn_bridge_inputs_t& inputs, dtn_bridge_command_t& command,
                       dtn_bridge_status_t& status) override;
@@ -59,6 +62,7 @@ class SerialTargetCore final : public BridgeCore {
     std::string name_;
     std::string source_;
     double timeout_s_;
+    int64_t ns_per_instruction_;
     SampleLines sample_lines_;
     int64_t cycles_ = 0;
     SerialTraffic traffic_;

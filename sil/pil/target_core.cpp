@@ -44,16 +44,19 @@ std::string qemu_image_of(const Scenario& scenario) {
 std::unique_ptr<SerialTargetCore> make_serial_target(const Scenario& scenario, const dtn_bridge_params_t& params) {
     const std::string target = scenario.string("bridge.target");
     std::unique_ptr<LineTransport> transport;
+    int64_t ns_per_instruction = 1;
     if (target == "qemu") {
         QemuOptions options;
         options.image = qemu_image_of(scenario);
         options.icount_shift = static_cast<int>(scenario.integer("bridge.qemu.icount_shift"));
+        ns_per_instruction = int64_t{1} << options.icount_shift;
         options.timeout_s = scenario.real("run.command_timeout");
         transport = std::make_unique<QemuTransport>(options);
     } else {
         transport = std::make_unique<HostLinkTransport>();
     }
-    return std::make_unique<SerialTargetCore>(std::move(transport), target, link_config_of(params, scenario), scenario);
+    return std::make_unique<SerialTargetCore>(std::move(transport), target, link_config_of(params, scenario), scenario,
+                                              nullptr, ns_per_instruction);
 }
 
 }  // namespace detune::sil::pil
