@@ -1,5 +1,6 @@
 /* The PIL image's main (board_main.h): the serial link (detune/link.h) on UART0. Bytes received
- * go to dtn_link_receive as they arrive, its lines go back out; the clock is CMSDK timer 0
+ * (UART0's receive interrupt, into the driver's ring; the processor sleeps while none waits) go
+ * to dtn_link_receive, its lines go back out; the clock is CMSDK timer 0
  * (cmsdk_timer.h). Once configured for real time, SysTick counts milliseconds and every dt's
  * worth runs dtn_link_tick at the clock's time. The link, the clock and the period's state are
  * this function's statics: the board's only mutable memory (the firmware has none). */
@@ -63,12 +64,16 @@ int dtn_board_main(void)
     static dtn_link_t link;
     dtn_cmsdk_timer_start(&board.clock);
     const dtn_link_io_t io = {&board, write_line, clock_ns};
+    dtn_cmsdk_uart_receive_by_interrupt();
     dtn_link_init(&link, &io);
     for (;;) {
         char byte = '\0';
-        if (dtn_cmsdk_uart_read(&byte)) {
+        while (dtn_cmsdk_uart_read(&byte)) {
             dtn_link_receive(&link, &io, &byte, 1u);
         }
         real_time(&board, &link, &io);
+        if (!board.ticking) {
+            dtn_cmsdk_uart_wait(); /* lockstep: nothing to do until the host's next byte */
+        }
     }
 }

@@ -18,20 +18,23 @@ void Fault_Handler(void);
 
 #define SCB_CPACR            (*(volatile uint32_t *)0xE000ED88u)
 #define CPACR_CP10_CP11_FULL (0xFu << 20)
-#define VECTORS              16u /* the Cortex-M7's own exceptions; the AN500's interrupts are not used */
+#define VECTORS              16u /* the Cortex-M7's own exceptions */
+#define IRQS                 1u  /* the AN500's interrupts used: IRQ 0, UART0 receive */
 
 typedef void (*dtn_vector_t)(void);
 
 typedef struct {
     uint32_t *initial_sp;
     dtn_vector_t handlers[VECTORS - 1u];
+    dtn_vector_t irqs[IRQS];
 } dtn_mps2_vectors_t;
 
 __attribute__((section(".isr_vector"), used)) const dtn_mps2_vectors_t dtn_mps2_vectors = {
     &_estack,
     {Reset_Handler, Fault_Handler, Fault_Handler, Fault_Handler, Fault_Handler, Fault_Handler, Fault_Handler,
      Fault_Handler, Fault_Handler, Fault_Handler, Fault_Handler, Fault_Handler, Fault_Handler, Fault_Handler,
-     Fault_Handler}};
+     Fault_Handler},
+    {dtn_cmsdk_uart0_rx_isr}};
 
 void Fault_Handler(void)
 {

@@ -37,21 +37,21 @@ typedef enum {
 } dtn_link_timing_t;
 
 typedef struct {
-    dtn_bridge_params_t bridge;       /* as dtn_bridge_init takes them (derived already) */
-    dtn_nmea_decode_params_t decode;  /* the sensor sentences' reference point, rudder scale, shaft */
+    dtn_bridge_params_t bridge;      /* as dtn_bridge_init takes them (derived already) */
+    dtn_nmea_decode_params_t decode; /* the sensor sentences' reference point, rudder scale, shaft */
     dtn_link_timing_t timing;
-    uint32_t heartbeat_cycles;        /* ALC + HBT every this many cycles, >= 1 */
-    dtn_real_t rudder_limit;          /* rad, the HTC's commanded rudder limit field */
+    uint32_t heartbeat_cycles; /* ALC + HBT every this many cycles, >= 1 */
+    dtn_real_t rudder_limit;   /* rad, the HTC's commanded rudder limit field */
 } dtn_link_config_t;
 
 typedef enum {
     DTN_LINK_CONFIG_OK = 0,
-    DTN_LINK_CONFIG_LENGTH = 1,  /* shorter than its header and CRC, longer than MAX, or not its payload length */
+    DTN_LINK_CONFIG_LENGTH = 1,    /* shorter than its header and CRC, longer than MAX, or not its payload length */
     DTN_LINK_CONFIG_MAGIC_BAD = 2, /* not DTNL */
     DTN_LINK_CONFIG_VERSION_BAD = 3,
     DTN_LINK_CONFIG_LAYOUT_BAD = 4, /* another field table */
     DTN_LINK_CONFIG_CRC_BAD = 5,
-    DTN_LINK_CONFIG_VALUE_BAD = 6   /* a bool not 0/1, an enum outside its kinds, a real not representable */
+    DTN_LINK_CONFIG_VALUE_BAD = 6 /* a bool not 0/1, an enum outside its kinds, a real not representable */
 } dtn_link_config_outcome_t;
 
 /* Short static name ("version", "crc", ...), never NULL: the reason field of $PDTN,CFA,V. */
