@@ -104,13 +104,15 @@ void ToleranceComparison::compare_status(const detune::status_t& a, const detune
     DETUNE_REAL(omega_0_ekf);
     DETUNE_REAL(omega_0_ekf_bound);
     DETUNE_REAL(omega_e_aranovskii);
+    // Per-channel arrays: one entry of the report each, their largest difference over the channels.
     for (int i = 0; i < kSensorChannels; ++i) {
-        DETUNE_EXACT(input_faults[i]);
-        DETUNE_EXACT(input_fault_count[i]);
+        discrete(c, "input_faults", a.input_faults[i], b.input_faults[i], t);
+        discrete(c, "input_fault_count", a.input_fault_count[i], b.input_fault_count[i], t);
     }
-    for (int i = 0; i < kBridgeInputChannels; ++i) DETUNE_EXACT(consumed_seq[i]);
+    for (int i = 0; i < kBridgeInputChannels; ++i) discrete(c, "consumed_seq", a.consumed_seq[i], b.consumed_seq[i], t);
     // What the bus refused as foreign is in no log (replay.cpp, without_foreign_counts).
-    for (int i = kForeignReasons; i < kRejectionReasons; ++i) DETUNE_EXACT(rejected_by_reason[i]);
+    for (int i = kForeignReasons; i < kRejectionReasons; ++i)
+        discrete(c, "rejected_by_reason", a.rejected_by_reason[i], b.rejected_by_reason[i], t);
 #undef DETUNE_EXACT
 #undef DETUNE_REAL
 }
