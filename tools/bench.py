@@ -21,11 +21,17 @@ deterministic and measured once):
                and, for the cost of that, bare; medians of --reps runs. `bench_lcm mac`: seal +
                open of one message of each size the SIL sends, ns. Also the steps per second of a whole `detune sim`
                of the reduced-plant ch6-s3 scenario over udpm (its summary.json).
+  target       instructions of the bridge cycle on the emulated Cortex-M7 (processor in the loop,
+               qemu-system-arm -M mps2-an500 -icount: tools/target_counts.py), per detuning law on
+               the scenarios callgrind_bridge.sh uses, median and max over the stretch from the
+               law's activation, and the dearest NMPC cycle; with the share of the 100 ms bridge
+               period each takes at 400 MHz, one instruction a clock cycle (an optimistic bound).
   demo         wall time of `make demo`'s recipe with the build up to date (one run: it takes
                20-60 s).
 --smoke: tiny repetitions (for the ctest that keeps this script from rotting; < 30 s on a quiet
 machine): the figures are produced but not meaningful, and demo_wall_s is a 5 s run of the demo
-scenario. Only the standard library is used.
+scenario, and the target figures are the first 20 cycles of 5 s runs of ramp and mpc. The standard
+library is used, and for the target figures numpy and the LCM bindings (tools/detune_log.py).
 """
 import argparse
 import json
@@ -48,7 +54,8 @@ REQUIRED = ("plant_real_time_factor", "plant_ns_per_panel", "plant_floor_ns_per_
             "bridge_cycle_instructions", "observer_step_instructions", "mpc_solve_instructions_max",
             "mpc_solve_instructions_median", "lcm_roundtrip_us_median", "lcm_roundtrip_us_p99",
             "lcm_roundtrip_us_median_plain", "mac_ns_per_message",
-            "lockstep_steps_per_s", "demo_wall_s", "nmea_parse_instructions")
+            "lockstep_steps_per_s", "demo_wall_s", "nmea_parse_instructions",
+            "target_cycle_instructions", "target_mpc_solve_instructions_max")
 
 
 def run(cmd, env=None, check=True):
@@ -216,6 +223,14 @@ def sim_steps(build, reps, smoke):
     return {"sim_reduced_steps_per_s": statistics.median(vals)}
 
 
+def target(build, smoke):
+    """tools/target_counts.py: the bridge cycle counted on the emulated Cortex-M7."""
+    from detune_tools import target_counts
+    if smoke:
+        return target_counts.figures(build, 20, ["ramp", "mpc"], duration=5.0, from_start=True)
+    return target_counts.figures(build, 2000)
+
+
 def demo(build, smoke):
     if smoke:
         with tempfile.TemporaryDirectory() as d:
@@ -296,6 +311,15 @@ def table(r):
     s = r["mpc"]
     add("NMPC solve (dtn_mpc_nlp)", f"{r['mpc_solve_instructions_median']:,} / {r['mpc_solve_instructions_max']:,}",
         "instr", f"median / max of {s.get('solves', 0)} solves")
+    clock = r["target_clock_hz"]
+    for law, c in r["target_cycle_instructions"].items():
+        add(f"target cycle, {law} ({c['_scenario']})", f"{c['median']:,} / {c['max']:,}", "instr",
+            f"dtn_bridge_step, median / max of {c['cycles']} cycles; max = "
+            f"{100 * c['max'] / (clock * 0.1):.2f} % of 100 ms at {clock / 1e6:.0f} MHz")
+        add("  the whole cycle (lines in, step, lines out)", f"{c['cycle_median']:,} / {c['cycle_max']:,}", "instr",
+            "median / max")
+    add("target: NMPC's dearest cycle", f"{r['target_mpc_solve_instructions_max']:,}", "instr",
+        "the solve and the rest of its cycle")
     add("LCM lockstep round trip", f"{r['lcm_roundtrip_us_median']:.0f} / {r['lcm_roundtrip_us_p99']:.0f}", "us",
         f"median / p99, medians of {r['_lcm_runs']} x {r['_lcm_steps']} steps")
     add("LCM lockstep, transport only", f"{r['lockstep_steps_per_s']:,.0f}", "steps/s", "two processes, udpm")
@@ -316,6 +340,8 @@ def table(r):
     lines += [f"{a:<{w[0]}}  {b:>{w[1]}}  {c:<{w[2]}}  {d}" for a, b, c, d in rows]
     lines.append("instructions: valgrind --tool=callgrind, host x86-64 build (deterministic, one run); "
                  "a cycle without MPC is targeted at < 20,000")
+    lines.append("target: the PIL image on qemu-system-arm -M mps2-an500 -icount (Cortex-M7, FPv5-D16, gcc -Os; "
+                 "deterministic, one run); shares at one instruction a clock cycle, an optimistic bound")
     return "\n".join(lines)
 
 
@@ -348,6 +374,7 @@ def main():
     r.update(obs)
     r.update(lcm_roundtrip(build, reps, a.smoke))
     r.update(sim_steps(build, reps, a.smoke))
+    r.update(target(build, a.smoke))
     if not a.no_demo:
         r.update(demo(build, a.smoke))
     r["machine"]["load_average_end"] = read("/proc/loadavg").split()[:3]

@@ -26,8 +26,9 @@ endif()
 add_test(NAME "bench: tools/bench.py --smoke writes every figure of bench.json"
          COMMAND ${detune_python} -m detune_tools.bench --smoke --build ${CMAKE_BINARY_DIR}
                  --out ${CMAKE_BINARY_DIR}/bench-smoke)
+# Its target figures run the PIL image (tests/embedded: the firmware-arm build).
 set_tests_properties("bench: tools/bench.py --smoke writes every figure of bench.json" PROPERTIES TIMEOUT 180
-                     RUN_SERIAL TRUE)
+                     RUN_SERIAL TRUE FIXTURES_REQUIRED detune_firmware_arm_build)
 
 # Plant benchmark (Google Benchmark, Debian libbenchmark-dev).
 find_package(benchmark QUIET)
