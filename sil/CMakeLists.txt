@@ -61,6 +61,7 @@ add_library(detune_sil STATIC
   pil/sample_lines.cpp
   pil/config_lines.cpp
   pil/serial_target_core.cpp
+  pil/serial_traffic.cpp
   pil/target_core.cpp)
 target_include_directories(detune_sil PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 # The bridge's parameters are built from its configuration alone (issue 14): these two files

@@ -35,7 +35,7 @@ CHANNEL_TYPES = {
     "PIL_SERIAL": "pil_serial_t",  # a bridge on a serial line: its lines and END's instruction counts
 }
 INTEGRITY_CHANNEL = "LOG_INTEGRITY"
-TEXT_FIELDS = ("to_target", "from_target")  # pil_serial_t's lines, kept as lists of str
+TEXT_FIELDS = ("to_target", "from_target")  # pil_serial_t's lines (bytes, concatenated), kept as lists of str
 
 
 def load_types(build_dir: str | None = None):
@@ -126,12 +126,18 @@ def read_log(path: str, build_dir: str | None = None, require_integrity: bool = 
         columns = {}
         for f in fields:
             values = [getattr(m, f) for m in msgs]
-            columns[f] = values if f in TEXT_FIELDS else np.array(values, dtype=float)
+            columns[f] = [split_lines(v) for v in values] if f in TEXT_FIELDS else np.array(values, dtype=float)
         run.tables[channel] = columns
     run.integrity_problem = final_record_problem(path, last_record, events, run.events)
     if run.integrity_problem and require_integrity:
         raise ValueError(f"{path}: {run.integrity_problem}; `detune replay {path}` says where it breaks")
     return run
+
+
+def split_lines(data: bytes) -> list[str]:
+    """A PIL_SERIAL byte array as its lines, each up to and including its LF (a cut last line kept)."""
+    parts = bytes(data).decode("latin-1").split("\n")
+    return [p + "\n" for p in parts[:-1]] + ([parts[-1]] if parts[-1] else [])
 
 
 def summary(path: str, run: Run) -> str:

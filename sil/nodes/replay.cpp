@@ -11,6 +11,7 @@
 #include "nodes/tolerance_compare.hpp"
 #include "nodes/transport.hpp"
 #include "nmea450/groups.hpp"
+#include "pil/serial_traffic.hpp"
 #include "scenario/scenario.hpp"
 
 #include <detune/command_t.hpp>
@@ -257,7 +258,7 @@ struct SerialLineCheck {
         const int n = static_cast<int>(bytes.size());
         if (m.decode(bytes.data(), 0, n) != n) return {"(a PIL_SERIAL message that does not decode)"};
         cycle = m.cycle;
-        return m.to_target;
+        return pil::split_lines(m.to_target);
     }
     void settle() {
         while (!recorded.empty() && !replayed.empty()) {

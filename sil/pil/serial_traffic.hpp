@@ -16,4 +16,11 @@ struct SerialTraffic {
     int64_t cycle_instructions = 0;
 };
 
+// PIL_SERIAL carries a direction's lines as one byte array, concatenated (each ends in LF).
+std::vector<uint8_t> joined_lines(const std::vector<std::string>& lines);
+
+// The lines of a PIL_SERIAL byte array, each up to and including its LF; bytes after the
+// last LF (a cut line) are the last element.
+std::vector<std::string> split_lines(const std::vector<uint8_t>& bytes);
+
 }  // namespace detune::sil::pil

@@ -11,6 +11,7 @@
 #include "pil/host_link_transport.hpp"
 #include "pil/serial_line.hpp"
 #include "pil/serial_target_core.hpp"
+#include "pil/serial_traffic.hpp"
 #include "pil/target_core.hpp"
 
 #include <detune/pil_serial_t.hpp>
@@ -28,15 +29,17 @@ std::vector<uint8_t> bytes_of(const M& m) {
     return b;
 }
 
-std::vector<detune::pil_serial_t> serial_traffic_of(const std::string& path) {
-    std::vector<detune::pil_serial_t> out;
+// The log's PIL_SERIAL records, their lines split.
+std::vector<pil::SerialTraffic> serial_traffic_of(const std::string& path) {
+    std::vector<pil::SerialTraffic> out;
     lcm::LogFile log(path, "r");
     REQUIRE(log.good());
     while (const lcm::LogEvent* e = log.readNextEvent()) {
         if (std::string(e->channel) != channel::kPilSerial) continue;
         detune::pil_serial_t m{};
         REQUIRE(m.decode(e->data, 0, e->datalen) == e->datalen);
-        out.push_back(m);
+        out.push_back({m.cycle, pil::split_lines(m.to_target), pil::split_lines(m.from_target), m.step_instructions,
+                       m.cycle_instructions});
     }
     return out;
 }
