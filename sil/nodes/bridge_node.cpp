@@ -334,9 +334,10 @@ void BridgeNode::cycle(int64_t utime, int64_t step) {
     c.surge_force = command.surge_force;
     c.yaw_moment = command.yaw_moment;
     bus_.publish(channel::kCommand, c);
-    // The plant's silence counts from our answer: in lockstep it waits for it, however long the
+    // In lockstep the plant's silence counts from our answer: it waits for it, however long the
     // cycle took (a target on a serial line under load can take more than bridge.plant_timeout).
-    last_activity_ = wall_seconds();
+    // In real time the bridge cycles on its own timer: only the plant's messages count.
+    if (!realtime_) last_activity_ = wall_seconds();
 }
 
 // The serial line's traffic of the last exchange (PIL_SERIAL), before the cycle's status, so
@@ -349,10 +350,10 @@ void BridgeNode::publish_serial_traffic(int64_t utime, int64_t step) {
     m.step = step;
     m.source_id = source_id_;
     m.cycle = t.cycle;
-    m.to_target = t.to_target;
-    m.to_target_count = static_cast<int32_t>(t.to_target.size());
-    m.from_target = t.from_target;
-    m.from_target_count = static_cast<int32_t>(t.from_target.size());
+    m.to_target = pil::joined_lines(t.to_target);
+    m.to_target_length = static_cast<int32_t>(m.to_target.size());
+    m.from_target = pil::joined_lines(t.from_target);
+    m.from_target_length = static_cast<int32_t>(m.from_target.size());
     m.step_instructions = t.step_instructions;
     m.cycle_instructions = t.cycle_instructions;
     bus_.publish(channel::kPilSerial, m);
