@@ -10,6 +10,7 @@
 // Writes WORK_DIR/{stream,host,target}.txt; exit status 0 if the target answered as the host.
 #include <poll.h>
 #include <signal.h>
+#include <sys/prctl.h>
 #include <sys/socket.h>
 #include <sys/un.h>
 #include <sys/wait.h>
@@ -83,13 +84,15 @@ std::string make_stream(uint32_t cycles) {
     return s;
 }
 
+// qemu dies with this test: PR_SET_PDEATHSIG in the child (a killed test leaves no qemu), SIGKILL
+// at the end (a SIGTERM can be ignored while qemu waits on its socket; the waitpid must not block).
 struct Qemu {
     pid_t pid = -1;
     int fd = -1;
     ~Qemu() {
         if (fd >= 0) close(fd);
         if (pid > 0) {
-            kill(pid, SIGTERM);
+            kill(pid, SIGKILL);
             waitpid(pid, nullptr, 0);
         }
     }
@@ -101,6 +104,7 @@ bool start_qemu(Qemu& q, const std::string& qemu, const std::string& elf, const 
     const std::string icount = "shift=" + std::to_string(kIcountShift);
     q.pid = fork();
     if (q.pid == 0) {
+        if (prctl(PR_SET_PDEATHSIG, SIGKILL) != 0 || getppid() == 1) _exit(126);  // the parent already gone
         execlp(qemu.c_str(), qemu.c_str(), "-M", "mps2-an500", "-nographic", "-monitor", "none", "-semihosting",
                "-icount", icount.c_str(), "-chardev", chardev.c_str(), "-serial", "chardev:uart", "-kernel",
                elf.c_str(), static_cast<char*>(nullptr));
@@ -205,9 +209,9 @@ Comparison compare(const std::vector<std::string>& host, const std::vector<std::
             continue;
         }
         if (linktest::starts_with(h, "$PDTN,END,") && linktest::starts_with(t, "$PDTN,END,")) {
-            unsigned long hn = 0, tn = 0, step = 0, cycle = 0, ignored = 0;
-            std::sscanf(h.c_str(), "$PDTN,END,%lu,%lu,%lu", &hn, &ignored, &ignored);
-            if (std::sscanf(t.c_str(), "$PDTN,END,%lu,%lu,%lu", &tn, &step, &cycle) != 3 || tn != hn) {
+            unsigned long long hn = 0, tn = 0, step = 0, cycle = 0, ignored = 0;  // END's costs are 64-bit
+            std::sscanf(h.c_str(), "$PDTN,END,%llu,%llu,%llu", &hn, &ignored, &ignored);
+            if (std::sscanf(t.c_str(), "$PDTN,END,%llu,%llu,%llu", &tn, &step, &cycle) != 3 || tn != hn) {
                 c.sentences_differing++;
                 std::printf("pil_link_test: line %zu: host %s         target %s", i, h.c_str(), t.c_str());
             }

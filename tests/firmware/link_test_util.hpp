@@ -121,13 +121,14 @@ struct Host {
     dtn_link_io_t io{};
     std::vector<std::string> lines;
     uint64_t now_ns = 0;
+    uint64_t busy = 0;  // a test's busy clock (io.busy_ns), if it sets one
 
     static void write(void* self, const char* line, size_t length) {
         static_cast<Host*>(self)->lines.emplace_back(line, length);
     }
     static uint64_t clock(void* self) { return static_cast<Host*>(self)->now_ns += 1000u; }
     Host() {
-        io = {this, &Host::write, &Host::clock};
+        io = {this, &Host::write, &Host::clock, nullptr};  // busy time = the clock
         dtn_link_init(&link, &io);
     }
     void send(const std::string& bytes) { dtn_link_receive(&link, &io, bytes.data(), bytes.size()); }

@@ -3,6 +3,7 @@
 // process, framing, the counters, the real-time mode.
 #include <catch2/catch.hpp>
 
+#include <cmath>
 #include <cstring>
 #include <string>
 #include <vector>
@@ -94,15 +95,21 @@ TEST_CASE("link: each refusal of the block is answered CFA,V with its reason, an
     linktest::Host host;
     host.take();
     const auto good = linktest::encoded(linktest::default_config());
-    SECTION("offset: a CFG out of order starts over") {
+    SECTION("offset: a CFG out of order voids the block, answered once at its CFE (not a CFA a CFG)") {
         host.send(framed("$PDTN,CFG,28," + linktest::hex(good.data(), 28)));
+        CHECK(host.take().empty());
+        host.send(linktest::config_lines(good));  // the block's 128 CFG lines are ignored until its CFE
         CHECK(host.take() == std::vector<std::string>{framed("$PDTN,CFA,V,offset")});
     }
-    SECTION("hex: lower case, odd length, more than 28 bytes") {
-        host.send(framed("$PDTN,CFG,0,4c4e5444"));
-        host.send(framed("$PDTN,CFG,0,4C4E544"));
-        host.send(framed("$PDTN,CFG,0," + linktest::hex(good.data(), 29)));
-        CHECK(host.take() == std::vector<std::string>(3, framed("$PDTN,CFA,V,hex")));
+    SECTION("hex: lower case, odd length, more than 28 bytes, each answered at its block's CFE") {
+        for (const std::string& data :
+             {std::string("4c4e5444"), std::string("4C4E544"), linktest::hex(good.data(), 29)}) {
+            host.send(framed("$PDTN,CFG,0," + data));
+            host.send(framed("$PDTN,CFG,0," + linktest::hex(good.data(), 28)));  // ignored: the block is void
+            CHECK(host.take().empty());
+            host.send(framed("$PDTN,CFE,0"));
+            CHECK(host.take() == std::vector<std::string>{framed("$PDTN,CFA,V,hex")});
+        }
     }
     SECTION("length: CFE not the bytes received") {
         std::string lines = linktest::config_lines(good);
@@ -141,6 +148,18 @@ TEST_CASE("link: each refusal of the block is answered CFA,V with its reason, an
         c.heartbeat_cycles = 0u;
         CHECK(answer(host, linktest::encoded(c)) ==
               std::vector<std::string>{framed("$PDTN,CFA,V,init,heartbeat_cycles")});
+    }
+    SECTION("a rudder limit the HTC cannot say: NaN (any real's check), not finite, not above 0 (init)") {
+        dtn_link_config_t nan_limit = linktest::default_config();
+        nan_limit.rudder_limit = std::nan("");
+        CHECK(answer(host, linktest::encoded(nan_limit)) ==
+              std::vector<std::string>{framed("$PDTN,CFA,V,value,rudder_limit")});
+        for (const double limit : {HUGE_VAL, -HUGE_VAL, 0.0, -0.1}) {
+            dtn_link_config_t c = linktest::default_config();
+            c.rudder_limit = limit;
+            CHECK(answer(host, linktest::encoded(c)) ==
+                  std::vector<std::string>{framed("$PDTN,CFA,V,init,rudder_limit")});
+        }
     }
     CHECK(host.link.phase == DTN_LINK_AWAITING_CONFIG);
     CHECK(answer(host, good) == std::vector<std::string>{framed("$PDTN,CFA,A")});
@@ -196,7 +215,7 @@ TEST_CASE("link: a cycle's lines, in the gateway's order, and its record is dtn_
         CHECK(lines[2] ==
               written([&](char* b, size_t c, size_t* l) { return dtn_nmea_write_status(b, c, l, &status); }));
         CHECK(starts_with(lines.back(), "$PDTN,END," + std::to_string(n) + ","));
-        // every OUT line carries 28 bytes but the last (261 bytes: 9 x 28 + 9): 10 lines before END
+        // every OUT line carries 28 bytes but the last (265 bytes: 9 x 28 + 13): 10 lines before END
         CHECK(starts_with(lines[lines.size() - 11], "$PDTN,OUT,0,"));
         const bool heartbeat = n % 100u == 0u;
         size_t alc = 0, hbt = 0;
@@ -217,8 +236,8 @@ TEST_CASE("link: END's step time is the clock's around the step, its cycle time 
     const uint64_t before = host->now_ns;
     host->send(linktest::cycle_line(0, kT0));
     const auto lines = host->take();
-    unsigned long n = 0, step = 0, cycle = 0;
-    REQUIRE(std::sscanf(lines.back().c_str(), "$PDTN,END,%lu,%lu,%lu", &n, &step, &cycle) == 3);
+    unsigned long long n = 0, step = 0, cycle = 0;
+    REQUIRE(std::sscanf(lines.back().c_str(), "$PDTN,END,%llu,%llu,%llu", &n, &step, &cycle) == 3);
     // the host clock advances 1000 ns a reading; the CYC line reads it 4 times: at its LF, around
     // the step, before END
     CHECK(host->now_ns - before == 4000u);
@@ -277,4 +296,82 @@ TEST_CASE("link: in real time the tick runs the cycles, numbered by the link, an
     }
     CHECK(host->link.inputs.gyro.h.utime_us > 0);
     CHECK(host->link.counters.sensor_accepted == 3u);
+}
+
+TEST_CASE("link: END's costs are the full 64-bit count, not cut at 2^32 ns") {
+    auto host = linktest::configured_host();
+    host->take();
+    host->now_ns = 0x1'0000'0000u;  // after 4.3 s
+    host->send(linktest::cycle_line(0, kT0));
+    // the clock jumps 2^33 ns (8.6 s) on the next reading: the step's span
+    struct Jump {
+        static uint64_t clock(void* self) {
+            auto* h = static_cast<linktest::Host*>(self);
+            return h->now_ns += 0x2'0000'0000u;
+        }
+    };
+    host->io.clock_ns = &Jump::clock;
+    host->take();
+    host->send(linktest::cycle_line(1, kT0 + kDtUs));
+    const auto lines = host->take();
+    unsigned long long n = 0, step = 0, cycle = 0;
+    REQUIRE(std::sscanf(lines.back().c_str(), "$PDTN,END,%llu,%llu,%llu", &n, &step, &cycle) == 3);
+    CHECK(n == 1u);
+    CHECK(step == 0x2'0000'0000u);        // one reading's jump, exactly
+    CHECK(cycle == 3u * 0x2'0000'0000u);  // the CYC line: LF, around the step, before END
+    CHECK(lines.back().size() <= 82u);
+}
+
+TEST_CASE("link: a CYC whose n is not the link's count is unexpected and runs no cycle") {
+    auto host = linktest::configured_host();
+    host->take();
+    host->send(linktest::cycle_line(1, kT0));  // the first cycle is 0
+    CHECK(host->take().empty());
+    CHECK(host->link.counters.unexpected == 1u);
+    host->send(linktest::cycle_line(0, kT0));
+    CHECK(linktest::output_of(host->take()).cycle == 0u);
+    host->send(linktest::cycle_line(0, kT0 + kDtUs));  // repeated
+    CHECK(host->take().empty());
+    host->send(linktest::cycle_line(2, kT0 + kDtUs));  // skipped
+    CHECK(host->take().empty());
+    CHECK(host->link.counters.unexpected == 3u);
+    CHECK(host->link.cycles == 1u);
+}
+
+TEST_CASE("link: a sentence its writer refuses is not sent but counted, and the record carries the count") {
+    dtn_link_config_t c = linktest::default_config();
+    c.rudder_limit = 1e20;  // finite and above 0 (taken), but beyond what HTC's field can write
+    auto host = linktest::configured_host(c);
+    REQUIRE(host->take().size() == 2u);  // HEL, CFA,A
+    for (uint32_t n = 0; n < 3; ++n) {
+        host->send(linktest::cycle_line(n, kT0 + static_cast<int64_t>(n) * kDtUs));
+        const auto lines = host->take();
+        for (const auto& l : lines) CHECK(!starts_with(l, "$IIHTC,"));
+        CHECK(linktest::output_of(lines).counters.write_failed == n + 1u);  // one HTC a cycle
+    }
+}
+
+TEST_CASE("link: END's costs are on the board's busy clock when it gives one, the stamps on its clock") {
+    dtn_link_config_t c = linktest::default_config();
+    c.timing = DTN_LINK_REALTIME;
+    auto host = linktest::configured_host(c);
+    host->take();
+    // the busy clock advances 10 ns a reading (the board waited the other 990 of the clock's 1000)
+    struct Busy {
+        static uint64_t ns(void* self) {
+            static_cast<linktest::Host*>(self)->busy += 10u;
+            return static_cast<linktest::Host*>(self)->busy;
+        }
+    };
+    host->io.busy_ns = &Busy::ns;
+    const uint64_t clock_before = host->now_ns;
+    host->send(linktest::with_tag("s:HE0001", "$HEHDT,10.0,T"));  // stamped with the clock on arrival
+    CHECK(host->link.inputs.gyro.h.utime_us == static_cast<int64_t>((clock_before + 1000u) / 1000u));
+    dtn_link_tick(&host->link, &host->io, static_cast<int64_t>(host->now_ns / 1000u));
+    const auto lines = host->take();
+    unsigned long long n = 0, step = 0, cycle = 0;
+    REQUIRE(std::sscanf(lines.back().c_str(), "$PDTN,END,%llu,%llu,%llu", &n, &step, &cycle) == 3);
+    CHECK(step == 10u);                           // one busy reading around the step
+    CHECK(cycle == 10u + 3u * 10u);               // the sensor line (LF to done), the tick's three readings
+    CHECK(host->now_ns == clock_before + 1000u);  // the clock read once: the arrival stamp
 }

@@ -2,6 +2,7 @@
 // docs/pil.md): sizes, the layout id, the round trip bit for bit, every refusal.
 #include <catch2/catch.hpp>
 
+#include <cmath>
 #include <cstring>
 #include <random>
 #include <vector>
@@ -215,6 +216,24 @@ TEST_CASE("link config: every refusal is named, and the configuration is not tou
         CHECK(std::string(bad) == "timing");
         CHECK(std::string(dtn_link_config_outcome_name(DTN_LINK_CONFIG_VALUE_BAD)) == "value");
     }
+    SECTION("value: a NaN real is refused naming it; an infinity is not (a bound may be one)") {
+        const char* bad = nullptr;
+        auto b = good;
+        const uint64_t quiet_nan = 0x7FF8000000000000u;
+        for (size_t i = 0; i < 8; ++i)
+            b[block_offset_of("bridge.omega_phi") + i] = static_cast<uint8_t>(quiet_nan >> (8 * i));
+        fix_crc(b);
+        CHECK(outcome(b, &bad) == DTN_LINK_CONFIG_VALUE_BAD);
+        CHECK(std::string(bad) == "bridge.omega_phi");
+        b = good;
+        const uint64_t plus_infinity = 0x7FF0000000000000u;
+        for (size_t i = 0; i < 8; ++i)
+            b[block_offset_of("bridge.omega_phi") + i] = static_cast<uint8_t>(plus_infinity >> (8 * i));
+        fix_crc(b);
+        dtn_link_config_t c{};
+        CHECK(dtn_link_config_decode(b.data(), b.size(), &c, &bad) == DTN_LINK_CONFIG_OK);  // dtn_bridge_init judges it
+        CHECK(std::isinf(c.bridge.omega_phi));
+    }
 }
 
 TEST_CASE("link output: the record round-trips bit for bit and refuses what the config block refuses") {
@@ -236,11 +255,11 @@ TEST_CASE("link output: the record round-trips bit for bit and refuses what the 
         sent.status.input_faults[i] = static_cast<uint32_t>(i);
         sent.status.input_fault_count[i] = 100u + static_cast<uint32_t>(i);
     }
-    sent.counters = {1u, 2u, 3u, 4u};
+    sent.counters = {1u, 2u, 3u, 4u, 5u};
     std::vector<uint8_t> record(DTN_LINK_OUTPUT_MAX);
     record.resize(dtn_link_output_encode(&sent, record.data(), record.size()));
-    // magic, version, length; 19 reals, 5 enums, 18 words, 1 bool; CRC
-    REQUIRE(record.size() == 12u + 19u * 8u + 5u * 4u + 18u * 4u + 1u + 4u);
+    // magic, version, length; 19 reals, 5 enums, 19 words, 1 bool; CRC: 265 bytes
+    REQUIRE(record.size() == 12u + 19u * 8u + 5u * 4u + 19u * 4u + 1u + 4u);
     CHECK(le32(record, 0) == DTN_LINK_OUTPUT_MAGIC);
     dtn_link_output_t got{};
     REQUIRE(dtn_link_output_decode(record.data(), record.size(), &got) == DTN_LINK_CONFIG_OK);
@@ -250,6 +269,7 @@ TEST_CASE("link output: the record round-trips bit for bit and refuses what the 
     CHECK(got.command.yaw_moment == sent.command.yaw_moment);
     CHECK(got.status.omega_e_estimate == sent.status.omega_e_estimate);
     CHECK(got.counters.unexpected == 4u);
+    CHECK(got.counters.write_failed == 5u);
 
     auto b = record;
     b[0] ^= 1u;

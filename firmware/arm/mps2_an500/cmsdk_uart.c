@@ -8,6 +8,7 @@
 #define UART_INTCLEAR (*(volatile uint32_t *)(UART0_BASE + 0x00Cu)) /* write 1s: clear */
 #define UART_BAUDDIV  (*(volatile uint32_t *)(UART0_BASE + 0x010u))
 #define NVIC_ISER0    (*(volatile uint32_t *)0xE000E100u)
+#define NVIC_ISPR0    (*(volatile uint32_t *)0xE000E200u) /* write 1s: set pending */
 #define UART0_RX_IRQ  0u
 
 #define STATE_TX_FULL  0x1u
@@ -18,12 +19,14 @@
 #define INT_RX         0x2u
 
 /* The receive ring: the interrupt writes head, the main loop tail (each a free-running count,
- * one writer each, 32-bit accesses: no lock on a single core). The board's one file-scope state. */
+ * one writer each, 32-bit accesses: no lock on a single core); `paused` is set by the interrupt
+ * (ring full, its interrupt disabled) and cleared by the main loop once it has freed space.
+ * With pil_main.c's statics, the board's only mutable memory (check_map.py's allow-list). */
 typedef struct {
     uint8_t bytes[DTN_CMSDK_UART_RX_RING];
     uint32_t head;
     uint32_t tail;
-    uint32_t overruns;
+    bool paused;
     bool by_interrupt;
 } dtn_uart_rx_ring_t;
 
@@ -35,11 +38,19 @@ void dtn_cmsdk_uart_init(void)
     UART_CTRL = CTRL_TX_ENABLE | CTRL_RX_ENABLE;
 }
 
-static void write_byte(char c)
+bool dtn_cmsdk_uart_try_write(char c)
 {
-    while ((UART_STATE & STATE_TX_FULL) != 0u) {
+    if ((UART_STATE & STATE_TX_FULL) != 0u) {
+        return false;
     }
     UART_DATA = (uint32_t)(unsigned char)c;
+    return true;
+}
+
+static void write_byte(char c)
+{
+    while (!dtn_cmsdk_uart_try_write(c)) {
+    }
 }
 
 void dtn_cmsdk_uart_write(const char *text)
@@ -64,20 +75,31 @@ void dtn_cmsdk_uart_receive_by_interrupt(void)
 }
 
 /* Clear first, then drain: a byte arriving after the drain raises the interrupt again, so none
- * is left waiting in the data register with no interrupt to fetch it. */
+ * is left waiting in the data register with no interrupt to fetch it. A full ring is
+ * back-pressure, not a loss: the byte stays in the data register (qemu's chardev holds the rest
+ * while the register is full), the interrupt is disabled, and dtn_cmsdk_uart_read resumes it. */
 void dtn_cmsdk_uart0_rx_isr(void)
 {
     UART_INTCLEAR = INT_RX;
     while ((UART_STATE & STATE_RX_FULL) != 0u) {
-        const uint8_t byte = (uint8_t)(UART_DATA & 0xFFu);
         const uint32_t head = rx_ring.head;
-        if (head - rx_ring.tail < DTN_CMSDK_UART_RX_RING) {
-            rx_ring.bytes[head % DTN_CMSDK_UART_RX_RING] = byte;
-            rx_ring.head = head + 1u;
-        } else {
-            rx_ring.overruns++;
+        if (head - rx_ring.tail >= DTN_CMSDK_UART_RX_RING) {
+            rx_ring.paused = true;
+            UART_CTRL = CTRL_TX_ENABLE | CTRL_RX_ENABLE;
+            return;
         }
+        rx_ring.bytes[head % DTN_CMSDK_UART_RX_RING] = (uint8_t)(UART_DATA & 0xFFu);
+        rx_ring.head = head + 1u;
     }
+}
+
+/* Space again: the interrupt back on, and pended, so that the byte held in the data register
+ * (whose interrupt was cleared before the ring filled) is fetched. */
+static void resume_receive(void)
+{
+    rx_ring.paused = false;
+    UART_CTRL = CTRL_TX_ENABLE | CTRL_RX_ENABLE | CTRL_RX_IRQ;
+    NVIC_ISPR0 = 1u << UART0_RX_IRQ;
 }
 
 bool dtn_cmsdk_uart_read(char *byte)
@@ -95,6 +117,9 @@ bool dtn_cmsdk_uart_read(char *byte)
     }
     *byte = (char)rx_ring.bytes[tail % DTN_CMSDK_UART_RX_RING];
     rx_ring.tail = tail + 1u;
+    if (rx_ring.paused) {
+        resume_receive();
+    }
     return true;
 }
 
@@ -107,9 +132,4 @@ void dtn_cmsdk_uart_wait(void)
         __asm__ volatile("dsb\n\twfi" : : : "memory");
     }
     __asm__ volatile("cpsie i\n\tisb" : : : "memory");
-}
-
-uint32_t dtn_cmsdk_uart_overruns(void)
-{
-    return rx_ring.overruns;
 }

@@ -4,9 +4,11 @@
  * dtn_cmsdk_uart_receive_by_interrupt() is called, by UART0's receive interrupt (the AN500's
  * IRQ 0) into a ring of DTN_CMSDK_UART_RX_RING bytes, so that the processor can sleep (WFI)
  * until a byte comes: the emulator then idles instead of spinning on the status register, and
- * hands over the bytes several times faster (docs/pil.md, "Cost"). A byte that finds the ring
- * full is dropped and counted; the line it belonged to then fails its checksum and the link
- * counts it. */
+ * hands over the bytes several times faster (docs/pil.md, "Cost"). A full ring is
+ * back-pressure: the receive interrupt is disabled with the byte left in the data register until
+ * the main loop has read from the ring, so no byte is lost under qemu (its chardev delivers the
+ * next byte only once the register is read). On a real UART without flow control the sender
+ * would then overrun the register (STATE bit 3); this image has no such sender. */
 #ifndef DETUNE_CMSDK_UART_H
 #define DETUNE_CMSDK_UART_H
 
@@ -18,6 +20,9 @@
 
 /* Enables the transmitter and the receiver (the baud divisor is the FPGA's 25 MHz / 115200). */
 void dtn_cmsdk_uart_init(void);
+
+/* Writes c if the transmit buffer has room; false (nothing written) if it is full. */
+bool dtn_cmsdk_uart_try_write(char c);
 
 /* Writes the bytes of a NUL-terminated string, waiting while the transmit buffer is full. */
 void dtn_cmsdk_uart_write(const char *text);
@@ -33,9 +38,6 @@ bool dtn_cmsdk_uart_read(char *byte);
 
 /* Sleeps (WFI) until a byte is in the ring, or returns at once if one is (interrupt mode). */
 void dtn_cmsdk_uart_wait(void);
-
-/* Bytes dropped because the ring was full. */
-uint32_t dtn_cmsdk_uart_overruns(void);
 
 /* UART0's receive interrupt (the vector table's IRQ 0). */
 void dtn_cmsdk_uart0_rx_isr(void);

@@ -32,9 +32,13 @@ typedef struct {
     void *context;
     /* Writes one whole line (CR LF included). */
     void (*write_line)(void *context, const char *line, size_t length);
-    /* The processor's time, ns (under qemu -icount shift=S: 2^S ns an instruction): END's costs, and in
-     * real time the arrival stamp of a sensor line (clock_ns / 1000 us). NULL: costs and stamps are 0. */
+    /* The processor's time, ns (under qemu -icount shift=S: 2^S ns an instruction): in real time the
+     * arrival stamp of a sensor line (clock_ns / 1000 us). NULL: stamps (and costs, if busy_ns is NULL
+     * too) are 0. */
     uint64_t (*clock_ns)(void *context);
+    /* The processor's busy time, ns: clock_ns less the time the board spent waiting (for its
+     * transmitter, for input), so that END's costs are the code's own work. NULL: clock_ns. */
+    uint64_t (*busy_ns)(void *context);
 } dtn_link_io_t;
 
 /* Lines received, by what became of them. */
@@ -42,7 +46,9 @@ typedef struct {
     uint32_t sensor_accepted;
     uint32_t sensor_refused; /* dtn_nmea_read_sentence refused it (its reasons in nmea counters) */
     uint32_t framing;        /* too long, no CR LF, a bad TAG block */
-    uint32_t unexpected;     /* a sentence this state does not take (e.g. CYC before the configuration) */
+    uint32_t unexpected;     /* a sentence this state does not take (e.g. CYC before the configuration, a CYC
+                                whose n is not the link's cycle count) */
+    uint32_t write_failed;   /* a line out whose writer failed (not sent): e.g. an HTC of a non-finite order */
 } dtn_link_counters_t;
 
 /* The output record of one cycle (the $PDTN,OUT payload, decoded). */
@@ -55,8 +61,8 @@ typedef struct {
 } dtn_link_output_t;
 
 #define DTN_LINK_OUTPUT_MAGIC   0x4F4E5444u /* "DTNO" */
-#define DTN_LINK_OUTPUT_VERSION 1u
-#define DTN_LINK_OUTPUT_MAX     1024u /* bytes */
+#define DTN_LINK_OUTPUT_VERSION 2u          /* 2: counters.write_failed */
+#define DTN_LINK_OUTPUT_MAX     1024u       /* bytes */
 
 /* The output record as bytes (the encoding of link_config.h); 0 if `capacity` is too small. */
 size_t dtn_link_output_encode(const dtn_link_output_t *output, uint8_t *out, size_t capacity);
@@ -82,6 +88,7 @@ typedef struct {
     bool line_overflow;
     uint8_t block[DTN_LINK_CONFIG_MAX];
     size_t block_length;
+    const char *block_refusal; /* a CFG's refusal (offset, hex), answered once at the block's CFE; NULL: none */
 } dtn_link_t;
 
 /* The link before its configuration; writes $PDTN,HEL. */

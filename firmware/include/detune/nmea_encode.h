@@ -42,6 +42,8 @@ void dtn_nmea_write_fixed(dtn_nmea_writer_t *w, dtn_real_t value, int decimals);
 void dtn_nmea_write_fixed_or_empty(dtn_nmea_writer_t *w, dtn_real_t value, int decimals);
 /* Decimal digits, zero-padded to at least `min_digits` (0 ... 10). */
 void dtn_nmea_write_uint(dtn_nmea_writer_t *w, uint32_t value, int min_digits);
+/* All the decimal digits of a 64-bit count (1 ... 20). */
+void dtn_nmea_write_uint64(dtn_nmea_writer_t *w, uint64_t value);
 /* `*hh` CR LF. Returns the writer's error; on DTN_NMEA_OK, w->length characters are the sentence. */
 dtn_nmea_error_t dtn_nmea_write_end(dtn_nmea_writer_t *w);
 

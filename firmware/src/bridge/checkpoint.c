@@ -401,7 +401,7 @@ static dtn_checkpoint_outcome_t check_frame(const uint8_t *record, size_t size)
     if (size < (size_t)DTN_CHECKPOINT_HEADER_SIZE) {
         return DTN_CHECKPOINT_TRUNCATED;
     }
-    dtn_checkpoint_reader_t r = {record, size, 0u, true, true};
+    dtn_checkpoint_reader_t r = {record, size, 0u, true, true, true};
     if (get_u64(&r, 4u) != DTN_CHECKPOINT_MAGIC) {
         return DTN_CHECKPOINT_NOT_A_CHECKPOINT;
     }
@@ -411,7 +411,7 @@ static dtn_checkpoint_outcome_t check_frame(const uint8_t *record, size_t size)
     if (get_u64(&r, 2u) != DTN_CHECKPOINT_SIZE || size != (size_t)DTN_CHECKPOINT_SIZE) {
         return DTN_CHECKPOINT_TRUNCATED;
     }
-    dtn_checkpoint_reader_t crc = {record, size, size - 4u, true, true};
+    dtn_checkpoint_reader_t crc = {record, size, size - 4u, true, true, true};
     if (get_u64(&crc, 4u) != dtn_checkpoint_crc32(record, size - 4u)) {
         return DTN_CHECKPOINT_BAD_CRC;
     }
@@ -455,7 +455,7 @@ static dtn_checkpoint_outcome_t decode_payload(dtn_bridge_state_t *bridge, const
 {
     dtn_checkpoint_kept_t kept;
     gather(&kept, bridge, params);
-    dtn_checkpoint_reader_t r = {record, size, (size_t)DTN_CHECKPOINT_HEADER_SIZE, true, true};
+    dtn_checkpoint_reader_t r = {record, size, (size_t)DTN_CHECKPOINT_HEADER_SIZE, true, true, true};
     get_bridge(&r, &kept);
     get_laws(&r, &kept);
     get_return(&r, &kept);
@@ -488,7 +488,7 @@ dtn_checkpoint_outcome_t dtn_checkpoint_restore(dtn_bridge_state_t *bridge, cons
     if (frame != DTN_CHECKPOINT_RESTORED || bridge == NULL || params == NULL || checkpoint == NULL) {
         return (frame != DTN_CHECKPOINT_RESTORED) ? frame : DTN_CHECKPOINT_NONE;
     }
-    dtn_checkpoint_reader_t r = {record, size, 8u, true, true};
+    dtn_checkpoint_reader_t r = {record, size, 8u, true, true, true};
     const uint64_t id = get_u64(&r, 8u);
     const int64_t written = get_i64(&r);
     /* Written after now: from another timeline (a clock reset, another run). Otherwise the

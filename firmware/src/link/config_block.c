@@ -73,7 +73,7 @@ static dtn_link_config_outcome_t check_frame(const uint8_t *block, size_t length
     if (block == NULL || length < DTN_LINK_CONFIG_HEADER + DTN_LINK_CONFIG_CRC_BYTES || length > DTN_LINK_CONFIG_MAX) {
         return DTN_LINK_CONFIG_LENGTH;
     }
-    dtn_byte_reader_t r = {block, length, 0u, true, true};
+    dtn_byte_reader_t r = {block, length, 0u, true, true, true};
     if (dtn_byte_get(&r, 4u) != DTN_LINK_CONFIG_MAGIC) {
         return DTN_LINK_CONFIG_MAGIC_BAD;
     }
@@ -87,7 +87,7 @@ static dtn_link_config_outcome_t check_frame(const uint8_t *block, size_t length
     if (payload != DTN_LINK_CONFIG_PAYLOAD || length != dtn_link_config_size()) {
         return DTN_LINK_CONFIG_LENGTH;
     }
-    dtn_byte_reader_t crc = {block, length, length - DTN_LINK_CONFIG_CRC_BYTES, true, true};
+    dtn_byte_reader_t crc = {block, length, length - DTN_LINK_CONFIG_CRC_BYTES, true, true, true};
     if (dtn_byte_get(&crc, DTN_LINK_CONFIG_CRC_BYTES) !=
         dtn_checkpoint_crc32(block, length - DTN_LINK_CONFIG_CRC_BYTES)) {
         return DTN_LINK_CONFIG_CRC_BAD;
@@ -118,7 +118,7 @@ dtn_link_config_outcome_t
     if (frame != DTN_LINK_CONFIG_OK || config == NULL) {
         return frame != DTN_LINK_CONFIG_OK ? frame : DTN_LINK_CONFIG_LENGTH;
     }
-    dtn_byte_reader_t check = {block, length - DTN_LINK_CONFIG_CRC_BYTES, DTN_LINK_CONFIG_HEADER, true, true};
+    dtn_byte_reader_t check = {block, length - DTN_LINK_CONFIG_CRC_BYTES, DTN_LINK_CONFIG_HEADER, true, true, true};
     const char *bad = first_bad_field(&check);
     if (bad != NULL) {
         if (bad_field != NULL) {
@@ -126,7 +126,7 @@ dtn_link_config_outcome_t
         }
         return DTN_LINK_CONFIG_VALUE_BAD;
     }
-    dtn_byte_reader_t store = {block, length - DTN_LINK_CONFIG_CRC_BYTES, DTN_LINK_CONFIG_HEADER, true, true};
+    dtn_byte_reader_t store = {block, length - DTN_LINK_CONFIG_CRC_BYTES, DTN_LINK_CONFIG_HEADER, true, true, true};
     get_fields(&store, config);
     return DTN_LINK_CONFIG_OK;
 }

@@ -13,17 +13,17 @@
 
 #define DTN_LINK_TALKER "II" /* integrated instrumentation: the bridge's sentences */
 
-static void write_setpoints(const dtn_link_t *link, const dtn_link_io_t *io, const dtn_link_output_t *out)
+static void write_setpoints(dtn_link_t *link, const dtn_link_io_t *io, const dtn_link_output_t *out)
 {
     char buffer[DTN_NMEA_MAX_LENGTH + 1];
     size_t length = 0u;
     dtn_nmea_error_t e = dtn_nmea_write_htc_rudder(buffer, sizeof buffer, &length, DTN_LINK_TALKER,
                                                    out->command.rudder_angle_setpoint, link->config.rudder_limit);
-    dtn_link_send_written(io, buffer, length, e);
+    dtn_link_send_written(link, io, buffer, length, e);
     e = dtn_nmea_write_shaft_setpoint(buffer, sizeof buffer, &length, 0u, out->command.shaft_speed_setpoint, true);
-    dtn_link_send_written(io, buffer, length, e);
+    dtn_link_send_written(link, io, buffer, length, e);
     e = dtn_nmea_write_status(buffer, sizeof buffer, &length, &out->status);
-    dtn_link_send_written(io, buffer, length, e);
+    dtn_link_send_written(link, io, buffer, length, e);
 }
 
 /* HBT's interval: heartbeat_cycles x dt, to the nearest second, at least 1. */
@@ -42,7 +42,7 @@ static void write_alerts(dtn_link_t *link, const dtn_link_io_t *io, const dtn_li
         if (((changed >> (unsigned int)i) & 1u) != 0u) {
             const dtn_nmea_error_t e =
                 dtn_nmea_write_alf(&link->alerts, i, DTN_LINK_TALKER, buffer, sizeof buffer, &length);
-            dtn_link_send_written(io, buffer, length, e);
+            dtn_link_send_written(link, io, buffer, length, e);
         }
     }
     if (link->cycles % link->config.heartbeat_cycles != 0u) {
@@ -52,14 +52,14 @@ static void write_alerts(dtn_link_t *link, const dtn_link_io_t *io, const dtn_li
     for (int page = 0; page < pages && page < DTN_NMEA_ALERT_COUNT; ++page) {
         const dtn_nmea_error_t e =
             dtn_nmea_write_alc(&link->alerts, page, DTN_LINK_TALKER, buffer, sizeof buffer, &length, &pages);
-        dtn_link_send_written(io, buffer, length, e);
+        dtn_link_send_written(link, io, buffer, length, e);
     }
     const dtn_nmea_error_t e =
         dtn_nmea_write_hbt(&link->alerts, heartbeat_interval_s(link), DTN_LINK_TALKER, buffer, sizeof buffer, &length);
-    dtn_link_send_written(io, buffer, length, e);
+    dtn_link_send_written(link, io, buffer, length, e);
 }
 
-static void write_record(const dtn_link_io_t *io, const dtn_link_output_t *out)
+static void write_record(dtn_link_t *link, const dtn_link_io_t *io, const dtn_link_output_t *out)
 {
     uint8_t record[DTN_LINK_OUTPUT_MAX];
     const size_t size = dtn_link_output_encode(out, record, sizeof record);
@@ -70,24 +70,20 @@ static void write_record(const dtn_link_io_t *io, const dtn_link_output_t *out)
         dtn_link_begin(&w, buffer, sizeof buffer, "OUT");
         dtn_nmea_write_uint(&w, (uint32_t)at, 0);
         dtn_link_write_hex(&w, &record[at], rest < DTN_LINK_HEX_BYTES_PER_LINE ? rest : DTN_LINK_HEX_BYTES_PER_LINE);
-        dtn_link_send(io, &w);
+        dtn_link_send(link, io, &w);
     }
 }
 
-static uint32_t clamp_ns(uint64_t ns)
-{
-    return ns > UINT32_MAX ? UINT32_MAX : (uint32_t)ns;
-}
-
-static void write_end(const dtn_link_io_t *io, uint32_t n, uint64_t step_ns, uint64_t cycle_ns)
+/* The costs in full, 64-bit decimal (at most 20 digits; the line stays within 82 characters). */
+static void write_end(dtn_link_t *link, const dtn_link_io_t *io, uint32_t n, uint64_t step_ns, uint64_t cycle_ns)
 {
     char buffer[DTN_NMEA_MAX_LENGTH + 1];
     dtn_nmea_writer_t w;
     dtn_link_begin(&w, buffer, sizeof buffer, "END");
     dtn_nmea_write_uint(&w, n, 0);
-    dtn_nmea_write_uint(&w, clamp_ns(step_ns), 0);
-    dtn_nmea_write_uint(&w, clamp_ns(cycle_ns), 0);
-    dtn_link_send(io, &w);
+    dtn_nmea_write_uint64(&w, step_ns);
+    dtn_nmea_write_uint64(&w, cycle_ns);
+    dtn_link_send(link, io, &w);
 }
 
 /* After the step: a sample counts as fresh for one cycle only (as the SIL's bridge node). */
@@ -106,18 +102,18 @@ void dtn_link_run_cycle(dtn_link_t *link, const dtn_link_io_t *io, uint32_t n, i
     dtn_link_output_t out = {0};
     out.cycle = n;
     link->inputs.utime_us = utime_us;
-    const uint64_t step_start = dtn_link_now_ns(io);
+    const uint64_t step_start = dtn_link_busy_ns(io);
     out.step_status = dtn_bridge_step(&link->bridge, &link->config.bridge, &link->inputs, &out.command, &out.status);
-    const uint64_t step_ns = dtn_link_now_ns(io) - step_start;
+    const uint64_t step_ns = dtn_link_busy_ns(io) - step_start;
     clear_fresh(&link->inputs);
     write_setpoints(link, io, &out);
     write_alerts(link, io, &out, utime_us);
     out.counters = link->counters;
-    write_record(io, &out);
+    write_record(link, io, &out);
     link->cycles++;
     /* the lines since the last END, and this one (CYC, or the tick) up to END */
-    const uint64_t cycle_ns = link->cycle_busy_ns + (dtn_link_now_ns(io) - link->line_start_ns);
-    write_end(io, n, step_ns, cycle_ns);
+    const uint64_t cycle_ns = link->cycle_busy_ns + (dtn_link_busy_ns(io) - link->line_start_ns);
+    write_end(link, io, n, step_ns, cycle_ns);
     link->cycle_busy_ns = 0u;
     link->line_start_ns = DTN_LINK_NO_LINE;
 }

@@ -45,12 +45,12 @@
     }
 
 /* ---- checking (reads, stores nothing): the first refused field -> bad ---- */
-#define DTN_FIELD_CHECK_REAL(path, count)              \
-    for (size_t i_ = 0u; i_ < (size_t)(count); ++i_) { \
-        (void)dtn_byte_get_real(r);                    \
-        if (!r->representable && bad == NULL) {        \
-            bad = #path;                               \
-        }                                              \
+#define DTN_FIELD_CHECK_REAL(path, count)                        \
+    for (size_t i_ = 0u; i_ < (size_t)(count); ++i_) {           \
+        (void)dtn_byte_get_real(r);                              \
+        if ((!r->representable || !r->numeric) && bad == NULL) { \
+            bad = #path;                                         \
+        }                                                        \
     }
 #define DTN_FIELD_CHECK_ENUM(path, count, type, last)                                \
     for (size_t i_ = 0u; i_ < (size_t)(count); ++i_) {                               \

@@ -22,7 +22,8 @@ static bool is_link_sentence(const dtn_nmea_sentence_t *s, const char *kind)
     return same;
 }
 
-/* $PDTN,CYC,<n>,<utime us>: lockstep only, once configured. */
+/* $PDTN,CYC,<n>,<utime us>: lockstep only, once configured, and n must be the link's own count
+ * (the heartbeat is timed from it, the record carries n: a skipped or repeated n is refused). */
 static void cycle_line(dtn_link_t *link, const dtn_link_io_t *io, const dtn_nmea_sentence_t *s)
 {
     uint32_t n = 0u;
@@ -30,7 +31,8 @@ static void cycle_line(dtn_link_t *link, const dtn_link_io_t *io, const dtn_nmea
     const bool fields_ok = s->field_count == 3 && dtn_nmea_field_uint(s, 1, UINT32_MAX, &n) == DTN_NMEA_OK &&
                            dtn_nmea_field_decimal(s->field[2], &utime) == DTN_NMEA_OK && !utime.negative &&
                            utime.scale == 0;
-    if (link->phase != DTN_LINK_RUNNING || link->config.timing != DTN_LINK_LOCKSTEP || !fields_ok) {
+    if (link->phase != DTN_LINK_RUNNING || link->config.timing != DTN_LINK_LOCKSTEP || !fields_ok ||
+        n != link->cycles) {
         link->counters.unexpected++;
         return;
     }

@@ -4,7 +4,7 @@
 
 #include <string.h>
 
-static void write_hello(const dtn_link_io_t *io)
+static void write_hello(dtn_link_t *link, const dtn_link_io_t *io)
 {
     char buffer[DTN_NMEA_MAX_LENGTH + 1];
     uint8_t layout[4];
@@ -16,7 +16,7 @@ static void write_hello(const dtn_link_io_t *io)
     dtn_link_begin(&w, buffer, sizeof buffer, "HEL");
     dtn_nmea_write_uint(&w, DTN_LINK_CONFIG_VERSION, 0);
     dtn_link_write_hex(&w, layout, sizeof layout);
-    dtn_link_send(io, &w);
+    dtn_link_send(link, io, &w);
 }
 
 void dtn_link_init(dtn_link_t *link, const dtn_link_io_t *io)
@@ -27,16 +27,16 @@ void dtn_link_init(dtn_link_t *link, const dtn_link_io_t *io)
     (void)memset(link, 0, sizeof *link);
     link->phase = DTN_LINK_AWAITING_CONFIG;
     link->line_start_ns = DTN_LINK_NO_LINE;
-    write_hello(io);
+    write_hello(link, io);
 }
 
 /* A whole line, timed: its cost counts into the cycle's (unless it ran the cycle, which counted it). */
 static void handle_timed(dtn_link_t *link, const dtn_link_io_t *io, size_t length)
 {
-    link->line_start_ns = dtn_link_now_ns(io);
+    link->line_start_ns = dtn_link_busy_ns(io);
     dtn_link_handle_line(link, io, link->line, length);
     if (link->line_start_ns != DTN_LINK_NO_LINE) {
-        link->cycle_busy_ns += dtn_link_now_ns(io) - link->line_start_ns;
+        link->cycle_busy_ns += dtn_link_busy_ns(io) - link->line_start_ns;
     }
 }
 
@@ -78,6 +78,6 @@ void dtn_link_tick(dtn_link_t *link, const dtn_link_io_t *io, int64_t now_us)
     if (link == NULL || link->phase != DTN_LINK_RUNNING || link->config.timing != DTN_LINK_REALTIME) {
         return;
     }
-    link->line_start_ns = dtn_link_now_ns(io); /* the tick's own work counts from here */
+    link->line_start_ns = dtn_link_busy_ns(io); /* the tick's own work counts from here */
     dtn_link_run_cycle(link, io, link->cycles, now_us);
 }

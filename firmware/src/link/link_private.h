@@ -18,8 +18,10 @@
 /* Bytes of a record a CFG or OUT line carries (docs/pil.md). */
 #define DTN_LINK_HEX_BYTES_PER_LINE 28u
 
-/* The board's clock, 0 without one. */
+/* The board's clock, 0 without one: arrival stamps. */
 uint64_t dtn_link_now_ns(const dtn_link_io_t *io);
+/* The board's busy time (its clock if it gives none): END's costs. */
+uint64_t dtn_link_busy_ns(const dtn_link_io_t *io);
 
 /* One whole line, LF included (line_dispatch.c). */
 void dtn_link_handle_line(dtn_link_t *link, const dtn_link_io_t *io, const char *line, size_t length);
@@ -40,12 +42,14 @@ void dtn_link_run_cycle(dtn_link_t *link, const dtn_link_io_t *io, uint32_t n, i
 void dtn_link_begin(dtn_nmea_writer_t *w, char *buffer, size_t capacity, const char *kind);
 /* `,` and `count` bytes as upper-case hex (2 count characters). */
 void dtn_link_write_hex(dtn_nmea_writer_t *w, const uint8_t *bytes, size_t count);
-/* Ends the sentence and hands it to the board; nothing if a writer failed (cannot happen
- * for the link's own sentences: each is within 82 characters by construction). */
-void dtn_link_send(const dtn_link_io_t *io, dtn_nmea_writer_t *w);
-/* A sentence written by a firmware writer of the (buffer, capacity, &length) shape, if it succeeded. */
-void dtn_link_send_written(const dtn_link_io_t *io, const char *buffer, size_t length, dtn_nmea_error_t error);
+/* Ends the sentence and hands it to the board; if a writer failed, nothing is sent and
+ * link->counters.write_failed counts it (the output record carries the count). */
+void dtn_link_send(dtn_link_t *link, const dtn_link_io_t *io, dtn_nmea_writer_t *w);
+/* A sentence written by a firmware writer of the (buffer, capacity, &length) shape; counted as
+ * above if it failed. */
+void dtn_link_send_written(dtn_link_t *link, const dtn_link_io_t *io, const char *buffer, size_t length,
+                           dtn_nmea_error_t error);
 /* $PDTN,CFA,V,<reason>[,<detail>] (detail may be NULL). */
-void dtn_link_refuse_config(const dtn_link_io_t *io, const char *reason, const char *detail);
+void dtn_link_refuse_config(dtn_link_t *link, const dtn_link_io_t *io, const char *reason, const char *detail);
 
 #endif

@@ -7,6 +7,11 @@ uint64_t dtn_link_now_ns(const dtn_link_io_t *io)
     return (io != NULL && io->clock_ns != NULL) ? io->clock_ns(io->context) : 0u;
 }
 
+uint64_t dtn_link_busy_ns(const dtn_link_io_t *io)
+{
+    return (io != NULL && io->busy_ns != NULL) ? io->busy_ns(io->context) : dtn_link_now_ns(io);
+}
+
 void dtn_link_begin(dtn_nmea_writer_t *w, char *buffer, size_t capacity, const char *kind)
 {
     dtn_nmea_write_begin(w, buffer, capacity, '$', "PDTN");
@@ -27,16 +32,20 @@ void dtn_link_write_hex(dtn_nmea_writer_t *w, const uint8_t *bytes, size_t count
     dtn_nmea_write_text(w, text);
 }
 
-void dtn_link_send(const dtn_link_io_t *io, dtn_nmea_writer_t *w)
+void dtn_link_send(dtn_link_t *link, const dtn_link_io_t *io, dtn_nmea_writer_t *w)
 {
-    if (dtn_nmea_write_end(w) == DTN_NMEA_OK && io != NULL && io->write_line != NULL) {
-        io->write_line(io->context, w->buffer, w->length);
-    }
+    const dtn_nmea_error_t e = dtn_nmea_write_end(w);
+    dtn_link_send_written(link, io, w->buffer, w->length, e);
 }
 
-void dtn_link_send_written(const dtn_link_io_t *io, const char *buffer, size_t length, dtn_nmea_error_t error)
+void dtn_link_send_written(dtn_link_t *link, const dtn_link_io_t *io, const char *buffer, size_t length,
+                           dtn_nmea_error_t error)
 {
-    if (error == DTN_NMEA_OK && io != NULL && io->write_line != NULL) {
+    if (error != DTN_NMEA_OK) {
+        link->counters.write_failed++; /* the host sees the count in the next output record */
+        return;
+    }
+    if (io != NULL && io->write_line != NULL) {
         io->write_line(io->context, buffer, length);
     }
 }
@@ -67,7 +76,7 @@ static void first_name(const char *detail, char *out, size_t capacity)
     out[n] = '\0';
 }
 
-void dtn_link_refuse_config(const dtn_link_io_t *io, const char *reason, const char *detail)
+void dtn_link_refuse_config(dtn_link_t *link, const dtn_link_io_t *io, const char *reason, const char *detail)
 {
     char buffer[DTN_NMEA_MAX_LENGTH + 1];
     size_t length = 0u;
@@ -77,5 +86,5 @@ void dtn_link_refuse_config(const dtn_link_io_t *io, const char *reason, const c
         first_name(detail, cut, sizeof cut);
         e = refusal(buffer, sizeof buffer, &length, reason, cut);
     }
-    dtn_link_send_written(io, buffer, length, e);
+    dtn_link_send_written(link, io, buffer, length, e);
 }

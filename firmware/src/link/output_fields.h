@@ -42,7 +42,8 @@
     U32(counters.sensor_accepted, 1) \
     U32(counters.sensor_refused, 1) \
     U32(counters.framing, 1) \
-    U32(counters.unexpected, 1)
+    U32(counters.unexpected, 1) \
+    U32(counters.write_failed, 1)
 /* clang-format on */
 
 #endif

@@ -37,7 +37,7 @@ static dtn_link_config_outcome_t check_frame(const uint8_t *record, size_t lengt
     if (record == NULL || length < DTN_LINK_OUTPUT_HEADER + DTN_LINK_OUTPUT_CRC_BYTES) {
         return DTN_LINK_CONFIG_LENGTH;
     }
-    dtn_byte_reader_t r = {record, length, 0u, true, true};
+    dtn_byte_reader_t r = {record, length, 0u, true, true, true};
     if (dtn_byte_get(&r, 4u) != DTN_LINK_OUTPUT_MAGIC) {
         return DTN_LINK_CONFIG_MAGIC_BAD;
     }
@@ -47,7 +47,7 @@ static dtn_link_config_outcome_t check_frame(const uint8_t *record, size_t lengt
     if (dtn_byte_get(&r, 4u) != DTN_LINK_OUTPUT_PAYLOAD || length != DTN_LINK_OUTPUT_SIZE) {
         return DTN_LINK_CONFIG_LENGTH;
     }
-    dtn_byte_reader_t crc = {record, length, length - DTN_LINK_OUTPUT_CRC_BYTES, true, true};
+    dtn_byte_reader_t crc = {record, length, length - DTN_LINK_OUTPUT_CRC_BYTES, true, true, true};
     if (dtn_byte_get(&crc, DTN_LINK_OUTPUT_CRC_BYTES) !=
         dtn_checkpoint_crc32(record, length - DTN_LINK_OUTPUT_CRC_BYTES)) {
         return DTN_LINK_CONFIG_CRC_BAD;
@@ -73,11 +73,11 @@ dtn_link_config_outcome_t dtn_link_output_decode(const uint8_t *record, size_t l
     if (frame != DTN_LINK_CONFIG_OK || output == NULL) {
         return frame != DTN_LINK_CONFIG_OK ? frame : DTN_LINK_CONFIG_LENGTH;
     }
-    dtn_byte_reader_t check = {record, length - DTN_LINK_OUTPUT_CRC_BYTES, DTN_LINK_OUTPUT_HEADER, true, true};
+    dtn_byte_reader_t check = {record, length - DTN_LINK_OUTPUT_CRC_BYTES, DTN_LINK_OUTPUT_HEADER, true, true, true};
     if (first_bad_field(&check) != NULL) {
         return DTN_LINK_CONFIG_VALUE_BAD;
     }
-    dtn_byte_reader_t store = {record, length - DTN_LINK_OUTPUT_CRC_BYTES, DTN_LINK_OUTPUT_HEADER, true, true};
+    dtn_byte_reader_t store = {record, length - DTN_LINK_OUTPUT_CRC_BYTES, DTN_LINK_OUTPUT_HEADER, true, true, true};
     get_fields(&store, output);
     return DTN_LINK_CONFIG_OK;
 }

@@ -44,6 +44,7 @@ dtn_real_t dtn_byte_get_real(dtn_byte_reader_t *r)
     const dtn_real_t v = (dtn_real_t)d;
     if (!DTN_ISFINITE(v)) {
         r->finite = false;
+        r->numeric = r->numeric && !DTN_ISNAN(v);
         /* a finite double too large for a float: the float build cannot hold it */
         if (DTN_ISFINITE(d)) {
             r->representable = false;

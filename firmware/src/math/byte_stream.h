@@ -23,6 +23,7 @@ typedef struct {
     size_t at;          /* bytes read; never beyond size (reads past it give 0) */
     bool finite;        /* every real read so far was finite */
     bool representable; /* every finite double read so far is finite as a dtn_real_t */
+    bool numeric;       /* no real read so far was a NaN (an infinity may be a legitimate bound) */
 } dtn_byte_reader_t;
 
 /* The low `count` (<= 8) bytes of v, least significant first. */

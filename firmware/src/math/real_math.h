@@ -40,6 +40,7 @@
 #endif
 
 #define DTN_ISFINITE(x) (isfinite(x))
+#define DTN_ISNAN(x)    (isnan(x))
 
 #define DTN_PI     DTN_R(3.14159265358979323846)
 #define DTN_TWO_PI DTN_R(6.28318530717958647692)

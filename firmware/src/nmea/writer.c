@@ -114,6 +114,12 @@ void dtn_nmea_write_uint(dtn_nmea_writer_t *w, uint32_t value, int min_digits)
     put_digits(w, value, (min_digits > 10) ? 10 : min_digits, 0);
 }
 
+void dtn_nmea_write_uint64(dtn_nmea_writer_t *w, uint64_t value)
+{
+    put(w, ',');
+    put_digits(w, value, 1, 0);
+}
+
 dtn_nmea_error_t dtn_nmea_write_end(dtn_nmea_writer_t *w)
 {
     static const char HEX[16] = {'0', '1', '2', '3', '4', '5', '6', '7', '8', '9', 'A', 'B', 'C', 'D', 'E', 'F'};
