@@ -5,6 +5,7 @@
 #include "nmea450/sensor_sentences.hpp"
 
 #include <stdexcept>
+#include <string>
 
 namespace detune::sil::nmea450 {
 namespace {
@@ -25,7 +26,8 @@ std::string written(const char* what, Writer&& writer) {
 CommandGateway::CommandGateway(const Scenario& scenario, uint16_t port_base, double rudder_limit)
     : sources_(Sources::from(scenario)),
       rudder_limit_(rudder_limit),
-      heartbeat_s_(static_cast<double>(kHeartbeatCycles) / scenario.real("bridge.rate_hz")) {
+      heartbeat_interval_s_(dtn_nmea_heartbeat_interval_s(static_cast<uint32_t>(kHeartbeatCycles),
+                                                          1.0 / scenario.real("bridge.rate_hz"))) {
     dtn_nmea_alerts_init(&alerts_);
     for (int i = 0; i < kCommandGroupCount; ++i)
         sockets_[static_cast<size_t>(i)] =
@@ -39,24 +41,15 @@ void CommandGateway::send_lines(Group group, int64_t utime, const std::vector<st
         if (kCommandGroups[i] == group) sockets_[static_cast<size_t>(i)]->send(d.bytes());
 }
 
-// ALF for each alert whose state changed this cycle; ALC (the active alerts) and HBT on heartbeat cycles.
+// The firmware's cycle of alert sentences (dtn_nmea_cycle_alerts), as the target's link writes them.
 std::vector<std::string> CommandGateway::alert_sentences(const dtn_bridge_status_t& status, int64_t utime) {
+    dtn_nmea_alert_lines_t lines;
+    dtn_nmea_cycle_alerts(&alerts_, status.alarms, status.mode, utime, cycles_ % kHeartbeatCycles == 0,
+                          heartbeat_interval_s_, "II", &lines);
+    if (lines.failed != 0u)
+        throw std::invalid_argument("nmea450 bridge: " + std::to_string(lines.failed) + " alert sentence(s) failed");
     std::vector<std::string> out;
-    const uint32_t changed = dtn_nmea_alerts_update(&alerts_, status.alarms, status.mode, utime);
-    for (int i = 0; i < DTN_NMEA_ALERT_COUNT; ++i)
-        if ((changed >> i) & 1u)
-            out.push_back(written(
-                "ALF", [&](char* b, size_t c, size_t* n) { return dtn_nmea_write_alf(&alerts_, i, "II", b, c, n); }));
-    if (cycles_ % kHeartbeatCycles == 0) {
-        int pages = 1;
-        for (int page = 0; page < pages; ++page)
-            out.push_back(written("ALC", [&](char* b, size_t c, size_t* n) {
-                return dtn_nmea_write_alc(&alerts_, page, "II", b, c, n, &pages);
-            }));
-        out.push_back(written("HBT", [&](char* b, size_t c, size_t* n) {
-            return dtn_nmea_write_hbt(&alerts_, static_cast<uint32_t>(heartbeat_s_ + 0.5), "II", b, c, n);
-        }));
-    }
+    for (int i = 0; i < lines.count; ++i) out.emplace_back(lines.text[i], lines.length[static_cast<size_t>(i)]);
     return out;
 }
 

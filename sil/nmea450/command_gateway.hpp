@@ -2,11 +2,10 @@
 // "SIL gateway"): after every cycle, from the bridge's SFI (bridge.nmea450.sfi),
 // the rudder order as HTC on NAVD (where autopilots listen), the shaft-speed
 // set-point as $PDTN,SSP on PROP, and on BAM1 an ALF for every alert whose state
-// changed, ALC and HBT every kHeartbeatCycles; then the bridge's own lockstep
-// marker $PDTN,TCK,<step> on each of the three groups, so that the plant reads
-// exactly this cycle's datagrams whatever the timing. Every sentence is written
-// by the firmware's writers (dtn_nmea_write_htc_rudder, _shaft_setpoint, _alf,
-// _alc, _hbt).
+// changed, ALC and HBT every kHeartbeatCycles (dtn_nmea_cycle_alerts, the target link's too); then the bridge's own
+// lockstep marker $PDTN,TCK,<step> on each of the three groups, so that the plant reads exactly this cycle's datagrams
+// whatever the timing. Every sentence is written by the firmware's writers (dtn_nmea_write_htc_rudder, _shaft_setpoint,
+// _alf, _alc, _hbt).
 #pragma once
 
 #include "detune/bridge.h"
@@ -45,7 +44,7 @@ class CommandGateway {
 
     Sources sources_;
     double rudder_limit_;
-    double heartbeat_s_;
+    uint32_t heartbeat_interval_s_;  // HBT's, kHeartbeatCycles cycles (dtn_nmea_heartbeat_interval_s)
     dtn_nmea_alerts_t alerts_{};
     int64_t cycles_ = 0;
     uint32_t line_count_ = 0;  // n: of the bridge's source

@@ -101,6 +101,31 @@ dtn_nmea_error_t dtn_nmea_write_alc(dtn_nmea_alerts_t *alerts, int page, const c
 /* HBT: interval in s (1 ... 999), status A, the next heartbeat sequence. */
 dtn_nmea_error_t dtn_nmea_write_hbt(dtn_nmea_alerts_t *alerts, uint32_t interval_s, const char *talker, char *buffer,
                                     size_t capacity, size_t *length);
+/* ALC pages at most: four alerts a sentence. */
+#define DTN_NMEA_ALC_PAGES_MAX ((DTN_NMEA_ALERT_COUNT + 3) / 4)
+/* A cycle's alert sentences at most: an ALF each alert, every ALC page, HBT. */
+#define DTN_NMEA_CYCLE_ALERT_LINES (DTN_NMEA_ALERT_COUNT + DTN_NMEA_ALC_PAGES_MAX + 1)
+
+/* A cycle's alert sentences, in order, each CR LF terminated; `failed` counts sentences whose
+ * writer failed (not in the list). */
+typedef struct {
+    char text[DTN_NMEA_CYCLE_ALERT_LINES][DTN_NMEA_MAX_LENGTH + 1];
+    size_t length[DTN_NMEA_CYCLE_ALERT_LINES];
+    int count;
+    uint32_t failed;
+} dtn_nmea_alert_lines_t;
+
+/* HBT's interval for a heartbeat every `cycles` cycles of dt_s: cycles x dt to the nearest
+ * second, within 1 ... 999 (what HBT can say). */
+uint32_t dtn_nmea_heartbeat_interval_s(uint32_t cycles, double dt_s);
+
+/* A cycle's alert sentences (the bridge computer's, both on the target's serial line and the
+ * SIL's 61162-450 gateway): the conditions of this cycle (dtn_nmea_alerts_update), an ALF for
+ * each alert whose state changed, and on a heartbeat cycle every ALC page and an HBT of
+ * `interval_s`. */
+void dtn_nmea_cycle_alerts(dtn_nmea_alerts_t *alerts, uint32_t alarm_bits, dtn_mode_t mode, int64_t utime_us,
+                           bool heartbeat, uint32_t interval_s, const char *talker, dtn_nmea_alert_lines_t *lines);
+
 /* ARC refusing `command`. */
 dtn_nmea_error_t dtn_nmea_write_arc(const dtn_nmea_alert_command_t *command, int64_t utime_us, const char *talker,
                                     char *buffer, size_t capacity, size_t *length);

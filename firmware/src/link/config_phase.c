@@ -5,40 +5,22 @@
 
 #include "detune/nmea_alert.h"
 #include "detune/nmea_decode.h"
+#include "detune/nmea_hex.h"
 
 #include "../math/real_math.h"
 
 #include <string.h>
 
-/* An upper-case hex digit's value into *value; false if c is not one. */
-static bool hex_digit(char c, uint8_t *value)
-{
-    static const char DIGITS[16] = {'0', '1', '2', '3', '4', '5', '6', '7', '8', '9', 'A', 'B', 'C', 'D', 'E', 'F'};
-    for (uint8_t i = 0u; i < 16u; ++i) {
-        if (DIGITS[i] == c) {
-            *value = i;
-            return true;
-        }
-    }
-    return false;
-}
-
-/* The hex field into block[at ...]; false if it is not whole bytes of upper-case hex, too
- * many for a line, or beyond the block's bound. */
+/* The hex field into block[at ...]; false if it is not whole bytes of upper-case hex, none, too
+ * many for a line, or beyond the block's bound (DTN_LINK_CONFIG_MAX). */
 static bool read_hex(dtn_link_t *link, dtn_nmea_field_t field)
 {
-    const size_t count = (size_t)field.length / 2u;
-    if (field.length % 2u != 0u || count == 0u || count > DTN_LINK_HEX_BYTES_PER_LINE ||
-        link->block_length + count > DTN_LINK_CONFIG_MAX) {
+    const size_t room = DTN_LINK_CONFIG_MAX - link->block_length;
+    const size_t capacity = room < DTN_LINK_HEX_BYTES_PER_LINE ? room : DTN_LINK_HEX_BYTES_PER_LINE;
+    size_t count = 0u;
+    if (!dtn_hex_decode(field.text, (size_t)field.length, &link->block[link->block_length], capacity, &count) ||
+        count == 0u) {
         return false;
-    }
-    for (size_t i = 0u; i < count; ++i) {
-        uint8_t high = 0u;
-        uint8_t low = 0u;
-        if (!hex_digit(field.text[2u * i], &high) || !hex_digit(field.text[2u * i + 1u], &low)) {
-            return false;
-        }
-        link->block[link->block_length + i] = (uint8_t)(((uint32_t)high << 4u) | (uint32_t)low);
     }
     link->block_length += count;
     return true;

@@ -26,37 +26,20 @@ static void write_setpoints(dtn_link_t *link, const dtn_link_io_t *io, const dtn
     dtn_link_send_written(link, io, buffer, length, e);
 }
 
-/* HBT's interval: heartbeat_cycles x dt, to the nearest second, at least 1. */
-static uint32_t heartbeat_interval_s(const dtn_link_t *link)
-{
-    const double interval = (double)link->config.heartbeat_cycles * (double)link->config.bridge.dt + 0.5;
-    return interval < 1.0 ? 1u : (interval > 999.0 ? 999u : (uint32_t)interval);
-}
-
+/* ALF on a change, ALC and HBT every heartbeat_cycles (the first cycle included): the command
+ * gateway's very sentences (dtn_nmea_cycle_alerts). */
 static void write_alerts(dtn_link_t *link, const dtn_link_io_t *io, const dtn_link_output_t *out, int64_t utime_us)
 {
-    char buffer[DTN_NMEA_MAX_LENGTH + 1];
-    size_t length = 0u;
-    const uint32_t changed = dtn_nmea_alerts_update(&link->alerts, out->status.alarms, out->status.mode, utime_us);
-    for (int i = 0; i < DTN_NMEA_ALERT_COUNT; ++i) {
-        if (((changed >> (unsigned int)i) & 1u) != 0u) {
-            const dtn_nmea_error_t e =
-                dtn_nmea_write_alf(&link->alerts, i, DTN_LINK_TALKER, buffer, sizeof buffer, &length);
-            dtn_link_send_written(link, io, buffer, length, e);
-        }
+    dtn_nmea_alert_lines_t lines;
+    const bool heartbeat = link->cycles % link->config.heartbeat_cycles == 0u;
+    const uint32_t interval_s =
+        dtn_nmea_heartbeat_interval_s(link->config.heartbeat_cycles, (double)link->config.bridge.dt);
+    dtn_nmea_cycle_alerts(&link->alerts, out->status.alarms, out->status.mode, utime_us, heartbeat, interval_s,
+                          DTN_LINK_TALKER, &lines);
+    link->counters.write_failed += lines.failed;
+    for (int i = 0; i < lines.count; ++i) {
+        dtn_link_send_written(link, io, lines.text[i], lines.length[i], DTN_NMEA_OK);
     }
-    if (link->cycles % link->config.heartbeat_cycles != 0u) {
-        return;
-    }
-    int pages = 1;
-    for (int page = 0; page < pages && page < DTN_NMEA_ALERT_COUNT; ++page) {
-        const dtn_nmea_error_t e =
-            dtn_nmea_write_alc(&link->alerts, page, DTN_LINK_TALKER, buffer, sizeof buffer, &length, &pages);
-        dtn_link_send_written(link, io, buffer, length, e);
-    }
-    const dtn_nmea_error_t e =
-        dtn_nmea_write_hbt(&link->alerts, heartbeat_interval_s(link), DTN_LINK_TALKER, buffer, sizeof buffer, &length);
-    dtn_link_send_written(link, io, buffer, length, e);
 }
 
 static void write_record(dtn_link_t *link, const dtn_link_io_t *io, const dtn_link_output_t *out)

@@ -2,6 +2,8 @@
  * firmware's NMEA writer (nmea_encode.h), CR LF and checksum included. */
 #include "link_private.h"
 
+#include "detune/nmea_hex.h"
+
 uint64_t dtn_link_now_ns(const dtn_link_io_t *io)
 {
     return (io != NULL && io->clock_ns != NULL) ? io->clock_ns(io->context) : 0u;
@@ -20,15 +22,11 @@ void dtn_link_begin(dtn_nmea_writer_t *w, char *buffer, size_t capacity, const c
 
 void dtn_link_write_hex(dtn_nmea_writer_t *w, const uint8_t *bytes, size_t count)
 {
-    static const char HEX_DIGITS[16] = {'0', '1', '2', '3', '4', '5', '6', '7', '8', '9', 'A', 'B', 'C', 'D', 'E', 'F'};
     char text[2u * DTN_LINK_HEX_BYTES_PER_LINE + 1u];
-    size_t n = 0u;
-    for (size_t i = 0u; i < count && i < DTN_LINK_HEX_BYTES_PER_LINE; ++i) {
-        text[n] = HEX_DIGITS[(bytes[i] >> 4u) & 0x0Fu];
-        text[n + 1u] = HEX_DIGITS[bytes[i] & 0x0Fu];
-        n += 2u;
+    if (!dtn_hex_encode(bytes, count, text, sizeof text)) {
+        w->error = (w->error == DTN_NMEA_OK) ? DTN_NMEA_ERR_BUFFER : w->error; /* counted by dtn_link_send */
+        return;
     }
-    text[n] = '\0';
     dtn_nmea_write_text(w, text);
 }
 
