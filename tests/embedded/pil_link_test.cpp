@@ -243,7 +243,7 @@ void save(const std::string& path, const std::string& text) {
 }
 
 // Real time on the target: a REALTIME block, then a CYC (unexpected in real time) and one set of
-// sensor lines; the target must run its own cycles (SysTick), numbered 0, 1, ... by itself.
+// sensor lines; the target must run its own cycles (on its clock's schedule), numbered 0, 1, ... by itself.
 bool realtime_check(const std::string& qemu, const std::string& elf, const std::string& work) {
     constexpr uint32_t kCycles = 5;
     dtn_link_config_t config = linktest::default_config();
@@ -274,7 +274,7 @@ bool realtime_check(const std::string& qemu, const std::string& elf, const std::
     }
     ok = ok && next == kCycles && last.counters.unexpected == 1u && last.counters.sensor_accepted == 6u;
     std::printf(
-        "pil_link_test: real time: %u cycles run by the target's SysTick in %.1f s wall, CYC counted "
+        "pil_link_test: real time: %u cycles run by the target's own schedule in %.1f s wall, CYC counted "
         "unexpected (%u), 6 sensor lines stamped on arrival (%u accepted): %s\n",
         next, wall_s, last.counters.unexpected, last.counters.sensor_accepted, ok ? "ok" : "FAILED");
     return ok;

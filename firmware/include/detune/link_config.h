@@ -33,7 +33,7 @@ extern "C" {
 /* How the target's cycles are timed. */
 typedef enum {
     DTN_LINK_LOCKSTEP = 0, /* one cycle per $PDTN,CYC, stamped with its time; samples with their TAG c: time */
-    DTN_LINK_REALTIME = 1  /* one cycle per period of its own clock (SysTick); samples stamped on arrival */
+    DTN_LINK_REALTIME = 1  /* one cycle per dt of its own clock; samples stamped on arrival */
 } dtn_link_timing_t;
 
 typedef struct {
