@@ -163,3 +163,13 @@ foreach(pil boot link)
     COMMENT "PIL image ${pil_name}.elf: map check"
     VERBATIM)
 endforeach()
+# The link image with a 16-byte receive ring: the PIL test's stream overfills it, so the UART's
+# back-pressure (cmsdk_uart.c) is exercised; it must answer as the default image does.
+add_executable(detune_pil_link_ring16 ${pil_board} ${pil_dir}/pil_main.c ${pil_dir}/cmsdk_timer.c)
+set_target_properties(detune_pil_link_ring16 PROPERTIES OUTPUT_NAME detune_pil_link_ring16_mps2_an500.elf SUFFIX "")
+target_compile_options(detune_pil_link_ring16 PRIVATE ${warnings} ${codegen})
+target_compile_definitions(detune_pil_link_ring16 PRIVATE DTN_CMSDK_UART_RX_RING=16u)
+target_link_libraries(detune_pil_link_ring16 PRIVATE detune_firmware_arm m)
+target_link_options(detune_pil_link_ring16 PRIVATE
+  -nostartfiles -T ${pil_dir}/mps2_an500.ld -Wl,--gc-sections -Wl,--no-warn-rwx-segments)
+set_property(TARGET detune_pil_link_ring16 APPEND PROPERTY LINK_DEPENDS ${pil_dir}/mps2_an500.ld)

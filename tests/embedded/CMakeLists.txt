@@ -112,6 +112,16 @@ add_test(NAME "embedded: PIL link: the serial-link image on qemu mps2-an500 answ
                  ${pil_link_work} 600)
 set_tests_properties("embedded: PIL link: the serial-link image on qemu mps2-an500 answers 600 cycles as the host link, and cycles by itself in real time"
                      PROPERTIES TIMEOUT 900 FIXTURES_REQUIRED detune_firmware_arm_build)
+# The same on the image with a 16-byte receive ring (firmware/arm/CMakeLists.txt): the stream overfills
+# it, so every byte must come through the UART's back-pressure (a dropped byte would break a line:
+# a framing count or a differing sentence fails the test).
+set(pil_ring16_work ${CMAKE_CURRENT_BINARY_DIR}/pil_link_ring16)
+file(MAKE_DIRECTORY ${pil_ring16_work})
+add_test(NAME "embedded: PIL link, 16-byte receive ring: back-pressure loses no byte (100 cycles as the host link)"
+         COMMAND pil_link_test ${DETUNE_QEMU_ARM} ${CMAKE_BINARY_DIR}/firmware-arm/detune_pil_link_ring16_mps2_an500.elf
+                 ${pil_ring16_work} 100)
+set_tests_properties("embedded: PIL link, 16-byte receive ring: back-pressure loses no byte (100 cycles as the host link)"
+                     PROPERTIES TIMEOUT 900 FIXTURES_REQUIRED detune_firmware_arm_build)
 
 # The serial link in the float firmware: the block's doubles read and refused as a float build must.
 add_executable(test_link_float link_float_test.cpp)

@@ -16,7 +16,11 @@
 #include <stddef.h>
 #include <stdint.h>
 
-#define DTN_CMSDK_UART_RX_RING 4096u /* bytes, a power of two: four times a lockstep cycle's input */
+/* Bytes, a power of two: four times a lockstep cycle's input. A build may give a smaller one (the
+ * PIL test's 16-byte image, which fills it and so exercises the back-pressure). */
+#ifndef DTN_CMSDK_UART_RX_RING
+#define DTN_CMSDK_UART_RX_RING 4096u
+#endif
 
 /* Enables the transmitter and the receiver (the baud divisor is the FPGA's 25 MHz / 115200). */
 void dtn_cmsdk_uart_init(void);
