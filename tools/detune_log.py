@@ -126,7 +126,10 @@ def read_log(path: str, build_dir: str | None = None, require_integrity: bool = 
         columns = {}
         for f in fields:
             values = [getattr(m, f) for m in msgs]
-            columns[f] = [split_lines(v) for v in values] if f in TEXT_FIELDS else np.array(values, dtype=float)
+            if f in TEXT_FIELDS:
+                columns[f] = [split_lines(v[: getattr(m, f + "_length")]) for v, m in zip(values, msgs)]
+            elif not f.endswith("_length") or f[: -len("_length")] not in TEXT_FIELDS:
+                columns[f] = np.array(values, dtype=float)
         run.tables[channel] = columns
     run.integrity_problem = final_record_problem(path, last_record, events, run.events)
     if run.integrity_problem and require_integrity:

@@ -344,16 +344,15 @@ void BridgeNode::cycle(int64_t utime, int64_t step) {
 // that the log shows what the target read and wrote for it.
 void BridgeNode::publish_serial_traffic(int64_t utime, int64_t step) {
     const pil::SerialTraffic& t = serial_->traffic();
-    detune::pil_serial_t m{};
+    auto message = std::make_unique<detune::pil_serial_t>();  // 18 kB: not on the stack
+    detune::pil_serial_t& m = *message;
     m.utime = utime;
     m.seq = seq_serial_++;
     m.step = step;
     m.source_id = source_id_;
     m.cycle = t.cycle;
-    m.to_target = pil::joined_lines(t.to_target);
-    m.to_target_length = static_cast<int32_t>(m.to_target.size());
-    m.from_target = pil::joined_lines(t.from_target);
-    m.from_target_length = static_cast<int32_t>(m.from_target.size());
+    pil::put_lines(t.to_target, m.to_target, sizeof m.to_target, m.to_target_length, "to_target");
+    pil::put_lines(t.from_target, m.from_target, sizeof m.from_target, m.from_target_length, "from_target");
     m.step_instructions = t.step_instructions;
     m.cycle_instructions = t.cycle_instructions;
     bus_.publish(channel::kPilSerial, m);

@@ -160,7 +160,10 @@ void PlantNode::on_run_config(const lcm::ReceiveBuffer* rbuf, const std::string&
 
 void PlantNode::on_serial_traffic(const lcm::ReceiveBuffer* rbuf, const std::string& channel) {
     detune::pil_serial_t m{};
-    const bool decoded = decode_exact(rbuf, m);
+    // A length beyond its array is as malformed as a message that does not decode.
+    const bool decoded = decode_exact(rbuf, m) && m.to_target_length >= 0 &&
+                         static_cast<size_t>(m.to_target_length) <= sizeof m.to_target && m.from_target_length >= 0 &&
+                         static_cast<size_t>(m.from_target_length) <= sizeof m.from_target;
     bus_.record(channel, decoded ? m.utime : utime_of(std::max<int64_t>(current_step_, 0)), rbuf);
     if (!decoded || m.source_id != bridge_source_id_)
         bus_.count(decoded ? Rejection::ForeignSource : Rejection::Malformed);

@@ -1,25 +1,35 @@
 #include "pil/serial_traffic.hpp"
 
+#include <cstring>
+#include <stdexcept>
+
 namespace detune::sil::pil {
 
-std::vector<uint8_t> joined_lines(const std::vector<std::string>& lines) {
-    std::vector<uint8_t> bytes;
-    for (const std::string& line : lines)
-        for (const char c : line) bytes.push_back(static_cast<uint8_t>(c));
-    return bytes;
+void put_lines(const std::vector<std::string>& lines, uint8_t* bytes, size_t capacity, int32_t& length,
+               const char* what) {
+    size_t used = 0;
+    for (const std::string& line : lines) {
+        if (line.size() > capacity - used)
+            throw std::length_error(std::string("PIL_SERIAL: the ") + what + " lines exceed its " +
+                                    std::to_string(capacity) + " bytes");
+        std::memcpy(bytes + used, line.data(), line.size());
+        used += line.size();
+    }
+    length = static_cast<int32_t>(used);
 }
 
-std::vector<std::string> split_lines(const std::vector<uint8_t>& bytes) {
-    std::vector<std::string> lines;
+bool get_lines(const uint8_t* bytes, size_t capacity, int32_t length, std::vector<std::string>& lines) {
+    lines.clear();
+    if (length < 0 || static_cast<size_t>(length) > capacity) return false;
     std::string line;
-    for (const uint8_t b : bytes) {
-        line.push_back(static_cast<char>(b));
+    for (int32_t i = 0; i < length; ++i) {
+        line.push_back(static_cast<char>(bytes[i]));
         if (line.back() != '\n') continue;
         lines.push_back(line);
         line.clear();
     }
     if (!line.empty()) lines.push_back(line);
-    return lines;
+    return true;
 }
 
 }  // namespace detune::sil::pil

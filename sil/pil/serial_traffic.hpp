@@ -16,11 +16,14 @@ struct SerialTraffic {
     int64_t cycle_instructions = 0;
 };
 
-// PIL_SERIAL carries a direction's lines as one byte array, concatenated (each ends in LF).
-std::vector<uint8_t> joined_lines(const std::vector<std::string>& lines);
+// PIL_SERIAL carries a direction's lines concatenated (each ends in LF) in a fixed array of
+// `capacity` bytes, `length` of them used. Throws std::length_error naming `what` if the lines
+// do not fit (the message's arrays are sized for the link's largest exchange).
+void put_lines(const std::vector<std::string>& lines, uint8_t* bytes, size_t capacity, int32_t& length,
+               const char* what);
 
-// The lines of a PIL_SERIAL byte array, each up to and including its LF; bytes after the
-// last LF (a cut line) are the last element.
-std::vector<std::string> split_lines(const std::vector<uint8_t>& bytes);
+// The lines of such an array, each up to and including its LF (bytes after the last LF, a cut
+// line, are the last one); false if `length` is not within [0, capacity] (a malformed message).
+bool get_lines(const uint8_t* bytes, size_t capacity, int32_t length, std::vector<std::string>& lines);
 
 }  // namespace detune::sil::pil

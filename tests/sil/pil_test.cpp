@@ -36,10 +36,12 @@ std::vector<pil::SerialTraffic> serial_traffic_of(const std::string& path) {
     REQUIRE(log.good());
     while (const lcm::LogEvent* e = log.readNextEvent()) {
         if (std::string(e->channel) != channel::kPilSerial) continue;
-        detune::pil_serial_t m{};
-        REQUIRE(m.decode(e->data, 0, e->datalen) == e->datalen);
-        out.push_back({m.cycle, pil::split_lines(m.to_target), pil::split_lines(m.from_target), m.step_instructions,
-                       m.cycle_instructions});
+        auto m = std::make_unique<detune::pil_serial_t>();
+        REQUIRE(m->decode(e->data, 0, e->datalen) == e->datalen);
+        pil::SerialTraffic t{m->cycle, {}, {}, m->step_instructions, m->cycle_instructions};
+        REQUIRE(pil::get_lines(m->to_target, sizeof m->to_target, m->to_target_length, t.to_target));
+        REQUIRE(pil::get_lines(m->from_target, sizeof m->from_target, m->from_target_length, t.from_target));
+        out.push_back(std::move(t));
     }
     return out;
 }
@@ -148,8 +150,22 @@ TEST_CASE("replay of a serial target's log names the first line to the target th
     o.overrides = {"sensors.nmea450.reference_latitude_deg=61"};
     const ReplayResult r = replay(o);
     CHECK_FALSE(r.identical);
-    CHECK(r.serial_difference.find("exchange #0, line ") != std::string::npos);  // the start-up exchange
+    CHECK(r.serial_difference.find("exchange #0, to the target, line ") != std::string::npos);  // start-up
     CHECK(r.serial_difference.find("recorded '$PDTN,CFG,") != std::string::npos);
+}
+
+// A what-if naming the emulated processor still replays on the host twin: a replay never
+// launches qemu (here the lines both ways then equal the host_link recording's, END included).
+TEST_CASE("replay: a what-if with bridge.target = qemu runs the host twin") {
+    siltest::run_scenario("ch6-s3", {"run.duration=5", "bridge.target=host_link"}, "pil-what-if-qemu");
+    ReplayOptions o;
+    o.log_path = out_path("pil-what-if-qemu");
+    o.compare = true;
+    o.overrides = {"bridge.target=qemu", "bridge.qemu.image=/nonexistent/image.elf"};
+    const ReplayResult r = replay(o);
+    CHECK(r.serial_difference.empty());
+    CHECK(r.serial_exchanges_compared == 1 + 51);  // the start-up exchange, 10 Hz over 5 s, both ends
+    CHECK(r.identical);
 }
 
 TEST_CASE("tolerance mode: discrete fields exact, reals within their tolerance, the largest kept") {
