@@ -22,13 +22,19 @@ void HostLinkTransport::send(const std::string& line) {
 }
 
 // Everything the link says in answer to a line it says at once: nothing to wait for.
-std::string HostLinkTransport::receive(double, const std::string& awaited) {
+std::string HostLinkTransport::receive(Deadline, const std::string& awaited) {
     if (written_.empty())
         throw std::runtime_error("bridge.target = \"host_link\": the link wrote nothing more while " + awaited +
                                  " was awaited");
     std::string line = std::move(written_.front());
     written_.pop_front();
     return line;
+}
+
+std::string HostLinkTransport::unread() {
+    std::string text;
+    for (const std::string& line : written_) text += line;
+    return text;
 }
 
 }  // namespace detune::sil::pil

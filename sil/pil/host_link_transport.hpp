@@ -18,7 +18,8 @@ class HostLinkTransport final : public LineTransport {
   public:
     HostLinkTransport();  // the link says $PDTN,HEL at once, as a target at reset
     void send(const std::string& line) override;
-    std::string receive(double timeout_s, const std::string& awaited) override;
+    std::string receive(Deadline deadline, const std::string& awaited) override;
+    std::string unread() override;
 
   private:
     static void write_line(void* context, const char* line, size_t length);

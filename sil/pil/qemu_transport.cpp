@@ -41,8 +41,7 @@ void QemuTransport::send(const std::string& line) {
 }
 
 // Polls in slices, so that SIGINT/SIGTERM (detune sim's stop) ends the wait too.
-std::string QemuTransport::receive(double timeout_s, const std::string& awaited) {
-    const auto deadline = std::chrono::steady_clock::now() + std::chrono::duration<double>(timeout_s);
+std::string QemuTransport::receive(Deadline deadline, const std::string& awaited) {
     while (true) {
         const size_t end = pending_.find('\n');
         if (end != std::string::npos) {
@@ -52,18 +51,27 @@ std::string QemuTransport::receive(double timeout_s, const std::string& awaited)
         }
         if (pending_.size() > kLongestLine) fail("the target sent a line longer than 1024 bytes", awaited);
         if (stop_requested() != 0) fail("asked to stop", awaited);
-        if (std::chrono::steady_clock::now() > deadline)
-            fail("nothing came within run.command_timeout (" + std::to_string(timeout_s) + " s)", awaited);
-        pollfd p{qemu_.serial_fd(), POLLIN, 0};
-        const int ready = ::poll(&p, 1, 50);
-        if (ready < 0 && errno == EINTR) continue;
-        if (ready <= 0) continue;
-        char buffer[512];
-        const ssize_t n = ::recv(qemu_.serial_fd(), buffer, sizeof buffer, 0);
-        if (n < 0 && errno == EINTR) continue;
-        if (n <= 0) fail("the serial socket closed", awaited);
-        pending_.append(buffer, static_cast<size_t>(n));
+        if (std::chrono::steady_clock::now() > deadline) fail("the cycle's run.command_timeout ran out", awaited);
+        read_available(50, awaited);
     }
+}
+
+// Appends what the socket holds after waiting up to wait_ms for it.
+void QemuTransport::read_available(int wait_ms, const std::string& awaited) {
+    pollfd p{qemu_.serial_fd(), POLLIN, 0};
+    const int ready = ::poll(&p, 1, wait_ms);
+    if (ready <= 0) return;  // nothing yet, or a signal: the caller's loop looks again
+    char buffer[512];
+    const ssize_t n = ::recv(qemu_.serial_fd(), buffer, sizeof buffer, 0);
+    if (n < 0 && errno == EINTR) return;
+    if (n <= 0) fail("the serial socket closed", awaited);
+    pending_.append(buffer, static_cast<size_t>(n));
+}
+
+// Nothing waited for: what the socket holds now and was not taken.
+std::string QemuTransport::unread() {
+    read_available(0, "nothing");
+    return pending_;
 }
 
 }  // namespace detune::sil::pil

@@ -12,11 +12,13 @@ class QemuTransport final : public LineTransport {
   public:
     explicit QemuTransport(const QemuOptions& options) : qemu_(options) {}
     void send(const std::string& line) override;
-    std::string receive(double timeout_s, const std::string& awaited) override;
+    std::string receive(Deadline deadline, const std::string& awaited) override;
+    std::string unread() override;
 
   private:
     // Throws naming `awaited`, with how qemu ended and its stderr.
     [[noreturn]] void fail(const std::string& what, const std::string& awaited);
+    void read_available(int wait_ms, const std::string& awaited);
     QemuProcess qemu_;
     std::string pending_;  // bytes received after the last whole line
 };

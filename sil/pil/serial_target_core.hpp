@@ -7,9 +7,12 @@
 // $PDTN,CFA,A. Each step sends the fresh samples' sentences behind their TAG
 // blocks, then $PDTN,CYC,<n>,<utime>, and reads the target's lines up to its
 // $PDTN,END,<n>,...: the output record ($PDTN,OUT) is the step's command,
-// status and return; the other sentences (HTC, SSP, STA, ALF, ALC, HBT) are
-// kept with the traffic. Any violation (a bad checksum, another n, a record
-// that does not decode) throws naming the cycle. The target keeps no
+// status and return; the HTC and $PDTN,SSP must be what the firmware's writers
+// make of it; the other sentences (STA, ALF, ALC, HBT) are kept with the
+// traffic. Any violation throws naming the cycle: a bad checksum, another n, a
+// line of another kind (a HEL: the target reset), a record beyond
+// DTN_LINK_OUTPUT_MAX or that does not decode, no END within
+// run.command_timeout of the cycle's start, lines left over after an END. The target keeps no
 // checkpoint: resume() finds NONE, checkpoint() gives nothing.
 #pragma once
 
@@ -56,6 +59,9 @@ class SerialTargetCore final : public BridgeCore {
     void handshake(const dtn_link_config_t& config, const std::function<void(std::vector<uint8_t>&)>& tamper);
     void send(const std::string& line);
     std::string receive(const std::string& awaited);
+    dtn_link_output_t read_answer(int64_t n, const std::string& where);
+    void read_end(const std::vector<std::string>& fields, int64_t n, const std::string& where, const std::string& line);
+    void check_setpoint_lines(const dtn_link_output_t& output, const std::string& where) const;
     [[noreturn]] void fail(const std::string& what) const;
 
     std::unique_ptr<LineTransport> transport_;
@@ -63,6 +69,8 @@ class SerialTargetCore final : public BridgeCore {
     std::string source_;
     double timeout_s_;
     int64_t ns_per_instruction_;
+    dtn_real_t rudder_limit_;           // the configuration's, as the target's HTC writes it
+    LineTransport::Deadline deadline_;  // of the exchange under way (the start-up one, a cycle)
     SampleLines sample_lines_;
     int64_t cycles_ = 0;
     SerialTraffic traffic_;
