@@ -11,6 +11,7 @@
 #include "nodes/tolerance_compare.hpp"
 #include "nodes/transport.hpp"
 #include "nmea450/groups.hpp"
+#include "pil/serial_line.hpp"
 #include "pil/serial_traffic.hpp"
 #include "scenario/scenario.hpp"
 
@@ -246,38 +247,77 @@ struct Capture {
     }
 };
 
-// The lines a replayed serial target was sent against the recorded ones (PIL_SERIAL, cycle
-// by cycle): byte for byte, the first difference kept.
+// A replayed serial target's exchanges against the recorded ones (PIL_SERIAL, exchange by
+// exchange): the cycle number and every line both ways byte for byte, except END's two cost
+// fields, which are the target's clock (the host twin has none: 0), and, in tolerance mode (a
+// qemu log on the host twin), the OUT records' bytes: their reals are compared field by field
+// within tolerance as the status and command (measured: omega_e_aranovskii one ulp apart in
+// some records, docs/pil.md "Replay"). The first difference kept.
 struct SerialLineCheck {
-    std::deque<std::vector<std::string>> recorded, replayed;
+    struct Exchange {
+        int64_t cycle = 0;
+        std::vector<std::string> to_target, from_target;
+    };
+    std::deque<Exchange> recorded, replayed;
     int64_t cycles_compared = 0;
     std::string first_difference;
+    bool records_in_tolerance = false;
 
-    static std::vector<std::string> lines_of(const std::vector<uint8_t>& bytes, int64_t& cycle) {
-        detune::pil_serial_t m{};
+    Exchange exchange_of(const std::vector<uint8_t>& bytes) const {
+        auto m = std::make_unique<detune::pil_serial_t>();
         const int n = static_cast<int>(bytes.size());
-        if (m.decode(bytes.data(), 0, n) != n) return {"(a PIL_SERIAL message that does not decode)"};
-        cycle = m.cycle;
-        return pil::split_lines(m.to_target);
+        Exchange x;
+        if (m->decode(bytes.data(), 0, n) != n ||
+            !pil::get_lines(m->to_target, sizeof m->to_target, m->to_target_length, x.to_target) ||
+            !pil::get_lines(m->from_target, sizeof m->from_target, m->from_target_length, x.from_target))
+            return {-2, {"(a PIL_SERIAL message that does not decode)"}, {}};
+        x.cycle = m->cycle;
+        for (std::string& line : x.from_target)
+            line = records_in_tolerance ? without_record(without_costs(line)) : without_costs(line);
+        return x;
+    }
+    // $PDTN,OUT,<offset>,<hex>*hh as $PDTN,OUT,<offset>,(record).
+    static std::string without_record(const std::string& line) {
+        if (line.rfind("$PDTN,OUT,", 0) != 0) return line;
+        const size_t offset_end = line.find(',', 10);
+        return offset_end == std::string::npos ? line : line.substr(0, offset_end) + ",(record)";
+    }
+    // $PDTN,END,<n>,<step ns>,<cycle ns>*hh as $PDTN,END,<n>,(costs): what both twins agree on.
+    static std::string without_costs(const std::string& line) {
+        if (line.rfind("$PDTN,END,", 0) != 0) return line;
+        const size_t n_end = line.find(',', 10);
+        return n_end == std::string::npos ? line : line.substr(0, n_end) + ",(costs)";
+    }
+    void compare(const char* direction, const std::vector<std::string>& a, const std::vector<std::string>& b) {
+        for (size_t i = 0; first_difference.empty() && i < std::max(a.size(), b.size()); ++i) {
+            const std::string x = i < a.size() ? a[i] : "(none)", y = i < b.size() ? b[i] : "(none)";
+            if (x != y)
+                first_difference = "exchange #" + std::to_string(cycles_compared) + ", " + direction + " line " +
+                                   std::to_string(i) + ": recorded '" + pil::printable(x) + "', replayed '" +
+                                   pil::printable(y) + "'";
+        }
     }
     void settle() {
         while (!recorded.empty() && !replayed.empty()) {
-            const auto& a = recorded.front();
-            const auto& b = replayed.front();
-            for (size_t i = 0; first_difference.empty() && i < std::max(a.size(), b.size()); ++i) {
-                const std::string x = i < a.size() ? a[i] : "(none)", y = i < b.size() ? b[i] : "(none)";
-                if (x != y)
-                    first_difference = "exchange #" + std::to_string(cycles_compared) + ", line " + std::to_string(i) +
-                                       ": recorded '" + printable(x) + "', replayed '" + printable(y) + "'";
-            }
+            const Exchange& a = recorded.front();
+            const Exchange& b = replayed.front();
+            if (first_difference.empty() && a.cycle != b.cycle)
+                first_difference = "exchange #" + std::to_string(cycles_compared) + ": recorded cycle " +
+                                   std::to_string(a.cycle) + ", replayed cycle " + std::to_string(b.cycle);
+            compare("to the target,", a.to_target, b.to_target);
+            compare("from the target,", a.from_target, b.from_target);
             ++cycles_compared;
             recorded.pop_front();
             replayed.pop_front();
         }
     }
-    static std::string printable(std::string s) {
-        while (!s.empty() && (s.back() == '\n' || s.back() == '\r')) s.pop_back();
-        return s;
+    // After the run: exchanges one side has and the other has not.
+    std::string leftovers() const {
+        if (!recorded.empty())
+            return std::to_string(recorded.size()) + " recorded serial exchanges have no replayed counterpart";
+        if (!replayed.empty())
+            return std::to_string(replayed.size()) + " replayed serial exchanges have no recorded counterpart";
+        return "";
     }
 };
 
@@ -293,13 +333,16 @@ static Scenario replayed_scenario(const ReplayOptions& o, const RecordedLog& log
     Scenario scenario =
         o.config_path ? Scenario::load(*o.config_path, o.overrides)
                       : Scenario::parse_recorded(recorded_text, o.log_path + " (RUN_CONFIG)", o.overrides, retired);
-    // A PIL log's bridge ran on the emulated processor: its host twin replays it (docs/pil.md).
-    if (!what_if && scenario.string("bridge.target") == "qemu") {
+    // A bridge on the emulated processor is replayed by its host twin (docs/pil.md), a what-if's
+    // too: a replay never launches qemu.
+    if (scenario.string("bridge.target") == "qemu") {
         std::vector<std::string> host_twin = o.overrides;
         host_twin.push_back("bridge.target=host_link");
         retired.clear();
-        scenario = Scenario::parse_recorded(recorded_text, o.log_path + " (RUN_CONFIG)", host_twin, retired);
-        pil_log = true;
+        scenario = o.config_path
+                       ? Scenario::load(*o.config_path, host_twin)
+                       : Scenario::parse_recorded(recorded_text, o.log_path + " (RUN_CONFIG)", host_twin, retired);
+        pil_log = !what_if;
     }
     if (!what_if && keys_of(scenario.effective_toml()) != keys_of(recorded_text))
         note = "the scenario schema has keys the recording did not have; they take their defaults";
@@ -330,6 +373,7 @@ ReplayResult replay(const ReplayOptions& o) {
     result.tolerance_mode = pil_log;
     ToleranceComparison tolerance;
     SerialLineCheck lines;
+    lines.records_in_tolerance = pil_log;
 
     auto lcm = open_lcm("memq://");
     std::unique_ptr<EventLog> out;
@@ -362,8 +406,7 @@ ReplayResult replay(const ReplayOptions& o) {
         capture.outputs.clear();
         for (auto& mine : serial_capture.outputs) {
             if (out) out->write(mine.channel, mine.utime, mine.bytes.data(), static_cast<int32_t>(mine.bytes.size()));
-            int64_t cycle = 0;
-            if (o.compare) lines.replayed.push_back(SerialLineCheck::lines_of(mine.bytes, cycle));
+            if (o.compare) lines.replayed.push_back(lines.exchange_of(mine.bytes));
         }
         serial_capture.outputs.clear();
         lines.settle();
@@ -416,8 +459,7 @@ ReplayResult replay(const ReplayOptions& o) {
             if (o.compare) recorded.push_back(std::move(m));
         } else if (channel_name == channel::kPilSerial) {
             // The replayed target's own traffic goes to --out; the recorded one is compared.
-            int64_t cycle = 0;
-            if (o.compare) lines.recorded.push_back(SerialLineCheck::lines_of(m.bytes, cycle));
+            if (o.compare) lines.recorded.push_back(lines.exchange_of(m.bytes));
         } else {
             const auto rewritten = out && what_if ? what_if_run_config(scenario, e) : std::nullopt;
             if (rewritten)
@@ -447,11 +489,9 @@ ReplayResult replay(const ReplayOptions& o) {
     result.unmatched_replayed = static_cast<int64_t>(pending.size());
     result.serial_exchanges_compared = lines.cycles_compared;
     result.serial_difference = lines.first_difference;
-    if (o.compare && lines.first_difference.empty() && !lines.recorded.empty())
-        result.serial_difference =
-            std::to_string(lines.recorded.size()) + " recorded serial exchanges have no replayed counterpart";
+    if (o.compare && lines.first_difference.empty()) result.serial_difference = lines.leftovers();
     if (!result.serial_difference.empty()) {
-        if (result.identical) result.first_divergence = "the lines to the target differ: " + result.serial_difference;
+        if (result.identical) result.first_divergence = "the serial lines differ: " + result.serial_difference;
         result.identical = false;
     }
     if (pil_log) result.largest_differences = tolerance.largest();

@@ -5,7 +5,8 @@
 #  2. a plant process killed with SIGKILL: the bridge prints PLANT_SILENT within 1 s
 #     of wall time and gives up (exit 3) after run.command_timeout;
 #  3. a [[faults]] plant_process outage through `detune sim`: summary.json has the
-#     bridge's detection, under 1 s.
+#     bridge's detection, under 1 s;
+#  4. the same outage in real time (the bridge cycles on its own timer): detected too.
 # Needs a multicast route on loopback; as root it adds one, otherwise it fails.
 set -euo pipefail
 detune=$1 out=$2
@@ -106,4 +107,25 @@ f = s["faults"][0]
 assert s["steps"] == 2000 and s["missed_commands"] == 0, s
 assert f["detected"] and 0.5 <= f["detection_delay_s"] < 1.0, f   # bridge.plant_timeout 0.5 s
 print("plant outage declared: PLANT_SILENT after %.3f s" % f["detection_delay_s"])
+PY
+
+# 4. The outage in real time: the bridge's own cycles must not count as the plant's voice.
+cat > "$out/plant-kill-realtime.toml" <<EOF
+[run]
+mode = "realtime"
+duration = 6.0
+command_timeout = 5.0
+[[faults]]
+channel = "plant_process"
+kind = "kill"
+start = 2.0
+duration = 2.0
+EOF
+sim plant-kill-realtime
+python3 - "$out/plant-kill-realtime/summary.json" <<'PY'
+import json, sys
+s = json.load(open(sys.argv[1]))
+f = s["faults"][0]
+assert f["detected"] and 0.5 <= f["detection_delay_s"] < 1.0, f   # bridge.plant_timeout 0.5 s (+0.5 s slack)
+print("plant outage in real time: PLANT_SILENT after %.3f s" % f["detection_delay_s"])
 PY
