@@ -3,6 +3,8 @@
 #include "nmea450/command_gateway.hpp"
 #include "pil/serial_line.hpp"
 
+#include "detune/nmea_hex.h"
+
 #include <algorithm>
 #include <cstring>
 #include <stdexcept>
@@ -12,13 +14,12 @@ namespace {
 
 constexpr size_t kBytesPerLine = 28;  // "$PDTN,CFG,8191," and 56 hex digits fit the 82 characters
 
+// The firmware's encoder (the target decodes with its pair).
 std::string hex_of(const uint8_t* bytes, size_t count) {
-    static const char digits[] = "0123456789ABCDEF";
-    std::string text;
-    for (size_t i = 0; i < count; ++i) {
-        text += digits[bytes[i] >> 4];
-        text += digits[bytes[i] & 0xF];
-    }
+    std::string text(2 * count + 1, '\0');
+    if (!dtn_hex_encode(bytes, count, text.data(), text.size()))
+        throw std::logic_error("config_lines: hex of " + std::to_string(count) + " bytes does not fit");
+    text.pop_back();  // the NUL
     return text;
 }
 

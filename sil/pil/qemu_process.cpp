@@ -89,14 +89,19 @@ void QemuProcess::spawn(const QemuOptions& options) {
     const int err_fd = ::open(stderr_path_.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0600);
     stderr_fd_ = ::open(stderr_path_.c_str(), O_RDONLY | O_CLOEXEC);  // read through it once the file is unlinked
     const int null_fd = ::open("/dev/null", O_RDWR | O_CLOEXEC);
+    if (err_fd < 0 || stderr_fd_ < 0 || null_fd < 0) {
+        const int e = errno;  // the failed open's (the opens before it succeeded)
+        const std::string what = err_fd < 0 || stderr_fd_ < 0 ? "qemu's stderr file " + stderr_path_ : "/dev/null";
+        for (const int fd : {err_fd, stderr_fd_, null_fd, report[0], report[1]})
+            if (fd >= 0) ::close(fd);
+        stderr_fd_ = -1;
+        throw std::runtime_error("bridge.target = \"qemu\": cannot open " + what + ": " + std::strerror(e));
+    }
     pid_ = fork();
     if (pid_ == 0) {
         prctl(PR_SET_PDEATHSIG, SIGKILL);
         if (getppid() != parent) _exit(127);  // the parent died before prctl
-        dup2(null_fd, 0);
-        dup2(null_fd, 1);
-        dup2(err_fd, 2);
-        execvp(argv[0], argv.data());
+        if (dup2(null_fd, 0) >= 0 && dup2(null_fd, 1) >= 0 && dup2(err_fd, 2) >= 0) execvp(argv[0], argv.data());
         const int e = errno;
         (void)!write(report[1], &e, sizeof e);
         _exit(127);

@@ -4,6 +4,7 @@
 #include "pil/serial_line.hpp"
 
 #include "detune/nmea_encode.h"
+#include "detune/nmea_hex.h"
 
 #include <charconv>
 #include <cstring>
@@ -47,22 +48,22 @@ std::string written_line(Write write) {
     return write(buffer, sizeof buffer, &length) == DTN_NMEA_OK ? std::string(buffer, length) : std::string();
 }
 
-// Appends the bytes of an even-length upper-case hex field; false if it is not one.
+// Appends the bytes of an even-length upper-case hex field (the firmware's decoder); false if
+// it is not one.
 bool append_hex(const std::string& text, std::vector<uint8_t>& bytes) {
-    auto nibble = [](char c) { return c >= '0' && c <= '9' ? c - '0' : c >= 'A' && c <= 'F' ? c - 'A' + 10 : -1; };
-    if (text.size() % 2 != 0) return false;
-    for (size_t i = 0; i < text.size(); i += 2) {
-        const int hi = nibble(text[i]), lo = nibble(text[i + 1]);
-        if (hi < 0 || lo < 0) return false;
-        bytes.push_back(static_cast<uint8_t>(hi * 16 + lo));
-    }
+    std::vector<uint8_t> decoded(text.size() / 2);
+    size_t count = 0;
+    if (!dtn_hex_decode(text.data(), text.size(), decoded.data(), decoded.size(), &count)) return false;
+    bytes.insert(bytes.end(), decoded.begin(), decoded.begin() + static_cast<std::ptrdiff_t>(count));
     return true;
 }
 
+// A 32-bit value as the HEL writes it: 8 digits, most significant first (the firmware's encoder).
 std::string hex8(uint32_t value) {
-    static const char digits[] = "0123456789ABCDEF";
-    std::string text(8, '0');
-    for (int i = 7; i >= 0; --i, value >>= 4) text[static_cast<size_t>(i)] = digits[value & 0xF];
+    const uint8_t big_endian[4] = {static_cast<uint8_t>(value >> 24), static_cast<uint8_t>(value >> 16),
+                                   static_cast<uint8_t>(value >> 8), static_cast<uint8_t>(value)};
+    char text[9];
+    dtn_hex_encode(big_endian, sizeof big_endian, text, sizeof text);
     return text;
 }
 
