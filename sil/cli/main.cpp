@@ -51,7 +51,7 @@ int cmd_replay(const detune::sil::ReplayOptions& o) {
     if (!r.log_problem.empty()) std::cout << "  DAMAGED LOG: " << r.log_problem << "\n  " << r.replayed_part << "\n";
     if (!o.compare) return 0;
     if (r.serial_exchanges_compared > 0 || !r.serial_difference.empty())
-        std::cout << "  serial line: " << r.serial_exchanges_compared << " exchanges to the target "
+        std::cout << "  serial line: " << r.serial_exchanges_compared << " exchanges, both ways, "
                   << (r.serial_difference.empty() ? "equal byte for byte" : "DIFFER: " + r.serial_difference) << "\n";
     if (r.tolerance_mode) {
         std::cout
