@@ -15,7 +15,11 @@ callgrind_bridge.sh measures the host build: median and max over it. The NMPC's 
 dearest cycle of the mpc stretch: the solve and the rest of its cycle (~3,000 instructions on the
 host), as the target has no cheaper way to isolate it.
 
-Deterministic: -icount makes the counts a function of the executed code alone, one run each.
+Under -icount a virtual ns is 2^shift instructions, and END's costs are on the target's busy clock
+(its timer less the time spun waiting for a full UART transmitter: docs/pil.md), so the counts are
+the instructions the cycle's code executed. Not quite alone: the UART receive interrupt's
+instructions for bytes that arrive while a line is handled are in them, and when bytes arrive is
+the host's scheduling; one run each, the spread between runs not measured here.
 """
 from __future__ import annotations
 
