@@ -85,7 +85,8 @@ std::string error_of_cycles(const RewritingTarget::Rewrite& rewrite, bool chatte
 }
 
 // In a cycle's answer (after the start-up exchange's CFA), `line` of `kind` becomes `replacement`.
-RewritingTarget::Rewrite replacing(const std::string& kind, std::function<std::vector<std::string>(const std::string&)> by) {
+RewritingTarget::Rewrite replacing(const std::string& kind,
+                                   std::function<std::vector<std::string>(const std::string&)> by) {
     return [kind, by](const std::string& line) {
         return kind_of(line) == kind ? by(line) : std::vector<std::string>{line};
     };
@@ -105,22 +106,25 @@ TEST_CASE("serial answer: the unaltered host link passes two cycles") {
 TEST_CASE("serial answer: an HTC or SSP missing, doubled or not the record's fails naming the cycle") {
     CHECK(contains(error_of_cycles(replacing("HTC", [](const std::string&) { return std::vector<std::string>{}; })),
                    "the target's HTC is not what its output record says (cycle 0"));
-    CHECK(contains(error_of_cycles(replacing("SSP", [](const std::string& l) { return std::vector<std::string>{l, l}; })),
+    CHECK(contains(error_of_cycles(replacing("SSP",
+                                             [](const std::string& l) {
+                                                 return std::vector<std::string>{l, l};
+                                             })),
                    "the target's SSP is not what its output record says (cycle 0"));
     // A valid sentence ordering another shaft speed (the record says 0.0 rev/min at cycle 0).
-    CHECK(contains(error_of_cycles(replacing("SSP",
-                                             [](const std::string&) {
-                                                 return std::vector<std::string>{pil::sentence_line("PDTN,SSP,0,12.3,A")};
-                                             })),
-                   "sent '$PDTN,SSP,0,12.3,A*"));
+    CHECK(contains(
+        error_of_cycles(replacing(
+            "SSP",
+            [](const std::string&) { return std::vector<std::string>{pil::sentence_line("PDTN,SSP,0,12.3,A")}; })),
+        "sent '$PDTN,SSP,0,12.3,A*"));
 }
 
 TEST_CASE("serial answer: a HEL (a reset) or a line of another kind in a cycle fails naming it") {
     const auto before_end = [](std::string extra) {
         return replacing("END", [extra](const std::string& l) { return std::vector<std::string>{extra, l}; });
     };
-    CHECK(contains(error_of_cycles(before_end(pil::sentence_line("PDTN,HEL,1,00000000"))),
-                   "the target reset (cycle 0"));
+    CHECK(
+        contains(error_of_cycles(before_end(pil::sentence_line("PDTN,HEL,1,00000000"))), "the target reset (cycle 0"));
     CHECK(contains(error_of_cycles(before_end(pil::sentence_line("PDTN,CFA,A"))),
                    "a line a cycle does not hold (cycle 0, t = 0.000000 s): '$PDTN,CFA,A*"));
     CHECK(contains(error_of_cycles(before_end(pil::sentence_line("GPXYZ,1"))), "a line a cycle does not hold"));
@@ -128,16 +132,18 @@ TEST_CASE("serial answer: a HEL (a reset) or a line of another kind in a cycle f
 
 TEST_CASE("serial answer: lines after END are the next cycle's failure, not its answer") {
     const std::string sta = pil::sentence_line("PDTN,STA,0,0.0,0.000,0.000,0.00,0.0,00000000");
-    CHECK(contains(error_of_cycles(replacing("END", [sta](const std::string& l) { return std::vector<std::string>{l, sta}; })),
+    CHECK(contains(error_of_cycles(replacing("END",
+                                             [sta](const std::string& l) {
+                                                 return std::vector<std::string>{l, sta};
+                                             })),
                    "the target sent lines after the previous cycle's END (cycle 1"));
 }
 
 TEST_CASE("serial answer: an END whose costs are not decimal, an OUT record beyond DTN_LINK_OUTPUT_MAX") {
-    CHECK(contains(error_of_cycles(replacing("END",
-                                             [](const std::string&) {
-                                                 return std::vector<std::string>{pil::sentence_line("PDTN,END,0,-5,7")};
-                                             })),
-                   "an END whose costs are not decimal ns (cycle 0"));
+    CHECK(contains(
+        error_of_cycles(replacing(
+            "END", [](const std::string&) { return std::vector<std::string>{pil::sentence_line("PDTN,END,0,-5,7")}; })),
+        "an END whose costs are not decimal ns (cycle 0"));
     CHECK(contains(error_of_cycles(replacing("END",
                                              [](const std::string&) {
                                                  return std::vector<std::string>{
@@ -166,9 +172,9 @@ TEST_CASE("serial answer: a target that keeps talking without END times out once
     // run.command_timeout = 0.3 s for the whole cycle; each STA line comes within 1 ms, so a
     // per-line timeout would never fire. Wall time: 0.3 s, below 2 s however loaded the machine.
     const auto t0 = std::chrono::steady_clock::now();
-    const std::string error = error_of_cycles(
-        replacing("END", [](const std::string&) { return std::vector<std::string>{}; }), true,
-        {"run.command_timeout=0.3"});
+    const std::string error =
+        error_of_cycles(replacing("END", [](const std::string&) { return std::vector<std::string>{}; }), true,
+                        {"run.command_timeout=0.3"});
     const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     CHECK(contains(error, "timeout awaiting the target's $PDTN,END (cycle 0"));
     CHECK(wall >= 0.3);
