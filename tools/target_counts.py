@@ -11,9 +11,10 @@ virtual time of dtn_bridge_step() and of its whole cycle (the sensor lines parse
 sentences written), which the gateway turns into instructions (2^shift ns an instruction) and logs
 on PIL_SERIAL (docs/pil.md). The measured stretch is --cycles consecutive cycles from the first
 cycle in which the law is active (none: from the first cycle with the parametric-roll alarm), as
-callgrind_bridge.sh measures the host build: median and max over it. The NMPC's worst solve is the
-dearest cycle of the mpc stretch: the solve and the rest of its cycle (~3,000 instructions on the
-host), as the target has no cheaper way to isolate it.
+callgrind_bridge.sh measures the host build: median and max over it; and the max over every cycle
+of the run (run_max). The NMPC's worst solve is the dearest cycle of the whole mpc run (its solves
+differ more from one to the next than a 2000-cycle stretch samples): the solve and the rest of its
+cycle (~5,000 instructions on the target), as the target has no cheaper way to isolate it.
 
 Under -icount a virtual ns is 2^shift instructions, and END's costs are on the target's busy clock
 (its timer less the time spun waiting for a full UART transmitter: docs/pil.md), so the counts are
@@ -95,7 +96,9 @@ def measure(build: str, law: str, cycles: int, work: str, duration: float | None
         raise RuntimeError(f"target_counts: {law}: no cycle after the activation at {start * 1e-6:.1f} s")
     with open(os.path.join(out, "summary.json")) as f:
         wall = json.load(f).get("wall_time_s")
+    every_cycle = serial["step_instructions"][in_run].astype(np.int64)
     return {"median": int(statistics.median(step.tolist())), "max": int(step.max()),
+            "run_max": int(every_cycle.max()),
             "cycle_median": int(statistics.median(whole.tolist())), "cycle_max": int(whole.max()),
             "cycles": int(len(step)), "_from_s": start * 1e-6, "_wall_s": wall, "_scenario": scenario[:-5]}
 
@@ -108,7 +111,7 @@ def figures(build: str, cycles: int, laws=None, duration: float | None = None, f
             result[law] = measure(build, law, cycles, work, duration, from_start)
     out = {"target_cycle_instructions": result, "target_clock_hz": CLOCK_HZ}
     if "mpc" in result:
-        out["target_mpc_solve_instructions_max"] = result["mpc"]["max"]
+        out["target_mpc_solve_instructions_max"] = result["mpc"]["run_max"]
     return out
 
 
